@@ -1,0 +1,514 @@
+"""Conformance of antialiasing (AA-01..AA-06) against scikit-image and shapely.
+
+Two kinds of comparison:
+
+- Same definition, so equality up to rounding: box filter vs ``downscale_local_mean``, Gaussian
+  kernel vs ``skimage.filters.gaussian`` + decimation, unweighted line coverage vs shapely's
+  exact areas (AA-04), the analytic cone integral vs a midpoint rule over shapely's exact cell
+  areas (AA-05, second order, so its bound comes from the quadrature error).
+- Estimators of a coverage, judged by their error against shapely's exact coverage of the same
+  polygon (the sampling patterns of AA-02 and Voronoi weighting of AA-03). Their thresholds come
+  from theory where there is one (uniform random sampling: E|error| <= sqrt(a(1-a)/n) per pixel,
+  jittering: n^(1/4) times better) and from measurement otherwise, each with its number below.
+- Different definitions (AA-05 weighted vs unweighted area, AA-06 Gupta-Sproull vs skimage's
+  ``line_aa``, which follows Zingl's "plotLineAA", intensity 1 - D over two pixels a step): status
+  ``known-divergence`` with the measured size, failing only beyond a bound from measurement.
+
+The polygon scene is a 7-point star (inner radius 6.1, outer 14.3) on a 32 x 32 image with
+non-integer vertices, so that no edge lies on a pixel border. "Edge pixels" are those whose
+exact coverage is strictly between 0 and 1: elsewhere every estimator is exact (checked, and
+reported as ``error.off_edge_max``).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from conformance.images import signed_to_rgb
+from conformance.outcome import FAIL, KNOWN_DIVERGENCE, PASS, Outcome, judge
+from conformance.registry import case
+from reference_impl.raster.antialiased_lines import (line_aa_area, line_aa_weighted,
+                                                     line_gupta_sproull)
+from reference_impl.raster.supersampling import (adaptive_pattern, downsample, estimate_coverage,
+                                                 filter_kernel, gaussian_sigma, jittered_pattern,
+                                                 poisson_disk_pattern, polygon_scene,
+                                                 regular_pattern, render_supersampled,
+                                                 uniform_pattern, voronoi_weights)
+
+SHAPE = (32, 32)
+PATTERN_SEED = 0          # random patterns; measured numbers below are for this seed
+SEGMENT_SEED = 7          # AA-04 random segments
+WEIGHTED_SEED = 5         # AA-05 segments for the quadrature check
+LINES_SEED = 11           # AA-05 / AA-06 line drawings
+SSIM_OPTIONS = dict(data_range=1, gaussian_weights=True, sigma=1.5, use_sample_covariance=False)
+
+
+def star_polygon(points: int = 7, inner: float = 6.1, outer: float = 14.3,
+                 center=(16.2, 15.9), phase: float = 0.1) -> np.ndarray:
+    """The star scene's vertices (x, y): ``2 * points`` vertices, alternately outer and inner."""
+    angle = np.linspace(0, 2 * np.pi, 2 * points, endpoint=False) + phase
+    radius = np.where(np.arange(2 * points) % 2 == 0, outer, inner)
+    return np.stack([center[0] + radius * np.cos(angle), center[1] + radius * np.sin(angle)], 1)
+
+
+STAR = star_polygon()
+
+
+def _exact_coverage(oracle, vertices, shape=SHAPE) -> np.ndarray:
+    """shapely's exact area of the polygon in every pixel square [c, c+1] x [r, r+1]."""
+    rows, cols = shape
+    return np.array([[oracle.clip_polygon_area(vertices, (c, r, c + 1, r + 1))
+                      for c in range(cols)] for r in range(rows)])
+
+
+def _coverage_outcome(estimate, exact, threshold, metrics=None, details=None) -> Outcome:
+    """Judge the mean absolute error over edge pixels; images: estimate, exact, difference."""
+    edge = (exact > 1e-12) & (exact < 1 - 1e-12)
+    error = np.abs(estimate - exact)
+    value = float(error[edge].mean())
+    metrics = dict(metrics or {})
+    metrics.update({"error.edge_mean": value, "error.all_mean": float(error.mean()),
+                    "error.max": float(error.max()),
+                    "error.off_edge_max": float(error[~edge].max(initial=0.0)),
+                    "edge_pixels": int(edge.sum())})
+    status = judge(value, threshold)
+    if metrics["error.off_edge_max"] > 1e-9:       # a pixel fully in or out must be exact
+        status = FAIL
+    reason = "" if status == PASS else (f"mean |error| on edge pixels {value:.4g} > {threshold} "
+                                        f"or an error off the edge")
+    images = {"estimate": estimate, "exact (shapely)": exact,
+              "estimate - exact": signed_to_rgb(estimate - exact, scale=0.25)}
+    return Outcome(status, value, reason, metrics, dict(details or {}), images)
+
+
+# ----------------------------------------------------------------------------------------------
+# AA-01 / AA-03 box and Gaussian against scikit-image: same definition, equal up to rounding
+# ----------------------------------------------------------------------------------------------
+@case("AA-01", scene="7-point star on 32x32, supersampled x3, x5, x7, box filter",
+      oracle="skimage", metric="max |reference - downscale_local_mean|", threshold=1e-12)
+def box_supersampling_against_downscale_local_mean(oracle) -> Outcome:
+    """Box filter of the k x k samples of each pixel vs skimage.transform.downscale_local_mean.
+
+    Both are the mean of the same k^2 samples; only the summation order differs (measured
+    3.3e-16 at most), so 1e-12 allows rounding and nothing else.
+    """
+    scene = polygon_scene(STAR)
+    metrics = {}
+    for k in (3, 5, 7):
+        high = render_supersampled(scene, SHAPE, k)
+        difference = np.abs(downsample(high, k, filter_kernel("box", k))
+                            - oracle.downscale_local_mean(high, k))
+        metrics[f"x{k}.max_abs"] = float(difference.max())
+    value = max(metrics.values())
+    status = judge(value, 1e-12)
+    return Outcome(status, value, "" if status == PASS else "box filter differs beyond rounding",
+                   metrics, {"factors": [3, 5, 7]},
+                   {"x3 box": downsample(render_supersampled(scene, SHAPE, 3), 3)})
+
+
+GAUSSIAN_CASES = ((3, 3), (5, 5), (7, 7), (3, 5), (3, 7), (5, 7), (5, 3), (7, 3), (7, 5))
+
+
+@case("AA-03", scene="7-point star on 32x32, supersampled x3/x5/x7, Gaussian 3x3, 5x5, 7x7",
+      oracle="skimage", metric="max |reference - gaussian then decimation|", threshold=1e-12)
+def gaussian_filter_against_skimage_gaussian(oracle) -> Outcome:
+    """Gaussian kernel (size s, sigma in samples) vs skimage.filters.gaussian + decimation.
+
+    Matching parameters: skimage's radius is ``int(truncate * sigma + 0.5)``, so
+    ``truncate = (s - 1) / 2 / sigma`` gives the reference's s x s support; both normalise the
+    sampled Gaussian to sum 1 (separable in skimage, 2D here); ``mode="nearest"`` is the
+    reference's edge padding (used when s > k); decimation keeps the sample at each pixel
+    centre, index ``k // 2 + k * r`` (odd k). sigma = OpenCV's rule (0.8, 1.1, 1.4). Measured
+    2.2e-16 at most: 1e-12 allows rounding only (a sigma off by 1 % gives ~1e-4).
+    """
+    scene = polygon_scene(STAR)
+    metrics = {}
+    for k, size in GAUSSIAN_CASES:
+        high = render_supersampled(scene, SHAPE, k)
+        sigma = gaussian_sigma(size)
+        ours = downsample(high, k, filter_kernel("gaussian", k, size=size, sigma=sigma))
+        theirs = oracle.gaussian(high, sigma, truncate=(size - 1) / 2 / sigma,
+                                 mode="nearest")[k // 2::k, k // 2::k]
+        metrics[f"x{k}.{size}x{size}.max_abs"] = float(np.abs(ours - theirs).max())
+    value = max(metrics.values())
+    status = judge(value, 1e-12)
+    return Outcome(status, value, "" if status == PASS else "Gaussian filter differs",
+                   metrics, {"(k, size)": [list(c) for c in GAUSSIAN_CASES],
+                             "sigma": {s: gaussian_sigma(s) for s in (3, 5, 7)}},
+                   {"x5 gaussian 5x5": downsample(render_supersampled(scene, SHAPE, 5), 5,
+                                                  filter_kernel("gaussian", 5))})
+
+
+# ----------------------------------------------------------------------------------------------
+# AA-01 / AA-02 / AA-03 estimators against shapely's exact coverage
+# ----------------------------------------------------------------------------------------------
+# Regular x3/x5/x7 errors measured 0.0338, 0.0162, 0.0090 (about k^-1.8, between the k^-1 of a
+# worst-case edge and the k^-2 of a random one). 0.0105 is 16 % above the x7 value: the same
+# grid shifted by half a sub-pixel measures 0.048, a cone filter over the x7 block 0.032.
+REGULAR_X7_BOUND = 0.0105
+
+
+@case("AA-01", scene="7-point star on 32x32, regular supersampling x3, x5, x7 + box filter",
+      oracle="shapely", metric="mean |coverage error| on edge pixels at x7",
+      threshold=REGULAR_X7_BOUND)
+def supersampling_against_exact_coverage(oracle) -> Outcome:
+    """Supersampled coverage vs the exact area of the star in each pixel; error must fall with k."""
+    scene = polygon_scene(STAR)
+    exact = _exact_coverage(oracle, STAR)
+    edge = (exact > 1e-12) & (exact < 1 - 1e-12)
+    errors, estimates = {}, {}
+    for k in (3, 5, 7):
+        estimates[k] = downsample(render_supersampled(scene, SHAPE, k), k)
+        errors[k] = float(np.abs(estimates[k] - exact)[edge].mean())
+    outcome = _coverage_outcome(estimates[7], exact, REGULAR_X7_BOUND,
+                                {f"x{k}.edge_mean": e for k, e in errors.items()})
+    if not errors[3] > errors[5] > errors[7]:
+        outcome.status, outcome.reason = FAIL, f"error does not fall with k: {errors}"
+    outcome.images["x3 estimate - exact"] = signed_to_rgb(estimates[3] - exact, scale=0.25)
+    return outcome
+
+
+# Thresholds per pattern, 16 samples a pixel (Poisson: ~11), seed PATTERN_SEED; "seeds 0-4" are
+# the same case measured with seeds 0 to 4 to see the spread:
+# - uniform: E|e| <= sqrt(E e^2) = sqrt(a (1 - a) / n) per pixel; over this star's edge pixels
+#   sqrt(mean a(1-a) / 16) = 0.0906 (recomputed as theory.rms_bound). Measured 0.0644
+#   (0.063-0.075 over seeds 0-4).
+UNIFORM_BOUND = 0.0906
+# - jittered: one sample per stratum of 1/n; only the ~sqrt(n) strata an edge crosses are
+#   uncertain, so the error is n^(1/4) = 2 times smaller: bound 0.0906 / 2. Measured 0.0364
+#   (0.033-0.037 over seeds 0-4).
+JITTERED_BOUND = 0.0453
+# - regular 4x4: deterministic, measured 0.0217; 0.025 leaves 15 % (the grid at the sub-square
+#   corners instead of their centres measures 0.086).
+REGULAR_BOUND = 0.025
+# - Poisson disk r = 0.2 (11.1 samples a pixel, dart throwing, 40 darts a pixel): measured 0.0504
+#   (0.046-0.056 over seeds 0-4), between jittered and the uniform bound for n = 11 (0.109);
+#   0.061 = the worst seed + 10 %.
+POISSON_BOUND = 0.061
+# - adaptive 3x3, refined once to 9x9 where the samples disagree (16.3 samples a pixel on
+#   average): measured 0.0135, below the regular 4x4's 0.0217 at the same cost; its largest
+#   errors are star tips that no coarse sample sees. 0.017 = measured + 25 %.
+ADAPTIVE_BOUND = 0.017
+# - Voronoi-weighted uniform (AA-03): measured 0.0434 (0.042-0.049 over seeds 0-4) against
+#   0.0644 unweighted on the same samples; 0.054 = the worst seed + 10 %.
+VORONOI_BOUND = 0.054
+
+
+def _theory(exact, n):
+    edge = (exact > 1e-12) & (exact < 1 - 1e-12)
+    return float(np.sqrt(np.mean((exact * (1 - exact))[edge]) / n))
+
+
+@case("AA-02", scene="7-point star on 32x32, regular 4x4 samples a pixel, box",
+      oracle="shapely", metric="mean |coverage error| on edge pixels", threshold=REGULAR_BOUND)
+def regular_pattern_against_exact_coverage(oracle) -> Outcome:
+    """Regular 4x4 grid (centres of the sub-squares) vs exact coverage."""
+    exact = _exact_coverage(oracle, STAR)
+    estimate = estimate_coverage(polygon_scene(STAR), regular_pattern(SHAPE, 16), SHAPE)
+    return _coverage_outcome(estimate, exact, REGULAR_BOUND, {"samples_per_pixel": 16.0})
+
+
+@case("AA-02", scene=f"7-point star on 32x32, 16 uniform random samples a pixel (seed "
+      f"{PATTERN_SEED})", oracle="shapely", metric="mean |coverage error| on edge pixels",
+      threshold=UNIFORM_BOUND)
+def uniform_pattern_against_exact_coverage(oracle) -> Outcome:
+    """Uniform random samples vs exact coverage; bound sqrt(a(1-a)/n) from the binomial."""
+    exact = _exact_coverage(oracle, STAR)
+    estimate = estimate_coverage(polygon_scene(STAR), uniform_pattern(SHAPE, 16, PATTERN_SEED),
+                                 SHAPE)
+    return _coverage_outcome(estimate, exact, UNIFORM_BOUND,
+                             {"samples_per_pixel": 16.0, "theory.rms_bound": _theory(exact, 16)},
+                             {"seed": PATTERN_SEED})
+
+
+@case("AA-02", scene=f"7-point star on 32x32, jittered 4x4 samples a pixel (seed "
+      f"{PATTERN_SEED})", oracle="shapely", metric="mean |coverage error| on edge pixels",
+      threshold=JITTERED_BOUND)
+def jittered_pattern_against_exact_coverage(oracle) -> Outcome:
+    """Jittered (stratified) samples vs exact coverage; n^(1/4) better than uniform."""
+    exact = _exact_coverage(oracle, STAR)
+    estimate = estimate_coverage(polygon_scene(STAR), jittered_pattern(SHAPE, 16, PATTERN_SEED),
+                                 SHAPE)
+    return _coverage_outcome(estimate, exact, JITTERED_BOUND,
+                             {"samples_per_pixel": 16.0,
+                              "theory.rms_bound": _theory(exact, 16) / 16 ** 0.25},
+                             {"seed": PATTERN_SEED})
+
+
+@case("AA-02", scene=f"7-point star on 32x32, Poisson disk r=0.2 (seed {PATTERN_SEED})",
+      oracle="shapely", metric="mean |coverage error| on edge pixels", threshold=POISSON_BOUND)
+def poisson_pattern_against_exact_coverage(oracle) -> Outcome:
+    """Poisson disk (dart throwing, min distance 0.2 px across pixels) vs exact coverage."""
+    exact = _exact_coverage(oracle, STAR)
+    samples = poisson_disk_pattern(SHAPE, 0.2, PATTERN_SEED)
+    estimate = estimate_coverage(polygon_scene(STAR), samples, SHAPE)
+    per_pixel = len(samples.x) / (SHAPE[0] * SHAPE[1])
+    return _coverage_outcome(estimate, exact, POISSON_BOUND,
+                             {"samples_per_pixel": per_pixel,
+                              "theory.uniform_rms_bound": _theory(exact, per_pixel)},
+                             {"seed": PATTERN_SEED, "min_distance": 0.2})
+
+
+@case("AA-02", scene="7-point star on 32x32, adaptive: 3x3 a pixel, refined once to 9x9",
+      oracle="shapely", metric="mean |coverage error| on edge pixels", threshold=ADAPTIVE_BOUND)
+def adaptive_pattern_against_exact_coverage(oracle) -> Outcome:
+    """Adaptive sampling (refine where the coarse samples disagree) vs exact coverage."""
+    exact = _exact_coverage(oracle, STAR)
+    scene = polygon_scene(STAR)
+    samples = adaptive_pattern(scene, SHAPE, initial=3, levels=1)
+    estimate = estimate_coverage(scene, samples, SHAPE)
+    return _coverage_outcome(estimate, exact, ADAPTIVE_BOUND,
+                             {"samples_per_pixel": len(samples.x) / (SHAPE[0] * SHAPE[1])},
+                             {"initial": 3, "levels": 1})
+
+
+@case("AA-03", scene=f"7-point star on 32x32, 16 uniform samples a pixel (seed {PATTERN_SEED}) "
+      "weighted by their Voronoi cell areas", oracle="shapely",
+      metric="mean |coverage error| on edge pixels", threshold=VORONOI_BOUND)
+def voronoi_weighting_against_exact_coverage(oracle) -> Outcome:
+    """Weighted Monte Carlo (exact Voronoi cell areas) vs exact coverage; must beat equal weights."""
+    exact = _exact_coverage(oracle, STAR)
+    scene = polygon_scene(STAR)
+    samples = uniform_pattern(SHAPE, 16, PATTERN_SEED)
+    weights = voronoi_weights(samples)
+    unweighted = estimate_coverage(scene, samples, SHAPE)
+    edge = (exact > 1e-12) & (exact < 1 - 1e-12)
+    outcome = _coverage_outcome(estimate_coverage(scene, samples, SHAPE, weights), exact,
+                                VORONOI_BOUND,
+                                {"unweighted.edge_mean": float(np.abs(unweighted - exact)[edge].mean()),
+                                 "cell_area_sum.max_dev": float(np.abs(np.bincount(
+                                     samples.rr * SHAPE[1] + samples.cc, weights) - 1).max())},
+                                {"seed": PATTERN_SEED})
+    if outcome.metrics["cell_area_sum.max_dev"] > 1e-9:
+        outcome.status, outcome.reason = FAIL, "Voronoi cells do not tile the pixel"
+    if outcome.value >= outcome.metrics["unweighted.edge_mean"]:
+        outcome.status, outcome.reason = FAIL, "Voronoi weighting is no better than equal weights"
+    return outcome
+
+
+# ----------------------------------------------------------------------------------------------
+# AA-04 unweighted area sampling: exact
+# ----------------------------------------------------------------------------------------------
+def random_segments(seed: int, count: int, lo: float, hi: float):
+    """Float segments (r0, c0, r1, c1); every 10th horizontal, vertical, then 45 degrees."""
+    rng = np.random.default_rng(seed)
+    segments = []
+    for i in range(count):
+        r0, c0, r1, c1 = rng.uniform(lo, hi, 4)
+        if i % 10 == 0:
+            r1 = r0
+        elif i % 10 == 1:
+            c1 = c0
+        elif i % 10 == 2:
+            r1 = r0 + abs(c1 - c0) * (1 if r0 < (lo + hi) / 2 else -1) * 0.5
+            c1 = c0 + (c1 - c0) * 0.5
+        segments.append((r0, c0, r1, c1))
+    return segments
+
+
+def _scatter(shape, rr, cc, val, combine=np.maximum):
+    image = np.zeros(shape)
+    keep = (rr >= 0) & (rr < shape[0]) & (cc >= 0) & (cc < shape[1])
+    combine.at(image, (rr[keep], cc[keep]), val[keep])
+    return image
+
+
+def _shapely_line(oracle, r0, c0, r1, c1, shape, width=1.0):
+    """shapely's exact coverage; the reference's point (r, c) is shapely's (c + 0.5, r + 0.5)."""
+    return oracle.line_coverage((c0 + 0.5, r0 + 0.5), (c1 + 0.5, r1 + 0.5), shape, width)
+
+
+@case("AA-04", scene=f"200 random float segments in 48x48 (seed {SEGMENT_SEED}), width 1; "
+      "every 10th horizontal, vertical or 45 degrees", oracle="shapely",
+      metric="max |coverage - shapely exact area|", threshold=1e-9)
+def area_sampling_against_shapely(oracle) -> Outcome:
+    """Exact pixel coverage of a width-1 band (flat caps) vs shapely's intersection areas.
+
+    Both compute the same areas in double precision; measured 8e-15 at most. 1e-9 is the
+    precision the oracle's own docstring claims.
+    """
+    shape = (48, 48)
+    worst, means, worst_pair = 0.0, [], None
+    for segment in random_segments(SEGMENT_SEED, 200, 3.0, 44.0):
+        ours = _scatter(shape, *line_aa_area(*segment))
+        exact = _shapely_line(oracle, *segment, shape)
+        error = np.abs(ours - exact)
+        means.append(float(error[(ours > 0) | (exact > 0)].mean()))
+        if error.max() >= worst:
+            worst, worst_pair = float(error.max()), (ours, exact, segment)
+    status = judge(worst, 1e-9)
+    ours, exact, segment = worst_pair
+    return Outcome(status, worst, "" if status == PASS else "coverage differs from exact areas",
+                   {"error.max": worst, "error.mean": float(np.mean(means))},
+                   {"seed": SEGMENT_SEED, "segments": 200, "worst_segment": list(segment)},
+                   {"worst segment": ours, "difference x1e12": signed_to_rgb((ours - exact) * 1e12,
+                                                                              scale=1.0)})
+
+
+# ----------------------------------------------------------------------------------------------
+# AA-05 weighted area sampling
+# ----------------------------------------------------------------------------------------------
+# The analytic cone integral vs a midpoint rule over cells of 1/F pixel whose band areas are
+# shapely's exact ones. Measured max error 9.4e-3 (F=4), 2.2e-3 (F=8), 5.0e-4 (F=16): second
+# order, as a midpoint rule on a Lipschitz weight with exact cell areas is. At F=16 the bound
+# 1e-3 is twice the measured error and half the F=8 one: a wrong normalisation (1 instead of
+# pi/3) or a missing wedge term is off by > 1e-2.
+QUADRATURE_FACTOR = 16
+WEIGHTED_BOUND = 1e-3
+
+
+@case("AA-05", scene=f"8 random float segments in 16x16 (seed {WEIGHTED_SEED}), cone filter "
+      "of radius 1", oracle="shapely", metric="max |analytic - midpoint rule on exact areas|",
+      threshold=WEIGHTED_BOUND)
+def weighted_sampling_against_quadrature(oracle) -> Outcome:
+    """AA-05's closed form against its definition integrated numerically over shapely's areas."""
+    shape, factor = (16, 16), QUADRATURE_FACTOR
+    rng = np.random.default_rng(WEIGHTED_SEED)
+    centres = (np.arange(shape[0] * factor) + 0.5) / factor
+    x, y = np.meshgrid(centres, centres)
+    worst, count = 0.0, 0
+    for r0, c0, r1, c1 in (tuple(rng.uniform(4, 12, 4)) for _ in range(8)):
+        rr, cc, val = line_aa_weighted(r0, c0, r1, c1)
+        cells = oracle.line_coverage(((c0 + 0.5) * factor, (r0 + 0.5) * factor),
+                                     ((c1 + 0.5) * factor, (r1 + 0.5) * factor),
+                                     (shape[0] * factor, shape[1] * factor), width=factor)
+        cells /= factor ** 2                                   # areas in pixels^2
+        for r, c, v in zip(rr, cc, val):
+            weight = np.maximum(1 - np.hypot(x - (c + 0.5), y - (r + 0.5)), 0)
+            worst = max(worst, abs(float(np.sum(weight * cells)) / (np.pi / 3) - float(v)))
+            count += 1
+    status = judge(worst, WEIGHTED_BOUND)
+    return Outcome(status, worst, "" if status == PASS else "closed form differs from quadrature",
+                   {"error.max": worst, "pixels": count},
+                   {"seed": WEIGHTED_SEED, "cells_per_pixel_side": factor})
+
+
+def _line_drawings(seed: int, count: int = 24, size: int = 64):
+    rng = np.random.default_rng(seed)
+    segments = []
+    while len(segments) < count:
+        r0, c0, r1, c1 = (int(v) for v in rng.integers(4, size - 4, 4))
+        if (r0, c0) != (r1, c1):
+            segments.append((r0, c0, r1, c1))
+    return segments
+
+
+def _per_line_error(draw, exact_of, segments, shape):
+    """Mean over segments of the mean |value - exact| over the pixels either side lights."""
+    errors = []
+    for segment in segments:
+        ours, exact = _scatter(shape, *draw(*segment)), exact_of(segment)
+        errors.append(float(np.abs(ours - exact)[(ours > 0) | (exact > 0)].mean()))
+    return float(np.mean(errors))
+
+
+# Weighted and unweighted area differ by definition (a pixel centred on the line: 0.780 vs 1;
+# its neighbour at distance 1: 0.110 vs 0). Measured mean |difference| 0.0493 per line; a
+# bound 20 % above it catches a broken weight while accepting the structural gap.
+WEIGHTED_VS_AREA_BOUND = 0.06
+
+
+@case("AA-05", scene=f"24 random integer segments in 64x64 (seed {LINES_SEED})",
+      oracle="shapely", metric="mean |weighted - exact unweighted area| per line",
+      threshold=WEIGHTED_VS_AREA_BOUND)
+def weighted_sampling_against_exact_area(oracle) -> Outcome:
+    """Cone-weighted coverage vs shapely's unweighted area: different quantities, measured gap."""
+    shape = (64, 64)
+    segments = _line_drawings(LINES_SEED)
+    value = _per_line_error(line_aa_weighted,
+                            lambda s: _shapely_line(oracle, *s, shape), segments, shape)
+    weighted = np.zeros(shape)
+    exact = np.zeros(shape)
+    for segment in segments:
+        weighted = np.maximum(weighted, _scatter(shape, *line_aa_weighted(*segment)))
+        exact = np.maximum(exact, _shapely_line(oracle, *segment, shape))
+    status = FAIL if value > WEIGHTED_VS_AREA_BOUND else KNOWN_DIVERGENCE
+    return Outcome(status, value,
+                   "weighted area sampling (cone over a radius-1 disk) is a different quantity "
+                   "from the unweighted area: a pixel on the line gets 0.78, its neighbours "
+                   "0.11" + ("" if status != FAIL else "; gap larger than measured"),
+                   {"mean_abs_difference": value, "max_abs_difference": float(np.abs(weighted - exact).max())},
+                   {"seed": LINES_SEED, "segments": len(segments)},
+                   {"weighted": weighted, "exact area": exact,
+                    "weighted - exact": signed_to_rgb(weighted - exact)})
+
+
+# ----------------------------------------------------------------------------------------------
+# AA-06 Gupta-Sproull
+# ----------------------------------------------------------------------------------------------
+# SSIM (skimage's parameters of DESIGN.md) of 24 lines drawn by Gupta-Sproull (Gaussian of the
+# distance) against skimage.draw.line_aa: measured 0.9919 (cone filter: 0.9752). Broken
+# variants measured: vertical instead of perpendicular distance 0.9755, centre pixel only
+# 0.882, Gaussian sigma 0.5 instead of 0.399 0.968. 0.985 separates them from the algorithm.
+GUPTA_SPROULL_SSIM_BOUND = 0.985
+
+
+def _ssim(a, b) -> float:
+    from skimage.metrics import structural_similarity    # the oracle said skimage is present
+    return float(structural_similarity(a, b, **SSIM_OPTIONS))
+
+
+@case("AA-06", scene=f"24 random integer segments in 64x64 (seed {LINES_SEED}), max-combined",
+      oracle="skimage", metric="SSIM against skimage.draw.line_aa",
+      threshold=GUPTA_SPROULL_SSIM_BOUND, higher_is_better=True)
+def gupta_sproull_against_line_aa(oracle) -> Outcome:
+    """Gupta-Sproull vs skimage's line_aa (Zingl): distance filters that differ by design.
+
+    Metrics also give each one's mean |error| per line against the exact unweighted area, taken
+    from the reference's AA-04 (equal to shapely's to 1e-14, see that case).
+    """
+    shape = (64, 64)
+    segments = _line_drawings(LINES_SEED)
+
+    def drawing(draw):
+        image = np.zeros(shape)
+        for segment in segments:
+            image = np.maximum(image, _scatter(shape, *draw(*segment)))
+        return image
+    gaussian, skimage_aa = drawing(line_gupta_sproull), drawing(oracle.line_aa)
+    cone = drawing(lambda *s: line_gupta_sproull(*s, filter="cone"))
+    area = drawing(line_aa_area)
+    value = _ssim(gaussian, skimage_aa)
+
+    def exact_of(segment):
+        return _scatter(shape, *line_aa_area(*segment))
+    metrics = {"ssim.gaussian_vs_line_aa": value, "ssim.cone_vs_line_aa": _ssim(cone, skimage_aa),
+               "ssim.gaussian_vs_exact_area": _ssim(gaussian, area),
+               "ssim.line_aa_vs_exact_area": _ssim(skimage_aa, area),
+               "error.gaussian_vs_exact_area": _per_line_error(line_gupta_sproull, exact_of,
+                                                               segments, shape),
+               "error.line_aa_vs_exact_area": _per_line_error(oracle.line_aa, exact_of,
+                                                              segments, shape)}
+    status = KNOWN_DIVERGENCE if value >= GUPTA_SPROULL_SSIM_BOUND else FAIL
+    return Outcome(status, value,
+                   "Gupta-Sproull lights 3 pixels a step with exp(-D^2 / (2 sigma^2)), sigma = "
+                   "1/sqrt(2 pi); line_aa (Zingl) lights 2 with 1 - D"
+                   + ("" if status != FAIL else "; SSIM below the measured level"),
+                   metrics, {"seed": LINES_SEED, "segments": len(segments)},
+                   {"gupta-sproull": gaussian, "skimage line_aa": skimage_aa,
+                    "gupta-sproull - line_aa": signed_to_rgb(gaussian - skimage_aa)})
+
+
+# Mean |Gupta-Sproull - exact area| per line, measured 0.0513 (Gaussian) and 0.0677 (cone);
+# skimage's line_aa gives 0.0389 on the same lines. 0.06 = measured + 17 %.
+GUPTA_SPROULL_AREA_BOUND = 0.06
+
+
+@case("AA-06", scene=f"24 random integer segments in 64x64 (seed {LINES_SEED})",
+      oracle="shapely", metric="mean |Gupta-Sproull - exact area| per line",
+      threshold=GUPTA_SPROULL_AREA_BOUND)
+def gupta_sproull_against_exact_area(oracle) -> Outcome:
+    """Gupta-Sproull (a distance filter) vs shapely's exact area: a measured, bounded gap."""
+    shape = (64, 64)
+    segments = _line_drawings(LINES_SEED)
+
+    def exact_of(segment):
+        return _shapely_line(oracle, *segment, shape)
+    value = _per_line_error(line_gupta_sproull, exact_of, segments, shape)
+    cone = _per_line_error(lambda *s: line_gupta_sproull(*s, filter="cone"), exact_of,
+                           segments, shape)
+    status = KNOWN_DIVERGENCE if value <= GUPTA_SPROULL_AREA_BOUND else FAIL
+    return Outcome(status, value,
+                   "intensity from the distance to the axis, not from the covered area"
+                   + ("" if status != FAIL else "; gap larger than measured"),
+                   {"error.gaussian": value, "error.cone": cone},
+                   {"seed": LINES_SEED, "segments": len(segments)})

@@ -1,0 +1,469 @@
+"""Conformance of the 2D clipping algorithms (CLIP-01, -02, -04, -05) against shapely (GEOS).
+
+shapely clips in exact double-precision geometry with a closed window, the same model as the
+reference, so end points are compared to 1e-9 and areas to 1e-9 relative. The one convention
+difference: where the clipped part of a segment is a single point, shapely returns a Point (the
+adapter: None) or, for a zero-length input segment, an empty geometry, while the reference keeps
+a point segment ``q0 == q1`` (closed window; a zero-length segment inside must come back as a
+point). :func:`segment_divergence_rule` names those cases.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from conformance.images import pixel_sets_to_rgb
+from conformance.outcome import FAIL, PASS, Outcome
+from conformance.registry import case
+from reference_impl.clip import (boundary_bridges, cohen_sutherland, cohen_sutherland_segments,
+                                 liang_barsky, liang_barsky_segments, point_in_window,
+                                 sutherland_hodgman)
+
+WINDOW = (-1.5, 0.25, 3.0, 2.75)        # deliberately not integral, not centred on 0
+SEGMENT_SEED, POINT_SEED, CONVEX_SEED, CONCAVE_SEED = 20261, 20262, 20263, 20264
+ENDPOINT_TOLERANCE = 1e-9   # GEOS and the reference both round once or twice per coordinate
+                            # (measured max 4.4e-16); 1e-9 leaves room only for real errors
+AREA_TOLERANCE = 1e-9       # relative; measured max ~1e-14 (see the cases' metrics)
+
+
+def _window_polygon(window=WINDOW) -> np.ndarray:
+    xmin, ymin, xmax, ymax = window
+    return np.array([[xmin, ymin], [xmax, ymin], [xmax, ymax], [xmin, ymax]])
+
+
+# ----------------------------------------------------------------------------------------------
+# Inputs
+# ----------------------------------------------------------------------------------------------
+def random_segments(seed: int, count: int = 10_000, window=WINDOW):
+    """``count`` segments (p0, p1 arrays), a tenth of each kind below, the rest generic.
+
+    Kinds: generic (ends anywhere around the window), fully inside, fully outside beyond one
+    side, through a corner (many touch it at that single point), ending exactly on a boundary,
+    lying along a boundary, zero-length (inside, outside, on an edge), vertical, horizontal.
+    """
+    rng = np.random.default_rng(seed)
+    xmin, ymin, xmax, ymax = window
+    w, h = xmax - xmin, ymax - ymin
+    n = count // 10
+
+    def around(k):
+        return np.column_stack([rng.uniform(xmin - w, xmax + w, k), rng.uniform(ymin - h, ymax + h, k)])
+
+    def inside(k):
+        return np.column_stack([rng.uniform(xmin, xmax, k), rng.uniform(ymin, ymax, k)])
+
+    def on_edge(k):
+        points = inside(k)
+        side = rng.integers(0, 4, k)
+        points[side == 0, 0], points[side == 1, 0] = xmin, xmax
+        points[side == 2, 1], points[side == 3, 1] = ymin, ymax
+        return points
+
+    corners = _window_polygon(window)[rng.integers(0, 4, n)]
+    direction = rng.normal(size=(n, 2))
+    along = on_edge(n)
+    along_to = along.copy()
+    on_x = (along[:, 0] == xmin) | (along[:, 0] == xmax)
+    along_to[on_x, 1] = rng.uniform(ymin - h, ymax + h, on_x.sum())
+    along_to[~on_x, 0] = rng.uniform(xmin - w, xmax + w, (~on_x).sum())
+    beyond = inside(n) + np.array([[w * 1.5, 0], [-w * 1.5, 0], [0, h * 1.5], [0, -h * 1.5]])[
+        rng.integers(0, 4, n)]
+    zero = np.concatenate([inside(n // 3), around(n // 3), on_edge(n - 2 * (n // 3))])
+    vertical, horizontal = around(n), around(n)
+    vertical[: n // 4, 0], horizontal[: n // 4, 1] = xmin, ymax      # some on a boundary line
+    vertical_to, horizontal_to = vertical.copy(), horizontal.copy()
+    vertical_to[:, 1] = rng.uniform(ymin - h, ymax + h, n)
+    horizontal_to[:, 0] = rng.uniform(xmin - w, xmax + w, n)
+    generic = count - 8 * n
+    p0 = np.concatenate([around(generic), inside(n), beyond, corners - direction, around(n),
+                         along, zero, vertical, horizontal])
+    p1 = np.concatenate([around(generic), inside(n), beyond + rng.normal(scale=0.3, size=(n, 2)),
+                         corners + direction, on_edge(n), along_to, zero, vertical_to,
+                         horizontal_to])
+    return p0, p1
+
+
+def convex_polygons(seed: int, count: int, window=WINDOW):
+    """Convex polygons: 3 to 24 points at sorted random angles on random rotated ellipses."""
+    rng = np.random.default_rng(seed)
+    xmin, ymin, xmax, ymax = window
+    polygons = []
+    for _ in range(count):
+        k = int(rng.integers(3, 25))
+        angles = np.sort(rng.uniform(0, 2 * np.pi, k))
+        radii = rng.uniform(0.2, 3.0, 2)
+        rotation = rng.uniform(0, np.pi)
+        centre = rng.uniform([xmin - 2, ymin - 2], [xmax + 2, ymax + 2])
+        local = np.column_stack([radii[0] * np.cos(angles), radii[1] * np.sin(angles)])
+        c, s = np.cos(rotation), np.sin(rotation)
+        polygons.append(centre + local @ np.array([[c, s], [-s, c]]))
+    return polygons
+
+
+def star_polygons(seed: int, count: int, window=WINDOW):
+    """Simple, mostly concave polygons: sorted angles with random radii (star-shaped)."""
+    rng = np.random.default_rng(seed)
+    xmin, ymin, xmax, ymax = window
+    polygons = []
+    for _ in range(count):
+        k = int(rng.integers(5, 30))
+        # Jittered even angles: consecutive gaps stay below pi, so the polygon is simple.
+        angles = (np.arange(k) + rng.uniform(0, 0.9, k)) * (2 * np.pi / k)
+        radii = rng.uniform(0.3, 4.0) * rng.uniform(0.15, 1.0, k)
+        centre = rng.uniform([xmin - 1, ymin - 1], [xmax + 1, ymax + 1])
+        polygons.append(centre + radii[:, None] * np.column_stack([np.cos(angles), np.sin(angles)]))
+    return polygons
+
+
+# ----------------------------------------------------------------------------------------------
+# Divergence rules and measures (each unit-tested in tests/reference_impl/clip/)
+# ----------------------------------------------------------------------------------------------
+def distance_to_window_boundary(points, window=WINDOW) -> np.ndarray:
+    """Distance of points inside (or on) the window to its nearest edge."""
+    xmin, ymin, xmax, ymax = window
+    x, y = np.asarray(points, float).reshape(-1, 2).T
+    return np.min([x - xmin, xmax - x, y - ymin, ymax - y], axis=0)
+
+
+def segment_divergence_rule(p0, p1, reference, oracle_piece, point_covered: bool,
+                            window=WINDOW, tolerance: float = ENDPOINT_TOLERANCE) -> str | None:
+    """The documented rule explaining a reference/shapely accept-reject disagreement, or None.
+
+    ``reference`` is the reference's ``(q0, q1)`` or None; ``oracle_piece`` the adapter's
+    result; ``point_covered`` whether shapely says the window covers ``reference[0]``.
+
+    - ``"zero_length_in_window"``: a zero-length segment lying in the window; the reference
+      returns it as ``q0 == q1``, shapely's intersection of a zero-length LineString is empty.
+    - ``"single_point_touch"``: the segment only touches the closed window at one point; the
+      reference returns that point as ``q0 == q1``, shapely a Point (the adapter: None).
+    - ``"sub_tolerance_piece"``: the segment grazes the window (typically through a corner):
+      one side found nothing, or a single point, the other a piece shorter than ``tolerance``
+      lying within ``tolerance`` of the window's boundary. Rounding decides such touches.
+    """
+    if (reference is None) == (oracle_piece is None):
+        return None
+    piece = reference if reference is not None else oracle_piece
+    length = float(np.hypot(*(np.asarray(piece[1]) - np.asarray(piece[0]))))
+    if reference is not None and length == 0 and point_covered:
+        return "zero_length_in_window" if np.array_equal(p0, p1) else "single_point_touch"
+    if length <= tolerance and np.all(distance_to_window_boundary(piece, window) <= tolerance):
+        return "sub_tolerance_piece"
+    return None
+
+
+def shoelace_area(vertices) -> float:
+    """Area of a polygon (absolute value of the shoelace sum), computed about its centroid.
+
+    Subtracting the mean vertex first keeps the products small, so a small polygon far from
+    the origin keeps its relative accuracy.
+    """
+    v = np.asarray(vertices, float).reshape(-1, 2)
+    if len(v) < 3:
+        return 0.0
+    v = v - v.mean(axis=0)
+    x, y = v[:, 0], v[:, 1]
+    return abs(float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))) / 2
+
+
+def relative_area_error(reference: float, oracle: float) -> float:
+    """``|a - b| / max(a, b)``, 0 when both are 0 (nothing of the polygon in the window)."""
+    scale = max(abs(reference), abs(oracle))
+    return 0.0 if scale == 0 else abs(reference - oracle) / scale
+
+
+# ----------------------------------------------------------------------------------------------
+# Pictures
+# ----------------------------------------------------------------------------------------------
+def _view(window, margin: float):
+    xmin, ymin, xmax, ymax = window
+    w, h = xmax - xmin, ymax - ymin
+    return xmin - margin * w, ymin - margin * h, xmax + margin * w, ymax + margin * h
+
+
+def _to_pixels(points, view, size):
+    """(x, y) to (rr, cc) on a size x size grid over ``view``, y up (row 0 at the top)."""
+    x0, y0, x1, y1 = view
+    points = np.asarray(points, float).reshape(-1, 2)
+    cc = np.floor((points[:, 0] - x0) / (x1 - x0) * size).astype(np.intp)
+    rr = size - 1 - np.floor((points[:, 1] - y0) / (y1 - y0) * size).astype(np.intp)
+    return rr, cc
+
+
+def _segment_pixels(p0, p1, view, size, samples=400):
+    t = np.linspace(0, 1, samples)[:, None, None]
+    points = (np.asarray(p0)[None] * (1 - t) + np.asarray(p1)[None] * t).reshape(-1, 2)
+    return _to_pixels(points, view, size)
+
+
+def _polygon_mask(vertices, view, size) -> np.ndarray:
+    """Even-odd point-in-polygon at the pixel centres of the grid."""
+    x0, y0, x1, y1 = view
+    centres = (np.arange(size) + 0.5) / size
+    px = x0 + centres[None, :] * (x1 - x0)
+    py = y1 - centres[:, None] * (y1 - y0)
+    inside = np.zeros((size, size), bool)
+    v = np.asarray(vertices, float).reshape(-1, 2)
+    for (xa, ya), (xb, yb) in zip(v, np.roll(v, -1, axis=0)):
+        if ya == yb:
+            continue
+        crosses = (ya > py) != (yb > py)
+        inside ^= crosses & (px < xa + (py - ya) * (xb - xa) / (yb - ya))
+    return inside
+
+
+def _window_outline(rgb, view, size, window):
+    corners = _window_polygon(window)
+    rr, cc = _segment_pixels(corners, np.roll(corners, -1, axis=0), view, size)
+    keep = (rr >= 0) & (rr < size) & (cc >= 0) & (cc < size)
+    rgb[rr[keep], cc[keep]] = (1.0, 0.85, 0.2)
+
+
+def _polygon_tile(subject, clipped, window, size=128, bridges=()):
+    """Subject in grey, clipped result in green, window in yellow, bridge edges in red."""
+    view = _view(window, 0.6)
+    rgb = np.zeros((size, size, 3), np.float32)
+    rgb[_polygon_mask(subject, view, size)] = 0.35
+    if len(clipped) >= 3:
+        rgb[_polygon_mask(clipped, view, size)] = (0.2, 0.75, 0.3)
+    _window_outline(rgb, view, size, window)
+    for i, _ in bridges:
+        rr, cc = _segment_pixels(clipped[i][None], clipped[(i + 1) % len(clipped)][None], view, size)
+        keep = (rr >= 0) & (rr < size) & (cc >= 0) & (cc < size)
+        rgb[rr[keep], cc[keep]] = (1.0, 0.2, 0.2)
+    return rgb
+
+
+def _mosaic(tiles, columns=3):
+    """Tiles side by side, ``columns`` a row, the last row padded with black."""
+    tiles = list(tiles) + [np.zeros_like(tiles[0])] * (-len(tiles) % columns)
+    rows = [np.concatenate(tiles[i:i + columns], axis=1) for i in range(0, len(tiles), columns)]
+    return np.concatenate(rows, axis=0)
+
+
+def _segments_picture(p0, p1, reference, oracle, window, size=256, count=60):
+    """Clipped pieces, reference versus shapely (both white, reference only red, shapely only
+    cyan), over the original segments in dark grey and the window in yellow."""
+    view = _view(window, 0.6)
+    pieces = [[], []]
+    for side, results in enumerate((reference, oracle)):
+        for result in results[:count]:
+            if result is not None:
+                pieces[side].append(_segment_pixels(result[0][None], result[1][None], view, size))
+    as_set = [tuple(np.concatenate(a) for a in zip(*found)) if found else (np.zeros(0, int),) * 2
+              for found in pieces]
+    rgb = pixel_sets_to_rgb((size, size), *as_set)
+    rr, cc = _segment_pixels(p0[:count], p1[:count], view, size)
+    keep = (rr >= 0) & (rr < size) & (cc >= 0) & (cc < size)
+    background = rgb[rr[keep], cc[keep]].sum(axis=1) == 0
+    rgb[rr[keep][background], cc[keep][background]] = 0.3
+    _window_outline(rgb, view, size, window)
+    return rgb
+
+
+# ----------------------------------------------------------------------------------------------
+# Cases
+# ----------------------------------------------------------------------------------------------
+def _segment_case(oracle, clip, clip_segments, other_clip, other_name) -> Outcome:
+    p0, p1 = random_segments(SEGMENT_SEED)
+    window_vertices = _window_polygon()
+    reference = [clip(a, b, WINDOW) for a, b in zip(p0, p1)]
+    shapely_result = [oracle.clip_segment(a, b, WINDOW) for a, b in zip(p0, p1)]
+    points = np.array([r[0] if r is not None else a for r, a in zip(reference, p0)])
+    covered = (np.asarray(oracle.point_in_polygon(points, window_vertices))
+               | np.asarray(oracle.on_boundary(points, window_vertices)))
+    rules = {"single_point_touch": 0, "zero_length_in_window": 0, "sub_tolerance_piece": 0}
+    unclassified, errors, examples = 0, [0.0], []
+    for i, (ref, ora) in enumerate(zip(reference, shapely_result)):
+        if (ref is None) != (ora is None):
+            rule = segment_divergence_rule(p0[i], p1[i], ref, ora, bool(covered[i]))
+            if rule is None:
+                unclassified += 1
+                if len(examples) < 5:
+                    examples.append({"p0": p0[i].tolist(), "p1": p1[i].tolist(),
+                                     "reference": None if ref is None else [q.tolist() for q in ref],
+                                     "shapely": None if ora is None else [q.tolist() for q in ora]})
+            else:
+                rules[rule] += 1
+        elif ref is not None:
+            errors.append(max(np.max(np.abs(ref[0] - ora[0])), np.max(np.abs(ref[1] - ora[1]))))
+    # The vectorised form must make exactly the scalar form's decisions, to the last bit.
+    accepted, q0, q1 = clip_segments(p0, p1, WINDOW)
+    scalar_accepted = np.array([r is not None for r in reference])
+    scalar_q0, scalar_q1 = (np.array([r[k] if r is not None else (np.nan, np.nan) for r in reference])
+                            for k in (0, 1))
+    same_ends = np.all(q0 == scalar_q0, axis=1) & np.all(q1 == scalar_q1, axis=1)
+    batch_mismatch = int(np.sum(accepted != scalar_accepted)
+                         + np.sum(accepted & scalar_accepted & ~same_ends))
+    # Cross-check against the other reference algorithm: the same rules explain differences.
+    other = [other_clip(a, b, WINDOW) for a, b in zip(p0, p1)]
+    cross_rules = {"single_point_touch": 0, "zero_length_in_window": 0, "sub_tolerance_piece": 0}
+    cross_unclassified, cross_error = 0, 0.0
+    for a, b, r, o in zip(p0, p1, reference, other):
+        if r is not None and o is not None:
+            cross_error = max(cross_error, np.max(np.abs(r[0] - o[0])), np.max(np.abs(r[1] - o[1])))
+        elif (r is None) != (o is None):
+            kept, dropped = (r, o) if r is not None else (o, r)     # name it from the kept side
+            rule = segment_divergence_rule(a, b, kept, dropped, True)
+            cross_rules[rule] = cross_rules.get(rule, 0) + 1
+            cross_unclassified += rule is None
+    cross_decisions = cross_unclassified
+    value = float(max(errors))
+    metrics = {"max_endpoint_error": value, "accept_reject_disagreements": float(unclassified),
+               "classified_disagreements": float(sum(rules.values())),
+               "accepted": float(scalar_accepted.sum()), "segments": float(len(p0)),
+               "vectorised_vs_scalar_mismatches": float(batch_mismatch),
+               f"vs_{other_name}.accept_reject_disagreements": float(cross_decisions),
+               f"vs_{other_name}.max_endpoint_difference": float(cross_error)}
+    failed = value > ENDPOINT_TOLERANCE or unclassified or batch_mismatch or cross_decisions \
+        or cross_error > ENDPOINT_TOLERANCE
+    reason = (f"{unclassified} unclassified accept/reject disagreements, max end-point error "
+              f"{value:.3g}, vectorised/scalar mismatches {batch_mismatch}, {other_name} "
+              f"disagreements {cross_decisions} (max difference {cross_error:.3g})"
+              if failed else
+              f"shapely agrees on every segment up to the documented single-point rules "
+              f"({rules}); max end-point error {value:.3g}")
+    return Outcome(FAIL if failed else PASS, value, reason, metrics,
+                   {"seed": SEGMENT_SEED, "window": WINDOW, "divergence_rules": rules,
+                    f"divergence_rules_vs_{other_name}": cross_rules,
+                    "unclassified_examples": examples},
+                   {"segments (white both, red reference only, cyan shapely only)":
+                        _segments_picture(p0, p1, reference, shapely_result, WINDOW)})
+
+
+@case("CLIP-02", scene=f"10,000 random segments (seed {SEGMENT_SEED}) against window {WINDOW}: "
+      "generic, inside, outside, through corners, touching or along a boundary, zero-length, "
+      "vertical, horizontal", oracle="shapely", metric="max end-point error (absolute)",
+      threshold=ENDPOINT_TOLERANCE)
+def cohen_sutherland_against_shapely(oracle) -> Outcome:
+    """Cohen-Sutherland (scalar, and its vectorised form) against shapely's LineString & box.
+
+    Every accept/reject decision must agree except where a documented rule explains it (the
+    clipped part is a single point); end points agree to 1e-9. Also reports the difference to
+    Liang-Barsky on the same segments.
+    """
+    return _segment_case(oracle, cohen_sutherland, cohen_sutherland_segments, liang_barsky,
+                         "liang_barsky")
+
+
+@case("CLIP-04", scene=f"10,000 random segments (seed {SEGMENT_SEED}) against window {WINDOW}: "
+      "generic, inside, outside, through corners, touching or along a boundary, zero-length, "
+      "vertical, horizontal", oracle="shapely", metric="max end-point error (absolute)",
+      threshold=ENDPOINT_TOLERANCE)
+def liang_barsky_against_shapely(oracle) -> Outcome:
+    """Liang-Barsky (scalar, and its vectorised form) against shapely's LineString & box.
+
+    Same rules as the Cohen-Sutherland case; also reports the difference to Cohen-Sutherland.
+    """
+    return _segment_case(oracle, liang_barsky, liang_barsky_segments, cohen_sutherland,
+                         "cohen_sutherland")
+
+
+@case("CLIP-01", scene=f"20,000 points (seed {POINT_SEED}) around window {WINDOW}, a quarter "
+      "exactly on its edges or corners, some one ulp off an edge", oracle="shapely",
+      metric="points classified differently", threshold=0)
+def point_in_window_against_shapely(oracle) -> Outcome:
+    """The closed point/window test against shapely's covers (contains or touches) of the box."""
+    rng = np.random.default_rng(POINT_SEED)
+    xmin, ymin, xmax, ymax = WINDOW
+    n = 5000
+    generic = np.column_stack([rng.uniform(xmin - 2, xmax + 2, 3 * n),
+                               rng.uniform(ymin - 2, ymax + 2, 3 * n)])
+    edge = np.column_stack([rng.uniform(xmin - 1, xmax + 1, n), rng.uniform(ymin - 1, ymax + 1, n)])
+    side = rng.integers(0, 6, n)
+    edge[side == 0, 0], edge[side == 1, 0] = xmin, xmax
+    edge[side == 2, 1], edge[side == 3, 1] = ymin, ymax
+    edge[side == 4] = _window_polygon()[rng.integers(0, 4, (side == 4).sum())]
+    # One ulp either way of a boundary: the closed test must flip exactly there.
+    nudged = side == 5
+    edge[nudged, 0] = np.nextafter(xmin, xmin + rng.choice([-1.0, 1.0], nudged.sum()))
+    points = np.concatenate([generic, edge])
+    reference = point_in_window(points, WINDOW)
+    vertices = _window_polygon()
+    covers = (np.asarray(oracle.point_in_polygon(points, vertices))
+              | np.asarray(oracle.on_boundary(points, vertices)))
+    differing = int(np.sum(reference != covers))
+    size = 256
+    view = _view(WINDOW, 0.5)
+    shown = points[:: 8]
+    ref_px = _to_pixels(shown[reference[:: 8]], view, size)
+    ora_px = _to_pixels(shown[covers[:: 8]], view, size)
+    rgb = pixel_sets_to_rgb((size, size), ref_px, ora_px)
+    _window_outline(rgb, view, size, WINDOW)
+    return Outcome(PASS if differing == 0 else FAIL, float(differing),
+                   "" if differing == 0 else f"{differing} points classified differently",
+                   {"differing_points": float(differing), "points": float(len(points)),
+                    "inside_or_on_edge": float(reference.sum()),
+                    "on_boundary": float(np.sum(np.asarray(oracle.on_boundary(points, vertices))))},
+                   {"seed": POINT_SEED, "window": WINDOW},
+                   {"points kept (white both, red reference only, cyan shapely only)": rgb})
+
+
+def _polygon_case(oracle, polygons, seed, concave: bool) -> Outcome:
+    errors, bridged, tiles, bridged_tiles = [], [], [], []
+    parts = getattr(oracle, "clip_polygon_parts", None)     # optional adapter method
+    multi_where_bridged = 0
+    for subject in polygons:
+        clipped = sutherland_hodgman(subject, WINDOW)
+        reference_area = shoelace_area(clipped)
+        errors.append(relative_area_error(reference_area, oracle.clip_polygon_area(subject, WINDOW)))
+        bridges = boundary_bridges(clipped, WINDOW)
+        if len(bridges):
+            bridged.append(len(bridges))
+            if parts is not None and parts(subject, WINDOW) > 1:
+                multi_where_bridged += 1
+            if len(bridged_tiles) < 6:
+                bridged_tiles.append(_polygon_tile(subject, clipped, WINDOW, bridges=bridges))
+        elif len(tiles) < 6 and 0 < reference_area:
+            tiles.append(_polygon_tile(subject, clipped, WINDOW))
+    value = float(max(errors))
+    metrics = {"max_relative_area_error": value, "mean_relative_area_error": float(np.mean(errors)),
+               "polygons": float(len(polygons)),
+               "polygons_with_bridge_edges": float(len(bridged)),
+               "bridge_edge_pairs": float(sum(bridged))}
+    details = {"seed": seed, "window": WINDOW}
+    if parts is not None:
+        metrics["shapely_multipolygon_where_bridged"] = float(multi_where_bridged)
+    else:
+        details["shapely_parts"] = ("not measured: the shapely adapter has no clip_polygon_parts "
+                                    "method giving the number of polygons of the intersection")
+    status = PASS if value <= AREA_TOLERANCE else FAIL
+    if status == FAIL:
+        reason = f"max relative area error {value:.3g} > {AREA_TOLERANCE:g}"
+    elif concave:
+        shapely_word = (f"shapely returns a MultiPolygon for {multi_where_bridged} of them"
+                        if parts is not None else "shapely returns a MultiPolygon where the "
+                        "pieces are separate")
+        reason = (f"areas agree (max relative error {value:.3g}); {len(bridged)} of "
+                  f"{len(polygons)} clipped polygons carry zero-area bridge edges along the window "
+                  f"boundary: Sutherland-Hodgman returns one vertex list, so separate pieces come "
+                  f"joined by a bridge, and a subject that goes round a window corner outside "
+                  f"leaves a spike out to that corner and back; {shapely_word}. Bridges add no "
+                  f"area.")
+        details["divergence"] = ("single vertex list with overlapping boundary edges (reference) "
+                                 "versus several polygons (shapely); same area")
+    else:
+        reason = ""
+        details["divergence_rules"] = {"bridge_edges_in_convex_result": len(bridged)}
+        if bridged:   # a convex polygon meets a rectangle in one convex piece: no bridges
+            status, reason = FAIL, f"{len(bridged)} convex subjects gave bridge edges"
+    images = {}
+    if tiles:
+        images["subject grey, clipped green, window yellow"] = _mosaic(tiles)
+    if bridged_tiles:
+        images["bridge edges in red"] = _mosaic(bridged_tiles)
+    return Outcome(status, value, reason, metrics, details, images)
+
+
+@case("CLIP-05", scene=f"2,000 random convex polygons, 3-24 vertices (seed {CONVEX_SEED}), "
+      f"window {WINDOW}", oracle="shapely", metric="max relative area error",
+      threshold=AREA_TOLERANCE)
+def sutherland_hodgman_convex_against_shapely(oracle) -> Outcome:
+    """Shoelace area of the Sutherland-Hodgman result against shapely's intersection area."""
+    return _polygon_case(oracle, convex_polygons(CONVEX_SEED, 2000), CONVEX_SEED, concave=False)
+
+
+@case("CLIP-05", scene=f"1,000 random star-shaped concave polygons, 5-29 vertices "
+      f"(seed {CONCAVE_SEED}), window {WINDOW}", oracle="shapely",
+      metric="max relative area error", threshold=AREA_TOLERANCE)
+def sutherland_hodgman_concave_against_shapely(oracle) -> Outcome:
+    """Concave subjects: areas still agree, but the output may carry zero-area bridge edges."""
+    return _polygon_case(oracle, star_polygons(CONCAVE_SEED, 1000), CONCAVE_SEED, concave=True)

@@ -1,0 +1,465 @@
+"""Conformance of line, circle and ellipse rasterisation (LINE-01..03, CIRC-01, CIRC-02) against
+scikit-image 0.26's ``draw.line``, ``draw.circle_perimeter`` and ``draw.ellipse_perimeter``.
+
+What each side does, measured on this version (pinned by the unit tests of the rules):
+
+- ``skimage.draw.line`` is Bresenham from the start point with ``d = 2 dr - dc`` and the test
+  ``d >= 0`` (it steps the minor axis at a tie), always drawing both end points. The reference
+  follows the course, ``e = 2 dy - dx`` with ``e > 0``: at an exact midpoint tie it stays. So
+  the two agree except at pixels where the ideal segment passes exactly half-way between two
+  pixels; there skimage takes the one further along the minor axis (towards the end), the
+  reference the nearer one. :func:`tie_step_rule` is that rule.
+- LINE-01 with ``rounding="nearest"`` rounds the exact ordinate half up (towards +inf), so it
+  agrees with skimage at ties whose minor axis runs positive and takes the other candidate when
+  it runs negative: :func:`half_up_rule`. (The course's truncating form differs from Bresenham
+  wherever the ordinate's fraction is at least 1/2; it is measured, not judged.)
+- ``circle_perimeter(method="bresenham")`` uses ``d = 3 - 2r``, ``d += 4x + 6`` (E) or
+  ``4(x - y) + 10`` (SE), ``d < 0`` -> E: ``d = 2h + 1`` of the course's integer ``h``, which has
+  the same sign, so the decisions are identical; it plots while ``y >= x``, the course while
+  ``y > x`` plus one more, which gives the same set. Identical pixel sets are expected.
+- ``method="andres"`` (Andres' arithmetic circle, pixels with ``r - 1/2 <= d < r + 1/2``
+  roughly) and ``ellipse_perimeter`` (Zingl's error-based ellipse, not a midpoint one) are other
+  algorithms: checked dEQP-style, every pixel within one pixel (Chebyshev) of a pixel of the
+  other set and the pixel counts within a measured bound, reported as known divergences.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from conformance.images import pixel_sets_to_rgb
+from conformance.outcome import FAIL, KNOWN_DIVERGENCE, PASS, Outcome, judge
+from conformance.registry import case
+from reference_impl.raster.circles import circle_perimeter
+from reference_impl.raster.ellipses import ellipse_perimeter
+from reference_impl.raster.lines import (is_connected, is_minimal, is_within_half_pixel,
+                                         line_equation, lines)
+
+SEGMENT_SEED, ELLIPSE_SEED = 7, 11
+N_SEGMENTS = 10_000
+SPAN = 256                    # segment end points in [-SPAN, SPAN]^2
+MAX_CIRCLE_RADIUS = 200
+N_ELLIPSES = 500
+MAX_ELLIPSE_RADIUS = 100
+# Andres / midpoint pixel counts, measured for radii 0..200: Andres never has fewer (it is the
+# thicker, gap-free circle) and at most twice as many (radius 1: all 8 neighbours against the 4
+# axis pixels; 1.29 at most for radii >= 20). A broken circle on either side leaves this band.
+ANDRES_COUNT_RATIO = (1.0, 2.0)
+# |count(reference) - count(skimage)| / count(skimage) for ellipses, measured at most 0.167 on
+# the seeded set (thin ellipses with one radius 1, where Zingl's ellipse keeps the centre column
+# longer); 0.2 allows for that and not for a missing arc (a quadrant is 25 % of the pixels).
+ELLIPSE_COUNT_RELATIVE = 0.2
+FAN_ENDS = [(30, 7), (7, 30), (-30, 7), (-7, 30), (30, -7), (7, -30), (-30, -7), (-7, -30)]
+
+_IMAGE_KEY = "pixels (white both, red reference only, cyan skimage only)"
+
+
+# ----------------------------------------------------------------------------------------------
+# Inputs
+# ----------------------------------------------------------------------------------------------
+SEGMENT_KINDS = ("uniform", "shallow", "steep", "diagonal", "zero-length", "axis-aligned",
+                 "forced-tie")
+
+
+def random_segments(seed: int = SEGMENT_SEED, count: int = N_SEGMENTS):
+    """``(segments (N, 4) int64 (r0, c0, r1, c1), kinds (N,) str)``, kinds in turn.
+
+    uniform: both end points uniform in the span; shallow/steep: the minor extent under a
+    quarter of the major one; diagonal: ``|dr| == |dc|``; zero-length; axis-aligned; forced-tie:
+    even major and odd minor extent, so that the ideal segment crosses a midpoint exactly at
+    half its length (other ties occur in every kind).
+    """
+    rng = np.random.default_rng(seed)
+    kinds = np.array([SEGMENT_KINDS[i % len(SEGMENT_KINDS)] for i in range(count)])
+    start = rng.integers(-SPAN, SPAN + 1, (count, 2))
+    major = rng.integers(1, SPAN + 1, count)
+    minor = rng.integers(0, major + 1)                            # any slope up to 1
+    quarter = np.isin(kinds, ("shallow", "steep"))
+    minor[quarter] = rng.integers(0, major // 4 + 1)[quarter]
+    minor[kinds == "diagonal"] = major[kinds == "diagonal"]
+    minor[kinds == "axis-aligned"] = 0
+    tie = kinds == "forced-tie"
+    major[tie] = 2 * rng.integers(1, SPAN // 2 + 1, tie.sum())
+    minor[tie] = 2 * rng.integers(0, major[tie] // 2) + 1       # odd, below the major extent
+    major[kinds == "zero-length"] = minor[kinds == "zero-length"] = 0
+    along_rows = (kinds == "steep") | ((kinds != "shallow") & (rng.random(count) < 0.5))
+    delta = np.where(along_rows[:, None], np.stack([major, minor], 1),
+                     np.stack([minor, major], 1)) * rng.choice([-1, 1], (count, 2))
+    end = np.where((kinds == "uniform")[:, None], rng.integers(-SPAN, SPAN + 1, (count, 2)),
+                   start + delta)
+    return np.concatenate([start, end], axis=1).astype(np.int64), kinds
+
+
+def random_radii_pairs(seed: int = ELLIPSE_SEED, count: int = N_ELLIPSES) -> np.ndarray:
+    """(N, 2) ``(r_radius, c_radius)``: 60 % uniform, 20 % thin (one radius 0..3), 10 % equal,
+    10 % small (both 0..6)."""
+    rng = np.random.default_rng(seed)
+    pairs = rng.integers(0, MAX_ELLIPSE_RADIUS + 1, (count, 2))
+    kind = np.arange(count) % 10
+    thin = kind >= 8
+    pairs[thin, kind[thin] - 8] = rng.integers(0, 4, thin.sum())
+    pairs[kind == 7, 1] = pairs[kind == 7, 0]
+    pairs[kind == 6] = rng.integers(0, 7, ((kind == 6).sum(), 2))
+    return pairs
+
+
+# ----------------------------------------------------------------------------------------------
+# Divergence rules (each unit-tested in tests/reference_impl/raster/)
+# ----------------------------------------------------------------------------------------------
+def is_midpoint_tie(k, major, minor) -> np.ndarray:
+    """Whether the ideal segment passes exactly half-way between two pixels at step ``k``.
+
+    ``major`` and ``minor`` are the absolute extents (``major >= minor``, ``major > 0``): the
+    ideal minor offset ``k minor / major`` has fraction exactly 1/2, i.e.
+    ``2 k minor = major (mod 2 major)``, in integers.
+    """
+    k, major, minor = (np.asarray(v, np.int64) for v in (k, major, minor))
+    return (major > 0) & ((2 * k * minor) % (2 * np.maximum(major, 1)) == major)
+
+
+def tie_step_rule(k, major, minor, reference_offset, oracle_offset) -> np.ndarray:
+    """LINE-02 rule "midpoint-tie": at an exact tie the reference keeps the nearer candidate
+    (the course's strict ``e > 0``) and skimage the one further towards the end (``d >= 0``).
+
+    Offsets are minor-axis offsets from the start, counted positive towards the end point.
+    """
+    near = (2 * np.asarray(k, np.int64) * np.asarray(minor, np.int64)
+            - np.asarray(major, np.int64)) // np.maximum(2 * np.asarray(major, np.int64), 1)
+    return (is_midpoint_tie(k, major, minor) & (np.asarray(reference_offset) == near)
+            & (np.asarray(oracle_offset) == near + 1))
+
+
+def half_up_rule(k, major, minor, minor_sign, reference_offset, oracle_offset) -> np.ndarray:
+    """LINE-01 rule "half-up-at-negative-tie": rounding the exact ordinate half up (towards
+    +inf) picks the nearer candidate at a tie when the minor axis runs negative, where skimage
+    steps towards the end; with a positive minor axis both take the same pixel."""
+    return (np.asarray(minor_sign) < 0) & tie_step_rule(k, major, minor, reference_offset,
+                                                        oracle_offset)
+
+
+def pixels_far_from(pixels, other) -> int:
+    """How many distinct pixels of ``pixels`` have no pixel of ``other`` within one pixel
+    (Chebyshev distance <= 1, the dEQP tolerance for rasterised curves)."""
+    (pr, pc), (orr, occ) = (np.asarray(pixels, np.int64), np.asarray(other, np.int64))
+    if pr.size == 0:
+        return 0
+    if orr.size == 0:
+        return len(set(zip(pr.tolist(), pc.tolist())))
+    lo_r, lo_c = min(pr.min(), orr.min()) - 1, min(pc.min(), occ.min()) - 1
+    shape = (max(pr.max(), orr.max()) - lo_r + 2, max(pc.max(), occ.max()) - lo_c + 2)
+    near = np.zeros(shape, bool)
+    for dr in (-1, 0, 1):
+        for dc in (-1, 0, 1):
+            near[orr - lo_r + dr, occ - lo_c + dc] = True
+    mask = np.zeros(shape, bool)
+    mask[pr - lo_r, pc - lo_c] = True
+    return int(np.sum(mask & ~near))
+
+
+# ----------------------------------------------------------------------------------------------
+# Line comparison machinery
+# ----------------------------------------------------------------------------------------------
+def _oracle_lines(oracle, segments):
+    """skimage's pixels of every segment, concatenated like :func:`lines`."""
+    drawn = [oracle.line(*s) for s in segments.tolist()]
+    counts = np.array([len(rr) for rr, _ in drawn])
+    rr = np.concatenate([np.asarray(rr, np.int64) for rr, _ in drawn])
+    cc = np.concatenate([np.asarray(cc, np.int64) for _, cc in drawn])
+    return rr, cc, np.repeat(np.arange(len(segments)), counts)
+
+
+def _offsets(segments, rr, cc, index):
+    """Per pixel: (major offset k, minor offset), both counted from the start towards the end."""
+    r0, c0, r1, c1 = segments[index].T
+    dr, dc = r1 - r0, c1 - c0
+    steep = np.abs(dr) > np.abs(dc)
+    sign_r, sign_c = np.where(dr < 0, -1, 1), np.where(dc < 0, -1, 1)
+    k = np.where(steep, (rr - r0) * sign_r, (cc - c0) * sign_c)
+    minor = np.where(steep, (cc - c0) * sign_c, (rr - r0) * sign_r)
+    return k, minor
+
+
+def _pixel_keys(rr, cc, index):
+    span = 4 * SPAN + 8                              # every pixel lies within ±2 SPAN
+    return (index.astype(np.int64) * span + (rr + 2 * SPAN + 4)) * span + (cc + 2 * SPAN + 4)
+
+
+def _compare_lines(segments, reference, oracle, rule):
+    """(rule count, unclassified count, differing segments) over the symmetric difference.
+
+    Pixels are aligned by (segment, major offset) when both sides draw exactly one pixel per
+    major offset 0..n; a pixel of the symmetric difference is classified when ``rule`` holds
+    for the pair at its position. Whatever is not classified, including segments where either
+    side is not one-pixel-per-step, counts as unclassified.
+    """
+    ref_keys, ora_keys = _pixel_keys(*reference), _pixel_keys(*oracle)
+    differing = np.setxor1d(ref_keys, ora_keys)
+    extent = np.maximum(np.abs(segments[:, 2] - segments[:, 0]),
+                        np.abs(segments[:, 3] - segments[:, 1]))
+    aligned = []
+    for rr, cc, index in (reference, oracle):
+        k, minor = _offsets(segments, rr, cc, index)
+        order = np.lexsort((k, index))
+        expected = np.arange(len(k)) - np.repeat(np.cumsum(extent + 1) - extent - 1, extent + 1)
+        regular = (len(k) == int(np.sum(extent + 1))) and bool(np.all(k[order] == expected))
+        aligned.append((regular, order, k, minor, index))
+    classified = np.zeros(0, np.int64)
+    if aligned[0][0] and aligned[1][0]:
+        (_, o1, k, ref_minor, index), (_, o2, _, ora_minor, _) = aligned
+        k, index, ref_minor, ora_minor = k[o1], index[o1], ref_minor[o1], ora_minor[o2]
+        r0, c0, r1, c1 = segments[index].T
+        steep = np.abs(r1 - r0) > np.abs(c1 - c0)
+        minor_extent = np.where(steep, np.abs(c1 - c0), np.abs(r1 - r0))
+        minor_sign = np.sign(np.where(steep, c1 - c0, r1 - r0))
+        at = np.flatnonzero(ref_minor != ora_minor)
+        ok = rule(k[at], extent[index[at]], minor_extent[at], minor_sign[at],
+                  ref_minor[at], ora_minor[at])
+        ref_rr, ref_cc, ref_index = (a[o1] for a in reference)
+        ora_rr, ora_cc, ora_index = (a[o2] for a in oracle)
+        good = at[ok]
+        classified = np.concatenate([_pixel_keys(ref_rr[good], ref_cc[good], ref_index[good]),
+                                     _pixel_keys(ora_rr[good], ora_cc[good], ora_index[good])])
+    explained = np.isin(differing, classified)
+    segments_differing = len(np.unique(differing // (4 * SPAN + 8) ** 2))
+    return int(explained.sum()), int((~explained).sum()), segments_differing
+
+
+def _fan_picture(oracle, draw_reference) -> np.ndarray:
+    """Eight tie segments (even major, odd minor extent) from the centre of a 64 x 64 grid."""
+    segments = np.array([(32, 32, 32 + dr, 32 + dc) for dr, dc in FAN_ENDS])
+    rr, cc = draw_reference(segments)
+    ora = [oracle.line(*s) for s in segments.tolist()]
+    return pixel_sets_to_rgb((64, 64), (rr, cc), (np.concatenate([a for a, _ in ora]),
+                                                  np.concatenate([b for _, b in ora])))
+
+
+def _bresenham_batch(segments):
+    return lines(segments)[:2]
+
+
+def _equation_lines(segments, rounding="nearest"):
+    """LINE-01 (second version) on (r0, c0, r1, c1) segments: x is the column, y the row."""
+    drawn = [line_equation(c0, r0, c1, r1, rounding) for r0, c0, r1, c1 in segments.tolist()]
+    cc = np.concatenate([xx for xx, _ in drawn]).astype(np.int64)
+    rr = np.concatenate([yy for _, yy in drawn]).astype(np.int64)
+    return rr, cc, np.repeat(np.arange(len(segments)), [len(xx) for xx, _ in drawn])
+
+
+def _line_outcome(rule_name, rule_counts, unclassified, differing_segments, segments, kinds,
+                  total_pixels, images, extra_metrics=None, reason_rule=""):
+    status = judge(unclassified, 0)
+    reason = (f"{unclassified} differing pixels not explained by a rule" if status != PASS else
+              f"pixel sets identical except {rule_counts} pixels at exact midpoint ties "
+              f"({reason_rule}), in {differing_segments} of {len(segments)} segments")
+    details = {"seed": SEGMENT_SEED, "divergence_rules": {rule_name: rule_counts},
+               "segments_per_kind": {k: int(np.sum(kinds == k)) for k in SEGMENT_KINDS},
+               "span": [-SPAN, SPAN]}
+    metrics = {"unclassified": float(unclassified), f"rule.{rule_name}": float(rule_counts),
+               "segments": float(len(segments)), "segments_differing": float(differing_segments),
+               "reference_pixels": float(total_pixels), **(extra_metrics or {})}
+    return Outcome(status, float(unclassified), reason, metrics, details, images)
+
+
+# ----------------------------------------------------------------------------------------------
+# LINE-02, LINE-01, LINE-03
+# ----------------------------------------------------------------------------------------------
+@case("LINE-02", scene=f"{N_SEGMENTS:,} random segments (seed {SEGMENT_SEED}) in "
+      f"[-{SPAN}, {SPAN}]^2: uniform, shallow, steep, diagonal, zero-length, axis-aligned, "
+      f"forced ties", oracle="skimage", metric="differing pixels not explained by a rule",
+      threshold=0)
+def bresenham_against_skimage_line(oracle) -> Outcome:
+    """Eight-octant Bresenham (batch form) against skimage.draw.line, pixel sets per segment."""
+    segments, kinds = random_segments()
+    reference = lines(segments)
+    counts, unclassified, differing = _compare_lines(
+        segments, reference, _oracle_lines(oracle, segments),
+        lambda k, n, m, sign, ref, ora: tie_step_rule(k, n, m, ref, ora))
+    images = {_IMAGE_KEY: _fan_picture(oracle, _bresenham_batch)}
+    return _line_outcome("midpoint-tie", counts, unclassified, differing, segments, kinds,
+                         len(reference[0]), images,
+                         reason_rule="the course's e > 0 stays, skimage's d >= 0 steps")
+
+
+@case("LINE-01", scene=f"{N_SEGMENTS:,} random segments (seed {SEGMENT_SEED}), the second "
+      f"(x or y stepping) version rounded to nearest", oracle="skimage",
+      metric="differing pixels not explained by a rule", threshold=0)
+def equation_against_skimage_line(oracle) -> Outcome:
+    """y = a x + b (x = (y - b) / a when steep), exact, rounded half up, against draw.line.
+
+    The course's truncating form is measured too (``truncate.*`` metrics), not judged: it
+    differs from any nearest-pixel line wherever the ordinate's fraction is >= 1/2.
+    """
+    segments, kinds = random_segments()
+    reference = _equation_lines(segments)
+    oracle_pixels = _oracle_lines(oracle, segments)
+    counts, unclassified, differing = _compare_lines(segments, reference, oracle_pixels,
+                                                     half_up_rule)
+    truncated = _equation_lines(segments, "truncate")
+    truncate_differing = np.setxor1d(_pixel_keys(*truncated), _pixel_keys(*oracle_pixels)).size
+    images = {_IMAGE_KEY: _fan_picture(oracle, lambda s: _equation_lines(s)[:2])}
+    return _line_outcome("half-up-at-negative-tie", counts, unclassified, differing, segments,
+                         kinds, len(reference[0]), images,
+                         {"truncate.differing_pixels": float(truncate_differing)},
+                         reason_rule="half up picks the nearer pixel where the minor axis "
+                                     "runs negative, skimage steps towards the end")
+
+
+def requirement_failures(segments, rr, cc, index) -> dict[str, int]:
+    """Segments failing each LINE-03 requirement (8-connected, minimal, within 1/2 pixel)."""
+    bounds = np.searchsorted(index, np.arange(len(segments) + 1))
+    failures = {"connected": 0, "minimal": 0, "within_half_pixel": 0}
+    for i, (r0, c0, r1, c1) in enumerate(segments.tolist()):
+        pr, pc = rr[bounds[i]:bounds[i + 1]], cc[bounds[i]:bounds[i + 1]]
+        failures["connected"] += not is_connected(pr, pc, 8)
+        failures["minimal"] += not is_minimal(pr, pc, r0, c0, r1, c1, 8)
+        failures["within_half_pixel"] += not is_within_half_pixel(pr, pc, r0, c0, r1, c1)
+    return failures
+
+
+@case("LINE-03", scene=f"the {N_SEGMENTS // 5:,} first of the LINE-02 random segments (seed "
+      f"{SEGMENT_SEED})", oracle="skimage",
+      metric="segment-requirement failures (reference + skimage)", threshold=0)
+def segment_requirements(oracle) -> Outcome:
+    """The course's three requirements on the reference's lines and on skimage's."""
+    segments = random_segments()[0][:N_SEGMENTS // 5]
+    reference = lines(segments)
+    oracle_pixels = _oracle_lines(oracle, segments)
+    ref_fail = requirement_failures(segments, *reference)
+    ora_fail = requirement_failures(segments, *oracle_pixels)
+    value = sum(ref_fail.values()) + sum(ora_fail.values())
+    status = judge(value, 0)
+    reason = ("both sides meet all three requirements on every segment" if status == PASS else
+              f"failures: reference {ref_fail}, skimage {ora_fail}")
+    metrics = {"failures": float(value), "segments": float(len(segments)),
+               **{f"reference.{k}": float(v) for k, v in ref_fail.items()},
+               **{f"skimage.{k}": float(v) for k, v in ora_fail.items()}}
+    details = {"seed": SEGMENT_SEED, "requirements": {
+        "connected": "consecutive pixels 8-adjacent",
+        "minimal": "max(|dr|, |dc|) + 1 distinct pixels",
+        "within_half_pixel": "minor-axis distance to the ideal segment <= 1/2"}}
+    images = {_IMAGE_KEY: _fan_picture(oracle, _bresenham_batch)}
+    return Outcome(status, float(value), reason, metrics, details, images)
+
+
+# ----------------------------------------------------------------------------------------------
+# CIRC-01, CIRC-02
+# ----------------------------------------------------------------------------------------------
+def _unique_pixels(rr_cc):
+    rr, cc = (np.atleast_1d(np.asarray(a, np.int64)) for a in rr_cc)
+    pixels = np.unique(np.stack([rr, cc]), axis=1)
+    return pixels[0], pixels[1]
+
+
+def _concatenated(parts):
+    """One (rr, cc) of several, scalars (skimage's zero-radius ellipse) included."""
+    return tuple(np.concatenate([np.atleast_1d(p[i]) for p in parts]) for i in (0, 1))
+
+
+def _rings_picture(reference, oracle, radii=(3, 8, 14, 21, 29)) -> np.ndarray:
+    """Concentric circles in a 64 x 64 grid, by both sides."""
+    return pixel_sets_to_rgb((64, 64), _concatenated([reference(32, 32, r) for r in radii]),
+                             _concatenated([oracle(32, 32, r) for r in radii]))
+
+
+@case("CIRC-01", scene=f"every radius 0..{MAX_CIRCLE_RADIUS}", oracle="skimage",
+      metric="differing pixels (no rule needed)", threshold=0)
+def midpoint_circle_against_skimage_bresenham(oracle) -> Outcome:
+    """Midpoint circle (integer form) against circle_perimeter(method="bresenham")."""
+    differing, radii_differing = 0, []
+    for radius in range(MAX_CIRCLE_RADIUS + 1):
+        ref = set(zip(*(a.tolist() for a in _unique_pixels(circle_perimeter(0, 0, radius)))))
+        ora = set(zip(*(a.tolist() for a in _unique_pixels(
+            oracle.circle_perimeter(0, 0, radius, method="bresenham")))))
+        if ref != ora:
+            differing += len(ref ^ ora)
+            radii_differing.append(radius)
+    status = judge(differing, 0)
+    reason = (f"identical pixel sets for all radii 0..{MAX_CIRCLE_RADIUS} (skimage's d = 3 - 2r "
+              f"is 2h + 1 of the course's h)" if status == PASS else
+              f"{differing} differing pixels at radii {radii_differing[:20]}")
+    return Outcome(status, float(differing), reason,
+                   {"differing_pixels": float(differing), "radii": MAX_CIRCLE_RADIUS + 1.0,
+                    "radii_differing": float(len(radii_differing))},
+                   {"seed": None, "radii": [0, MAX_CIRCLE_RADIUS], "divergence_rules": {},
+                    "radii_differing": radii_differing[:50]},
+                   {_IMAGE_KEY: _rings_picture(circle_perimeter,
+                                               lambda r, c, s: oracle.circle_perimeter(r, c, s))})
+
+
+def _deqp(pairs_of_sets, count_ok):
+    """(far pixels, count violations, ratios, identical) over (key, reference, oracle) triples."""
+    far, violations, identical, ratios = 0, [], 0, []
+    for key, ref, ora in pairs_of_sets:
+        far += pixels_far_from(ref, ora) + pixels_far_from(ora, ref)
+        n_ref, n_ora = len(ref[0]), len(ora[0])
+        ratios.append((n_ref, n_ora))
+        if not count_ok(n_ref, n_ora):
+            violations.append(key)
+        identical += set(zip(*(a.tolist() for a in ref))) == set(zip(*(a.tolist() for a in ora)))
+    return far, violations, np.array(ratios, float), identical
+
+
+@case("CIRC-01", scene=f"every radius 0..{MAX_CIRCLE_RADIUS}, Andres circles", oracle="skimage",
+      metric="pixels farther than 1 px from the other set + radii outside the count band",
+      threshold=0)
+def midpoint_circle_against_skimage_andres(oracle) -> Outcome:
+    """Midpoint circle against circle_perimeter(method="andres"): a different algorithm, so a
+    dEQP-style check (one-pixel tolerance, pixel-count ratio within ANDRES_COUNT_RATIO)."""
+    lo, hi = ANDRES_COUNT_RATIO
+    triples = ((radius, _unique_pixels(circle_perimeter(0, 0, radius)),
+                _unique_pixels(oracle.circle_perimeter(0, 0, radius, method="andres")))
+               for radius in range(MAX_CIRCLE_RADIUS + 1))
+    far, violations, counts, identical = _deqp(
+        triples, lambda n_ref, n_ora: lo * n_ref <= n_ora <= hi * n_ref)
+    value = far + len(violations)
+    ratio = counts[:, 1] / counts[:, 0]
+    status = KNOWN_DIVERGENCE if value == 0 else FAIL
+    reason = (f"Andres circles are thicker by design: {identical} of {len(counts)} radii "
+              f"identical, every pixel within 1 px of the other set, Andres/midpoint pixel "
+              f"count ratio {ratio.min():.3f}..{ratio.max():.3f} (radii >= 20: "
+              f"<= {ratio[20:].max():.3f})" if value == 0 else
+              f"{far} pixels farther than 1 px; count band broken at radii {violations[:20]}")
+    metrics = {"far_pixels": float(far), "count_violations": float(len(violations)),
+               "count_ratio.max": float(ratio.max()), "count_ratio.min": float(ratio.min()),
+               "count_ratio.max_radius_ge_20": float(ratio[20:].max()),
+               "radii_identical": float(identical)}
+    details = {"seed": None, "count_ratio_band": list(ANDRES_COUNT_RATIO),
+               "divergence_rules": {"andres-algorithm: radii differing, all within 1 px":
+                                    int(len(counts) - identical)}}
+    images = {_IMAGE_KEY: _rings_picture(
+        circle_perimeter, lambda r, c, s: oracle.circle_perimeter(r, c, s, method="andres"))}
+    return Outcome(status, float(value), reason, metrics, details, images)
+
+
+@case("CIRC-02", scene=f"{N_ELLIPSES} random radii pairs 0..{MAX_ELLIPSE_RADIUS} (seed "
+      f"{ELLIPSE_SEED}): uniform, thin, equal, small", oracle="skimage",
+      metric="pixels farther than 1 px from the other set + ellipses outside the count bound",
+      threshold=0)
+def midpoint_ellipse_against_skimage(oracle) -> Outcome:
+    """Midpoint ellipse against ellipse_perimeter (Zingl's algorithm): dEQP-style check."""
+    pairs = random_radii_pairs()
+    triples = ((tuple(p), _unique_pixels(ellipse_perimeter(0, 0, *p)),
+                _unique_pixels(oracle.ellipse_perimeter(0, 0, *p))) for p in pairs.tolist())
+    far, violations, counts, identical = _deqp(
+        triples, lambda n_ref, n_ora: abs(n_ref - n_ora) <= ELLIPSE_COUNT_RELATIVE * n_ora)
+    value = far + len(violations)
+    relative = np.abs(counts[:, 0] - counts[:, 1]) / counts[:, 1]
+    worst = tuple(pairs[int(np.argmax(relative))].tolist())
+    status = KNOWN_DIVERGENCE if value == 0 else FAIL
+    reason = (f"different algorithms (midpoint vs Zingl): {identical} of {len(pairs)} ellipses "
+              f"identical, every pixel within 1 px of the other set, count difference at most "
+              f"{relative.max():.3f} of skimage's (radii {worst})" if value == 0 else
+              f"{far} pixels farther than 1 px; count bound broken for {violations[:20]}")
+    metrics = {"far_pixels": float(far), "count_violations": float(len(violations)),
+               "ellipses_identical": float(identical), "ellipses": float(len(pairs)),
+               "count_relative_difference.max": float(relative.max()),
+               "count_difference.max": float(np.max(counts[:, 0] - counts[:, 1])),
+               "count_difference.min": float(np.min(counts[:, 0] - counts[:, 1]))}
+    details = {"seed": ELLIPSE_SEED, "count_relative_bound": ELLIPSE_COUNT_RELATIVE,
+               "divergence_rules": {"zingl-algorithm: ellipses differing, all within 1 px":
+                                    int(len(pairs) - identical)},
+               "worst_radii": worst}
+    shown = ((30, 12), (6, 28), (20, 20), (29, 1))
+    images = {_IMAGE_KEY: pixel_sets_to_rgb(
+        (64, 64), _concatenated([ellipse_perimeter(32, 32, a, b) for a, b in shown]),
+        _concatenated([oracle.ellipse_perimeter(32, 32, a, b) for a, b in shown]))}
+    return Outcome(status, float(value), reason, metrics, details, images)

@@ -1,0 +1,119 @@
+"""The ``conformance`` command: run the suite, compare one scene, check the oracles.
+
+    conformance run [--oracle NAME]... [--out DIR] [--timeout S]
+    conformance compare SCENE --oracle NAME [--json]
+    conformance doctor
+    conformance report [--out DIR]        (rebuild the HTML from DIR/results.json)
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from conformance.outcome import FAILING, STATUSES
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="conformance", description=__doc__.split("\n")[0])
+    commands = parser.add_subparsers(dest="command", required=True)
+    run = commands.add_parser("run", help="run every case, write DIR/index.html and results.json")
+    run.add_argument("--oracle", action="append", help="only this oracle's cases (repeatable)")
+    run.add_argument("--out", type=Path, default=Path("reports"), help="output folder (reports/)")
+    run.add_argument("--timeout", type=float, default=300.0, help="seconds allowed per case")
+    compare = commands.add_parser("compare", help="one scene against one oracle")
+    compare.add_argument("scene", help="a scene file, or the name of one in scenes/")
+    compare.add_argument("--oracle", required=True)
+    compare.add_argument("--json", action="store_true", help="print one JSON object")
+    commands.add_parser("doctor", help="say which oracles are available here, and why not")
+    report = commands.add_parser("report", help="rebuild the HTML report from results.json")
+    report.add_argument("--out", type=Path, default=Path("reports"))
+    args = parser.parse_args(argv)
+    return {"run": _run, "compare": _compare, "doctor": _doctor, "report": _report}[
+        args.command](args)
+
+
+def _run(args) -> int:
+    from conformance.history import append_history
+    from conformance.report import write_report
+    from conformance.runner import run_all
+    from oracles import ORACLES
+    for name in args.oracle or []:
+        if name not in ORACLES:
+            return _error(f"unknown oracle {name!r}; known: {', '.join(ORACLES)}")
+    results = run_all(args.out, args.oracle, args.timeout)
+    index = write_report(results, args.out)
+    append_history(results, args.out / "history.jsonl")
+    counts = {s: sum(c["status"] == s for c in results["cases"]) for s in STATUSES}
+    print(", ".join(f"{n} {s}" for s, n in counts.items() if n))
+    print(f"report: {index}")
+    return 1 if any(counts[s] for s in FAILING) else 0
+
+
+def _compare(args) -> int:
+    from conformance.compare import compare_renders, unlit
+    from conformance.outcome import FAIL, PASS
+    from oracles import ORACLES, NotSupported, get_oracle
+    from reference_impl.errors import InvalidInputError
+    from reference_impl.pipeline import render
+    from reference_impl.scene.loader import SceneError, load_scene
+    from conformance.scenes import scene_path
+    if args.oracle not in ORACLES:
+        return _error(f"unknown oracle {args.oracle!r}; known: {', '.join(ORACLES)}")
+    try:
+        scene = load_scene(scene_path(args.scene))
+        reference, unlit_reference = render(scene), render(unlit(scene))
+    except (SceneError, InvalidInputError) as exc:
+        return _error(str(exc))
+    oracle = get_oracle(args.oracle)
+    if not hasattr(oracle, "render"):
+        return _error(f"oracle {args.oracle!r} is a 2D oracle and renders no scenes")
+    ok, why = oracle.available()
+    if not ok:
+        return _error(f"oracle {args.oracle} is not available: {why}", code=3)
+    try:
+        measured = compare_renders(reference, oracle.render(scene), unlit_reference)
+    except NotSupported as exc:
+        return _error(f"not supported by {args.oracle}: {exc}", code=4)
+    failed = (measured["silhouette.mismatch_outside_edge"] > 0 or measured["depth.max_rel"] > 1e-4
+              or measured["ids.mismatch_unexplained"] > 0 or measured["color.ssim"] < 0.99)
+    result = {"scene": scene.name, "oracle": args.oracle, "status": FAIL if failed else PASS}
+    for name, value in measured.items():
+        group, field = name.split(".", 1)
+        result.setdefault(group, {})[field] = value
+    if args.json:
+        print(json.dumps(result, indent=1, default=str))
+    else:
+        for group in ("silhouette", "ids", "depth", "color"):
+            print(f"{group:<11}" + "  ".join(f"{k}={v:.4g}" for k, v in result[group].items()))
+        print(f"status     {result['status']}")
+    return 1 if failed else 0
+
+
+def _doctor(args) -> int:
+    from conformance.runner import oracle_status
+    from oracles import ORACLES
+    for name, status in oracle_status(list(ORACLES)).items():
+        print(f"{name:<10} {'available' if status['available'] else 'MISSING':<10} "
+              f"{status['reason']}")
+    return 0
+
+
+def _report(args) -> int:
+    from conformance.report import write_report
+    try:
+        results = json.loads((args.out / "results.json").read_text())
+    except (OSError, json.JSONDecodeError) as exc:
+        return _error(f"{args.out / 'results.json'}: cannot read the results ({exc})")
+    print(f"report: {write_report(results, args.out)}")
+    return 0
+
+
+def _error(message: str, code: int = 2) -> int:
+    print(f"conformance: error: {message}", file=sys.stderr)
+    return code
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,98 @@
+"""Comparing two renders: silhouettes, ids, depth and colour.
+
+Every function takes arrays in the framebuffer contract (reference_impl.framebuffer) and returns
+a flat dict of named numbers, so that results, reports and thresholds all use the same names.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+# Distance (in pixels) from a pixel centre to a projected edge under which the two renderers may
+# legitimately disagree about coverage (dEQP's PARTIAL pixels). Mesa's llvmpipe snaps vertices
+# to 1/256 of a pixel (8 sub-pixel bits) and evaluates its edge functions in fixed point, so a
+# centre within one such step of an edge can fall either way. Measured on the scene suite against
+# pyrender/OSMesa: every coverage mismatch lies within 0.0015 px of an edge (0.37 of a step).
+EDGE_EPSILON_PX = 1.0 / 256.0
+
+# SSIM parameters fixed by DESIGN.md (those of Wang et al. 2004, as skimage documents them).
+SSIM_PARAMETERS = dict(data_range=1.0, gaussian_weights=True, sigma=1.5,
+                       use_sample_covariance=False)
+
+
+def distance_to_segments(points: np.ndarray, segments: np.ndarray, chunk: int = 128) -> np.ndarray:
+    """Distance from each of N points (N, 2) to the nearest of E segments (E, 2, 2)."""
+    if len(segments) == 0:
+        return np.full(len(points), np.inf)
+    a, ab = segments[:, 0], segments[:, 1] - segments[:, 0]
+    length2 = np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300)
+    nearest = np.empty(len(points))
+    for start in range(0, len(points), chunk):
+        p = points[start:start + chunk, None, :]
+        t = np.clip(np.einsum("nej,ej->ne", p - a, ab) / length2, 0.0, 1.0)
+        offset = p - (a + t[..., None] * ab)
+        nearest[start:start + chunk] = np.sqrt(np.einsum("nej,nej->ne", offset, offset).min(axis=1))
+    return nearest
+
+
+def near_edges(mask: np.ndarray, edges: np.ndarray | None, epsilon: float = EDGE_EPSILON_PX):
+    """Of the pixels in ``mask``, which have their centre within ``epsilon`` of an edge."""
+    rows, cols = np.nonzero(mask)
+    if edges is None:
+        return np.zeros(len(rows), bool), rows, cols
+    centres = np.stack([cols + 0.5, rows + 0.5], axis=1).astype(np.float64)
+    return distance_to_segments(centres, edges) <= epsilon, rows, cols
+
+
+def silhouette(reference: np.ndarray, oracle: np.ndarray, edges=None,
+               epsilon: float = EDGE_EPSILON_PX) -> dict[str, float]:
+    """Coverage masks compared: mismatches split into those on an edge and the others, and IoU."""
+    mismatch = reference != oracle
+    on_edge, _, _ = near_edges(mismatch, edges, epsilon)
+    union = np.count_nonzero(reference | oracle)
+    return {"silhouette.mismatch": int(mismatch.sum()),
+            "silhouette.mismatch_on_edge": int(on_edge.sum()),
+            "silhouette.mismatch_outside_edge": int((~on_edge).sum()),
+            "silhouette.iou": float(np.count_nonzero(reference & oracle) / union) if union else 1.0}
+
+
+def ids(reference_ids, oracle_ids, reference_depth, oracle_depth, edges=None,
+        depth_tolerance: float = 1e-4, epsilon: float = EDGE_EPSILON_PX) -> dict[str, float]:
+    """Visible-object ids compared where both renderers hit something.
+
+    A disagreement is explained when the pixel centre is within ``epsilon`` of an edge, or when
+    the two visible surfaces are at the same depth within ``depth_tolerance`` (relative): there
+    the surfaces cross (interpenetrating objects), and which one wins is a rounding tie.
+    """
+    both = (reference_ids >= 0) & (oracle_ids >= 0)
+    mismatch = both & (reference_ids != oracle_ids)
+    on_edge, rows, cols = near_edges(mismatch, edges, epsilon)
+    relative = np.abs(reference_depth[rows, cols] - oracle_depth[rows, cols]) / reference_depth[rows, cols]
+    tie = ~on_edge & (relative <= depth_tolerance)
+    return {"ids.mismatch": int(mismatch.sum()), "ids.mismatch_on_edge": int(on_edge.sum()),
+            "ids.mismatch_depth_tie": int(tie.sum()),
+            "ids.mismatch_unexplained": int((~on_edge & ~tie).sum())}
+
+
+def depth(reference: np.ndarray, oracle: np.ndarray, same_surface=None) -> dict[str, float]:
+    """Depth errors over the pixels both cover (and, if given, where both see the same object)."""
+    both = np.isfinite(reference) & np.isfinite(oracle)
+    if same_surface is not None:
+        both &= same_surface
+    if not both.any():
+        return {"depth.pixels": 0, "depth.max_abs": float("nan"), "depth.max_rel": float("nan"),
+                "depth.mean_abs": float("nan"), "depth.rmse": float("nan")}
+    error = np.abs(reference[both].astype(np.float64) - oracle[both])
+    return {"depth.pixels": int(both.sum()), "depth.max_abs": float(error.max()),
+            "depth.max_rel": float((error / np.abs(reference[both])).max()),
+            "depth.mean_abs": float(error.mean()), "depth.rmse": float(np.sqrt((error ** 2).mean()))}
+
+
+def color(reference: np.ndarray, oracle: np.ndarray) -> dict[str, float]:
+    """SSIM (DESIGN.md's explicit parameters), PSNR and max absolute error of two RGB images."""
+    from skimage.metrics import structural_similarity
+    reference, oracle = reference.astype(np.float64), oracle.astype(np.float64)
+    mse = float(np.mean((reference - oracle) ** 2))
+    return {"color.ssim": float(structural_similarity(reference, oracle, channel_axis=-1,
+                                                      **SSIM_PARAMETERS)),
+            "color.psnr": float("inf") if mse == 0 else float(10 * np.log10(1.0 / mse)),
+            "color.max_abs": float(np.abs(reference - oracle).max())}

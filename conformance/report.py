@@ -1,0 +1,401 @@
+"""The HTML conformance report: one index page with the algorithm x oracle matrix, one page a case.
+
+Input is the content of ``results.json`` as the runner writes it (``schema`` 1: ``run`` with the
+commit, date, machine and oracle availability; ``cases`` with one entry a case, its images
+already written under the output folder). The pages are self-contained: inline CSS, no script,
+no network, so that a report artefact opens straight from disk or from a CI download.
+
+Every text that comes from the results goes through :func:`html.escape`: case reasons hold
+exception messages and oracle versions, which may contain anything.
+"""
+from __future__ import annotations
+
+import html
+import json
+import math
+import pathlib
+import re
+from urllib.parse import quote
+
+from conformance.catalogue import FAMILIES, by_family, title
+from conformance.outcome import (CRASH, FAIL, FAILING, KNOWN_DIVERGENCE, NOT_SUPPORTED, PASS,
+                                 QUALITY_WARNING, SKIPPED, STATUSES, TIMEOUT)
+
+# Background and text colour of each status badge.
+COLOURS = {
+    PASS: ("#2e7d32", "#fff"),
+    QUALITY_WARNING: ("#f9a825", "#000"),
+    KNOWN_DIVERGENCE: ("#1565c0", "#fff"),
+    NOT_SUPPORTED: ("#757575", "#fff"),
+    SKIPPED: ("#d6d6d6", "#000"),
+    FAIL: ("#e53935", "#fff"),
+    CRASH: ("#7f0000", "#fff"),
+    TIMEOUT: ("#6a1b9a", "#fff"),
+}
+UNKNOWN_COLOUR = ("#000", "#fff")
+
+MEANINGS = {
+    PASS: "agrees with the oracle within the threshold",
+    FAIL: "outside the threshold: a bug in the reference, the oracle adapter or the case",
+    QUALITY_WARNING: "fails the strict bound but passes the looser one",
+    KNOWN_DIVERGENCE: "the two algorithms disagree by design; the case measures by how much",
+    NOT_SUPPORTED: "the oracle lacks the feature, so there is nothing to compare",
+    SKIPPED: "the oracle is not installed on this machine (see its reason)",
+    CRASH: "the case raised an exception (the reason holds it)",
+    TIMEOUT: "the case ran past its time limit",
+}
+
+# Worst first: a matrix cell shows the worst status of its cases. Unchecked (not-supported,
+# skipped) ranks below any real result but above pass, so a half-checked cell does not look green.
+SEVERITY = (CRASH, TIMEOUT, FAIL, QUALITY_WARNING, KNOWN_DIVERGENCE, NOT_SUPPORTED, SKIPPED, PASS)
+FIRST_IMAGES = ("reference", "oracle", "difference")
+
+CSS = """
+body { font-family: system-ui, sans-serif; margin: 1.5em; color: #222; }
+h1 { margin-bottom: .2em; } h2 { margin-top: 1.6em; border-bottom: 1px solid #ccc; }
+table { border-collapse: collapse; margin: .5em 0; }
+th, td { border: 1px solid #ccc; padding: .25em .5em; text-align: left; vertical-align: top; }
+th { background: #f3f3f3; }
+td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
+tr.family th { background: #e4e8f0; font-size: 1.05em; }
+tr.uncovered td { color: #999; }
+td.cell { text-align: center; white-space: nowrap; }
+td.cell a, .badge { display: inline-block; padding: .1em .5em; border-radius: .3em;
+  text-decoration: none; font-weight: 600; font-size: .9em; }
+.verdict { display: inline-block; padding: .2em .8em; border-radius: .3em; font-size: 1.4em;
+  font-weight: 700; color: #fff; }
+.verdict.passed { background: #2e7d32; } .verdict.failed { background: #c62828; }
+.zero { color: #aaa; }
+pre { background: #f6f6f6; padding: .6em; overflow-x: auto; }
+p.description { white-space: pre-wrap; }
+.images { display: flex; flex-wrap: wrap; gap: 1em; }
+figure { margin: 0; } figcaption { text-align: center; font-size: .9em; }
+img { image-rendering: pixelated; image-rendering: crisp-edges; width: 320px; height: auto;
+  border: 1px solid #999; background: #888; }
+"""
+
+
+def write_report(results: dict, out_dir: pathlib.Path) -> pathlib.Path:
+    """Write ``index.html`` and ``cases/<key>.html`` under ``out_dir``; return the index's path.
+
+    Parameters
+    ----------
+    results : dict
+        The content of ``results.json`` (schema 1). Image paths in it are relative to
+        ``out_dir``, where the runner has already written the files.
+    out_dir : pathlib.Path
+        The report folder; created if needed.
+
+    Returns
+    -------
+    pathlib.Path
+        ``out_dir / "index.html"``.
+    """
+    out_dir = pathlib.Path(out_dir)
+    (out_dir / "cases").mkdir(parents=True, exist_ok=True)
+    cases = sorted(results.get("cases", []), key=_case_order)
+    for entry in cases:
+        page = out_dir / "cases" / _page_name(entry)
+        page.write_text(_case_page(entry, out_dir), encoding="utf-8")
+    index = out_dir / "index.html"
+    index.write_text(_index_page(results.get("run", {}), cases), encoding="utf-8")
+    return index
+
+
+# ----------------------------------------------------------------------------- formatting
+
+def format_number(value) -> str:
+    """Three significant digits; scientific for tiny or huge values; ints (and 12.0) as ints.
+
+    More digits only where three would round a value below 100 to a whole number.
+
+    >>> [format_number(v) for v in (3.1e-05, 0.99912, 0.99987, 1234.5, 12.0, 7, None)]
+    ['3.1e-05', '0.999', '0.9999', '1234', '12', '7', '—']
+    """
+    if value is None:
+        return "—"
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return str(value)
+    if isinstance(value, int):
+        return str(value)
+    if not math.isfinite(value):
+        return str(value)
+    if value.is_integer() and abs(value) < 1e6:
+        return str(int(value))
+    if 1e-3 <= abs(value) < 1e6:
+        decimals = max(0, 2 - math.floor(math.log10(abs(value))))
+        # Never let rounding make a fraction look whole: an IoU of 0.99987 is not "1.000".
+        while 0 < decimals < 9 and float(f"{value:.{decimals}f}").is_integer():
+            decimals += 1
+        return f"{value:.{decimals}f}"
+    return f"{value:.3g}"
+
+
+def _number(value) -> str:
+    """A formatted number whose tooltip holds the full value, for readers who need the digits."""
+    return f'<span title="{_esc(repr(value))}">{_esc(format_number(value))}</span>'
+
+
+def _esc(text) -> str:
+    return html.escape(str(text), quote=True)
+
+
+def _slug(text: str) -> str:
+    return re.sub(r"[^A-Za-z0-9._-]+", "-", str(text)).strip("-") or "case"
+
+
+def _page_name(entry: dict) -> str:
+    return f"{_slug(entry.get('key', 'case'))}.html"
+
+
+def _rank(status: str) -> int:
+    # An unknown status ranks as the worst: a report must never make it look harmless.
+    return SEVERITY.index(status) if status in SEVERITY else -1
+
+
+def _worst(statuses) -> str:
+    return min(statuses, key=_rank)
+
+
+def _case_order(entry: dict):
+    return (entry.get("algorithm", ""), entry.get("oracle", ""), entry.get("key", ""))
+
+
+def _badge(status: str, text: str | None = None) -> str:
+    background, colour = COLOURS.get(status, UNKNOWN_COLOUR)
+    return (f'<span class="badge" style="background:{background};color:{colour}">'
+            f'{_esc(text if text is not None else status)}</span>')
+
+
+def _comparison(entry: dict) -> str:
+    """``"<= 0.0001"`` or ``">= 0.99"``: how the judged value meets its threshold."""
+    sign = "&ge;" if entry.get("higher_is_better") else "&le;"
+    return f"{sign} {_number(entry.get('threshold'))}"
+
+
+def _page(heading: str, body: str) -> str:
+    return ("<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
+            f"<title>{_esc(heading)}</title><style>{CSS}</style></head>\n"
+            f"<body>\n{body}\n</body></html>\n")
+
+
+# ----------------------------------------------------------------------------- index page
+
+def _index_page(run: dict, cases: list[dict]) -> str:
+    oracles = _oracle_columns(run, cases)
+    body = "\n".join([
+        _header(run, cases), _legend(), _oracle_table(run),
+        "<h2>Matrix: algorithms &times; oracles</h2>", _matrix(cases, oracles),
+        _cell_lists(cases), "<h2>All cases</h2>", _cases_table(cases)])
+    return _page("Conformance report", body)
+
+
+def _header(run: dict, cases: list[dict]) -> str:
+    failed = any(entry.get("status") in FAILING for entry in cases)
+    verdict = ('<span class="verdict failed">FAILED</span>' if failed
+               else '<span class="verdict passed">PASSED</span>')
+    machine = run.get("machine", {})
+    machine_text = ", ".join(f"{key} {value}" for key, value in machine.items()) or "unknown"
+    duration = run.get("duration_s")
+    facts = [("Commit", run.get("commit", "unknown")), ("Date", run.get("date", "unknown")),
+             ("Machine", machine_text),
+             ("Duration", "unknown" if duration is None else f"{format_number(duration)} s"),
+             ("Cases", len(cases))]
+    rows = "".join(f"<tr><th>{name}</th><td>{_esc(value)}</td></tr>" for name, value in facts)
+    return (f"<h1>Conformance report</h1>\n<p>{verdict}</p>\n<table>{rows}</table>\n"
+            f"{_totals(cases)}")
+
+
+def _totals(cases: list[dict]) -> str:
+    counts = {status: 0 for status in STATUSES}
+    for entry in cases:
+        status = entry.get("status", "")
+        counts[status] = counts.get(status, 0) + 1
+    cells = "".join(
+        f"<td class=\"num{'' if n else ' zero'}\">{_badge(status) if n else _esc(status)}"
+        f" {n}</td>" for status, n in counts.items())
+    return f"<table><tr><th>Totals</th>{cells}</tr></table>"
+
+
+def _legend() -> str:
+    rows = "".join(f"<tr><td>{_badge(status)}</td><td>{_esc(MEANINGS[status])}</td></tr>"
+                   for status in STATUSES)
+    return f"<h2>Legend</h2>\n<table>{rows}</table>"
+
+
+def _oracle_table(run: dict) -> str:
+    oracles = run.get("oracles", {})
+    if not oracles:
+        return "<h2>Oracles</h2>\n<p>The run recorded no oracle availability.</p>"
+    rows = "".join(
+        f"<tr><td>{_esc(name)}</td>"
+        f"<td>{_badge(PASS, 'available') if info.get('available') else _badge(SKIPPED, 'missing')}"
+        f"</td><td>{_esc(info.get('reason', ''))}</td></tr>"
+        for name, info in oracles.items())
+    return ("<h2>Oracles</h2>\n<table><tr><th>Oracle</th><th>Available</th><th>Reason</th></tr>"
+            f"{rows}</table>")
+
+
+def _oracle_columns(run: dict, cases: list[dict]) -> list[str]:
+    """Oracles of the run first (its order), then any other oracle that a case names."""
+    columns = list(run.get("oracles", {}))
+    columns += sorted({entry.get("oracle", "") for entry in cases} - set(columns))
+    return columns
+
+
+def _cells(cases: list[dict]) -> dict[tuple[str, str], list[dict]]:
+    cells: dict[tuple[str, str], list[dict]] = {}
+    for entry in cases:
+        cells.setdefault((entry.get("algorithm", ""), entry.get("oracle", "")), []).append(entry)
+    return cells
+
+
+def _matrix(cases: list[dict], oracles: list[str]) -> str:
+    cells = _cells(cases)
+    covered = {algorithm for algorithm, _ in cells}
+    heads = "".join(f"<th>{_esc(oracle)}</th>" for oracle in oracles)
+    rows = []
+    groups = by_family(covered)
+    for prefix, algorithms in groups.items():
+        if not algorithms:
+            continue
+        name = FAMILIES.get(prefix, "Other")
+        rows.append(f'<tr class="family"><th colspan="{len(oracles) + 2}">'
+                    f"{_esc(prefix)} &mdash; {_esc(name)}</th></tr>")
+        rows += [_matrix_row(algorithm, oracles, cells, algorithm in covered)
+                 for algorithm in algorithms]
+    total = sum(len(ids) for ids in groups.values())
+    coverage = f"<p>{len(covered)} of {total} algorithms have at least one case.</p>"
+    return (f"{coverage}\n<table><tr><th>ID</th><th>Algorithm</th>{heads}</tr>\n"
+            + "\n".join(rows) + "</table>")
+
+
+def _matrix_row(algorithm: str, oracles: list[str], cells: dict, covered: bool) -> str:
+    label = _esc(title(algorithm) or "(not in the catalogue)")
+    if not covered:
+        label += " &mdash; no case yet"
+    row_class = "" if covered else ' class="uncovered"'
+    tds = "".join(_matrix_cell(algorithm, oracle, cells.get((algorithm, oracle), []))
+                  for oracle in oracles)
+    return (f'<tr id="{_esc(_slug(algorithm))}"{row_class}><td>{_esc(algorithm)}</td>'
+            f"<td>{label}</td>{tds}</tr>")
+
+
+def _matrix_cell(algorithm: str, oracle: str, entries: list[dict]) -> str:
+    if not entries:
+        return '<td class="cell" title="no case yet">&mdash;</td>'
+    status = _worst(entry.get("status", "") for entry in entries)
+    background, colour = COLOURS.get(status, UNKNOWN_COLOUR)
+    target = (f"cases/{_page_name(entries[0])}" if len(entries) == 1
+              else f"#{_cell_anchor(algorithm, oracle)}")
+    breakdown = ", ".join(f"{entry.get('status')}: {entry.get('key')}" for entry in entries)
+    return (f'<td class="cell"><a href="{_esc(quote(target, safe="/#."))}" '
+            f'title="{_esc(breakdown)}" style="background:{background};color:{colour}">'
+            f"{_esc(status)} &times;{len(entries)}</a></td>")
+
+
+def _cell_anchor(algorithm: str, oracle: str) -> str:
+    return f"cell-{_slug(algorithm)}-{_slug(oracle)}"
+
+
+def _cell_lists(cases: list[dict]) -> str:
+    """The cases of every matrix cell that holds several, which the cell links to."""
+    blocks = []
+    for (algorithm, oracle), entries in _cells(cases).items():
+        if len(entries) < 2:
+            continue
+        items = "".join(f"<li>{_badge(entry.get('status', ''))} {_case_link(entry)} "
+                        f"({_esc(entry.get('scene', ''))})</li>" for entry in entries)
+        blocks.append(f'<h3 id="{_esc(_cell_anchor(algorithm, oracle))}">{_esc(algorithm)} '
+                      f"&times; {_esc(oracle)}</h3><ul>{items}</ul>")
+    return "<h2>Cells with several cases</h2>\n" + "\n".join(blocks) if blocks else ""
+
+
+def _case_link(entry: dict, prefix: str = "cases/") -> str:
+    href = quote(prefix + _page_name(entry), safe="/.")
+    return f'<a href="{_esc(href)}">{_esc(entry.get("key", ""))}</a>'
+
+
+def _cases_table(cases: list[dict]) -> str:
+    head = ("<tr><th>ID</th><th>Case</th><th>Scene</th><th>Oracle</th><th>Metric</th>"
+            "<th>Value</th><th>Threshold</th><th>Status</th><th>Reason</th><th>s</th></tr>")
+    rows = "".join(
+        f'<tr id="case-{_esc(_slug(entry.get("key", "")))}"><td>{_esc(entry.get("algorithm", ""))}'
+        f"</td><td>{_case_link(entry)}</td><td>{_esc(entry.get('scene', ''))}</td>"
+        f"<td>{_esc(entry.get('oracle', ''))}</td><td>{_esc(entry.get('metric', ''))}</td>"
+        f'<td class="num">{_number(entry.get("value"))}</td>'
+        f'<td class="num">{_comparison(entry)}</td><td>{_badge(entry.get("status", ""))}</td>'
+        f"<td>{_esc(entry.get('reason', ''))}</td>"
+        f'<td class="num">{_number(entry.get("seconds"))}</td></tr>'
+        for entry in cases)
+    return f"<table>{head}{rows}</table>" if cases else "<p>No case ran.</p>"
+
+
+# ----------------------------------------------------------------------------- case page
+
+def _case_page(entry: dict, out_dir: pathlib.Path) -> str:
+    algorithm = entry.get("algorithm", "")
+    heading = " — ".join([f"{algorithm} {title(algorithm)}".strip(),
+                                str(entry.get("oracle", "")), str(entry.get("scene", ""))])
+    reason = entry.get("reason") or ""
+    back = f"../index.html#case-{_slug(entry.get('key', ''))}"
+    body = [
+        f'<p><a href="{_esc(quote(back, safe="/.#"))}">&larr; back to the report</a></p>',
+        f"<h1>{_esc(heading)}</h1>",
+        f"<p>{_badge(entry.get('status', ''))} <code>{_esc(entry.get('key', ''))}</code></p>",
+        f"<p><strong>Reason:</strong> {_esc(reason)}</p>" if reason else "",
+        f'<p class="description">{_esc(entry.get("description", ""))}</p>',
+        _judged_metric(entry), _metrics_table(entry.get("metrics") or {}),
+        _details(entry.get("details") or {}), _images(entry.get("images") or {}, out_dir)]
+    return _page(heading, "\n".join(part for part in body if part))
+
+
+def _judged_metric(entry: dict) -> str:
+    seconds = entry.get("seconds")
+    timing = "" if seconds is None else f" (ran in {_number(seconds)} s)"
+    return (f"<h2>Judged metric</h2>\n<p><code>{_esc(entry.get('metric', ''))}</code> = "
+            f"{_number(entry.get('value'))} {_comparison(entry)}{timing}</p>")
+
+
+def _metrics_table(metrics: dict) -> str:
+    if not metrics:
+        return ""
+    rows = "".join(f'<tr><td>{_esc(name)}</td><td class="num">{_number(value)}</td></tr>'
+                   for name, value in sorted(metrics.items()))
+    return f"<h2>All metrics</h2>\n<table><tr><th>Metric</th><th>Value</th></tr>{rows}</table>"
+
+
+def _details(details: dict) -> str:
+    rules = details.get("divergence_rules")
+    rest = {key: value for key, value in details.items() if key != "divergence_rules"}
+    parts = []
+    if isinstance(rules, dict):
+        rows = "".join(f'<tr><td>{_esc(rule)}</td><td class="num">{_number(count)}</td></tr>'
+                       for rule, count in rules.items())
+        parts.append("<h2>Divergence rules</h2>\n<table><tr><th>Rule</th><th>Count</th></tr>"
+                     f"{rows or '<tr><td colspan=2>no rule applied</td></tr>'}</table>")
+    elif rules is not None:
+        rest["divergence_rules"] = rules
+    if rest:
+        text = json.dumps(rest, indent=2, sort_keys=True, default=str)
+        # quote=False keeps the JSON readable in the page source; < and & are still escaped.
+        parts.append(f"<h2>Details</h2>\n<pre>{html.escape(text, quote=False)}</pre>")
+    return "\n".join(parts)
+
+
+def _image_order(images: dict) -> list[str]:
+    """reference, oracle, difference first when present, then the others alphabetically."""
+    first = [name for name in FIRST_IMAGES if name in images]
+    return first + sorted(name for name in images if name not in FIRST_IMAGES)
+
+
+def _images(images: dict, out_dir: pathlib.Path) -> str:
+    figures = []
+    for name in _image_order(images):
+        path = str(images[name]).replace("\\", "/")
+        caption = _esc(name) if (out_dir / path).is_file() else f"{_esc(name)} (file missing)"
+        source = _esc(quote("../" + path, safe="/."))
+        # The picture links to itself so that a large image can be seen at full size.
+        figures.append(f'<figure><a href="{source}"><img src="{source}" alt="{_esc(name)}"></a>'
+                       f"<figcaption>{caption}</figcaption></figure>")
+    return f'<h2>Images</h2>\n<div class="images">{"".join(figures)}</div>' if figures else ""

@@ -1,0 +1,210 @@
+"""Running cases in worker processes, so that a crashing or hanging oracle loses nothing.
+
+Each oracle gets its own worker process (spawned, so no OpenGL or LLVM state is inherited). The
+parent sends case keys one at a time and waits with a timeout: a worker that dies is a ``crash``,
+one that does not answer in time is killed and its case is a ``timeout``; either way a fresh
+worker takes the next case. After every case the results so far are written to
+``results.json`` (atomically), so an interrupted run still leaves what it measured.
+"""
+from __future__ import annotations
+
+import json
+import multiprocessing
+import os
+import platform
+import socket
+import subprocess
+import time
+import traceback
+from datetime import datetime, timezone
+from pathlib import Path
+
+from conformance.images import encode_png, magnify, to_rgb8
+from conformance.outcome import CRASH, NOT_SUPPORTED, SKIPPED, TIMEOUT, Outcome
+from conformance.registry import Case, all_cases, find_case
+
+DEFAULT_TIMEOUT_S = 300.0
+
+
+def execute(case: Case, oracle, images_dir: Path | None) -> dict:
+    """Run one case in this process; return its JSON record (images written to disk)."""
+    from oracles.base import NotSupported
+    started = time.perf_counter()
+    try:
+        outcome = case.run(oracle)
+    except NotSupported as exc:
+        outcome = Outcome(NOT_SUPPORTED, reason=str(exc))
+    except Exception as exc:  # a case that raises is a crash of that case, reported with its cause
+        frames = traceback.extract_tb(exc.__traceback__)
+        where = f" at {Path(frames[-1].filename).name}:{frames[-1].lineno}" if frames else ""
+        outcome = Outcome(CRASH, reason=f"{type(exc).__name__}: {exc}{where}")
+    record = case_record(case, outcome, time.perf_counter() - started)
+    if images_dir is not None and outcome.images:
+        record["images"] = write_images(outcome.images, images_dir / case.key,
+                                        images_dir.name + "/" + case.key)
+    return record
+
+
+def case_record(case: Case, outcome: Outcome, seconds: float = 0.0) -> dict:
+    return {"key": case.key, "algorithm": case.algorithm, "scene": case.scene,
+            "oracle": case.oracle, "metric": case.metric,
+            "value": _json_number(outcome.value), "threshold": case.threshold,
+            "higher_is_better": case.higher_is_better, "status": outcome.status,
+            "reason": outcome.reason, "description": case.description,
+            "metrics": {k: _json_number(v) for k, v in outcome.metrics.items()},
+            "details": _jsonable(outcome.details), "images": {}, "seconds": round(seconds, 4)}
+
+
+def write_images(images: dict, folder: Path, relative: str) -> dict[str, str]:
+    folder.mkdir(parents=True, exist_ok=True)
+    paths = {}
+    for name, image in images.items():
+        (folder / f"{name}.png").write_bytes(encode_png(magnify(to_rgb8(image))))
+        paths[name] = f"{relative}/{name}.png"
+    return paths
+
+
+def _json_number(value):
+    if value is None:
+        return None
+    value = float(value)
+    if value != value or value in (float("inf"), float("-inf")):
+        return str(value)        # JSON has no NaN or inf; keep them readable
+    return int(value) if value.is_integer() and abs(value) < 2 ** 53 else value
+
+
+def _jsonable(value):
+    return json.loads(json.dumps(value, default=lambda o: o.tolist() if hasattr(o, "tolist")
+                                 else str(o)))
+
+
+def _worker(connection, oracle_name: str, images_dir: str | None):
+    """Worker process: check the oracle once, then run the cases it is sent."""
+    from oracles import get_oracle
+    oracle = get_oracle(oracle_name)
+    ok, why = oracle.available()
+    while True:
+        key = connection.recv()
+        if key is None:
+            return
+        case = find_case(key)
+        if ok:
+            record = execute(case, oracle, Path(images_dir) if images_dir else None)
+        else:
+            record = case_record(case, Outcome(SKIPPED, reason=why))
+        connection.send(record)
+
+
+class _Worker:
+    def __init__(self, oracle_name: str, images_dir: Path | None):
+        self.oracle_name, self.images_dir = oracle_name, images_dir
+        self.process = None
+
+    def run(self, case: Case, timeout: float) -> dict:
+        if self.process is None or not self.process.is_alive():
+            self._start()
+        started = time.perf_counter()
+        self.connection.send(case.key)
+        try:
+            if self.connection.poll(timeout):
+                return self.connection.recv()
+            status, reason = TIMEOUT, f"no answer within {timeout:g} s; the worker was killed"
+        except (EOFError, ConnectionError):
+            self.process.join(5)
+            status, reason = CRASH, (f"the {self.oracle_name} worker died (exit code "
+                                     f"{self.process.exitcode}) while running this case")
+        self.stop()
+        return case_record(case, Outcome(status, reason=reason), time.perf_counter() - started)
+
+    def _start(self):
+        context = multiprocessing.get_context("spawn")
+        self.connection, child = context.Pipe()
+        self.process = context.Process(target=_worker, args=(child, self.oracle_name,
+                                       str(self.images_dir) if self.images_dir else None),
+                                       daemon=True)
+        self.process.start()
+
+    def stop(self):
+        if self.process is not None and self.process.is_alive():
+            try:
+                self.connection.send(None)
+                self.process.join(2)
+            except (BrokenPipeError, OSError):
+                pass
+            if self.process.is_alive():
+                self.process.kill()
+                self.process.join()
+        self.process = None
+
+
+def oracle_status(names) -> dict[str, dict]:
+    """Availability of each oracle, each checked in a throwaway process (it may crash)."""
+    context = multiprocessing.get_context("spawn")
+    status = {}
+    with context.Pool(1) as pool:
+        for name in names:
+            try:
+                ok, why = pool.apply_async(_availability, (name,)).get(120)
+            except Exception as exc:  # the check itself failing is an answer: unavailable
+                ok, why = False, f"availability check failed: {type(exc).__name__}: {exc}"
+            status[name] = {"available": ok, "reason": why}
+    return status
+
+
+def _availability(name: str):
+    from oracles import get_oracle
+    return get_oracle(name).available()
+
+
+def run_metadata(started: float, oracles: dict) -> dict:
+    try:
+        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
+                                text=True, cwd=Path(__file__).parent, timeout=10).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        commit = ""
+    return {"commit": commit or "unknown",
+            "date": datetime.now(timezone.utc).isoformat(timespec="seconds"),
+            "duration_s": round(time.perf_counter() - started, 2),
+            "machine": {"hostname": socket.gethostname(), "platform": platform.platform(),
+                        "python": platform.python_version(), "cpu_count": os.cpu_count()},
+            "oracles": oracles}
+
+
+def run_all(out_dir: Path, oracle_names=None, timeout: float = DEFAULT_TIMEOUT_S,
+            progress=print) -> dict:
+    """Run every registered case (of the chosen oracles); write results.json as it goes."""
+    started = time.perf_counter()
+    cases = [c for c in all_cases() if not oracle_names or c.oracle in oracle_names]
+    names = sorted({c.oracle for c in cases})
+    out_dir.mkdir(parents=True, exist_ok=True)
+    results = {"schema": 1, "run": run_metadata(started, oracle_status(names)), "cases": []}
+    workers = {name: _Worker(name, out_dir / "images") for name in names}
+    try:
+        for index, case in enumerate(sorted(cases, key=lambda c: (c.oracle, c.algorithm, c.key))):
+            record = workers[case.oracle].run(case, timeout)
+            results["cases"].append(record)
+            results["run"]["duration_s"] = round(time.perf_counter() - started, 2)
+            write_results(results, out_dir / "results.json")
+            progress(progress_line(index + 1, len(cases), record))
+    finally:
+        for worker in workers.values():
+            worker.stop()
+    return results
+
+
+def progress_line(done: int, total: int, record: dict) -> str:
+    value = record["value"]
+    shown = "" if value is None else (f"{record['metric']} = {value:.4g}" if isinstance(value, float)
+                                      else f"{record['metric']} = {value}")
+    sign = ">=" if record["higher_is_better"] else "<="
+    bound = f" ({sign} {record['threshold']:g})" if shown else ""
+    reason = f"  [{record['reason'][:90]}]" if record["reason"] else ""
+    return (f"[{done:>{len(str(total))}}/{total}] {record['status']:<16} {record['algorithm']:<8} "
+            f"{record['oracle']:<9} {record['scene'][:28]:<28} {shown}{bound} "
+            f"{record['seconds']:.2f}s{reason}")
+
+
+def write_results(results: dict, path: Path):
+    temporary = path.with_suffix(".json.tmp")
+    temporary.write_text(json.dumps(results, indent=1, allow_nan=False))
+    os.replace(temporary, path)

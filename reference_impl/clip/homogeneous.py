@@ -1,0 +1,76 @@
+"""Clipping triangles in homogeneous (clip) space, before the divide by w.
+
+Clipping against the near plane before the divide is what keeps a triangle that crosses the
+eye plane from wrapping around through infinity: there w changes sign, so x / w would jump. The
+planes are half-spaces ``plane . (x, y, z, w) >= 0``; OpenGL's near plane is z >= -w, i.e.
+(0, 0, 1, 1), and its far plane z <= w, i.e. (0, 0, -1, 1).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+NEAR_PLANE = np.array([0.0, 0.0, 1.0, 1.0])
+FAR_PLANE = np.array([0.0, 0.0, -1.0, 1.0])
+
+
+def clip_triangles(vertices: np.ndarray, plane, attributes: np.ndarray | None = None):
+    """Clip Tx3x4 clip-space triangles against one plane, keeping their winding.
+
+    Parameters
+    ----------
+    vertices : (T, 3, 4) array
+        Clip-space corners of each triangle.
+    plane : (4,) array
+        The kept half-space is ``plane . v >= 0``.
+    attributes : (T, 3, K) array, optional
+        Per-corner values, interpolated linearly in clip space (which is correct: clip space is
+        linear in object space).
+
+    Returns
+    -------
+    vertices : (T', 3, 4) array
+    attributes : (T', 3, K) array or None
+    source : (T',) int array
+        For each output triangle, the index of the input triangle it came from.
+
+    Notes
+    -----
+    Sutherland-Hodgman (CLIP-05) for one plane, solved by cases: with one corner inside the result
+    is a triangle, with two it is a quad split in two. Each triangle's corners are first rotated
+    (which keeps the winding) so that the corner alone on its side comes first.
+    """
+    distance = vertices @ np.asarray(plane, float)
+    inside = distance >= 0
+    count = inside.sum(axis=1)
+    if attributes is None:
+        attributes = np.zeros(vertices.shape[:2] + (0,))
+    whole = np.flatnonzero(count == 3)
+    pieces = [(vertices[whole], attributes[whole], whole)]
+    for kept in (1, 2):
+        index = np.flatnonzero(count == kept)
+        if len(index):
+            pieces += _split(vertices[index], attributes[index], distance[index],
+                             inside[index], kept, index)
+    out_vertices = np.concatenate([p[0] for p in pieces])
+    out_attributes = np.concatenate([p[1] for p in pieces])
+    return out_vertices, out_attributes, np.concatenate([p[2] for p in pieces])
+
+
+def _split(vertices, attributes, distance, inside, kept, index):
+    """The triangles left of those with ``kept`` corners inside (1 or 2)."""
+    lonely = np.argmax(inside if kept == 1 else ~inside, axis=1)   # the corner alone on its side
+    order = (lonely[:, None] + np.arange(3)) % 3                   # rotate it to the front
+    v = np.take_along_axis(vertices, order[..., None], axis=1)
+    a = np.take_along_axis(attributes, order[..., None], axis=1)
+    d = np.take_along_axis(distance, order, axis=1)
+
+    def crossing(i, j):   # the point of edge i -> j on the plane, with its attributes
+        t = (d[:, i] / (d[:, i] - d[:, j]))[:, None]
+        return v[:, i] + t * (v[:, j] - v[:, i]), a[:, i] + t * (a[:, j] - a[:, i])
+
+    (p01, a01), (p02, a02) = crossing(0, 1), crossing(0, 2)
+    if kept == 1:   # corner 0 inside: the triangle (0, 01, 02)
+        return [(np.stack([v[:, 0], p01, p02], 1), np.stack([a[:, 0], a01, a02], 1), index)]
+    # corner 0 outside: the quad (01, 1, 2, 02) as two triangles
+    return [(np.stack([p01, v[:, 1], v[:, 2]], 1), np.stack([a01, a[:, 1], a[:, 2]], 1), index),
+            (np.stack([p01, v[:, 2], p02], 1), np.stack([a01, a[:, 2], a02], 1), index)]

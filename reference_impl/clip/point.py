@@ -1,0 +1,83 @@
+"""CLIP-01: clipping points against a rectangular window, and the window checks the other
+clipping algorithms share.
+
+Conventions (all of ``reference_impl.clip``): continuous (x, y) coordinates, no pixel grid; a
+window is ``(xmin, ymin, xmax, ymax)``; the window is *closed*: a point on its edge is inside.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from reference_impl.errors import InvalidInputError, finite_array
+
+# Coordinates up to 1e300 keep every difference (x1 - x0, xmax - x) finite in float64 (max about
+# 1.8e308); beyond that a difference could overflow to inf, so larger values are refused.
+MAX_COORDINATE = 1e300
+
+
+def check_magnitude(array: np.ndarray, name: str) -> np.ndarray:
+    """Refuse coordinates whose differences could overflow float64 (see ``MAX_COORDINATE``)."""
+    if array.size and np.max(np.abs(array)) > MAX_COORDINATE:
+        raise InvalidInputError(f"{name}: coordinates must not exceed {MAX_COORDINATE:g} in "
+                                f"magnitude (differences would overflow), got "
+                                f"{np.max(np.abs(array)):g}")
+    return array
+
+
+def as_window(window, name: str = "window") -> np.ndarray:
+    """``window`` as a float array ``[xmin, ymin, xmax, ymax]``, checked finite and not inverted.
+
+    A zero-width or zero-height window (``xmin == xmax``) is allowed: it is a closed segment.
+    """
+    box = check_magnitude(finite_array(window, name, shape=(4,)), name)
+    xmin, ymin, xmax, ymax = box
+    if xmin > xmax or ymin > ymax:
+        raise InvalidInputError(f"{name}: expected (xmin, ymin, xmax, ymax) with xmin <= xmax and "
+                                f"ymin <= ymax, got {tuple(float(v) for v in box)}")
+    return box
+
+
+def as_points(points, name: str) -> np.ndarray:
+    """``points`` as a finite float array of shape (N, 2) (a single (x, y) becomes (1, 2))."""
+    array = finite_array(points, name)
+    array = finite_array(array, name, shape=(2,) if array.ndim == 1 else (None, 2))
+    return check_magnitude(array, name).reshape(-1, 2)
+
+
+def point_in_window(points, window) -> np.ndarray:
+    """Which points lie in the closed window ``xmin <= x <= xmax`` and ``ymin <= y <= ymax``.
+
+    Parameters
+    ----------
+    points : (N, 2) array_like or (2,) array_like
+        Points (x, y) in continuous coordinates.
+    window : (4,) array_like
+        ``(xmin, ymin, xmax, ymax)`` with ``xmin <= xmax`` and ``ymin <= ymax``.
+
+    Returns
+    -------
+    inside : (N,) ndarray of bool
+        True where the point is inside or on the boundary of the window (one entry for a
+        single point).
+
+    Raises
+    ------
+    InvalidInputError
+        NaN or infinite coordinates, a wrong shape, an inverted window, or coordinates above
+        ``MAX_COORDINATE`` in magnitude.
+
+    Notes
+    -----
+    The course's point/window test ("Clipping de points : Point / Fenêtre"): the point is kept
+    when ``xmin <= x <= xmax`` and ``ymin <= y <= ymax``. The inequalities are not strict, so
+    the window is closed, as every algorithm of ``reference_impl.clip`` assumes.
+
+    Examples
+    --------
+    >>> point_in_window([[1, 1], [0, 2], [3, 1], [1, -0.5]], (0, 0, 2, 2))
+    array([ True,  True, False, False])
+    """
+    pts = as_points(points, "points")
+    xmin, ymin, xmax, ymax = as_window(window)
+    x, y = pts[:, 0], pts[:, 1]
+    return (xmin <= x) & (x <= xmax) & (ymin <= y) & (y <= ymax)

@@ -1,0 +1,324 @@
+"""Reading scene files (TOML or JSON) into the scene model, validating every field.
+
+Errors name the file, the field and what was expected, in one line::
+
+    scenes/bad.toml: meshes.tri.vertices[1][2]: expected a finite number, got nan
+
+The format is documented in the README ("Scene files"). Mesh files (``primitive = "file"``) are
+read with trimesh, imported only when a scene uses one.
+"""
+from __future__ import annotations
+
+import json
+import math
+import tomllib
+from pathlib import Path
+
+import numpy as np
+
+from reference_impl.geometry import transforms as tf
+from reference_impl.scene import primitives
+from reference_impl.scene.model import (CAMERA_TYPES, LIGHT_TYPES, SHADING_MODES, Camera, Light,
+                                        Material, Mesh, Node, Scene)
+
+MAX_IMAGE_SIDE = 8192
+
+
+class SceneError(ValueError):
+    """A scene file is malformed; the message names the file, the field and the expectation."""
+
+
+class _Reader:
+    """Typed access to a parsed document, remembering the file for error messages."""
+
+    def __init__(self, source: str):
+        self.source = source
+
+    def fail(self, field: str, expected: str, got=None):
+        shown = "" if got is None else f", got {_show(got)}"
+        raise SceneError(f"{self.source}: {field}: expected {expected}{shown}")
+
+    def table(self, data, field: str) -> dict:
+        if not isinstance(data, dict):
+            self.fail(field, "a table", data)
+        return data
+
+    def number(self, data, field: str, *, low=-math.inf, high=math.inf, integer=False) -> float:
+        ok = isinstance(data, (int, float)) and not isinstance(data, bool)
+        if not ok or not math.isfinite(data):
+            self.fail(field, "an integer" if integer else "a finite number", data)
+        if integer and data != int(data):
+            self.fail(field, "an integer", data)
+        if not low <= data <= high:
+            self.fail(field, f"a number in [{low}, {high}]", data)
+        return int(data) if integer else float(data)
+
+    def vector(self, data, field: str, size: int, **bounds) -> tuple[float, ...]:
+        if not isinstance(data, (list, tuple)) or len(data) != size:
+            self.fail(field, f"a list of {size} numbers", data)
+        return tuple(self.number(x, f"{field}[{i}]", **bounds) for i, x in enumerate(data))
+
+    def array(self, data, field: str, columns: int, *, integer=False) -> np.ndarray:
+        if not isinstance(data, (list, tuple)) or not data:
+            self.fail(field, f"a non-empty list of {columns}-number lists", data)
+        rows = [self.vector(row, f"{field}[{i}]", columns, integer=integer)
+                for i, row in enumerate(data)]
+        return np.array(rows, dtype=np.int64 if integer else np.float64)
+
+    def choice(self, data, field: str, options) -> str:
+        if data not in options:
+            self.fail(field, "one of " + ", ".join(repr(o) for o in options), data)
+        return data
+
+    def string(self, data, field: str) -> str:
+        if not isinstance(data, str) or not data:
+            self.fail(field, "a non-empty string", data)
+        return data
+
+    def known_keys(self, data: dict, field: str, allowed):
+        unknown = sorted(set(data) - set(allowed))
+        if unknown:
+            self.fail(f"{field}.{unknown[0]}" if field else unknown[0],
+                      "a known key (" + ", ".join(sorted(allowed)) + ")")
+
+
+def _show(value) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def load_scene(path) -> Scene:
+    """Read and validate a ``.toml`` or ``.json`` scene file."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise SceneError(f"{path}: cannot read the file ({exc.strerror})") from None
+    try:
+        document = json.loads(text) if path.suffix == ".json" else tomllib.loads(text)
+    except (tomllib.TOMLDecodeError, json.JSONDecodeError) as exc:
+        raise SceneError(f"{path}: not valid {'JSON' if path.suffix == '.json' else 'TOML'}: "
+                         f"{exc}") from None
+    return parse_scene(document, source=str(path), base_dir=path.parent, name=path.stem)
+
+
+def parse_scene(document: dict, source: str = "<scene>", base_dir=Path("."),
+                name: str = "scene") -> Scene:
+    """Validate a parsed scene document (the TOML/JSON structure) and build the model."""
+    read = _Reader(source)
+    read.table(document, "scene")
+    read.known_keys(document, "", {"image", "camera", "lights", "materials", "meshes", "nodes"})
+    for required in ("image", "camera", "nodes"):
+        if required not in document:
+            read.fail(required, "this section to be present")
+    width, height, background = _image(read, document["image"])
+    materials = {"default": Material()}
+    for key, data in read.table(document.get("materials", {}), "materials").items():
+        materials[key] = _material(read, key, data)
+    meshes = {key: _mesh(read, key, data, Path(base_dir))
+              for key, data in read.table(document.get("meshes", {}), "meshes").items()}
+    lights = [_light(read, i, data) for i, data in enumerate(_list(read, document.get("lights", []),
+                                                                    "lights"))]
+    root = _nodes(read, _list(read, document["nodes"], "nodes"), meshes, materials)
+    return Scene(width, height, _camera(read, document["camera"]), root, meshes, materials,
+                 lights, background, name)
+
+
+def _list(read: _Reader, data, field: str) -> list:
+    if not isinstance(data, list):
+        read.fail(field, "a list of tables", data)
+    return data
+
+
+def _image(read: _Reader, data):
+    read.table(data, "image")
+    read.known_keys(data, "image", {"width", "height", "background"})
+    width = read.number(data.get("width"), "image.width", low=1, high=MAX_IMAGE_SIDE, integer=True)
+    height = read.number(data.get("height"), "image.height", low=1, high=MAX_IMAGE_SIDE,
+                         integer=True)
+    background = read.vector(data.get("background", [0, 0, 0]), "image.background", 3, low=0, high=1)
+    return width, height, background
+
+
+def _camera(read: _Reader, data) -> Camera:
+    read.table(data, "camera")
+    read.known_keys(data, "camera", {"type", "position", "target", "up", "near", "far", "yfov_deg",
+                                     "ymag", "oblique_angle_deg", "oblique_direction_deg"})
+    kind = read.choice(data.get("type"), "camera.type", CAMERA_TYPES)
+    position = read.vector(data.get("position"), "camera.position", 3)
+    target = read.vector(data.get("target"), "camera.target", 3)
+    up = read.vector(data.get("up", [0, 1, 0]), "camera.up", 3)
+    forward = np.subtract(target, position)
+    if np.linalg.norm(forward) == 0:
+        read.fail("camera.target", "a point different from camera.position", list(target))
+    if np.linalg.norm(np.cross(forward, up)) < 1e-12 * np.linalg.norm(forward) * np.linalg.norm(up):
+        read.fail("camera.up", "a direction not parallel to the viewing direction", list(up))
+    near = read.number(data.get("near", 0.1), "camera.near", low=1e-9)
+    far = read.number(data.get("far", 100.0), "camera.far", low=1e-9)
+    if far <= near:
+        read.fail("camera.far", f"a number greater than camera.near ({near})", far)
+    return Camera(kind, position, target, up, near, far,
+                  yfov_deg=read.number(data.get("yfov_deg", 45.0), "camera.yfov_deg",
+                                       low=1e-3, high=179.0),
+                  ymag=read.number(data.get("ymag", 1.0), "camera.ymag", low=1e-9),
+                  oblique_angle_deg=read.number(data.get("oblique_angle_deg", 45.0),
+                                                "camera.oblique_angle_deg", low=1, high=90),
+                  oblique_direction_deg=read.number(data.get("oblique_direction_deg", 45.0),
+                                                    "camera.oblique_direction_deg", low=-360,
+                                                    high=360))
+
+
+def _material(read: _Reader, key: str, data) -> Material:
+    field = f"materials.{key}"
+    read.table(data, field)
+    read.known_keys(data, field, {"color", "ambient", "diffuse", "specular", "shininess",
+                                  "emission", "transparency"})
+    unit = dict(low=0, high=1)
+    return Material(
+        key, read.vector(data.get("color", [0.8, 0.8, 0.8]), f"{field}.color", 3, **unit),
+        read.number(data.get("ambient", 0.1), f"{field}.ambient", **unit),
+        read.number(data.get("diffuse", 0.9), f"{field}.diffuse", **unit),
+        read.number(data.get("specular", 0.0), f"{field}.specular", **unit),
+        read.number(data.get("shininess", 32.0), f"{field}.shininess", low=0, high=1e4),
+        read.vector(data.get("emission", [0, 0, 0]), f"{field}.emission", 3, **unit),
+        read.number(data.get("transparency", 0.0), f"{field}.transparency", **unit))
+
+
+def _mesh(read: _Reader, key: str, data, base_dir: Path) -> Mesh:
+    field = f"meshes.{key}"
+    read.table(data, field)
+    kind = read.choice(data.get("primitive"), f"{field}.primitive",
+                       ("triangles", "cube", "icosphere", "file"))
+    allowed = {"triangles": {"vertices", "faces"}, "cube": {"size"},
+               "icosphere": {"subdivisions", "radius"}, "file": {"path"}}[kind]
+    read.known_keys(data, field, allowed | {"primitive"})
+    if kind == "cube":
+        vertices, faces = primitives.cube(read.number(data.get("size", 1.0), f"{field}.size",
+                                                      low=1e-9))
+    elif kind == "icosphere":
+        vertices, faces = primitives.icosphere(
+            read.number(data.get("subdivisions", 3), f"{field}.subdivisions", low=0, high=8,
+                        integer=True),
+            read.number(data.get("radius", 1.0), f"{field}.radius", low=1e-9))
+    elif kind == "file":
+        vertices, faces = _mesh_file(read, base_dir / read.string(data.get("path"), f"{field}.path"),
+                                     f"{field}.path")
+    else:
+        vertices = read.array(data.get("vertices"), f"{field}.vertices", 3)
+        faces = read.array(data.get("faces", [[0, 1, 2]]), f"{field}.faces", 3, integer=True)
+        if faces.min() < 0 or faces.max() >= len(vertices):
+            read.fail(f"{field}.faces", f"vertex indices in [0, {len(vertices) - 1}]",
+                      int(faces.max() if faces.max() >= len(vertices) else faces.min()))
+    return Mesh(key, vertices, faces)
+
+
+def _mesh_file(read: _Reader, path: Path, field: str):
+    try:
+        import trimesh
+    except ImportError:
+        read.fail(field, "trimesh to be installed to read mesh files (pip install '.[meshes]')")
+    if not path.is_file():
+        read.fail(field, "an existing mesh file", str(path))
+    try:
+        mesh = trimesh.load(path, force="mesh", process=False)
+    except Exception as exc:  # trimesh raises many kinds; all mean "not a readable mesh"
+        read.fail(field, f"a mesh file trimesh can read ({type(exc).__name__}: {exc})")
+    vertices = np.asarray(mesh.vertices, dtype=np.float64)
+    if len(mesh.faces) == 0 or not np.all(np.isfinite(vertices)):
+        read.fail(field, "a mesh with faces and finite vertices", str(path))
+    return vertices, np.asarray(mesh.faces, dtype=np.int64)
+
+
+def _light(read: _Reader, index: int, data) -> Light:
+    field = f"lights[{index}]"
+    read.table(data, field)
+    kind = read.choice(data.get("type"), f"{field}.type", LIGHT_TYPES)
+    needs = {"ambient": set(), "directional": {"direction"}, "point": {"position"},
+             "spot": {"position", "direction"}}[kind]
+    read.known_keys(data, field, needs | {"type", "color", "intensity", "cutoff_deg", "exponent"})
+    for required in sorted(needs):
+        if required not in data:
+            read.fail(f"{field}.{required}", f"a list of 3 numbers for a {kind} light")
+    direction = data.get("direction")
+    if direction is not None:
+        direction = read.vector(direction, f"{field}.direction", 3)
+        if not any(direction):
+            read.fail(f"{field}.direction", "a non-zero direction", list(direction))
+    position = data.get("position")
+    return Light(kind, read.vector(data.get("color", [1, 1, 1]), f"{field}.color", 3, low=0, high=1),
+                 read.number(data.get("intensity", 1.0), f"{field}.intensity", low=0, high=1e6),
+                 None if position is None else read.vector(position, f"{field}.position", 3),
+                 direction,
+                 read.number(data.get("cutoff_deg", 45.0), f"{field}.cutoff_deg", low=0, high=90),
+                 read.number(data.get("exponent", 1.0), f"{field}.exponent", low=0, high=1e4))
+
+
+def _transform(read: _Reader, steps, field: str) -> np.ndarray:
+    """A list of steps, multiplied in the order written: [A, B] means A @ B, so B acts first."""
+    matrix = np.eye(4)
+    for i, step in enumerate(_list(read, steps, field)):
+        where = f"{field}[{i}]"
+        read.table(step, where)
+        if len(step) != 1:
+            read.fail(where, "exactly one of translate, scale, rotate_x, rotate_y, rotate_z, "
+                             "rotate, matrix", step)
+        (kind, value), = step.items()
+        if kind == "translate":
+            matrix = matrix @ tf.translation(read.vector(value, f"{where}.translate", 3))
+        elif kind == "scale":
+            factors = ([value] * 3 if isinstance(value, (int, float)) else value)
+            factors = read.vector(factors, f"{where}.scale", 3)
+            if 0 in factors:
+                read.fail(f"{where}.scale", "non-zero factors (a zero scale flattens the node)",
+                          value)
+            matrix = matrix @ tf.scaling(factors)
+        elif kind in ("rotate_x", "rotate_y", "rotate_z"):
+            matrix = matrix @ tf.rotation(kind[-1], read.number(value, f"{where}.{kind}"))
+        elif kind == "rotate":
+            read.table(value, f"{where}.rotate")
+            read.known_keys(value, f"{where}.rotate", {"axis", "degrees"})
+            axis = read.vector(value.get("axis"), f"{where}.rotate.axis", 3)
+            if not any(axis):
+                read.fail(f"{where}.rotate.axis", "a non-zero axis", list(axis))
+            matrix = matrix @ tf.rotation_about_axis(axis, read.number(value.get("degrees"),
+                                                                       f"{where}.rotate.degrees"))
+        elif kind == "matrix":
+            m = read.array(value, f"{where}.matrix", 4)
+            if m.shape != (4, 4) or abs(np.linalg.det(m)) < 1e-12:
+                read.fail(f"{where}.matrix", "an invertible 4x4 matrix (4 rows of 4 numbers)")
+            matrix = matrix @ m
+        else:
+            read.fail(f"{where}.{kind}", "one of translate, scale, rotate_x, rotate_y, rotate_z, "
+                                         "rotate, matrix")
+    return matrix
+
+
+def _nodes(read: _Reader, entries: list, meshes: dict, materials: dict) -> Node:
+    """Build the tree; ``parent`` names an earlier node, or is absent for a child of the root."""
+    if not entries:
+        read.fail("nodes", "at least one node")
+    root = Node("<root>")
+    by_name = {root.name: root}
+    for i, data in enumerate(entries):
+        field = f"nodes[{i}]"
+        read.table(data, field)
+        read.known_keys(data, field, {"name", "parent", "transform", "mesh", "material", "shading"})
+        name = read.string(data.get("name"), f"{field}.name")
+        if name in by_name:
+            read.fail(f"{field}.name", "a name not used by another node", name)
+        parent = data.get("parent", root.name)
+        if parent not in by_name:
+            read.fail(f"{field}.parent", "the name of a node defined before this one", parent)
+        mesh = data.get("mesh")
+        if mesh is not None and mesh not in meshes:
+            read.fail(f"{field}.mesh", "one of the meshes (" + ", ".join(sorted(meshes)) + ")", mesh)
+        material = data.get("material", "default")
+        if material not in materials:
+            read.fail(f"{field}.material", "one of the materials (" + ", ".join(sorted(materials))
+                      + ")", material)
+        node = Node(name, _transform(read, data.get("transform", []), f"{field}.transform"), mesh,
+                    material, read.choice(data.get("shading", "flat"), f"{field}.shading",
+                                          SHADING_MODES))
+        by_name[parent].children.append(node)
+        by_name[name] = node
+    return root

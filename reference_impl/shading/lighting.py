@@ -1,0 +1,60 @@
+"""LIGHT-01..05: light sources and the course's illumination model, per surface point.
+
+    I = E + pa Ia C + sum over lights of  S [ pd Il C cos(theta) + ps Il cos(theta')^n ]
+
+with C the material colour (one intensity per channel, LIGHT-08), E its emission (LIGHT-02),
+theta between the normal and the light, theta' between the reflected light ray and the view
+direction (Phong 1973), and S a spot light's concentration factor. Colours are linear RGB.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from reference_impl.scene.model import Light, Material
+
+
+def light_vectors(light: Light, points: np.ndarray):
+    """Unit vectors from the points towards the light, and the light's strength there.
+
+    Directional light: parallel rays. Point: from its position, isotropic. Spot: a point light
+    whose strength is ``cos(alpha)^exponent`` inside the cone of half-angle ``cutoff_deg`` around
+    its direction and 0 outside (LIGHT-01).
+    """
+    if light.type == "directional":
+        to_light = -np.broadcast_to(np.asarray(light.direction, float), points.shape)
+    else:
+        to_light = np.asarray(light.position, float) - points
+    to_light = to_light / np.linalg.norm(to_light, axis=-1, keepdims=True)
+    strength = np.ones(points.shape[:-1])
+    if light.type == "spot":
+        axis = np.asarray(light.direction, float) / np.linalg.norm(light.direction)
+        cos_alpha = -to_light @ axis
+        inside = cos_alpha >= np.cos(np.radians(light.cutoff_deg))
+        strength = np.where(inside, np.clip(cos_alpha, 0, 1) ** light.exponent, 0.0)
+    return to_light, strength
+
+
+def illuminate(points, normals, to_viewer, material: Material, lights: list[Light]) -> np.ndarray:
+    """Linear RGB at points (N, 3) with unit normals and unit vectors towards the viewer.
+
+    Faces are lit from their front side only: a light behind the surface (cos(theta) < 0)
+    contributes nothing, neither diffuse nor specular.
+    """
+    colour = np.asarray(material.color, float)
+    ambient = sum((np.asarray(l.color) * l.intensity for l in lights if l.type == "ambient"),
+                  np.zeros(3))
+    result = np.asarray(material.emission, float) + material.ambient * ambient * colour
+    result = np.broadcast_to(result, points.shape).copy()
+    for light in lights:
+        if light.type == "ambient":
+            continue
+        to_light, strength = light_vectors(light, points)
+        cos_theta = np.einsum("ij,ij->i", normals, to_light)
+        lit = (cos_theta > 0) * strength
+        radiance = np.asarray(light.color, float) * light.intensity
+        result += (material.diffuse * np.clip(cos_theta, 0, None) * lit)[:, None] * radiance * colour
+        if material.specular > 0:
+            reflected = 2 * cos_theta[:, None] * normals - to_light
+            cos_spec = np.clip(np.einsum("ij,ij->i", reflected, to_viewer), 0, None)
+            result += (material.specular * cos_spec ** material.shininess * lit)[:, None] * radiance
+    return np.clip(result, 0.0, 1.0)

@@ -1,0 +1,42 @@
+"""Benchmark plumbing: speed as ratios against the oracles, measured side by side in one run.
+
+Each benchmark sets ``benchmark.group`` and ``benchmark.extra_info["side"]`` ("reference" or
+"oracle:NAME"). After the run, each group's reference/oracle ratio of medians is printed and
+stored in the saved JSON (reports/benchmarks/), so that later runs can compare. No test asserts
+a time: timings on a shared 2-core machine are too noisy for that.
+"""
+from __future__ import annotations
+
+from collections import defaultdict
+
+
+def ratios(benchmarks) -> list[dict]:
+    """Per group and oracle: reference median / oracle median (< 1: the reference is faster)."""
+    by_group = defaultdict(dict)
+    for bench in benchmarks:
+        side = bench.extra_info.get("side")
+        if side and bench.stats is not None:
+            by_group[bench.group][side] = bench.stats.median
+    rows = []
+    for group, sides in sorted(by_group.items()):
+        for side, median in sorted(sides.items()):
+            if side.startswith("oracle:") and "reference" in sides:
+                rows.append({"group": group, "oracle": side.split(":", 1)[1],
+                             "reference_s": sides["reference"], "oracle_s": median,
+                             "ratio": sides["reference"] / median})
+    return rows
+
+
+def pytest_benchmark_update_json(config, benchmarks, output_json):
+    output_json["ratios"] = ratios(benchmarks)
+
+
+def pytest_terminal_summary(terminalreporter, config):
+    session = getattr(config, "_benchmarksession", None)
+    rows = ratios(session.benchmarks) if session else []
+    if rows:
+        terminalreporter.section("reference / oracle time ratios (median; < 1 is faster)")
+        for row in rows:
+            terminalreporter.write_line(
+                f"{row['group']:<32} vs {row['oracle']:<9} reference {row['reference_s'] * 1e3:9.2f} ms"
+                f"  oracle {row['oracle_s'] * 1e3:9.2f} ms  ratio {row['ratio']:.3f}")

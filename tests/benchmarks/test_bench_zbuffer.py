@@ -1,0 +1,27 @@
+"""HSR-07 speed: the reference Z-buffer (depth + ids + flat shading) of the icosphere scene at
+512x512, next to pyrender rendering the same scene (colour + depth + ids), in the same run."""
+from __future__ import annotations
+
+import pytest
+
+from conformance.scenes import scene
+from reference_impl.pipeline import render
+
+pytestmark = pytest.mark.benchmark_suite
+GROUP = "zbuffer-icosphere-512"
+
+
+def test_bench_reference_zbuffer_icosphere(benchmark):
+    icosphere = scene("icosphere")
+    benchmark.group, benchmark.extra_info["side"] = GROUP, "reference"
+    result = benchmark.pedantic(render, args=(icosphere,), rounds=15, iterations=1,
+                                warmup_rounds=2)
+    assert result.ids.max() == 0 and (result.ids == 0).sum() > 100_000
+
+
+def test_bench_pyrender_icosphere(benchmark, pyrender_oracle):
+    icosphere = scene("icosphere")
+    benchmark.group, benchmark.extra_info["side"] = GROUP, "oracle:pyrender"
+    result = benchmark.pedantic(pyrender_oracle.render, args=(icosphere,), rounds=15,
+                                iterations=1, warmup_rounds=2)
+    assert (result.ids == 0).sum() > 100_000

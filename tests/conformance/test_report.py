@@ -1,0 +1,206 @@
+"""The HTML report: index with verdict, totals, matrix and case table; one page a case."""
+import copy
+import re
+
+import numpy as np
+import pytest
+
+from conformance import catalogue
+from conformance.images import encode_png
+from conformance.outcome import STATUSES
+from conformance.report import format_number, write_report
+
+
+def make_case(key, algorithm, oracle, status, value, **extra):
+    entry = {"key": key, "algorithm": algorithm, "scene": "icosphere", "oracle": oracle,
+             "metric": "depth.max_rel", "value": value, "threshold": 1e-4,
+             "higher_is_better": False, "status": status, "reason": "", "description": "",
+             "metrics": {}, "details": {}, "images": {}, "seconds": 0.5}
+    entry.update(extra)
+    return entry
+
+
+def make_results(tmp_path):
+    images = {}
+    for name in ("reference", "oracle", "difference", "coverage"):
+        path = tmp_path / "images" / "hsr-07-pyrender-zbuffer" / f"{name}.png"
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_bytes(encode_png(np.full((4, 6, 3), 25 * len(name), np.uint8)))
+        images[name] = f"images/hsr-07-pyrender-zbuffer/{name}.png"
+    cases = [
+        make_case("hsr-07-pyrender-zbuffer", "HSR-07", "pyrender", "pass", 3.1e-5,
+                  description="Z-buffer against pyrender's depth.",
+                  metrics={"depth.max_abs": 1e-4, "silhouette.iou": 0.999, "pixels": 4096},
+                  details={"seed": 7, "divergence_rules": {"tie at midpoint": 12}},
+                  images=images),
+        make_case("line-02-skimage-bresenham", "LINE-02", "skimage", "known-divergence", 3.0,
+                  threshold=0, reason="rounding of .5 differs"),
+        make_case("line-02-skimage-bresenham-steep", "LINE-02", "skimage", "quality-warning",
+                  0.97, threshold=0.99, higher_is_better=True, reason="looser bound met"),
+        make_case("fill-05-shapely-scanline", "FILL-05", "shapely", "skipped", None,
+                  reason="shapely is not installed"),
+    ]
+    return {"schema": 1,
+            "run": {"commit": "abc123", "date": "2026-12-14T17:00:00+00:00", "duration_s": 12.3,
+                    "machine": {"hostname": "ci-1", "platform": "Linux", "python": "3.11.9",
+                                "cpu_count": 2},
+                    "oracles": {"pyrender": {"available": True, "reason": "pyrender 0.1.45"},
+                                "skimage": {"available": True, "reason": "skimage 0.26"},
+                                "shapely": {"available": False, "reason": "not installed"}}},
+            "cases": cases}
+
+
+def read_index(results, tmp_path):
+    index = write_report(results, tmp_path)
+    return index, index.read_text(encoding="utf-8")
+
+
+def test_write_report_index_exists(tmp_path):
+    index, _ = read_index(make_results(tmp_path), tmp_path)
+    assert index == tmp_path / "index.html" and index.is_file()
+
+
+def test_write_report_every_status_shown(tmp_path):
+    _, text = read_index(make_results(tmp_path), tmp_path)
+    for status in STATUSES:
+        assert status in text
+
+
+def test_write_report_matrix_row_for_every_catalogue_id(tmp_path):
+    _, text = read_index(make_results(tmp_path), tmp_path)
+    for algorithm in catalogue.ALGORITHMS:
+        assert f'<tr id="{algorithm}"' in text
+    for name in catalogue.FAMILIES.values():
+        assert name in text
+    assert "no case yet" in re.search(r'<tr id="HSR-01".*?</tr>', text).group(0)
+
+
+def test_write_report_matrix_cell_worst_status_and_count(tmp_path):
+    _, text = read_index(make_results(tmp_path), tmp_path)
+    row = re.search(r'<tr id="LINE-02".*?</tr>', text).group(0)
+    # One known-divergence and one quality-warning: the cell shows the worse of the two.
+    assert "quality-warning &times;2" in row
+    assert 'href="#cell-LINE-02-skimage"' in row
+    assert 'id="cell-LINE-02-skimage"' in text
+
+
+def test_write_report_links_to_existing_case_pages(tmp_path):
+    _, text = read_index(make_results(tmp_path), tmp_path)
+    links = re.findall(r'href="(cases/[^"#]+)"', text)
+    assert len(set(links)) == 4
+    for link in links:
+        assert (tmp_path / link).is_file(), link
+
+
+def test_write_report_case_page_images_exist(tmp_path):
+    write_report(make_results(tmp_path), tmp_path)
+    page = tmp_path / "cases" / "hsr-07-pyrender-zbuffer.html"
+    text = page.read_text(encoding="utf-8")
+    sources = re.findall(r'<img src="([^"]+)"', text)
+    assert [s.rsplit("/", 1)[1] for s in sources] == [
+        "reference.png", "oracle.png", "difference.png", "coverage.png"]
+    for source in sources:
+        assert (page.parent / source).resolve().is_file(), source
+    assert "image-rendering: pixelated" in text
+    assert "(file missing)" not in text
+
+
+def test_write_report_case_page_content(tmp_path):
+    write_report(make_results(tmp_path), tmp_path)
+    text = (tmp_path / "cases" / "hsr-07-pyrender-zbuffer.html").read_text(encoding="utf-8")
+    assert "HSR-07 Z-buffer" in text and "pyrender" in text and "icosphere" in text
+    assert "3.1e-05</span> &le; <span" in text
+    assert "silhouette.iou" in text and ">4096<" in text
+    assert "<td>tie at midpoint</td>" in text and '"seed": 7' in text
+    assert 'href="../index.html#case-hsr-07-pyrender-zbuffer"' in text
+
+
+def test_write_report_higher_is_better_sign(tmp_path):
+    write_report(make_results(tmp_path), tmp_path)
+    text = (tmp_path / "cases" / "line-02-skimage-bresenham-steep.html").read_text("utf-8")
+    assert "0.970</span> &ge; <span" in text
+
+
+def test_write_report_missing_image_flagged(tmp_path):
+    results = make_results(tmp_path)
+    results["cases"][1]["images"] = {"reference": "images/nowhere/reference.png"}
+    write_report(results, tmp_path)
+    text = (tmp_path / "cases" / "line-02-skimage-bresenham.html").read_text("utf-8")
+    assert "reference (file missing)" in text
+
+
+def test_write_report_passed_verdict(tmp_path):
+    _, text = read_index(make_results(tmp_path), tmp_path)
+    assert "PASSED" in text and "FAILED" not in text
+
+
+@pytest.mark.parametrize("status", ["fail", "crash", "timeout"])
+def test_write_report_failed_verdict(tmp_path, status):
+    results = make_results(tmp_path)
+    results["cases"].append(make_case("clip-02-shapely-cs", "CLIP-02", "shapely", status, None,
+                                      reason="boom"))
+    _, text = read_index(results, tmp_path)
+    assert "FAILED" in text and "PASSED" not in text
+
+
+def test_write_report_escapes_reason(tmp_path):
+    results = make_results(tmp_path)
+    results["cases"][0]["reason"] = "<script>alert(1)</script>"
+    results["cases"][0]["details"]["note"] = "</pre><script>x</script>"
+    _, text = read_index(results, tmp_path)
+    page = (tmp_path / "cases" / "hsr-07-pyrender-zbuffer.html").read_text("utf-8")
+    for html_text in (text, page):
+        assert "<script>" not in html_text
+    assert "&lt;script&gt;alert(1)&lt;/script&gt;" in text
+
+
+def test_write_report_value_none(tmp_path):
+    results = make_results(tmp_path)
+    results["cases"].append(make_case("clip-02-shapely-cs", "CLIP-02", "shapely", "crash", None,
+                                      reason="ZeroDivisionError", metrics={}, seconds=None))
+    _, text = read_index(results, tmp_path)
+    row = re.search(r'<tr id="case-clip-02-shapely-cs".*?</tr>', text).group(0)
+    assert "—" in row
+    assert (tmp_path / "cases" / "clip-02-shapely-cs.html").is_file()
+
+
+def test_write_report_minimal_entries(tmp_path):
+    # A crashed case may carry only its identity; the report must still be written.
+    results = {"schema": 1, "run": {}, "cases": [{"key": "x", "algorithm": "MATH-01",
+                                                 "oracle": "numpy", "status": "crash"}]}
+    _, text = read_index(results, tmp_path)
+    assert "<th>numpy</th>" in text and "FAILED" in text
+
+
+def test_write_report_unknown_id_and_oracle_kept(tmp_path):
+    results = make_results(tmp_path)
+    results["cases"].append(make_case("hsr-99-vtk-new", "HSR-99", "vtk", "pass", 0.0))
+    _, text = read_index(results, tmp_path)
+    assert '<tr id="HSR-99"' in text and "<th>vtk</th>" in text
+
+
+def test_write_report_does_not_modify_results(tmp_path):
+    results = make_results(tmp_path)
+    before = copy.deepcopy(results)
+    write_report(results, tmp_path)
+    assert results == before
+
+
+def test_write_report_no_network_references(tmp_path):
+    _, text = read_index(make_results(tmp_path), tmp_path)
+    assert "http://" not in text and "https://" not in text and "<script" not in text
+
+
+def test_format_number_cases():
+    assert format_number(3.1e-5) == "3.1e-05"
+    assert format_number(0.0) == "0"
+    assert format_number(2.5e7) == "2.5e+07"
+    assert format_number(-0.5) == "-0.500"
+    assert format_number(12) == "12"
+    assert format_number(float("nan")) == "nan"
+    assert format_number(True) == "True"
+    assert format_number("n/a") == "n/a"
+    assert format_number(float("-inf")) == "-inf"
+    assert format_number(0.9995) == "0.9995"
+    assert format_number(99.97) == "99.97"
+    assert format_number(1999.7) == "2000"

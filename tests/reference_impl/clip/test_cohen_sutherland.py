@@ -1,0 +1,270 @@
+"""CLIP-02 and CLIP-03: Cohen-Sutherland in 2D and 3D, plus the segment divergence rule of the
+shapely conformance case (conformance/cases/clipping.py)."""
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from conformance.cases.clipping import distance_to_window_boundary, segment_divergence_rule
+from reference_impl.clip import (ABOVE, BELOW, LEFT, RIGHT, Z_ABOVE, Z_BELOW, cohen_sutherland,
+                                 cohen_sutherland_3d, cohen_sutherland_segments, liang_barsky,
+                                 outcode, outcode_3d, point_in_window)
+from reference_impl.errors import InvalidInputError
+
+WINDOW = (0, 0, 2, 2)
+coordinate = st.floats(-5, 5, allow_nan=False)
+point = st.tuples(coordinate, coordinate)
+
+
+def as_lists(result):
+    return None if result is None else [q.tolist() for q in result]
+
+
+# ---------------------------------------------------------------------------------- outcodes
+def test_outcode_bit_values_follow_the_course():
+    # bit 1 (value 1) left, bit 2 (2) right, bit 3 (4) below, bit 4 (8) above
+    assert (LEFT, RIGHT, BELOW, ABOVE) == (1, 2, 4, 8)
+    assert (Z_ABOVE, Z_BELOW) == (16, 32)
+
+
+def test_outcode_course_layout():
+    # 1001 1000 1010 / 0001 0000 0010 / 0101 0100 0110, top row above the window
+    rows = [[(x, y) for x in (-1, 1, 3)] for y in (3, 1, -1)]
+    codes = outcode(np.reshape(rows, (-1, 2)), WINDOW).reshape(3, 3)
+    np.testing.assert_array_equal(codes, [[0b1001, 0b1000, 0b1010],
+                                          [0b0001, 0b0000, 0b0010],
+                                          [0b0101, 0b0100, 0b0110]])
+
+
+def test_outcode_boundary_is_inside():
+    np.testing.assert_array_equal(outcode([[0, 0], [2, 2], [0, 1], [1, 2]], WINDOW), [0, 0, 0, 0])
+
+
+def test_outcode_single_point_is_int():
+    assert outcode((-1, 3), WINDOW) == LEFT | ABOVE
+
+
+@pytest.mark.parametrize("points, window, name", [([[np.nan, 0]], WINDOW, "points"),
+                                                  ([[0, 0, 0]], WINDOW, "points"),
+                                                  ([[0, 0]], (2, 0, 0, 2), "window")])
+def test_outcode_bad_input(points, window, name):
+    with pytest.raises(InvalidInputError, match=name):
+        outcode(points, window)
+
+
+# ---------------------------------------------------------------------------- 2D, literals
+@pytest.mark.parametrize("p0, p1, expected", [
+    ((-1, 0.5), (3, 0.5), [[0, 0.5], [2, 0.5]]),          # horizontal, through
+    ((3, 0.5), (-1, 0.5), [[2, 0.5], [0, 0.5]]),          # direction kept
+    ((1, -1), (1, 3), [[1, 0], [1, 2]]),                  # vertical, through
+    ((-1, -1), (3, 3), [[0, 0], [2, 2]]),                 # diagonal through two corners
+    ((0.5, -1), (2.5, 1), [[1.5, 0], [2, 0.5]]),          # bottom then right
+    ((0.5, 0.5), (1.5, 1), [[0.5, 0.5], [1.5, 1]]),       # trivial accept
+    ((-1, 0), (3, 0), [[0, 0], [2, 0]]),                  # along the bottom edge
+    ((-1, 1), (1, 3), [[0, 2], [0, 2]]),                  # touches the corner (0, 2) only
+    ((-1, 1), (0, 1), [[0, 1], [0, 1]]),                  # ends on the left edge
+    ((1, 1), (1, 1), [[1, 1], [1, 1]]),                   # zero length, inside
+    ((0, 1), (0, 1), [[0, 1], [0, 1]]),                   # zero length, on an edge
+    ((3, 0), (4, 2), None),                               # trivial reject (both right)
+    ((-1, 1.5), (1.5, 4), None),                          # left & above: rejected after a cut
+    ((3, 3), (3, 3), None),                               # zero length, outside
+    ((3, 1.5), (1.5, 3), None),                           # misses the corner (2, 2)
+    ((3, 1), (1, 3), [[2, 2], [2, 2]]),                   # touches the corner (2, 2) only
+])
+def test_cohen_sutherland_literal(p0, p1, expected):
+    assert as_lists(cohen_sutherland(p0, p1, WINDOW)) == expected
+
+
+def test_cohen_sutherland_returns_new_arrays():
+    p0, p1 = np.array([0.5, 0.5]), np.array([1.0, 1.0])
+    q0, q1 = cohen_sutherland(p0, p1, WINDOW)
+    q0[0] = 9
+    assert p0[0] == 0.5
+
+
+def test_cohen_sutherland_huge_coordinates():
+    # Axis-parallel segments are exact; others are accurate to a few ulps of 1e300.
+    assert as_lists(cohen_sutherland((-1e300, 0.5), (1e300, 0.5), WINDOW)) == [[0, 0.5], [2, 0.5]]
+    assert as_lists(cohen_sutherland((0.5, 1e300), (0.5, -1e300), WINDOW)) == [[0.5, 2], [0.5, 0]]
+    q0, q1 = cohen_sutherland((-1e300, -1e300), (1e300, 1e300), WINDOW)
+    assert point_in_window([q0, q1], WINDOW).all()
+    assert np.max(np.abs(np.array([q0, q1]) - [[0, 0], [2, 2]])) <= 4 * np.finfo(float).eps * 1e300
+    with pytest.raises(InvalidInputError, match="p1: coordinates must not exceed"):
+        cohen_sutherland((0, 0), (1e308, 0), WINDOW)
+
+
+@pytest.mark.parametrize("p0, p1, window, name", [
+    ((np.nan, 0), (1, 1), WINDOW, "p0"), ((0, 0), (np.inf, 1), WINDOW, "p1"),
+    ((0, 0, 0), (1, 1), WINDOW, "p0"), ((0, 0), [[1, 1]], WINDOW, "p1"),
+    ((0, 0), (1, 1), (2, 0, 0, 2), "window"), ((0, 0), (1, 1), (0, 0, 2), "window"),
+    (("a", 0), (1, 1), WINDOW, "p0")])
+def test_cohen_sutherland_bad_input(p0, p1, window, name):
+    with pytest.raises(InvalidInputError, match=name):
+        cohen_sutherland(p0, p1, window)
+
+
+# ------------------------------------------------------------------------------ vectorised
+def test_cohen_sutherland_segments_matches_scalar():
+    rng = np.random.default_rng(3)
+    p0, p1 = rng.uniform(-3, 5, (2000, 2)), rng.uniform(-3, 5, (2000, 2))
+    p1[:100] = p0[:100]                                      # zero-length ones too
+    accepted, q0, q1 = cohen_sutherland_segments(p0, p1, WINDOW)
+    for i in range(len(p0)):
+        scalar = cohen_sutherland(p0[i], p1[i], WINDOW)
+        assert accepted[i] == (scalar is not None)
+        if scalar is None:
+            assert np.isnan(q0[i]).all() and np.isnan(q1[i]).all()
+        else:
+            np.testing.assert_array_equal([q0[i], q1[i]], scalar)
+
+
+def test_cohen_sutherland_segments_empty():
+    accepted, q0, q1 = cohen_sutherland_segments(np.empty((0, 2)), np.empty((0, 2)), WINDOW)
+    assert accepted.shape == (0,) and q0.shape == q1.shape == (0, 2)
+
+
+def test_cohen_sutherland_segments_bad_input():
+    with pytest.raises(InvalidInputError, match="p0, p1: expected the same number"):
+        cohen_sutherland_segments([[0, 0]], [[1, 1], [2, 2]], WINDOW)
+    with pytest.raises(InvalidInputError, match="p1"):
+        cohen_sutherland_segments([[0, 0]], [[1, np.nan]], WINDOW)
+    with pytest.raises(InvalidInputError, match="p0"):
+        cohen_sutherland_segments([0, 0], [[1, 1]], WINDOW)
+
+
+# ------------------------------------------------------------------------------ properties
+@settings(max_examples=300, deadline=None)
+@given(point, point)
+def test_cohen_sutherland_inside_and_on_the_segment(p0, p1):
+    result = cohen_sutherland(p0, p1, WINDOW)
+    if result is None:
+        return
+    q0, q1 = result
+    assert point_in_window([q0, q1], WINDOW).all()
+    a, d = np.asarray(p0), np.subtract(p1, p0)
+    for q in (q0, q1):   # on the line, and between the end points
+        assert abs(d[0] * (q - a)[1] - d[1] * (q - a)[0]) <= 1e-12 * (1 + np.dot(d, d))
+        assert np.all(q >= np.minimum(p0, p1) - 1e-12) and np.all(q <= np.maximum(p0, p1) + 1e-12)
+    assert np.dot(q1 - q0, d) >= -1e-12 * np.dot(d, d)       # direction p0 -> p1 kept
+
+
+@settings(max_examples=300, deadline=None)
+@given(point, point)
+def test_cohen_sutherland_equals_liang_barsky(p0, p1):
+    cs, lb = cohen_sutherland(p0, p1, WINDOW), liang_barsky(p0, p1, WINDOW)
+    if (cs is None) != (lb is None):      # only a graze of the window may be decided by rounding
+        piece = cs if cs is not None else lb
+        assert np.hypot(*(piece[1] - piece[0])) <= 1e-9
+        assert np.all(distance_to_window_boundary(piece, WINDOW) <= 1e-9)
+    elif cs is not None:
+        np.testing.assert_allclose(np.array(cs), np.array(lb), rtol=0, atol=1e-9)
+
+
+@settings(max_examples=200, deadline=None)
+@given(point, point)
+def test_cohen_sutherland_is_idempotent(p0, p1):
+    first = cohen_sutherland(p0, p1, WINDOW)
+    if first is not None:
+        np.testing.assert_array_equal(np.array(cohen_sutherland(*first, WINDOW)), np.array(first))
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.tuples(st.floats(0, 2), st.floats(0, 2)), st.tuples(st.floats(0, 2), st.floats(0, 2)))
+def test_cohen_sutherland_inside_unchanged(p0, p1):
+    assert as_lists(cohen_sutherland(p0, p1, WINDOW)) == [list(p0), list(p1)]
+
+
+# -------------------------------------------------------------------------------------- 3D
+BOX = (0, 0, 0, 1, 1, 1)
+
+
+def test_outcode_3d_bits():
+    points = [[0.5, 0.5, 0.5], [0.5, 0.5, 2], [0.5, 0.5, -1], [-1, 2, 3], [2, -1, -1], [1, 1, 1]]
+    assert outcode_3d(points, BOX).tolist() == [0, 16, 32, 1 | 8 | 16, 2 | 4 | 32, 0]
+    assert outcode_3d((0.5, 0.5, 2), BOX) == Z_ABOVE
+
+
+@pytest.mark.parametrize("p0, p1, expected", [
+    ((0.5, 0.5, -1), (0.5, 0.5, 3), [[0.5, 0.5, 0], [0.5, 0.5, 1]]),
+    ((-1, -1, -1), (2, 2, 2), [[0, 0, 0], [1, 1, 1]]),
+    ((0.25, 0.25, 0.25), (0.75, 0.5, 0.5), [[0.25, 0.25, 0.25], [0.75, 0.5, 0.5]]),
+    ((0.5, 0.5, 2), (0.5, 0.5, 3), None),
+    ((0.5, 2, 0.5), (0.5, 0.5, 2), None),           # above, then beyond zmax: misses the edge
+    ((0.5, -1, 0.5), (0.5, 0.5, 2), None),          # y enters after z has left
+    ((0.5, -1, 0), (0.5, 1, 2), [[0.5, 0, 1], [0.5, 0, 1]]),            # touches an edge
+    ((0.5, -0.5, 0), (0.5, 1, 1.5), [[0.5, 0, 0.5], [0.5, 0.5, 1]]),
+])
+def test_cohen_sutherland_3d_literal(p0, p1, expected):
+    result = cohen_sutherland_3d(p0, p1, BOX)
+    if expected is None:
+        assert result is None
+    else:
+        np.testing.assert_allclose(np.array(result), expected, rtol=0, atol=1e-15)
+
+
+@pytest.mark.parametrize("p0, p1, box, name", [((0, 0, np.nan), (1, 1, 1), BOX, "p0"),
+                                               ((0, 0), (1, 1, 1), BOX, "p0"),
+                                               ((0, 0, 0), (1, 1, 1), (0, 0, 2, 1, 1, 1), "box"),
+                                               ((0, 0, 0), (1, 1, 1), (0, 0, 0, 1, 1), "box")])
+def test_cohen_sutherland_3d_bad_input(p0, p1, box, name):
+    with pytest.raises(InvalidInputError, match=name):
+        cohen_sutherland_3d(p0, p1, box)
+
+
+@settings(max_examples=200, deadline=None)
+@given(point, point, st.floats(0, 1), st.floats(0, 1))
+def test_cohen_sutherland_3d_reduces_to_2d(p0, p1, z0, z1):
+    # With both z inside the box no z bit is ever set: the same cuts as in 2D, bit for bit.
+    result = cohen_sutherland_3d((*p0, z0), (*p1, z1), (0, 0, 0, 2, 2, 1))
+    flat = cohen_sutherland(p0, p1, WINDOW)
+    assert (result is None) == (flat is None)
+    if flat is not None:
+        np.testing.assert_array_equal(np.array(result)[:, :2], np.array(flat))
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.tuples(coordinate, coordinate, coordinate), st.tuples(coordinate, coordinate, coordinate))
+def test_cohen_sutherland_3d_inside_box(p0, p1):
+    result = cohen_sutherland_3d(p0, p1, BOX)
+    if result is not None:
+        ends = np.array(result)
+        assert np.all(ends >= 0) and np.all(ends <= 1)
+
+
+# ------------------------------------------------- divergence rule of the conformance case
+def test_segment_divergence_rule_zero_length_in_window():
+    p = np.array([1.0, 1.0])
+    assert segment_divergence_rule(p, p, (p, p), None, True, WINDOW) == "zero_length_in_window"
+
+
+def test_segment_divergence_rule_single_point_touch():
+    corner = np.array([0.0, 2.0])
+    rule = segment_divergence_rule(np.array([-1.0, 1]), np.array([1.0, 3]), (corner, corner), None,
+                                   True, WINDOW)
+    assert rule == "single_point_touch"
+
+
+def test_segment_divergence_rule_sub_tolerance_piece():
+    graze = (np.array([-1e-16, 2.0]), np.array([0.0, 2.0]))
+    assert segment_divergence_rule(np.array([-1.0, 1]), np.array([1.0, 3]), graze, None, True,
+                                   WINDOW) == "sub_tolerance_piece"
+    # the oracle keeping a tiny piece that the reference dropped
+    piece = (np.array([0.0, 2.0]), np.array([1e-12, 2.0]))
+    assert segment_divergence_rule(np.zeros(2), np.ones(2), None, piece, False,
+                                   WINDOW) == "sub_tolerance_piece"
+
+
+def test_segment_divergence_rule_unexplained():
+    point = np.array([1.0, 1.0])
+    inner = (point, point + 1e-12)                   # tiny, but far from the boundary
+    assert segment_divergence_rule(point, point, inner, None, True, WINDOW) is None
+    long_piece = (np.array([0.0, 1.0]), np.array([2.0, 1.0]))
+    assert segment_divergence_rule(point, point, long_piece, None, True, WINDOW) is None
+    assert segment_divergence_rule(point, point, None, long_piece, True, WINDOW) is None
+    assert segment_divergence_rule(point, point, (point, point), None, False, WINDOW) is None
+    assert segment_divergence_rule(point, point, None, None, True, WINDOW) is None
+
+
+def test_distance_to_window_boundary():
+    np.testing.assert_allclose(distance_to_window_boundary([[1, 1], [0, 1], [0.5, 1.9]], WINDOW),
+                               [1, 0, 0.1])
