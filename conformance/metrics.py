@@ -87,12 +87,19 @@ def depth(reference: np.ndarray, oracle: np.ndarray, same_surface=None) -> dict[
             "depth.mean_abs": float(error.mean()), "depth.rmse": float(np.sqrt((error ** 2).mean()))}
 
 
-def color(reference: np.ndarray, oracle: np.ndarray) -> dict[str, float]:
-    """SSIM (DESIGN.md's explicit parameters), PSNR and max absolute error of two RGB images."""
+def ssim(reference: np.ndarray, oracle: np.ndarray) -> float:
+    """SSIM with DESIGN.md's explicit parameters; images HxW or HxWx3 with values in [0, 1]."""
     from skimage.metrics import structural_similarity
+    channel_axis = -1 if np.ndim(reference) == 3 else None
+    return float(structural_similarity(np.asarray(reference, np.float64),
+                                       np.asarray(oracle, np.float64),
+                                       channel_axis=channel_axis, **SSIM_PARAMETERS))
+
+
+def color(reference: np.ndarray, oracle: np.ndarray) -> dict[str, float]:
+    """SSIM, PSNR and max absolute error of two RGB images."""
     reference, oracle = reference.astype(np.float64), oracle.astype(np.float64)
     mse = float(np.mean((reference - oracle) ** 2))
-    return {"color.ssim": float(structural_similarity(reference, oracle, channel_axis=-1,
-                                                      **SSIM_PARAMETERS)),
+    return {"color.ssim": ssim(reference, oracle),
             "color.psnr": float("inf") if mse == 0 else float(10 * np.log10(1.0 / mse)),
             "color.max_abs": float(np.abs(reference - oracle).max())}

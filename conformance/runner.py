@@ -78,9 +78,12 @@ def _jsonable(value):
                                  else str(o)))
 
 
-def _worker(connection, oracle_name: str, images_dir: str | None):
+def _worker(connection, oracle_name: str, images_dir: str | None, case_modules=()):
     """Worker process: check the oracle once, then run the cases it is sent."""
+    import importlib
     from oracles import get_oracle
+    for module in case_modules:
+        importlib.import_module(module)
     oracle = get_oracle(oracle_name)
     ok, why = oracle.available()
     while True:
@@ -96,8 +99,9 @@ def _worker(connection, oracle_name: str, images_dir: str | None):
 
 
 class _Worker:
-    def __init__(self, oracle_name: str, images_dir: Path | None):
+    def __init__(self, oracle_name: str, images_dir: Path | None, case_modules=()):
         self.oracle_name, self.images_dir = oracle_name, images_dir
+        self.case_modules = tuple(case_modules)
         self.process = None
 
     def run(self, case: Case, timeout: float) -> dict:
@@ -120,7 +124,8 @@ class _Worker:
         context = multiprocessing.get_context("spawn")
         self.connection, child = context.Pipe()
         self.process = context.Process(target=_worker, args=(child, self.oracle_name,
-                                       str(self.images_dir) if self.images_dir else None),
+                                       str(self.images_dir) if self.images_dir else None,
+                                       self.case_modules),
                                        daemon=True)
         self.process.start()
 
@@ -171,14 +176,22 @@ def run_metadata(started: float, oracles: dict) -> dict:
 
 
 def run_all(out_dir: Path, oracle_names=None, timeout: float = DEFAULT_TIMEOUT_S,
-            progress=print) -> dict:
-    """Run every registered case (of the chosen oracles); write results.json as it goes."""
+            progress=print, case_keys=None, case_modules=()) -> dict:
+    """Run every registered case (of the chosen oracles); write results.json as it goes.
+
+    ``case_keys`` restricts the run to those cases; ``case_modules`` names extra modules that
+    register cases (imported here and in every worker), for cases kept outside the package.
+    """
+    import importlib
     started = time.perf_counter()
-    cases = [c for c in all_cases() if not oracle_names or c.oracle in oracle_names]
+    for module in case_modules:
+        importlib.import_module(module)
+    cases = [c for c in all_cases() if (not oracle_names or c.oracle in oracle_names)
+             and (case_keys is None or c.key in case_keys)]
     names = sorted({c.oracle for c in cases})
     out_dir.mkdir(parents=True, exist_ok=True)
     results = {"schema": 1, "run": run_metadata(started, oracle_status(names)), "cases": []}
-    workers = {name: _Worker(name, out_dir / "images") for name in names}
+    workers = {name: _Worker(name, out_dir / "images", case_modules) for name in names}
     try:
         for index, case in enumerate(sorted(cases, key=lambda c: (c.oracle, c.algorithm, c.key))):
             record = workers[case.oracle].run(case, timeout)

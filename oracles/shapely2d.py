@@ -12,7 +12,7 @@ import numpy as np
 
 class ShapelyOracle:
     name = "shapely"
-    capabilities = frozenset({"clip_segment", "clip_polygon_area", "line_coverage",
+    capabilities = frozenset({"clip_segment", "clip_polygon_area", "clip_polygon_parts", "line_coverage",
                               "point_in_polygon"})
 
     def available(self) -> tuple[bool, str]:
@@ -41,6 +41,19 @@ class ShapelyOracle:
         from shapely.geometry import Polygon, box
         return Polygon(vertices).intersection(box(*window)).area
 
+    def clip_polygon_parts(self, vertices, window) -> int:
+        """How many polygons the intersection with the window has (0 when it is empty).
+
+        A concave subject can fall apart into several pieces, where Sutherland-Hodgman returns
+        one polygon joined by zero-area bridges along the window's boundary.
+        """
+        from shapely.geometry import Polygon, box
+        piece = Polygon(vertices).intersection(box(*window))
+        if piece.is_empty:
+            return 0
+        parts = getattr(piece, "geoms", [piece])
+        return sum(1 for part in parts if part.geom_type == "Polygon" and part.area > 0)
+
     def line_coverage(self, p0, p1, shape: tuple[int, int], width: float = 1.0) -> np.ndarray:
         """Exact area of each pixel covered by the rectangle of ``width`` around segment p0-p1.
 
@@ -49,10 +62,12 @@ class ShapelyOracle:
         """
         import shapely
         from shapely.geometry import LineString
-        band = LineString([p0, p1]).buffer(width / 2, cap_style="flat")
         rows, cols = shape
-        minx, miny, maxx, maxy = band.bounds
         coverage = np.zeros(shape)
+        if np.array_equal(p0, p1):
+            return coverage          # a zero-length segment covers no area
+        band = LineString([p0, p1]).buffer(width / 2, cap_style="flat")
+        minx, miny, maxx, maxy = band.bounds
         r0, r1 = max(int(np.floor(miny)), 0), min(int(np.ceil(maxy)), rows)
         c0, c1 = max(int(np.floor(minx)), 0), min(int(np.ceil(maxx)), cols)
         if r0 >= r1 or c0 >= c1:

@@ -24,6 +24,7 @@ from __future__ import annotations
 import numpy as np
 
 from conformance.images import signed_to_rgb
+from conformance.metrics import ssim
 from conformance.outcome import FAIL, KNOWN_DIVERGENCE, PASS, Outcome, judge
 from conformance.registry import case
 from reference_impl.raster.antialiased_lines import (line_aa_area, line_aa_weighted,
@@ -39,7 +40,6 @@ PATTERN_SEED = 0          # random patterns; measured numbers below are for this
 SEGMENT_SEED = 7          # AA-04 random segments
 WEIGHTED_SEED = 5         # AA-05 segments for the quadrature check
 LINES_SEED = 11           # AA-05 / AA-06 line drawings
-SSIM_OPTIONS = dict(data_range=1, gaussian_weights=True, sigma=1.5, use_sample_covariance=False)
 
 
 def star_polygon(points: int = 7, inner: float = 6.1, outer: float = 14.3,
@@ -265,7 +265,7 @@ def adaptive_pattern_against_exact_coverage(oracle) -> Outcome:
       "weighted by their Voronoi cell areas", oracle="shapely",
       metric="mean |coverage error| on edge pixels", threshold=VORONOI_BOUND)
 def voronoi_weighting_against_exact_coverage(oracle) -> Outcome:
-    """Weighted Monte Carlo (exact Voronoi cell areas) vs exact coverage; must beat equal weights."""
+    """Weighted Monte Carlo (exact Voronoi cell areas) vs exact coverage; beats equal weights."""
     exact = _exact_coverage(oracle, STAR)
     scene = polygon_scene(STAR)
     samples = uniform_pattern(SHAPE, 16, PATTERN_SEED)
@@ -274,7 +274,8 @@ def voronoi_weighting_against_exact_coverage(oracle) -> Outcome:
     edge = (exact > 1e-12) & (exact < 1 - 1e-12)
     outcome = _coverage_outcome(estimate_coverage(scene, samples, SHAPE, weights), exact,
                                 VORONOI_BOUND,
-                                {"unweighted.edge_mean": float(np.abs(unweighted - exact)[edge].mean()),
+                                {"unweighted.edge_mean":
+                                     float(np.abs(unweighted - exact)[edge].mean()),
                                  "cell_area_sum.max_dev": float(np.abs(np.bincount(
                                      samples.rr * SHAPE[1] + samples.cc, weights) - 1).max())},
                                 {"seed": PATTERN_SEED})
@@ -426,7 +427,8 @@ def weighted_sampling_against_exact_area(oracle) -> Outcome:
                    "weighted area sampling (cone over a radius-1 disk) is a different quantity "
                    "from the unweighted area: a pixel on the line gets 0.78, its neighbours "
                    "0.11" + ("" if status != FAIL else "; gap larger than measured"),
-                   {"mean_abs_difference": value, "max_abs_difference": float(np.abs(weighted - exact).max())},
+                   {"mean_abs_difference": value,
+                    "max_abs_difference": float(np.abs(weighted - exact).max())},
                    {"seed": LINES_SEED, "segments": len(segments)},
                    {"weighted": weighted, "exact area": exact,
                     "weighted - exact": signed_to_rgb(weighted - exact)})
@@ -440,11 +442,6 @@ def weighted_sampling_against_exact_area(oracle) -> Outcome:
 # variants measured: vertical instead of perpendicular distance 0.9755, centre pixel only
 # 0.882, Gaussian sigma 0.5 instead of 0.399 0.968. 0.985 separates them from the algorithm.
 GUPTA_SPROULL_SSIM_BOUND = 0.985
-
-
-def _ssim(a, b) -> float:
-    from skimage.metrics import structural_similarity    # the oracle said skimage is present
-    return float(structural_similarity(a, b, **SSIM_OPTIONS))
 
 
 @case("AA-06", scene=f"24 random integer segments in 64x64 (seed {LINES_SEED}), max-combined",
@@ -467,13 +464,13 @@ def gupta_sproull_against_line_aa(oracle) -> Outcome:
     gaussian, skimage_aa = drawing(line_gupta_sproull), drawing(oracle.line_aa)
     cone = drawing(lambda *s: line_gupta_sproull(*s, filter="cone"))
     area = drawing(line_aa_area)
-    value = _ssim(gaussian, skimage_aa)
+    value = ssim(gaussian, skimage_aa)
 
     def exact_of(segment):
         return _scatter(shape, *line_aa_area(*segment))
-    metrics = {"ssim.gaussian_vs_line_aa": value, "ssim.cone_vs_line_aa": _ssim(cone, skimage_aa),
-               "ssim.gaussian_vs_exact_area": _ssim(gaussian, area),
-               "ssim.line_aa_vs_exact_area": _ssim(skimage_aa, area),
+    metrics = {"ssim.gaussian_vs_line_aa": value, "ssim.cone_vs_line_aa": ssim(cone, skimage_aa),
+               "ssim.gaussian_vs_exact_area": ssim(gaussian, area),
+               "ssim.line_aa_vs_exact_area": ssim(skimage_aa, area),
                "error.gaussian_vs_exact_area": _per_line_error(line_gupta_sproull, exact_of,
                                                                segments, shape),
                "error.line_aa_vs_exact_area": _per_line_error(oracle.line_aa, exact_of,

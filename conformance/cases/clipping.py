@@ -46,7 +46,8 @@ def random_segments(seed: int, count: int = 10_000, window=WINDOW):
     n = count // 10
 
     def around(k):
-        return np.column_stack([rng.uniform(xmin - w, xmax + w, k), rng.uniform(ymin - h, ymax + h, k)])
+        return np.column_stack([rng.uniform(xmin - w, xmax + w, k),
+                                rng.uniform(ymin - h, ymax + h, k)])
 
     def inside(k):
         return np.column_stack([rng.uniform(xmin, xmax, k), rng.uniform(ymin, ymax, k)])
@@ -226,7 +227,8 @@ def _polygon_tile(subject, clipped, window, size=128, bridges=()):
         rgb[_polygon_mask(clipped, view, size)] = (0.2, 0.75, 0.3)
     _window_outline(rgb, view, size, window)
     for i, _ in bridges:
-        rr, cc = _segment_pixels(clipped[i][None], clipped[(i + 1) % len(clipped)][None], view, size)
+        rr, cc = _segment_pixels(clipped[i][None], clipped[(i + 1) % len(clipped)][None], view,
+                                 size)
         keep = (rr >= 0) & (rr < size) & (cc >= 0) & (cc < size)
         rgb[rr[keep], cc[keep]] = (1.0, 0.2, 0.2)
     return rgb
@@ -262,63 +264,72 @@ def _segments_picture(p0, p1, reference, oracle, window, size=256, count=60):
 # ----------------------------------------------------------------------------------------------
 # Cases
 # ----------------------------------------------------------------------------------------------
+def _new_rule_counts() -> dict[str, int]:
+    return {"single_point_touch": 0, "zero_length_in_window": 0, "sub_tolerance_piece": 0}
+
+
+def _max_end_difference(first, second) -> float:
+    return float(max(np.max(np.abs(first[0] - second[0])), np.max(np.abs(first[1] - second[1]))))
+
+
+def _compare_segments(p0, p1, reference, other, covered):
+    """Rule counts, unclassified disagreements (with up to 5 examples), max end-point error."""
+    rules, unclassified, error, examples = _new_rule_counts(), 0, 0.0, []
+    for a, b, ref, oth, cov in zip(p0, p1, reference, other, covered):
+        if ref is not None and oth is not None:
+            error = max(error, _max_end_difference(ref, oth))
+        elif (ref is None) != (oth is None):
+            rule = segment_divergence_rule(a, b, ref, oth, bool(cov))
+            if rule is not None:
+                rules[rule] += 1
+                continue
+            unclassified += 1
+            if len(examples) < 5:
+                examples.append({"p0": a.tolist(), "p1": b.tolist(),
+                                 "reference": None if ref is None else [q.tolist() for q in ref],
+                                 "other": None if oth is None else [q.tolist() for q in oth]})
+    return rules, unclassified, error, examples
+
+
+def _vectorised_mismatches(clip_segments, p0, p1, reference) -> int:
+    """Segments where the vectorised form differs from the scalar one by even one bit."""
+    accepted, q0, q1 = clip_segments(p0, p1, WINDOW)
+    scalar = np.array([r is not None for r in reference])
+    ends = [np.array([r[k] if r is not None else (np.nan, np.nan) for r in reference])
+            for k in (0, 1)]
+    same = np.all(q0 == ends[0], axis=1) & np.all(q1 == ends[1], axis=1)
+    return int(np.sum(accepted != scalar) + np.sum(accepted & scalar & ~same))
+
+
 def _segment_case(oracle, clip, clip_segments, other_clip, other_name) -> Outcome:
     p0, p1 = random_segments(SEGMENT_SEED)
-    window_vertices = _window_polygon()
     reference = [clip(a, b, WINDOW) for a, b in zip(p0, p1)]
     shapely_result = [oracle.clip_segment(a, b, WINDOW) for a, b in zip(p0, p1)]
     points = np.array([r[0] if r is not None else a for r, a in zip(reference, p0)])
-    covered = (np.asarray(oracle.point_in_polygon(points, window_vertices))
-               | np.asarray(oracle.on_boundary(points, window_vertices)))
-    rules = {"single_point_touch": 0, "zero_length_in_window": 0, "sub_tolerance_piece": 0}
-    unclassified, errors, examples = 0, [0.0], []
-    for i, (ref, ora) in enumerate(zip(reference, shapely_result)):
-        if (ref is None) != (ora is None):
-            rule = segment_divergence_rule(p0[i], p1[i], ref, ora, bool(covered[i]))
-            if rule is None:
-                unclassified += 1
-                if len(examples) < 5:
-                    examples.append({"p0": p0[i].tolist(), "p1": p1[i].tolist(),
-                                     "reference": None if ref is None else [q.tolist() for q in ref],
-                                     "shapely": None if ora is None else [q.tolist() for q in ora]})
-            else:
-                rules[rule] += 1
-        elif ref is not None:
-            errors.append(max(np.max(np.abs(ref[0] - ora[0])), np.max(np.abs(ref[1] - ora[1]))))
-    # The vectorised form must make exactly the scalar form's decisions, to the last bit.
-    accepted, q0, q1 = clip_segments(p0, p1, WINDOW)
-    scalar_accepted = np.array([r is not None for r in reference])
-    scalar_q0, scalar_q1 = (np.array([r[k] if r is not None else (np.nan, np.nan) for r in reference])
-                            for k in (0, 1))
-    same_ends = np.all(q0 == scalar_q0, axis=1) & np.all(q1 == scalar_q1, axis=1)
-    batch_mismatch = int(np.sum(accepted != scalar_accepted)
-                         + np.sum(accepted & scalar_accepted & ~same_ends))
-    # Cross-check against the other reference algorithm: the same rules explain differences.
+    vertices = _window_polygon()
+    covered = (np.asarray(oracle.point_in_polygon(points, vertices))
+               | np.asarray(oracle.on_boundary(points, vertices)))
+    rules, unclassified, value, examples = _compare_segments(p0, p1, reference, shapely_result,
+                                                             covered)
+    batch_mismatch = _vectorised_mismatches(clip_segments, p0, p1, reference)
+    # The other reference algorithm, judged by the same rules (named from the side that kept
+    # something; both sides' points lie in the window by construction).
     other = [other_clip(a, b, WINDOW) for a, b in zip(p0, p1)]
-    cross_rules = {"single_point_touch": 0, "zero_length_in_window": 0, "sub_tolerance_piece": 0}
-    cross_unclassified, cross_error = 0, 0.0
-    for a, b, r, o in zip(p0, p1, reference, other):
-        if r is not None and o is not None:
-            cross_error = max(cross_error, np.max(np.abs(r[0] - o[0])), np.max(np.abs(r[1] - o[1])))
-        elif (r is None) != (o is None):
-            kept, dropped = (r, o) if r is not None else (o, r)     # name it from the kept side
-            rule = segment_divergence_rule(a, b, kept, dropped, True)
-            cross_rules[rule] = cross_rules.get(rule, 0) + 1
-            cross_unclassified += rule is None
-    cross_decisions = cross_unclassified
-    value = float(max(errors))
+    kept_first = [(r, o) if r is not None else (o, r) for r, o in zip(reference, other)]
+    cross_rules, cross_unclassified, cross_error, _ = _compare_segments(
+        p0, p1, [k for k, _ in kept_first], [d for _, d in kept_first], np.ones(len(p0), bool))
     metrics = {"max_endpoint_error": value, "accept_reject_disagreements": float(unclassified),
                "classified_disagreements": float(sum(rules.values())),
-               "accepted": float(scalar_accepted.sum()), "segments": float(len(p0)),
-               "vectorised_vs_scalar_mismatches": float(batch_mismatch),
-               f"vs_{other_name}.accept_reject_disagreements": float(cross_decisions),
-               f"vs_{other_name}.max_endpoint_difference": float(cross_error)}
-    failed = value > ENDPOINT_TOLERANCE or unclassified or batch_mismatch or cross_decisions \
-        or cross_error > ENDPOINT_TOLERANCE
-    reason = (f"{unclassified} unclassified accept/reject disagreements, max end-point error "
-              f"{value:.3g}, vectorised/scalar mismatches {batch_mismatch}, {other_name} "
-              f"disagreements {cross_decisions} (max difference {cross_error:.3g})"
-              if failed else
+               "accepted": float(sum(r is not None for r in reference)),
+               "segments": float(len(p0)), "vectorised_vs_scalar_mismatches": float(batch_mismatch),
+               f"vs_{other_name}.accept_reject_disagreements": float(cross_unclassified),
+               f"vs_{other_name}.max_endpoint_difference": cross_error}
+    failed = (value > ENDPOINT_TOLERANCE or unclassified or batch_mismatch or cross_unclassified
+              or cross_error > ENDPOINT_TOLERANCE)
+    reason = (f"{unclassified} unclassified accept/reject disagreements with shapely, max "
+              f"end-point error {value:.3g}; vectorised/scalar mismatches {batch_mismatch}; "
+              f"{cross_unclassified} unclassified disagreements with {other_name} (max "
+              f"difference {cross_error:.3g})" if failed else
               f"shapely agrees on every segment up to the documented single-point rules "
               f"({rules}); max end-point error {value:.3g}")
     return Outcome(FAIL if failed else PASS, value, reason, metrics,
@@ -397,59 +408,56 @@ def point_in_window_against_shapely(oracle) -> Outcome:
                    {"points kept (white both, red reference only, cyan shapely only)": rgb})
 
 
-def _polygon_case(oracle, polygons, seed, concave: bool) -> Outcome:
-    errors, bridged, tiles, bridged_tiles = [], [], [], []
-    parts = getattr(oracle, "clip_polygon_parts", None)     # optional adapter method
-    multi_where_bridged = 0
+def _measure_polygons(oracle, polygons):
+    """Per polygon: relative area error, bridge pairs, and shapely's number of pieces when the
+    adapter offers ``clip_polygon_parts`` (else None); plus up to 6 pictures of each kind."""
+    parts = getattr(oracle, "clip_polygon_parts", None)
+    errors, bridges, pieces, tiles = [], [], [], {"plain": [], "bridged": []}
     for subject in polygons:
         clipped = sutherland_hodgman(subject, WINDOW)
-        reference_area = shoelace_area(clipped)
-        errors.append(relative_area_error(reference_area, oracle.clip_polygon_area(subject, WINDOW)))
-        bridges = boundary_bridges(clipped, WINDOW)
-        if len(bridges):
-            bridged.append(len(bridges))
-            if parts is not None and parts(subject, WINDOW) > 1:
-                multi_where_bridged += 1
-            if len(bridged_tiles) < 6:
-                bridged_tiles.append(_polygon_tile(subject, clipped, WINDOW, bridges=bridges))
-        elif len(tiles) < 6 and 0 < reference_area:
-            tiles.append(_polygon_tile(subject, clipped, WINDOW))
-    value = float(max(errors))
-    metrics = {"max_relative_area_error": value, "mean_relative_area_error": float(np.mean(errors)),
-               "polygons": float(len(polygons)),
-               "polygons_with_bridge_edges": float(len(bridged)),
-               "bridge_edge_pairs": float(sum(bridged))}
+        area = shoelace_area(clipped)
+        errors.append(relative_area_error(area, oracle.clip_polygon_area(subject, WINDOW)))
+        found = boundary_bridges(clipped, WINDOW)
+        bridges.append(len(found))
+        pieces.append(parts(subject, WINDOW) if parts is not None and len(found) else None)
+        kind = "bridged" if len(found) else "plain"
+        if len(tiles[kind]) < 6 and area > 0:
+            tiles[kind].append(_polygon_tile(subject, clipped, WINDOW, bridges=found))
+    return np.array(errors), np.array(bridges), pieces, tiles
+
+
+def _polygon_case(oracle, polygons, seed, concave: bool) -> Outcome:
+    errors, bridges, pieces, tiles = _measure_polygons(oracle, polygons)
+    value, bridged = float(errors.max()), int(np.sum(bridges > 0))
+    metrics = {"max_relative_area_error": value, "mean_relative_area_error": float(errors.mean()),
+               "polygons": float(len(polygons)), "polygons_with_bridge_edges": float(bridged),
+               "bridge_edge_pairs": float(bridges.sum())}
     details = {"seed": seed, "window": WINDOW}
-    if parts is not None:
-        metrics["shapely_multipolygon_where_bridged"] = float(multi_where_bridged)
+    measured = [p for p in pieces if p is not None]
+    if measured or not bridged:
+        metrics["shapely_multipolygon_where_bridged"] = float(sum(p > 1 for p in measured))
     else:
         details["shapely_parts"] = ("not measured: the shapely adapter has no clip_polygon_parts "
                                     "method giving the number of polygons of the intersection")
     status = PASS if value <= AREA_TOLERANCE else FAIL
-    if status == FAIL:
-        reason = f"max relative area error {value:.3g} > {AREA_TOLERANCE:g}"
-    elif concave:
-        shapely_word = (f"shapely returns a MultiPolygon for {multi_where_bridged} of them"
-                        if parts is not None else "shapely returns a MultiPolygon where the "
-                        "pieces are separate")
-        reason = (f"areas agree (max relative error {value:.3g}); {len(bridged)} of "
-                  f"{len(polygons)} clipped polygons carry zero-area bridge edges along the window "
-                  f"boundary: Sutherland-Hodgman returns one vertex list, so separate pieces come "
-                  f"joined by a bridge, and a subject that goes round a window corner outside "
-                  f"leaves a spike out to that corner and back; {shapely_word}. Bridges add no "
-                  f"area.")
+    reason = "" if status == PASS else f"max relative area error {value:.3g} > {AREA_TOLERANCE:g}"
+    if not concave and bridged:   # a convex polygon meets a rectangle in one convex piece
+        status, reason = FAIL, f"{bridged} convex subjects gave bridge edges; {reason}"
+    if concave and status == PASS:
+        shapely_word = (f"shapely returns a MultiPolygon for {sum(p > 1 for p in measured)} of "
+                        f"them" if measured else "shapely returns a MultiPolygon where the pieces "
+                        "are separate")
+        reason = (f"areas agree (max relative error {value:.3g}); {bridged} of {len(polygons)} "
+                  f"clipped polygons carry zero-area bridge edges along the window boundary: "
+                  f"Sutherland-Hodgman returns one vertex list, so separate pieces come joined by "
+                  f"a bridge, and a subject that goes round a window corner outside leaves a "
+                  f"spike out to that corner and back; {shapely_word}. Bridges add no area.")
+        details["divergence_rules"] = {"bridge_edges_along_window_boundary": bridged}
         details["divergence"] = ("single vertex list with overlapping boundary edges (reference) "
                                  "versus several polygons (shapely); same area")
-    else:
-        reason = ""
-        details["divergence_rules"] = {"bridge_edges_in_convex_result": len(bridged)}
-        if bridged:   # a convex polygon meets a rectangle in one convex piece: no bridges
-            status, reason = FAIL, f"{len(bridged)} convex subjects gave bridge edges"
-    images = {}
-    if tiles:
-        images["subject grey, clipped green, window yellow"] = _mosaic(tiles)
-    if bridged_tiles:
-        images["bridge edges in red"] = _mosaic(bridged_tiles)
+    images = {name: _mosaic(found) for name, found in
+              (("subject grey, clipped green, window yellow", tiles["plain"]),
+               ("bridge edges in red", tiles["bridged"])) if found}
     return Outcome(status, value, reason, metrics, details, images)
 
 

@@ -15,9 +15,15 @@ What each side does on the boundary, which is the only place the definitions dif
   edge out: top-left on screen).
 
 So every difference must be a point (or pixel centre) on the boundary. :func:`boundary_rule`
-decides that independently of both sides (distance to the nearest edge within
-``BOUNDARY_TOLERANCE`` times the polygon's size); a difference anywhere else is unclassified and
-fails the case.
+decides that independently of both sides: exactly (a vertex, or a point on the half-integer grid
+of an integer polygon lying on an edge), or, where only rounding separates a point from an edge,
+within ``BOUNDARY_TOLERANCE`` times the polygon's size. :func:`classify_differences` counts the
+differences per rule (which side says inside); a difference anywhere else is unclassified and
+fails the case. FILL-04 disagreements are allowed only at near-collinear float vertices
+(:func:`near_collinear_rule`); FILL-06 must match exactly (no boundary question arises).
+
+shapely's adapter has no ``is_valid`` / ``is_ccw`` / convexity call yet: FILL-04 and the
+shapely point cases use :func:`_shapely_predicate`, which prefers the adapter's methods.
 """
 from __future__ import annotations
 
@@ -99,7 +105,7 @@ def random_polygons(seed: int, count: int, size: float = GRID):
     return polygons
 
 
-def test_points(rng, vertices, count: int = 300) -> np.ndarray:
+def sample_points(rng, vertices, count: int = 300) -> np.ndarray:
     """Random points around a polygon, its integer grid points, vertices and edge midpoints."""
     lo, hi = vertices.min(axis=0) - 2, vertices.max(axis=0) + 2
     grid = np.stack(np.meshgrid(np.arange(np.floor(lo[0]), np.ceil(hi[0]) + 1),
@@ -214,7 +220,8 @@ def boundary_rule(points, vertices, tolerance: float = BOUNDARY_TOLERANCE) -> np
     labels = np.where(distance_to_boundary(pts, a) <= tolerance * scale,
                       NEAR_BOUNDARY, OFF_BOUNDARY).astype(np.int8)
     if _exact_grid(a) and scale < 2.0 ** 24:
-        exact = np.all(2 * pts == np.round(2 * pts), axis=1) & (np.max(np.abs(pts), axis=1) < 2.0 ** 24)
+        exact = (np.all(2 * pts == np.round(2 * pts), axis=1)
+                 & (np.max(np.abs(pts), axis=1) < 2.0 ** 24))
         labels[exact] = np.where(exactly_on_boundary(pts[exact], a), ON_BOUNDARY, OFF_BOUNDARY)
     if a.size and pts.size:                     # a vertex itself is on the boundary, exactly
         labels[np.any(np.all(pts[:, None, :] == a[None, :, :], axis=2), axis=1)] = ON_BOUNDARY
@@ -289,7 +296,7 @@ def _points_case(oracle, test, kinds, reference_rule: str, simple_only: bool) ->
         if simple_only and not _shapely_predicate(oracle, "is_valid", vertices):
             skipped += 1
             continue
-        points = test_points(rng, vertices)
+        points = sample_points(rng, vertices)
         reference = np.asarray(test(points, vertices), bool)
         truth = np.asarray(oracle.points_in_poly(points, vertices) if oracle.name == "skimage"
                            else oracle.point_in_polygon(points, vertices), bool)
@@ -316,7 +323,8 @@ def _points_case(oracle, test, kinds, reference_rule: str, simple_only: bool) ->
                "divergence_rules": rules, "unclassified_examples": examples,
                "polygons_skipped_invalid": skipped, "reference_boundary_rule": reference_rule}
     metrics = {"unclassified": float(unclassified), "points": float(points_total),
-               "polygons": float(len(polygons) - skipped), "boundary_points": float(boundary_points),
+               "polygons": float(len(polygons) - skipped),
+               "boundary_points": float(boundary_points),
                "nearest_off_boundary_distance": nearest_off_boundary,
                **{f"rule.{k}": float(v) for k, v in rules.items()}}
     images = {} if picture is None else {
@@ -422,7 +430,8 @@ def orientation_and_convexity_against_shapely(oracle) -> Outcome:
             invalid_convex += is_convex(vertices)   # self-intersecting is never convex
             continue
         counts["valid"] += 1
-        ccw, convex = (_shapely_predicate(oracle, name, vertices) for name in ("is_ccw", "is_convex"))
+        ccw = _shapely_predicate(oracle, "is_ccw", vertices)
+        convex = _shapely_predicate(oracle, "is_convex", vertices)
         counts["ccw"] += ccw
         counts["convex"] += convex
         bad_o = (polygon_orientation(vertices) == 1) != ccw
@@ -475,7 +484,8 @@ def scanline_fill_against_skimage(oracle) -> Outcome:
         rows, cols = vertices[:, 1], vertices[:, 0]
         ref_rr, ref_cc = polygon(rows, cols, shape=shape)
         simple_rr, simple_cc = polygon_simple(rows, cols, shape=shape)
-        simple_mismatch += not (np.array_equal(ref_rr, simple_rr) and np.array_equal(ref_cc, simple_cc))
+        simple_mismatch += not (np.array_equal(ref_rr, simple_rr)
+                                and np.array_equal(ref_cc, simple_cc))
         ref = _mask(shape, ref_rr, ref_cc)
         ora_rr, ora_cc = oracle.polygon(rows, cols, shape=shape)
         ora = _mask(shape, ora_rr, ora_cc)

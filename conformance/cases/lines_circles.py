@@ -183,6 +183,24 @@ def _pixel_keys(rr, cc, index):
     return (index.astype(np.int64) * span + (rr + 2 * SPAN + 4)) * span + (cc + 2 * SPAN + 4)
 
 
+def _sorted_unique(keys: np.ndarray) -> np.ndarray:
+    """np.unique by sorting (numpy 2's hashing unique is several times slower on these keys)."""
+    keys = np.sort(keys)
+    return keys[np.concatenate([[True], keys[1:] != keys[:-1]])] if keys.size else keys
+
+
+def _symmetric_difference(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    both = np.sort(np.concatenate([_sorted_unique(a), _sorted_unique(b)]))
+    differs = both[1:] != both[:-1]
+    once = np.concatenate([[True], differs]) & np.concatenate([differs, [True]])
+    return both[once] if both.size else both
+
+
+def _contained(values: np.ndarray, sorted_set: np.ndarray) -> np.ndarray:
+    at = np.minimum(np.searchsorted(sorted_set, values), max(len(sorted_set) - 1, 0))
+    return sorted_set[at] == values if sorted_set.size else np.zeros(len(values), bool)
+
+
 def _compare_lines(segments, reference, oracle, rule):
     """(rule count, unclassified count, differing segments) over the symmetric difference.
 
@@ -192,7 +210,7 @@ def _compare_lines(segments, reference, oracle, rule):
     side is not one-pixel-per-step, counts as unclassified.
     """
     ref_keys, ora_keys = _pixel_keys(*reference), _pixel_keys(*oracle)
-    differing = np.setxor1d(ref_keys, ora_keys)
+    differing = _symmetric_difference(ref_keys, ora_keys)
     extent = np.maximum(np.abs(segments[:, 2] - segments[:, 0]),
                         np.abs(segments[:, 3] - segments[:, 1]))
     aligned = []
@@ -218,8 +236,8 @@ def _compare_lines(segments, reference, oracle, rule):
         good = at[ok]
         classified = np.concatenate([_pixel_keys(ref_rr[good], ref_cc[good], ref_index[good]),
                                      _pixel_keys(ora_rr[good], ora_cc[good], ora_index[good])])
-    explained = np.isin(differing, classified)
-    segments_differing = len(np.unique(differing // (4 * SPAN + 8) ** 2))
+    explained = _contained(differing, np.sort(classified))
+    segments_differing = len(_sorted_unique(differing // (4 * SPAN + 8) ** 2))
     return int(explained.sum()), int((~explained).sum()), segments_differing
 
 
@@ -294,7 +312,8 @@ def equation_against_skimage_line(oracle) -> Outcome:
     counts, unclassified, differing = _compare_lines(segments, reference, oracle_pixels,
                                                      half_up_rule)
     truncated = _equation_lines(segments, "truncate")
-    truncate_differing = np.setxor1d(_pixel_keys(*truncated), _pixel_keys(*oracle_pixels)).size
+    truncate_differing = _symmetric_difference(_pixel_keys(*truncated),
+                                               _pixel_keys(*oracle_pixels)).size
     images = {_IMAGE_KEY: _fan_picture(oracle, lambda s: _equation_lines(s)[:2])}
     return _line_outcome("half-up-at-negative-tie", counts, unclassified, differing, segments,
                          kinds, len(reference[0]), images,
@@ -315,12 +334,12 @@ def requirement_failures(segments, rr, cc, index) -> dict[str, int]:
     return failures
 
 
-@case("LINE-03", scene=f"the {N_SEGMENTS // 5:,} first of the LINE-02 random segments (seed "
-      f"{SEGMENT_SEED})", oracle="skimage",
+@case("LINE-03", scene=f"the {N_SEGMENTS:,} LINE-02 random segments (seed {SEGMENT_SEED})",
+      oracle="skimage",
       metric="segment-requirement failures (reference + skimage)", threshold=0)
 def segment_requirements(oracle) -> Outcome:
     """The course's three requirements on the reference's lines and on skimage's."""
-    segments = random_segments()[0][:N_SEGMENTS // 5]
+    segments = random_segments()[0]
     reference = lines(segments)
     oracle_pixels = _oracle_lines(oracle, segments)
     ref_fail = requirement_failures(segments, *reference)

@@ -35,7 +35,8 @@ def _boundaries_2d(box):
 
 def _boundaries_3d(box):
     xmin, ymin, zmin, xmax, ymax, zmax = box
-    return _boundaries_2d((xmin, ymin, xmax, ymax)) + ((Z_ABOVE, 2, zmax, 1), (Z_BELOW, 2, zmin, -1))
+    return _boundaries_2d((xmin, ymin, xmax, ymax)) + ((Z_ABOVE, 2, zmax, 1),
+                                                       (Z_BELOW, 2, zmin, -1))
 
 
 def _codes(points: np.ndarray, boundaries) -> np.ndarray:
@@ -174,7 +175,8 @@ def cohen_sutherland_segments(p0, p1, window):
 
     Examples
     --------
-    >>> ok, q0, q1 = cohen_sutherland_segments([[-1, 0.5], [3, 3]], [[3, 0.5], [4, 4]], (0, 0, 2, 2))
+    >>> ok, q0, q1 = cohen_sutherland_segments([[-1, 0.5], [3, 3]], [[3, 0.5], [4, 4]],
+    ...                                        (0, 0, 2, 2))
     >>> ok.tolist(), q0[0].tolist(), q1[0].tolist()
     ([True, False], [0.0, 0.5], [2.0, 0.5])
     """
@@ -212,7 +214,7 @@ def _move_many(out: np.ndarray, other: np.ndarray, code: np.ndarray, boundaries)
 
 
 def outcode_3d(points, box) -> np.ndarray | int:
-    """6-bit Cohen-Sutherland codes of 3D points against ``box = (xmin, ymin, zmin, xmax, ymax, zmax)``.
+    """6-bit Cohen-Sutherland codes of 3D points against a box (xmin, ymin, zmin, xmax, ymax, zmax).
 
     Bits 1, 2, 4, 8 as in 2D (:func:`outcode`), plus ``Z_ABOVE`` (16) for z > zmax and
     ``Z_BELOW`` (32) for z < zmin (the course's b4 and b5).

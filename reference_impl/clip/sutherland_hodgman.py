@@ -137,5 +137,6 @@ def boundary_bridges(vertices, window) -> np.ndarray:
         ends = np.stack([v[index, 1 - axis], following[index, 1 - axis]])
         low, high = ends.min(axis=0), ends.max(axis=0)
         overlap = np.minimum(high[:, None], high[None]) > np.maximum(low[:, None], low[None])
-        pairs.update((int(index[k]), int(index[m])) for k, m in zip(*np.nonzero(np.triu(overlap, 1))))
+        first, second = np.nonzero(np.triu(overlap, 1))
+        pairs.update(zip(index[first].tolist(), index[second].tolist()))
     return np.array(sorted(pairs), dtype=np.intp).reshape(-1, 2)

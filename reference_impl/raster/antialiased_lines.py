@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from reference_impl.errors import InvalidInputError, finite_scalar, integer_scalar
+from reference_impl.errors import InvalidInputError, finite_array, finite_scalar, integer_scalar
 from reference_impl.raster.supersampling import (clip_convex_polygon, clip_convex_polygons,
                                                  polygon_area, polygons_area)
 
@@ -38,13 +38,30 @@ AREA_EPSILON = 1e-12
 CONE_VOLUME = np.pi / 3        # cone of height 1 over the unit disk: pi r^2 h / 3
 
 
+def _coordinate(value, name: str) -> float:
+    number = finite_scalar(value, name)
+    if abs(number) > 2.0 ** 52:         # beyond, doubles no longer tell neighbouring pixels apart
+        raise InvalidInputError(f"{name}: expected |value| <= 2**52, got {value!r}")
+    return number
+
+
 def _endpoints(r0, c0, r1, c1, width):
-    points = np.array([[finite_scalar(c0, "c0"), finite_scalar(r0, "r0")],
-                       [finite_scalar(c1, "c1"), finite_scalar(r1, "r1")]])
+    """End points as (x, y) = (col, row) relative to an integer origin, the origin, the width.
+
+    Subtracting the integer pixel of p0 is exact in floating point and keeps the clipping
+    precise for far-away segments (areas to 1e-15 whatever the coordinates' magnitude).
+    """
+    points = np.array([[_coordinate(c0, "c0"), _coordinate(r0, "r0")],
+                       [_coordinate(c1, "c1"), _coordinate(r1, "r1")]])
     width = finite_scalar(width, "width")
     if width <= 0:
         raise InvalidInputError(f"width: expected a value > 0, got {width!r}")
-    return points[0], points[1], width
+    origin = np.floor(points[0])
+    return points[0] - origin, points[1] - origin, origin.astype(np.int64), width
+
+
+def _shifted(rr, cc, val, origin):
+    return (rr + np.intp(origin[1])).astype(np.intp), (cc + np.intp(origin[0])).astype(np.intp), val
 
 
 def _band(p0, p1, width) -> np.ndarray:
@@ -66,7 +83,8 @@ def _candidate_pixels(p0, p1, width, reach=0.0):
     cos = 1 / np.hypot(1, slope)
     ends = np.sort([a[0], b[0]])
     extent = (width / 2 + reach) / cos + 0.5 * abs(slope)
-    lo, hi = np.floor(ends[0] - width / 2 - reach + 0.5), np.floor(ends[1] + width / 2 + reach + 0.5)
+    lo = np.floor(ends[0] - width / 2 - reach + 0.5)
+    hi = np.floor(ends[1] + width / 2 + reach + 0.5)
     rows_per_column = int(np.floor(2 * extent)) + 2
     count = (hi - lo + 1) * rows_per_column
     if count > MAX_PIXELS:
@@ -117,7 +135,7 @@ def line_aa_area(r0, c0, r1, c1, width: float = 1.0):
     >>> rr.tolist(), cc.tolist(), val.tolist()
     ([2, 2, 2, 2], [1, 2, 3, 4], [0.5, 1.0, 1.0, 0.5])
     """
-    p0, p1, width = _endpoints(r0, c0, r1, c1, width)
+    p0, p1, origin, width = _endpoints(r0, c0, r1, c1, width)
     if np.all(p0 == p1):
         return _empty()
     rr, cc = _candidate_pixels(p0, p1, width)
@@ -129,7 +147,7 @@ def line_aa_area(r0, c0, r1, c1, width: float = 1.0):
         polygons, count = clip_convex_polygons(polygons, count, normals, np.full(len(rr), 0.5))
     val = polygons_area(polygons, count)
     keep = val > AREA_EPSILON
-    return rr[keep], cc[keep], val[keep]
+    return _shifted(rr[keep], cc[keep], val[keep], origin)
 
 
 def line_aa_area_simple(r0, c0, r1, c1, width: float = 1.0):
@@ -138,7 +156,7 @@ def line_aa_area_simple(r0, c0, r1, c1, width: float = 1.0):
     >>> line_aa_area_simple(0, 0, 0, 2)[2].tolist()
     [0.5, 1.0, 0.5]
     """
-    p0, p1, width = _endpoints(r0, c0, r1, c1, width)
+    p0, p1, origin, width = _endpoints(r0, c0, r1, c1, width)
     if np.all(p0 == p1):
         return _empty()
     rows, cols, vals = [], [], []
@@ -150,7 +168,7 @@ def line_aa_area_simple(r0, c0, r1, c1, width: float = 1.0):
         area = polygon_area(piece)
         if area > AREA_EPSILON:
             rows.append(r), cols.append(c), vals.append(area)
-    return np.array(rows, np.intp), np.array(cols, np.intp), np.array(vals, float)
+    return _shifted(np.array(rows, np.intp), np.array(cols, np.intp), np.array(vals, float), origin)
 
 
 # --------------------------------------------------------------------------- AA-05
@@ -246,16 +264,17 @@ def line_aa_weighted(r0, c0, r1, c1, width: float = 1.0):
     Examples
     --------
     >>> rr, cc, val = line_aa_weighted(0, 0, 0, 40)
-    >>> round(float(val[(rr == 0) & (cc == 20)][0]), 4), round(float(val[(rr == 1) & (cc == 20)][0]), 4)
-    (0.7799, 0.1101)
+    >>> column = dict(zip(rr[cc == 20].tolist(), val[cc == 20].round(4).tolist()))
+    >>> column
+    {-1: 0.1101, 0: 0.7799, 1: 0.1101}
     """
-    p0, p1, width = _endpoints(r0, c0, r1, c1, width)
+    p0, p1, origin, width = _endpoints(r0, c0, r1, c1, width)
     if np.all(p0 == p1):
         return _empty()
     rr, cc = _candidate_pixels(p0, p1, width, reach=1.0)
     val = cone_weighted_coverage(_band(p0, p1, width), np.stack([cc, rr], axis=1))
     keep = val > AREA_EPSILON
-    return rr[keep], cc[keep], val[keep]
+    return _shifted(rr[keep], cc[keep], val[keep], origin)
 
 
 # --------------------------------------------------------------------------- AA-06
@@ -274,8 +293,8 @@ def distance_filter(distance, filter: str = "gaussian", sigma: float = GAUSSIAN_
         Gaussienne"): ``exp(-D^2 / (2 sigma^2))``; the default sigma ``1 / sqrt(2 pi)`` gives a
         peak of 1 on the line and an integral of 1 across it, the line width. "cone"
         (Gupta-Sproull's own table): AA-05's cone-weighted coverage of an infinite band of
-        width 1 at distance D, exact instead of tabulated; 0.7799 at D = 0, 0.5 at D = 0.5, 0.1101 at D = 1, 0 from
-        D = 1.5 (where the band no longer meets the disk).
+        width 1 at distance D, exact instead of tabulated; 0.7799 at D = 0, 0.5 at D = 0.5,
+        0.1101 at D = 1, 0 from D = 1.5 (where the band no longer meets the disk).
     sigma : float
         Gaussian standard deviation in pixels.
 
@@ -286,7 +305,7 @@ def distance_filter(distance, filter: str = "gaussian", sigma: float = GAUSSIAN_
     """
     if filter not in ("gaussian", "cone"):
         raise InvalidInputError(f"filter: expected 'gaussian' or 'cone', got {filter!r}")
-    d = np.abs(np.asarray(distance, float))
+    d = np.abs(finite_array(distance, "distance"))
     if filter == "gaussian":
         sigma = finite_scalar(sigma, "sigma")
         if sigma <= 0:
@@ -327,13 +346,17 @@ def line_gupta_sproull_simple(r0, c0, r1, c1, filter: str = "gaussian"):
     Same parameters and result as :func:`line_gupta_sproull`.
 
     >>> rr, cc, val = line_gupta_sproull_simple(0, 0, 0, 2)
-    >>> rr.tolist(), cc.tolist(), val.round(4).tolist()
-    ([-1, 0, 1, -1, 0, 1, -1, 0, 1], [0, 0, 0, 1, 1, 1, 2, 2, 2], [0.0432, 1.0, 0.0432, 0.0432, 1.0, 0.0432, 0.0432, 1.0, 0.0432])
+    >>> rr.tolist(), cc.tolist()
+    ([-1, 0, 1, -1, 0, 1, -1, 0, 1], [0, 0, 0, 1, 1, 1, 2, 2, 2])
+    >>> val.round(4).tolist()
+    [0.0432, 1.0, 0.0432, 0.0432, 1.0, 0.0432, 0.0432, 1.0, 0.0432]
     """
     r0, c0, r1, c1 = _integer_endpoints(r0, c0, r1, c1)
     dx, dy, steep, sm, sn = _octant(r0, c0, r1, c1)
     if dx == 0:
         return np.array([r0], np.intp), np.array([c0], np.intp), distance_filter([0.0], filter)
+    if 3 * (dx + 1) > MAX_PIXELS:
+        raise InvalidInputError(f"r0, c0, r1, c1: {3 * (dx + 1)} pixels, more than MAX_PIXELS")
     norm = np.sqrt(dx * dx + dy * dy)
     e, inc_h, inc_d = 2 * dy - dx, 2 * dy, 2 * (dy - dx)     # the course's decision variable
     x = y = 0
@@ -389,8 +412,10 @@ def line_gupta_sproull(r0, c0, r1, c1, filter: str = "gaussian"):
     Examples
     --------
     >>> rr, cc, val = line_gupta_sproull(0, 0, 2, 2)
-    >>> rr.tolist(), cc.tolist(), val.round(3).tolist()
-    ([-1, 0, 1, 0, 1, 2, 1, 2, 3], [0, 0, 0, 1, 1, 1, 2, 2, 2], [0.208, 1.0, 0.208, 0.208, 1.0, 0.208, 0.208, 1.0, 0.208])
+    >>> rr.tolist(), cc.tolist()
+    ([-1, 0, 1, 0, 1, 2, 1, 2, 3], [0, 0, 0, 1, 1, 1, 2, 2, 2])
+    >>> val.round(3).tolist()
+    [0.208, 1.0, 0.208, 0.208, 1.0, 0.208, 0.208, 1.0, 0.208]
     """
     r0, c0, r1, c1 = _integer_endpoints(r0, c0, r1, c1)
     dx, dy, steep, sm, sn = _octant(r0, c0, r1, c1)

@@ -81,7 +81,7 @@ def circle_octant_float(radius):
 
 
 def circle_octant(radius):
-    """CIRC-01, the course's integer form: ``h0 = 1 - r``, E ``h += 2x + 3``, SE ``h += 2(x - y) + 5``.
+    """CIRC-01, the integer form: ``h0 = 1 - r``, E ``h += 2x + 3``, SE ``h += 2(x - y) + 5``.
 
     Parameters
     ----------

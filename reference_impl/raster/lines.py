@@ -318,7 +318,7 @@ def bresenham_sign_test(x1, y1, x2, y2):
 
 
 def bresenham_single_update(x1, y1, x2, y2):
-    """LINE-02, "modifier e qu'une seule fois": ``e = 2 dy - dx``, then ``+= 2(dy - dx)`` or ``2 dy``.
+    """LINE-02, "modifier e qu'une seule fois": ``e = 2 dy - dx``, ``+= 2(dy - dx)`` or ``2 dy``.
 
     :func:`bresenham_sign_test` with the next increment ``2 dy`` folded into ``e`` in advance, so
     that each iteration changes ``e`` once. Same result.
@@ -466,16 +466,17 @@ def _sign(value: int) -> int:
 
 def _segments(segments) -> np.ndarray:
     """(N, 4) int64 array of (r0, c0, r1, c1), checked like :func:`integer_coordinate`."""
-    raw = np.asarray(segments) if not isinstance(segments, np.ndarray) else segments
-    if raw.dtype.kind in "iu" and raw.ndim == 2 and raw.shape[1:] == (4,):
-        array = raw.astype(np.int64)
+    raw = np.asarray(segments)
+    if raw.dtype.kind in "iu" and raw.ndim == 2 and raw.shape[1] == 4:
+        array = raw                     # integers stay exact (no float round trip)
     else:
         array = finite_array(segments, "segments", shape=(None, 4))
         bad = np.argwhere(array != np.round(array))
         if len(bad):
             raise InvalidInputError(f"segments: expected integer coordinates, got "
                                     f"{array[tuple(bad[0])]} at index {tuple(map(int, bad[0]))}")
-    if array.size and np.max(np.abs(array)) > MAX_COORDINATE:
+    # max and min apart: np.abs of the most negative int64 is negative
+    if array.size and (array.max() > MAX_COORDINATE or array.min() < -MAX_COORDINATE):
         raise InvalidInputError("segments: expected coordinates within ±2**53")
     return array.astype(np.int64)
 
@@ -534,8 +535,9 @@ def lines(segments):
             np.repeat(column, reps) for column in table[:, lo:hi])
         k = np.arange(p0, p1, dtype=np.float64)
         k -= first
-        # float64 is exact here: every value is an integer below 2**53, and floor(p / q) of a
-        # correctly rounded quotient is exact while q * dy < 2**53 (MAX_LINE_PIXELS ensures it)
+        # float64 is exact here: every value is an integer of at most 2**53, and floor(p / q)
+        # of the rounded quotient is exact while p < 2**53 (a fractional p / q is at least 1/q
+        # from an integer); MAX_LINE_PIXELS keeps p = 2 k dy + dx - 1 below 2 * 10**14
         minor = np.floor((k * twice_minor + bias) / twice_major)
         minor *= minor_step
         minor += minor0
@@ -656,8 +658,10 @@ def is_minimal(rr, cc, r0, c0, r1, c1, connectivity: int = 8) -> bool:
     r0, c0, r1, c1 = _end_points(r0, c0, r1, c1)
     dr, dc = abs(r1 - r0), abs(c1 - c0)
     least = (max(dr, dc) if connectivity == 8 else dr + dc) + 1
-    distinct = len(np.unique(np.stack([rr, cc]), axis=1).T)
-    return len(rr) == least and distinct == least
+    if len(rr) != least:
+        return False
+    keys = np.sort((rr - rr.min()) * (int(cc.max() - cc.min()) + 1) + (cc - cc.min()))
+    return bool(np.all(keys[1:] != keys[:-1]))          # all distinct
 
 
 def is_within_half_pixel(rr, cc, r0, c0, r1, c1) -> bool:

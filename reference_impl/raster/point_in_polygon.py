@@ -110,8 +110,22 @@ def _edges_low_high(poly: np.ndarray):
 def on_polygon_boundary(points, vertices) -> np.ndarray:
     """Which points lie exactly on an edge or a vertex of the polygon.
 
+    Parameters
+    ----------
+    points : (P, 2) array_like
+        Points ``(x, y)``.
+    vertices : (N, 2) array_like
+        Polygon vertices.
+
+    Returns
+    -------
+    on_boundary : (P,) ndarray of bool
+
+    Notes
+    -----
     A point p is on the edge [a, b] when ``(a - p) x (b - p) == 0`` (collinear) and
-    ``(a - p) . (b - p) <= 0`` (between the ends). Exact for integer coordinates.
+    ``(a - p) . (b - p) <= 0`` (between the ends). Exact for integer coordinates; for others
+    the floating-point products decide.
 
     Examples
     --------
@@ -318,6 +332,18 @@ def crossing_count(points, vertices) -> np.ndarray:
 def point_in_polygon_crossings(points, vertices) -> np.ndarray:
     """FILL-03: which points are inside by the parity of :func:`crossing_count`.
 
+    Parameters
+    ----------
+    points : (P, 2) array_like
+        Points ``(x, y)``.
+    vertices : (N, 2) array_like
+        Polygon vertices (simple or self-intersecting: the even-odd rule).
+
+    Returns
+    -------
+    inside : (P,) ndarray of bool
+        Boundary points follow the half-open rule of :func:`crossing_count`.
+
     Examples
     --------
     >>> point_in_polygon_crossings([[1, 1], [3, 1]], [[0, 0], [2, 0], [2, 2], [0, 2]])
@@ -356,6 +382,17 @@ def vertex_turns(vertices) -> np.ndarray:
 def polygon_orientation(vertices) -> int:
     """FILL-04: +1 for a counter-clockwise polygon, -1 for clockwise, 0 for zero area.
 
+    Parameters
+    ----------
+    vertices : (N, 2) array_like
+        Vertices of a simple polygon ``(x, y)`` (for a self-intersecting one: the orientation
+        of its outer loop at the lowest-x vertex).
+
+    Returns
+    -------
+    orientation : int
+        ``+1``, ``-1`` or ``0``; counter-clockwise with x to the right and y up.
+
     Notes
     -----
     The course reads the orientation from the sign of the turns ``p1 x p2``; they all agree for a
@@ -385,6 +422,15 @@ def polygon_orientation(vertices) -> int:
 def is_convex(vertices) -> bool:
     """FILL-04: True when the polygon is convex (no sign change among the turns, one loop).
 
+    Parameters
+    ----------
+    vertices : (N, 2) array_like
+        Polygon vertices, in either order.
+
+    Returns
+    -------
+    convex : bool
+
     Notes
     -----
     The course: a change of sign along the boundary marks a re-entrant vertex, hence a concave
@@ -395,8 +441,10 @@ def is_convex(vertices) -> bool:
 
     Examples
     --------
-    >>> is_convex([[0, 0], [2, 1], [2, 3], [0, 3]]), is_convex([[0, 0], [2, 1], [1, 2], [2, 3], [0, 3]])
-    (True, False)
+    >>> is_convex([[0, 0], [2, 1], [2, 3], [0, 3]])
+    True
+    >>> is_convex([[0, 0], [2, 1], [1, 2], [2, 3], [0, 3]])
+    False
     """
     poly, _ = distinct_vertices(as_vertices(vertices))
     orientation = polygon_orientation(poly)
@@ -413,6 +461,17 @@ def is_convex(vertices) -> bool:
 
 def reentrant_vertices(vertices) -> np.ndarray:
     """FILL-04: indices of the re-entrant vertices (turn of the sign opposite to the polygon's).
+
+    Parameters
+    ----------
+    vertices : (N, 2) array_like
+        Polygon vertices.
+
+    Returns
+    -------
+    indices : ndarray of intp
+        Indices into ``vertices`` (repeated vertices are skipped); empty for a convex or a
+        zero-area polygon.
 
     Examples
     --------

@@ -14,14 +14,16 @@ Coordinate convention (scikit-image's, so that ``skimage.draw.polygon`` compares
 - Boundary conflicts ("gestion des conflits frontaliers: on prend les points intérieurs au
   polygone pour éviter les chevauchements"): spans keep the pixels inside, so a span from
   ``x_left`` to ``x_right`` fills the columns ``x_left <= c < x_right``, and an edge covers
-  the rows ``y_low <= r < y_high``. A pixel centre exactly on the boundary is therefore filled
-  only where the interior lies towards higher columns (a left edge) or, for a horizontal edge or
-  a vertex, towards higher rows: on screen, top and left edges are filled, bottom and right
-  edges are not (the top-left rule). Two polygons sharing an edge never both fill its pixels
-  and leave no gap. scikit-image fills the closed polygon instead (its pixels on the boundary
-  are all filled): the conformance report counts that difference.
+  the rows ``y_low <= r < y_high``. Exactly: pixel ``(r, c)`` is filled when the point
+  ``(r + e, c + e')`` is inside, for infinitesimal ``0 < e << e'``. So a centre exactly on the
+  boundary is filled only where the interior lies towards higher columns (a left edge) or,
+  along a horizontal edge or at a vertex, towards higher rows then columns: on screen, top and
+  left edges are filled, bottom and right edges are not (the top-left rule), and a vertex is
+  filled only when the interior lies just below-right of it. Two polygons sharing an edge never
+  both fill its pixels and leave no gap. scikit-image fills the closed polygon instead (all
+  its boundary centres are filled): the conformance report counts that difference.
 - This is exactly the FILL-03 crossing test of :mod:`reference_impl.raster.point_in_polygon`
-  applied to every pixel centre: both use :func:`~reference_impl.raster.point_in_polygon.crossing_x`.
+  applied to every pixel centre: both use its ``crossing_x``.
 - Output: pixels with negative indices are never returned (as scikit-image, so that ``rr, cc``
   index an image directly); with ``shape`` the pixels are clipped to ``0 <= r < shape[0]``,
   ``0 <= c < shape[1]``. Fewer than 3 vertices (zero area) fill nothing.

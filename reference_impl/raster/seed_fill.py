@@ -19,7 +19,7 @@ Conventions
   colour* (``boundary_value=v``: the course's region "définie par une frontière"). A seed on
   the boundary colour gives an empty region.
 - ``connectivity=4``: neighbours share an edge; ``8``: an edge or a corner (a region can then
-  leak through a diagonal gap of a 4-connected boundary, as the course's figures warn).
+  leak through a diagonal gap of a boundary that is only 4-connected).
 - Results are ``rr, cc`` index arrays (row by row, left to right), the same for every method.
 - Float images must not hold NaN (NaN equals nothing, not even the seed).
 """
@@ -94,7 +94,7 @@ def seed_fill_stack(image, seed, connectivity: int = 4, boundary_value=None):
     The course: "à partir d'un pixel intérieur à la région, on propage récursivement la couleur
     de remplissage au voisinage de ce pixel jusqu'à atteindre la frontière". The recursive call
     ``remplir(voisin)`` becomes a push on a list used as a stack, so the region's size is limited
-    by memory, not by Python's recursion limit (a 1000-pixel-deep recursion already fails).
+    by memory, not by Python's recursion limit (1000 nested calls by default).
     Pixels are marked when pushed, so each is pushed at most once.
 
     Examples

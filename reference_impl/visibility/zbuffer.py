@@ -77,6 +77,11 @@ def pixel_bounds(screen, width: int, height: int):
     return c0, np.maximum(c1, c0), r0, np.maximum(r1, r0)
 
 
+def interpolate_depth(screen_weights, inv_w, depth_over_w):
+    """Eye depth from screen barycentrics: d/w and 1/w are affine in screen space."""
+    return (screen_weights * depth_over_w).sum(axis=-1) / (screen_weights * inv_w).sum(axis=-1)
+
+
 def correct_weights(screen_weights, inv_w):
     """Perspective-correct barycentrics from screen ones: ``l_k / w_k`` renormalised."""
     scaled = screen_weights * inv_w
@@ -101,7 +106,7 @@ def zbuffer_simple(screen, inv_w, depth_over_w, width: int, height: int) -> Dept
         edge, inside = edges.covers(np.full(len(rows), t), cols + 0.5, rows + 0.5)
         for r, c, e in zip(rows[inside], cols[inside], edge[inside]):
             l = e / edges.area[t]
-            depth = np.dot(l, depth_over_w[t]) / np.dot(l, inv_w[t])
+            depth = interpolate_depth(l, inv_w[t], depth_over_w[t])
             if depth < buffers.depth[r, c]:            # strict: the first drawn wins a tie
                 buffers.depth[r, c], buffers.triangle[r, c] = depth, t
                 buffers.weights[r, c] = correct_weights(l, inv_w[t])
@@ -120,8 +125,7 @@ def zbuffer(screen, inv_w, depth_over_w, width: int, height: int) -> DepthBuffer
     best_weights = buffers.weights.reshape(-1, 3)
     no_triangle = np.iinfo(np.int64).max
     for pixel, triangle, lam in _batched(_fragments(screen, width, height)):
-        depth = (np.einsum("ij,ij->i", lam, depth_over_w[triangle])
-                 / np.einsum("ij,ij->i", lam, inv_w[triangle]))
+        depth = interpolate_depth(lam, inv_w[triangle], depth_over_w[triangle])
         nearest = best_depth.copy()
         np.minimum.at(nearest, pixel, depth)
         first = np.where((best_depth == nearest) & (best_triangle >= 0), best_triangle, no_triangle)
@@ -143,7 +147,9 @@ def _fragments(screen, width: int, height: int):
     edges = Edges.of(screen)
     c0, c1, r0, r1 = pixel_bounds(screen, width, height)
     box_w, box_h = c1 - c0, r1 - r0
-    nonempty = np.flatnonzero((box_w > 0) & (box_h > 0))
+    nonempty = np.flatnonzero((box_w > 0) & (box_h > 0) & (edges.area > 0))
+    if not len(nonempty):
+        return
     shape_key = box_w[nonempty] * (height + 1) + box_h[nonempty]
     order = np.argsort(shape_key, kind="stable")
     starts = np.flatnonzero(np.diff(shape_key[order], prepend=-1))

@@ -20,7 +20,7 @@ def as_lists(result):
     ((-1, 0.5), (3, 0.5), [[0, 0.5], [2, 0.5]]),          # horizontal: left then right
     ((3, 0.5), (-1, 0.5), [[2, 0.5], [0, 0.5]]),          # direction kept
     ((1, -1), (1, 3), [[1, 0], [1, 2]]),                  # vertical: bottom then top
-    ((-1, -1), (3, 3), [[0, 0], [2, 2]]),                 # t: bottom = left = 1/4, top = right = 3/4
+    ((-1, -1), (3, 3), [[0, 0], [2, 2]]),                 # bottom = left = 1/4, top = right = 3/4
     ((0.5, -1), (2.5, 1), [[1.5, 0], [2, 0.5]]),          # bottom (t = 1/2), right (t = 3/4)
     ((0.5, 0.5), (1.5, 1), [[0.5, 0.5], [1.5, 1]]),       # no cut
     ((-1, 0), (3, 0), [[0, 0], [2, 0]]),                  # along the bottom edge (p = 0, q = 0)

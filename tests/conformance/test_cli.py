@@ -1,0 +1,86 @@
+"""The ``conformance`` command line: compare, doctor, report, and its errors."""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from conformance.cli import main
+from tests.conftest import ROOT
+
+
+def _cli(*args, cwd=ROOT):
+    return subprocess.run([sys.executable, "-m", "conformance.cli", *args], capture_output=True,
+                          text=True, cwd=cwd, timeout=300)
+
+
+def test_compare_json_has_the_promised_fields(pyrender_oracle, capsys):
+    assert main(["compare", "triangle", "--oracle", "pyrender", "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["status"] == "pass"
+    for group, field in [("silhouette", "mismatch"), ("silhouette", "mismatch_outside_edge"),
+                         ("silhouette", "iou"), ("depth", "max_abs"), ("depth", "max_rel"),
+                         ("depth", "rmse"), ("color", "ssim")]:
+        assert isinstance(result[group][field], (int, float)), (group, field)
+    assert result["silhouette"]["mismatch_outside_edge"] == 0
+
+
+BAD_SCENES = {
+    "wrong_type.toml": ('[image]\nwidth = "big"\nheight = 4\n[camera]\ntype = "perspective"\n'
+                        'position = [0, 0, 1]\ntarget = [0, 0, 0]\n[[nodes]]\nname = "a"\n',
+                        "image.width: expected an integer, got 'big'"),
+    "no_camera.toml": ('[image]\nwidth = 4\nheight = 4\n[[nodes]]\nname = "a"\n',
+                       "camera: expected this section to be present"),
+    "nan_vertex.toml": ('[image]\nwidth = 4\nheight = 4\n[camera]\ntype = "perspective"\n'
+                        'position = [0, 0, 1]\ntarget = [0, 0, 0]\n[meshes.t]\n'
+                        'primitive = "triangles"\nvertices = [[0, 0, 0], [1, 0, nan], [0, 1, 0]]\n'
+                        '[[nodes]]\nname = "a"\nmesh = "t"\n',
+                        "meshes.t.vertices[1][2]: expected a finite number, got nan"),
+}
+
+
+@pytest.mark.parametrize("name", sorted(BAD_SCENES))
+def test_compare_malformed_scene_one_line_error(tmp_path, name):
+    text, message = BAD_SCENES[name]
+    path = tmp_path / name
+    path.write_text(text)
+    completed = _cli("compare", str(path), "--oracle", "pyrender", "--json")
+    assert completed.returncode == 2
+    assert completed.stdout == ""
+    lines = completed.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in completed.stderr
+    assert lines[0] == f"conformance: error: {path}: {message}"
+
+
+def test_compare_unknown_oracle_and_missing_file(tmp_path, capsys):
+    assert main(["compare", "triangle", "--oracle", "nope"]) == 2
+    assert "unknown oracle 'nope'" in capsys.readouterr().err
+    assert main(["compare", str(tmp_path / "absent.toml"), "--oracle", "pyrender"]) == 2
+    assert "cannot read the file" in capsys.readouterr().err
+
+
+def test_compare_not_supported_feature(pyrender_oracle, capsys):
+    assert main(["compare", "oblique_cube", "--oracle", "pyrender"]) == 4
+    assert "no oblique camera" in capsys.readouterr().err
+
+
+def test_doctor_lists_every_oracle():
+    completed = _cli("doctor")
+    assert completed.returncode == 0
+    names = [line.split()[0] for line in completed.stdout.splitlines()]
+    assert names == ["pyrender", "skimage", "shapely"]
+
+
+def test_report_rebuilds_from_results(tmp_path, capsys):
+    assert main(["report", "--out", str(tmp_path)]) == 2
+    (tmp_path / "results.json").write_text(json.dumps({"schema": 1, "run": {}, "cases": []}))
+    assert main(["report", "--out", str(tmp_path)]) == 0
+    assert (tmp_path / "index.html").exists()
+
+
+def test_run_rejects_unknown_oracle(capsys):
+    assert main(["run", "--oracle", "nope", "--out", "unused"]) == 2
+    assert not Path("unused").exists()

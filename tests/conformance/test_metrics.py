@@ -1,0 +1,63 @@
+"""Metrics: silhouette with edge classification, ids, depth, colour, on literal arrays."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from conformance import metrics
+
+
+def test_distance_to_segments_literal():
+    segments = np.array([[[0.0, 0.0], [4.0, 0.0]], [[0.0, 1.0], [0.0, 3.0]]])
+    points = np.array([[2.0, 1.0], [5.0, 0.0], [-1.0, 2.0], [0.0, 0.0]])
+    np.testing.assert_allclose(metrics.distance_to_segments(points, segments), [1, 1, 1, 0])
+    assert np.isinf(metrics.distance_to_segments(points, np.zeros((0, 2, 2)))).all()
+
+
+def test_silhouette_splits_edge_and_outside_mismatches():
+    reference = np.zeros((4, 4), bool)
+    reference[1:3, 1:3] = True
+    oracle = reference.copy()
+    oracle[0, 0] = True            # its centre (0.5, 0.5) lies on the edge below
+    oracle[3, 3] = True            # far from any edge
+    edges = np.array([[[0.0, 0.5], [1.0, 0.5]]])
+    result = metrics.silhouette(reference, oracle, edges)
+    assert result == {"silhouette.mismatch": 2, "silhouette.mismatch_on_edge": 1,
+                      "silhouette.mismatch_outside_edge": 1, "silhouette.iou": 4 / 6}
+
+
+def test_silhouette_epsilon_boundary():
+    reference, oracle = np.zeros((1, 1), bool), np.ones((1, 1), bool)
+    just_in = np.array([[[0.0, 0.5 + metrics.EDGE_EPSILON_PX], [1.0, 0.5 + metrics.EDGE_EPSILON_PX]]])
+    just_out = just_in + [0.0, 1e-6]
+    assert metrics.silhouette(reference, oracle, just_in)["silhouette.mismatch_on_edge"] == 1
+    assert metrics.silhouette(reference, oracle, just_out)["silhouette.mismatch_outside_edge"] == 1
+
+
+def test_ids_depth_tie_is_explained():
+    ref_ids, ora_ids = np.array([[0, 1]]), np.array([[1, 0]])
+    ref_depth = np.array([[2.0, 2.0]])
+    ora_depth = np.array([[2.0 * (1 + 5e-5), 3.0]])
+    result = metrics.ids(ref_ids, ora_ids, ref_depth, ora_depth)
+    assert result["ids.mismatch"] == 2
+    assert result["ids.mismatch_depth_tie"] == 1 and result["ids.mismatch_unexplained"] == 1
+
+
+def test_depth_errors_over_common_pixels():
+    ref = np.array([[1.0, 2.0, np.inf]])
+    ora = np.array([[1.1, 2.0, 5.0]])
+    result = metrics.depth(ref, ora)
+    assert result["depth.pixels"] == 2
+    assert result["depth.max_abs"] == pytest.approx(0.1)
+    assert result["depth.max_rel"] == pytest.approx(0.1)
+    assert result["depth.rmse"] == pytest.approx(np.sqrt(0.01 / 2))
+    assert np.isnan(metrics.depth(ref[:, 2:], ora[:, 2:])["depth.max_rel"])
+
+
+def test_color_identical_and_different():
+    image = np.random.default_rng(0).random((16, 16, 3))
+    same = metrics.color(image, image)
+    assert same["color.ssim"] == pytest.approx(1.0) and same["color.psnr"] == float("inf")
+    darker = metrics.color(image, image * 0.5)
+    assert darker["color.ssim"] < 0.9 and darker["color.max_abs"] == pytest.approx(
+        (image * 0.5).max())

@@ -1,0 +1,98 @@
+"""VIEW-01: the whole pipeline on tiny scenes with literal framebuffers."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from reference_impl.pipeline import render
+from reference_impl.scene.loader import parse_scene
+from reference_impl.visibility.zbuffer import zbuffer_simple
+
+
+def _scene(nodes, meshes, camera=None, width=4, height=4, lights=(), materials=None):
+    return parse_scene({
+        "image": {"width": width, "height": height, "background": [0.0, 0.0, 0.0]},
+        "camera": camera or {"type": "orthographic", "position": [0, 0, 5], "target": [0, 0, 0],
+                             "ymag": 2.0, "near": 1.0, "far": 10.0},
+        "lights": list(lights), "materials": materials or {"white": {"color": [1, 1, 1]}},
+        "meshes": meshes, "nodes": nodes})
+
+
+SQUARE = {"primitive": "triangles", "vertices": [[-2, -2, 0], [2, -2, 0], [2, 2, 0], [-2, 2, 0]],
+          "faces": [[0, 1, 2], [0, 2, 3]]}
+
+
+def test_render_orthographic_square_fills_the_frame():
+    result = render(_scene([{"name": "sq", "mesh": "sq", "material": "white",
+                             "shading": "unlit"}], {"sq": SQUARE}))
+    assert (result.ids == 0).all()
+    np.testing.assert_allclose(result.depth, 5.0)          # positive eye z, plane at z = 0
+    np.testing.assert_array_equal(result.color, np.ones((4, 4, 3), np.float32))
+    assert result.color.dtype == np.float32 and result.depth.dtype == np.float32
+    assert result.ids.dtype == np.int32
+
+
+def test_render_back_face_is_culled():
+    back = dict(SQUARE, faces=[[0, 2, 1], [0, 3, 2]])
+    result = render(_scene([{"name": "sq", "mesh": "sq"}], {"sq": back}))
+    assert (result.ids == -1).all() and np.isinf(result.depth).all()
+    np.testing.assert_array_equal(result.color, np.zeros((4, 4, 3), np.float32))
+
+
+def test_render_half_square_literal():
+    # The triangle (-2,-2)-(2,-2)-(2,2) lands on screen as (0,4)-(4,4)-(4,0): the lower right
+    # half. Centres on the hypotenuse (c + r = 3) are covered: with the inside towards +x it is a
+    # left edge under the top-left rule.
+    half = dict(SQUARE, faces=[[0, 1, 2]])
+    ids = render(_scene([{"name": "t", "mesh": "t"}], {"t": half})).ids
+    np.testing.assert_array_equal(ids, [[-1, -1, -1, 0], [-1, -1, 0, 0], [-1, 0, 0, 0],
+                                        [0, 0, 0, 0]])
+
+
+def test_render_nearer_object_hides_farther():
+    meshes = {"sq": SQUARE}
+    nodes = [{"name": "far", "mesh": "sq", "transform": [{"translate": [0, 0, -1]}]},
+             {"name": "near", "mesh": "sq", "transform": [{"scale": [0.5, 0.5, 1]}]}]
+    result = render(_scene(nodes, meshes))
+    np.testing.assert_array_equal(result.ids, [[0, 0, 0, 0], [0, 1, 1, 0], [0, 1, 1, 0],
+                                               [0, 0, 0, 0]])
+    np.testing.assert_allclose(result.depth[1:3, 1:3], 5.0)
+    np.testing.assert_allclose(result.depth[0], 6.0)
+
+
+def test_render_near_plane_cut_keeps_depth_positive():
+    camera = {"type": "perspective", "position": [0, 0, 0.5], "target": [0, 0, -1],
+              "yfov_deg": 90.0, "near": 0.25, "far": 10.0}
+    floor = {"primitive": "triangles", "vertices": [[-5, -1, 5], [5, -1, 5], [0, -1, -5]]}
+    result = render(_scene([{"name": "f", "mesh": "f"}], {"f": floor}, camera, 16, 16))
+    hit = result.ids == 0
+    assert hit[-1].all() and not hit[0].any()
+    assert (result.depth[hit] >= 0.25 - 1e-6).all() and np.isfinite(result.depth[hit]).all()
+
+
+def test_render_flat_shading_lambert():
+    lights = [{"type": "directional", "direction": [0, 0, -1], "intensity": 1.0},
+              {"type": "ambient", "intensity": 1.0}]
+    materials = {"m": {"color": [0.5, 1.0, 0.2], "ambient": 0.1, "diffuse": 0.8}}
+    tilted = dict(SQUARE)
+    nodes = [{"name": "sq", "mesh": "sq", "material": "m", "shading": "flat",
+              "transform": [{"rotate_y": 60.0}]}]
+    result = render(_scene(nodes, {"sq": tilted}, lights=lights, materials=materials,
+                           width=8, height=8))
+    colour = result.color[result.ids == 0]
+    # pa Ia C + pd Il C cos(60 deg) = (0.1 + 0.8 * 0.5) C
+    np.testing.assert_allclose(colour, np.tile([0.25, 0.5, 0.1], (len(colour), 1)), atol=1e-6)
+
+
+def test_render_simple_and_vectorised_zbuffer_agree():
+    from reference_impl.scene.loader import load_scene
+    from conformance.scenes import scene_path
+    scene = load_scene(scene_path("interpenetrating"))
+    a, b = render(scene), render(scene, rasterize=zbuffer_simple)
+    np.testing.assert_array_equal(a.ids, b.ids)
+    np.testing.assert_array_equal(a.depth, b.depth)
+
+
+def test_render_empty_scene_is_background():
+    result = render(_scene([{"name": "group"}], {}))
+    assert (result.ids == -1).all() and np.isinf(result.depth).all()
