@@ -13,7 +13,7 @@ import numpy as np
 class ShapelyOracle:
     name = "shapely"
     capabilities = frozenset({"clip_segment", "clip_polygon_area", "clip_polygon_parts", "line_coverage",
-                              "point_in_polygon"})
+                              "point_in_polygon", "is_valid", "is_ccw", "is_convex"})
 
     def available(self) -> tuple[bool, str]:
         try:
@@ -83,6 +83,22 @@ class ShapelyOracle:
         polygon = shapely.Polygon(vertices)
         pts = shapely.points(np.asarray(points, float))
         return shapely.contains(polygon, pts)
+
+    def is_valid(self, vertices) -> bool:
+        """A simple polygon: no self-intersection (GEOS's validity)."""
+        import shapely
+        return bool(shapely.Polygon(vertices).is_valid)
+
+    def is_ccw(self, vertices) -> bool:
+        """Counter-clockwise in (x, y) with y up."""
+        import shapely
+        return bool(shapely.Polygon(vertices).exterior.is_ccw)
+
+    def is_convex(self, vertices) -> bool:
+        """Equal to its convex hull (for a valid polygon)."""
+        import shapely
+        polygon = shapely.Polygon(vertices)
+        return bool(polygon.equals(polygon.convex_hull))
 
     def on_boundary(self, points, vertices) -> np.ndarray:
         import shapely

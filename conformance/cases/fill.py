@@ -22,8 +22,8 @@ differences per rule (which side says inside); a difference anywhere else is unc
 fails the case. FILL-04 disagreements are allowed only at near-collinear float vertices
 (:func:`near_collinear_rule`); FILL-06 must match exactly (no boundary question arises).
 
-shapely's adapter has no ``is_valid`` / ``is_ccw`` / convexity call yet: FILL-04 and the
-shapely point cases use :func:`_shapely_predicate`, which prefers the adapter's methods.
+FILL-04 asks shapely's adapter for validity, orientation and convexity (``is_valid``,
+``is_ccw``, ``is_convex``).
 """
 from __future__ import annotations
 
@@ -264,21 +264,8 @@ def near_collinear_rule(vertices, tolerance: float = 1e-9) -> bool:
 
 
 def _shapely_predicate(oracle, name: str, vertices) -> bool:
-    """``is_valid``, ``is_ccw`` or ``is_convex`` from the shapely adapter.
-
-    ``ShapelyOracle`` does not (yet) offer these; until it does, the same one-line shapely
-    calls are made here, lazily, exactly as the adapter would make them.
-    """
-    method = getattr(oracle, name, None)
-    if method is not None:
-        return bool(method(vertices))
-    import shapely
-    shape = shapely.Polygon(vertices)
-    if name == "is_valid":
-        return bool(shape.is_valid)
-    if name == "is_ccw":
-        return bool(shape.exterior.is_ccw)
-    return bool(shape.equals(shape.convex_hull))
+    """``is_valid``, ``is_ccw`` or ``is_convex`` from the shapely adapter."""
+    return bool(getattr(oracle, name)(vertices))
 
 
 # ----------------------------------------------------------------------------------------------

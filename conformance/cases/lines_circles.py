@@ -44,9 +44,10 @@ MAX_ELLIPSE_RADIUS = 100
 # thicker, gap-free circle) and at most twice as many (radius 1: all 8 neighbours against the 4
 # axis pixels; 1.29 at most for radii >= 20). A broken circle on either side leaves this band.
 ANDRES_COUNT_RATIO = (1.0, 2.0)
-# |count(reference) - count(skimage)| / count(skimage) for ellipses, measured at most 0.167 on
-# the seeded set (thin ellipses with one radius 1, where Zingl's ellipse keeps the centre column
-# longer); 0.2 allows for that and not for a missing arc (a quadrant is 25 % of the pixels).
+# |count(reference) - count(skimage)| / count(skimage) for ellipses: measured 0.143 at most on
+# the seeded set (radii (4, 1)), 0.167 on every pair of radii 0..40 (thin ellipses with one
+# radius 1, where Zingl's ellipse keeps the centre column longer); 0.2 allows for those and not
+# for a missing arc (a quadrant is 25 % of the pixels).
 ELLIPSE_COUNT_RELATIVE = 0.2
 FAN_ENDS = [(30, 7), (7, 30), (-30, 7), (-7, 30), (30, -7), (7, -30), (-30, -7), (-7, -30)]
 
