@@ -53,4 +53,4 @@ def comparison_images(reference: RenderResult, oracle: RenderResult,
             "difference": coverage,
             "depth_reference": depth_to_rgb(reference.depth, near, far),
             "depth_oracle": depth_to_rgb(oracle.depth, near, far),
-            "depth_relative_error": signed_to_rgb(relative, 1e-4)}
+            "depth_error_vs_threshold": signed_to_rgb(relative, 1e-4)}

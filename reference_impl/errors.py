@@ -39,7 +39,12 @@ def finite_scalar(value, name: str) -> float:
 
 
 def integer_scalar(value, name: str) -> int:
-    """Return ``value`` as an int, rejecting NaN, infinities and non-integral floats."""
+    """Return ``value`` as an int, rejecting NaN, infinities and non-integral floats.
+
+    Integers are taken as they are (a float could not hold one above 2**53 exactly).
+    """
+    if isinstance(value, (int, np.integer)) and not isinstance(value, bool):
+        return int(value)
     number = finite_scalar(value, name)
     if number != int(number):
         raise InvalidInputError(f"{name}: expected an integer, got {value!r}")

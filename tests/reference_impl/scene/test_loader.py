@@ -1,0 +1,380 @@
+"""The scene file format: valid TOML and JSON scenes, and one SceneError for each malformed file
+naming the file, the field and the expectation in one line."""
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from reference_impl.geometry.transforms import compose, rotation, scaling, translation
+from reference_impl.scene.graph import instances
+from reference_impl.scene.loader import MAX_IMAGE_SIDE, SceneError, load_scene, parse_scene
+from reference_impl.scene.model import SHADING_MODES
+
+SCENES_DIR = Path(__file__).resolve().parents[3] / "scenes"
+
+MINIMAL_TOML = """\
+[image]
+width = 4
+height = 3
+
+[camera]
+type = "perspective"
+position = [0.0, 0.0, 3.0]
+target = [0.0, 0.0, 0.0]
+near = 0.5
+far = 20.0
+
+[meshes.tri]
+primitive = "triangles"
+vertices = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]
+faces = [[0, 1, 2]]
+
+[[nodes]]
+name = "a"
+mesh = "tri"
+"""
+
+CAMERA_BLOCK = """\
+[camera]
+type = "perspective"
+position = [0.0, 0.0, 3.0]
+target = [0.0, 0.0, 0.0]
+near = 0.5
+far = 20.0
+"""
+
+
+def minimal_document():
+    return {"image": {"width": 4, "height": 3},
+            "camera": {"type": "perspective", "position": [0, 0, 3], "target": [0, 0, 0],
+                       "near": 0.5, "far": 20.0},
+            "meshes": {"tri": {"primitive": "triangles",
+                               "vertices": [[0, 0, 0], [1, 0, 0], [0, 1, 0]],
+                               "faces": [[0, 1, 2]]}},
+            "nodes": [{"name": "a", "mesh": "tri"}]}
+
+
+def write(tmp_path, text, name="scene.toml"):
+    path = tmp_path / name
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def scene_error(path) -> str:
+    with pytest.raises(SceneError) as info:
+        load_scene(path)
+    message = str(info.value)
+    assert "\n" not in message, "a scene error is one line"
+    assert message.startswith(f"{path}: "), "a scene error starts with the file"
+    return message
+
+
+# -------------------------------------------------------------------------------- valid files
+def test_load_scene_minimal_toml(tmp_path):
+    scene = load_scene(write(tmp_path, MINIMAL_TOML, "tiny.toml"))
+    assert (scene.width, scene.height, scene.name) == (4, 3, "tiny")
+    assert scene.background == (0.0, 0.0, 0.0)
+    camera = scene.camera
+    assert (camera.type, camera.position, camera.target, camera.up) == \
+        ("perspective", (0.0, 0.0, 3.0), (0.0, 0.0, 0.0), (0.0, 1.0, 0.0))
+    assert (camera.near, camera.far, camera.yfov_deg) == (0.5, 20.0, 45.0)
+    mesh = scene.meshes["tri"]
+    assert mesh.vertices.dtype == np.float64 and mesh.faces.dtype == np.int64
+    np.testing.assert_array_equal(mesh.triangles, [[[0, 0, 0], [1, 0, 0], [0, 1, 0]]])
+    assert set(scene.materials) == {"default"} and scene.lights == []
+    [node] = scene.root.children
+    assert (node.name, node.mesh, node.material, node.shading) == ("a", "tri", "default", "flat")
+    np.testing.assert_array_equal(node.parent_from_node, np.eye(4))
+
+
+def test_load_scene_json_same_as_toml(tmp_path):
+    from_json = load_scene(write(tmp_path, json.dumps(minimal_document()), "tiny.json"))
+    from_toml = load_scene(write(tmp_path, MINIMAL_TOML, "tiny.toml"))
+    assert from_json.camera == from_toml.camera
+    assert (from_json.width, from_json.height, from_json.name) == (4, 3, "tiny")
+    np.testing.assert_array_equal(from_json.meshes["tri"].vertices,
+                                  from_toml.meshes["tri"].vertices)
+
+
+def test_load_scene_full_toml(tmp_path):
+    text = MINIMAL_TOML.replace("height = 3", "height = 3\nbackground = [0.1, 0.2, 0.3]") + """
+[[nodes]]
+name = "b"
+parent = "a"
+mesh = "box"
+material = "clay"
+shading = "unlit"
+transform = [{ translate = [1, 0, 0] }, { rotate_z = 90 }, { scale = 2 },
+             { rotate = { axis = [0, 0, 1], degrees = 0 } },
+             { matrix = [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]] }]
+
+[materials.clay]
+color = [0.8, 0.5, 0.3]
+specular = 0.5
+shininess = 10
+
+[meshes.box]
+primitive = "cube"
+size = 2.0
+
+[meshes.ball]
+primitive = "icosphere"
+subdivisions = 1
+radius = 0.5
+
+[[lights]]
+type = "ambient"
+intensity = 0.2
+
+[[lights]]
+type = "spot"
+position = [0, 5, 0]
+direction = [0, -1, 0]
+cutoff_deg = 30
+exponent = 2
+"""
+    scene = load_scene(write(tmp_path, text))
+    assert scene.background == (0.1, 0.2, 0.3)
+    assert scene.materials["clay"].specular == 0.5 and scene.materials["clay"].shininess == 10
+    assert len(scene.meshes["box"].faces) == 12 and len(scene.meshes["ball"].faces) == 80
+    assert [light.type for light in scene.lights] == ["ambient", "spot"]
+    assert scene.lights[1].direction == (0.0, -1.0, 0.0) and scene.lights[1].cutoff_deg == 30
+    node_b = scene.root.children[0].children[0]
+    # steps multiply in the order written: the last acts first (scale, rotate, translate)
+    expected = compose(translation([1, 0, 0]), rotation("z", 90), scaling(2))
+    np.testing.assert_allclose(node_b.parent_from_node, expected, atol=1e-15)
+    np.testing.assert_allclose(node_b.parent_from_node @ [1, 0, 0, 1], [1, 2, 0, 1], atol=1e-15)
+    assert node_b.shading == "unlit" and node_b.material == "clay"
+
+
+def test_load_scene_repository_scenes():
+    paths = sorted(SCENES_DIR.glob("*.toml"))
+    assert paths, "the scene suite exists"
+    for path in paths:
+        scene = load_scene(path)
+        assert instances(scene), f"{path.name} draws something"
+
+
+def test_parse_scene_without_a_file():
+    scene = parse_scene(minimal_document())
+    assert scene.name == "scene" and scene.width == 4
+    with pytest.raises(SceneError, match=r"^<scene>: image\.width"):
+        parse_scene({**minimal_document(), "image": {"width": 0, "height": 3}})
+
+
+# -------------------------------------------------------------------------------- malformed
+def remove_camera(text):
+    return text.replace(CAMERA_BLOCK, "")
+
+
+MALFORMED = {
+    # name: (edit of MINIMAL_TOML, the field, the expectation)
+    "wrong type": (lambda t: t.replace("width = 4", 'width = "big"'),
+                   "image.width", "expected an integer, got 'big'"),
+    "non-integral width": (lambda t: t.replace("width = 4", "width = 4.5"),
+                           "image.width", "expected an integer, got 4.5"),
+    "boolean width": (lambda t: t.replace("width = 4", "width = true"),
+                      "image.width", "expected an integer, got True"),
+    "missing width": (lambda t: t.replace("width = 4\n", ""), "image.width", "expected an integer"),
+    "missing camera": (remove_camera, "camera", "expected this section to be present"),
+    "missing nodes": (lambda t: t[:t.index("[[nodes]]")], "nodes",
+                      "expected this section to be present"),
+    "no nodes": (lambda t: "nodes = []\n" + t[:t.index("[[nodes]]")], "nodes",
+                 "expected at least one node"),
+    "NaN vertex": (lambda t: t.replace("[0.0, 1.0, 0.0]]", "[0.0, 1.0, nan]]"),
+                   "meshes.tri.vertices[2][2]", "expected a finite number, got nan"),
+    "inf position": (lambda t: t.replace("position = [0.0, 0.0, 3.0]",
+                                         "position = [0.0, -inf, 3.0]"),
+                     "camera.position[1]", "expected a finite number, got -inf"),
+    "short vertex": (lambda t: t.replace("[1.0, 0.0, 0.0],", "[1.0, 0.0],"),
+                     "meshes.tri.vertices[1]", "expected a list of 3 numbers"),
+    "unknown key": (lambda t: t.replace("height = 3", "height = 3\ncolour = 1"),
+                    "image.colour", "expected a known key (background, height, width)"),
+    "unknown section": (lambda t: "lighting = 1\n" + t, "lighting", "expected a known key"),
+    "unknown camera key": (lambda t: t.replace("near = 0.5", "near = 0.5\nfocal = 2"),
+                           "camera.focal", "expected a known key"),
+    "face index too large": (lambda t: t.replace("faces = [[0, 1, 2]]", "faces = [[0, 1, 3]]"),
+                             "meshes.tri.faces", "expected vertex indices in [0, 2], got 3"),
+    "negative face index": (lambda t: t.replace("faces = [[0, 1, 2]]", "faces = [[0, -1, 2]]"),
+                            "meshes.tri.faces", "expected vertex indices in [0, 2], got -1"),
+    "fractional face index": (lambda t: t.replace("faces = [[0, 1, 2]]",
+                                                  "faces = [[0, 1.5, 2]]"),
+                              "meshes.tri.faces[0][1]", "expected an integer, got 1.5"),
+    "far below near": (lambda t: t.replace("far = 20.0", "far = 0.25"),
+                       "camera.far", "expected a number greater than camera.near (0.5), got 0.25"),
+    "far equal to near": (lambda t: t.replace("far = 20.0", "far = 0.5"),
+                          "camera.far", "expected a number greater than camera.near"),
+    "zero near": (lambda t: t.replace("near = 0.5", "near = 0.0"), "camera.near",
+                  "expected a number in"),
+    "target is position": (lambda t: t.replace("target = [0.0, 0.0, 0.0]",
+                                               "target = [0.0, 0.0, 3.0]"),
+                           "camera.target", "expected a point different from camera.position"),
+    "up parallel to view": (lambda t: t.replace("near = 0.5", "up = [0.0, 0.0, -2.0]\nnear = 0.5"),
+                            "camera.up", "expected a direction not parallel to the viewing"),
+    "unknown camera type": (lambda t: t.replace('type = "perspective"', 'type = "fisheye"'),
+                            "camera.type", "expected one of 'perspective', 'orthographic', "
+                                           "'oblique', got 'fisheye'"),
+    "yfov 180": (lambda t: t.replace("near = 0.5", "yfov_deg = 180\nnear = 0.5"),
+                 "camera.yfov_deg", "expected a number in [0.001, 179.0], got 180"),
+    "unknown mesh": (lambda t: t.replace('mesh = "tri"', 'mesh = "trio"'),
+                     "nodes[0].mesh", "expected one of the meshes (tri), got 'trio'"),
+    "unknown material": (lambda t: t + 'material = "gold"\n',
+                         "nodes[0].material", "expected one of the materials (default), "
+                                              "got 'gold'"),
+    "unknown parent": (lambda t: t + 'parent = "ghost"\n',
+                       "nodes[0].parent", "expected the name of a node defined before this one, "
+                                          "got 'ghost'"),
+    "parent defined later": (lambda t: t.replace('name = "a"', 'name = "a"\nparent = "b"')
+                             + '\n[[nodes]]\nname = "b"\n',
+                             "nodes[0].parent", "expected the name of a node defined before"),
+    "duplicate node names": (lambda t: t + '\n[[nodes]]\nname = "a"\n',
+                             "nodes[1].name", "expected a name not used by another node, got 'a'"),
+    "empty node name": (lambda t: t.replace('name = "a"', 'name = ""'),
+                        "nodes[0].name", "expected a non-empty string"),
+    "unknown shading": (lambda t: t + 'shading = "toon"\n',
+                        "nodes[0].shading", "expected one of " + ", ".join(map(repr, SHADING_MODES))
+                        + ", got 'toon'"),
+    "zero scale": (lambda t: t + "transform = [{ scale = [1.0, 0.0, 1.0] }]\n",
+                   "nodes[0].transform[0].scale", "expected non-zero factors"),
+    "zero isotropic scale": (lambda t: t + "transform = [{ scale = 0 }]\n",
+                             "nodes[0].transform[0].scale", "expected non-zero factors"),
+    "zero rotate axis": (lambda t: t + "transform = [{ rotate = { axis = [0, 0, 0], "
+                                       "degrees = 30 } }]\n",
+                         "nodes[0].transform[0].rotate.axis", "expected a non-zero axis"),
+    "short rotate axis": (lambda t: t + "transform = [{ rotate = { axis = [0, 1], "
+                                        "degrees = 30 } }]\n",
+                          "nodes[0].transform[0].rotate.axis", "expected a list of 3 numbers"),
+    "rotate without degrees": (lambda t: t + "transform = [{ rotate = { axis = [0, 1, 0] } }]\n",
+                               "nodes[0].transform[0].rotate.degrees",
+                               "expected a finite number"),
+    "unknown transform step": (lambda t: t + "transform = [{ rotate_w = 30 }]\n",
+                               "nodes[0].transform[0].rotate_w",
+                               "expected one of translate, scale"),
+    "two steps in one": (lambda t: t + "transform = [{ rotate_x = 30, rotate_y = 10 }]\n",
+                         "nodes[0].transform[0]", "expected exactly one of translate"),
+    "transform not a list": (lambda t: t + "transform = { translate = [1, 0, 0] }\n",
+                             "nodes[0].transform", "expected a list of tables"),
+    "singular matrix": (lambda t: t + "transform = [{ matrix = [[1, 0, 0, 0], [0, 1, 0, 0], "
+                                      "[0, 0, 0, 0], [0, 0, 0, 1]] }]\n",
+                        "nodes[0].transform[0].matrix", "expected an invertible 4x4 matrix"),
+    "3x4 matrix": (lambda t: t + "transform = [{ matrix = [[1, 0, 0, 0], [0, 1, 0, 0], "
+                                 "[0, 0, 1, 0]] }]\n",
+                   "nodes[0].transform[0].matrix", "expected an invertible 4x4 matrix"),
+    "image too large": (lambda t: t.replace("width = 4", "width = 10000"),
+                        "image.width", f"expected a number in [1, {MAX_IMAGE_SIDE}], got 10000"),
+    "zero height": (lambda t: t.replace("height = 3", "height = 0"),
+                    "image.height", "expected a number in [1, 8192], got 0"),
+    "background out of range": (lambda t: t.replace("height = 3",
+                                                    "height = 3\nbackground = [0, 2, 0]"),
+                                "image.background[1]", "expected a number in [0, 1], got 2"),
+    "unknown primitive": (lambda t: t.replace('primitive = "triangles"', 'primitive = "torus"'),
+                          "meshes.tri.primitive", "expected one of 'triangles', 'cube'"),
+    "key of another primitive": (lambda t: t.replace('primitive = "triangles"',
+                                                     'primitive = "triangles"\nradius = 2'),
+                                 "meshes.tri.radius", "expected a known key"),
+    "no vertices": (lambda t: t.replace("vertices = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], "
+                                        "[0.0, 1.0, 0.0]]", "vertices = []"),
+                    "meshes.tri.vertices", "expected a non-empty list of 3-number lists"),
+    "too many subdivisions": (lambda t: t + '\n[meshes.ball]\nprimitive = "icosphere"\n'
+                                            'subdivisions = 9\n',
+                              "meshes.ball.subdivisions", "expected a number in [0, 8], got 9"),
+    "missing mesh file": (lambda t: t + '\n[meshes.bunny]\nprimitive = "file"\n'
+                                        'path = "no_such_bunny.obj"\n',
+                          "meshes.bunny.path", "expected"),
+    "material colour out of range": (lambda t: t + '\n[materials.red]\ncolor = [1.5, 0, 0]\n',
+                                     "materials.red.color[0]", "expected a number in [0, 1]"),
+    "negative shininess": (lambda t: t + '\n[materials.red]\nshininess = -1\n',
+                           "materials.red.shininess", "expected a number in [0, 10000.0]"),
+    "unknown light type": (lambda t: t + '\n[[lights]]\ntype = "laser"\n',
+                           "lights[0].type", "expected one of 'ambient', 'directional'"),
+    "point light without position": (lambda t: t + '\n[[lights]]\ntype = "point"\n',
+                                     "lights[0].position", "expected a list of 3 numbers for a "
+                                                           "point light"),
+    "zero light direction": (lambda t: t + '\n[[lights]]\ntype = "directional"\n'
+                                           'direction = [0, 0, 0]\n',
+                             "lights[0].direction", "expected a non-zero direction"),
+    "spot cutoff above 90": (lambda t: t + '\n[[lights]]\ntype = "spot"\nposition = [0, 1, 0]\n'
+                                           'direction = [0, -1, 0]\ncutoff_deg = 120\n',
+                             "lights[0].cutoff_deg", "expected a number in [0, 90]"),
+    "ambient light with a position": (lambda t: t + '\n[[lights]]\ntype = "ambient"\n'
+                                                    'position = [0, 1, 0]\n',
+                                      "lights[0].position", "expected a known key"),
+}
+
+
+@pytest.mark.parametrize("edit, field, expectation", MALFORMED.values(), ids=MALFORMED.keys())
+def test_load_scene_malformed(tmp_path, edit, field, expectation):
+    text = edit(MINIMAL_TOML)
+    assert text != MINIMAL_TOML, "the edit changed the file"
+    message = scene_error(write(tmp_path, text))
+    assert f": {field}: {expectation}" in message
+
+
+def test_load_scene_invalid_toml_syntax(tmp_path):
+    path = write(tmp_path, MINIMAL_TOML.replace("width = 4", "width = = 4"))
+    assert "not valid TOML" in scene_error(path)
+
+
+def test_load_scene_invalid_json_syntax(tmp_path):
+    path = write(tmp_path, json.dumps(minimal_document())[:-5], "bad.json")
+    assert "not valid JSON" in scene_error(path)
+
+
+def test_load_scene_json_not_a_table(tmp_path):
+    path = write(tmp_path, "[1, 2, 3]", "list.json")
+    assert ": scene: expected a table, got [1, 2, 3]" in scene_error(path)
+
+
+def test_load_scene_json_nan(tmp_path):
+    document = minimal_document()
+    document["camera"]["near"] = float("nan")
+    path = write(tmp_path, json.dumps(document), "nan.json")      # json writes the NaN literal
+    assert ": camera.near: expected a finite number, got nan" in scene_error(path)
+
+
+def test_load_scene_missing_file(tmp_path):
+    assert "cannot read the file (No such file or directory)" in scene_error(tmp_path / "no.toml")
+
+
+def test_load_scene_directory(tmp_path):
+    (tmp_path / "dir.toml").mkdir()
+    assert "cannot read the file" in scene_error(tmp_path / "dir.toml")
+
+
+@pytest.mark.xfail(strict=True, reason="BUG: load_scene catches OSError only; a file that is "
+                                       "not UTF-8 raises UnicodeDecodeError, not SceneError")
+def test_load_scene_not_utf8(tmp_path):
+    path = tmp_path / "latin1.toml"
+    path.write_bytes(MINIMAL_TOML.replace('"a"', '"\xe9t\xe9"').encode("latin-1"))
+    assert "cannot read the file" in scene_error(path)
+
+
+def test_parse_scene_camera_up_parallel_in_json_structure():
+    document = minimal_document()
+    document["camera"]["up"] = [0, 0, 5]
+    with pytest.raises(SceneError, match=r"^<scene>: camera\.up: expected a direction not "
+                                         r"parallel"):
+        parse_scene(document)
+
+
+@pytest.mark.xfail(strict=True, reason="BUG: the loader's parallel test is 'norm(cross) < 1e-12 "
+                                       "|forward| |up|', false for up = 0 (0 < 0): a zero up "
+                                       "vector is accepted and later gives a NaN camera")
+def test_parse_scene_camera_zero_up():
+    document = minimal_document()
+    document["camera"]["up"] = [0, 0, 0]
+    with pytest.raises(SceneError, match=r"camera\.up"):
+        parse_scene(document)
+
+
+@pytest.mark.xfail(strict=True, reason="BUG: node references are looked up in dicts before "
+                                       "their type is checked: an unhashable parent, mesh or "
+                                       "material (a TOML/JSON list or table) raises TypeError")
+@pytest.mark.parametrize("key, value", [("parent", ["a"]), ("mesh", ["tri"]),
+                                        ("material", {"name": "x"})])
+def test_parse_scene_unhashable_reference(key, value):
+    document = minimal_document()
+    document["nodes"].append({"name": "b", key: value})
+    with pytest.raises(SceneError, match=rf"nodes\[1\]\.{key}"):
+        parse_scene(document)
