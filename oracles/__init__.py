@@ -10,6 +10,7 @@ ORACLES = {
     "pyrender": "oracles.pyrender_oracle:PyrenderOracle",
     "skimage": "oracles.skimage2d:SkimageOracle",
     "shapely": "oracles.shapely2d:ShapelyOracle",
+    "trimesh": "oracles.trimesh_transforms:TrimeshTransformsOracle",
 }
 
 

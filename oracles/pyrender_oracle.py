@@ -2,8 +2,13 @@
 
 Conventions of pyrender and the conversions this adapter makes (DESIGN.md, "Oracle facts"):
 - Platform: ``PYOPENGL_PLATFORM`` must be chosen before PyOpenGL is first imported, so the
-  adapter sets it (``osmesa`` by default, ``egl`` as the second platform for machines whose Mesa
-  no longer ships OSMesa) unless the environment already did. ``MESA_SHADER_CACHE_DISABLE=true``
+  adapter sets it unless the environment already did: ``osmesa`` where libOSMesa is installed,
+  else ``egl`` (Mesa 25.1 removed OSMesa; its EGL renders offscreen without a display too).
+  On EGL, pyrender draws into a 4-sample MSAA framebuffer (hard-coded in
+  ``Renderer._configure_main_framebuffer``) and resolves it by blitting: colour is averaged at
+  edges and depth comes from one sample, off the pixel centre. Measured here against OSMesa: the
+  same visible object at every pixel, depth different by up to 2 % on steep slopes. The depth
+  and colour thresholds of the cases assume OSMesa's pixel-centre sampling. ``MESA_SHADER_CACHE_DISABLE=true``
   keeps Mesa from writing ``~/.cache``.
 - numpy 2 removed ``np.infty``, which pyrender 0.1.45 still uses in ``Mesh.bounds``: the adapter
   restores the alias before importing pyrender.
@@ -40,7 +45,7 @@ class PyrenderOracle:
     capabilities = frozenset({"depth", "ids", "unlit-color", "perspective", "orthographic"})
 
     def __init__(self, platform: str | None = None):
-        self.platform = platform or os.environ.get("PYOPENGL_PLATFORM", "osmesa")
+        self.platform = platform or os.environ.get("PYOPENGL_PLATFORM") or default_platform()
         self._renderers = {}
 
     def _import(self):
@@ -108,6 +113,12 @@ class PyrenderOracle:
         if (width, height) not in self._renderers:
             self._renderers[(width, height)] = pyrender.OffscreenRenderer(width, height)
         return self._renderers[(width, height)]
+
+
+def default_platform() -> str:
+    """``osmesa`` where libOSMesa can be loaded, else ``egl``."""
+    import ctypes.util
+    return "osmesa" if ctypes.util.find_library("OSMesa") else "egl"
 
 
 def _orthographic_depth(perspective_depth: np.ndarray, near: float, far: float) -> np.ndarray:

@@ -59,7 +59,9 @@ def world_triangles(scene: Scene, eye: np.ndarray) -> WorldTriangles:
         corners = (corners[:, :3] / corners[:, 3:])[mesh.faces]
         normals = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
         length = np.linalg.norm(normals, axis=1, keepdims=True)
-        normals = np.divide(normals, length, out=np.zeros_like(normals), where=length > 0)
+        # A degenerate (zero-area) triangle covers no pixel and has no normal to light: drop it.
+        keep = length[:, 0] > 0
+        corners, normals = corners[keep], normals[keep] / length[keep]
         if instance.shading == "unlit":
             colors = np.broadcast_to(np.asarray(material.color, float), normals.shape)
         else:   # flat: the model evaluated once per facet, at its centre, with its face normal

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from reference_impl.errors import InvalidInputError, finite_scalar
+from reference_impl.errors import InvalidInputError, finite_array, finite_scalar
 
 
 def perspective(yfov_deg: float, aspect: float, near: float, far: float) -> np.ndarray:
@@ -20,7 +20,7 @@ def perspective(yfov_deg: float, aspect: float, near: float, far: float) -> np.n
     >>> np.round(P @ [0, 1, -1, 1], 12).tolist()   # top of the near plane: y_ndc = 1, z_ndc = -1
     [0.0, 1.0, -1.0, 1.0]
     """
-    yfov, aspect, near, far = _check_volume(yfov_deg, aspect, near, far)
+    yfov, aspect, near, far = _check_volume(yfov_deg, "yfov_deg", aspect, near, far)
     if not 0 < yfov < 180:
         raise InvalidInputError(f"yfov_deg: expected (0, 180), got {yfov}")
     f = 1.0 / np.tan(np.radians(yfov) / 2)
@@ -36,7 +36,7 @@ def orthographic(ymag: float, aspect: float, near: float, far: float) -> np.ndar
     ``ymag`` is the half-height of the view volume; front, top and side views are this projection
     seen from a camera on an axis, axonometric views from a camera off the axes.
     """
-    ymag, aspect, near, far = _check_volume(ymag, aspect, near, far)
+    ymag, aspect, near, far = _check_volume(ymag, "ymag", aspect, near, far)
     return np.array([[1 / (ymag * aspect), 0, 0, 0],
                      [0, 1 / ymag, 0, 0],
                      [0, 0, -2 / (far - near), -(far + near) / (far - near)],
@@ -54,7 +54,7 @@ def oblique(ymag: float, aspect: float, near: float, far: float, angle_deg: floa
     angle = finite_scalar(angle_deg, "angle_deg")
     if not 0 < angle <= 90:
         raise InvalidInputError(f"angle_deg: expected (0, 90], got {angle}")
-    length = 1.0 / np.tan(np.radians(angle))
+    length = 0.0 if angle == 90 else 1.0 / np.tan(np.radians(angle))   # tan(90) is not inf
     phi = np.radians(finite_scalar(direction_deg, "direction_deg"))
     depth0 = finite_scalar(focus_depth, "focus_depth")
     shear = np.eye(4)      # x += L cos(phi) t, y += L sin(phi) t with t = -z - depth0
@@ -70,15 +70,20 @@ def centre_of_projection(ndc_from_world) -> np.ndarray:
     there; mapped back it is the eye (w > 0) for a perspective, and the direction towards the
     viewer (w = 0) for parallel projections. Backface culling (HSR-01) uses it for all three.
     """
-    centre = np.linalg.solve(np.asarray(ndc_from_world, float), [0.0, 0.0, -1.0, 0.0])
+    matrix = finite_array(ndc_from_world, "ndc_from_world", shape=(4, 4))
+    if not np.linalg.cond(matrix) < 1e12:
+        raise InvalidInputError("ndc_from_world: singular, it defines no centre of projection")
+    centre = np.linalg.solve(matrix, [0.0, 0.0, -1.0, 0.0])
     return centre / (centre[3] if abs(centre[3]) > 1e-12 else np.max(np.abs(centre)))
 
 
-def _check_volume(size, aspect, near, far):
-    size, aspect = finite_scalar(size, "size"), finite_scalar(aspect, "aspect")
+def _check_volume(size, size_name: str, aspect, near, far):
+    size, aspect = finite_scalar(size, size_name), finite_scalar(aspect, "aspect")
     near, far = finite_scalar(near, "near"), finite_scalar(far, "far")
-    if size <= 0 or aspect <= 0:
-        raise InvalidInputError("size and aspect must be positive")
+    if size <= 0:
+        raise InvalidInputError(f"{size_name}: expected a positive number, got {size}")
+    if aspect <= 0:
+        raise InvalidInputError(f"aspect: expected a positive number, got {aspect}")
     if not 0 < near < far:
         raise InvalidInputError(f"near, far: expected 0 < near < far, got {near}, {far}")
     return size, aspect, near, far

@@ -28,7 +28,7 @@ def world_from_camera(position, target, up=(0.0, 1.0, 0.0)) -> np.ndarray:
         raise InvalidInputError("target: must differ from position")
     backward = -forward / np.linalg.norm(forward)
     right = np.cross(up, backward)
-    if np.linalg.norm(right) < 1e-12 * np.linalg.norm(up):
+    if not np.linalg.norm(right) > 1e-12 * np.linalg.norm(up):      # also refuses up = 0
         raise InvalidInputError("up: must not be parallel to the viewing direction")
     right /= np.linalg.norm(right)
     pose = np.eye(4)

@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from reference_impl.errors import InvalidInputError, integer_scalar
+
 
 def screen_from_ndc(width: int, height: int) -> np.ndarray:
     """4x4 viewport matrix; screen z keeps NDC z (the depth test uses eye depth instead).
@@ -14,6 +16,10 @@ def screen_from_ndc(width: int, height: int) -> np.ndarray:
     >>> (screen_from_ndc(4, 2) @ [-1, 1, 0, 1]).tolist()   # NDC top-left corner
     [0.0, 0.0, 0.0, 1.0]
     """
+    width, height = integer_scalar(width, "width"), integer_scalar(height, "height")
+    for size, name in ((width, "width"), (height, "height")):
+        if size < 1:
+            raise InvalidInputError(f"{name}: expected a positive number of pixels, got {size}")
     return np.array([[width / 2, 0, 0, width / 2],
                      [0, -height / 2, 0, height / 2],
                      [0, 0, 1, 0],

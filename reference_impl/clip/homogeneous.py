@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from reference_impl.errors import finite_array
+
 NEAR_PLANE = np.array([0.0, 0.0, 1.0, 1.0])
 FAR_PLANE = np.array([0.0, 0.0, -1.0, 1.0])
 
@@ -29,7 +31,7 @@ def clip_triangles(vertices: np.ndarray, plane, attributes: np.ndarray | None = 
     Returns
     -------
     vertices : (T', 3, 4) array
-    attributes : (T', 3, K) array or None
+    attributes : (T', 3, K) array (K = 0 when none were given)
     source : (T',) int array
         For each output triangle, the index of the input triangle it came from.
 
@@ -39,11 +41,13 @@ def clip_triangles(vertices: np.ndarray, plane, attributes: np.ndarray | None = 
     is a triangle, with two it is a quad split in two. Each triangle's corners are first rotated
     (which keeps the winding) so that the corner alone on its side comes first.
     """
-    distance = vertices @ np.asarray(plane, float)
+    vertices = finite_array(vertices, "vertices", shape=(None, 3, 4))
+    distance = vertices @ finite_array(plane, "plane", shape=(4,))
     inside = distance >= 0
     count = inside.sum(axis=1)
     if attributes is None:
         attributes = np.zeros(vertices.shape[:2] + (0,))
+    attributes = finite_array(attributes, "attributes", shape=(len(vertices), 3, None))
     whole = np.flatnonzero(count == 3)
     pieces = [(vertices[whole], attributes[whole], whole)]
     for kept in (1, 2):

@@ -25,14 +25,14 @@ def classify(matrix, tolerance: float = 1e-9) -> str:
     m = finite_array(matrix, "matrix", shape=(4, 4))
     if abs(np.linalg.det(m)) < 1e-300:
         raise InvalidInputError("matrix: singular, it belongs to no transform class")
-    if not np.allclose(m[3, :3], 0, atol=tolerance) or abs(m[3, 3]) < tolerance:
+    if not np.allclose(m[3, :3], 0, rtol=0, atol=tolerance) or abs(m[3, 3]) < tolerance:
         return "projective"
     linear = m[:3, :3] / m[3, 3]
     gram = linear.T @ linear
     scale2 = np.trace(gram) / 3
-    if not np.allclose(gram, scale2 * np.eye(3), atol=tolerance * max(scale2, 1)):
+    if not np.allclose(gram, scale2 * np.eye(3), rtol=0, atol=tolerance * max(scale2, 1)):
         return "affine"
-    if np.isclose(scale2, 1, atol=tolerance) and np.linalg.det(linear) > 0:
+    if np.isclose(scale2, 1, rtol=0, atol=tolerance) and np.linalg.det(linear) > 0:
         return "rigid"
     return "similarity"
 

@@ -28,4 +28,4 @@ def frame_matrix(origin, x_axis, y_axis, z_axis) -> np.ndarray:
 
 def change_of_frame(parent_from_frame) -> np.ndarray:
     """``frame_from_parent``: the inverse change of frame (p2 = M^-1 p1)."""
-    return inverse(parent_from_frame)
+    return inverse(parent_from_frame, "parent_from_frame")

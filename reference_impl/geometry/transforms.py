@@ -33,8 +33,10 @@ def scaling(factors) -> np.ndarray:
     >>> np.diag(scaling(2)).tolist()
     [2.0, 2.0, 2.0, 1.0]
     """
-    factors = np.broadcast_to(finite_array(factors, "factors"), (3,))
-    return np.diag([*factors, 1.0])
+    factors = finite_array(factors, "factors")
+    if factors.shape not in ((), (3,)):
+        raise InvalidInputError(f"factors: expected one number or 3, got shape {factors.shape}")
+    return np.diag([*np.broadcast_to(factors, (3,)), 1.0])
 
 
 def reflection(axis: str) -> np.ndarray:
@@ -109,11 +111,19 @@ def about_point(point, matrix) -> np.ndarray:
     return translation(point) @ finite_array(matrix, "matrix", shape=(4, 4)) @ translation(-point)
 
 
-def inverse(matrix) -> np.ndarray:
-    """Inverse of a homogeneous transform; a singular one (a projection onto a plane) is refused."""
-    matrix = finite_array(matrix, "matrix", shape=(4, 4))
-    if abs(np.linalg.det(matrix)) < 1e-300:
-        raise InvalidInputError("matrix: singular, it has no inverse")
+MAX_CONDITION = 1e12     # beyond it an inverse has lost most of its 16 significant digits
+
+
+def inverse(matrix, name: str = "matrix") -> np.ndarray:
+    """Inverse of a homogeneous transform; a singular one (a projection onto a plane) is refused.
+
+    Singular is judged by the condition number, not the determinant, which scales with the
+    matrix: a rank-2 block can have det 1e-17 from rounding yet no meaningful inverse.
+    """
+    matrix = finite_array(matrix, name, shape=(4, 4))
+    if not np.linalg.cond(matrix) < MAX_CONDITION:
+        raise InvalidInputError(f"{name}: singular (or nearly: condition number above "
+                                f"{MAX_CONDITION:g}), it has no inverse")
     return np.linalg.inv(matrix)
 
 
@@ -141,13 +151,21 @@ def transform_vectors(target_from_source, vectors) -> np.ndarray:
 def transform_normals(target_from_source, normals) -> np.ndarray:
     """Normals transform by the inverse transpose of the linear block, then are renormalised."""
     linear = finite_array(target_from_source, "target_from_source", shape=(4, 4))[:3, :3]
+    if not np.linalg.cond(linear) < MAX_CONDITION:
+        raise InvalidInputError("target_from_source: its linear block is singular, normals "
+                                "have no image")
     transformed = finite_array(normals, "normals", shape=(None, 3)) @ np.linalg.inv(linear)
-    return transformed / np.linalg.norm(transformed, axis=1, keepdims=True)
+    length = np.linalg.norm(transformed, axis=1, keepdims=True)
+    if np.any(length == 0):
+        raise InvalidInputError("normals: a zero-length normal has no direction")
+    return transformed / length
 
 
 def to_homogeneous(points) -> np.ndarray:
-    """Nx3 points to Nx4 with w = 1."""
-    points = np.asarray(points, dtype=np.float64)
+    """Nx3 points to Nx4 with w = 1 (any leading shape)."""
+    points = finite_array(points, "points")
+    if points.ndim == 0 or points.shape[-1] != 3:
+        raise InvalidInputError(f"points: expected (..., 3) coordinates, got shape {points.shape}")
     return np.concatenate([points, np.ones(points.shape[:-1] + (1,))], axis=-1)
 
 

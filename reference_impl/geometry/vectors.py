@@ -6,13 +6,32 @@ import numpy as np
 from reference_impl.errors import InvalidInputError, finite_array
 
 
+def _vectors(value, name: str) -> np.ndarray:
+    """Finite (..., 3) vectors."""
+    array = finite_array(value, name)
+    if array.ndim == 0 or array.shape[-1] != 3:
+        raise InvalidInputError(f"{name}: expected 3D vectors (last axis of length 3), got shape "
+                                f"{array.shape}")
+    return array
+
+
+def _pair(u, v):
+    u, v = _vectors(u, "u"), _vectors(v, "v")
+    try:
+        np.broadcast_shapes(u.shape, v.shape)
+    except ValueError:
+        raise InvalidInputError(f"u, v: shapes {u.shape} and {v.shape} do not match") from None
+    return u, v
+
+
 def dot(u, v) -> np.ndarray:
     """Dot product ``u . v`` = |u| |v| cos(angle); its sign says on which side v lies.
 
     >>> float(dot([1, 2, 3], [4, 5, 6]))
     32.0
     """
-    return np.einsum("...i,...i->...", finite_array(u, "u"), finite_array(v, "v"))
+    u, v = _pair(u, v)
+    return np.sum(u * v, axis=-1)
 
 
 def cross(u, v) -> np.ndarray:
@@ -21,7 +40,7 @@ def cross(u, v) -> np.ndarray:
     >>> cross([1, 0, 0], [0, 1, 0]).tolist()
     [0.0, 0.0, 1.0]
     """
-    return np.cross(finite_array(u, "u"), finite_array(v, "v"))
+    return np.cross(*_pair(u, v))
 
 
 def norm(u) -> np.ndarray:
@@ -33,16 +52,16 @@ def norm(u) -> np.ndarray:
     return np.sqrt(dot(u, u))
 
 
-def normalize(u) -> np.ndarray:
+def normalize(u, name: str = "u") -> np.ndarray:
     """``u / |u|``; a zero vector has no direction and is refused rather than turned into NaN.
 
     >>> normalize([0, 0, 2]).tolist()
     [0.0, 0.0, 1.0]
     """
-    u = finite_array(u, "u")
-    length = norm(u)
+    u = _vectors(u, name)
+    length = np.sqrt(np.sum(u * u, axis=-1))
     if np.any(length == 0):
-        raise InvalidInputError("u: cannot normalise a zero-length vector")
+        raise InvalidInputError(f"{name}: cannot normalise a zero-length vector")
     return u / length[..., None]
 
 
@@ -52,7 +71,7 @@ def angle_between(u, v) -> np.ndarray:
     >>> round(float(np.degrees(angle_between([1, 0, 0], [1, 1, 0]))), 6)
     45.0
     """
-    cosine = dot(normalize(u), normalize(v))
+    cosine = dot(normalize(u, "u"), normalize(v, "v"))
     return np.arccos(np.clip(cosine, -1.0, 1.0))
 
 
@@ -62,11 +81,11 @@ def project_onto(u, axis) -> np.ndarray:
     >>> project_onto([2, 3, 0], [1, 0, 0]).tolist()
     [2.0, 0.0, 0.0]
     """
-    axis = finite_array(axis, "axis")
-    length2 = dot(axis, axis)
+    axis = _vectors(axis, "axis")
+    length2 = np.sum(axis * axis, axis=-1)
     if np.any(length2 == 0):
         raise InvalidInputError("axis: cannot project onto a zero-length vector")
-    return (dot(u, axis) / length2)[..., None] * axis
+    return (np.sum(_vectors(u, "u") * axis, axis=-1) / length2)[..., None] * axis
 
 
 def plane_normal(a, b, c) -> np.ndarray:
@@ -75,5 +94,8 @@ def plane_normal(a, b, c) -> np.ndarray:
     >>> plane_normal([0, 0, 0], [1, 0, 0], [0, 1, 0]).tolist()
     [0.0, 0.0, 1.0]
     """
-    a = finite_array(a, "a")
-    return normalize(cross(finite_array(b, "b") - a, finite_array(c, "c") - a))
+    a = _vectors(a, "a")
+    normal = np.cross(_vectors(b, "b") - a, _vectors(c, "c") - a)
+    if np.any(np.sum(normal * normal, axis=-1) == 0):
+        raise InvalidInputError("a, b, c: the points are collinear, they span no plane")
+    return normal / np.linalg.norm(normal, axis=-1, keepdims=True)

@@ -94,6 +94,8 @@ def load_scene(path) -> Scene:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise SceneError(f"{path}: cannot read the file ({exc.strerror})") from None
+    except UnicodeDecodeError as exc:
+        raise SceneError(f"{path}: not UTF-8 text (byte {exc.start})") from None
     try:
         document = json.loads(text) if path.suffix == ".json" else tomllib.loads(text)
     except (tomllib.TOMLDecodeError, json.JSONDecodeError) as exc:
@@ -151,7 +153,7 @@ def _camera(read: _Reader, data) -> Camera:
     forward = np.subtract(target, position)
     if np.linalg.norm(forward) == 0:
         read.fail("camera.target", "a point different from camera.position", list(target))
-    if np.linalg.norm(np.cross(forward, up)) < 1e-12 * np.linalg.norm(forward) * np.linalg.norm(up):
+    if not np.linalg.norm(np.cross(forward, up)) > 1e-12 * np.linalg.norm(forward) * np.linalg.norm(up):
         read.fail("camera.up", "a direction not parallel to the viewing direction", list(up))
     near = read.number(data.get("near", 0.1), "camera.near", low=1e-9)
     far = read.number(data.get("far", 100.0), "camera.far", low=1e-9)
@@ -307,13 +309,13 @@ def _nodes(read: _Reader, entries: list, meshes: dict, materials: dict) -> Node:
         if name in by_name:
             read.fail(f"{field}.name", "a name not used by another node", name)
         parent = data.get("parent", root.name)
-        if parent not in by_name:
+        if not isinstance(parent, str) or parent not in by_name:
             read.fail(f"{field}.parent", "the name of a node defined before this one", parent)
         mesh = data.get("mesh")
-        if mesh is not None and mesh not in meshes:
+        if mesh is not None and (not isinstance(mesh, str) or mesh not in meshes):
             read.fail(f"{field}.mesh", "one of the meshes (" + ", ".join(sorted(meshes)) + ")", mesh)
         material = data.get("material", "default")
-        if material not in materials:
+        if not isinstance(material, str) or material not in materials:
             read.fail(f"{field}.material", "one of the materials (" + ", ".join(sorted(materials))
                       + ")", material)
         node = Node(name, _transform(read, data.get("transform", []), f"{field}.transform"), mesh,

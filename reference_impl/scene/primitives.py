@@ -3,12 +3,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from reference_impl.errors import InvalidInputError, finite_array, integer_scalar
+from reference_impl.errors import InvalidInputError, finite_scalar, integer_scalar
 
 
 def cube(size: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
     """Axis-aligned cube centred at the origin, 12 outward-facing triangles."""
-    h = float(size) / 2
+    size = finite_scalar(size, "size")
+    if size <= 0:
+        raise InvalidInputError(f"size: expected a positive number, got {size}")
+    h = size / 2
     vertices = np.array([[x, y, z] for x in (-h, h) for y in (-h, h) for z in (-h, h)])
     # Each face as a quad (a, b, c, d) counter-clockwise seen from outside, split along a-c.
     quads = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
@@ -35,7 +38,10 @@ def icosphere(subdivisions: int = 3, radius: float = 1.0) -> tuple[np.ndarray, n
     for _ in range(subdivisions):
         vertices, faces = _split_edges(vertices, faces)
     vertices /= np.linalg.norm(vertices, axis=1, keepdims=True)
-    return vertices * finite_array(radius, "radius", shape=()), faces
+    radius = finite_scalar(radius, "radius")
+    if radius <= 0:
+        raise InvalidInputError(f"radius: expected a positive number, got {radius}")
+    return vertices * radius, faces
 
 
 def _split_edges(vertices, faces):

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from reference_impl.errors import InvalidInputError, finite_array
 from reference_impl.scene.model import Light, Material
 
 
@@ -20,17 +21,24 @@ def light_vectors(light: Light, points: np.ndarray):
     whose strength is ``cos(alpha)^exponent`` inside the cone of half-angle ``cutoff_deg`` around
     its direction and 0 outside (LIGHT-01).
     """
+    points = finite_array(points, "points", shape=(None, 3))
+    if light.type in ("directional", "spot"):
+        direction = finite_array(light.direction, "light.direction", shape=(3,))
+        if not np.any(direction):
+            raise InvalidInputError("light.direction: a zero vector points nowhere")
     if light.type == "directional":
-        to_light = -np.broadcast_to(np.asarray(light.direction, float), points.shape)
+        to_light = -np.broadcast_to(direction, points.shape)
     else:
-        to_light = np.asarray(light.position, float) - points
-    to_light = to_light / np.linalg.norm(to_light, axis=-1, keepdims=True)
-    strength = np.ones(points.shape[:-1])
+        to_light = finite_array(light.position, "light.position", shape=(3,)) - points
+    length = np.linalg.norm(to_light, axis=-1, keepdims=True)
+    # A point at the light's own position receives no defined direction: it gets no light.
+    to_light = np.divide(to_light, length, out=np.zeros_like(to_light), where=length > 0)
+    strength = (length[:, 0] > 0).astype(np.float64)
     if light.type == "spot":
-        axis = np.asarray(light.direction, float) / np.linalg.norm(light.direction)
+        axis = direction / np.linalg.norm(direction)
         cos_alpha = -to_light @ axis
         inside = cos_alpha >= np.cos(np.radians(light.cutoff_deg))
-        strength = np.where(inside, np.clip(cos_alpha, 0, 1) ** light.exponent, 0.0)
+        strength *= np.where(inside, np.clip(cos_alpha, 0, 1) ** light.exponent, 0.0)
     return to_light, strength
 
 
@@ -40,6 +48,11 @@ def illuminate(points, normals, to_viewer, material: Material, lights: list[Ligh
     Faces are lit from their front side only: a light behind the surface (cos(theta) < 0)
     contributes nothing, neither diffuse nor specular.
     """
+    points = finite_array(points, "points", shape=(None, 3))
+    normals = finite_array(normals, "normals", shape=(len(points), 3))
+    to_viewer = finite_array(to_viewer, "to_viewer", shape=(len(points), 3))
+    if np.any(np.all(normals == 0, axis=1)):
+        raise InvalidInputError("normals: a zero normal has no direction to light")
     colour = np.asarray(material.color, float)
     ambient = sum((np.asarray(l.color) * l.intensity for l in lights if l.type == "ambient"),
                   np.zeros(3))

@@ -78,3 +78,45 @@ def test_pyrender_unavailable_says_why(monkeypatch):
     monkeypatch.setattr(oracle, "_import", broken)
     ok, why = oracle.available()
     assert not ok and "ImportError: no module named pyrender" in why
+
+
+def test_pyrender_default_platform_prefers_osmesa(monkeypatch):
+    import ctypes.util
+    from oracles import pyrender_oracle
+    monkeypatch.setattr(ctypes.util, "find_library", lambda name: None)
+    assert pyrender_oracle.default_platform() == "egl"
+    monkeypatch.setattr(ctypes.util, "find_library", lambda name: f"lib{name}.so")
+    assert pyrender_oracle.default_platform() == "osmesa"
+
+
+def test_pyrender_egl_platform_multisamples(pyrender_oracle, tmp_path):
+    """The second platform, Mesa's EGL, renders into pyrender's hard-coded 4x MSAA framebuffer:
+    the visible objects match OSMesa's, but depth comes from a sample position off the pixel
+    centre (it differs by up to ~2 % on steep slopes, measured 0.0195 on the icosphere). This
+    pins that fact: if it changes, the EGL platform could take the OSMesa thresholds. It runs
+    in a process of its own, since PyOpenGL binds one platform per process."""
+    import os
+    import subprocess
+    import sys
+    from tests.conftest import ROOT
+    script = ("import numpy as np\n"
+              "from oracles.pyrender_oracle import PyrenderOracle\n"
+              "from conformance.scenes import scene\n"
+              "oracle = PyrenderOracle()\n"
+              "ok, why = oracle.available()\n"
+              "print(why)\n"
+              "if ok:\n"
+              "    r = oracle.render(scene('cube'))\n"
+              f"    np.savez(r'{tmp_path / 'egl.npz'}', depth=r.depth, ids=r.ids)\n")
+    env = dict(os.environ, PYOPENGL_PLATFORM="egl", MESA_SHADER_CACHE_DISABLE="true")
+    completed = subprocess.run([sys.executable, "-c", script], cwd=ROOT, env=env,
+                               capture_output=True, text=True, timeout=120)
+    if not (tmp_path / "egl.npz").exists():
+        pytest.skip(f"EGL not usable here: {completed.stdout.strip()} {completed.stderr[-300:]}")
+    from conformance.scenes import scene
+    egl, osmesa = np.load(tmp_path / "egl.npz"), pyrender_oracle.render(scene("cube"))
+    np.testing.assert_array_equal(egl["ids"], osmesa.ids)
+    both = np.isfinite(egl["depth"]) & np.isfinite(osmesa.depth)
+    relative = np.abs(egl["depth"][both] - osmesa.depth[both]) / osmesa.depth[both]
+    assert relative.max() > 1e-4           # not sampled at the pixel centre
+    assert relative.max() < 0.02           # but the same surface

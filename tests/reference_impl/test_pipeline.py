@@ -96,3 +96,13 @@ def test_render_simple_and_vectorised_zbuffer_agree():
 def test_render_empty_scene_is_background():
     result = render(_scene([{"name": "group"}], {}))
     assert (result.ids == -1).all() and np.isinf(result.depth).all()
+
+
+def test_render_degenerate_triangles_are_dropped():
+    mesh = {"primitive": "triangles",
+            "vertices": [[-2, -2, 0], [2, -2, 0], [2, 2, 0], [0, 0, 0], [1, 1, 0]],
+            "faces": [[0, 1, 2], [3, 3, 3], [0, 3, 4]]}          # one real, two of zero area
+    lights = [{"type": "directional", "direction": [0, 0, -1]}]
+    result = render(_scene([{"name": "m", "mesh": "m", "shading": "flat"}], {"m": mesh},
+                           lights=lights))
+    assert (result.ids == 0).sum() == 10 and np.isfinite(result.color).all()

@@ -224,7 +224,7 @@ def test_projection_bad_input(function, args):
     (perspective, (60, 1, np.nan, 10), "near"),
     (perspective, (60, 1, 1, np.inf), "far"),
     (perspective, (60, np.nan, 1, 10), "aspect"),
-    (perspective, (60, -1, 1, 10), "size and aspect"),
+    (perspective, (60, -1, 1, 10), "aspect"),
     (oblique, (1, 1, 1, 10, 0), "angle_deg"),
     (oblique, (1, 1, 1, 10, 45, np.inf), "direction_deg"),
     (oblique, (1, 1, 1, 10, 45, 45, np.nan), "focus_depth"),
@@ -234,9 +234,6 @@ def test_projection_bad_input_names_the_argument(function, args, name):
         function(*args)
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: _check_volume reports yfov_deg and ymag as 'size' "
-                                       "('size: expected finite values', 'size and aspect must "
-                                       "be positive'), so the message does not name the argument")
 @pytest.mark.parametrize("function, args, name", [
     (perspective, (np.nan, 1, 1, 10), "yfov_deg"),
     (perspective, (-5, 1, 1, 10), "yfov_deg"),
@@ -248,9 +245,6 @@ def test_projection_size_error_names_the_argument(function, args, name):
         function(*args)
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: centre_of_projection does not validate its "
-                                       "argument: NaN gives a NaN centre, a singular matrix "
-                                       "LinAlgError, a wrong shape numpy's ValueError")
 @pytest.mark.parametrize("matrix", [np.full((4, 4), np.nan), np.zeros((4, 4)), np.eye(3)])
 def test_centre_of_projection_bad_input(matrix):
     with pytest.raises(InvalidInputError, match="^ndc_from_world"):

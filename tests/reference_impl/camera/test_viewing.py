@@ -77,9 +77,8 @@ def test_look_at_bad_input(function, args, name):
         function(*args)
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: a zero up vector passes the parallel test "
-                                       "(0 < 0 is false) and gives a NaN matrix")
 @pytest.mark.parametrize("function", [look_at, world_from_camera])
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")
 def test_look_at_zero_up(function):
     with pytest.raises(InvalidInputError, match="^up"):
         function([0, 0, 5], [0, 0, 0], [0, 0, 0])

@@ -48,8 +48,6 @@ def test_screen_from_ndc_inside_ndc_is_inside_the_image(width, height, x_ndc, y_
     assert y == pytest.approx((1 - y_ndc) * height / 2)
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: screen_from_ndc does not validate width and height "
-                                       "(NaN, zero, negative and fractional sizes are accepted)")
 @pytest.mark.parametrize("width, height, name", [(np.nan, 4, "width"), (0, 4, "width"),
                                                  (-3, 4, "width"), (2.5, 4, "width"),
                                                  (4, np.inf, "height"), (4, 0, "height")])

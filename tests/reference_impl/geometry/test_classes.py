@@ -19,10 +19,16 @@ scale_factor = st.one_of(st.floats(0.2, 0.8), st.floats(1.25, 5))
 
 
 @st.composite
-def rigid(draw):
+def rotations(draw):
     axis = draw(vector3)
-    assume(np.linalg.norm(axis) > 1e-2)
-    return compose(translation(draw(vector3)), rotation_about_axis(axis, draw(st.floats(-360, 360))))
+    if np.linalg.norm(axis) < 1e-2:        # constructive, not assume(): keeps filtering low
+        axis = np.array([0.0, 0.0, 1.0])
+    return rotation_about_axis(axis, draw(st.floats(-360, 360)))
+
+
+@st.composite
+def rigid(draw):
+    return compose(translation(draw(vector3)), draw(rotations()))
 
 
 @st.composite
@@ -34,12 +40,13 @@ def similarity(draw):
 
 @st.composite
 def affine(draw):
-    linear = np.array(draw(st.lists(st.floats(-3, 3), min_size=9, max_size=9))).reshape(3, 3)
-    singular_values = np.linalg.svd(linear, compute_uv=False)
-    # invertible, well-conditioned, and clearly not a similarity (unequal singular values)
-    assume(singular_values[-1] > 0.2 and singular_values[0] / singular_values[-1] > 1.1)
-    matrix = np.eye(4)
-    matrix[:3, :3], matrix[:3, 3] = linear, draw(vector3)
+    """R1 diag(s) R2 plus a translation, singular values unequal (ratio >= 1.2): clearly not a
+    similarity, and well-conditioned."""
+    singular_values = [draw(st.floats(0.3, 1.0)), draw(st.floats(1.2, 3.0)),
+                       draw(st.floats(0.3, 3.0))]
+    flip = reflection("x") if draw(st.booleans()) else np.eye(4)
+    matrix = compose(translation(draw(vector3)), draw(rotations()), scaling(singular_values),
+                     flip, draw(rotations()))
     return matrix
 
 
@@ -93,9 +100,6 @@ def test_classify_literals(matrix, expected):
     assert classify(matrix) == expected
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: classify compares with np.isclose/np.allclose whose "
-                                       "default rtol=1e-5 overrides tolerance=1e-9, so a scale "
-                                       "of 1 + 1e-6 (isotropic or on one axis) is called rigid")
 @pytest.mark.parametrize("matrix, expected", [(scaling(1 + 1e-6), "similarity"),
                                               (scaling([1, 1 + 1e-6, 1]), "affine")])
 def test_classify_respects_the_tolerance(matrix, expected):
@@ -140,7 +144,7 @@ def test_classify_bad_input(matrix):
 # -------------------------------------------------------------------------------- rigid
 @settings(max_examples=40, deadline=None)
 @given(rigid(), points)
-def test_rigid_preserves_distances_and_angles(matrix, p):
+def test_classify_rigid_preserves_distances_and_angles(matrix, p):
     q = transform_points(matrix, p)
     np.testing.assert_allclose(distances(q), distances(p), rtol=0, atol=1e-9)
     assume(non_degenerate_triangle(p))
@@ -151,7 +155,7 @@ def test_rigid_preserves_distances_and_angles(matrix, p):
 # -------------------------------------------------------------------------------- similarity
 @settings(max_examples=40, deadline=None)
 @given(similarity(), points)
-def test_similarity_preserves_angles_and_distance_ratios(matrix, p):
+def test_classify_similarity_preserves_angles_and_distance_ratios(matrix, p):
     q = transform_points(matrix, p)
     assume(distances(p).min() > 0.5 and non_degenerate_triangle(p))
     ratios_before = distances(p) / distances(p)[0]
@@ -163,7 +167,7 @@ def test_similarity_preserves_angles_and_distance_ratios(matrix, p):
 # -------------------------------------------------------------------------------- affine
 @settings(max_examples=40, deadline=None)
 @given(affine(), points, st.floats(-3, 3))
-def test_affine_preserves_parallelism(matrix, p, k):
+def test_classify_affine_preserves_parallelism(matrix, p, k):
     # the line p2 p3 is parallel to p0 p1 by construction
     p = p.copy()
     p[3] = p[2] + k * (p[1] - p[0])
@@ -174,7 +178,7 @@ def test_affine_preserves_parallelism(matrix, p, k):
 
 @settings(max_examples=40, deadline=None)
 @given(affine(), points, st.floats(-2, 2))
-def test_affine_preserves_ratios_along_a_line(matrix, p, t):
+def test_classify_affine_preserves_ratios_along_a_line(matrix, p, t):
     on_line = p[0] + t * (p[1] - p[0])
     q = transform_points(matrix, np.vstack([p[:2], on_line]))
     np.testing.assert_allclose(q[2], q[0] + t * (q[1] - q[0]), rtol=0, atol=1e-9)
@@ -182,7 +186,7 @@ def test_affine_preserves_ratios_along_a_line(matrix, p, t):
 
 @settings(max_examples=40, deadline=None)
 @given(affine(), points, st.lists(st.floats(0.01, 1), min_size=4, max_size=4))
-def test_affine_preserves_barycentres(matrix, p, weights):
+def test_classify_affine_preserves_barycentres(matrix, p, weights):
     weights = np.array(weights) / np.sum(weights)
     centre = weights @ p
     q = transform_points(matrix, np.vstack([p, centre]))
@@ -192,7 +196,7 @@ def test_affine_preserves_barycentres(matrix, p, weights):
 @settings(max_examples=40, deadline=None)
 @given(affine(), vector3, vector3, vector3,
        st.lists(st.lists(st.floats(-5, 5), min_size=2, max_size=2), min_size=6, max_size=6))
-def test_affine_preserves_area_ratios_in_a_plane(matrix, origin, u, v, uv):
+def test_classify_affine_preserves_area_ratios_in_a_plane(matrix, origin, u, v, uv):
     # two triangles in one plane (origin + a u + b v): the ratio of their areas is kept
     assume(np.linalg.norm(np.cross(u, v)) > 1.0)
     p = origin + np.array(uv) @ np.stack([u, v])
@@ -208,7 +212,7 @@ def test_affine_preserves_area_ratios_in_a_plane(matrix, origin, u, v, uv):
 
 @settings(max_examples=40, deadline=None)
 @given(affine(), points)
-def test_affine_scales_volumes_by_the_determinant(matrix, p):
+def test_classify_affine_scales_volumes_by_the_determinant(matrix, p):
     def volume(t):
         return np.linalg.det(np.stack([t[1] - t[0], t[2] - t[0], t[3] - t[0]])) / 6
 
@@ -219,13 +223,17 @@ def test_affine_scales_volumes_by_the_determinant(matrix, p):
 
 # -------------------------------------------------------------------------------- projective
 @settings(max_examples=40, deadline=None)
-@given(projective(), vector3, vector3, st.lists(st.floats(-3, 3), min_size=4, max_size=4,
-                                                 unique=True))
-def test_projective_preserves_collinearity_and_cross_ratio(matrix, start, direction, ts):
-    assume(np.linalg.norm(direction) > 0.5 and min(np.diff(np.sort(ts))) > 0.2)
-    p = start + np.array(ts)[:, None] * direction
-    w = homogeneous_w(matrix, p)
-    assume(np.all(np.abs(w) > 0.1))      # no point sent (near) infinity
+@given(projective(), vector3, vector3, st.floats(-3, 0),
+       st.lists(st.floats(0.3, 2), min_size=3, max_size=3))
+def test_classify_projective_preserves_collinearity_and_cross_ratio(matrix, start, direction,
+                                                                    t0, gaps):
+    if np.linalg.norm(direction) < 0.5:
+        direction = np.array([1.0, 0.5, -0.25])
+    p = start + (t0 + np.cumsum([0.0, *gaps]))[:, None] * direction
+    # keep every image away from infinity: shift w (m33) so that w >= 0.5 on these points
+    matrix = matrix.copy()
+    matrix[3, 3] = 1.0 + max(0.0, 0.5 - homogeneous_w(matrix, p).min())
+    assume(abs(np.linalg.det(matrix)) > 1e-2)
     q = transform_points(matrix, p)
     for i in (2, 3):
         u, v = q[1] - q[0], q[i] - q[0]
@@ -236,7 +244,7 @@ def test_projective_preserves_collinearity_and_cross_ratio(matrix, start, direct
 
 @settings(max_examples=30, deadline=None)
 @given(projective(), st.lists(vector3, min_size=4, max_size=4).map(np.array))
-def test_projective_does_not_keep_ratios_in_general(matrix, p):
+def test_classify_projective_does_not_keep_ratios_in_general(matrix, p):
     # the midpoint of a segment is generally not the midpoint of its image (affine only)
     w = homogeneous_w(matrix, np.vstack([p[:2], (p[0] + p[1]) / 2]))
     assume(np.all(np.abs(w) > 0.1) and abs(w[0] - w[1]) > 0.05 and

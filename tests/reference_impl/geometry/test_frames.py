@@ -83,8 +83,6 @@ def test_change_of_frame_bad_input(matrix):
         change_of_frame(matrix)
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: change_of_frame passes its argument to inverse(), "
-                                       "so errors name 'matrix' instead of 'parent_from_frame'")
 def test_change_of_frame_bad_input_names_the_argument():
     with pytest.raises(InvalidInputError, match="^parent_from_frame"):
         change_of_frame(np.zeros((4, 4)))

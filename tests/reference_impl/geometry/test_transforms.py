@@ -258,16 +258,11 @@ def test_transforms_bad_input(function, args, name):
         function(*args)
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: scaling broadcasts factors with numpy, so two "
-                                       "factors raise numpy's ValueError, not InvalidInputError")
 def test_scaling_two_factors():
     with pytest.raises(InvalidInputError, match="^factors"):
         scaling([1, 2])
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: inverse only refuses |det| < 1e-300, so a "
-                                       "numerically singular matrix (rank 2 linear block, "
-                                       "det 6.7e-18 from rounding) returns a garbage inverse")
 def test_inverse_numerically_singular():
     rank_two = np.eye(4)
     rank_two[:3, :3] = [[0.1, 0.2, 0.3], [0.4, 0.5, 0.6], [0.7, 0.8, 0.9]]
@@ -275,22 +270,17 @@ def test_inverse_numerically_singular():
         inverse(rank_two)
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: transform_normals calls np.linalg.inv unchecked: a "
-                                       "singular linear block raises LinAlgError")
 def test_transform_normals_singular():
     with pytest.raises(InvalidInputError, match="^target_from_source"):
         transform_normals(np.diag([1.0, 1.0, 0.0, 1.0]), [[0, 0, 1]])
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: transform_normals divides by the length unchecked: "
-                                       "a zero normal gives NaN")
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")
 def test_transform_normals_zero_normal():
     with pytest.raises(InvalidInputError, match="^normals"):
         transform_normals(np.eye(4), [[0, 0, 0]])
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: to_homogeneous does not validate: NaN passes "
-                                       "through and an Nx2 array becomes Nx3")
 @pytest.mark.parametrize("points", [[[np.nan, 0, 0]], [[1, 2]]])
 def test_to_homogeneous_bad_input(points):
     with pytest.raises(InvalidInputError, match="^points"):

@@ -138,29 +138,23 @@ def test_plane_normal_collinear_refused():
         plane_normal([0, 0, 0], [1, 0, 0], [2, 0, 0])
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: vectors do not check shapes; mismatched or non-3D "
-                                       "vectors raise numpy's ValueError, not InvalidInputError")
 @pytest.mark.parametrize("function, args", [
     (dot, ([1, 2], [1, 2, 3])),
     (cross, ([1, 2, 3, 4], [1, 2, 3, 4])),
     (cross, ([1, 2], [3, 4])),
 ])
+@pytest.mark.filterwarnings("ignore::DeprecationWarning")
 def test_vectors_wrong_shape(function, args):
     with pytest.raises(InvalidInputError, match=r"^(u|v)\b"):
         function(*args)
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: angle_between normalises v through normalize(u), so "
-                                       "a bad v is reported as 'u'")
 @pytest.mark.parametrize("v", [[np.nan, 0, 0], [0, 0, 0]])
 def test_angle_between_bad_v_names_v(v):
     with pytest.raises(InvalidInputError, match=r"^v\b"):
         angle_between([1, 0, 0], v)
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: collinear corners are reported as 'u: cannot "
-                                       "normalise a zero-length vector', naming no argument of "
-                                       "plane_normal")
 def test_plane_normal_collinear_names_the_corners():
     with pytest.raises(InvalidInputError, match=r"^a, b, c"):
         plane_normal([0, 0, 0], [1, 0, 0], [2, 0, 0])

@@ -342,12 +342,10 @@ def test_load_scene_directory(tmp_path):
     assert "cannot read the file" in scene_error(tmp_path / "dir.toml")
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: load_scene catches OSError only; a file that is "
-                                       "not UTF-8 raises UnicodeDecodeError, not SceneError")
 def test_load_scene_not_utf8(tmp_path):
     path = tmp_path / "latin1.toml"
     path.write_bytes(MINIMAL_TOML.replace('"a"', '"\xe9t\xe9"').encode("latin-1"))
-    assert "cannot read the file" in scene_error(path)
+    assert scene_error(path).endswith("not UTF-8 text (byte 274)")
 
 
 def test_parse_scene_camera_up_parallel_in_json_structure():
@@ -358,9 +356,6 @@ def test_parse_scene_camera_up_parallel_in_json_structure():
         parse_scene(document)
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: the loader's parallel test is 'norm(cross) < 1e-12 "
-                                       "|forward| |up|', false for up = 0 (0 < 0): a zero up "
-                                       "vector is accepted and later gives a NaN camera")
 def test_parse_scene_camera_zero_up():
     document = minimal_document()
     document["camera"]["up"] = [0, 0, 0]
@@ -368,9 +363,6 @@ def test_parse_scene_camera_zero_up():
         parse_scene(document)
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: node references are looked up in dicts before "
-                                       "their type is checked: an unhashable parent, mesh or "
-                                       "material (a TOML/JSON list or table) raises TypeError")
 @pytest.mark.parametrize("key, value", [("parent", ["a"]), ("mesh", ["tri"]),
                                         ("material", {"name": "x"})])
 def test_parse_scene_unhashable_reference(key, value):

@@ -84,17 +84,12 @@ def test_icosphere_bad_radius(radius):
         icosphere(1, radius)
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: icosphere accepts a radius <= 0: 0 collapses it to "
-                                       "a point and a negative radius turns its faces inwards")
 @pytest.mark.parametrize("radius", [0.0, -1.0])
 def test_icosphere_non_positive_radius(radius):
     with pytest.raises(InvalidInputError, match="^radius"):
         icosphere(1, radius)
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: cube does not validate size (float(size) only): "
-                                       "NaN/inf give a NaN mesh, 0 a point, a negative size "
-                                       "inward faces, a string a bare ValueError")
 @pytest.mark.parametrize("size", [np.nan, np.inf, 0.0, -1.0, "big"])
 def test_cube_bad_size(size):
     with pytest.raises(InvalidInputError, match="^size"):

@@ -211,10 +211,8 @@ BAD_INPUTS = {
 }
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: illuminate does not validate points, normals and "
-                                       "to_viewer: NaN/inf propagate into the colour and wrong "
-                                       "shapes raise numpy errors")
 @pytest.mark.parametrize("override", BAD_INPUTS.values(), ids=BAD_INPUTS.keys())
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")
 def test_illuminate_bad_input(override):
     args = dict(points=ORIGIN, normals=UP, to_viewer=UP) | override
     with pytest.raises(InvalidInputError, match="^(points|normals|to_viewer)"):
@@ -222,14 +220,21 @@ def test_illuminate_bad_input(override):
                    [from_light_at(10)])
 
 
-@pytest.mark.xfail(strict=True, reason="BUG: light_vectors does not validate: a point light at "
-                                       "the shaded point or a zero spot direction gives NaN")
+def test_light_vectors_light_at_the_point_gives_no_light():
+    # The direction to a light at the point itself is undefined: that point gets no light
+    # (rather than NaN), while the others are lit as usual.
+    points = np.array([[0.0, 0.0, 0.0], [0.0, 0.0, -1.0]])
+    to_light, strength = light_vectors(Light("point", position=(0.0, 0.0, 0.0)), points)
+    np.testing.assert_array_equal(to_light, [[0, 0, 0], [0, 0, 1]])
+    np.testing.assert_array_equal(strength, [0, 1])
+
+
 @pytest.mark.parametrize("light, points", [
-    (Light("point", position=(0.0, 0.0, 0.0)), ORIGIN),
     (Light("spot", position=(0.0, 0.0, 1.0), direction=(0.0, 0.0, 0.0)), ORIGIN),
     (Light("directional", direction=(0.0, 0.0, 0.0)), ORIGIN),
     (Light("point", position=(0.0, 0.0, 1.0)), np.array([[np.nan, 0.0, 0.0]])),
 ])
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")
 def test_light_vectors_bad_input(light, points):
     with pytest.raises(InvalidInputError):
         light_vectors(light, points)

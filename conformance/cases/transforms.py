@@ -1,0 +1,154 @@
+"""Cases: vectors and homogeneous transforms (MATH) against trimesh.transformations.
+
+Both sides compute the same closed forms (sines, cosines, products) in double precision, so
+agreement is to rounding: every threshold is 1e-12 on matrix entries of magnitude ~1, a few
+hundred ulps, where a wrong sign, axis or order of composition gives errors of order 1. Inputs
+are seeded (``SEED``) and bounded (angles in [-360, 360], offsets and scales in [-10, 10]).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from conformance.outcome import Outcome, judge
+from conformance.registry import case
+from reference_impl.geometry import classes, frames, transforms as tf, vectors
+
+SEED = 20261214
+COUNT = 500
+TOLERANCE = 1e-12
+AXES = {"x": [1, 0, 0], "y": [0, 1, 0], "z": [0, 0, 1]}
+
+
+def _outcome(errors: dict[str, float], details=None) -> Outcome:
+    worst = max(errors.values())
+    return Outcome(judge(worst, TOLERANCE), worst, metrics={f"max_abs.{k}": v
+                                                            for k, v in errors.items()},
+                   details={"seed": SEED, "count": COUNT, **(details or {})})
+
+
+def _max_error(pairs) -> float:
+    return max(float(np.max(np.abs(np.asarray(a) - np.asarray(b)))) for a, b in pairs)
+
+
+@case("MATH-01", scene=f"{COUNT} random vector pairs (seed {SEED})", oracle="trimesh",
+      metric="max abs difference", threshold=TOLERANCE)
+def vectors_against_trimesh(oracle) -> Outcome:
+    """Norm, normalisation and the angle between two vectors."""
+    import trimesh.transformations as t
+    rng = np.random.default_rng(SEED)
+    u, v = rng.uniform(-10, 10, (2, COUNT, 3))
+    return _outcome({
+        "norm": _max_error([(vectors.norm(u), t.vector_norm(u, axis=1))]),
+        "normalize": _max_error([(vectors.normalize(u), t.unit_vector(u, axis=1))]),
+        "angle": _max_error([(vectors.angle_between(u, v),
+                              t.angle_between_vectors(u, v, axis=1))])})
+
+
+@case("MATH-04", scene=f"{COUNT} random elementary transforms (seed {SEED})", oracle="trimesh",
+      metric="max abs matrix difference", threshold=TOLERANCE)
+def elementary_transforms_against_trimesh(oracle) -> Outcome:
+    """Rotations about x, y, z (the course's sign rule), translations, isotropic scaling and
+    scaling along one axis, reflections, and shear parallel to x about y = y_ref."""
+    rng = np.random.default_rng(SEED)
+    errors = {}
+    for axis, direction in AXES.items():
+        angles = rng.uniform(-360, 360, COUNT)
+        errors[f"rotation_{axis}"] = _max_error((tf.rotation(axis, a), oracle.rotation(direction, a))
+                                                for a in angles)
+        factors = rng.uniform(-10, 10, COUNT)
+        one_axis = np.where(np.eye(3)[list(AXES).index(axis)] == 1, 1.0, np.nan)
+        errors[f"scaling_along_{axis}"] = _max_error(
+            (tf.scaling(np.nan_to_num(one_axis * f, nan=1.0)),
+             oracle.scaling(f, direction=direction)) for f in factors)
+        errors[f"reflection_{axis}"] = _max_error([(tf.reflection(axis), oracle.reflection(direction))])
+    offsets = rng.uniform(-10, 10, (COUNT, 3))
+    errors["translation"] = _max_error((tf.translation(o), oracle.translation(o)) for o in offsets)
+    errors["isotropic_scaling"] = _max_error((tf.scaling(f), oracle.scaling(f))
+                                             for f in rng.uniform(-10, 10, COUNT))
+    errors["shear_x"] = _max_error((tf.shear_x(k, y), oracle.shear_x(k, y))
+                                   for k, y in rng.uniform(-10, 10, (COUNT, 2)))
+    return _outcome(errors)
+
+
+@case("MATH-05", scene=f"{COUNT} random compositions (seed {SEED})", oracle="trimesh",
+      metric="max abs matrix difference", threshold=TOLERANCE)
+def composition_against_trimesh(oracle) -> Outcome:
+    """T(p) R T(-p) against trimesh's rotation about an axis through p, and chains of three
+    transforms against ``concatenate_matrices`` (same right-to-left order)."""
+    rng = np.random.default_rng(SEED)
+    about, chains = [], []
+    for _ in range(COUNT):
+        axis, point = rng.normal(size=3), rng.uniform(-10, 10, 3)
+        angle = rng.uniform(-360, 360)
+        about.append((tf.about_point(point, tf.rotation_about_axis(axis, angle)),
+                      oracle.rotation(axis, angle, point)))
+        steps = [tf.rotation_about_axis(rng.normal(size=3), rng.uniform(-360, 360)),
+                 tf.scaling(rng.uniform(0.1, 10, 3)), tf.translation(rng.uniform(-10, 10, 3))]
+        chains.append((tf.compose(*steps), oracle.compose(*steps)))
+    scale, translate = tf.scaling([2, 2, 1]), tf.translation([3, 1, 0])
+    order = {"T.S": (tf.compose(translate, scale) @ [1, 1, 0, 1])[:2].tolist(),
+             "S.T": (tf.compose(scale, translate) @ [1, 1, 0, 1])[:2].tolist()}
+    return _outcome({"rotation_about_point": _max_error(about), "compose": _max_error(chains)},
+                    {"course_example_(1,1)": order})
+
+
+@case("MATH-06", scene=f"{COUNT} random orthonormal frames (seed {SEED})", oracle="trimesh",
+      metric="max abs matrix difference", threshold=1e-9)
+def change_of_frame_against_trimesh(oracle) -> Outcome:
+    """The matrix of frame R2 in R1 against trimesh's ``superimposition_matrix``, which finds
+    the rigid motion taking R2's origin and axis tips onto their R1 coordinates (by SVD)."""
+    import trimesh.transformations as t
+    rng = np.random.default_rng(SEED)
+    worst = 0.0
+    for _ in range(COUNT):
+        rotation = tf.rotation_about_axis(rng.normal(size=3), rng.uniform(-360, 360))[:3, :3]
+        origin = rng.uniform(-10, 10, 3)
+        r1_from_r2 = frames.frame_matrix(origin, *rotation.T)
+        in_r2 = np.array([[0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1.0]])
+        in_r1 = (r1_from_r2 @ np.vstack([in_r2, np.ones(4)]))[:3]
+        worst = max(worst, float(np.max(np.abs(t.superimposition_matrix(in_r2, in_r1)
+                                                - r1_from_r2))))
+    # The SVD solution is not a closed form: its rounding grows with the condition of the
+    # point set, measured at ~1e-14 here; 1e-9 still catches any transposed or inverted frame.
+    return Outcome(judge(worst, 1e-9), worst, details={"seed": SEED, "count": COUNT})
+
+
+@case("MATH-07", scene=f"{COUNT} random transforms of each class (seed {SEED})",
+      oracle="trimesh", metric="class disagreements", threshold=0)
+def transform_classes_against_trimesh(oracle) -> Outcome:
+    """The narrowest class of a matrix (rigid, similarity, affine, projective) against the one
+    read off trimesh's ``decompose_matrix`` (scales, shears, perspective partition)."""
+    rng = np.random.default_rng(SEED)
+    disagreements, counts = 0, {}
+    for expected in ("rigid", "similarity", "affine", "projective"):
+        for _ in range(COUNT):
+            matrix = _random_transform(rng, expected)
+            ours, theirs = classes.classify(matrix), _class_from_decomposition(oracle, matrix)
+            disagreements += ours != theirs
+            counts[f"{expected}->{ours}"] = counts.get(f"{expected}->{ours}", 0) + 1
+    return Outcome(judge(disagreements, 0), disagreements,
+                   details={"seed": SEED, "generated->classified": counts})
+
+
+def _random_transform(rng, kind: str) -> np.ndarray:
+    rigid = tf.translation(rng.uniform(-10, 10, 3)) @ tf.rotation_about_axis(
+        rng.normal(size=3), rng.uniform(5, 355))
+    if kind == "rigid":
+        return rigid
+    if kind == "similarity":
+        return rigid @ tf.scaling(rng.choice([-1, 1]) * rng.uniform(1.5, 5))
+    affine = rigid.copy()
+    affine[:3, :3] = rng.uniform(-3, 3, (3, 3)) + 4 * np.eye(3)
+    if kind == "affine":
+        return affine
+    affine[3, :3] = rng.uniform(0.2, 1, 3) * rng.choice([-1, 1], 3)
+    return affine
+
+
+def _class_from_decomposition(oracle, matrix) -> str:
+    if not np.allclose(matrix[3, :3], 0, atol=1e-9):
+        return "projective"      # decompose_matrix's perspective partition is non-zero
+    scale, shear, _, _, _ = oracle.decompose(matrix)
+    if np.max(np.abs(shear)) > 1e-9 or np.ptp(np.abs(scale)) > 1e-9:
+        return "affine"
+    return "rigid" if np.allclose(scale, 1, atol=1e-9) else "similarity"
