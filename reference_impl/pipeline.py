@@ -12,7 +12,8 @@ import numpy as np
 
 from reference_impl.camera import projection, viewing
 from reference_impl.camera.viewport import screen_from_ndc
-from reference_impl.clip.homogeneous import FAR_PLANE, NEAR_PLANE, clip_triangles
+from reference_impl.clip.homogeneous import FAR_PLANE, GUARD_PLANES, NEAR_PLANE, clip_triangles
+from reference_impl.errors import InvalidInputError
 from reference_impl.framebuffer import RenderResult
 from reference_impl.geometry.transforms import to_homogeneous
 from reference_impl.scene.graph import instances
@@ -20,6 +21,11 @@ from reference_impl.scene.model import Camera, Scene
 from reference_impl.shading.lighting import illuminate
 from reference_impl.visibility.backface import front_facing
 from reference_impl.visibility.zbuffer import zbuffer
+
+
+# World coordinates beyond this would overflow the products of the viewing and projection
+# transforms (about 1e308 in double precision); within it every stage stays finite.
+MAX_COORDINATE = 1e100
 
 
 @dataclass
@@ -57,6 +63,9 @@ def world_triangles(scene: Scene, eye: np.ndarray) -> WorldTriangles:
         mesh, material = scene.meshes[instance.mesh], scene.materials[instance.material]
         corners = to_homogeneous(mesh.vertices) @ instance.world_from_object.T
         corners = (corners[:, :3] / corners[:, 3:])[mesh.faces]
+        if not np.all(np.abs(corners) <= MAX_COORDINATE):
+            raise InvalidInputError(f"node {'/'.join(instance.path)}: mesh {instance.mesh!r} has "
+                                    f"world coordinates beyond {MAX_COORDINATE:g} (or not finite)")
         normals = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
         length = np.linalg.norm(normals, axis=1, keepdims=True)
         # A degenerate (zero-area) triangle covers no pixel and has no normal to light: drop it.
@@ -87,7 +96,7 @@ def render(scene: Scene, rasterize=zbuffer) -> RenderResult:
 
     clip = to_homogeneous(world.corners[visible]) @ ndc_from_world.T
     eye_depth = -(to_homogeneous(world.corners[visible]) @ camera_from_world.T)[..., 2:3]
-    for plane in (NEAR_PLANE, FAR_PLANE):
+    for plane in (NEAR_PLANE, FAR_PLANE, *GUARD_PLANES):
         clip, eye_depth, kept = clip_triangles(clip, plane, eye_depth)
         visible = visible[kept]
     w = clip[..., 3]

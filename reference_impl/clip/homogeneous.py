@@ -14,6 +14,14 @@ from reference_impl.errors import finite_array
 NEAR_PLANE = np.array([0.0, 0.0, 1.0, 1.0])
 FAR_PLANE = np.array([0.0, 0.0, -1.0, 1.0])
 
+# A guard band: |x|, |y| <= GUARD_BAND w, i.e. GUARD_BAND times the view volume. Clipping to it
+# keeps screen coordinates (and the products of the edge functions) finite and exact enough for
+# huge triangles, while it never touches a triangle that stays within it: only pixels far
+# outside the image are cut off.
+GUARD_BAND = 1024.0
+GUARD_PLANES = np.array([[-1.0, 0.0, 0.0, GUARD_BAND], [1.0, 0.0, 0.0, GUARD_BAND],
+                         [0.0, -1.0, 0.0, GUARD_BAND], [0.0, 1.0, 0.0, GUARD_BAND]])
+
 
 def clip_triangles(vertices: np.ndarray, plane, attributes: np.ndarray | None = None):
     """Clip Tx3x4 clip-space triangles against one plane, keeping their winding.
@@ -68,13 +76,16 @@ def _split(vertices, attributes, distance, inside, kept, index):
     a = np.take_along_axis(attributes, order[..., None], axis=1)
     d = np.take_along_axis(distance, order, axis=1)
 
-    def crossing(i, j):   # the point of edge i -> j on the plane, with its attributes
+    def crossing(i, j):
+        """Where edge i-j meets the plane, measured from its inside end i: from the outside end
+        a far-away corner would cancel almost all of its own coordinates and lose them."""
         t = (d[:, i] / (d[:, i] - d[:, j]))[:, None]
         return v[:, i] + t * (v[:, j] - v[:, i]), a[:, i] + t * (a[:, j] - a[:, i])
 
-    (p01, a01), (p02, a02) = crossing(0, 1), crossing(0, 2)
     if kept == 1:   # corner 0 inside: the triangle (0, 01, 02)
+        (p01, a01), (p02, a02) = crossing(0, 1), crossing(0, 2)
         return [(np.stack([v[:, 0], p01, p02], 1), np.stack([a[:, 0], a01, a02], 1), index)]
+    (p01, a01), (p02, a02) = crossing(1, 0), crossing(2, 0)
     # corner 0 outside: the quad (01, 1, 2, 02) as two triangles
     return [(np.stack([p01, v[:, 1], v[:, 2]], 1), np.stack([a01, a[:, 1], a[:, 2]], 1), index),
             (np.stack([p01, v[:, 2], p02], 1), np.stack([a01, a[:, 2], a02], 1), index)]

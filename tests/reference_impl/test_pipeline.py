@@ -4,6 +4,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from reference_impl.errors import InvalidInputError
 from reference_impl.pipeline import render
 from reference_impl.scene.loader import parse_scene
 from reference_impl.visibility.zbuffer import zbuffer_simple
@@ -106,3 +107,24 @@ def test_render_degenerate_triangles_are_dropped():
     result = render(_scene([{"name": "m", "mesh": "m", "shading": "flat"}], {"m": mesh},
                            lights=lights))
     assert (result.ids == 0).sum() == 10 and np.isfinite(result.color).all()
+
+
+@pytest.mark.parametrize("far_x", [1e3, 1e30, 1e99])
+def test_render_huge_coordinates_give_the_same_pixels(far_x):
+    # One corner far to the right: the guard band clips it (from the inside corners, so that
+    # nothing cancels), and the visible part of the triangle does not change.
+    camera = {"type": "perspective", "position": [0, 0, 5], "target": [0, 0, 0]}
+
+    def covered(x):
+        mesh = {"primitive": "triangles", "vertices": [[-1, -1, 0], [x, -1, 0], [0, 1, 0]]}
+        return render(_scene([{"name": "t", "mesh": "t"}], {"t": mesh}, camera, 16, 16)).ids == 0
+    np.testing.assert_array_equal(covered(far_x), covered(200.0))
+
+
+def test_render_coordinates_beyond_the_limit_are_refused():
+    mesh = {"primitive": "triangles", "vertices": [[-1, -1, 0], [1e300, -1, 0], [0, 1, 0]]}
+    with pytest.raises(InvalidInputError, match="node t: mesh 't' has world coordinates beyond"):
+        render(_scene([{"name": "t", "mesh": "t"}], {"t": mesh}))
+    scaled = [{"name": "t", "mesh": "sq", "transform": [{"scale": 1e299}]}]
+    with pytest.raises(InvalidInputError, match="beyond 1e\\+100"):
+        render(_scene(scaled, {"sq": SQUARE}))
