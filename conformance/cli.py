@@ -35,7 +35,7 @@ def main(argv=None) -> int:
 
 
 def _run(args) -> int:
-    from conformance.history import append_history
+    from conformance.history import append_history, changes_since, read_history
     from conformance.report import write_report
     from conformance.runner import run_all
     from oracles import ORACLES
@@ -43,8 +43,13 @@ def _run(args) -> int:
         if name not in ORACLES:
             return _error(f"unknown oracle {name!r}; known: {', '.join(ORACLES)}")
     results = run_all(args.out, args.oracle, args.timeout)
+    history = read_history(args.out / "history.jsonl")
+    results["run"]["changes"] = changes_since(history[-1] if history else None, results)
     index = write_report(results, args.out)
     append_history(results, args.out / "history.jsonl")
+    for change in results["run"]["changes"]:
+        print(f"{'REGRESSION' if change['regression'] else 'changed'}: {change['key']} "
+              f"{change['before']} -> {change['after']}")
     counts = {s: sum(c["status"] == s for c in results["cases"]) for s in STATUSES}
     print(", ".join(f"{n} {s}" for s, n in counts.items() if n))
     print(f"report: {index}")

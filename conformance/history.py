@@ -19,3 +19,21 @@ def read_history(path: Path) -> list[dict]:
     if not path.exists():
         return []
     return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
+
+
+def changes_since(previous: dict | None, results: dict) -> list[dict]:
+    """Cases whose status changed since the previous run (new cases are not listed).
+
+    Each change is ``{"key", "before", "after", "regression"}``; a regression is a case that
+    was not failing and now fails, crashes or times out.
+    """
+    from conformance.outcome import FAILING
+    if not previous:
+        return []
+    changes = []
+    for case in results["cases"]:
+        before = previous["cases"].get(case["key"])
+        if before and before[0] != case["status"]:
+            changes.append({"key": case["key"], "before": before[0], "after": case["status"],
+                            "regression": case["status"] in FAILING and before[0] not in FAILING})
+    return changes

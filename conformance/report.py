@@ -184,10 +184,23 @@ def _page(heading: str, body: str) -> str:
 def _index_page(run: dict, cases: list[dict]) -> str:
     oracles = _oracle_columns(run, cases)
     body = "\n".join([
-        _header(run, cases), _legend(), _oracle_table(run),
+        _header(run, cases), _changes(run), _legend(), _oracle_table(run),
         "<h2>Matrix: algorithms &times; oracles</h2>", _matrix(cases, oracles),
         _cell_lists(cases), "<h2>All cases</h2>", _cases_table(cases)])
     return _page("Conformance report", body)
+
+
+def _changes(run: dict) -> str:
+    """Cases whose status changed since the previous run, regressions first."""
+    changes = sorted(run.get("changes") or [], key=lambda c: (not c.get("regression"), c["key"]))
+    if not changes:
+        return ""
+    rows = "".join(
+        f"<tr><td>{'<b>regression</b>' if c.get('regression') else 'changed'}</td>"
+        f"<td><a href=\"cases/{quote(_page_name(c))}\">{_esc(c['key'])}</a></td>"
+        f"<td>{_badge(c['before'])} &rarr; {_badge(c['after'])}</td></tr>" for c in changes)
+    return ("<h2>Changes since the previous run</h2><table><tr><th></th><th>Case</th>"
+            f"<th>Status</th></tr>{rows}</table>")
 
 
 def _header(run: dict, cases: list[dict]) -> str:

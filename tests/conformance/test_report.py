@@ -204,3 +204,31 @@ def test_format_number_cases():
     assert format_number(0.9995) == "0.9995"
     assert format_number(99.97) == "99.97"
     assert format_number(1999.7) == "2000"
+
+
+def test_write_report_changes_since_previous_run(tmp_path):
+    from conformance.history import changes_since
+    from conformance.report import write_report
+    previous = {"cases": {"a": ["pass", 0, 0.1], "b": ["fail", 3, 0.1], "c": ["pass", 0, 0.1]}}
+    results = {"schema": 1, "run": {}, "cases": [
+        {"key": "a", "algorithm": "HSR-07", "oracle": "pyrender", "status": "fail"},
+        {"key": "b", "algorithm": "HSR-07", "oracle": "pyrender", "status": "pass"},
+        {"key": "c", "algorithm": "HSR-07", "oracle": "pyrender", "status": "pass"},
+        {"key": "d", "algorithm": "HSR-07", "oracle": "pyrender", "status": "fail"}]}
+    changes = changes_since(previous, results)
+    assert changes == [{"key": "a", "before": "pass", "after": "fail", "regression": True},
+                       {"key": "b", "before": "fail", "after": "pass", "regression": False}]
+    results["run"]["changes"] = changes
+    page = write_report(results, tmp_path).read_text()
+    assert "Changes since the previous run" in page and "<b>regression</b>" in page
+    assert changes_since(None, results) == []
+
+
+def test_history_round_trip(tmp_path):
+    from conformance.history import append_history, read_history
+    results = {"run": {"commit": "abc", "date": "d", "duration_s": 1.0},
+               "cases": [{"key": "a", "status": "pass", "value": 0.5, "seconds": 0.1}]}
+    append_history(results, tmp_path / "h.jsonl")
+    append_history(results, tmp_path / "h.jsonl")
+    history = read_history(tmp_path / "h.jsonl")
+    assert len(history) == 2 and history[-1]["cases"]["a"] == ["pass", 0.5, 0.1]
