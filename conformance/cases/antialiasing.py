@@ -404,8 +404,11 @@ def _per_line_error(draw, exact_of, segments, shape):
 
 # Weighted and unweighted area differ by definition (a pixel centred on the line: 0.780 vs 1;
 # its neighbour at distance 1: 0.110 vs 0). Measured mean |difference| 0.0493 per line; a
-# bound 20 % above it catches a broken weight while accepting the structural gap.
+# bound 20 % above it catches a broken weight while accepting the structural gap. The gap must
+# not vanish either: a weighted sampling that returned the plain area would measure 0, so
+# below 0.04 (20 % under the measured gap) the case fails too.
 WEIGHTED_VS_AREA_BOUND = 0.06
+WEIGHTED_VS_AREA_LOWER = 0.04
 
 
 @case("AA-05", scene=f"24 random integer segments in 64x64 (seed {LINES_SEED})",
@@ -422,11 +425,14 @@ def weighted_sampling_against_exact_area(oracle) -> Outcome:
     for segment in segments:
         weighted = np.maximum(weighted, _scatter(shape, *line_aa_weighted(*segment)))
         exact = np.maximum(exact, _shapely_line(oracle, *segment, shape))
-    status = FAIL if value > WEIGHTED_VS_AREA_BOUND else KNOWN_DIVERGENCE
+    status = (KNOWN_DIVERGENCE if WEIGHTED_VS_AREA_LOWER <= value <= WEIGHTED_VS_AREA_BOUND
+              else FAIL)
     return Outcome(status, value,
                    "weighted area sampling (cone over a radius-1 disk) is a different quantity "
                    "from the unweighted area: a pixel on the line gets 0.78, its neighbours "
-                   "0.11" + ("" if status != FAIL else "; gap larger than measured"),
+                   "0.11" + ("" if status != FAIL else
+                             f"; gap outside the measured band [{WEIGHTED_VS_AREA_LOWER}, "
+                             f"{WEIGHTED_VS_AREA_BOUND}]"),
                    {"mean_abs_difference": value,
                     "max_abs_difference": float(np.abs(weighted - exact).max())},
                    {"seed": LINES_SEED, "segments": len(segments)},
@@ -486,8 +492,10 @@ def gupta_sproull_against_line_aa(oracle) -> Outcome:
 
 
 # Mean |Gupta-Sproull - exact area| per line, measured 0.0513 (Gaussian) and 0.0677 (cone);
-# skimage's line_aa gives 0.0389 on the same lines. 0.06 = measured + 17 %.
+# skimage's line_aa gives 0.0389 on the same lines. 0.06 = measured + 17 %. Below 0.04 (22 %
+# under the measured gap, near line_aa's own) the filter no longer behaves as Gupta-Sproull's.
 GUPTA_SPROULL_AREA_BOUND = 0.06
+GUPTA_SPROULL_AREA_LOWER = 0.04
 
 
 @case("AA-06", scene=f"24 random integer segments in 64x64 (seed {LINES_SEED})",
@@ -503,9 +511,12 @@ def gupta_sproull_against_exact_area(oracle) -> Outcome:
     value = _per_line_error(line_gupta_sproull, exact_of, segments, shape)
     cone = _per_line_error(lambda *s: line_gupta_sproull(*s, filter="cone"), exact_of,
                            segments, shape)
-    status = KNOWN_DIVERGENCE if value <= GUPTA_SPROULL_AREA_BOUND else FAIL
+    status = (KNOWN_DIVERGENCE if GUPTA_SPROULL_AREA_LOWER <= value <= GUPTA_SPROULL_AREA_BOUND
+              else FAIL)
     return Outcome(status, value,
                    "intensity from the distance to the axis, not from the covered area"
-                   + ("" if status != FAIL else "; gap larger than measured"),
+                   + ("" if status != FAIL else
+                      f"; gap outside the measured band [{GUPTA_SPROULL_AREA_LOWER}, "
+                      f"{GUPTA_SPROULL_AREA_BOUND}]"),
                    {"error.gaussian": value, "error.cone": cone},
                    {"seed": LINES_SEED, "segments": len(segments)})

@@ -125,12 +125,23 @@ def distance_to_window_boundary(points, window=WINDOW) -> np.ndarray:
     return np.min([x - xmin, xmax - x, y - ymin, ymax - y], axis=0)
 
 
+def distance_to_segment(points, p0, p1) -> np.ndarray:
+    """Distance of points to the closed segment p0-p1 (a point when p0 == p1)."""
+    pts = np.asarray(points, float).reshape(-1, 2)
+    a, d = np.asarray(p0, float), np.asarray(p1, float) - np.asarray(p0, float)
+    length2 = float(d @ d)
+    t = np.clip((pts - a) @ d / length2, 0.0, 1.0) if length2 > 0 else np.zeros(len(pts))
+    return np.hypot(*(pts - a - t[:, None] * d).T)
+
+
 def segment_divergence_rule(p0, p1, reference, oracle_piece, point_covered: bool,
                             window=WINDOW, tolerance: float = ENDPOINT_TOLERANCE) -> str | None:
     """The documented rule explaining a reference/shapely accept-reject disagreement, or None.
 
     ``reference`` is the reference's ``(q0, q1)`` or None; ``oracle_piece`` the adapter's
-    result; ``point_covered`` whether shapely says the window covers ``reference[0]``.
+    result; ``point_covered`` whether shapely says the window covers ``reference[0]``. Whatever
+    the rule, the piece kept must lie on the input segment (within ``tolerance``): a point or
+    tiny piece anywhere else is a wrong result, not a convention.
 
     - ``"zero_length_in_window"``: a zero-length segment lying in the window; the reference
       returns it as ``q0 == q1``, shapely's intersection of a zero-length LineString is empty.
@@ -143,6 +154,8 @@ def segment_divergence_rule(p0, p1, reference, oracle_piece, point_covered: bool
     if (reference is None) == (oracle_piece is None):
         return None
     piece = reference if reference is not None else oracle_piece
+    if np.any(distance_to_segment(piece, p0, p1) > tolerance):
+        return None
     length = float(np.hypot(*(np.asarray(piece[1]) - np.asarray(piece[0]))))
     if reference is not None and length == 0 and point_covered:
         return "zero_length_in_window" if np.array_equal(p0, p1) else "single_point_touch"

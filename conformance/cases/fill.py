@@ -18,8 +18,10 @@ So every difference must be a point (or pixel centre) on the boundary. :func:`bo
 decides that independently of both sides: exactly (a vertex, or a point on the half-integer grid
 of an integer polygon lying on an edge), or, where only rounding separates a point from an edge,
 within ``BOUNDARY_TOLERANCE`` times the polygon's size. :func:`classify_differences` counts the
-differences per rule (which side says inside); a difference anywhere else is unclassified and
-fails the case. FILL-04 disagreements are allowed only at near-collinear float vertices
+differences per rule (which side says inside); only the side the two conventions allow may say
+inside on the boundary (skimage against every reference test; the reference's half-open FILL-03
+against shapely; neither for the strict FILL-01/02 against shapely). A difference anywhere else,
+or on the boundary the other way round, is unclassified and fails the case. FILL-04 disagreements are allowed only at near-collinear float vertices
 (:func:`near_collinear_rule`); FILL-06 must match exactly (no boundary question arises).
 
 FILL-04 asks shapely's adapter for validity, orientation and convexity (``is_valid``,
@@ -232,19 +234,36 @@ def _exact_grid(values: np.ndarray) -> bool:
     return bool(np.all(2 * values == np.round(2 * values)))
 
 
-def classify_differences(reference: np.ndarray, oracle: np.ndarray, labels: np.ndarray):
+BOUNDARY_SIDES = ("boundary_oracle_inside", "boundary_reference_inside")
+
+
+def classify_differences(reference: np.ndarray, oracle: np.ndarray, labels: np.ndarray,
+                         allowed: tuple[str, ...] = BOUNDARY_SIDES):
     """Counts of differing points per rule, and of those no rule explains.
 
     Rules: ``boundary_oracle_inside`` / ``boundary_reference_inside`` (exactly on the boundary,
     the named side says inside), ``near_boundary_rounding`` (within rounding of it, either side).
+    ``allowed`` names the boundary rules the two sides' conventions explain: a closed oracle
+    against a strict or half-open reference can only say inside where the reference does not,
+    so a boundary difference the other way is a real difference and counts as unclassified.
     Returns ``(rules, unclassified)``.
     """
-    differ = np.asarray(reference, bool) != np.asarray(oracle, bool)
+    reference, oracle = np.asarray(reference, bool), np.asarray(oracle, bool)
+    differ = reference != oracle
     on, near = labels == ON_BOUNDARY, labels == NEAR_BOUNDARY
     rules = {"boundary_oracle_inside": int(np.sum(differ & on & oracle)),
              "boundary_reference_inside": int(np.sum(differ & on & reference)),
              "near_boundary_rounding": int(np.sum(differ & near))}
-    return rules, int(np.sum(differ & (labels == OFF_BOUNDARY)))
+    return rules, int(np.sum(unexplained_differences(reference, oracle, labels, allowed)))
+
+
+def unexplained_differences(reference, oracle, labels, allowed=BOUNDARY_SIDES) -> np.ndarray:
+    """Mask of the differences that :func:`classify_differences` counts as unclassified."""
+    reference, oracle = np.asarray(reference, bool), np.asarray(oracle, bool)
+    on = labels == ON_BOUNDARY
+    wrong_side = (on & oracle & ("boundary_oracle_inside" not in allowed)
+                  | on & reference & ("boundary_reference_inside" not in allowed))
+    return (reference != oracle) & ((labels == OFF_BOUNDARY) | wrong_side)
 
 
 def near_collinear_rule(vertices, tolerance: float = 1e-9) -> bool:
@@ -271,7 +290,8 @@ def _shapely_predicate(oracle, name: str, vertices) -> bool:
 # ----------------------------------------------------------------------------------------------
 # FILL-01..03: point in polygon
 # ----------------------------------------------------------------------------------------------
-def _points_case(oracle, test, kinds, reference_rule: str, simple_only: bool) -> Outcome:
+def _points_case(oracle, test, kinds, reference_rule: str, simple_only: bool,
+                 allowed: tuple[str, ...]) -> Outcome:
     rng = np.random.default_rng(POINT_SEED)
     polygons = [p for p in random_polygons(POLYGON_SEED, 150) if p[0] in kinds]
     rules = {"boundary_oracle_inside": 0, "boundary_reference_inside": 0,
@@ -289,7 +309,7 @@ def _points_case(oracle, test, kinds, reference_rule: str, simple_only: bool) ->
                            else oracle.point_in_polygon(points, vertices), bool)
         labels = boundary_rule(points, vertices)
         boundary = labels != OFF_BOUNDARY
-        counts, missed = classify_differences(reference, truth, labels)
+        counts, missed = classify_differences(reference, truth, labels, allowed)
         for rule, n in counts.items():
             rules[rule] += n
         unclassified += missed
@@ -298,13 +318,14 @@ def _points_case(oracle, test, kinds, reference_rule: str, simple_only: bool) ->
         distances = distance_to_boundary(points[~boundary], vertices)
         nearest_off_boundary = min(nearest_off_boundary, float(distances.min(initial=np.inf)))
         if missed and len(examples) < 5:
-            bad = np.flatnonzero((reference != truth) & ~boundary)[0]
+            bad = np.flatnonzero(unexplained_differences(reference, truth, labels, allowed))[0]
             examples.append({"kind": kind, "vertices": vertices.tolist(),
                              "point": points[bad].tolist(), "reference": bool(reference[bad])})
         if picture is None and integer and kind == kinds[-1]:
             picture = _point_picture(oracle, test, vertices)
     status = judge(unclassified, 0)
-    reason = (f"{unclassified} differences off the boundary" if status != PASS else
+    reason = (f"{unclassified} differences off the boundary or on it against the conventions "
+              f"(allowed: {allowed or 'none'})" if status != PASS else
               f"identical off the boundary; boundary differences {rules} ({reference_rule})")
     details = {"seed": {"polygons": POLYGON_SEED, "points": POINT_SEED},
                "divergence_rules": rules, "unclassified_examples": examples,
@@ -333,23 +354,29 @@ def _point_picture(oracle, test, vertices) -> np.ndarray:
 
 
 _STRICT = "the reference's FILL-01/02 report boundary points outside"
+# Which boundary differences each pair of conventions explains (classify_differences): skimage
+# fills the closed polygon, so only it may say inside on the boundary; shapely's contains is
+# strict, so against the strict FILL-01/02 none may differ, against the half-open FILL-03 only
+# the reference may say inside.
+_CLOSED_ORACLE = ("boundary_oracle_inside",)
 _HALF_OPEN = "the reference's FILL-03 half-open rule keeps left/lower edges, drops right/upper"
 
 
 @case("FILL-01", scene=f"50 random convex polygons (seed {POLYGON_SEED}, half with integer "
       f"vertices) x ~700 points each (seed {POINT_SEED}): random, grid, vertices, edge midpoints",
-      oracle="skimage", metric="points differing off the boundary", threshold=0)
+      oracle="skimage", metric="points differing unexplained", threshold=0)
 def convex_test_against_skimage(oracle) -> Outcome:
     """Half-plane test (outward normals) against skimage.measure.points_in_poly (closed)."""
-    return _points_case(oracle, point_in_convex_polygon, ("convex",), _STRICT, False)
+    return _points_case(oracle, point_in_convex_polygon, ("convex",), _STRICT, False,
+                        _CLOSED_ORACLE)
 
 
 @case("FILL-01", scene=f"50 random convex polygons (seed {POLYGON_SEED}) x ~700 points each "
-      f"(seed {POINT_SEED})", oracle="shapely", metric="points differing off the boundary",
+      f"(seed {POINT_SEED})", oracle="shapely", metric="points differing unexplained",
       threshold=0)
 def convex_test_against_shapely(oracle) -> Outcome:
     """Half-plane test against shapely contains (strict interior: boundary points agree too)."""
-    return _points_case(oracle, point_in_convex_polygon, ("convex",), _STRICT, True)
+    return _points_case(oracle, point_in_convex_polygon, ("convex",), _STRICT, True, ())
 
 
 def _even_odd_winding(points, vertices):
@@ -358,34 +385,36 @@ def _even_odd_winding(points, vertices):
 
 @case("FILL-02", scene=f"150 random convex, star-shaped and self-intersecting polygons (seed "
       f"{POLYGON_SEED}) x ~700 points (seed {POINT_SEED}); even-odd winding",
-      oracle="skimage", metric="points differing off the boundary", threshold=0)
+      oracle="skimage", metric="points differing unexplained", threshold=0)
 def winding_test_against_skimage(oracle) -> Outcome:
     """Angle (winding) test, even-odd (skimage's parity), against points_in_poly."""
-    return _points_case(oracle, _even_odd_winding, KINDS, _STRICT, False)
+    return _points_case(oracle, _even_odd_winding, KINDS, _STRICT, False, _CLOSED_ORACLE)
 
 
 @case("FILL-02", scene=f"simple polygons among 150 random ones (seed {POLYGON_SEED}; shapely "
       f"is_valid) x ~700 points (seed {POINT_SEED}); non-zero winding",
-      oracle="shapely", metric="points differing off the boundary", threshold=0)
+      oracle="shapely", metric="points differing unexplained", threshold=0)
 def winding_test_against_shapely(oracle) -> Outcome:
     """Angle (winding) test, non-zero rule, against shapely contains on valid polygons."""
-    return _points_case(oracle, point_in_polygon_winding, KINDS, _STRICT, True)
+    return _points_case(oracle, point_in_polygon_winding, KINDS, _STRICT, True, ())
 
 
 @case("FILL-03", scene=f"150 random convex, star-shaped and self-intersecting polygons (seed "
       f"{POLYGON_SEED}) x ~700 points (seed {POINT_SEED})", oracle="skimage",
-      metric="points differing off the boundary", threshold=0)
+      metric="points differing unexplained", threshold=0)
 def crossing_test_against_skimage(oracle) -> Outcome:
     """Crossing count (half-open rule) against points_in_poly (closed, even-odd)."""
-    return _points_case(oracle, point_in_polygon_crossings, KINDS, _HALF_OPEN, False)
+    return _points_case(oracle, point_in_polygon_crossings, KINDS, _HALF_OPEN, False,
+                        _CLOSED_ORACLE)
 
 
 @case("FILL-03", scene=f"simple polygons among 150 random ones (seed {POLYGON_SEED}) x ~700 "
       f"points (seed {POINT_SEED})", oracle="shapely",
-      metric="points differing off the boundary", threshold=0)
+      metric="points differing unexplained", threshold=0)
 def crossing_test_against_shapely(oracle) -> Outcome:
     """Crossing count (half-open rule) against shapely contains (strict interior)."""
-    return _points_case(oracle, point_in_polygon_crossings, KINDS, _HALF_OPEN, True)
+    return _points_case(oracle, point_in_polygon_crossings, KINDS, _HALF_OPEN, True,
+                        ("boundary_reference_inside",))
 
 
 # ----------------------------------------------------------------------------------------------
@@ -457,7 +486,7 @@ def _mask(shape, rr, cc) -> np.ndarray:
 
 @case("FILL-05", scene=f"300 random polygons (seed {POLYGON_SEED}) on a {GRID}x{GRID} grid, "
       "reaching beyond it: convex, star-shaped, self-intersecting; half with integer vertices",
-      oracle="skimage", metric="differing pixels off the boundary", threshold=0)
+      oracle="skimage", metric="differing pixels unexplained", threshold=0)
 def scanline_fill_against_skimage(oracle) -> Outcome:
     """Scan-line fill (SI/LCA, parity, half-open boundary) against skimage.draw.polygon."""
     rules = {"boundary_oracle_inside": 0, "boundary_reference_inside": 0,
@@ -480,15 +509,14 @@ def scanline_fill_against_skimage(oracle) -> Outcome:
         labels = np.zeros(shape, np.int8)
         centres = np.column_stack([cc_all[differ], rr_all[differ]]).astype(float)
         labels[differ] = boundary_rule(centres, vertices)
-        boundary = labels != OFF_BOUNDARY
-        counts, missed = classify_differences(ref, ora, labels)
+        counts, missed = classify_differences(ref, ora, labels, _CLOSED_ORACLE)
         for rule, n in counts.items():
             rules[rule] += n
         per_kind[f"{kind}{' (integer)' if integer else ''}"] += int(differ.sum())
         unclassified += missed
         pixels += int(ref.sum())
         if missed and len(examples) < 5:
-            r, c = np.argwhere(differ & ~boundary)[0]
+            r, c = np.argwhere(unexplained_differences(ref, ora, labels, _CLOSED_ORACLE))[0]
             examples.append({"kind": kind, "rows": rows.tolist(), "cols": cols.tolist(),
                              "pixel": [int(r), int(c)], "reference": bool(ref[r, c])})
         label = f"{kind}{', integer vertices' if integer else ''}"
@@ -496,7 +524,8 @@ def scanline_fill_against_skimage(oracle) -> Outcome:
             pictures[label] = pixel_sets_to_rgb(shape, (ref_rr, ref_cc), (ora_rr, ora_cc))
     value = unclassified
     status = FAIL if simple_mismatch else judge(value, 0)
-    reason = (f"{unclassified} pixels differ off the boundary; simple/vectorised mismatches "
+    reason = (f"{unclassified} pixels differ off the boundary or where the reference fills a "
+              f"boundary pixel skimage does not; simple/vectorised mismatches "
               f"{simple_mismatch}" if status != PASS else
               f"identical off the boundary; boundary pixels {rules}: skimage fills the closed "
               f"polygon, the reference's half-open (top-left) rule leaves bottom and right edges")

@@ -24,7 +24,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from reference_impl.errors import InvalidInputError, finite_array, finite_scalar, integer_scalar
+from reference_impl.errors import InvalidInputError, finite_array, finite_scalar
+from reference_impl.raster.lines import integer_coordinate
 from reference_impl.raster.supersampling import (clip_convex_polygon, clip_convex_polygons,
                                                  polygon_area, polygons_area)
 
@@ -54,8 +55,8 @@ def _endpoints(r0, c0, r1, c1, width):
     points = np.array([[_coordinate(c0, "c0"), _coordinate(r0, "r0")],
                        [_coordinate(c1, "c1"), _coordinate(r1, "r1")]])
     width = finite_scalar(width, "width")
-    if width <= 0:
-        raise InvalidInputError(f"width: expected a value > 0, got {width!r}")
+    if not 0 < width <= 2.0 ** 52:      # wider would need more than MAX_PIXELS pixels anyway
+        raise InvalidInputError(f"width: expected 0 < width <= 2**52, got {width!r}")
     origin = np.floor(points[0])
     return points[0] - origin, points[1] - origin, origin.astype(np.int64), width
 
@@ -86,7 +87,7 @@ def _candidate_pixels(p0, p1, width, reach=0.0):
     lo = np.floor(ends[0] - width / 2 - reach + 0.5)
     hi = np.floor(ends[1] + width / 2 + reach + 0.5)
     rows_per_column = int(np.floor(2 * extent)) + 2
-    count = (hi - lo + 1) * rows_per_column
+    count = float(hi - lo + 1) * rows_per_column       # Python floats: inf, not a warning
     if count > MAX_PIXELS:
         raise InvalidInputError(f"r0, c0, r1, c1: the segment needs {count:.3g} candidate pixels, "
                                 f"more than MAX_PIXELS={MAX_PIXELS}")
@@ -227,8 +228,12 @@ def cone_weighted_coverage(polygon, centres) -> np.ndarray:
     >>> cone_weighted_coverage(big, [(0, 0), (5, 0)]).round(12)
     array([1. , 0.5])
     """
-    poly = np.asarray(polygon, float)
-    centres = np.asarray(centres, float).reshape(-1, 2)
+    poly = finite_array(polygon, "polygon", shape=(None, 2))
+    centres = finite_array(centres, "centres")
+    if centres.ndim not in (1, 2) or centres.shape[-1] != 2:
+        raise InvalidInputError(f"centres: expected shape Px2 (or one (x, y)), got "
+                                f"{centres.shape}")
+    centres = centres.reshape(-1, 2)
     a = poly[None, :, :] - centres[:, None, :]
     b = np.roll(poly, -1, axis=0)[None, :, :] - centres[:, None, :]
     return np.clip(np.abs(np.sum(_edge_cone_integral(a, b), axis=1)) / CONE_VOLUME, 0.0, 1.0)
@@ -320,7 +325,9 @@ def distance_filter(distance, filter: str = "gaussian", sigma: float = GAUSSIAN_
 
 
 def _integer_endpoints(r0, c0, r1, c1):
-    return tuple(integer_scalar(v, n) for v, n in ((r0, "r0"), (c0, "c0"), (r1, "r1"), (c1, "c1")))
+    # within ±2**53 (lines.integer_coordinate): the pixel arithmetic then stays exact in int64
+    return tuple(integer_coordinate(v, n)
+                 for v, n in ((r0, "r0"), (c0, "c0"), (r1, "r1"), (c1, "c1")))
 
 
 def _octant(r0, c0, r1, c1):

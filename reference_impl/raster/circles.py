@@ -24,8 +24,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from reference_impl.errors import InvalidInputError
-from reference_impl.raster.lines import integer_coordinate
+from reference_impl.errors import InvalidInputError, finite_array
+from reference_impl.raster.lines import MAX_COORDINATE, integer_coordinate
 
 MAX_RADIUS = 10 ** 6            # about 5.7 million pixels, a few seconds of the Python loop
 
@@ -144,10 +144,21 @@ def eight_way_symmetry(x, y):
     >>> list(zip(x8.tolist(), y8.tolist()))
     [(0, 1), (0, -1), (1, 0), (-1, 0)]
     """
-    x, y = np.asarray(x, np.intp), np.asarray(y, np.intp)
+    x, y = _octant_points(x, y)
     x8 = np.stack([x, x, -x, -x, y, y, -y, -y], axis=1).ravel()
     y8 = np.stack([y, -y, y, -y, x, -x, x, -x], axis=1).ravel()
     return _unique_in_order(x8, y8)
+
+
+def _octant_points(x, y) -> tuple[np.ndarray, np.ndarray]:
+    x = finite_array(x, "x", shape=(None,))
+    y = finite_array(y, "y", shape=(None,))
+    if len(x) != len(y):
+        raise InvalidInputError(f"x, y: expected the same length, got {len(x)} and {len(y)}")
+    for name, values in (("x", x), ("y", y)):
+        if np.any(values != np.round(values)) or np.any(np.abs(values) > MAX_COORDINATE):
+            raise InvalidInputError(f"{name}: expected integers within ±2**53")
+    return x.astype(np.intp), y.astype(np.intp)
 
 
 def _unique_in_order(a, b):

@@ -65,12 +65,20 @@ def _index_arrays(*sequences) -> tuple[np.ndarray, ...]:
 # LINE-01: the cartesian equation y = a x + b
 # ---------------------------------------------------------------------------------------------
 
-def _rounded_quotient(numerator: np.ndarray, denominator: int, rounding: str) -> np.ndarray:
-    """numerator / denominator (denominator > 0) rounded exactly, in integers."""
+def _rounded_ordinate(y1: int, numerator: np.ndarray, denominator: int,
+                      rounding: str) -> np.ndarray:
+    """``y1 + numerator / denominator`` (denominator > 0) rounded exactly, in integers.
+
+    Split as ``y1 + q + r / denominator`` with ``0 <= r < denominator``, so that nothing larger
+    than the segment's own extents is multiplied: ``y1`` may be near 2**53 and ``dy * x`` would
+    overflow int64 there.
+    """
+    quotient, remainder = np.divmod(numerator, denominator)
+    floor = y1 + quotient
     if rounding == "truncate":
-        # C's (int) cast truncates towards zero, also for negative ordinates
-        return np.sign(numerator) * (np.abs(numerator) // denominator)
-    return (2 * numerator + denominator) // (2 * denominator)       # floor(v + 1/2)
+        # C's (int) cast truncates towards zero: one above the floor for a negative non-integer
+        return floor + ((remainder > 0) & (floor < 0))
+    return floor + (2 * remainder >= denominator)                   # floor(v + 1/2)
 
 
 def _check_rounding(rounding: str) -> None:
@@ -92,11 +100,12 @@ def _step_x(x1, y1, x2, y2, rounding):
         return _index_arrays([x1], [y1])
     if dx < 0:                          # same a = dy/dx, positive denominator
         dx, dy = -dx, -dy
-    xx = np.arange(x1, x2 + (1 if x2 >= x1 else -1), 1 if x2 >= x1 else -1, dtype=np.int64)
-    # a x + b = (dy x + (y1 dx - dy x1)) / dx, evaluated exactly so that no float error moves
-    # a pixel (the course evaluates it in floats: "lenteur due à l'utilisation de réels")
-    yy = _rounded_quotient(dy * xx + (y1 * dx - dy * x1), dx, rounding)
-    return _index_arrays(xx, yy)
+    step = 1 if x2 >= x1 else -1
+    offset = np.arange(0, x2 - x1 + step, step, dtype=np.int64)
+    # a x + b = y1 + dy (x - x1) / dx, evaluated exactly so that no float error moves a pixel
+    # (the course evaluates it in floats: "lenteur due à l'utilisation de réels")
+    yy = _rounded_ordinate(y1, dy * offset, dx, rounding)
+    return _index_arrays(x1 + offset, yy)
 
 
 def line_equation_x(x1, y1, x2, y2, rounding: str = "truncate"):
@@ -466,7 +475,12 @@ def _sign(value: int) -> int:
 
 def _segments(segments) -> np.ndarray:
     """(N, 4) int64 array of (r0, c0, r1, c1), checked like :func:`integer_coordinate`."""
-    raw = np.asarray(segments)
+    try:
+        raw = np.asarray(segments)
+    except (TypeError, ValueError):     # ragged rows: finite_array names the argument
+        raw = finite_array(segments, "segments", shape=(None, 4))
+    if raw.shape in ((0,), (0, 4)):
+        return np.zeros((0, 4), np.int64)   # an empty batch draws nothing
     if raw.dtype.kind in "iu" and raw.ndim == 2 and raw.shape[1] == 4:
         array = raw                     # integers stay exact (no float round trip)
     else:
@@ -487,7 +501,8 @@ def lines(segments):
     Parameters
     ----------
     segments : (N, 4) array_like of int
-        One segment a row, ``(r0, c0, r1, c1)`` as in :func:`line`.
+        One segment a row, ``(r0, c0, r1, c1)`` as in :func:`line`; an empty sequence draws
+        nothing.
 
     Returns
     -------
@@ -581,9 +596,24 @@ def _pixels(rr, cc):
         raise InvalidInputError(f"rr, cc: expected the same length, got {len(rr)} and {len(cc)}")
     if len(rr) == 0:
         raise InvalidInputError("rr, cc: expected at least one pixel")
-    if np.any(rr != np.round(rr)) or np.any(cc != np.round(cc)):
+    both = np.stack([rr, cc])
+    if np.any(both != np.round(both)):
         raise InvalidInputError("rr, cc: expected integer pixel indices")
-    return rr.astype(np.int64), cc.astype(np.int64)
+    if np.abs(both).max() > MAX_COORDINATE:
+        raise InvalidInputError("rr, cc: expected pixel indices within ±2**53")
+    rr, cc = both.astype(np.int64)
+    return rr, cc
+
+
+def _exact_products(offsets: np.ndarray, *extents: int):
+    """Offsets and extents as Python-int object arrays when their products could overflow int64.
+
+    Offsets of coordinates up to 2**53 reach 2**54 and their products 2**108; small segments keep
+    the fast int64 arithmetic.
+    """
+    if max(int(np.abs(offsets).max()), *map(abs, extents)) < 2 ** 30:
+        return (offsets, *extents)
+    return (offsets.astype(object), *extents)       # Python ints: exact at any size
 
 
 def is_connected(rr, cc, connectivity: int = 8) -> bool:
@@ -660,8 +690,11 @@ def is_minimal(rr, cc, r0, c0, r1, c1, connectivity: int = 8) -> bool:
     least = (max(dr, dc) if connectivity == 8 else dr + dc) + 1
     if len(rr) != least:
         return False
-    keys = np.sort((rr - rr.min()) * (int(cc.max() - cc.min()) + 1) + (cc - cc.min()))
-    return bool(np.all(keys[1:] != keys[:-1]))          # all distinct
+    width = int(cc.max() - cc.min()) + 1
+    if (int(rr.max() - rr.min()) + 1) * width >= 2 ** 62:     # keys would overflow int64
+        return len(np.unique(np.stack([rr, cc], axis=1), axis=0)) == len(rr)
+    keys = np.sort((rr - rr.min()) * width + (cc - cc.min()))
+    return bool(np.all(keys[1:] != keys[:-1]))                  # all distinct
 
 
 def is_within_half_pixel(rr, cc, r0, c0, r1, c1) -> bool:
@@ -706,7 +739,9 @@ def is_within_half_pixel(rr, cc, r0, c0, r1, c1) -> bool:
         return bool(np.all((rr == r0) & (cc == c0)))
     t = (major - major0) * np.sign(d_major)                 # 0 .. |d_major| inside the segment
     inside = (t >= 0) & (t <= abs(d_major))
-    gap = 2 * (minor - minor0) * d_major - 2 * (major - major0) * d_minor
+    offsets, d_major, d_minor = _exact_products(np.stack([minor - minor0, major - major0]),
+                                                d_major, d_minor)
+    gap = 2 * offsets[0] * d_major - 2 * offsets[1] * d_minor
     return bool(np.all(inside & (np.abs(gap) <= abs(d_major))))
 
 

@@ -138,6 +138,7 @@ def edge_table(rows, cols, first_row: int | None = None) -> dict[int, list[EdgeE
     (10.0, 1.0, 0.5)
     """
     r, c = _as_polygon(rows, cols)
+    first_row = None if first_row is None else integer_scalar(first_row, "first_row")
     table: dict[int, list[EdgeEntry]] = {}
     if r.size < 2:
         return table

@@ -37,7 +37,10 @@ _NEIGHBOURS = {4: ((0, 1), (0, -1), (1, 0), (-1, 0)),
 
 def _fillable(image, seed, connectivity, boundary_value) -> tuple[np.ndarray, int, int]:
     """The mask of pixels the region may contain, and the seed; validates every argument."""
-    img = np.asarray(image)
+    try:
+        img = np.asarray(image)
+    except (TypeError, ValueError) as exc:           # ragged rows
+        raise InvalidInputError(f"image: expected a 2-D array, got {image!r:.80}") from exc
     if img.ndim != 2 or img.size == 0:
         raise InvalidInputError(f"image: expected a non-empty 2-D array, got shape {img.shape}")
     if img.dtype.kind not in "biuf":
@@ -53,10 +56,19 @@ def _fillable(image, seed, connectivity, boundary_value) -> tuple[np.ndarray, in
         raise InvalidInputError(f"seed: {(row, col)} is outside the image of shape {img.shape}")
     if boundary_value is None:
         return img == img[row, col], row, col
-    if np.ndim(boundary_value) != 0 or (isinstance(boundary_value, float)
-                                        and np.isnan(boundary_value)):
-        raise InvalidInputError(f"boundary_value: expected one number, got {boundary_value!r}")
-    return img != boundary_value, row, col
+    return img != _pixel_value(boundary_value, "boundary_value"), row, col
+
+
+def _pixel_value(value, name: str):
+    """One number or boolean (not NaN): a string or object would compare unequal to every pixel."""
+    try:
+        array = np.asarray(value)
+    except (TypeError, ValueError):                    # ragged sequences
+        array = np.asarray(None)
+    if array.ndim != 0 or array.dtype.kind not in "biuf" or (array.dtype.kind == "f"
+                                                             and np.isnan(array)):
+        raise InvalidInputError(f"{name}: expected one number, got {value!r:.80}")
+    return array.item()
 
 
 def _as_indices(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -204,7 +216,7 @@ def flood_fill(image, seed, new_value, connectivity: int = 4, boundary_value=Non
     seed : (int, int)
         ``(row, col)``.
     new_value : scalar
-        Fill colour (cast to the image's dtype).
+        Fill colour: a number that the image's dtype holds exactly (cast for a float image).
     connectivity : {4, 8}
         Neighbourhood.
     boundary_value : scalar, optional
@@ -225,5 +237,9 @@ def flood_fill(image, seed, new_value, connectivity: int = 4, boundary_value=Non
     """
     rr, cc = seed_fill_scanline(image, seed, connectivity, boundary_value)
     result = np.array(image, copy=True)
-    result[rr, cc] = new_value
+    value = _pixel_value(new_value, "new_value")
+    if result.dtype.kind in "biu" and np.array(value).astype(result.dtype) != value:
+        raise InvalidInputError(f"new_value: {new_value!r} does not fit the image's dtype "
+                                f"{result.dtype}")
+    result[rr, cc] = value
     return result

@@ -75,6 +75,23 @@ def _check_budget(count: int, name: str) -> None:
                                 f"MAX_SAMPLES={MAX_SAMPLES}")
 
 
+def _rng(seed) -> np.random.Generator:
+    seed = integer_scalar(seed, "seed")
+    if seed < 0:                        # numpy's own error would not name the argument
+        raise InvalidInputError(f"seed: expected an integer >= 0, got {seed}")
+    return np.random.default_rng(seed)
+
+
+def _as_samples(samples) -> PixelSamples:
+    if not isinstance(samples, PixelSamples):
+        raise InvalidInputError(f"samples: expected PixelSamples (from a pattern function), got "
+                                f"{type(samples).__name__}")
+    lengths = {len(np.asarray(field)) for field in samples}
+    if len(lengths) != 1:
+        raise InvalidInputError(f"samples: expected fields of one length, got {sorted(lengths)}")
+    return samples
+
+
 def _choice(value, name: str, allowed: tuple[str, ...]) -> str:
     if value not in allowed:
         raise InvalidInputError(f"{name}: expected one of {allowed}, got {value!r}")
@@ -142,7 +159,7 @@ def disk_scene(center, radius) -> Scene:
 
 
 def _evaluate(scene: Scene, x: np.ndarray, y: np.ndarray) -> np.ndarray:
-    values = np.asarray(scene(x, y), dtype=float)
+    values = finite_array(scene(x, y), "scene")       # no NaN coverage averaged silently
     if values.shape != x.shape:
         raise InvalidInputError(f"scene: expected values of shape {x.shape}, got {values.shape}")
     return values
@@ -183,6 +200,20 @@ def render_supersampled(scene: Scene, shape, k: int) -> np.ndarray:
     return _evaluate(scene, xx, yy)
 
 
+def _downsample_inputs(image, k, kernel) -> tuple[np.ndarray, int, np.ndarray]:
+    k = _positive_int(k, "k")
+    image = finite_array(image, "image", shape=(None, None))
+    if image.shape[0] % k or image.shape[1] % k or image.size == 0:
+        raise InvalidInputError(f"image: expected a non-empty shape multiple of k={k}, "
+                                f"got {image.shape}")
+    kernel = filter_kernel("box", k) if kernel is None else finite_array(kernel, "kernel",
+                                                                        shape=(None, None))
+    if kernel.shape[1] != kernel.shape[0] or (kernel.shape[0] - k) % 2:
+        raise InvalidInputError(f"kernel: expected a square kernel of side k + 2m, "
+                                f"got {kernel.shape}")
+    return image, k, kernel
+
+
 def downsample(image, k: int, kernel=None) -> np.ndarray:
     """Filter a supersampled image and decimate it by ``k`` (the course's "Filtrage").
 
@@ -209,17 +240,8 @@ def downsample(image, k: int, kernel=None) -> np.ndarray:
     array([[ 7., 10.],
            [25., 28.]])
     """
-    k = _positive_int(k, "k")
-    image = finite_array(image, "image", shape=(None, None))
-    if image.shape[0] % k or image.shape[1] % k or image.size == 0:
-        raise InvalidInputError(f"image: expected a non-empty shape multiple of k={k}, "
-                                f"got {image.shape}")
-    kernel = filter_kernel("box", k) if kernel is None else finite_array(kernel, "kernel",
-                                                                        shape=(None, None))
+    image, k, kernel = _downsample_inputs(image, k, kernel)
     size = kernel.shape[0]
-    if kernel.shape[1] != size or (size - k) % 2:
-        raise InvalidInputError(f"kernel: expected a square kernel of side k + 2m, "
-                                f"got {kernel.shape}")
     rows, cols = image.shape[0] // k, image.shape[1] // k
     margin = (size - k) // 2          # samples the kernel reaches beyond the pixel (may be < 0)
     pad = max(margin, 0)
@@ -231,9 +253,7 @@ def downsample(image, k: int, kernel=None) -> np.ndarray:
 
 def downsample_simple(image, k: int, kernel=None) -> np.ndarray:
     """:func:`downsample` written as the plain loop over output pixels (kept to check it)."""
-    k = _positive_int(k, "k")
-    image = finite_array(image, "image", shape=(None, None))
-    kernel = filter_kernel("box", k) if kernel is None else finite_array(kernel, "kernel")
+    image, k, kernel = _downsample_inputs(image, k, kernel)
     size = kernel.shape[0]
     margin = (size - k) // 2
     padded = np.pad(image, max(margin, 0), mode="edge")
@@ -331,6 +351,7 @@ def filter_kernel(name: str, k: int, size: int | None = None, sigma: float | Non
     size = k if size is None else _positive_int(size, "size")
     if (size - k) % 2:
         raise InvalidInputError(f"size: expected k + 2m (same parity as k={k}), got {size}")
+    _check_budget(size * size, "size")
     offsets = np.arange(size) - (size - 1) / 2          # in samples, from the pixel centre
     ox, oy = np.meshgrid(offsets, offsets)
     if name == "box":
@@ -394,7 +415,7 @@ def uniform_pattern(shape, n: int, seed: int) -> PixelSamples:
     rows, cols = _image_shape(shape)
     n = _positive_int(n, "n")
     _check_budget(rows * cols * n, "n")
-    rng = np.random.default_rng(integer_scalar(seed, "seed"))
+    rng = _rng(seed)
     offsets = rng.random((2, rows, cols, n))
     return _per_pixel((rows, cols), offsets[0], offsets[1])
 
@@ -409,7 +430,7 @@ def jittered_pattern(shape, n: int, seed: int) -> PixelSamples:
     rows, cols = _image_shape(shape)
     side = _grid_side(n)
     _check_budget(rows * cols * n, "n")
-    rng = np.random.default_rng(integer_scalar(seed, "seed"))
+    rng = _rng(seed)
     cx, cy = np.meshgrid(np.arange(side), np.arange(side))
     jitter = rng.random((2, rows, cols, n))
     return _per_pixel((rows, cols), (cx.ravel() + jitter[0]) / side,
@@ -459,7 +480,8 @@ def poisson_disk_pattern(shape, min_distance: float, seed: int, attempts: int = 
     if not 0.02 <= radius <= 1:
         raise InvalidInputError(f"min_distance: expected 0.02 <= r <= 1, got {min_distance!r}")
     attempts = _positive_int(attempts, "attempts")
-    rng = np.random.default_rng(integer_scalar(seed, "seed"))
+    _check_budget(rows * cols * attempts, "attempts")          # one dart a pixel an attempt
+    rng = _rng(seed)
     # disks of radius r/2 around the samples are disjoint and lie in the square grown by r/2
     capacity = int(np.ceil((1 + radius) ** 2 / (np.pi * radius ** 2 / 4)))
     _check_budget(rows * cols * capacity * 9, "min_distance")
@@ -532,11 +554,12 @@ def adaptive_pattern(scene: Scene, shape, initial: int = 2, levels: int = 3,
     x0, y0, size = cc.astype(float), rr.astype(float), np.ones(rr.shape)
     offsets = (np.arange(side) + 0.5) / side
     ox, oy = (a.ravel() for a in np.meshgrid(offsets, offsets))
-    leaves = []
+    leaves, evaluated = [], 0
     for level in range(levels + 1):
+        evaluated += len(x0) * side * side          # every level's samples are kept or refined
+        _check_budget(evaluated, "levels")
         x = x0[:, None] + ox * size[:, None]
         y = y0[:, None] + oy * size[:, None]
-        _check_budget(x.size, "levels")
         values = _evaluate(scene, x, y)
         split = np.ptp(values, axis=1) > tolerance if level < levels else np.zeros(len(x), bool)
         done = ~split
@@ -545,7 +568,6 @@ def adaptive_pattern(scene: Scene, shape, initial: int = 2, levels: int = 3,
                        x[done].ravel(), y[done].ravel(), weight.ravel()))
         # the children of a split cell are its sub-squares, whose corners are x0 + i * size / side
         child = size[split] / side
-        _check_budget(int(split.sum()) * side ** 4, "levels")
         x0 = (x0[split][:, None] + (ox * side - 0.5) * child[:, None]).ravel()
         y0 = (y0[split][:, None] + (oy * side - 0.5) * child[:, None]).ravel()
         rr, cc = np.repeat(rr[split], side * side), np.repeat(cc[split], side * side)
@@ -612,6 +634,7 @@ def estimate_coverage(scene: Scene, samples: PixelSamples, shape, weights=None) 
            [0.66666667, 0.        ]])
     """
     rows, cols = _image_shape(shape)
+    samples = _as_samples(samples)
     w = (samples.weight if weights is None
          else finite_array(weights, "weights", shape=(len(samples.x),)))
     keep = (samples.rr >= 0) & (samples.rr < rows) & (samples.cc >= 0) & (samples.cc < cols)
@@ -648,6 +671,7 @@ def sample_weights(samples: PixelSamples, filter: str = "box", sigma: float = 0.
     (array([1.]), array([1.]))
     """
     name = _choice(filter, "filter", FILTERS + ("voronoi",))
+    samples = _as_samples(samples)
     if name == "box":
         return samples.weight.copy()
     if name == "voronoi":
@@ -662,13 +686,20 @@ def sample_weights(samples: PixelSamples, filter: str = "box", sigma: float = 0.
 
 
 # --------------------------------------------------------------------------- polygon clipping
+def _polygon_vertices(vertices) -> np.ndarray:
+    array = finite_array(vertices, "vertices")
+    if array.size == 0:
+        return np.zeros((0, 2))
+    return finite_array(array, "vertices", shape=(None, 2))
+
+
 def polygon_area(vertices) -> float:
     """Area of a simple polygon by the shoelace formula (absolute value).
 
     >>> polygon_area([(0, 0), (2, 0), (0, 1)])
     1.0
     """
-    p = np.asarray(vertices, float).reshape(-1, 2)
+    p = _polygon_vertices(vertices)
     if len(p) < 3:
         return 0.0
     q = np.roll(p, -1, axis=0)
@@ -684,8 +715,9 @@ def clip_convex_polygon(vertices, normal, offset) -> np.ndarray:
     >>> clip_convex_polygon([(0, 0), (2, 0), (2, 2), (0, 2)], (1, 0), 1.0).tolist()
     [[0.0, 0.0], [1.0, 0.0], [1.0, 2.0], [0.0, 2.0]]
     """
-    p = np.asarray(vertices, float).reshape(-1, 2)
-    normal = np.asarray(normal, float)
+    p = _polygon_vertices(vertices)
+    normal = finite_array(normal, "normal", shape=(2,))
+    offset = finite_scalar(offset, "offset")
     out = []
     for a, b in zip(p, np.roll(p, -1, axis=0)):
         da, db = a @ normal - offset, b @ normal - offset
@@ -694,6 +726,15 @@ def clip_convex_polygon(vertices, normal, offset) -> np.ndarray:
         if (da <= 0) != (db <= 0):                 # the edge crosses the line: keep the crossing
             out.append(a + da / (da - db) * (b - a))
     return np.array(out).reshape(-1, 2)
+
+
+def _polygon_batch(vertices, count) -> tuple[np.ndarray, np.ndarray]:
+    """(P, M, 2) vertices and (P,) counts in 0..M, checked (the layout of clip_convex_polygons)."""
+    vertices = finite_array(vertices, "vertices", shape=(None, None, 2))
+    count = finite_array(count, "count", shape=(len(vertices),))
+    if np.any(count != np.round(count)) or np.any((count < 0) | (count > vertices.shape[1])):
+        raise InvalidInputError(f"count: expected integers in 0..{vertices.shape[1]}")
+    return vertices, count.astype(np.intp)
 
 
 def clip_convex_polygons(vertices, count, normal, offset):
@@ -714,7 +755,17 @@ def clip_convex_polygons(vertices, count, normal, offset):
     -------
     vertices, count
         The clipped polygons in the same layout (M grows by at most 1 for convex input).
+
+    Examples
+    --------
+    >>> squares = np.array([[(0, 0), (2, 0), (2, 2), (0, 2)]] * 2, float)
+    >>> clipped, count = clip_convex_polygons(squares, [4, 4], [(1, 0), (0, 1)], [1.0, 0.5])
+    >>> polygons_area(clipped, count)
+    array([2., 1.])
     """
+    vertices, count = _polygon_batch(vertices, count)
+    normal = finite_array(normal, "normal", shape=(len(vertices), 2))
+    offset = finite_array(offset, "offset", shape=(len(vertices),))
     n_poly, capacity, _ = vertices.shape
     index = np.arange(capacity)
     valid = index < count[:, None]
@@ -740,6 +791,7 @@ def clip_convex_polygons(vertices, count, normal, offset):
 
 def polygons_area(vertices, count) -> np.ndarray:
     """Shoelace areas (absolute) of the polygons of :func:`clip_convex_polygons`' layout."""
+    vertices, count = _polygon_batch(vertices, count)
     index = np.arange(vertices.shape[1])
     valid = index < count[:, None]
     following = np.where(index + 1 < count[:, None], index + 1, 0)
@@ -777,7 +829,7 @@ def voronoi_weights(samples: PixelSamples) -> np.ndarray:
     >>> voronoi_weights(s)
     array([0.5, 0.5])
     """
-    n = len(samples.x)
+    n = len(_as_samples(samples).x)
     if n == 0:
         return np.zeros(0)
     pixels = np.stack([samples.rr, samples.cc], axis=1)

@@ -250,8 +250,27 @@ def test_segment_divergence_rule_sub_tolerance_piece():
                                    WINDOW) == "sub_tolerance_piece"
     # the oracle keeping a tiny piece that the reference dropped
     piece = (np.array([0.0, 2.0]), np.array([1e-12, 2.0]))
-    assert segment_divergence_rule(np.zeros(2), np.ones(2), None, piece, False,
+    assert segment_divergence_rule(np.array([-1.0, 2]), np.array([1e-12, 2]), None, piece, False,
                                    WINDOW) == "sub_tolerance_piece"
+
+
+def test_segment_divergence_rule_piece_off_the_segment():
+    # A point or tiny piece that the segment does not pass through is a wrong result, whatever
+    # its length: the rules must not explain it (they used to, for any covered point).
+    corner = np.array([0.0, 2.0])
+    assert segment_divergence_rule(np.array([-1.0, 0.5]), np.array([1.0, 0.5]), (corner, corner),
+                                   None, True, WINDOW) is None
+    p = np.array([1.0, 1.0])
+    assert segment_divergence_rule(p, p, (p + 0.5, p + 0.5), None, True, WINDOW) is None
+    piece = (np.array([0.0, 2.0]), np.array([1e-12, 2.0]))
+    assert segment_divergence_rule(np.zeros(2), np.ones(2), None, piece, False, WINDOW) is None
+
+
+def test_distance_to_segment():
+    from conformance.cases.clipping import distance_to_segment
+    np.testing.assert_allclose(distance_to_segment([[1, 1], [3, 0], [-1, 0], [0.5, 0]],
+                                                   (0, 0), (2, 0)), [1, 1, 1, 0])
+    np.testing.assert_allclose(distance_to_segment([[3, 4]], (0, 0), (0, 0)), [5])
 
 
 def test_segment_divergence_rule_unexplained():

@@ -262,3 +262,32 @@ def test_line_aa_weighted_finds_every_pixel_of_a_brute_force_scan(r0, c0, r1, c1
     expected = {(int(r), int(c)): v for r, c, v in zip(rr, cc, everywhere) if v > 1e-12}
     assert set(got) == set(expected)
     assert got == pytest.approx(expected, abs=1e-13)
+
+
+# ------------------------------------------------- review fixes: bad input
+@pytest.mark.parametrize("draw", [line_gupta_sproull, line_gupta_sproull_simple])
+def test_line_gupta_sproull_huge_coordinates_error(draw):
+    # 2**63 or 1e300 used to escape as an OverflowError from numpy
+    for value in (2 ** 63, 1e300):
+        with pytest.raises(InvalidInputError, match="r0"):
+            draw(value, 0, value, 5)
+    rr, cc, val = draw(2 ** 53 - 3, 0, 2 ** 53, 2)
+    assert rr.max() == 2 ** 53 and len(rr) == len(val)
+
+
+def test_cone_weighted_coverage_bad_input():
+    for polygon, centres, name in (([[np.nan, 0], [1, 0], [0, 1]], [(0, 0)], "polygon"),
+                                   ("abc", [(0, 0)], "polygon"), ([1, 2, 3], [(0, 0)], "polygon"),
+                                   ([[0, 0], [1, 0], [0, 1]], [(0, 0, 0)], "centres"),
+                                   ([[0, 0], [1, 0], [0, 1]], [(np.inf, 0)], "centres")):
+        with pytest.raises(InvalidInputError, match=name):
+            cone_weighted_coverage(polygon, centres)
+    big = [(-5, -5), (5, -5), (5, 5), (-5, 5)]
+    np.testing.assert_allclose(cone_weighted_coverage(big, (0, 0)), [1.0])
+
+
+@pytest.mark.parametrize("draw", [line_aa_area, line_aa_weighted])
+def test_line_aa_huge_width_error(draw):
+    for width in (1e300, 1.7e308):
+        with pytest.raises(InvalidInputError, match="width"):
+            draw(0, 0, 3, 3, width)

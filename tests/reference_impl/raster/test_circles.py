@@ -165,3 +165,10 @@ def test_skimage_andres_circle_pinned():
     andres = pixel_set(*skimage_draw.circle_perimeter(0, 0, 1, method="andres"))
     assert len(andres) == 8 == cases.ANDRES_COUNT_RATIO[1] * len(
         pixel_set(*circle_perimeter(0, 0, 1)))
+
+
+def test_eight_way_symmetry_bad_input():
+    for x, y, name in (("a", "b", "x"), ([np.nan], [1], "x"), ([0.5], [1], "x"),
+                       ([1, 2], [1], "x, y"), ([1], [[1]], "y")):
+        with pytest.raises(InvalidInputError, match=name):
+            eight_way_symmetry(x, y)

@@ -483,3 +483,50 @@ def test_random_segments_kinds():
     major, minor = np.maximum(dr, dc)[tie], np.minimum(dr, dc)[tie]
     assert np.all(cases.is_midpoint_tie(major // 2, major, minor))
     assert np.all(dr[kinds == "steep"] > dc[kinds == "steep"])
+
+
+# ------------------------------------------------- review fixes: huge coordinates, bad batches
+def test_line_equation_huge_coordinates_no_overflow():
+    # y1 dx and dy x overflowed int64 (OverflowError) near 2**53; the pixels are those of the
+    # same segment drawn near the origin, shifted.
+    big = 2 ** 53 - 10 ** 6
+    xx, yy = lines_module.line_equation(0, big, 10 ** 6, big - 10 ** 6 + 3, rounding="nearest")
+    near_x, near_y = lines_module.line_equation(0, 0, 10 ** 6, -10 ** 6 + 3, rounding="nearest")
+    np.testing.assert_array_equal(xx, near_x)
+    np.testing.assert_array_equal(yy - big, near_y)
+    xx, yy = lines_module.line_equation_x(2 ** 53 - 7, 0, 2 ** 53, 5)
+    np.testing.assert_array_equal(xx - (2 ** 53 - 7), np.arange(8))
+    np.testing.assert_array_equal(yy, lines_module.line_equation_x(0, 0, 7, 5)[1])
+
+
+def test_line_equation_truncates_towards_zero_for_negative_ordinates():
+    # -1, -4/3, -5/3, -2: the (int) cast gives -1, -1, -1, -2; rounding half up -1, -1, -2, -2
+    assert lines_module.line_equation(0, -1, 3, -2)[1].tolist() == [-1, -1, -1, -2]
+    assert lines_module.line_equation(0, -1, 3, -2, "nearest")[1].tolist() == [-1, -1, -2, -2]
+
+
+def test_lines_ragged_segments_error():
+    with pytest.raises(InvalidInputError, match="segments"):
+        lines_module.lines([[1, 2, 3, 4], [1, 2]])
+
+
+def test_lines_empty_batch():
+    for empty in ([], np.zeros((0, 4), int)):
+        rr, cc, index = lines_module.lines(empty)
+        assert rr.size == cc.size == index.size == 0
+    with pytest.raises(InvalidInputError, match="segments"):
+        lines_module.lines([[]])
+
+
+def test_is_within_half_pixel_huge_coordinates_exact():
+    # 2 (minor - minor0) dmajor overflowed int64 and the garbage said True
+    assert not lines_module.is_within_half_pixel([0, 2 ** 40], [0, 2 ** 52], 0, 0, 2 ** 52, 2 ** 53)
+    assert lines_module.is_within_half_pixel([0, 2 ** 51], [0, 2 ** 52], 0, 0, 2 ** 52, 2 ** 53)
+    with pytest.raises(InvalidInputError, match="rr, cc"):
+        lines_module.is_within_half_pixel([0, 2.0 ** 60], [0, 1], 0, 0, 1, 1)
+
+
+def test_is_minimal_huge_ranges():
+    # the sort keys (row offset * column range) overflowed int64 here
+    assert lines_module.is_minimal([0, 2 ** 52, 3], [0, -2 ** 52, 0], 0, 0, 2, 2)
+    assert not lines_module.is_minimal([0, 2 ** 52, 0], [0, -2 ** 52, 0], 0, 0, 2, 2)

@@ -347,6 +347,23 @@ def test_rule_classify_differences():
     assert unclassified == 1
 
 
+def test_rule_classify_differences_wrong_side_is_unclassified():
+    # A closed oracle may say inside on the boundary where the reference does not; the reference
+    # saying inside there against it is a real difference, counted (it used to be explained).
+    from conformance.cases.fill import (NEAR_BOUNDARY, ON_BOUNDARY, classify_differences,
+                                        unexplained_differences)
+    reference = np.array([True, False, True])
+    oracle = np.array([False, True, False])
+    labels = np.array([ON_BOUNDARY, ON_BOUNDARY, NEAR_BOUNDARY])
+    rules, unclassified = classify_differences(reference, oracle, labels,
+                                               ("boundary_oracle_inside",))
+    assert rules["boundary_reference_inside"] == 1 and unclassified == 1
+    np.testing.assert_array_equal(
+        unexplained_differences(reference, oracle, labels, ("boundary_oracle_inside",)),
+        [True, False, False])
+    assert classify_differences(reference, oracle, labels, ())[1] == 2
+
+
 def test_rule_near_collinear():
     from conformance.cases.fill import near_collinear_rule
     float_square = np.array([[0.1, 0.1], [2.1, 0.1], [4.1, 0.1 + 1e-12], [4.1, 4.1], [0.1, 4.1]])

@@ -316,3 +316,9 @@ def test_polygon_boundary_rule_is_inside_test_just_below_right(n, seed):
     inside = point_in_polygon_crossings(shifted, v[:, ::-1])
     np.testing.assert_array_equal(image(*polygon(v[:, 0], v[:, 1], (42, 42)), (42, 42)).ravel(),
                                   inside.astype(int))
+
+
+def test_edge_table_first_row_bad_input():
+    for first_row in ("a", np.nan, 1.5):
+        with pytest.raises(InvalidInputError, match="first_row"):
+            edge_table([0, 3, 3], [0, 1, 2], first_row)

@@ -208,3 +208,25 @@ def test_seed_fill_bad_input(fill):
         fill(ROOMS, (1, 1), 4, [1, 2])
     with pytest.raises(InvalidInputError, match="boundary_value"):
         fill(ROOMS.astype(float), (1, 1), 4, float("nan"))
+
+
+# ------------------------------------------------- review fixes: values that are not numbers
+@pytest.mark.parametrize("fill", [seed_fill_stack, seed_fill_scanline])
+def test_seed_fill_boundary_value_must_be_a_number(fill):
+    # a string, an object or a float32 NaN compared unequal to every pixel: the whole image
+    for value in ("a", object(), np.float32(np.nan), [[1], [1, 2]]):
+        with pytest.raises(InvalidInputError, match="boundary_value"):
+            fill(np.zeros((3, 3)), (0, 0), 4, value)
+
+
+def test_seed_fill_ragged_image_error():
+    with pytest.raises(InvalidInputError, match="image"):
+        seed_fill_stack([[0, 1], [1]], (0, 0))
+
+
+def test_flood_fill_new_value_must_fit():
+    for value in ("a", None, 1000, 2.5):
+        with pytest.raises(InvalidInputError, match="new_value"):
+            flood_fill(np.zeros((3, 3), np.int8), (0, 0), value)
+    assert flood_fill(np.zeros((2, 2), bool), (0, 0), 1).all()
+    assert flood_fill(np.zeros((1, 2)), (0, 0), 0.1).tolist() == [[0.1, 0.1]]

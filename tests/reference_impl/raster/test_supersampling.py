@@ -351,3 +351,72 @@ def test_clip_convex_polygons_matches_simple(seed):
     for i in range(5):
         expected = polygon_area(clip_convex_polygon(polygon, normals[i], offsets[i]))
         assert areas[i] == pytest.approx(expected, abs=1e-14)
+
+
+# ------------------------------------------------- review fixes: bad input, budgets
+def test_filter_kernel_huge_size_error():
+    with pytest.raises(InvalidInputError, match="size"):       # used to hang in meshgrid
+        filter_kernel("box", 3, size=10 ** 9 + 1)
+
+
+def test_poisson_disk_pattern_attempts_budget():
+    with pytest.raises(InvalidInputError, match="attempts"):   # used to loop 10**12 times
+        poisson_disk_pattern((1, 1), 0.5, 0, attempts=10 ** 12)
+
+
+def test_scene_values_must_be_finite_numbers():
+    for scene in (lambda x, y: x * np.nan, lambda x, y: "abc"):
+        with pytest.raises(InvalidInputError, match="scene"):
+            render_supersampled(scene, (2, 2), 2)
+        with pytest.raises(InvalidInputError, match="scene"):
+            adaptive_pattern(scene, (2, 2))
+
+
+def test_adaptive_pattern_budget_counts_every_level(monkeypatch):
+    import reference_impl.raster.supersampling as module
+    monkeypatch.setattr(module, "MAX_SAMPLES", 10_000)      # the real one takes seconds to reach
+    with pytest.raises(InvalidInputError, match="levels"):
+        adaptive_pattern(disk_scene((1, 1), 1), (2, 2), 2, 10 ** 6)
+
+
+@pytest.mark.parametrize("pattern", [uniform_pattern, jittered_pattern])
+def test_pattern_negative_seed_error(pattern):
+    with pytest.raises(InvalidInputError, match="seed"):
+        pattern((2, 2), 4, -1)
+
+
+def test_downsample_simple_validates_like_downsample():
+    for image, kernel, name in ((np.zeros((6, 6)), np.ones((3, 5)), "kernel"),
+                                (np.zeros((5, 6)), None, "image"),
+                                (np.zeros((0, 0)), None, "image")):
+        for down in (downsample, downsample_simple):
+            with pytest.raises(InvalidInputError, match=name):
+                down(image, 3, kernel)
+
+
+def test_samples_must_be_pixel_samples():
+    scene = disk_scene((1, 1), 1)
+    for call in (lambda: estimate_coverage(scene, "abc", (2, 2)),
+                 lambda: sample_weights("abc", "cone"), lambda: voronoi_weights("abc"),
+                 lambda: voronoi_weights(PixelSamples(*(np.zeros(2),) * 4, np.zeros(3)))):
+        with pytest.raises(InvalidInputError, match="samples"):
+            call()
+
+
+def test_polygon_helpers_bad_input():
+    square = [(0, 0), (2, 0), (2, 2), (0, 2)]
+    with pytest.raises(InvalidInputError, match="vertices"):
+        polygon_area([[np.nan, 0], [1, 0], [0, 1]])
+    with pytest.raises(InvalidInputError, match="vertices"):
+        polygon_area("abc")
+    with pytest.raises(InvalidInputError, match="offset"):
+        clip_convex_polygon(square, (1, 0), np.nan)
+    with pytest.raises(InvalidInputError, match="normal"):
+        clip_convex_polygon(square, "ab", 1.0)
+    with pytest.raises(InvalidInputError, match="count"):
+        clip_convex_polygons([square], [5], [(1, 0)], [1.0])
+    with pytest.raises(InvalidInputError, match="vertices"):
+        polygons_area([[(0, 0, 0)]], [1])
+    assert polygon_area([]) == 0.0
+    clipped, count = clip_convex_polygons([square], [4], [(1, 0)], [1.0])   # lists accepted
+    assert polygons_area(clipped, count).tolist() == [2.0]
