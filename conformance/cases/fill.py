@@ -437,7 +437,7 @@ def orientation_and_convexity_against_shapely(oracle) -> Outcome:
     rules = {"near_collinear_vertex": 0}
     counts = {"valid": 0, "invalid_skipped": 0, "ccw": 0, "convex": 0, "with_collinear": 0}
     examples = []
-    for kind, integer, vertices in polygons:
+    for kind, _integer, vertices in polygons:
         if rng.random() < 0.3:
             vertices = _with_collinear_midpoints(vertices)
             counts["with_collinear"] += 1

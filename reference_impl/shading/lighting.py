@@ -54,8 +54,8 @@ def illuminate(points, normals, to_viewer, material: Material, lights: list[Ligh
     if np.any(np.all(normals == 0, axis=1)):
         raise InvalidInputError("normals: a zero normal has no direction to light")
     colour = np.asarray(material.color, float)
-    ambient = sum((np.asarray(l.color) * l.intensity for l in lights if l.type == "ambient"),
-                  np.zeros(3))
+    ambient = sum((np.asarray(light.color) * light.intensity for light in lights
+                   if light.type == "ambient"), np.zeros(3))
     result = np.asarray(material.emission, float) + material.ambient * ambient * colour
     result = np.broadcast_to(result, points.shape).copy()
     for light in lights:

@@ -105,11 +105,11 @@ def zbuffer_simple(screen, inv_w, depth_over_w, width: int, height: int) -> Dept
         rows, cols = (grid.ravel() for grid in np.mgrid[r0[t]:r1[t], c0[t]:c1[t]])
         edge, inside = edges.covers(np.full(len(rows), t), cols + 0.5, rows + 0.5)
         for r, c, e in zip(rows[inside], cols[inside], edge[inside]):
-            l = e / edges.area[t]
-            depth = interpolate_depth(l, inv_w[t], depth_over_w[t])
+            lam = e / edges.area[t]
+            depth = interpolate_depth(lam, inv_w[t], depth_over_w[t])
             if depth < buffers.depth[r, c]:            # strict: the first drawn wins a tie
                 buffers.depth[r, c], buffers.triangle[r, c] = depth, t
-                buffers.weights[r, c] = correct_weights(l, inv_w[t])
+                buffers.weights[r, c] = correct_weights(lam, inv_w[t])
     return buffers
 
 
@@ -179,11 +179,10 @@ def _block_fragments(edges: Edges, triangles, c0, r0, w: int, h: int, width: int
     inside = edges.area[triangles, None, None] > 0
     values = []
     for k in range(3):
-        def per_triangle(a):
-            return a[triangles, k, None, None]
-        edge = per_triangle(edges.dx) * (py - per_triangle(edges.y)) \
-            - per_triangle(edges.dy) * (px - per_triangle(edges.x))
-        inside = inside & ((edge > 0) | ((edge == 0) & per_triangle(edges.top_left)))
+        dx, dy, x, y, top_left = (a[triangles, k, None, None] for a in
+                                  (edges.dx, edges.dy, edges.x, edges.y, edges.top_left))
+        edge = dx * (py - y) - dy * (px - x)           # the same arithmetic as Edges.covers
+        inside = inside & ((edge > 0) | ((edge == 0) & top_left))
         values.append(edge)
     n, row, col = np.nonzero(inside)
     lam = np.stack([v[n, row, col] for v in values], axis=1) / edges.area[triangles[n], None]
