@@ -32,7 +32,16 @@ def compare_renders(reference: RenderResult, oracle: RenderResult,
     result.update(metrics.ids(reference.ids, oracle.ids, reference.depth, oracle.depth,
                               reference.edges))
     result.update(metrics.depth(reference.depth, oracle.depth, reference.ids == oracle.ids))
-    result.update(metrics.color((unlit_reference or reference).color, oracle.color))
+    # Colour is judged where both renders see the same thing. At the pixels whose coverage or
+    # id differs for an explained reason (an edge through the pixel centre, a depth tie), which
+    # surface wins is not a colour question and the metrics above already count them: there the
+    # oracle's colour is replaced by the reference's. color.ssim_raw keeps the unmasked value.
+    mine = (unlit_reference or reference).color
+    explained = metrics.explained_pixels(reference.ids, oracle.ids, reference.depth,
+                                         oracle.depth, reference.edges)
+    result.update(metrics.color(mine, np.where(explained[..., None], mine, oracle.color)))
+    result["color.ssim_raw"] = metrics.ssim(mine, oracle.color)
+    result["color.explained_pixels"] = int(explained.sum())
     return result
 
 

@@ -73,6 +73,20 @@ def ids(reference_ids, oracle_ids, reference_depth, oracle_depth, edges=None,
             "ids.mismatch_unexplained": int((~on_edge & ~tie).sum())}
 
 
+def explained_pixels(reference_ids, oracle_ids, reference_depth, oracle_depth, edges=None,
+                     depth_tolerance: float = 1e-4, epsilon: float = EDGE_EPSILON_PX):
+    """Mask of the pixels where the two renders see different things for an explained reason:
+    the centre lies within ``epsilon`` of an edge, or two surfaces tie in depth there."""
+    differ = reference_ids != oracle_ids
+    on_edge, rows, cols = near_edges(differ, edges, epsilon)
+    both = (reference_ids[rows, cols] >= 0) & (oracle_ids[rows, cols] >= 0)
+    relative = np.abs(reference_depth[rows, cols] - oracle_depth[rows, cols]) / np.where(
+        both, reference_depth[rows, cols], 1.0)
+    explained = np.zeros(differ.shape, bool)
+    explained[rows, cols] = on_edge | (both & (relative <= depth_tolerance))
+    return explained
+
+
 def depth(reference: np.ndarray, oracle: np.ndarray, same_surface=None) -> dict[str, float]:
     """Depth errors over the pixels both cover (and, if given, where both see the same object)."""
     both = np.isfinite(reference) & np.isfinite(oracle)

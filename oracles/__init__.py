@@ -11,6 +11,7 @@ ORACLES = {
     "skimage": "oracles.skimage2d:SkimageOracle",
     "shapely": "oracles.shapely2d:ShapelyOracle",
     "trimesh": "oracles.trimesh_transforms:TrimeshTransformsOracle",
+    "vtk": "oracles.vtk_oracle:VtkOracle",
 }
 
 

@@ -8,8 +8,14 @@ Thresholds:
   24-bit depth buffer (z_ndc quantised to 2^-23) that the GPU interpolates in float32; measured
   on the suite the error stays under 1.5e-5, so 1e-4 leaves headroom without hiding a wrong
   projection (a wrong near plane or fov gives errors of 1e-2 and more).
-- unlit colour: SSIM >= 0.99. pyrender quantises colour to 8 bits (1/255 steps); SSIM of the
-  measured renders is above 0.999 on every scene, and a single wrong object drops it below 0.98.
+- unlit colour: SSIM >= 0.99, over the pixels where both renders see the same thing (pixels
+  whose coverage or id differs for an explained reason take the reference's colour; see
+  conformance.compare; ``color.ssim_raw`` keeps the unmasked value). pyrender quantises colour
+  to 8 bits (1/255 steps); the measured SSIM is above 0.999 on every scene. SSIM is blind to a
+  small object: one 31-pixel object 0.25 too bright leaves it at 0.9994 (a large one drops it to
+  0.94-0.99), so the same pixels are also held to a max absolute error of one 8-bit step,
+  1/255: the unlit colour is the material's, which pyrender rounds to the nearest step (measured
+  0.5/255 on every scene).
 """
 from __future__ import annotations
 
@@ -23,7 +29,8 @@ from reference_impl.pipeline import render
 from reference_impl.visibility.zbuffer import zbuffer
 
 PYRENDER_SCENES = ("triangle", "interpenetrating", "cube", "icosphere", "scene_graph",
-                   "near_plane", "ortho_cubes")
+                   "near_plane", "ortho_cubes", "lit_ambient", "lit_directional", "lit_point",
+                   "lit_specular", "lit_spot")
 
 
 def _measure(oracle, name: str, metric: str, threshold: float, higher_is_better=False,
@@ -59,6 +66,9 @@ for _name in PYRENDER_SCENES:
     _scene_case("VIEW-01", _name, "color.ssim", 0.99,
                 "The whole pipeline's unlit image against pyrender's FLAT render (SSIM).",
                 higher_is_better=True, label="unlit_color")
+    _scene_case("VIEW-01", _name, "color.max_abs", 1 / 255,
+                "The unlit image pixel by pixel: pyrender's 8-bit FLAT colour within one step.",
+                label="unlit_color_max_abs")
 
 _scene_case("SCENE-01", "scene_graph", "ids.mismatch_unexplained", 0,
             "World transforms as products along each path: every instance lands where pyrender "

@@ -61,3 +61,15 @@ def test_color_identical_and_different():
     darker = metrics.color(image, image * 0.5)
     assert darker["color.ssim"] < 0.9 and darker["color.max_abs"] == pytest.approx(
         (image * 0.5).max())
+
+
+def test_explained_pixels_edge_and_depth_tie_only():
+    ref_ids = np.array([[0, 0, 1, -1]])
+    ora_ids = np.array([[0, -1, 0, 0]])
+    ref_depth = np.array([[2.0, 2.0, 2.0, np.inf]])
+    ora_depth = np.array([[2.0, np.inf, 2.0 * (1 + 1e-5), 3.0]])
+    edges = np.array([[[1.5, 0.0], [1.5, 1.0]]])        # through the centre of column 1
+    explained = metrics.explained_pixels(ref_ids, ora_ids, ref_depth, ora_depth, edges)
+    # column 1: on an edge; column 2: both see something at the same depth; column 3: the
+    # oracle sees an object the reference does not, far from any edge: not explained.
+    np.testing.assert_array_equal(explained, [[False, True, True, False]])

@@ -1,0 +1,293 @@
+"""Oracle: VTK 9 (OpenGL2 backend) through pyvista, offscreen on EGL (or OSMesa).
+
+Conventions of VTK and the conversions this adapter makes (DESIGN.md, "Oracle facts"; each one
+pinned in ``tests/oracles/test_vtk_oracle.py``):
+- Window: ``VTK_DEFAULT_OPENGL_WINDOW`` is set to ``vtkEGLRenderWindow`` before VTK is first
+  imported (unless the environment chose, e.g. ``vtkOSOpenGLRenderWindow`` for OSMesa), so no
+  X display is ever opened (without it pyvista first tries an X window and warns "bad X server
+  connection"). ``MESA_SHADER_CACHE_DISABLE=true`` keeps Mesa out of ``~/.cache``, and
+  ``MPLCONFIGDIR`` (default ``<work tree>/.cache/matplotlib``) keeps the font cache of the
+  matplotlib that pyvista imports inside the work tree. VTK itself writes no cache. One
+  ``pyvista.Plotter(off_screen=True, lighting='none')`` per render, closed afterwards.
+- Sampling: VTK's default 8x MSAA shifts depth and blends edges, so ``disable_anti_aliasing()``
+  (and FXAA off): coverage is sampled at pixel centres, as in the reference.
+- Camera: position, focal point and view-up as the reference's look-at; ``view_angle`` is the
+  vertical field of view in degrees; ``clipping_range`` is (near, far). Orthographic cameras use
+  ``parallel_projection`` with ``parallel_scale = ymag`` (half-height). No oblique camera (VTK's
+  ``vtkCamera`` can shear only through a user matrix, which is not its own projection): not
+  supported.
+- Depth: the adapter reads the window z-buffer itself (``GetZbufferData``, window z in [0, 1],
+  row 0 at the bottom), flips it, and linearises it: perspective ``d = 2 n f / (f + n - z_ndc
+  (f - n))``, orthographic ``d = n + w (f - n)``, with ``z_ndc = 2 w - 1``; the cleared value
+  ``w = 1`` is the background, which becomes inf. (pyvista's ``get_image_depth`` does the same
+  but returns negative z and NaN, resets the clipping range unless told not to, and calls any
+  depth within ``np.isclose`` of the far plane background.)
+- Ids: a second pass over the same actors with lighting off, ambient 0, diffuse 1 and the
+  diffuse colour encoding id + 1 in 24 bits; background black decodes to -1. VTK's unlit output
+  is ``ambient * ambient_colour + diffuse * diffuse_colour``, written exactly in 8 bits.
+- Colour: read as 8-bit RGB and divided by 255 (a float read, ``GetRGBAPixelData``, gives
+  values on the same 1/255 grid, within 8e-6: the framebuffer is 8 bits a channel). VTK writes
+  linear values (no gamma, no tone mapping), rounded to the nearest step.
+- Lighting (measured against ``reference_impl.shading.lighting.illuminate``; see the tests):
+  VTK computes, per fragment, ``ambient * ambient_colour + diffuse_colour * sum_l diffuse * L_l
+  max(0, N.l) + specular_colour * sum_l specular * L_l sign(N.l) max(0, R.V)^power`` with
+  ``L_l = light diffuse colour * intensity`` and ``R = reflect(-l, N)`` (Phong's reflection
+  vector, not Blinn's half vector); a light behind the face gives neither diffuse nor specular.
+  ``V`` points from the fragment to the camera position, with parallel projection too (the
+  course's orthographic viewer is at infinity): a known divergence of specular under an
+  orthographic camera, left as VTK draws it.
+  The adapter maps the course's model onto it:
+    * ambient: VTK's OpenGL2 shader ignores lights' ambient colours, and ambient light is no
+      light at all here; the adapter folds the whole ambient and emission term into the
+      property: ``ambient = 1``, ``ambient_colour = E + pa * (sum of ambient Ia) * C``.
+    * diffuse: ``diffuse = pd``, ``diffuse_colour = C``.
+    * specular: ``specular = ps``, ``specular_colour = white``, ``specular_power = n``.
+    * directional light: a scene light (world coordinates), not positional, ``position = -d``
+      and ``focal_point = 0`` (VTK's direction is focal point minus position: where light goes).
+    * point light: positional, ``cone_angle = 180`` (VTK treats any cone angle >= 90 as no
+      spot; its default is 30), attenuation (1, 0, 0) = none, as in the course.
+    * spot light: positional, ``focal_point = position + d``, ``cone_angle = cutoff_deg`` (VTK's
+      cone angle is the half-angle), ``exponent``: VTK's factor is ``cos(alpha)^exponent``
+      inside the cone and 0 outside, the course's, with a hard edge. VTK treats a cone angle of
+      90 or more as no cone at all (measured: a 90-degree spot lit the floor behind it, 233/255
+      off), so a 90-degree cutoff is passed as ``MAX_SPOT_CONE_DEG`` (90 - 1e-4).
+    * colour and intensity: ``diffuse_colour = specular_colour = colour``, ``intensity``.
+    * no headlight: ``lighting='none'`` removes the default light kit and VTK's automatic light
+      creation is off; two-sided lighting is off (the reference lights front faces only).
+  Without any direct light VTK drops to its unlit shader, which adds ``diffuse * diffuse_colour``
+  unlit: the adapter then sets ``diffuse = specular = 0``, which is the course's empty sum.
+- Flat shading (SHADE-01): ``interpolation='flat'`` with explicit per-cell normals (the face
+  normals), so every fragment of a face has the face normal. VTK still evaluates the light and
+  view vectors per fragment, where the course's flat shading evaluates the whole model once at
+  the facet's centre: for point and spot lights, and for specular seen in perspective, VTK's
+  colour varies across a face. Unlit nodes get lighting off and ``diffuse_colour = C``.
+- Faces: back faces are culled (``backface_culling``), counter-clockwise is front, as in the
+  reference. Instancing is real: one ``PolyData`` per mesh, placed by each actor's user matrix.
+  Transparency is not drawn (the reference draws every surface opaque too).
+"""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+
+from oracles.base import NotSupported
+from reference_impl.framebuffer import RenderResult
+from reference_impl.scene.graph import instances
+from reference_impl.scene.model import Scene
+
+_ROOT = Path(__file__).resolve().parent.parent
+
+# VTK makes a light a spot only for a cone angle strictly under 90 degrees (at 90 it lights the
+# whole sphere, as a point light); the course's half-angle may be 90 (a hemisphere).
+MAX_SPOT_CONE_DEG = 90.0 - 1e-4
+
+
+class VtkOracle:
+    name = "vtk"
+    capabilities = frozenset({"depth", "ids", "unlit-color", "lit-color", "flat", "perspective",
+                              "orthographic", "ambient", "directional", "point", "spot"})
+
+    def __init__(self, window: str | None = None):
+        self.window = window or os.environ.get("VTK_DEFAULT_OPENGL_WINDOW") or "vtkEGLRenderWindow"
+
+    def _import(self):
+        os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", self.window)
+        os.environ.setdefault("MESA_SHADER_CACHE_DISABLE", "true")
+        # pyvista imports matplotlib, which writes a font cache into ~/.cache and ~/.config.
+        os.environ.setdefault("MPLCONFIGDIR", str(_ROOT / ".cache" / "matplotlib"))
+        import pyvista
+        return pyvista
+
+    def available(self) -> tuple[bool, str]:
+        try:
+            pv = self._import()
+            plotter = self._plotter(pv, 8, 6, (0.0, 0.0, 0.0))
+            plotter.add_mesh(pv.Triangle([[-1.0, -1.0, 0.0], [1.0, -1.0, 0.0], [0.0, 1.0, 0.0]]), color="white",
+                             lighting=False)
+            plotter.render_window.Render()
+            seen = np.count_nonzero(_read_rgb(plotter.render_window, 8, 6))
+            window = plotter.render_window.GetClassName()
+            plotter.close()
+            if not seen:
+                return False, f"VTK rendered an empty image on {window}"
+        except Exception as exc:  # any import or context failure means "cannot render here"
+            return False, f"VTK cannot render offscreen on {self.window}: {type(exc).__name__}: {exc}"
+        import vtkmodules
+        return True, f"vtk {vtkmodules.__version__} / pyvista {pv.__version__} on {window}"
+
+    def render(self, scene: Scene) -> RenderResult:
+        pv = self._import()
+        camera = scene.camera
+        if camera.type not in self.capabilities:
+            raise NotSupported(f"VTK has no {camera.type} camera")
+        width, height = scene.width, scene.height
+        plotter = self._plotter(pv, width, height, scene.background)
+        try:
+            direct = [light for light in scene.lights if light.type != "ambient"]
+            for light in direct:
+                plotter.renderer.AddLight(_vtk_light(pv, light))
+            actors = self._actors(pv, plotter, scene, has_direct_light=bool(direct))
+            self._camera(plotter, camera)
+            plotter.render_window.Render()
+            color = _read_rgb(plotter.render_window, width, height).astype(np.float32) / 255.0
+            depth = _linear_depth(_read_z(plotter.render_window, width, height), camera)
+            for index, actor in actors:        # second pass: flat unlit id colours
+                _unlit(actor.GetProperty(), _id_to_rgb(index) / 255.0)
+            plotter.renderer.SetBackground(0.0, 0.0, 0.0)
+            plotter.render_window.Render()
+            ids = _rgb_to_id(_read_rgb(plotter.render_window, width, height))
+        finally:
+            plotter.close()
+        return RenderResult(color, depth.astype(np.float32), ids)
+
+    def _plotter(self, pv, width: int, height: int, background):
+        plotter = pv.Plotter(off_screen=True, lighting="none", window_size=(width, height))
+        plotter.disable_anti_aliasing()
+        plotter.render_window.SetMultiSamples(0)
+        renderer = plotter.renderer
+        renderer.SetUseFXAA(False)
+        renderer.SetAutomaticLightCreation(False)
+        renderer.SetTwoSidedLighting(False)
+        renderer.SetBackground(*background)
+        renderer.SetUseDepthPeeling(False)
+        return plotter
+
+    def _actors(self, pv, plotter, scene: Scene, has_direct_light: bool):
+        ambient = sum((np.asarray(l.color) * l.intensity for l in scene.lights
+                       if l.type == "ambient"), np.zeros(3))
+        polydata, actors = {}, []
+        for instance in instances(scene):
+            if instance.mesh not in polydata:       # one PolyData per mesh: real instancing
+                polydata[instance.mesh] = _polydata(pv, scene.meshes[instance.mesh])
+            actor = plotter.add_mesh(polydata[instance.mesh], scalars=None, smooth_shading=False,
+                                     show_scalar_bar=False, reset_camera=False)
+            actor.GetMapper().SetScalarVisibility(False)
+            actor.SetUserMatrix(pv.vtkmatrix_from_array(instance.world_from_object))
+            material = scene.materials[instance.material]
+            prop = actor.GetProperty()
+            prop.SetBackfaceCulling(True)
+            prop.SetFrontfaceCulling(False)
+            if instance.shading == "unlit":
+                _unlit(prop, material.color)
+            else:
+                _lit(prop, material, ambient, has_direct_light)
+            actors.append((instance.id, actor))
+        return actors
+
+    def _camera(self, plotter, camera):
+        vtk_camera = plotter.renderer.GetActiveCamera()
+        vtk_camera.SetPosition(*camera.position)
+        vtk_camera.SetFocalPoint(*camera.target)
+        vtk_camera.SetViewUp(*camera.up)
+        vtk_camera.SetClippingRange(camera.near, camera.far)
+        if camera.type == "perspective":
+            vtk_camera.SetParallelProjection(False)
+            vtk_camera.SetUseHorizontalViewAngle(False)
+            vtk_camera.SetViewAngle(camera.yfov_deg)
+        else:
+            vtk_camera.SetParallelProjection(True)
+            vtk_camera.SetParallelScale(camera.ymag)
+
+
+def _polydata(pv, mesh):
+    """The mesh as VTK triangles, with its face normals as cell normals (flat shading)."""
+    from vtkmodules.util.numpy_support import numpy_to_vtk
+    corners = mesh.vertices[mesh.faces]
+    normals = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
+    length = np.linalg.norm(normals, axis=1, keepdims=True)
+    normals = np.divide(normals, length, out=np.zeros_like(normals), where=length > 0)
+    cells = np.hstack([np.full((len(mesh.faces), 1), 3), mesh.faces]).ravel()
+    data = pv.PolyData(mesh.vertices.astype(np.float64), cells)
+    vtk_normals = numpy_to_vtk(np.ascontiguousarray(normals, np.float32), deep=True)
+    vtk_normals.SetName("Normals")
+    data.GetCellData().SetNormals(vtk_normals)      # normals, not scalars: nothing colour-mapped
+    return data
+
+
+def _lit(prop, material, ambient, has_direct_light: bool):
+    colour = np.asarray(material.color, float)
+    prop.SetLighting(True)
+    prop.SetInterpolationToFlat()
+    prop.SetAmbient(1.0)
+    prop.SetAmbientColor(*(np.asarray(material.emission) + material.ambient * ambient * colour))
+    prop.SetDiffuse(material.diffuse if has_direct_light else 0.0)
+    prop.SetDiffuseColor(*colour)
+    prop.SetSpecular(material.specular if has_direct_light else 0.0)
+    prop.SetSpecularColor(1.0, 1.0, 1.0)
+    prop.SetSpecularPower(material.shininess)
+
+
+def _unlit(prop, colour):
+    prop.SetLighting(False)
+    prop.SetInterpolationToFlat()
+    prop.SetAmbient(0.0)
+    prop.SetDiffuse(1.0)
+    prop.SetSpecular(0.0)
+    prop.SetDiffuseColor(*(float(c) for c in colour))
+
+
+def _vtk_light(pv, light):
+    from vtkmodules.vtkRenderingCore import vtkLight
+    vtk_light = vtkLight()
+    vtk_light.SetLightTypeToSceneLight()
+    vtk_light.SetColor(*light.color)               # sets diffuse and specular colours
+    vtk_light.SetAmbientColor(0.0, 0.0, 0.0)
+    vtk_light.SetIntensity(light.intensity)
+    vtk_light.SetAttenuationValues(1.0, 0.0, 0.0)
+    if light.type == "directional":
+        vtk_light.SetPositional(False)
+        vtk_light.SetPosition(*(-np.asarray(light.direction, float)))
+        vtk_light.SetFocalPoint(0.0, 0.0, 0.0)
+    else:
+        vtk_light.SetPositional(True)
+        vtk_light.SetPosition(*light.position)
+        if light.type == "spot":
+            vtk_light.SetFocalPoint(*(np.asarray(light.position) + light.direction))
+            vtk_light.SetConeAngle(min(light.cutoff_deg, MAX_SPOT_CONE_DEG))
+            vtk_light.SetExponent(light.exponent)
+        else:
+            vtk_light.SetFocalPoint(*(np.asarray(light.position) + (0.0, 0.0, -1.0)))
+            vtk_light.SetConeAngle(180.0)
+    return vtk_light
+
+
+def _read_rgb(window, width: int, height: int) -> np.ndarray:
+    """The back buffer's RGB as uint8 (H, W, 3), row 0 at the top."""
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    from vtkmodules.vtkCommonCore import vtkUnsignedCharArray
+    pixels = vtkUnsignedCharArray()
+    window.GetPixelData(0, 0, width - 1, height - 1, 0, pixels, 0)
+    return vtk_to_numpy(pixels).reshape(height, width, 3)[::-1].copy()
+
+
+def _read_z(window, width: int, height: int) -> np.ndarray:
+    """The window z-buffer (w in [0, 1]) as float64 (H, W), row 0 at the top."""
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    from vtkmodules.vtkCommonCore import vtkFloatArray
+    z = vtkFloatArray()
+    window.GetZbufferData(0, 0, width - 1, height - 1, z)
+    return vtk_to_numpy(z).reshape(height, width)[::-1].astype(np.float64)
+
+
+def _linear_depth(window_z: np.ndarray, camera) -> np.ndarray:
+    """Positive eye z from window z; the cleared value 1 (nothing drawn) becomes inf."""
+    near, far = camera.near, camera.far
+    hit = window_z < 1.0
+    if camera.type == "orthographic":
+        depth = near + window_z * (far - near)
+    else:
+        z_ndc = 2.0 * window_z - 1.0
+        depth = 2.0 * near * far / (far + near - z_ndc * (far - near))
+    return np.where(hit, depth, np.inf)
+
+
+def _id_to_rgb(index: int) -> np.ndarray:
+    code = index + 1
+    return np.array([code & 0xFF, (code >> 8) & 0xFF, (code >> 16) & 0xFF], np.float64)
+
+
+def _rgb_to_id(rgb: np.ndarray) -> np.ndarray:
+    rgb = rgb.astype(np.int64)
+    return (rgb[..., 0] + (rgb[..., 1] << 8) + (rgb[..., 2] << 16) - 1).astype(np.int32)
