@@ -6,6 +6,7 @@ import os
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
 
 ROOT = Path(__file__).resolve().parent.parent
 FAILURES_DIR = ROOT / "tests" / "_failures"
@@ -14,6 +15,13 @@ FAILURES_DIR = ROOT / "tests" / "_failures"
 # other XDG cache is pointed inside it.
 os.environ.setdefault("MESA_SHADER_CACHE_DISABLE", "true")
 os.environ.setdefault("XDG_CACHE_HOME", str(ROOT / ".cache"))
+
+# Property tests explore new examples on every local run; in CI (CI=true) they replay a fixed
+# sequence, so that a submission's verdict does not depend on the draw. The examples database
+# stays inside the work tree (.hypothesis/).
+settings.register_profile("ci", derandomize=True, database=None)
+if os.environ.get("CI"):
+    settings.load_profile("ci")
 
 _oracles: dict[str, object] = {}
 _availability: dict[str, tuple[bool, str]] = {}
