@@ -18,7 +18,8 @@ from conformance.outcome import FAILING, STATUSES
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="conformance", description=__doc__.split("\n")[0])
     commands = parser.add_subparsers(dest="command", required=True)
-    run = commands.add_parser("run", help="run every case, write DIR/index.html and results.json")
+    run = commands.add_parser("run", help="run every case, write DIR/index.html, results.json "
+                                          "and conformance-junit.xml")
     run.add_argument("--oracle", action="append", help="only this oracle's cases (repeatable)")
     run.add_argument("--out", type=Path, default=Path("reports"), help="output folder (reports/)")
     run.add_argument("--timeout", type=float, default=300.0, help="seconds allowed per case")
@@ -36,6 +37,7 @@ def main(argv=None) -> int:
 
 def _run(args) -> int:
     from conformance.history import append_history, changes_since, read_history
+    from conformance.junit import write_junit
     from conformance.report import write_report
     from conformance.runner import run_all
     from oracles import ORACLES
@@ -46,6 +48,7 @@ def _run(args) -> int:
     history = read_history(args.out / "history.jsonl")
     results["run"]["changes"] = changes_since(history[-1] if history else None, results)
     index = write_report(results, args.out)
+    write_junit(results, args.out / "conformance-junit.xml")
     append_history(results, args.out / "history.jsonl")
     for change in results["run"]["changes"]:
         print(f"{'REGRESSION' if change['regression'] else 'changed'}: {change['key']} "

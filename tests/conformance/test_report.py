@@ -232,3 +232,4 @@ def test_history_round_trip(tmp_path):
     append_history(results, tmp_path / "h.jsonl")
     history = read_history(tmp_path / "h.jsonl")
     assert len(history) == 2 and history[-1]["cases"]["a"] == ["pass", 0.5, 0.1]
+
