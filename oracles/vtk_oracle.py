@@ -61,6 +61,12 @@ pinned in ``tests/oracles/test_vtk_oracle.py``):
   view vectors per fragment, where the course's flat shading evaluates the whole model once at
   the facet's centre: for point and spot lights, and for specular seen in perspective, VTK's
   colour varies across a face. Unlit nodes get lighting off and ``diffuse_colour = C``.
+- Gouraud and Phong shading (SHADE-02, -03): the mesh is moved to world space and VTK computes
+  its point normals itself (``vtkPolyDataNormals`` without splitting or reorientation: the
+  normalised sum of the polygons' unit normals, the course's vertex normal), then
+  ``interpolation='phong'``. VTK's OpenGL2 shader lights every fragment for Gouraud too (its
+  'gouraud' and 'phong' give the same image, DESIGN.md): Gouraud's vertex colours are a known
+  divergence, measured.
 - Faces: back faces are culled (``backface_culling``), counter-clockwise is front, as in the
   reference. Instancing is real: one ``PolyData`` per mesh, placed by each actor's user matrix.
   Transparency is not drawn (the reference draws every surface opaque too).
@@ -159,12 +165,18 @@ class VtkOracle:
                        if l.type == "ambient"), np.zeros(3))
         polydata, actors = {}, []
         for instance in instances(scene):
-            if instance.mesh not in polydata:       # one PolyData per mesh: real instancing
+            smooth = instance.shading in ("gouraud", "phong")
+            if smooth:       # vertex normals of the world-space mesh, as the reference's
+                data = _smooth_polydata(pv, scene.meshes[instance.mesh],
+                                        instance.world_from_object)
+            elif instance.mesh not in polydata:       # one PolyData per mesh: real instancing
                 polydata[instance.mesh] = _polydata(pv, scene.meshes[instance.mesh])
-            actor = plotter.add_mesh(polydata[instance.mesh], scalars=None, smooth_shading=False,
-                                     show_scalar_bar=False, reset_camera=False)
+            actor = plotter.add_mesh(data if smooth else polydata[instance.mesh], scalars=None,
+                                     smooth_shading=False, show_scalar_bar=False,
+                                     reset_camera=False)
             actor.GetMapper().SetScalarVisibility(False)
-            actor.SetUserMatrix(pv.vtkmatrix_from_array(instance.world_from_object))
+            if not smooth:
+                actor.SetUserMatrix(pv.vtkmatrix_from_array(instance.world_from_object))
             material = scene.materials[instance.material]
             prop = actor.GetProperty()
             prop.SetBackfaceCulling(True)
@@ -173,6 +185,8 @@ class VtkOracle:
                 _unlit(prop, material.color)
             else:
                 _lit(prop, material, ambient, has_direct_light)
+                if smooth:      # VTK's Gouraud and Phong both light each fragment
+                    prop.SetInterpolationToPhong()
             actors.append((instance.id, actor))
         return actors
 
@@ -204,6 +218,27 @@ def _polydata(pv, mesh):
     vtk_normals.SetName("Normals")
     data.GetCellData().SetNormals(vtk_normals)      # normals, not scalars: nothing colour-mapped
     return data
+
+
+def _smooth_polydata(pv, mesh, world_from_object):
+    """The mesh in world space with point normals computed by VTK itself (vtkPolyDataNormals:
+    the normalised sum of the unit normals of the polygons around each point, no splitting
+    at sharp edges, no reorientation), so that the vertex normals are VTK's, not the reference's.
+    The vertices are moved to world space first because the reference averages world-space
+    face normals (under a non-uniform scale that differs from transforming object normals)."""
+    from vtkmodules.vtkFiltersCore import vtkPolyDataNormals
+    homogeneous = np.c_[mesh.vertices, np.ones(len(mesh.vertices))] @ world_from_object.T
+    cells = np.hstack([np.full((len(mesh.faces), 1), 3), mesh.faces]).ravel()
+    data = pv.PolyData(homogeneous[:, :3] / homogeneous[:, 3:], cells)
+    normals = vtkPolyDataNormals()
+    normals.SetInputData(data)
+    normals.SetSplitting(False)
+    normals.SetConsistency(False)
+    normals.SetAutoOrientNormals(False)
+    normals.SetComputePointNormals(True)
+    normals.SetComputeCellNormals(False)
+    normals.Update()
+    return pv.wrap(normals.GetOutput())
 
 
 def _lit(prop, material, ambient, has_direct_light: bool):

@@ -1,8 +1,9 @@
 """VIEW-01: the pipeline, stage by stage, from a scene to a framebuffer.
 
-modelling transform (object -> world) -> illumination (in world space, per face) -> viewing
-transform (world -> camera) -> backface culling -> projection and clipping in homogeneous space
--> divide by w and viewport (screen) -> rasterisation and Z-buffer -> framebuffer.
+modelling transform (object -> world) -> illumination (in world space: per face for flat
+shading, per vertex for Gouraud) -> viewing transform (world -> camera) -> backface culling ->
+projection and clipping in homogeneous space -> divide by w and viewport (screen) ->
+rasterisation and Z-buffer -> per-pixel illumination for Phong shading -> framebuffer.
 """
 from __future__ import annotations
 
@@ -12,13 +13,14 @@ import numpy as np
 
 from reference_impl.camera import projection, viewing
 from reference_impl.camera.viewport import screen_from_ndc
-from reference_impl.clip.homogeneous import FAR_PLANE, GUARD_PLANES, NEAR_PLANE, clip_triangles
+from reference_impl.clip.homogeneous import clip_to_view_volume
 from reference_impl.errors import InvalidInputError
 from reference_impl.framebuffer import RenderResult
 from reference_impl.geometry.transforms import to_homogeneous
 from reference_impl.scene.graph import instances
-from reference_impl.scene.model import Camera, Scene
+from reference_impl.scene.model import SHADING_MODES, Camera, Scene
 from reference_impl.shading.lighting import illuminate
+from reference_impl.shading.smooth import interpolate, vertex_normals
 from reference_impl.visibility.backface import front_facing
 from reference_impl.visibility.zbuffer import zbuffer
 
@@ -31,10 +33,12 @@ MAX_COORDINATE = 1e100
 @dataclass
 class WorldTriangles:
     """Every triangle of the scene in world space, with what the framebuffer needs of it."""
-    corners: np.ndarray      # (T, 3, 3)
-    normals: np.ndarray      # (T, 3) unit face normals (counter-clockwise = front)
-    colors: np.ndarray       # (T, 3) linear RGB, lit or unlit per the node's shading mode
-    ids: np.ndarray          # (T,) instance id
+    corners: np.ndarray          # (T, 3, 3)
+    normals: np.ndarray          # (T, 3) unit face normals (counter-clockwise = front)
+    corner_colors: np.ndarray    # (T, 3, 3) linear RGB at each corner (equal for flat, unlit)
+    corner_normals: np.ndarray   # (T, 3, 3) shading normal at each corner (the face's for flat)
+    ids: np.ndarray              # (T,) instance id
+    shading: np.ndarray          # (T,) index into SHADING_MODES of the node's shading
 
 
 def camera_matrices(camera: Camera, width: int, height: int):
@@ -71,18 +75,45 @@ def world_triangles(scene: Scene, eye: np.ndarray) -> WorldTriangles:
         # A degenerate (zero-area) triangle covers no pixel and has no normal to light: drop it.
         keep = length[:, 0] > 0
         corners, normals = corners[keep], normals[keep] / length[keep]
+        face_normals = np.repeat(normals[:, None], 3, axis=1)
+        corner_normals = face_normals
+        if instance.shading in ("gouraud", "phong"):
+            faces = mesh.faces[keep]
+            smooth = vertex_normals(_vertices_of(corners, faces, len(mesh.vertices)),
+                                    faces)[faces]
+            # A corner whose faces' normals cancel has no vertex normal: use its face's.
+            corner_normals = np.where(np.any(smooth != 0, axis=2, keepdims=True), smooth,
+                                      face_normals)
         if instance.shading == "unlit":
-            colors = np.broadcast_to(np.asarray(material.color, float), normals.shape)
-        else:   # flat: the model evaluated once per facet, at its centre, with its face normal
+            colors = np.broadcast_to(np.asarray(material.color, float), corners.shape)
+        elif instance.shading == "flat":   # the model once per facet, at its centre (SHADE-01)
             centres = corners.mean(axis=1)
-            to_viewer = eye[:3] - eye[3] * centres
-            to_viewer /= np.linalg.norm(to_viewer, axis=1, keepdims=True)
-            colors = illuminate(centres, normals, to_viewer, material, scene.lights)
-        parts.append((corners, normals, colors, np.full(len(corners), instance.id)))
+            colors = np.repeat(illuminate(centres, normals, _towards(eye, centres), material,
+                                          scene.lights)[:, None], 3, axis=1)
+        else:   # gouraud: the model at the vertices (phong: replaced per pixel after the Z-test)
+            points = corners.reshape(-1, 3)
+            colors = illuminate(points, corner_normals.reshape(-1, 3), _towards(eye, points),
+                                material, scene.lights).reshape(corners.shape)
+        parts.append((corners, normals, colors, corner_normals,
+                      np.full(len(corners), instance.id),
+                      np.full(len(corners), SHADING_MODES.index(instance.shading))))
     if not parts:
-        return WorldTriangles(np.zeros((0, 3, 3)), np.zeros((0, 3)), np.zeros((0, 3)),
-                              np.zeros(0, np.int64))
+        return WorldTriangles(np.zeros((0, 3, 3)), np.zeros((0, 3)), np.zeros((0, 3, 3)),
+                              np.zeros((0, 3, 3)), np.zeros(0, np.int64), np.zeros(0, np.int64))
     return WorldTriangles(*(np.concatenate(column) for column in zip(*parts)))
+
+
+def _towards(eye: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """Unit vectors from points to the centre of projection (a direction when w = 0)."""
+    to_viewer = eye[:3] - eye[3] * points
+    return to_viewer / np.linalg.norm(to_viewer, axis=1, keepdims=True)
+
+
+def _vertices_of(corners: np.ndarray, faces: np.ndarray, count: int) -> np.ndarray:
+    """World positions of a mesh's vertices, from the corners of its (kept) faces."""
+    vertices = np.zeros((count, 3))
+    vertices[faces.ravel()] = corners.reshape(-1, 3)
+    return vertices
 
 
 def render(scene: Scene, rasterize=zbuffer) -> RenderResult:
@@ -94,24 +125,52 @@ def render(scene: Scene, rasterize=zbuffer) -> RenderResult:
     world = world_triangles(scene, eye)
     visible = np.flatnonzero(front_facing(world.corners, eye))           # HSR-01
 
-    clip = to_homogeneous(world.corners[visible]) @ ndc_from_world.T
-    eye_depth = -(to_homogeneous(world.corners[visible]) @ camera_from_world.T)[..., 2:3]
-    for plane in (NEAR_PLANE, FAR_PLANE, *GUARD_PLANES):
-        clip, eye_depth, kept = clip_triangles(clip, plane, eye_depth)
-        visible = visible[kept]
+    corners = world.corners[visible]
+    clip = to_homogeneous(corners) @ ndc_from_world.T
+    eye_depth = -(to_homogeneous(corners) @ camera_from_world.T)[..., 2:3]
+    # Everything interpolated across a triangle rides through clipping as a corner attribute
+    # (linear in clip space): eye depth, colour, shading normal, world position.
+    attributes = np.concatenate([eye_depth, world.corner_colors[visible],
+                                 world.corner_normals[visible], corners], axis=2)
+    clip, attributes, kept = clip_to_view_volume(clip, attributes)
+    visible = visible[kept]
     w = clip[..., 3]
     screen = (np.concatenate([clip[..., :3] / w[..., None], np.ones_like(w[..., None])], -1)
               @ screen_from_ndc(width, height).T)[..., :2]
-    buffers = rasterize(screen, 1.0 / w, eye_depth[..., 0] / w, width, height)  # HSR-07
+    buffers = rasterize(screen, 1.0 / w, attributes[..., 0] / w, width, height)  # HSR-07
 
     hit = buffers.triangle >= 0
-    source = visible[buffers.triangle[hit]]
+    triangle = buffers.triangle[hit]
+    source = visible[triangle]
+    # Unlit and flat triangles carry one colour and normal (corner 0's); the others interpolate.
+    colours, shading_normals = attributes[triangle, 0, 1:4], attributes[triangle, 0, 4:7]
+    shading = world.shading[source]
+    smooth = np.flatnonzero(shading >= SHADING_MODES.index("gouraud"))
+    if len(smooth):
+        values = interpolate(buffers.weights[hit][smooth], attributes[triangle[smooth], :, 1:])
+        colours[smooth] = values[:, 0:3]
+        shading_normals[smooth] = values[:, 3:6] / np.linalg.norm(values[:, 3:6], axis=1,
+                                                                  keepdims=True)
+        phong = shading[smooth] == SHADING_MODES.index("phong")
+        colours[smooth[phong]] = _phong_shading(scene, eye, world.ids[source[smooth[phong]]],
+                                                values[phong, 6:9], shading_normals[smooth[phong]])
     color = np.empty((height, width, 3), np.float32)
     color[:] = scene.background
-    color[hit] = world.colors[source]
+    color[hit] = colours
     ids = np.full((height, width), -1, np.int32)
     ids[hit] = world.ids[source]
     normals = np.zeros((height, width, 3), np.float32)
-    normals[hit] = world.normals[source]
+    normals[hit] = shading_normals
     edges = np.stack([screen, np.roll(screen, -1, axis=1)], axis=2).reshape(-1, 2, 2)
     return RenderResult(color, buffers.depth.astype(np.float32), ids, normals, edges)
+
+
+def _phong_shading(scene: Scene, eye, ids, points, normals) -> np.ndarray:
+    """SHADE-03: the illumination model at every pixel, with the interpolated normal."""
+    colours = np.empty_like(points)
+    materials = {i.id: scene.materials[i.material] for i in instances(scene)}
+    for instance_id in np.unique(ids):
+        mine = ids == instance_id
+        colours[mine] = illuminate(points[mine], normals[mine], _towards(eye, points[mine]),
+                                   materials[int(instance_id)], scene.lights)
+    return colours

@@ -30,7 +30,7 @@ from reference_impl.visibility.zbuffer import zbuffer
 
 PYRENDER_SCENES = ("triangle", "interpenetrating", "cube", "icosphere", "scene_graph",
                    "near_plane", "ortho_cubes", "lit_ambient", "lit_directional", "lit_point",
-                   "lit_specular", "lit_spot")
+                   "lit_specular", "lit_spot", "lit_smooth", "lit_phong", "lit_gouraud")
 
 
 def _measure(oracle, name: str, metric: str, threshold: float, higher_is_better=False,

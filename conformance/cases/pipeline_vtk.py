@@ -70,7 +70,8 @@ def per_pixel_lighting(scene: Scene, reference: RenderResult, viewer=None) -> np
     """The course's model at each covered pixel's own surface point (what VTK evaluates).
 
     The point is the pixel centre unprojected at the reference's depth; its normal is the
-    reference's face normal; the view vector points to ``viewer`` (homogeneous; by default the
+    reference's shading normal (the face normal, or for Gouraud and Phong nodes the
+    interpolated vertex normal); the view vector points to ``viewer`` (homogeneous; by default the
     centre of projection, a direction for an orthographic camera). Unlit nodes keep their base
     colour; background stays background.
     """
@@ -152,6 +153,10 @@ for _name in VTK_SCENES:
 _PER_FRAGMENT = ("VTK lights each fragment (the course's model at each pixel's point: within "
                  "{model:.3f} steps); the course's flat shading lights each facet once, at its "
                  "centre: up to {flat:.1f}/255 apart inside faces")
+_GOURAUD = ("VTK lights every fragment for 'gouraud' too, with interpolated vertex normals (the "
+            "course's model there, i.e. Phong shading: within {model:.3f} steps); the course's "
+            "Gouraud lights the vertices and interpolates the colours, which loses the highlight "
+            "inside facets: up to {flat:.1f}/255 apart")
 _FINITE_VIEWER = ("VTK's parallel projection keeps a viewer at the camera position for the "
                   "specular term (V = normalize(-vertexVC), per fragment; the model with that "
                   "viewer: within {model:.3f} steps); the course's orthographic viewer is at "
@@ -240,6 +245,15 @@ _lit_case("LIGHT-01", "cube", "point",
 _lit_case("LIGHT-01", "lit_spot", "spot",
           "Spot light: cos(alpha)^exponent inside the cone of half-angle cutoff_deg, 0 outside; "
           "the model at each pixel's point.", per_pixel=True)
+
+
+_lit_case("SHADE-03", "lit_phong", "phong",
+          "Phong shading: vertex normals interpolated and the model evaluated at every pixel, "
+          "against VTK's interpolation='phong' with vertex normals VTK computes itself.")
+_lit_case("SHADE-02", "lit_gouraud", "gouraud",
+          "Gouraud shading: the model at the vertices, colours interpolated; VTK has no "
+          "per-vertex lighting (a known divergence, measured; Phong at each pixel is judged).",
+          divergence=_GOURAUD)
 
 
 @case("VIEW-04", scene="oblique_cube", oracle="vtk", metric="silhouette.mismatch_outside_edge",

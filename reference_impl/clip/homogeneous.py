@@ -89,3 +89,32 @@ def _split(vertices, attributes, distance, inside, kept, index):
     # corner 0 outside: the quad (01, 1, 2, 02) as two triangles
     return [(np.stack([p01, v[:, 1], v[:, 2]], 1), np.stack([a01, a[:, 1], a[:, 2]], 1), index),
             (np.stack([p01, v[:, 2], p02], 1), np.stack([a01, a[:, 2], a02], 1), index)]
+
+
+VIEW_VOLUME_PLANES = np.vstack([NEAR_PLANE, FAR_PLANE, GUARD_PLANES])
+
+
+def clip_to_view_volume(vertices: np.ndarray, attributes: np.ndarray,
+                        planes: np.ndarray = VIEW_VOLUME_PLANES):
+    """Clip triangles against every plane in turn (near, far, then the guard band).
+
+    Most triangles of a scene lie inside every plane: they are set aside first, untouched, and
+    only those that reach outside one go through :func:`clip_triangles`, plane after plane.
+    Returns (vertices, attributes, source) like ``clip_triangles``, in the input's order (the
+    pieces of one triangle together), so that the depth test's "first drawn wins" keeps its
+    meaning.
+    """
+    vertices = finite_array(vertices, "vertices", shape=(None, 3, 4))
+    inside = np.all(vertices @ np.asarray(planes, float).T >= 0, axis=(1, 2))
+    keep, cut = np.flatnonzero(inside), np.flatnonzero(~inside)
+    part_vertices, part_attributes, source = vertices[cut], attributes[cut], cut
+    for plane in planes:
+        if not len(source):
+            break
+        part_vertices, part_attributes, kept = clip_triangles(part_vertices, plane,
+                                                              part_attributes)
+        source = source[kept]
+    source = np.concatenate([keep, source])
+    order = np.argsort(source, kind="stable")
+    return (np.concatenate([vertices[keep], part_vertices])[order],
+            np.concatenate([attributes[keep], part_attributes])[order], source[order])

@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-SHADING_MODES = ("unlit", "flat")     # Gouraud and Phong shading (SHADE-02, -03) come next
+SHADING_MODES = ("unlit", "flat", "gouraud", "phong")
 CAMERA_TYPES = ("perspective", "orthographic", "oblique")
 LIGHT_TYPES = ("ambient", "directional", "point", "spot")
 

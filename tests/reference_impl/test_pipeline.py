@@ -128,3 +128,17 @@ def test_render_coordinates_beyond_the_limit_are_refused():
     scaled = [{"name": "t", "mesh": "sq", "transform": [{"scale": 1e299}]}]
     with pytest.raises(InvalidInputError, match="beyond 1e\\+100"):
         render(_scene(scaled, {"sq": SQUARE}))
+
+
+def test_render_coplanar_tie_goes_to_the_first_node_even_when_clipped():
+    # Two coincident squares, the first one reaching behind the camera (clipped by the near
+    # plane): at equal depth the first drawn still wins, as in OpenGL's LESS depth test.
+    camera = {"type": "perspective", "position": [0, 0, 1], "target": [0, 0, 0],
+              "yfov_deg": 120.0, "near": 0.5, "far": 10.0}
+    big = {"primitive": "triangles", "vertices": [[-9, -9, 0], [9, -9, 0], [9, 9, 0], [-9, 9, 0]],
+           "faces": [[0, 1, 2], [0, 2, 3]]}
+    tilted = [{"rotate_x": -70.0}]          # its near half passes behind the eye
+    nodes = [{"name": "first", "mesh": "big", "transform": tilted},
+             {"name": "second", "mesh": "big", "transform": tilted}]
+    ids = render(_scene(nodes, {"big": big}, camera, 16, 16)).ids
+    assert (ids == 0).sum() > 50 and not (ids == 1).any()

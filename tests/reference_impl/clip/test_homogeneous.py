@@ -195,3 +195,23 @@ def test_clip_triangles_near_clip_makes_every_w_positive(eye_corners):
 def test_clip_triangles_bad_input(vertices, plane, attributes, name):
     with pytest.raises(InvalidInputError, match=f"^{name}"):
         clip_triangles(vertices, plane, attributes)
+
+
+def test_clip_to_view_volume_equals_plane_by_plane():
+    from reference_impl.clip.homogeneous import (VIEW_VOLUME_PLANES, clip_to_view_volume,
+                                                 clip_triangles)
+    rng = np.random.default_rng(5)
+    vertices = np.concatenate([rng.uniform(-3, 3, (200, 3, 3)), rng.uniform(0.5, 2, (200, 3, 1))],
+                              axis=2)
+    vertices[:50] *= 1e-3          # some wholly inside: set aside untouched
+    attributes = rng.random((200, 3, 2))
+    fast = clip_to_view_volume(vertices, attributes)
+    slow_v, slow_a, slow_s = vertices, attributes, np.arange(200)
+    for plane in VIEW_VOLUME_PLANES:
+        slow_v, slow_a, kept = clip_triangles(slow_v, plane, slow_a)
+        slow_s = slow_s[kept]
+    order_fast, order_slow = np.lexsort(fast[0].reshape(len(fast[0]), -1).T), \
+        np.lexsort(slow_v.reshape(len(slow_v), -1).T)
+    np.testing.assert_array_equal(fast[0][order_fast], slow_v[order_slow])
+    np.testing.assert_array_equal(fast[1][order_fast], slow_a[order_slow])
+    np.testing.assert_array_equal(fast[2][order_fast], slow_s[order_slow])
