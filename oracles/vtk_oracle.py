@@ -82,6 +82,7 @@ from oracles.base import NotSupported
 from reference_impl.framebuffer import RenderResult
 from reference_impl.scene.graph import instances
 from reference_impl.scene.model import Scene
+from reference_impl.shading.lighting import ambient_light
 
 _ROOT = Path(__file__).resolve().parent.parent
 
@@ -161,8 +162,7 @@ class VtkOracle:
         return plotter
 
     def _actors(self, pv, plotter, scene: Scene, has_direct_light: bool):
-        ambient = sum((np.asarray(l.color) * l.intensity for l in scene.lights
-                       if l.type == "ambient"), np.zeros(3))
+        ambient = ambient_light(scene.lights)
         polydata, actors = {}, []
         for instance in instances(scene):
             smooth = instance.shading in ("gouraud", "phong")

@@ -14,6 +14,12 @@ from reference_impl.errors import InvalidInputError, finite_array
 from reference_impl.scene.model import Light, Material
 
 
+def ambient_light(lights: list[Light]) -> np.ndarray:
+    """Ia: the ambient lights' colours times intensities, summed (LIGHT-03)."""
+    return sum((np.asarray(light.color, float) * light.intensity for light in lights
+                if light.type == "ambient"), np.zeros(3))
+
+
 def light_vectors(light: Light, points: np.ndarray):
     """Unit vectors from the points towards the light, and the light's strength there.
 
@@ -54,9 +60,8 @@ def illuminate(points, normals, to_viewer, material: Material, lights: list[Ligh
     if np.any(np.all(normals == 0, axis=1)):
         raise InvalidInputError("normals: a zero normal has no direction to light")
     colour = np.asarray(material.color, float)
-    ambient = sum((np.asarray(light.color) * light.intensity for light in lights
-                   if light.type == "ambient"), np.zeros(3))
-    result = np.asarray(material.emission, float) + material.ambient * ambient * colour
+    result = (np.asarray(material.emission, float)
+              + material.ambient * ambient_light(lights) * colour)
     result = np.broadcast_to(result, points.shape).copy()
     for light in lights:
         if light.type == "ambient":
