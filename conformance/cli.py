@@ -80,13 +80,18 @@ def _compare(args) -> int:
     ok, why = oracle.available()
     if not ok:
         return _error(f"oracle {args.oracle} is not available: {why}", code=3)
+    # An oracle that lights with the course's model is compared with the lit reference; one that
+    # only draws base colours (pyrender's FLAT) with the unlit one.
+    lit = "lit-color" in oracle.capabilities
     try:
-        measured = compare_renders(reference, oracle.render(scene), unlit_reference)
+        measured = compare_renders(reference, oracle.render(scene),
+                                   None if lit else unlit_reference)
     except NotSupported as exc:
         return _error(f"not supported by {args.oracle}: {exc}", code=4)
     failed = (measured["silhouette.mismatch_outside_edge"] > 0 or measured["depth.max_rel"] > 1e-4
               or measured["ids.mismatch_unexplained"] > 0 or measured["color.ssim"] < 0.99)
-    result = {"scene": scene.name, "oracle": args.oracle, "status": FAIL if failed else PASS}
+    result = {"scene": scene.name, "oracle": args.oracle, "status": FAIL if failed else PASS,
+              "color_reference": "lit" if lit else "unlit"}
     for name, value in measured.items():
         group, field = name.split(".", 1)
         result.setdefault(group, {})[field] = value

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from conformance.cli import main
-from tests.conftest import ROOT
+from tests.conftest import ROOT, get_available_oracle
 
 
 def _cli(*args, cwd=ROOT):
@@ -84,3 +84,11 @@ def test_report_rebuilds_from_results(tmp_path, capsys):
 def test_run_rejects_unknown_oracle(capsys):
     assert main(["run", "--oracle", "nope", "--out", "unused"]) == 2
     assert not Path("unused").exists()
+
+
+def test_compare_lit_oracle_uses_the_lit_reference(capsys):
+    vtk = get_available_oracle("vtk")
+    assert "lit-color" in vtk.capabilities
+    assert main(["compare", "lit_directional", "--oracle", "vtk", "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["color_reference"] == "lit" and result["color"]["ssim"] > 0.99
