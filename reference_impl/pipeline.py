@@ -126,8 +126,9 @@ def render(scene: Scene, rasterize=zbuffer) -> RenderResult:
     visible = np.flatnonzero(front_facing(world.corners, eye))           # HSR-01
 
     corners = world.corners[visible]
-    clip = to_homogeneous(corners) @ ndc_from_world.T
-    eye_depth = -(to_homogeneous(corners) @ camera_from_world.T)[..., 2:3]
+    homogeneous = to_homogeneous(corners)
+    clip = homogeneous @ ndc_from_world.T
+    eye_depth = -(homogeneous @ camera_from_world.T)[..., 2:3]
     # Everything interpolated across a triangle rides through clipping as a corner attribute
     # (linear in clip space): eye depth, colour, shading normal, world position.
     attributes = np.concatenate([eye_depth, world.corner_colors[visible],
