@@ -35,10 +35,16 @@ from reference_impl.shading.lighting import illumination_terms
 from reference_impl.shading.smooth import interpolate, vertex_normals
 from reference_impl.shading.texture import sample, screen_weights
 from reference_impl.shading.transparency import composite
-from reference_impl.visibility.backface import front_facing
-from reference_impl.visibility.zbuffer import fragments, pixel_bounds, zbuffer
+from reference_impl.visibility.backface import front_facing_mesh
+from reference_impl.visibility.zbuffer import (
+    TRIANGLES_PER_BLOCK,
+    fragments,
+    pixel_bounds,
+    zbuffer,
+)
 
 GOURAUD = SHADING_MODES.index("gouraud")      # shading modes from here on interpolate corners
+VERTICES_PER_BLOCK = 3 << 14      # vertices transformed at once (a multiple of 3, see _times)
 
 # World coordinates beyond this would overflow the products of the viewing and projection
 # transforms (about 1e308 in double precision); within it every stage stays finite.
@@ -52,9 +58,9 @@ class WorldTriangles:
     What a flat or unlit face shows, one colour and one normal, is computed on demand for the
     faces that win a pixel (:class:`_FaceShading`): lighting every face of a fine mesh, most of
     them hidden or smaller than a pixel, then copying the result to its corners, was the
-    pipeline's largest cost. Gouraud and Phong faces carry corner values, computed here.
+    pipeline's largest cost. Gouraud and Phong faces carry corner values, computed here. The
+    corners themselves are gathered for the faces that need them only (:meth:`corners_of`).
     """
-    corners: np.ndarray          # (T, 3, 3)
     vertices: np.ndarray         # (V, 3) world positions of the vertices of every mesh instance
     vertex_index: np.ndarray     # (T, 3) each corner's row in ``vertices``
     ids: np.ndarray              # (T,) instance id (its index in ``instances(scene)``)
@@ -65,15 +71,19 @@ class WorldTriangles:
                                  # multiplies), shading normal, emission + specular added after
                                  # the texel, texture coordinates; None if no face needs them
 
+    def corners_of(self, faces) -> np.ndarray:
+        """(N, 3, 3) world corners of ``faces``."""
+        return self.vertices.take(self.vertex_index.take(faces, axis=0), axis=0)
+
     def normals(self, faces) -> np.ndarray:
         """Unit face normals (counter-clockwise = front) of ``faces``."""
-        cross, length = _cross(self.corners.take(faces, axis=0))
-        return cross / length[:, None]
+        return _unit_normals(self.corners_of(faces))
 
-    def with_area(self, faces) -> np.ndarray:
-        """``faces`` without the degenerate (zero-area) ones: they cover no pixel and have no
-        normal to light."""
-        return faces[_cross(self.corners.take(faces, axis=0))[1] > 0]
+
+def _unit_normals(corners):
+    """Unit normals of (T, 3, 3) counter-clockwise corners of faces with an area."""
+    cross, length = _cross(corners)
+    return cross / length[:, None]
 
 
 def _cross(corners):
@@ -101,6 +111,19 @@ def _times(rows, matrix):
     return (rows.reshape(-1, 3, rows.shape[1]) @ matrix.T).reshape(-1, len(matrix))[:count]
 
 
+def _transformed(points, target_from_source):
+    """(V, 3) points through a 4x4 homogeneous transform, divided by w.
+
+    In blocks (their temporaries stay in the cache), into a Fortran-ordered result: each
+    coordinate contiguous, as front_facing_mesh reads them.
+    """
+    out = np.empty((len(points), 3), order="F")
+    for at in range(0, len(points), VERTICES_PER_BLOCK):
+        block = _times(to_homogeneous(points[at:at + VERTICES_PER_BLOCK]), target_from_source)
+        np.divide(block[:, :3], block[:, 3:], out=out[at:at + VERTICES_PER_BLOCK])
+    return out
+
+
 def camera_matrices(camera: Camera, width: int, height: int):
     """``camera_from_world`` and ``ndc_from_camera`` for a scene camera (VIEW-02..05)."""
     camera_from_world = viewing.look_at(camera.position, camera.target, camera.up)
@@ -126,43 +149,43 @@ def world_triangles(scene: Scene, eye: np.ndarray) -> WorldTriangles:
     parts, offset = [], 0
     for instance in instances(scene):
         mesh, material = scene.meshes[instance.mesh], scene.materials[instance.material]
-        vertices = _times(to_homogeneous(mesh.vertices), instance.world_from_object)
-        vertices = vertices[:, :3] / vertices[:, 3:]
+        vertices = _transformed(mesh.vertices, instance.world_from_object)
         faces = mesh.faces
-        corners = vertices.take(faces, axis=0)      # (take: twice as fast as [faces])
-        if not (np.all(np.abs(vertices) <= MAX_COORDINATE)      # (a vertex no face uses
-                or np.all(np.abs(corners) <= MAX_COORDINATE)):  # may lie beyond)
+        # Every vertex within bounds, or else every corner (a vertex no face uses may lie
+        # beyond). A NaN is not <= anything, so it is refused too.
+        if not (np.abs(vertices).max(initial=0) <= MAX_COORDINATE
+                or np.all(np.abs(vertices.take(faces, axis=0)) <= MAX_COORDINATE)):
             raise InvalidInputError(f"node {'/'.join(instance.path)}: mesh {instance.mesh!r} has "
                                     f"world coordinates beyond {MAX_COORDINATE:g} (or not finite)")
         values = None
         if instance.shading in ("gouraud", "phong") or material.texture is not None:
             # Degenerate faces are dropped here (they would count in the vertex normals);
-            # elsewhere after culling (WorldTriangles.with_area), for the faces seen only.
+            # elsewhere they are culled with the back faces (front_facing_mesh: no normal).
+            corners = vertices.take(faces, axis=0)      # (take: twice as fast as [faces])
             cross, length = _cross(corners)
             keep = length > 0
             faces, corners = faces[keep], corners[keep]
             values = _corner_values(scene, instance, corners, cross[keep] / length[keep, None],
                                     faces, eye)
-        parts.append((corners, vertices, faces + offset, values,
-                      np.full(len(corners), instance.id),
-                      np.full(len(corners), SHADING_MODES.index(instance.shading)),
-                      np.full(len(corners), 1.0 - material.transparency)))
+        count = len(faces)
+        parts.append((vertices, faces + offset, values, np.full(count, instance.id),
+                      np.full(count, SHADING_MODES.index(instance.shading)),
+                      np.full(count, 1.0 - material.transparency)))
         offset += len(vertices)
     if not parts:
-        return WorldTriangles(np.zeros((0, 3, 3)), np.zeros((0, 3)), np.zeros((0, 3), np.int64),
-                              np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros(0), None)
+        return WorldTriangles(np.zeros((0, 3)), np.zeros((0, 3), np.int64), np.zeros(0, np.int64),
+                              np.zeros(0, np.int64), np.zeros(0), None)
     columns = list(zip(*parts))
 
     def joined(i):
         return columns[i][0] if len(parts) == 1 else np.concatenate(columns[i])
 
     corner_values = None
-    if any(values is not None for values in columns[3]):
-        corner_values = np.concatenate([np.zeros((len(corners), 3, 11)) if values is None
-                                        else values for corners, values in zip(columns[0],
-                                                                               columns[3])])
-    return WorldTriangles(joined(0), joined(1), joined(2), joined(4), joined(5), joined(6),
-                          corner_values)
+    if any(values is not None for values in columns[2]):
+        corner_values = np.concatenate([np.zeros((len(faces), 3, 11)) if values is None
+                                        else values for faces, values in zip(columns[1],
+                                                                             columns[2])])
+    return WorldTriangles(joined(0), joined(1), joined(3), joined(4), joined(5), corner_values)
 
 
 def _corner_values(scene, instance, corners, normals, faces, eye):
@@ -193,8 +216,8 @@ def _corner_values(scene, instance, corners, normals, faces, eye):
 
 
 class _FaceShading:
-    """One colour (and the part added after a texel) and normal per flat or unlit face, each
-    computed the first time a face is asked for, by mesh instance.
+    """One colour (and the part added after a texel) and normal per flat or unlit face, for the
+    faces seen only, by mesh instance.
 
     The illumination model is evaluated once per facet, at its centre (SHADE-01); an unlit face
     shows its base colour.
@@ -203,30 +226,54 @@ class _FaceShading:
     def __init__(self, scene: Scene, world: WorldTriangles, eye: np.ndarray):
         self.scene, self.world, self.eye = scene, world, eye
         self.instances = instances(scene)
-        self.done = np.zeros(len(world.ids), bool)
-        self.values = [np.empty((len(world.ids), 3)) for _ in range(3)]   # colour, added, normal
 
     def __call__(self, faces, added=True):
         """(colours, added, normals) of world faces ``faces`` (N,), each (N, 3) (added: None
-        unless asked for; only a texel needs it)."""
-        todo = np.zeros(len(self.done), bool)
-        todo[faces] = ~self.done[faces]
-        todo = np.flatnonzero(todo)
-        if len(todo):
-            which = self.world.ids[todo]
-            for index in np.unique(which):
-                mine = todo[which == index]
-                for values, new in zip(self.values, self._shade(self.instances[int(index)],
-                                                                mine)):
-                    values[mine] = new
-            self.done[todo] = True
-        colours, extra, normals = self.values
-        return (colours.take(faces, axis=0), extra.take(faces, axis=0) if added else None,
-                normals.take(faces, axis=0))
+        unless asked for; only a texel needs it), each face lit once however often it shows."""
+        seen = np.zeros(len(self.world.ids), bool)
+        seen[faces] = True
+        at = (np.cumsum(seen) - 1).take(faces)
+        colours, extra, normals = self.values(np.flatnonzero(seen))
+        return (colours.take(at, axis=0), extra.take(at, axis=0) if added else None,
+                normals.take(at, axis=0))
+
+    def tables(self, face, per_pixel, background):
+        """The framebuffer's flat part at once, from tables of the faces seen.
+
+        ``face`` (P,) is the world face of each pixel, ``len(faces)`` for the background, and
+        ``per_pixel`` (F + 1,) marks the faces shaded pixel by pixel (their rows are left to
+        them). Returns colour and normal tables (S + 1, 3) float32 of the S flat faces seen, the
+        last row the background's (colour, zero normal), and each pixel's row (P,).
+        """
+        seen = np.zeros(len(per_pixel), bool)
+        seen[face] = True
+        seen &= ~per_pixel
+        seen[-1] = True
+        row = (np.cumsum(seen) - 1).take(face)
+        colours, _, normals = self.values(np.flatnonzero(seen[:-1]))
+        colour_table, normal_table = (np.zeros((len(colours) + 1, 3), np.float32)
+                                      for _ in range(2))
+        colour_table[:-1], normal_table[:-1] = colours, normals
+        colour_table[-1] = background
+        return colour_table, normal_table, row
+
+    def values(self, faces):
+        """(colours, added, normals) (N, 3) of world faces ``faces`` (N,), increasing."""
+        values = [np.empty((len(faces), 3)) for _ in range(3)]
+        if not len(faces):
+            return values
+        which = self.world.ids[faces]
+        single = bool(np.all(which == which[0]))      # (one mesh: no sort of its faces)
+        for index in which[:1] if single else np.unique(which):
+            mine = slice(None) if single else which == index
+            for value, new in zip(values, self._shade(self.instances[int(index)], faces[mine])):
+                value[mine] = new
+        return values
 
     def _shade(self, instance, faces):
         material = self.scene.materials[instance.material]
-        corners, normals = self.world.corners[faces], self.world.normals(faces)
+        corners = self.world.corners_of(faces)
+        normals = _unit_normals(corners)
         added = np.zeros_like(normals)
         if instance.shading == "unlit":
             colors = np.broadcast_to(np.asarray(material.color, float), corners.shape)[:, 0]
@@ -353,29 +400,34 @@ def _render(scene: Scene, rasterize, interpolation: str, clip_moment: str) -> Re
     eye = projection.centre_of_projection(ndc_from_world)
     viewer = lighting_viewer(scene.camera, eye)
     world = world_triangles(scene, viewer)
-    visible = world.with_area(np.flatnonzero(front_facing(world.corners, eye)))   # HSR-01
+    # HSR-01. A face without area has no normal: culled with the back faces (so no test of
+    # its area is needed after this one).
+    visible = np.flatnonzero(front_facing_mesh(world.vertices, world.vertex_index, eye))
 
     screen, inv_w, depth_over_w, attributes, visible = _project(
         world, visible, camera_from_world, ndc_from_world, planes, width, height)
     buffers = rasterize(screen, inv_w, depth_over_w, width, height)      # HSR-07
     fragment = _Fragments(scene, world, visible, attributes, inv_w, viewer, interpolation)
 
-    hit = np.flatnonzero(buffers.triangle.reshape(-1) >= 0)
-    triangle = buffers.triangle.reshape(-1)[hit]
-    source = visible[triangle]
-    weights = _weights_at(buffers.weights, hit) if fragment.needs_weights(triangle) else None
-    colours, shading_normals = fragment.shade(triangle, weights)
-    color = np.empty((height, width, 3), np.float32)
-    for channel, value in enumerate(scene.background):  # 7 times faster than color[:] = ...
-        color[..., channel] = value
-    ids = np.full((height, width), -1, np.int32)
-    ids.reshape(-1)[hit] = world.ids[source]
-    normals = np.zeros((height, width, 3), np.float32)
-    normals.reshape(-1, 3)[hit] = shading_normals
+    # The world face of every pixel, the background a last row: flat faces are read off tables
+    # of their values, and only the pixels of smooth or textured faces are shaded one by one.
+    face = np.append(visible, len(world.ids)).take(buffers.triangle.reshape(-1))
+    ids = np.append(world.ids, -1).astype(np.int32).take(face).reshape(height, width)
+    per_pixel = np.append(fragment.per_pixel_faces(), False)
+    face_colours, face_normals, row = fragment.faces.tables(face, per_pixel, scene.background)
+    color = face_colours.take(row, axis=0).reshape(height, width, 3)
+    normals = face_normals.take(row, axis=0).reshape(height, width, 3)
+    pixels = np.flatnonzero(per_pixel.take(face))
+    if len(pixels):
+        triangle = buffers.triangle.reshape(-1)[pixels]
+        weights = buffers.weights_at(pixels) if fragment.needs_weights(triangle) else None
+        colours, shading_normals = fragment.shade(triangle, weights)
+        color.reshape(-1, 3)[pixels] = colours
+        normals.reshape(-1, 3)[pixels] = shading_normals
     clear = world.alpha[visible] < 1
-    if not clear.any():
-        color.reshape(-1, 3)[hit] = colours
-    else:       # LIGHT-08: the opaque surfaces first, then the transparent ones over them
+    if clear.any():     # LIGHT-08: the opaque surfaces first, then the transparent ones over them
+        for channel, value in enumerate(scene.background):
+            color[..., channel] = value
         opaque = np.flatnonzero(~clear)
         solid = rasterize(screen[opaque], inv_w[opaque], depth_over_w[opaque], width, height)
         seen = solid.triangle >= 0
@@ -390,7 +442,7 @@ def _render(scene: Scene, rasterize, interpolation: str, clip_moment: str) -> Re
         layer_colours = fragment.shade(triangle, weights / weights.sum(axis=1, keepdims=True))[0]
         color.reshape(-1, 3)[:] = composite(color.reshape(-1, 3), pixel, depth, layer_colours,
                                             world.alpha[visible[triangle]])
-    edges = np.stack([screen, np.roll(screen, -1, axis=1)], axis=2).reshape(-1, 2, 2)
+    edges = screen.take([0, 1, 1, 2, 2, 0], axis=1).reshape(-1, 2, 2)    # corner k to k + 1
     return RenderResult(color, buffers.depth.astype(np.float32), ids, normals, edges, screen)
 
 
@@ -415,10 +467,11 @@ def _project(world, visible, camera_from_world, ndc_from_world, planes, width, h
     homogeneous = to_homogeneous(vertices)
     clip = _times(homogeneous, ndc_from_world)
     # Rounding bound of each clip-space corner (reference_impl.limits): the product's terms.
-    vertex_error = limits.TRANSFORM_ULPS * limits.EPSILON * _times(
-        np.abs(homogeneous), np.abs(ndc_from_world)).max(axis=1)
+    terms = _times(np.abs(homogeneous), np.abs(ndc_from_world)).T    # (max of rows: faster
+    vertex_error = limits.TRANSFORM_ULPS * limits.EPSILON * np.maximum(   # than a reduction)
+        np.maximum(terms[0], terms[1]), np.maximum(terms[2], terms[3]))
     eye_depth = -_times(homogeneous, camera_from_world)[:, 2:3]
-    inside = np.all(_times(clip, np.asarray(planes, float)) >= 0, axis=1).take(corner_of)
+    inside = np.logical_and.reduce(_times(clip, np.asarray(planes, float)).T >= 0).take(corner_of)
     inside = inside[:, 0] & inside[:, 1] & inside[:, 2]
     with np.errstate(divide="ignore", invalid="ignore"):    # w <= 0 only outside the volume
         screen, inv_w, depth_over_w = _viewport(clip, eye_depth[:, 0], width, height)
@@ -430,12 +483,12 @@ def _project(world, visible, camera_from_world, ndc_from_world, planes, width, h
     attributes = eye_depth.take(corner_of, axis=0)
     if world.corner_values is not None:
         values = world.corner_values[visible]
-        attributes = np.concatenate([attributes, values[..., 0:6], world.corners[visible],
+        attributes = np.concatenate([attributes, values[..., 0:6], world.corners_of(visible),
                                      values[..., 6:11]], axis=2)
-    corner_error = vertex_error.take(corner_of)
     if inside.all():
-        _check(corner_error, clip[:, 3].take(corner_of), screen, width, height)
+        _check(vertex_error, clip[:, 3], screen, width, height, corner_of)
         return screen, inv_w, depth_over_w, attributes, visible
+    corner_error = vertex_error.take(corner_of)
     keep, cut = np.flatnonzero(inside), np.flatnonzero(~inside)
     pieces, piece_attributes, piece_of, piece_error = clip_with_rounding(
         clip.take(corner_of[cut], axis=0), attributes[cut], corner_error[cut], planes)
@@ -453,14 +506,24 @@ def _project(world, visible, camera_from_world, ndc_from_world, planes, width, h
             np.concatenate([attributes[keep], piece_attributes])[order], visible[source[order]])
 
 
-def _check(error, w, screen, width, height):
+def _check(error, w, screen, width, height, corner_of=None):
     """The limits on what is rasterised: each triangle's corners placed within PRECISION_PX
-    (``error`` (T, 3) bounds its corners' rounding in clip space, ``w`` (T, 3) their w), and
-    at most MAX_FRAGMENTS candidate pixels in all."""
-    worst = np.maximum(np.maximum(error[:, 0], error[:, 1]), error[:, 2])
-    check_precision(worst, np.minimum(np.minimum(w[:, 0], w[:, 1]), w[:, 2]), width, height)
-    c0, c1, r0, r1 = pixel_bounds(screen, width, height)
-    candidates = int(np.sum((c1 - c0) * (r1 - r0)))
+    (``error`` (T, 3) bounds its corners' rounding in clip space, ``w`` (T, 3) their w; or both
+    (V,) per vertex, with ``corner_of`` (T, 3) the corners' vertices), and at most MAX_FRAGMENTS
+    candidate pixels in all."""
+    if corner_of is not None:
+        # The largest error over the smallest w bounds every triangle's ratio: when it passes,
+        # so does each triangle, and the per-corner arrays are not needed.
+        if not (len(error) and error.max() / w.min() * max(width, height) / 2
+                <= limits.PRECISION_PX):
+            error, w = error.take(corner_of), w.take(corner_of)
+    if error.ndim == 2:
+        worst = np.maximum(np.maximum(error[:, 0], error[:, 1]), error[:, 2])
+        check_precision(worst, np.minimum(np.minimum(w[:, 0], w[:, 1]), w[:, 2]), width, height)
+    candidates = 0
+    for at in range(0, len(screen), TRIANGLES_PER_BLOCK):      # (temporaries in the cache)
+        c0, c1, r0, r1 = pixel_bounds(screen[at:at + TRIANGLES_PER_BLOCK], width, height)
+        candidates += int(np.sum((c1 - c0) * (r1 - r0)))
     if candidates > limits.MAX_FRAGMENTS:
         raise InvalidInputError(f"{candidates:,} candidate pixels to rasterise, over "
                                 f"MAX_FRAGMENTS ({limits.MAX_FRAGMENTS:,})")
@@ -474,13 +537,6 @@ def _viewport(clip, eye_depth, width, height):
     flat = ndc.reshape(-1, 4)
     screen = _times(flat, screen_from_ndc(width, height))[:, :2].reshape(ndc.shape[:-1] + (2,))
     return screen, 1.0 / w, eye_depth / w
-
-
-def _weights_at(weights, pixels):
-    """(N, 3) rows of an (H, W, 3) weight buffer at flat pixel indices, one plane at a time
-    (the Z-buffer keeps its weights as three planes)."""
-    return np.stack([plane.reshape(-1)[pixels] for plane in np.moveaxis(weights, -1, 0)],
-                    axis=1)
 
 
 def _without_region(scene: Scene) -> Scene:
@@ -507,6 +563,13 @@ class _Fragments:
         self.textured = {i: m.texture for i, m in sorted(self.materials.items())
                          if m.texture is not None}
         self.faces = _FaceShading(scene, world, viewer)
+
+    def per_pixel_faces(self) -> np.ndarray:
+        """(F,) bool over the world faces: those shaded pixel by pixel (smooth or textured)."""
+        smooth = self.world.shading >= GOURAUD
+        if self.textured:
+            smooth |= np.isin(self.world.ids, list(self.textured))
+        return smooth
 
     def needs_weights(self, triangle) -> bool:
         """Whether shading these fragments uses their weights (smooth or textured faces)."""

@@ -8,7 +8,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from reference_impl.errors import finite_array
+from reference_impl.errors import InvalidInputError, finite_array
+
+FACES_PER_BLOCK = 1 << 15      # faces tested at once: 32k x 8 bytes per temporary, in the cache
 
 
 def front_facing(triangles, centre_of_projection) -> np.ndarray:
@@ -42,4 +44,53 @@ def front_facing(triangles, centre_of_projection) -> np.ndarray:
     eye = finite_array(centre_of_projection, "centre_of_projection", shape=(4,))
     normals = np.cross(triangles[:, 1] - triangles[:, 0], triangles[:, 2] - triangles[:, 0])
     to_eye = eye[:3] - eye[3] * triangles[:, 0]
-    return np.einsum("ij,ij->i", to_eye, normals) > 0
+    # The dot product summed left to right, as written: np.einsum's order depends on its SIMD
+    # loop (measured: (x + z) + y) and would differ from front_facing_mesh near edge-on.
+    product = to_eye * normals
+    return product[:, 0] + product[:, 1] + product[:, 2] > 0
+
+
+def front_facing_mesh(vertices, faces, centre_of_projection) -> np.ndarray:
+    """:func:`front_facing` of an indexed mesh's faces, ``front_facing(vertices[faces], eye)``,
+    without building their (T, 3, 3) corners.
+
+    The same products in the same order (bit for bit, tested), on one coordinate of one corner
+    at a time: gathering and multiplying contiguous (T,) columns is several times faster than
+    ``np.cross`` on the rows of three of a fine mesh.
+
+    Parameters
+    ----------
+    vertices : (V, 3) array
+    faces : (T, 3) int array
+        Counter-clockwise seen from the front, each index in [0, V).
+    centre_of_projection : (4,) array
+        As for :func:`front_facing`.
+
+    Examples
+    --------
+    >>> vertices = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], float)
+    >>> front_facing_mesh(vertices, np.array([[0, 1, 2], [0, 2, 1]]), [0, 0, 5, 1]).tolist()
+    [True, False]
+    """
+    vertices = finite_array(vertices, "vertices", shape=(None, 3))
+    eye = finite_array(centre_of_projection, "centre_of_projection", shape=(4,))
+    faces = np.asarray(faces)
+    if faces.ndim != 2 or faces.shape[1] != 3 or faces.dtype.kind not in "iu" or (
+            faces.size and not (faces.min() >= 0 and faces.max() < len(vertices))):
+        raise InvalidInputError(f"faces: expected a Tx3 array of vertex indices in [0, "
+                                f"{len(vertices)}), got {faces.dtype} {faces.shape}")
+    x, y, z = (np.ascontiguousarray(vertices[:, k]) for k in range(3))
+    seen = np.empty(len(faces), bool)
+    # In blocks: their temporaries stay in the cache and are reused, where those of a whole
+    # fine mesh (tens of MB each) cost a page fault every 4 kB.
+    for start in range(0, len(faces), FACES_PER_BLOCK):
+        block = faces[start:start + FACES_PER_BLOCK]
+        first, second, third = (np.ascontiguousarray(block[:, k]) for k in range(3))
+        x0, y0, z0 = x.take(first), y.take(first), z.take(first)
+        ax, ay, az = x.take(second) - x0, y.take(second) - y0, z.take(second) - z0
+        bx, by, bz = x.take(third) - x0, y.take(third) - y0, z.take(third) - z0
+        # front_facing's products and sum, term by term, in its order
+        normal_x, normal_y, normal_z = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
+        np.greater((eye[0] - eye[3] * x0) * normal_x + (eye[1] - eye[3] * y0) * normal_y
+                   + (eye[2] - eye[3] * z0) * normal_z, 0, out=seen[start:start + len(block)])
+    return seen

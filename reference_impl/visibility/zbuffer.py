@@ -21,6 +21,7 @@ from dataclasses import dataclass
 import numpy as np
 
 FRAGMENTS_PER_CHUNK = 1 << 14     # fragments processed at once: their arrays stay in the cache
+TRIANGLES_PER_BLOCK = 1 << 15     # triangles set up at once, for the same reason
 
 
 @dataclass
@@ -29,6 +30,43 @@ class DepthBuffers:
     depth: np.ndarray          # (H, W) float64 eye depth, inf where nothing was hit
     triangle: np.ndarray       # (H, W) int64 index of the visible triangle, -1 for background
     weights: np.ndarray        # (H, W, 3) perspective-correct barycentric weights of its corners
+
+    def weights_at(self, pixels) -> np.ndarray:
+        """(N, 3) weights at flat pixel indices ``r * width + c``."""
+        return self.weights.reshape(-1, 3)[pixels]
+
+
+class LazyWeights(DepthBuffers):
+    """Depth buffers whose weights are computed from the triangles when first asked for.
+
+    Flat and unlit shading never use the weights: computing and writing three of them for every
+    fragment that wins a depth test was a third of the vectorised Z-buffer's time. They are
+    recomputed exactly as the rasteriser computed them (the same edge-function products, see
+    :func:`pixel_weights`), so they are the same numbers, bit for bit (tested).
+    """
+
+    def __init__(self, depth, triangle, screen, inv_w):
+        self.depth, self.triangle = depth, triangle
+        self._screen, self._inv_w, self._weights = screen, inv_w, None
+
+    @property
+    def weights(self) -> np.ndarray:
+        if self._weights is None:
+            hit = np.flatnonzero(self.triangle.reshape(-1) >= 0)
+            weights = np.zeros(self.triangle.shape + (3,))
+            weights.reshape(-1, 3)[hit] = self.weights_at(hit)
+            self._weights = weights
+        return self._weights
+
+    @weights.setter
+    def weights(self, value):
+        self._weights = value
+
+    def weights_at(self, pixels) -> np.ndarray:
+        if self._weights is not None:
+            return super().weights_at(pixels)
+        triangle = self.triangle.reshape(-1)[pixels]
+        return pixel_weights(self._screen, self._inv_w, triangle, pixels, self.triangle.shape[1])
 
 
 @dataclass
@@ -87,13 +125,15 @@ class Edges:
 
 def pixel_bounds(screen, width: int, height: int):
     """Per triangle, the half-open ranges of columns and rows whose centres may be covered."""
-    corners = [screen[:, k] for k in range(3)]      # min/max of three: faster than a reduction
-    lo = np.minimum(np.minimum(corners[0], corners[1]), corners[2])
-    hi = np.maximum(np.maximum(corners[0], corners[1]), corners[2])
-    c0 = np.clip(np.ceil(lo[:, 0] - 0.5), 0, width).astype(np.int64)
-    c1 = np.clip(np.floor(hi[:, 0] - 0.5) + 1, 0, width).astype(np.int64)
-    r0 = np.clip(np.ceil(lo[:, 1] - 0.5), 0, height).astype(np.int64)
-    r1 = np.clip(np.floor(hi[:, 1] - 0.5) + 1, 0, height).astype(np.int64)
+    # Rows x0, y0, x1, y1, x2, y2: min/max of three contiguous rows is faster than a reduction
+    # over an axis of 3 or than strided columns.
+    x0, y0, x1, y1, x2, y2 = np.asarray(screen, np.float64).reshape(len(screen), 6).T.copy()
+    lo_x, hi_x = np.minimum(np.minimum(x0, x1), x2), np.maximum(np.maximum(x0, x1), x2)
+    lo_y, hi_y = np.minimum(np.minimum(y0, y1), y2), np.maximum(np.maximum(y0, y1), y2)
+    c0 = np.clip(np.ceil(lo_x - 0.5), 0, width).astype(np.int64)
+    c1 = np.clip(np.floor(hi_x - 0.5) + 1, 0, width).astype(np.int64)
+    r0 = np.clip(np.ceil(lo_y - 0.5), 0, height).astype(np.int64)
+    r1 = np.clip(np.floor(hi_y - 0.5) + 1, 0, height).astype(np.int64)
     return c0, np.maximum(c1, c0), r0, np.maximum(r1, r0)
 
 
@@ -177,27 +217,39 @@ def zbuffer(screen, inv_w, depth_over_w, width: int, height: int, mask=None) -> 
     >>> zbuffer(screen, np.ones((2, 3)), np.array([[2.0] * 3, [1.0] * 3]), 3, 3).triangle.tolist()
     [[1, 0, 0], [0, 0, -1], [0, -1, -1]]
     """
-    buffers = _empty(width, height)
-    best_depth, best_triangle = buffers.depth.reshape(-1), buffers.triangle.reshape(-1)
-    # The weights are kept corner first, three planes of pixels: each is written by a plain
-    # scatter, several times faster than writing rows of three.
-    best_weights = np.zeros((3, width * height))
+    depth_buffer = np.full(width * height, np.inf)
+    triangle_buffer = np.full(width * height, -1, np.int64)
     stamp = np.empty(width * height, np.int32)     # scratch for finding repeated pixels
     carried = (np.asarray(inv_w, np.float64), np.asarray(depth_over_w, np.float64))
     for pixel, triangle, lam, (w, d) in _fragment_rows(screen, width, height, mask, carried):
         # lam, w, d: (3, N), one row per corner (contiguous rows: the fast layout for numpy)
         depth = _depth(lam, w, d)
-        before = best_depth[pixel]
-        np.minimum.at(best_depth, pixel, depth)
-        win = np.flatnonzero((depth == best_depth[pixel]) & (depth < before))
+        before = depth_buffer[pixel]
+        np.minimum.at(depth_buffer, pixel, depth)
+        win = np.flatnonzero((depth == depth_buffer[pixel]) & (depth < before))
         win = _first_per_pixel(win, pixel[win], stamp)
         if len(win) < len(pixel):
-            pixel, triangle, lam, w = pixel[win], triangle[win], lam[:, win], w[:, win]
-        best_triangle[pixel] = triangle
-        for plane, weight in zip(best_weights, _weights(lam, w)):
-            plane[pixel] = weight
-    buffers.weights = np.moveaxis(best_weights.reshape(3, height, width), 0, -1)
-    return buffers
+            pixel, triangle = pixel[win], triangle[win]
+        triangle_buffer[pixel] = triangle
+    return LazyWeights(depth_buffer.reshape(height, width), triangle_buffer.reshape(height, width),
+                       screen, carried[0])
+
+
+def pixel_weights(screen, inv_w, triangle, pixels, width: int) -> np.ndarray:
+    """Perspective-correct barycentric weights (N, 3) of triangles ``triangle`` (N,) at the
+    centres of flat pixels ``pixels`` (N,) ``r * width + c``: the Z-buffer's own arithmetic,
+    the same edge-function products as :func:`_fragment_rows`, so the same numbers bit for bit.
+
+    >>> screen = np.array([[[0, 0], [4, 0], [0, 4.]]])
+    >>> pixel_weights(screen, np.ones((1, 3)), np.array([0]), np.array([5]), 4).tolist()
+    [[0.25, 0.375, 0.375]]
+    """
+    rows, cols = np.divmod(np.asarray(pixels, np.int64), width)
+    edges = Edges.of(screen)
+    dx, dy, x, y = (a.T[:, triangle] for a in (edges.dx, edges.dy, edges.x, edges.y))
+    edge = dx * ((rows + 0.5) - y) - dy * ((cols + 0.5) - x)
+    lam = edge / edges.area[triangle]
+    return np.ascontiguousarray(_weights(lam, np.asarray(inv_w, np.float64).T[:, triangle]).T)
 
 
 def _first_per_pixel(index, pixel, stamp):
@@ -253,9 +305,21 @@ def _fragment_rows(screen, width: int, height: int, mask=None, carried=()):
     ``np.repeat`` on contiguous rows (several times faster than gathers by triangle index).
     """
     screen = np.asarray(screen, np.float64)
-    c0, c1, r0, r1 = pixel_bounds(screen, width, height)
-    boxed = np.flatnonzero((c1 > c0) & (r1 > r0))
-    edges = Edges.of(screen[boxed])            # only triangles whose box holds a centre
+    carried = [np.asarray(a, np.float64) for a in carried]
+    bounds = pixel_bounds(screen, width, height)
+    c0, c1, r0, r1 = bounds
+    boxed = np.flatnonzero((c1 > c0) & (r1 > r0))     # only triangles whose box holds a centre
+    # In blocks of triangles, in drawing order: the per-triangle and per-span tables of a fine
+    # mesh (twenty rows of hundreds of thousands) would otherwise cost a page fault every 4 kB.
+    for at in range(0, len(boxed), TRIANGLES_PER_BLOCK):
+        yield from _block_fragments(screen, boxed[at:at + TRIANGLES_PER_BLOCK], bounds, width,
+                                    mask, carried)
+
+
+def _block_fragments(screen, boxed, bounds, width: int, mask, carried):
+    """:func:`_fragment_rows` of the triangles ``boxed``."""
+    c0, c1, r0, r1 = bounds
+    edges = Edges.of(screen[boxed])
     live = np.flatnonzero(edges.area > 0)
     every = len(live) == len(boxed)            # (then no copy for the selection)
     source = boxed[live]
@@ -264,7 +328,7 @@ def _fragment_rows(screen, width: int, height: int, mask=None, carried=()):
     table = np.concatenate([(a.T if every else a.T[:, live]) for a in
                             (edges.dx, edges.top_left, edges.dy, edges.x, edges.y)]
                            + [edges.area[None, live]]
-                           + [np.asarray(a, np.float64)[source].T for a in carried])
+                           + [a[source].T for a in carried])
     # One column per (triangle, row) span; tiny triangles have a single row.
     spans = table if np.all(rows == 1) else np.repeat(table, rows, axis=1)
     triangle = np.repeat(source, rows)

@@ -14,7 +14,7 @@ from reference_impl.camera.projection import (
 from reference_impl.camera.viewing import look_at
 from reference_impl.errors import InvalidInputError
 from reference_impl.scene.primitives import cube
-from reference_impl.visibility.backface import front_facing
+from reference_impl.visibility.backface import front_facing, front_facing_mesh
 
 # counter-clockwise seen from +z: its front normal is +z
 FLOOR = np.array([[[0.0, 0, 0], [1, 0, 0], [0, 1, 0]]])
@@ -129,3 +129,29 @@ def test_front_facing_flips_with_the_winding(corners, eye):
 def test_front_facing_bad_input(triangles, centre, name):
     with pytest.raises(InvalidInputError, match=f"^{name}"):
         front_facing(triangles, centre)
+
+
+def test_front_facing_mesh_cube_from_a_corner():
+    vertices, faces = cube()
+    expected = front_facing(vertices[faces], [5, 5, 5, 1])
+    np.testing.assert_array_equal(front_facing_mesh(vertices, faces, [5, 5, 5, 1]), expected)
+    assert front_facing_mesh(vertices, faces, [5, 5, 5, 1]).sum() == 6
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.floats(-8, 8), st.sampled_from([0.0, 1.0]))
+def test_front_facing_mesh_equals_front_facing(seed, scale, w):
+    # bit for bit, including faces seen almost edge-on: the eye on a face's plane, nudged
+    rng = np.random.default_rng(seed)
+    vertices = rng.normal(size=(30, 3)) * 10.0 ** scale
+    faces = rng.integers(0, 30, (200, 3))
+    eye = np.append(vertices[faces[0, 0]] * w + rng.normal(size=3) * 1e-9, w)
+    np.testing.assert_array_equal(front_facing_mesh(vertices, faces, eye),
+                                  front_facing(vertices[faces], eye))
+
+
+@pytest.mark.parametrize("faces", [np.array([[0, 1, 3]]), np.array([[0, 1]]),
+                                   np.array([[0.0, 1, 2]]), np.array([[-1, 1, 2]])])
+def test_front_facing_mesh_bad_faces(faces):
+    with pytest.raises(InvalidInputError, match="^faces: expected a Tx3 array of vertex indices"):
+        front_facing_mesh(FLOOR[0], faces, [0, 0, 1, 1])
