@@ -41,6 +41,7 @@ def region_mask(region: ClipRegion, width: int, height: int) -> np.ndarray:
     [[1, 1, 1, 0], [1, 0, 0, 0]]
     """
     if region.kind == "rectangle":
+        assert region.rectangle is not None, "a rectangle region has its rectangle"
         c0, r0, c1, r1 = region.rectangle
         mask = np.zeros((height, width), bool)
         mask[max(r0, 0):max(r1, 0), max(c0, 0):max(c1, 0)] = True
@@ -62,6 +63,7 @@ def region_planes(region: ClipRegion, width: int, height: int) -> np.ndarray:
     [2.0, 0.0, 0.0, 2.0]
     """
     if region.kind == "rectangle":
+        assert region.rectangle is not None, "a rectangle region has its rectangle"
         c0, r0, c1, r1 = region.rectangle
         lines = [(1, 0, -c0), (-1, 0, c1), (0, 1, -r0), (0, -1, r1)]
     else:

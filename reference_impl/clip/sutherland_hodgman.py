@@ -131,7 +131,7 @@ def boundary_bridges(vertices, window) -> np.ndarray:
     v = check_magnitude(finite_array(vertices, "vertices", shape=(None, 2)), "vertices")
     xmin, ymin, xmax, ymax = as_window(window)
     following = np.roll(v, -1, axis=0)
-    pairs = set()
+    pairs: set[tuple[int, int]] = set()
     for axis, edge in ((0, xmin), (0, xmax), (1, ymin), (1, ymax)):
         index = np.flatnonzero((v[:, axis] == edge) & (following[:, axis] == edge))
         ends = np.stack([v[index, 1 - axis], following[index, 1 - axis]])

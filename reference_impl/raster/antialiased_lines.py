@@ -172,7 +172,9 @@ def line_aa_area_simple(r0, c0, r1, c1, width: float = 1.0):
             piece = clip_convex_polygon(piece, normal, offset)
         area = polygon_area(piece)
         if area > AREA_EPSILON:
-            rows.append(r), cols.append(c), vals.append(area)
+            rows.append(r)
+            cols.append(c)
+            vals.append(area)
     return _shifted(np.array(rows, np.intp), np.array(cols, np.intp), np.array(vals, float), origin)
 
 
@@ -376,7 +378,9 @@ def line_gupta_sproull_simple(r0, c0, r1, c1, filter: str = "gaussian"):
     while True:
         for j in (-1, 0, 1):         # the pixel and its neighbours across the minor axis
             r, c = _unfold(r0, c0, steep, sm, sn, x, y + j)
-            rows.append(r), cols.append(c), dists.append(abs(numerator - j * dx) / norm)
+            rows.append(r)
+            cols.append(c)
+            dists.append(abs(numerator - j * dx) / norm)
         if x == dx:
             break
         x, numerator = x + 1, numerator + dy

@@ -179,7 +179,10 @@ def polygon_simple(rows, cols, shape=None) -> tuple[np.ndarray, np.ndarray]:
     if window is None:
         return np.zeros(0, np.intp), np.zeros(0, np.intp)
     row0, row1, col0, col1 = window
-    table, active, rr, cc = edge_table(r, c, first_row=row0), [], [], []
+    table = edge_table(r, c, first_row=row0)
+    active: list[EdgeEntry] = []
+    rr: list[int] = []
+    cc: list[int] = []
     for y in range(row0, row1 + 1):
         active.extend(table.pop(y, []))
         active = [edge for edge in active if y < edge.ymax]     # upper end excluded

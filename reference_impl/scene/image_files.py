@@ -52,7 +52,8 @@ def decode_image(data: bytes, name: str, max_side: int | None = None) -> np.ndar
 def _read_netpbm(data: bytes, name: str, max_side: int | None = None) -> np.ndarray:
     """PPM (colour) or PGM (grey), maximum value <= 255."""
     magic = data[:2]
-    tokens, position = [], 2
+    tokens: list[bytes] = []
+    position = 2
     while len(tokens) < 3:          # width, height, maxval, separated by whitespace or comments
         while position < len(data) and data[position:position + 1].isspace():
             position += 1

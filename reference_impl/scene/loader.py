@@ -21,6 +21,7 @@ import stat
 import sys
 import tomllib
 from pathlib import Path
+from typing import NoReturn
 
 import numpy as np
 
@@ -78,7 +79,7 @@ class _Reader:
     def __init__(self, source: str):
         self.source = source
 
-    def fail(self, field: str, expected: str, got=None):
+    def fail(self, field: str, expected: str, got=None) -> NoReturn:
         shown = "" if got is None else f", got {_show(got)}"
         raise SceneError(f"{self.source}: {one_line(field, 120)}: expected {expected}{shown}")
 
@@ -87,7 +88,14 @@ class _Reader:
             self.fail(field, "a table", data)
         return data
 
-    def number(self, data, field: str, *, low=-math.inf, high=math.inf, integer=False) -> float:
+    def number(self, data, field: str, *, low=-math.inf, high=math.inf) -> float:
+        return float(self._checked(data, field, low, high, integer=False))
+
+    def integer(self, data, field: str, *, low=-math.inf, high=math.inf) -> int:
+        return int(self._checked(data, field, low, high, integer=True))
+
+    def _checked(self, data, field: str, low: float, high: float, integer: bool) -> int | float:
+        """``data`` if it is a finite number (an integer where asked) within [low, high]."""
         ok = isinstance(data, (int, float)) and not isinstance(data, bool)
         if ok and isinstance(data, int) and abs(data) > 2 ** 62:
             ok = False       # beyond int64 and beyond any range below: refused without float()
@@ -100,9 +108,20 @@ class _Reader:
         return int(data) if integer else float(data)
 
     def vector(self, data, field: str, size: int, **bounds) -> tuple[float, ...]:
+        self._sized(data, field, size)
+        return tuple(self.number(x, f"{field}[{i}]", **bounds) for i, x in enumerate(data))
+
+    def vector3(self, data, field: str, **bounds) -> tuple[float, float, float]:
+        x, y, z = self.vector(data, field, 3, **bounds)
+        return x, y, z
+
+    def integers(self, data, field: str, size: int, **bounds) -> tuple[int, ...]:
+        self._sized(data, field, size)
+        return tuple(self.integer(x, f"{field}[{i}]", **bounds) for i, x in enumerate(data))
+
+    def _sized(self, data, field: str, size: int) -> None:
         if not isinstance(data, (list, tuple)) or len(data) != size:
             self.fail(field, f"a list of {size} numbers", data)
-        return tuple(self.number(x, f"{field}[{i}]", **bounds) for i, x in enumerate(data))
 
     def direction(self, data, field: str, what: str = "direction") -> tuple[float, float, float]:
         """A non-zero 3-vector, rescaled so that its largest component is +-1.
@@ -114,13 +133,14 @@ class _Reader:
         largest = np.max(np.abs(vector))
         if largest == 0:
             self.fail(field, f"a non-zero {what}", [float(x) for x in vector])
-        return tuple(float(x) for x in vector / largest)
+        x, y, z = (float(x) for x in vector / largest)
+        return x, y, z
 
     def array(self, data, field: str, columns: int, *, integer=False) -> np.ndarray:
         if not isinstance(data, (list, tuple)) or not data:
             self.fail(field, f"a non-empty list of {columns}-number lists", data)
-        rows = [self.vector(row, f"{field}[{i}]", columns, integer=integer)
-                for i, row in enumerate(data)]
+        row_of = self.integers if integer else self.vector
+        rows = [row_of(row, f"{field}[{i}]", columns) for i, row in enumerate(data)]
         return np.array(rows, dtype=np.int64 if integer else np.float64)
 
     def choice(self, data, field: str, options) -> str:
@@ -279,9 +299,8 @@ def _list(read: _Reader, data, field: str) -> list:
 def _image(read: _Reader, data):
     read.table(data, "image")
     read.known_keys(data, "image", {"width", "height", "background", "clip"})
-    width = read.number(data.get("width"), "image.width", low=1, high=MAX_IMAGE_SIDE, integer=True)
-    height = read.number(data.get("height"), "image.height", low=1, high=MAX_IMAGE_SIDE,
-                         integer=True)
+    width = read.integer(data.get("width"), "image.width", low=1, high=MAX_IMAGE_SIDE)
+    height = read.integer(data.get("height"), "image.height", low=1, high=MAX_IMAGE_SIDE)
     background = read.vector(data.get("background", [0, 0, 0]), "image.background", 3,
                              low=0, high=1)
     return width, height, background
@@ -297,7 +316,7 @@ def _clip_region(read: _Reader, data, width: int, height: int) -> ClipRegion | N
     if len(data) != 1:
         read.fail(field, "exactly one of rectangle, polygon", data)
     if "rectangle" in data:
-        c0, r0, c1, r1 = read.vector(data["rectangle"], f"{field}.rectangle", 4, integer=True)
+        c0, r0, c1, r1 = read.integers(data["rectangle"], f"{field}.rectangle", 4)
         if not (0 <= c0 < c1 <= width and 0 <= r0 < r1 <= height):
             read.fail(f"{field}.rectangle", f"0 <= c0 < c1 <= {width}, 0 <= r0 < r1 <= {height}",
                       data["rectangle"])
@@ -314,8 +333,8 @@ def _camera(read: _Reader, data) -> Camera:
                                      "ymag", "oblique_angle_deg", "oblique_direction_deg",
                                      "viewer"})
     kind = read.choice(data.get("type"), "camera.type", CAMERA_TYPES)
-    position = read.vector(data.get("position"), "camera.position", 3, **COORDINATE)
-    target = read.vector(data.get("target"), "camera.target", 3, **COORDINATE)
+    position = read.vector3(data.get("position"), "camera.position", **COORDINATE)
+    target = read.vector3(data.get("target"), "camera.target", **COORDINATE)
     up = read.direction(data.get("up", [0, 1, 0]), "camera.up")
     forward = np.subtract(target, position)
     if not np.any(forward):
@@ -350,12 +369,12 @@ def _material(read: _Reader, key: str, data, base_dir: Path = Path(".")) -> Mate
                                   "emission", "transparency", "specular_model", "texture"})
     unit = dict(low=0, high=1)
     return Material(
-        key, read.vector(data.get("color", [0.8, 0.8, 0.8]), f"{field}.color", 3, **unit),
+        key, read.vector3(data.get("color", [0.8, 0.8, 0.8]), f"{field}.color", **unit),
         read.number(data.get("ambient", 0.1), f"{field}.ambient", **unit),
         read.number(data.get("diffuse", 0.9), f"{field}.diffuse", **unit),
         read.number(data.get("specular", 0.0), f"{field}.specular", **unit),
         read.number(data.get("shininess", 32.0), f"{field}.shininess", low=0, high=1e4),
-        read.vector(data.get("emission", [0, 0, 0]), f"{field}.emission", 3, **unit),
+        read.vector3(data.get("emission", [0, 0, 0]), f"{field}.emission", **unit),
         read.number(data.get("transparency", 0.0), f"{field}.transparency", **unit),
         read.choice(data.get("specular_model", "phong"), f"{field}.specular_model",
                     SPECULAR_MODELS),
@@ -391,10 +410,10 @@ def _texture(read: _Reader, data, field: str, base_dir: Path) -> Texture:
         where = f"{field}.checkerboard"
         board = read.table(data["checkerboard"], where)
         read.known_keys(board, where, {"size", "squares", "colors"})
-        size = read.vector(board.get("size", [64, 64]), f"{where}.size", 2, low=1,
-                           high=MAX_TEXTURE_SIDE, integer=True)
-        squares = read.vector(board.get("squares", [8, 8]), f"{where}.squares", 2, low=1,
-                              high=MAX_TEXTURE_SIDE, integer=True)
+        size = read.integers(board.get("size", [64, 64]), f"{where}.size", 2, low=1,
+                             high=MAX_TEXTURE_SIDE)
+        squares = read.integers(board.get("squares", [8, 8]), f"{where}.squares", 2, low=1,
+                                high=MAX_TEXTURE_SIDE)
         colors = board.get("colors", [[1, 1, 1], [0, 0, 0]])
         if not isinstance(colors, list) or len(colors) != 2:
             read.fail(f"{where}.colors", "two colours", colors)
@@ -418,8 +437,8 @@ def _mesh(read: _Reader, key: str, data, base_dir: Path, faces_left: int) -> Mes
         vertices, faces = primitives.cube(read.number(data.get("size", 1.0), f"{field}.size",
                                                       low=1e-9, high=MAX_COORDINATE))
     elif kind == "icosphere":
-        subdivisions = read.number(data.get("subdivisions", 3), f"{field}.subdivisions", low=0,
-                                   high=8, integer=True)
+        subdivisions = read.integer(data.get("subdivisions", 3), f"{field}.subdivisions", low=0,
+                                    high=8)
         if 20 * 4 ** subdivisions > faces_left:
             read.fail(f"{field}.subdivisions", f"meshes of at most MAX_MESH_FACES "
                       f"({MAX_MESH_FACES:,}) faces in all", subdivisions)
@@ -518,20 +537,20 @@ def _light(read: _Reader, index: int, data) -> Light:
         direction = read.direction(direction, f"{field}.direction")
     position = data.get("position")
     return Light(kind,
-                 read.vector(data.get("color", [1, 1, 1]), f"{field}.color", 3, low=0, high=1),
+                 read.vector3(data.get("color", [1, 1, 1]), f"{field}.color", low=0, high=1),
                  read.number(data.get("intensity", 1.0), f"{field}.intensity", low=0, high=1e6),
-                 None if position is None else read.vector(position, f"{field}.position", 3,
-                                                           **COORDINATE),
+                 None if position is None else read.vector3(position, f"{field}.position",
+                                                            **COORDINATE),
                  direction,
                  read.number(data.get("cutoff_deg", 45.0), f"{field}.cutoff_deg", low=0, high=90),
                  read.number(data.get("exponent", 1.0), f"{field}.exponent", low=0, high=1e4),
                  _attenuation(read, data.get("attenuation", [1, 0, 0]), f"{field}.attenuation"),
-                 read.vector(data.get("ambient", [0, 0, 0]), f"{field}.ambient", 3, low=0, high=1))
+                 read.vector3(data.get("ambient", [0, 0, 0]), f"{field}.ambient", low=0, high=1))
 
 
 def _attenuation(read: _Reader, data, field: str) -> tuple[float, float, float]:
     """(k0, k1, k2) of Fd = 1 / (k0 + k1 d + k2 d^2): non-negative, not all zero."""
-    terms = read.vector(data, field, 3, low=0, high=1e6)
+    terms = read.vector3(data, field, low=0, high=1e6)
     if not sum(terms) > 0:
         read.fail(field, "at least one positive term (all zero divides by zero)", list(terms))
     return terms

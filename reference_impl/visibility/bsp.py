@@ -72,7 +72,8 @@ def build(pieces: list, planes: Planes):
     statistics = {"nodes": 0, "splits": 0, "depth": 0}
     root_holder: list = [None]
     # An explicit stack: a convex object makes a tree as deep as its number of faces.
-    stack = [(np.arange(len(pieces)), root_holder, 0, 1)]
+    stack: list[tuple[np.ndarray, list | _Slot, int, int]] = [
+        (np.arange(len(pieces)), root_holder, 0, 1)]
     while stack:
         members, holder, slot, level = stack.pop()
         if not len(members):
@@ -109,7 +110,7 @@ class _Slot:
 
 def _choose(members, table: PieceTable, planes: Planes):
     """The partition polygon (index into ``members``) and every member's vertex sides."""
-    best = None
+    best: tuple[tuple[int, int], int, np.ndarray] | None = None
     for k in range(min(CANDIDATES, len(members))):
         sides = planes.side(table.source[members[k]], table.points[members])
         cuts = int(np.count_nonzero((sides < 0).any(axis=1) & (sides > 0).any(axis=1)))
@@ -119,6 +120,7 @@ def _choose(members, table: PieceTable, planes: Planes):
             best = (score, k, sides)
         if cuts == 0:
             break
+    assert best is not None, "build never partitions an empty list"
     return best[1], best[2]
 
 
@@ -153,8 +155,8 @@ def traverse(root: Node | None, planes: Planes, eye=EYE, front_to_back: bool = F
     >>> [p.source for p in traverse(root, planes, eye=[0, 0, 9.0, 1])]   # from behind
     [0, 2, 1]
     """
-    order = []
-    stack = [root]                # a node to expand, or a list of pieces to emit
+    order: list = []
+    stack: list[Node | list | None] = [root]   # a node to expand, or a list of pieces to emit
     while stack:
         item = stack.pop()
         if item is None:

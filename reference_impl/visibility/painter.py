@@ -32,6 +32,7 @@ Both plug into the pipeline as its visibility stage::
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -141,12 +142,17 @@ def _resolve(work: list, j: int, planes: Planes, statistics: dict, allow_split: 
     return False
 
 
+def _sort_statistics() -> dict[str, Any]:
+    """The depth sort's counters, all zero; ``tests[k]``: the pairs that test k decided."""
+    return {"moves": 0, "splits": 0, "cycles": 0, "no_order": 0, "unresolved": 0,
+            "tests": [0] * 6}
+
+
 def newell_order_simple(pieces: list, planes: Planes, split: bool = True):
     """The course's depth sort, pair after pair: the pieces in painting order, and statistics."""
     work = sorted(pieces, key=lambda piece: -piece.hi[2])       # farthest z first
-    statistics = {"moves": 0, "splits": 0, "cycles": 0, "no_order": 0,
-                  "unresolved": 0, "tests": [0] * 6}
-    order = []
+    statistics = _sort_statistics()
+    order: list[Piece] = []
     while work:
         p = work[0]
         for j in range(1, len(work)):
@@ -172,10 +178,10 @@ def newell_order(pieces: list, planes: Planes, split: bool = True):
     repeating the first one) are arrays indexed by number.
     """
     everything = sorted(pieces, key=lambda piece: -piece.hi[2])
-    statistics = {"moves": 0, "splits": 0, "cycles": 0, "no_order": 0,
-                  "unresolved": 0, "tests": [0] * 6}
+    statistics = _sort_statistics()
     table = PieceTable(everything)
-    work, order = np.arange(len(everything)), []
+    work = np.arange(len(everything))
+    order: list[Piece] = []
     while len(work):
         p = everything[work[0]]
         rest = work[1:]
@@ -189,7 +195,7 @@ def newell_order(pieces: list, planes: Planes, split: bool = True):
             statistics["tests"][t] += 1
             if t == 0:
                 listed = [everything[i] for i in work]
-                if _resolve(listed, j + 1, planes, statistics, split):
+                if _resolve(listed, int(j) + 1, planes, statistics, split):
                     work = table.renumber(listed)
                     restart = True
                     break

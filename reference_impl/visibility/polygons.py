@@ -174,7 +174,8 @@ def split(piece: Piece, planes: Planes, t: int):
     s_own = piece.source
     cut = (planes.a[s_own] - planes.a[t], planes.b[s_own] - planes.b[t],
            planes.c[s_own] - planes.c[t])
-    behind, front = [], []
+    behind: list[np.ndarray] = []
+    front: list[np.ndarray] = []
     points = piece.points
     for k in range(len(points)):          # Sutherland-Hodgman against the plane, both halves
         p, q, sp, sq = points[k], points[(k + 1) % len(points)], s[k], s[(k + 1) % len(points)]

@@ -151,7 +151,7 @@ def build_bvh(triangles, leaf_size: int = LEAF_SIZE) -> BVH:
         np.zeros(0, np.int64)
     n_leaves = max(1, -(-count // leaf_size))
     depth = int(np.ceil(np.log2(n_leaves)))
-    leaves = np.full((1 << depth) * leaf_size, -1, np.int64)
+    leaves: np.ndarray = np.full((1 << depth) * leaf_size, -1, np.int64)
     leaves[:count] = order
     leaves = leaves.reshape(1 << depth, leaf_size)
     # Index -1 picks the padding row: +inf corners for the minimum, -inf for the maximum.
@@ -198,7 +198,8 @@ def nearest_hits(origins, directions, triangles, t_min=0.0, t_max=np.inf, cull="
 def _chunk_hits(bvh: BVH, triangles, origins, directions, t_min, t_max, cull):
     n = len(origins)
     inv = 1.0 / np.where(directions == 0, 1.0 / _BIG, directions)
-    ray, node = np.arange(n), np.zeros(n, np.int64)
+    ray: np.ndarray = np.arange(n)
+    node: np.ndarray = np.zeros(n, np.int64)
     for level, (lo, hi) in enumerate(zip(bvh.lo, bvh.hi)):
         if level:
             ray, node = np.repeat(ray, 2), (2 * node[:, None] + [0, 1]).ravel()

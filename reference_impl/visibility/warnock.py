@@ -31,6 +31,7 @@ case and the subdivision depth.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -163,7 +164,7 @@ def warnock(screen, inv_w, depth_over_w, width: int, height: int) -> WarnockBuff
     screen, inv_w, depth_over_w = (np.asarray(a, float) for a in (screen, inv_w, depth_over_w))
     scene = _Scene(screen, inv_w, depth_over_w)
     buffers = _empty(width, height)
-    statistics = {name: 0 for name in CASES}
+    statistics: dict[str, Any] = {name: 0 for name in CASES}
     statistics.update(levels=[], depth=0)
     stack = [(0, height, 0, width, np.flatnonzero(scene.edges.area > 0), 0)]
     while stack:

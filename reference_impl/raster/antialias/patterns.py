@@ -5,6 +5,8 @@ dispatches on the pattern's name.
 """
 from __future__ import annotations
 
+from typing import cast
+
 import numpy as np
 
 from reference_impl.errors import InvalidInputError, finite_scalar, integer_scalar
@@ -33,9 +35,9 @@ def _per_pixel(shape, offsets_x, offsets_y) -> PixelSamples:
     """Samples from offsets (rows, cols, n) inside each pixel, with equal weights."""
     rows, cols = shape
     n = offsets_x.shape[-1]
-    rr, cc = np.meshgrid(np.arange(rows), np.arange(cols), indexing="ij")
-    rr = np.repeat(rr[..., None], n, axis=2).ravel().astype(np.intp)
-    cc = np.repeat(cc[..., None], n, axis=2).ravel().astype(np.intp)
+    grid_r, grid_c = np.meshgrid(np.arange(rows), np.arange(cols), indexing="ij")
+    rr = np.repeat(grid_r[..., None], n, axis=2).ravel().astype(np.intp)
+    cc = np.repeat(grid_c[..., None], n, axis=2).ravel().astype(np.intp)
     x = cc + np.broadcast_to(offsets_x, (rows, cols, n)).ravel()
     y = rr + np.broadcast_to(offsets_y, (rows, cols, n)).ravel()
     return PixelSamples(rr, cc, x, y, np.full(rr.shape, 1.0 / n))
@@ -142,8 +144,9 @@ def poisson_disk_pattern(shape, min_distance: float, seed: int, attempts: int = 
     count = np.zeros((rows, cols), np.intp)
     for _ in range(attempts):
         for pr, pc in ((0, 0), (0, 1), (1, 0), (1, 1)):
-            rr, cc = np.meshgrid(np.arange(pr, rows, 2), np.arange(pc, cols, 2), indexing="ij")
-            rr, cc = rr.ravel(), cc.ravel()
+            grid_r, grid_c = np.meshgrid(np.arange(pr, rows, 2), np.arange(pc, cols, 2),
+                                         indexing="ij")
+            rr, cc = grid_r.ravel(), grid_c.ravel()
             dart = np.stack([cc, rr], axis=1) + rng.random((len(rr), 2))
             near = np.concatenate([points[rr + 1 + dr, cc + 1 + dc] for dr in (-1, 0, 1)
                                    for dc in (-1, 0, 1)], axis=1)
@@ -245,12 +248,15 @@ def sample_pattern(name: str, shape, n: int | None = None, seed: int = 0, *, sce
     name = choice(name, "pattern", PATTERNS)
     if options and name not in ("poisson", "adaptive"):
         raise InvalidInputError(f"options: the {name} pattern takes none, got {sorted(options)}")
+    # n left out (None) goes on as it is: the pattern's own check refuses it in one line, after
+    # the shape's, as a direct call does.
+    count = cast(int, n)
     if name == "regular":
-        return regular_pattern(shape, n)
+        return regular_pattern(shape, count)
     if name == "uniform":
-        return uniform_pattern(shape, n, seed)
+        return uniform_pattern(shape, count, seed)
     if name == "jittered":
-        return jittered_pattern(shape, n, seed)
+        return jittered_pattern(shape, count, seed)
     if name == "poisson":
         if min_distance is None:
             raise InvalidInputError("min_distance: the poisson pattern needs a minimum distance")
