@@ -2,11 +2,13 @@
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Mapping
+from typing import Any, cast
 
 import numpy as np
 
 from conformance import metrics
-from conformance.criteria import AtLeast, AtMost
+from conformance.criteria import AtLeast, AtMost, Criterion
 from conformance.images import depth_to_rgb, difference_to_rgb, flip_to_rgb, signed_to_rgb
 from reference_impl.framebuffer import RenderResult
 from reference_impl.scene.model import Node, Scene
@@ -16,13 +18,14 @@ from reference_impl.scene.model import Node, Scene
 # justified: no coverage or id mismatch that an edge or a depth tie does not explain, depth
 # within 1e-4 relative) and the colour one of VIEW-01 (conformance/cases/pipeline_pyrender.py:
 # SSIM >= 0.99 over the pixels both see alike; measured above 0.999 on every suite scene).
-COMPARE_CRITERIA = {"silhouette.mismatch_outside_edge": AtMost(0),
+COMPARE_CRITERIA: dict[str, Criterion] = {"silhouette.mismatch_outside_edge": AtMost(0),
                     "ids.mismatch_unexplained": AtMost(0),
                     "depth.max_rel": AtMost(1e-4),
                     "color.ssim": AtLeast(0.99)}
 
 
-def comparison_failures(measured: dict, criteria=None) -> list[str]:
+def comparison_failures(measured: dict,
+                        criteria: Mapping[str, Criterion] | None = None) -> list[str]:
     """The criteria that ``measured`` (from :func:`compare_renders`) misses, one line each.
 
     ``criteria`` maps metric keys to :mod:`conformance.criteria` objects (default
@@ -99,7 +102,9 @@ def _oracle_worker(name: str, scene: Scene, flat: tuple, connection):
     try:
         scene = rebuild_tree(scene, flat)
         from oracles import NotSupported, get_oracle
-        oracle = get_oracle(name)
+        from oracles.base import SceneOracle
+        # A 3D oracle's name: the callers send only those (a 2D one fails at .render, below).
+        oracle = cast(SceneOracle, get_oracle(name))
         ok, why = oracle.available()
         if not ok:
             connection.send(("unavailable", why))
@@ -114,7 +119,7 @@ def _oracle_worker(name: str, scene: Scene, flat: tuple, connection):
         connection.close()
 
 
-def render_in_worker(name: str, scene: Scene, timeout: float) -> tuple[str, object]:
+def render_in_worker(name: str, scene: Scene, timeout: float) -> tuple[str, Any]:
     """The oracle ``name``'s render of ``scene`` in a worker process, within ``timeout`` s.
 
     Returns ``("ok", RenderResult)``, or ``(kind, message)`` with kind one of "unavailable",

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import json
 import math
+from typing import Any
 
 import numpy as np
 
@@ -37,7 +38,7 @@ def finite(value, key: str = ""):
     [None, 2]
     """
     if isinstance(value, dict):
-        out = {}
+        out: dict[Any, Any] = {}
         for k, v in value.items():
             if _non_finite(v):
                 spelled = _spelling(float(v))

@@ -40,6 +40,7 @@ def per_pixel_lighting(scene: Scene, reference: RenderResult, viewer=None) -> np
     eye = centre_of_projection(ndc_from_world) if viewer is None else np.asarray(viewer, float)
     to_viewer = eye[:3] - eye[3] * points
     to_viewer /= np.linalg.norm(to_viewer, axis=1, keepdims=True)
+    assert reference.normals is not None, "the reference render keeps its shading normals"
     normals = reference.normals[rows, cols].astype(np.float64)
     normals /= np.linalg.norm(normals, axis=1, keepdims=True)
     colour = reference.color.copy()

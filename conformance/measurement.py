@@ -32,7 +32,7 @@ class Measurement:
     """
 
     metrics: dict[str, float]
-    rules: dict[str, int] = field(default_factory=dict)
+    rules: dict[str, float] = field(default_factory=dict)    # counts, often read from metrics
     details: dict[str, Any] = field(default_factory=dict)
     images: dict[str, np.ndarray] = field(default_factory=dict)
     notes: str = ""

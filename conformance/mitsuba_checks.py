@@ -51,13 +51,13 @@ class ReferenceHits:
 
 def world_geometry(scene: Scene):
     """All triangles in world space, their unit normals and instance ids (the reference's)."""
-    corners, ids = [], []
+    per_instance, ids = [], []
     for instance in instances(scene):
         mesh = scene.meshes[instance.mesh]
         h = np.c_[mesh.vertices, np.ones(len(mesh.vertices))] @ instance.world_from_object.T
-        corners.append((h[:, :3] / h[:, 3:])[mesh.faces])
+        per_instance.append((h[:, :3] / h[:, 3:])[mesh.faces])
         ids.append(np.full(len(mesh.faces), instance.id))
-    corners = np.concatenate(corners) if corners else np.zeros((0, 3, 3))
+    corners = np.concatenate(per_instance) if per_instance else np.zeros((0, 3, 3))
     normals = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
     length = np.linalg.norm(normals, axis=1, keepdims=True)
     keep = length[:, 0] > 0
@@ -195,11 +195,11 @@ def antialiasing(oracle, scene: Scene, samples: int = 64, spp: int = 256, render
     pattern = jittered_pattern((h, w), samples, seed)
     hits = reference_hits(scene, np.stack([pattern.x, pattern.y], axis=1))
     base = {i.id: scene.materials[i.material].color for i in instances(scene)}
-    values = np.zeros((len(hits.ids), 3))
+    colours = np.zeros((len(hits.ids), 3))
     for index, colour in base.items():
-        values[hits.ids == index] = colour
+        colours[hits.ids == index] = colour
     order = np.lexsort((pattern.cc, pattern.rr))     # pixel by pixel, row-major
-    values = values[order].reshape(h, w, samples, 3)
+    values = colours[order].reshape(h, w, samples, 3)
     mb, vb, nb = sample_moments(values, axis=2)
     images = oracle.albedo_renders(scene, spp, renders)
     ma, va, na = sample_moments(images, axis=0)

@@ -208,7 +208,8 @@ def score(records: list[dict]) -> dict:
         return {"killed": killed, "total": len(judged),
                 "equivalent": len(group) - len(judged),
                 "score": killed / len(judged) if judged else None}
-    families, algorithms = {}, {}
+    families: dict[str, list[dict]] = {}
+    algorithms: dict[str, list[dict]] = {}
     for record in records:
         families.setdefault(record["algorithm"].split("-")[0], []).append(record)
         algorithms.setdefault(record["algorithm"], []).append(record)

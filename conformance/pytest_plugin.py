@@ -27,12 +27,16 @@ Example (a test file of another project)::
 from __future__ import annotations
 
 import os
+from typing import TYPE_CHECKING
 
 import pytest
 
 from oracles import ORACLES
 
-_ADAPTERS: dict[str, object] = {}
+if TYPE_CHECKING:
+    from oracles.base import Oracle
+
+_ADAPTERS: dict[str, Oracle] = {}
 _AVAILABILITY: dict[str, tuple[bool, str]] = {}
 
 

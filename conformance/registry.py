@@ -36,6 +36,7 @@ from __future__ import annotations
 import importlib
 import pkgutil
 import re
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, Callable
 
@@ -80,7 +81,7 @@ _CASES: dict[str, Case] = {}
 
 
 def case(algorithm: str, *, scene: str, oracle: str, metric: str, criterion: Criterion,
-         expect: dict[str, Criterion] | None = None, name: str | None = None,
+         expect: Mapping[str, Criterion] | None = None, name: str | None = None,
          params: dict[str, Any] | None = None, description: str | None = None):
     """Declare a case measured by the decorated function; the function is returned unchanged.
 

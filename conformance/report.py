@@ -665,7 +665,7 @@ def _mutants_page(mutation: dict) -> str:
         f"<td>{_esc(m['description'])}</td><td>{_esc(m['status'])}</td>"
         f"<td>{_esc(m.get('equivalent') or m.get('reason') or 'no case sees it')}</td></tr>"
         for m in survivors)
-    first = {}
+    first: dict[str, str] = {}
     for m in mutation["mutants"]:
         first.setdefault(m["algorithm"], m["id"])
     rows = "".join(

@@ -51,7 +51,9 @@ import tempfile
 import time
 import traceback
 from datetime import datetime, timezone
+from multiprocessing.process import BaseProcess
 from pathlib import Path
+from types import ModuleType
 
 from conformance import jsonsafe
 from conformance.images import encode_png, magnify, to_rgb8
@@ -60,6 +62,7 @@ from conformance.registry import Case, all_cases, find_case
 from conformance.statuses import CRASH, FAILING, NOT_SUPPORTED, SKIPPED, TIMEOUT
 from conformance.verdict import Verdict, judge_case
 
+fcntl: ModuleType | None
 try:
     import fcntl
 except ImportError:                     # not POSIX: runs are not locked
@@ -219,8 +222,8 @@ class _Worker:
     def __init__(self, oracle_name: str, images_dir: Path | None, case_modules=()):
         self.oracle_name, self.images_dir = oracle_name, images_dir
         self.case_modules = tuple(case_modules)
-        self.process = None
-        self.startup_s = None       # seconds the latest start took, until ready
+        self.process: BaseProcess | None = None
+        self.startup_s: float | None = None     # seconds the latest start took, until ready
 
     @property
     def alive(self) -> bool:
@@ -232,11 +235,12 @@ class _Worker:
         started = time.perf_counter()
         context = multiprocessing.get_context("spawn")
         self.connection, child = context.Pipe()
-        self.process = context.Process(target=_worker, args=(child, self.oracle_name,
-                                       str(self.images_dir) if self.images_dir else None,
-                                       self.case_modules, os.getpid()),
-                                       daemon=True)
-        self.process.start()
+        self.process = process = context.Process(
+            target=_worker, args=(child, self.oracle_name,
+                                  str(self.images_dir) if self.images_dir else None,
+                                  self.case_modules, os.getpid()),
+            daemon=True)
+        process.start()
         child.close()               # the worker's end: its death must read as end of file here
         try:
             if self.connection.poll(STARTUP_TIMEOUT_S):
@@ -245,9 +249,9 @@ class _Worker:
                 ok, why = False, (f"the {self.oracle_name} worker was not ready within "
                                   f"{STARTUP_TIMEOUT_S:g} s")
         except (EOFError, ConnectionError):
-            self.process.join(5)
+            process.join(5)
             ok, why = False, (f"the {self.oracle_name} worker died while starting (exit code "
-                              f"{self.process.exitcode})")
+                              f"{process.exitcode})")
         self.startup_s = round(time.perf_counter() - started, 3)
         if not ok:
             self.stop()
@@ -262,6 +266,7 @@ class _Worker:
                 return self.connection.recv()
             status, reason = TIMEOUT, f"no answer within {timeout:g} s; the worker was killed"
         except (EOFError, ConnectionError):
+            assert self.process is not None, "a case runs in a started worker"
             self.process.join(5)
             status, reason = CRASH, (f"the {self.oracle_name} worker died (exit code "
                                      f"{self.process.exitcode}) while running this case")
@@ -470,7 +475,7 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float = DEFAULT_TIMEOUT_S
         store = _Store(out_dir, run, resumed="resumed" in run) if history else None
         workers = {name: _Worker(name, out_dir / "images", case_modules)
                    for name in sorted({c.oracle for c in cases})}
-        breaker, checked = CircuitBreaker(), set()
+        breaker, checked = CircuitBreaker(), set[str]()
         earlier = run.pop("earlier_s", 0.0)     # the interrupted runs' time, on a resume
 
         def run_case(case):          # in the case's oracle queue, which alone uses its worker

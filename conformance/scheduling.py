@@ -22,6 +22,7 @@ import shutil
 import threading
 from pathlib import Path
 from queue import SimpleQueue
+from typing import Any
 
 
 def case_order(item) -> tuple[str, str, str]:
@@ -56,9 +57,9 @@ def parse_shard(text: str) -> tuple[int, int]:
     ...
     argparse.ArgumentTypeError: expected i/n with 1 <= i <= n (the i-th of n shards), got '0/2'
     """
-    index, _, count = text.partition("/")
+    index_text, _, count_text = text.partition("/")
     try:
-        index, count = int(index), int(count)
+        index, count = int(index_text), int(count_text)
     except ValueError:
         index = count = 0
     if not 1 <= index <= count:
@@ -134,7 +135,10 @@ def run_queues(cases, run_case, workers: int, on_record, on_start=None,
                 if stop(record):
                     return
         return
-    lock, stopping, handed = threading.Lock(), threading.Event(), SimpleQueue()
+    lock, stopping = threading.Lock(), threading.Event()
+    # (case, record, handled) from a queue's thread, (None, exception, None) when it raised, and
+    # None when it is done.
+    handed: SimpleQueue[tuple[Any, Any, threading.Event | None] | None] = SimpleQueue()
 
     def drain(queue):
         try:
@@ -189,7 +193,9 @@ def merge_results(folders, out: Path) -> dict:
     copied under ``out/images`` where the records' relative paths expect them. Raises
     ``ValueError`` with one line on any inconsistency.
     """
-    runs, cases, seen = [], [], {}
+    runs: list[tuple[Path, dict]] = []
+    cases: list[dict] = []
+    seen: dict[str, Path] = {}
     for folder in map(Path, folders):
         path = folder / "results.json"
         try:
@@ -211,7 +217,7 @@ def merge_results(folders, out: Path) -> dict:
         raise ValueError(f"the shards come from different commits: {', '.join(map(str, commits))}")
     _check_complete([results["run"].get("shard") for _, results in runs])
     first = runs[0][1]
-    oracles = {}
+    oracles: dict[str, dict] = {}
     for _, results in runs:
         for name, status in results["run"].get("oracles", {}).items():
             oracles.setdefault(name, status)

@@ -164,6 +164,12 @@ def _number(value) -> tuple[float | None, str | None]:
     return None, None if value is None else str(value)
 
 
+def _row_id(cursor: sqlite3.Cursor) -> int:
+    """The id of the row an INSERT just made (sqlite3's lastrowid is None only before one)."""
+    assert cursor.lastrowid is not None, "called after an INSERT"
+    return cursor.lastrowid
+
+
 def begin_run(connection: sqlite3.Connection, run: dict, kind: str = "conformance") -> int:
     """Record a run's metadata (``results["run"]``) and return its id; the run is incomplete.
 
@@ -178,7 +184,7 @@ def begin_run(connection: sqlite3.Connection, run: dict, kind: str = "conformanc
             (kind, run.get("commit") or "unknown", run.get("date") or "", machine.get("hostname"),
              machine.get("platform"), machine.get("python"), machine.get("cpu_count"),
              run.get("duration_s")))
-        run_id = cursor.lastrowid
+        run_id = _row_id(cursor)
         connection.executemany(
             "INSERT INTO run_oracles (run_id, oracle, available, version) VALUES (?, ?, ?, ?)",
             [(run_id, name, int(bool(status.get("available"))), status.get("reason"))
@@ -354,11 +360,11 @@ def record_benchmark_rounds(connection: sqlite3.Connection, run: dict, rounds: d
     """
     machine = run.get("machine") or {}
     with connection:
-        run_id = connection.execute(
+        run_id = _row_id(connection.execute(
             "INSERT INTO runs (kind, commit_id, date, hostname, python, complete) "
             "VALUES ('benchmark', ?, ?, ?, ?, 1)",
             (run["commit"], run.get("date") or "", machine.get("hostname"),
-             machine.get("python"))).lastrowid
+             machine.get("python"))))
         for (group, side), seconds in rounds.items():
             bench = connection.execute(
                 "INSERT INTO benchmarks (run_id, group_name, name, fullname, side, version, "

@@ -32,6 +32,7 @@ import math
 import sqlite3
 from dataclasses import dataclass, field
 from functools import lru_cache
+from typing import Callable
 
 import numpy as np
 
@@ -314,12 +315,13 @@ def _rejudge(criterion_json: str | None, value) -> str | None:
     if not criterion_json or value is None:
         return None
     data = json.loads(criterion_json)
-    kinds = {"at_most": lambda d: criteria.AtMost(d["bound"], d.get("loose")),
-             "at_least": lambda d: criteria.AtLeast(d["bound"], d.get("loose")),
-             "within": lambda d: criteria.Within(d["low"], d["high"]),
-             "exact": lambda d: criteria.Exact(d["expected"]),
-             "known_divergence": lambda d: criteria.KnownDivergence(d["low"], d["high"],
-                                                                     d.get("reason", ""))}
+    kinds: dict[str, Callable[[dict], criteria.Criterion]] = {
+        "at_most": lambda d: criteria.AtMost(d["bound"], d.get("loose")),
+        "at_least": lambda d: criteria.AtLeast(d["bound"], d.get("loose")),
+        "within": lambda d: criteria.Within(d["low"], d["high"]),
+        "exact": lambda d: criteria.Exact(d["expected"]),
+        "known_divergence": lambda d: criteria.KnownDivergence(d["low"], d["high"],
+                                                                d.get("reason", ""))}
     build = kinds.get(data.get("kind"))
     return build(data).judge(value)[0] if build else None
 
@@ -402,17 +404,17 @@ def format_history(connection: sqlite3.Connection, case: str | None = None,
     keys = ([case] if case else [k for (k,) in connection.execute(
         "SELECT DISTINCT key FROM case_results ORDER BY key")])
     for key in keys:
-        series = case_series(connection, key, since)
-        if not series:
+        rows = case_series(connection, key, since)
+        if not rows:
             continue
-        statuses = [row[2] for row in series]
-        values = [row[3] for row in series]
+        statuses = [row[2] for row in rows]
+        values = [row[3] for row in rows]
         changed = len(set(statuses)) > 1 or len({v for v in values if v is not None}) > 1
         if case is None and not changed:
             continue
         lines.append(f"case {key}: " + ", ".join(
             f"{commit[:7]} {status}" + ("" if value is None else f" {value:.4g}")
-            for commit, _, status, value in series))
+            for commit, _, status, value in rows))
     if case and not lines:
         lines.append(f"case {case}: no recorded result")
     return "\n".join(lines) or "no change recorded (fewer than two runs, or nothing moved)"

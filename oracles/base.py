@@ -7,7 +7,11 @@ result.
 """
 from __future__ import annotations
 
-from typing import Protocol
+from typing import TYPE_CHECKING, Protocol
+
+if TYPE_CHECKING:                       # annotations only: importing oracles stays light
+    from reference_impl.framebuffer import RenderResult
+    from reference_impl.scene.model import Scene
 
 
 class NotSupported(Exception):
@@ -20,3 +24,11 @@ class Oracle(Protocol):
 
     def available(self) -> tuple[bool, str]:
         """(True, version string) when usable here, else (False, why not)."""
+
+
+class SceneOracle(Oracle, Protocol):
+    """A 3D oracle: it renders a scene (the 2D ones answer geometric questions instead)."""
+
+    def render(self, scene: Scene) -> RenderResult:
+        """The renderer's image of ``scene``, with the reference's buffers where it has them."""
+        ...

@@ -102,11 +102,12 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from oracles.base import NotSupported
-from oracles.traversal import walk
+from oracles.traversal import mesh_key, walk
 from reference_impl.framebuffer import RenderResult
 from reference_impl.scene.model import Light, Node, Scene
 
@@ -140,7 +141,7 @@ def choose_variant() -> tuple[str | None, str]:
     global _variant_choice
     if _variant_choice is None:
         mi = _mitsuba()
-        refused = []
+        refused: list[str] = []
         for variant in VARIANTS:
             try:
                 mi.set_variant(variant)
@@ -174,7 +175,7 @@ class DrawnInstance:
     """One node with a mesh, found by the adapter's own traversal."""
     id: int
     node: Node
-    world_from_node: object     # mi.ScalarTransform4f
+    world_from_node: Any        # mi.ScalarTransform4f (Mitsuba is imported lazily: no stub here)
 
 
 def drawn_instances(mi, scene: Scene) -> list[DrawnInstance]:
@@ -325,9 +326,10 @@ class MitsubaOracle:
         shape group per (mesh, BSDF) pair. ``only``: the one instance with that id, alone.
         """
         document = {"type": "scene", "sensor": self.sensor_dict(mi, scene, spp, jitter, sampler)}
-        groups, keys = {}, {}
+        groups: dict[tuple[str | None, str, str], str] = {}    # (mesh, BSDF, material): group
+        keys: dict[str, int] = {}
         for instance in drawn_instances(mi, scene):
-            mesh = scene.meshes[instance.node.mesh]
+            mesh = scene.meshes[mesh_key(instance.node)]
             if len(mesh.faces) == 0 or (only is not None and instance.id != only):
                 continue
             material = bsdf(instance) if bsdf else {"type": "diffuse", "reflectance": {
@@ -582,6 +584,7 @@ def light_emitter(light: Light, scene: Scene) -> tuple[dict, tuple[int, int]]:
     if light.type != "ambient" and any(light.ambient):
         raise NotSupported("a light's own ambient colour has no Mitsuba emitter")
     if light.type == "directional":
+        assert light.direction is not None, "the loader gives a directional light its direction"
         return ({"type": "directional", "direction": list(light.direction),
                  "irradiance": {"type": "rgb", "value": (np.pi * radiance).tolist()}}, (1, 0))
     if light.type == "point":
@@ -590,6 +593,7 @@ def light_emitter(light: Light, scene: Scene) -> tuple[dict, tuple[int, int]]:
             raise NotSupported(f"Mitsuba's point light falls off as 1/d^2: the course's Fd = "
                                f"1/(k0 + k1 d + k2 d^2) needs k0 = k1 = 0, got "
                                f"{(k0, k1, k2)}")
+        assert light.position is not None, "the loader gives a point light its position"
         return ({"type": "point", "position": list(light.position),
                  "intensity": {"type": "rgb", "value": (np.pi * radiance / k2).tolist()}},
                 (1, 0))
@@ -752,7 +756,7 @@ def world_face_normals(drawn: list[DrawnInstance], scene: Scene) -> dict[int, np
     ``si.n`` uses would point the other way). Degenerate facets get 0."""
     normals = {}
     for instance in drawn:
-        mesh = scene.meshes[instance.node.mesh]
+        mesh = scene.meshes[mesh_key(instance.node)]
         matrix = np.array(instance.world_from_node.matrix, np.float64).reshape(4, 4)
         corners = (np.asarray(mesh.vertices, np.float64) @ matrix[:3, :3].T
                    + matrix[:3, 3])[np.asarray(mesh.faces, np.int64).reshape(-1, 3)]

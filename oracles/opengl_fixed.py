@@ -94,6 +94,7 @@ Conventions and conversions (docs/oracles.md; each pinned in
 from __future__ import annotations
 
 import ctypes
+import itertools
 import os
 
 import numpy as np
@@ -171,7 +172,7 @@ class OpenGLFixedOracle:
         finally:
             for texture in getattr(self, "_textures", {}).values():
                 GL.glDeleteTextures([texture])
-            self._textures = {}
+            self._textures: dict[int, int] = {}     # id(texture) -> its GL texture name
             target.delete()
         return RenderResult(color, depth.astype(np.float32), ids)
 
@@ -269,16 +270,11 @@ class OpenGLFixedOracle:
             order = sorted(((depth, k, face) for k, (_, _, _, arrays) in enumerate(see_through)
                             for face, depth in enumerate(arrays.centroid_depth)))
             # runs of consecutive triangles of one node share its state
-            run, current = [], None
-            for _, k, face in order + [(None, None, None)]:
-                if k != current and run:
-                    node, material, modelview, arrays = see_through[current]
-                    GL.glLoadMatrixd(modelview.T)
-                    self._material(GL, scene, node, material)
-                    arrays.draw(GL, node.shading, np.array(run))
-                    run = []
-                current = k
-                run.append(face)
+            for k, run in itertools.groupby(order, key=lambda item: item[1]):
+                node, material, modelview, arrays = see_through[k]
+                GL.glLoadMatrixd(modelview.T)
+                self._material(GL, scene, node, material)
+                arrays.draw(GL, node.shading, np.array([face for _, _, face in run]))
             GL.glDepthMask(GL.GL_TRUE)
             GL.glDisable(GL.GL_BLEND)
         return drawn
@@ -407,6 +403,7 @@ def _apply_steps(GL, node: Node):
     the scene format; a ``matrix`` step is row-major, which ``glMultMatrixd`` reads transposed
     (GL is column-major).
     """
+    assert node.steps is not None, "Node.__post_init__ gives every node its steps"
     for kind, value in node.steps:
         if kind == "translate":
             GL.glTranslated(*value)
@@ -552,6 +549,7 @@ def _lights(GL, scene: Scene):
         if light.type == "directional":
             GL.glLightfv(name, GL.GL_POSITION, [*(-np.asarray(light.direction, float)), 0.0])
         else:
+            assert light.position is not None, "the loader gives a point or spot light its position"
             GL.glLightfv(name, GL.GL_POSITION, [*light.position, 1.0])
         k0, k1, k2 = light.attenuation if light.type in ("point", "spot") else (1.0, 0.0, 0.0)
         GL.glLightf(name, GL.GL_CONSTANT_ATTENUATION, k0)

@@ -65,6 +65,7 @@ Conventions of pyrender and the conversions this adapter makes (docs/oracles.md)
 from __future__ import annotations
 
 import os
+from typing import Any
 
 import numpy as np
 
@@ -88,7 +89,7 @@ class PyrenderOracle:
 
     def __init__(self, platform: str | None = None):
         self.platform = platform or os.environ.get("PYOPENGL_PLATFORM") or default_platform()
-        self._renderers = {}
+        self._renderers: dict[tuple[int, int], Any] = {}     # pyrender.OffscreenRenderer
 
     def _import(self):
         os.environ.setdefault("PYOPENGL_PLATFORM", self.platform)

@@ -24,7 +24,8 @@ class SkimageOracle:
             import skimage
         except ImportError as exc:
             return False, f"scikit-image is not installed ({exc}); pip install '.[2d]'"
-        return True, f"scikit-image {skimage.__version__}"
+        # skimage's __init__.pyi names __version__ in __all__ but does not declare it.
+        return True, f"scikit-image {skimage.__version__}"  # type: ignore[attr-defined]
 
     def line(self, r0: int, c0: int, r1: int, c1: int):
         from skimage.draw import line

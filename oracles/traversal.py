@@ -39,3 +39,14 @@ def walk(root: Node,
             drawn.append((len(drawn), node, handle))
         stack.extend((child, handle) for child in reversed(node.children))   # file order
     return drawn
+
+
+def mesh_key(node: Node) -> str:
+    """The mesh of a node that :func:`walk` returned (it returns only nodes with one).
+
+    >>> mesh_key(Node("leaf", mesh="m"))
+    'm'
+    """
+    if node.mesh is None:
+        raise ValueError(f"node {node.name!r} draws no mesh")
+    return node.mesh

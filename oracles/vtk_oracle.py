@@ -98,7 +98,7 @@ import numpy as np
 
 from oracles.base import NotSupported
 from oracles.projections import affine_depth, oblique_projection
-from oracles.traversal import walk
+from oracles.traversal import mesh_key, walk
 from reference_impl.framebuffer import RenderResult
 from reference_impl.scene.model import Node, Scene
 
@@ -190,12 +190,12 @@ class VtkOracle:
             return node_transform(node.steps, parent)
 
         for index, node, world in walk(scene.root, enter):
-            smooth = node.shading in ("gouraud", "phong")
+            smooth, key = node.shading in ("gouraud", "phong"), mesh_key(node)
             if smooth:       # vertex normals of the world-space mesh, as the reference's
-                data = _smooth_polydata(pv, scene.meshes[node.mesh], world)
-            elif node.mesh not in polydata:       # one PolyData per mesh: real instancing
-                polydata[node.mesh] = _polydata(pv, scene.meshes[node.mesh])
-            actor = plotter.add_mesh(data if smooth else polydata[node.mesh], scalars=None,
+                data = _smooth_polydata(pv, scene.meshes[key], world)
+            elif key not in polydata:       # one PolyData per mesh: real instancing
+                polydata[key] = _polydata(pv, scene.meshes[key])
+            actor = plotter.add_mesh(data if smooth else polydata[key], scalars=None,
                                      smooth_shading=False, show_scalar_bar=False,
                                      reset_camera=False)
             actor.GetMapper().SetScalarVisibility(False)
@@ -230,7 +230,7 @@ class VtkOracle:
         if camera.type == "oblique":
             from vtkmodules.vtkCommonMath import vtkMatrix4x4
             matrix = vtkMatrix4x4()
-            matrix.DeepCopy(oblique_projection(camera, aspect).ravel())
+            matrix.DeepCopy(oblique_projection(camera, aspect).ravel().tolist())
             vtk_camera.SetExplicitProjectionTransformMatrix(matrix)
             vtk_camera.SetUseExplicitProjectionTransformMatrix(True)
 

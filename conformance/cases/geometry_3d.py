@@ -40,7 +40,7 @@ from __future__ import annotations
 import numpy as np
 
 from conformance import scenes
-from conformance.criteria import AtMost, Exact
+from conformance.criteria import AtMost, Criterion, Exact
 from conformance.images import signed_to_rgb
 from conformance.lit_colour import lit_errors
 from conformance.measurement import Measurement
@@ -58,8 +58,8 @@ COVERAGE, IDS, DEPTH = ("silhouette.mismatch_outside_edge", "ids.mismatch_unexpl
 DEPTH_MAX_REL = {"pyrender": 1e-4, "vtk": 1e-4, "opengl": 1e-4, "mitsuba": 1e-5}
 # Mitsuba's float32 geometry, seen along the surface normal (module docstring): 2.6e-7 measured.
 DEPTH_ALONG_NORMAL = "depth.max_rel_along_normal"
-DEPTH_EXTRA = {"mitsuba": {DEPTH_ALONG_NORMAL: AtMost(1e-6)}}
-BAND_EXACT = {"silhouette.band_against_geometry": Exact(0)}
+DEPTH_EXTRA: dict[str, dict[str, Criterion]] = {"mitsuba": {DEPTH_ALONG_NORMAL: AtMost(1e-6)}}
+BAND_EXACT: dict[str, Criterion] = {"silhouette.band_against_geometry": Exact(0)}
 
 
 def measure_scene(oracle, scene: str, unlit_colour: bool) -> Measurement:
@@ -109,11 +109,12 @@ def depth_along_normal(name: str, reference, theirs) -> float:
 
 def _check(algorithm: str, oracle: str, scene: str, check: str, description: str,
            label: str | None = None, expect=None):
-    metric, criterion, extra = {
+    checks: dict[str, tuple[str, Criterion, dict[str, Criterion]]] = {
         "coverage": (COVERAGE, Exact(0), BAND_EXACT),
         "ids": (IDS, Exact(0), {}),
         "depth": (DEPTH, AtMost(DEPTH_MAX_REL[oracle]), DEPTH_EXTRA.get(oracle, {})),
-    }[check]
+    }
+    metric, criterion, extra = checks[check]
     case(algorithm, scene=scene, oracle=oracle, metric=metric, criterion=criterion,
          expect={**extra, **(expect or {})}, name=f"{label or check}_{scene}",
          params={"scene": scene, "unlit_colour": GEOMETRY_ORACLES[oracle]},

@@ -42,7 +42,8 @@ def _measurement(errors: dict[str, float], details=None) -> Measurement:
     metrics = {f"max_rel.{k}": v for k, v in errors.items()}
     metrics["max_rel"] = max(errors.values())
     return Measurement(metrics, details={"seed": SEED, "count": COUNT, **(details or {})},
-                       notes=f"worst: {max(errors, key=errors.get)} ({max(errors.values()):.3g})")
+                       notes=f"worst: {max(errors, key=errors.__getitem__)} "
+                             f"({max(errors.values()):.3g})")
 
 
 @case("MATH-01", scene=f"{COUNT} random vector pairs and triangles (seed {SEED})",

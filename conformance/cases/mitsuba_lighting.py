@@ -40,6 +40,10 @@ worker process, where a crash is that case's failure, not the run's.
 """
 from __future__ import annotations
 
+from typing import TypedDict
+
+import numpy as np
+
 from conformance import scenes
 from conformance.criteria import AtLeast, AtMost, Exact
 from conformance.measurement import Measurement
@@ -55,13 +59,21 @@ from conformance.mitsuba_checks import (
 from conformance.registry import case
 from reference_impl.shading.extended import AreaLight
 
+
+class HaloSetting(TypedDict):
+    """The halo case's medium (density) and its two colours (halo, background)."""
+    density: float
+    colour: tuple[float, float, float]
+    background: tuple[float, float, float]
+
+
 LIGHTING = "lighting/"
 # The area light over mitsuba_area's floor: a unit square 1 above it, facing down, warm white.
 AREA_LIGHT = AreaLight(corner=(-0.5, 1.0, -0.5), edge_u=(1.0, 0.0, 0.0), edge_v=(0.0, 0.0, 1.0),
                        color=(1.0, 0.9, 0.8), intensity=2.0)
 AREA_SAMPLES = 1024      # per pixel on each side: 0.3 s; 5 % too strong fails 21 pixel-channels
 AREA_SEED = 0
-HALO = {"density": 1.5, "colour": (1.0, 0.8, 0.2), "background": (0.0, 0.0, 0.2)}
+HALO: HaloSetting = {"density": 1.5, "colour": (1.0, 0.8, 0.2), "background": (0.0, 0.0, 0.2)}
 # Float32 entry and exit hits: 1.3e-6 of the scene's size measured, 1e-5 allows 7 times that.
 HALO_THICKNESS_MAX = 1e-5
 AA_SAMPLES, AA_SPP, AA_RENDERS = 64, 256, 8       # reference rays a pixel; Mitsuba spp x renders
@@ -73,7 +85,7 @@ MIN_PIXELS = 300
 
 def measure_lambert(oracle, scene: str) -> Measurement:
     """Mitsuba's direct lighting against the course's model, per pixel away from edges."""
-    images = {}
+    images: dict[str, np.ndarray] = {}
     measured = lambert(oracle, scenes.scene(LIGHTING + scene), images)
     return Measurement(measured, images=images,
                        notes=f"{measured['lambert.pixels']} pixels compared, max relative error "

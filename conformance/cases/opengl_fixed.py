@@ -139,8 +139,9 @@ def measure_transparency(oracle, scene: str) -> Measurement:
 @functools.lru_cache(maxsize=4)
 def _moments(name: str) -> dict:
     """The reference's render at each moment of clipping that the region allows."""
-    scene = scenes.scene(name)
-    convex = scene.clip_region.kind == "rectangle" or _is_convex(scene.clip_region.polygon)
+    region = scenes.scene(name).clip_region
+    assert region is not None, "a clipping scene declares its region"
+    convex = region.kind == "rectangle" or _is_convex(region.polygon)
     moments = ("before", "during", "after") if convex else ("during", "after")
     return {moment: _variant(name, clip_moment=moment) for moment in moments}
 

@@ -105,6 +105,7 @@ def band_against_inclusive(ours: RenderResult, theirs_coverage: np.ndarray) -> d
     where the geometry decides, the ray casting must cover exactly the centres it says."""
     on_edge, rows, cols = metrics.near_edges(ours.coverage != theirs_coverage, ours.edges)
     rows, cols = rows[on_edge], cols[on_edge]
+    assert ours.triangles is not None, "the reference's renders keep their triangles"
     covered, decided = coverage_inclusive(np.stack([cols + 0.5, rows + 0.5], axis=1),
                                           ours.triangles)
     wrong = decided & (covered != ours.coverage[rows, cols])
@@ -127,9 +128,10 @@ def measure_raycast(oracle, scene: str) -> Measurement:
     versus.update(metrics.ids(ours.ids, zbuffer.ids, ours.depth, zbuffer.depth, ours.edges))
     versus.update(metrics.depth(ours.depth, zbuffer.depth, ours.ids == zbuffer.ids))
     measured.update({f"zbuffer.{key}": value for key, value in versus.items()})
-    rules = {"coverage: centre within 1/256 px of an edge": measured["silhouette.mismatch_on_edge"],
-             "ids: centre within 1/256 px of an edge": measured["ids.mismatch_on_edge"],
-             "ids: surfaces tie in depth within 1e-4": measured["ids.mismatch_depth_tie"]}
+    rules: dict[str, float] = {
+        "coverage: centre within 1/256 px of an edge": measured["silhouette.mismatch_on_edge"],
+        "ids: centre within 1/256 px of an edge": measured["ids.mismatch_on_edge"],
+        "ids: surfaces tie in depth within 1e-4": measured["ids.mismatch_depth_tie"]}
     differ = (ours.ids != theirs.ids)
     notes = (f"{measured['silhouette.mismatch']} coverage mismatches "
              f"({measured['silhouette.mismatch_on_edge']} on an edge), "
@@ -162,8 +164,9 @@ def measure_world_rays(oracle, scene: str) -> Measurement:
     ids_differ = both & (ours.ids != theirs.ids)
     near = np.zeros(len(positions), bool)           # on an edge: asked of the mismatches only
     differ = np.flatnonzero(cover_differ | ids_differ)
-    near[differ] = metrics.distance_to_segments(
-        positions[differ], scenes.reference_render(scene).edges) <= metrics.EDGE_EPSILON_PX
+    edges = scenes.reference_render(scene).edges
+    assert edges is not None, "the reference's renders keep their edges"
+    near[differ] = metrics.distance_to_segments(positions[differ], edges) <= metrics.EDGE_EPSILON_PX
     with np.errstate(invalid="ignore"):
         tie = np.abs(depth - theirs.depth) <= 1e-4 * depth
     same = both & (ours.ids == theirs.ids)
@@ -175,9 +178,10 @@ def measure_world_rays(oracle, scene: str) -> Measurement:
                 "ids.mismatch_unexplained": int((ids_differ & ~near & ~tie).sum()),
                 "depth.pixels": int(same.sum()),
                 "depth.max_rel": float(error.max()) if len(error) else float("nan")}
-    rules = {"coverage: centre within 1/256 px of an edge": int((cover_differ & near).sum()),
-             "ids: centre within 1/256 px of an edge or a depth tie":
-                 int((ids_differ & (near | tie)).sum())}
+    rules: dict[str, float] = {
+        "coverage: centre within 1/256 px of an edge": int((cover_differ & near).sum()),
+        "ids: centre within 1/256 px of an edge or a depth tie":
+            int((ids_differ & (near | tie)).sum())}
     return Measurement(measured, rules=rules, details={"stride": WORLD_STRIDE},
                        notes=f"{len(positions)} rays, {measured['silhouette.mismatch']} coverage "
                              f"and {measured['ids.mismatch']} id mismatches, depth max_rel "

@@ -25,7 +25,7 @@ def _measurement(errors: dict[str, float], details=None) -> Measurement:
     metrics = {f"max_abs.{k}": v for k, v in errors.items()}
     metrics["max_abs"] = max(errors.values())
     return Measurement(metrics, details={"seed": SEED, "count": COUNT, **(details or {})},
-                       notes=f"worst entry {max(errors, key=errors.get)}")
+                       notes=f"worst entry {max(errors, key=errors.__getitem__)}")
 
 
 def _max_error(pairs) -> float:
@@ -131,7 +131,8 @@ def transform_classes_against_trimesh(oracle) -> Measurement:
     """The narrowest class of a matrix (rigid, similarity, affine, projective) against the one
     read off trimesh's ``decompose_matrix`` (scales, shears, perspective partition)."""
     rng = np.random.default_rng(SEED)
-    disagreements, counts = 0, {}
+    disagreements = 0
+    counts: dict[str, int] = {}
     for expected in ("rigid", "similarity", "affine", "projective"):
         for _ in range(COUNT):
             matrix = _random_transform(rng, expected)
