@@ -353,6 +353,18 @@ def _unfold(r0, c0, steep, step_major, step_minor, k, j):
     return r0 + step_minor * j, c0 + step_major * k
 
 
+def _gupta_sproull_octant(r0, c0, r1, c1):
+    """Both forms' start: integer end points, the first-octant frame, and the pixel budget (three
+    pixels a step along the major axis)."""
+    r0, c0, r1, c1 = _integer_endpoints(r0, c0, r1, c1)
+    dx, dy, steep, sm, sn = _octant(r0, c0, r1, c1)
+    if 3 * (dx + 1) > MAX_PIXELS:
+        raise InvalidInputError(f"r0, c0, r1, c1: {3 * (dx + 1)} pixels, more than MAX_PIXELS")
+    return r0, c0, dx, dy, steep, sm, sn
+
+
+# AA-06 in its two forms, a deliberate pair: the course's step-by-step loop
+# (line_gupta_sproull_simple) checks the vectorised one (line_gupta_sproull).
 def line_gupta_sproull_simple(r0, c0, r1, c1, filter: str = "gaussian"):
     """AA-06 as the course writes it: one Bresenham step at a time (kept to check the fast one).
 
@@ -364,12 +376,9 @@ def line_gupta_sproull_simple(r0, c0, r1, c1, filter: str = "gaussian"):
     >>> val.round(4).tolist()
     [0.0432, 1.0, 0.0432, 0.0432, 1.0, 0.0432, 0.0432, 1.0, 0.0432]
     """
-    r0, c0, r1, c1 = _integer_endpoints(r0, c0, r1, c1)
-    dx, dy, steep, sm, sn = _octant(r0, c0, r1, c1)
+    r0, c0, dx, dy, steep, sm, sn = _gupta_sproull_octant(r0, c0, r1, c1)
     if dx == 0:
         return np.array([r0], np.intp), np.array([c0], np.intp), distance_filter([0.0], filter)
-    if 3 * (dx + 1) > MAX_PIXELS:
-        raise InvalidInputError(f"r0, c0, r1, c1: {3 * (dx + 1)} pixels, more than MAX_PIXELS")
     norm = np.sqrt(dx * dx + dy * dy)
     e, inc_h, inc_d = 2 * dy - dx, 2 * dy, 2 * (dy - dx)     # the course's decision variable
     x = y = 0
@@ -432,12 +441,9 @@ def line_gupta_sproull(r0, c0, r1, c1, filter: str = "gaussian"):
     >>> val.round(3).tolist()
     [0.208, 1.0, 0.208, 0.208, 1.0, 0.208, 0.208, 1.0, 0.208]
     """
-    r0, c0, r1, c1 = _integer_endpoints(r0, c0, r1, c1)
-    dx, dy, steep, sm, sn = _octant(r0, c0, r1, c1)
+    r0, c0, dx, dy, steep, sm, sn = _gupta_sproull_octant(r0, c0, r1, c1)
     if dx == 0:
         return np.array([r0], np.intp), np.array([c0], np.intp), distance_filter([0.0], filter)
-    if 3 * (dx + 1) > MAX_PIXELS:
-        raise InvalidInputError(f"r0, c0, r1, c1: {3 * (dx + 1)} pixels, more than MAX_PIXELS")
     k = np.arange(dx + 1, dtype=np.int64)
     y = (2 * k * dy + dx - 1) // (2 * dx)            # ceil((2 k dy - dx) / (2 dx))
     numerator = k * dy - y * dx

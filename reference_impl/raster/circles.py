@@ -40,6 +40,8 @@ def _radius(value, name: str = "radius") -> int:
     return radius
 
 
+# CIRC-01 in the course's two forms, a deliberate pair: the float decision variable
+# (circle_octant_float) and its integer rewrite (circle_octant), the same octant.
 def circle_octant_float(radius):
     """CIRC-01, the course's first form: float decision ``e0 = 5/4 - r``.
 

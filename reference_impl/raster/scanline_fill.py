@@ -153,6 +153,8 @@ def edge_table(rows, cols, first_row: int | None = None) -> dict[int, list[EdgeE
     return table
 
 
+# FILL-05 in its two forms, a deliberate pair (same docstring example, same pixels): the
+# course's line-by-line LCA (polygon_simple) checks the all-lines-at-once one (polygon).
 def polygon_simple(rows, cols, shape=None) -> tuple[np.ndarray, np.ndarray]:
     """FILL-05, the course's procedure line by line (Python loops; same pixels as :func:`polygon`).
 

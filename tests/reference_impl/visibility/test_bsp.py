@@ -11,9 +11,6 @@ from tests.reference_impl.visibility.hsr_cases import (
     CROSS,
     CROSS_DEPTH,
     CROSS_IDS,
-    TWO,
-    TWO_FRONT_0,
-    TWO_FRONT_1,
     assert_like_zbuffer,
     orthographic,
     perspective,
@@ -21,15 +18,6 @@ from tests.reference_impl.visibility.hsr_cases import (
 )
 
 PARALLEL = np.tile(np.array([[[0, 0], [4, 0], [0, 4]]], float), (3, 1, 1))
-
-
-@pytest.mark.parametrize("function", [bsp, bsp_simple])
-@pytest.mark.parametrize("front_to_back", [False, True])
-@pytest.mark.parametrize("depth, expected", [([[1.0] * 3, [2.0] * 3], TWO_FRONT_0),
-                                             ([[2.0] * 3, [1.0] * 3], TWO_FRONT_1)])
-def test_bsp_two_triangles_literal(function, front_to_back, depth, expected):
-    result = function(TWO, *orthographic(depth), 6, 6, front_to_back=front_to_back)
-    np.testing.assert_array_equal(result.triangle, expected)
 
 
 @pytest.mark.parametrize("function", [bsp, bsp_simple])

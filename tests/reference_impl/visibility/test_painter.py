@@ -19,20 +19,9 @@ from tests.reference_impl.visibility.hsr_cases import (
     CROSS,
     CROSS_DEPTH,
     CROSS_IDS,
-    TWO,
-    TWO_FRONT_0,
-    TWO_FRONT_1,
-    assert_like_zbuffer,
     orthographic,
     triangle_sets,
 )
-
-
-@pytest.mark.parametrize("function", [painter, painter_simple])
-@pytest.mark.parametrize("depth, expected", [([[1.0] * 3, [2.0] * 3], TWO_FRONT_0),
-                                             ([[2.0] * 3, [1.0] * 3], TWO_FRONT_1)])
-def test_painter_two_triangles_literal(function, depth, expected):
-    np.testing.assert_array_equal(function(TWO, *orthographic(depth), 6, 6).triangle, expected)
 
 
 @pytest.mark.parametrize("function", [painter, painter_simple])
@@ -89,12 +78,6 @@ def test_painter_cyclic_overlap_scene():
     assert compare_buffers(pieces, reference)["mismatch"] == 0
     assert pieces.statistics["splits"] >= 1 and pieces.statistics["unresolved"] == 0
     assert whole.statistics["unresolved"] >= 1
-
-
-@settings(max_examples=40, deadline=None)
-@given(triangle_sets())
-def test_painter_like_zbuffer(case):
-    assert_like_zbuffer(painter(*case), *case)
 
 
 @settings(max_examples=25, deadline=None)

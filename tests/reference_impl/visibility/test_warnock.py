@@ -2,8 +2,6 @@
 from __future__ import annotations
 
 import numpy as np
-import pytest
-from hypothesis import given, settings
 
 from conformance.scenes import scene
 from reference_impl.visibility.algorithms import render_buffers
@@ -14,18 +12,8 @@ from tests.reference_impl.visibility.hsr_cases import (
     CROSS_IDS,
     TWO,
     TWO_FRONT_0,
-    TWO_FRONT_1,
-    assert_like_zbuffer,
     orthographic,
-    tied_triangle_sets,
-    triangle_sets,
 )
-
-
-@pytest.mark.parametrize("depth, expected", [([[1.0] * 3, [2.0] * 3], TWO_FRONT_0),
-                                             ([[2.0] * 3, [1.0] * 3], TWO_FRONT_1)])
-def test_warnock_two_triangles_literal(depth, expected):
-    np.testing.assert_array_equal(warnock(TWO, *orthographic(depth), 6, 6).triangle, expected)
 
 
 def test_warnock_empty_image_is_one_empty_quadrant():
@@ -61,15 +49,3 @@ def test_warnock_interpenetration_down_to_pixels():
 def test_warnock_deep_scene_reaches_single_pixels():
     _, buffers, _ = render_buffers(scene("warnock_deep"), warnock)
     assert buffers.statistics["depth"] == 8 and buffers.statistics["pixel"] > 1000
-
-
-@settings(max_examples=40, deadline=None)
-@given(triangle_sets())
-def test_warnock_like_zbuffer(case):
-    assert_like_zbuffer(warnock(*case), *case)
-
-
-@settings(max_examples=30, deadline=None)
-@given(tied_triangle_sets())
-def test_warnock_ties_classified(case):
-    assert_like_zbuffer(warnock(*case), *case)

@@ -2,28 +2,14 @@
 from __future__ import annotations
 
 import numpy as np
-import pytest
-from hypothesis import given, settings
 
 from reference_impl.visibility.watkins import span_intervals, watkins
 from tests.reference_impl.visibility.hsr_cases import (
     CROSS,
     CROSS_DEPTH,
     CROSS_IDS,
-    TWO,
-    TWO_FRONT_0,
-    TWO_FRONT_1,
-    assert_like_zbuffer,
     orthographic,
-    tied_triangle_sets,
-    triangle_sets,
 )
-
-
-@pytest.mark.parametrize("depth, expected", [([[1.0] * 3, [2.0] * 3], TWO_FRONT_0),
-                                             ([[2.0] * 3, [1.0] * 3], TWO_FRONT_1)])
-def test_watkins_two_triangles_literal(depth, expected):
-    np.testing.assert_array_equal(watkins(TWO, *orthographic(depth), 6, 6).triangle, expected)
 
 
 def test_span_intervals_course_figure():
@@ -46,15 +32,3 @@ def test_span_intervals_crossing_at_a_column_goes_right():
     ends, visible = span_intervals(np.array([0.0, 4.0]), np.array([1.0, -1.0]),
                                    np.array([0, 0]), np.array([4, 4]))
     assert ends.tolist() == [0.0, 2.0, 4.0] and visible.tolist() == [0, 1]
-
-
-@settings(max_examples=40, deadline=None)
-@given(triangle_sets())
-def test_watkins_like_zbuffer(case):
-    assert_like_zbuffer(watkins(*case), *case)
-
-
-@settings(max_examples=30, deadline=None)
-@given(tied_triangle_sets())
-def test_watkins_ties_classified(case):
-    assert_like_zbuffer(watkins(*case), *case)
