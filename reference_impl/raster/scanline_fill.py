@@ -153,6 +153,8 @@ def edge_table(rows, cols, first_row: int | None = None) -> dict[int, list[EdgeE
     return table
 
 
+# FILL-05 in its two forms, a deliberate pair (same docstring example, same pixels): the
+# course's line-by-line LCA (polygon_simple) checks the all-lines-at-once one (polygon).
 def polygon_simple(rows, cols, shape=None) -> tuple[np.ndarray, np.ndarray]:
     """FILL-05, the course's procedure line by line (Python loops; same pixels as :func:`polygon`).
 
@@ -179,7 +181,10 @@ def polygon_simple(rows, cols, shape=None) -> tuple[np.ndarray, np.ndarray]:
     if window is None:
         return np.zeros(0, np.intp), np.zeros(0, np.intp)
     row0, row1, col0, col1 = window
-    table, active, rr, cc = edge_table(r, c, first_row=row0), [], [], []
+    table = edge_table(r, c, first_row=row0)
+    active: list[EdgeEntry] = []
+    rr: list[int] = []
+    cc: list[int] = []
     for y in range(row0, row1 + 1):
         active.extend(table.pop(y, []))
         active = [edge for edge in active if y < edge.ymax]     # upper end excluded
