@@ -17,8 +17,18 @@ import json
 import math
 import sys
 
-# Fields that measure time, which differ from run to run whatever the code does.
-TIMING_FIELDS = frozenset({"seconds"})
+# Fields that measure time, which differ from run to run whatever the code does: ``seconds``
+# and, at any depth (a case's details), every key ending in ``seconds``.
+TIMING_SUFFIX = "seconds"
+
+
+def _untimed(value):
+    """``value`` without the keys that measure time, at every depth."""
+    if isinstance(value, dict):
+        return {k: _untimed(v) for k, v in value.items() if not str(k).endswith(TIMING_SUFFIX)}
+    if isinstance(value, list):
+        return [_untimed(v) for v in value]
+    return value
 
 
 def _same(a, b) -> bool:
@@ -55,16 +65,20 @@ def differences(before: dict, after: dict) -> list[str]:
     >>> c = {"cases": [{"key": "k", "status": "fail", "value": 2.0, "seconds": 0.5}]}
     >>> differences(a, c)
     ["k: status 'pass' -> 'fail'", 'k: value 1.0 -> 2.0']
+    >>> e = {"cases": [{"key": "k", "details": {"zbuffer_seconds": 0.1, "splits": 2}}]}
+    >>> f = {"cases": [{"key": "k", "details": {"zbuffer_seconds": 0.3, "splits": 2}}]}
+    >>> differences(e, f)
+    []
     >>> differences(a, {"cases": []})
     ['k: only in before']
     """
-    old = {case["key"]: case for case in before["cases"]}
-    new = {case["key"]: case for case in after["cases"]}
+    old = {case["key"]: _untimed(case) for case in before["cases"]}
+    new = {case["key"]: _untimed(case) for case in after["cases"]}
     lines = [f"{key}: only in before" for key in old if key not in new]
     lines += [f"{key}: only in after" for key in new if key not in old]
     for key in old.keys() & new.keys():
         a, b = old[key], new[key]
-        for field in sorted((a.keys() | b.keys()) - TIMING_FIELDS):
+        for field in sorted(a.keys() | b.keys()):
             if not _same(a.get(field), b.get(field)):
                 lines.append(f"{key}: {field} {a.get(field)!r} -> {b.get(field)!r}")
     return sorted(lines)

@@ -147,7 +147,7 @@ def measure_algorithm(oracle, algorithm: str, scene: str) -> Measurement:
              f"{measured['depth.max_rel']:.3g}; against the Z-buffer "
              f"{measured['zbuffer.mismatch']} pixels show another triangle "
              f"({measured['zbuffer.depth_tie']} exact ties, {measured['zbuffer.unexplained']} "
-             f"unexplained); visibility stage {seconds:.2f} s (Z-buffer {zbuffer_seconds:.2f} s)")
+             f"unexplained); its time and the Z-buffer's are in the details")
     return Measurement(measured, rules=rules,
                        details={"seconds": round(seconds, 3),
                                 "zbuffer_seconds": round(zbuffer_seconds, 3),
