@@ -167,10 +167,11 @@ def world_triangles(scene: Scene, eye: np.ndarray) -> WorldTriangles:
             faces, corners = faces[keep], corners[keep]
             values = _corner_values(scene, instance, corners, cross[keep] / length[keep, None],
                                     faces, eye)
-        count = len(faces)
-        parts.append((vertices, faces + offset, values, np.full(count, instance.id),
-                      np.full(count, SHADING_MODES.index(instance.shading)),
-                      np.full(count, 1.0 - material.transparency)))
+        count = len(faces)      # (per-face constants as read-only views: nothing to write)
+        parts.append((vertices, faces + offset if offset else faces, values,
+                      np.broadcast_to(np.int64(instance.id), (count,)),
+                      np.broadcast_to(np.int64(SHADING_MODES.index(instance.shading)), (count,)),
+                      np.broadcast_to(1.0 - material.transparency, (count,))))
         offset += len(vertices)
     if not parts:
         return WorldTriangles(np.zeros((0, 3)), np.zeros((0, 3), np.int64), np.zeros(0, np.int64),
@@ -471,7 +472,7 @@ def _project(world, visible, camera_from_world, ndc_from_world, planes, width, h
     vertex_error = limits.TRANSFORM_ULPS * limits.EPSILON * np.maximum(   # than a reduction)
         np.maximum(terms[0], terms[1]), np.maximum(terms[2], terms[3]))
     eye_depth = -_times(homogeneous, camera_from_world)[:, 2:3]
-    inside = np.logical_and.reduce(_times(clip, np.asarray(planes, float)).T >= 0).take(corner_of)
+    inside = _inside(clip, planes).take(corner_of)
     inside = inside[:, 0] & inside[:, 1] & inside[:, 2]
     with np.errstate(divide="ignore", invalid="ignore"):    # w <= 0 only outside the volume
         screen, inv_w, depth_over_w = _viewport(clip, eye_depth[:, 0], width, height)
@@ -506,6 +507,22 @@ def _project(world, visible, camera_from_world, ndc_from_world, planes, width, h
             np.concatenate([attributes[keep], piece_attributes])[order], visible[source[order]])
 
 
+def _inside(clip, planes):
+    """Which clip-space points (N, 4) lie on the inner side (>= 0) of every plane (P, 4).
+
+    Each plane's dot product is summed over its nonzero coefficients only, in the order of a
+    matrix product: the view volume's planes have two, and the zero terms of finite points add
+    nothing to the sum (bit for bit).
+    """
+    inside = np.ones(len(clip), bool)
+    for plane in np.asarray(planes, np.float64):
+        value = np.zeros(len(clip))
+        for k in np.flatnonzero(plane):
+            value += clip[:, k] * plane[k]
+        inside &= value >= 0
+    return inside
+
+
 def _check(error, w, screen, width, height, corner_of=None):
     """The limits on what is rasterised: each triangle's corners placed within PRECISION_PX
     (``error`` (T, 3) bounds its corners' rounding in clip space, ``w`` (T, 3) their w; or both
@@ -533,9 +550,14 @@ def _viewport(clip, eye_depth, width, height):
     """Screen positions (..., 2), 1/w and eye depth / w of clip-space points (..., 4): the
     divide by w, then the viewport (VIEW-06)."""
     w = clip[..., 3]
-    ndc = np.concatenate([clip[..., :3] / w[..., None], np.ones_like(w[..., None])], -1)
-    flat = ndc.reshape(-1, 4)
-    screen = _times(flat, screen_from_ndc(width, height))[:, :2].reshape(ndc.shape[:-1] + (2,))
+    viewport = screen_from_ndc(width, height)
+    screen = np.empty(clip.shape[:-1] + (2,))
+    for axis in (0, 1):
+        # The viewport matrix's row, its terms in the order of a matrix product; the others
+        # are zeros, which add nothing to a finite sum (a point whose w <= 0, outside the
+        # view volume, is replaced by its clipped pieces).
+        np.multiply(clip[..., axis] / w, viewport[axis, axis], out=screen[..., axis])
+        screen[..., axis] += viewport[axis, 3]
     return screen, 1.0 / w, eye_depth / w
 
 
