@@ -36,6 +36,7 @@ from typing import Any
 
 import numpy as np
 
+from reference_impl.errors import InvalidInputError
 from reference_impl.visibility.polygons import (
     Piece,
     PieceTable,
@@ -142,6 +143,24 @@ def _resolve(work: list, j: int, planes: Planes, statistics: dict, allow_split: 
     return False
 
 
+# The depth sort's moves and splits, per polygon given, beyond which it is refused as not
+# settling. The course's sort moves each polygon once (marked) and splits only in a cycle or an
+# interpenetration; the suite's scenes need at most 3.7 per polygon (warnock_deep: 49 moves and
+# 39 splits for 24 polygons). A sort whose tests are inconsistent (a wrong test that keeps
+# sending the same polygons ahead) would otherwise run for hours.
+MAX_STEPS_PER_POLYGON = 32
+
+
+def _within_budget(statistics: dict, polygons: int):
+    """Refuse a depth sort that has made more than MAX_STEPS_PER_POLYGON moves and splits per
+    polygon (and 64 in all, for the smallest scenes)."""
+    steps = statistics["moves"] + statistics["splits"]
+    if steps > MAX_STEPS_PER_POLYGON * polygons + 64:
+        raise InvalidInputError(
+            f"painter: the depth sort has not settled after {steps:,} moves and splits for "
+            f"{polygons:,} polygons (MAX_STEPS_PER_POLYGON = {MAX_STEPS_PER_POLYGON})")
+
+
 def _sort_statistics() -> dict[str, Any]:
     """The depth sort's counters, all zero; ``tests[k]``: the pairs that test k decided."""
     return {"moves": 0, "splits": 0, "cycles": 0, "no_order": 0, "unresolved": 0,
@@ -163,6 +182,7 @@ def newell_order_simple(pieces: list, planes: Planes, split: bool = True):
             statistics["tests"][test] += 1
             if test == 0:
                 if _resolve(work, j, planes, statistics, split):
+                    _within_budget(statistics, len(pieces))
                     break
                 statistics["unresolved"] += 1
         else:
@@ -196,6 +216,7 @@ def newell_order(pieces: list, planes: Planes, split: bool = True):
             if t == 0:
                 listed = [everything[i] for i in work]
                 if _resolve(listed, int(j) + 1, planes, statistics, split):
+                    _within_budget(statistics, len(pieces))
                     work = table.renumber(listed)
                     restart = True
                     break

@@ -6,6 +6,7 @@ import pytest
 from hypothesis import given, settings
 
 from conformance.scenes import scene
+from reference_impl.errors import InvalidInputError
 from reference_impl.visibility.algorithms import compare_buffers, render_buffers
 from reference_impl.visibility.painter import (
     newell_test,
@@ -87,3 +88,16 @@ def test_painter_vectorised_equals_simple(case):
     np.testing.assert_array_equal(a.triangle, b.triangle)
     np.testing.assert_array_equal(a.depth, b.depth)
     assert a.statistics == b.statistics
+
+
+def test_newell_order_refuses_a_sort_that_does_not_settle(monkeypatch):
+    # A test that always fails (no pair ever decided) with splitting off: every pair is resolved
+    # by moving Q ahead, again and again in the cycle branch; the budget ends it in one line.
+    import reference_impl.visibility.painter as painter_module
+    monkeypatch.setattr(painter_module, "newell_test", lambda p, q, planes: 0)
+    monkeypatch.setattr(painter_module, "MAX_STEPS_PER_POLYGON", 1)
+    screen = np.array([[[0, 0], [8, 0], [0, 8]], [[1, 1], [9, 1], [1, 9]],
+                       [[2, 2], [10, 2], [2, 10]]], float)
+    depth = np.array([[1.0, 2.0, 3.0], [3.0, 1.0, 2.0], [2.0, 3.0, 1.0]])
+    with pytest.raises(InvalidInputError, match="^painter: the depth sort has not settled"):
+        painter_module.painter_simple(screen, 1.0 / depth, np.ones((3, 3)), 12, 12)
