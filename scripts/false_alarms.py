@@ -1,7 +1,7 @@
 """False-alarm rate of the speed-regression test on this machine, and a real slowdown caught.
 
 Runs a cheap benchmark pair RUNS times, unchanged: the reference batch Bresenham
-(``reference_impl.raster.lines.lines``) on SEGMENTS random segments against a Python loop of
+(``reference_impl.raster.lines.line``) on SEGMENTS random segments against a Python loop of
 ``skimage.draw.line`` over the same segments (the LINE-02 benchmark, made small), ROUNDS rounds a
 side, the reference's rounds then the oracle's as pytest-benchmark runs them. Each run is
 recorded as its own commit in a throwaway history store, and after each run from the second on,
@@ -52,17 +52,17 @@ def main(argv=None) -> int:
     parser.add_argument("--slowdown", type=float, default=1.0,
                         help="planted slowdown, as a fraction of the reference's median round")
     args = parser.parse_args(argv)
-    from skimage.draw import line
+    from skimage import draw
 
-    from reference_impl.raster.lines import lines
+    from reference_impl.raster.lines import line
     segments = np.random.default_rng(2024).integers(0, 512, (SEGMENTS, 4))
     rows = segments.tolist()
 
     def reference():
-        lines(segments)
+        line(segments)
 
     def oracle():
-        [line(r0, c0, r1, c1) for r0, c0, r1, c1 in rows]
+        [draw.line(r0, c0, r1, c1) for r0, c0, r1, c1 in rows]
 
     with tempfile.TemporaryDirectory() as folder:
         connection = open_store(Path(folder) / "h.sqlite")

@@ -50,7 +50,7 @@ from reference_impl.raster.lines import (
     is_within_half_pixel,
     line,
     line_equation,
-    lines,
+    line_simple,
 )
 
 SEGMENT_SEED, ELLIPSE_SEED = 7, 11
@@ -71,9 +71,9 @@ ELLIPSE_COUNT_RELATIVE = 0.2
 # Circles and ellipses are drawn about a centre whose row and column differ and are not 0, so
 # that a centre coordinate taken for the other, or dropped, shows.
 CENTRE = (23, -17)
-# The scalar eight-octant loop (line) and the course's six first-octant forms are checked against
-# the batch form on the first segments only: a Python loop a pixel (0.4 s for 2,000 segments,
-# 0.6 s for the forms on 300), while the batch form is the one compared with skimage.
+# The scalar eight-octant loop (line_simple) and the course's six first-octant forms are checked
+# against the batch form (line) on the first segments only: a Python loop a pixel (0.4 s for 2,000
+# segments, 0.6 s for the forms on 300), while the batch form is the one compared with skimage.
 SCALAR_SEGMENTS = 2000
 COURSE_FORM_SEGMENTS = 300
 # Negative controls of LINE-03: the requirement tests must reject broken copies of skimage's
@@ -195,7 +195,7 @@ def pixels_far_from(pixels, other) -> int:
 # Line comparison machinery
 # ----------------------------------------------------------------------------------------------
 def _oracle_lines(oracle, segments):
-    """skimage's pixels of every segment, concatenated like :func:`lines`."""
+    """skimage's pixels of every segment, concatenated like :func:`line`."""
     drawn = [oracle.line(*s) for s in segments.tolist()]
     counts = np.array([len(rr) for rr, _ in drawn])
     rr = np.concatenate([np.asarray(rr, np.int64) for rr, _ in drawn])
@@ -290,7 +290,7 @@ def _fan_picture(oracle, draw_reference) -> np.ndarray:
 
 
 def _bresenham_batch(segments):
-    return lines(segments)[:2]
+    return line(segments)[:2]
 
 
 def _equation_lines(segments, rounding="nearest"):
@@ -346,12 +346,12 @@ def _line_measurement(rule_name, rule_counts, unclassified, differing_segments, 
 # segments (LINE-02), 6,930 in 1,426 (LINE-01, negative minor axis only), both equal to the
 # prediction.
 def scalar_mismatches(segments, batch) -> int:
-    """Segments where the scalar eight-octant loop :func:`line` draws other pixels (or another
-    order) than the batch form ``batch = lines(segments)``."""
+    """Segments where the scalar eight-octant loop :func:`line_simple` draws other pixels (or
+    another order) than the batch form ``batch = line(segments)``."""
     bounds = np.searchsorted(batch[2], np.arange(len(segments) + 1))
     return sum(not (np.array_equal(rr, batch[0][lo:hi]) and np.array_equal(cc, batch[1][lo:hi]))
-               for (rr, cc), lo, hi in zip((line(*s) for s in segments.tolist()), bounds[:-1],
-                                           bounds[1:]))
+               for (rr, cc), lo, hi in zip((line_simple(*s) for s in segments.tolist()),
+                                           bounds[:-1], bounds[1:]))
 
 
 def course_form_mismatches(segments) -> int:
@@ -364,7 +364,7 @@ def course_form_mismatches(segments) -> int:
     """
     dr, dc = np.abs(segments[:, 2] - segments[:, 0]), np.abs(segments[:, 3] - segments[:, 1])
     major, minor = np.maximum(dr, dc), np.minimum(dr, dc)
-    rr, cc, index = lines(np.stack([np.zeros_like(major), np.zeros_like(major), minor, major], 1))
+    rr, cc, index = line(np.stack([np.zeros_like(major), np.zeros_like(major), minor, major], 1))
     bounds = np.searchsorted(index, np.arange(len(major) + 1))
     bad = 0
     for i, (x2, y2) in enumerate(zip(major.tolist(), minor.tolist())):
@@ -394,13 +394,13 @@ def bresenham_against_skimage_line(oracle) -> Measurement:
     course's successive first-octant forms must draw the batch form's pixels.
     """
     segments, kinds = random_segments()
-    reference = lines(segments)
+    reference = line(segments)
     counts, unclassified, differing = _compare_lines(
         segments, reference, _oracle_lines(oracle, segments),
         lambda k, n, m, sign, ref, ora: tie_step_rule(k, n, m, ref, ora))
     images = {_IMAGE_KEY: _fan_picture(oracle, _bresenham_batch)}
     head = segments[:SCALAR_SEGMENTS]
-    consistency = {"scalar_vs_batch_mismatches": float(scalar_mismatches(head, lines(head))),
+    consistency = {"scalar_vs_batch_mismatches": float(scalar_mismatches(head, line(head))),
                    "course_forms_vs_batch_mismatches": float(course_form_mismatches(
                        segments[:COURSE_FORM_SEGMENTS]))}
     return _line_measurement("midpoint-tie", counts, unclassified, differing,
@@ -506,7 +506,7 @@ def segment_requirements(oracle) -> Measurement:
     (:func:`requirement_control_misses`): a test that accepts everything would pass otherwise.
     """
     segments = random_segments()[0]
-    reference = lines(segments)
+    reference = line(segments)
     oracle_pixels = _oracle_lines(oracle, segments)
     ref_fail = requirement_failures(segments, *reference)
     ora_fail = requirement_failures(segments, *oracle_pixels)
@@ -623,7 +623,7 @@ def segment_requirements_geometry(oracle) -> Measurement:
     (:func:`geometric_control_misses`).
     """
     segments = random_segments()[0][:GEOMETRY_SEGMENTS]
-    rr, cc, index = lines(segments)
+    rr, cc, index = line(segments)
     failures = geometric_failures(oracle, segments, rr, cc, index)
     misses = geometric_control_misses(oracle, segments, rr, cc, index)
     metrics = {"failures": float(sum(failures.values())), "segments": float(len(segments)),

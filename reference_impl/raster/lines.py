@@ -5,9 +5,11 @@ Two coordinate conventions meet here:
 
 - the course's first-octant functions (``line_equation*``, ``bresenham_*``) take the course's
   ``(x1, y1, x2, y2)`` and return ``xx, yy``, the pixels ``AfficherPixel(x, y)`` would light;
-- :func:`line` and :func:`lines` take scikit-image's ``(r0, c0, r1, c1)`` and return ``rr, cc``.
+- :func:`line_simple` (the course's loop, one segment) takes scikit-image's ``(r0, c0, r1, c1)``
+  and returns ``rr, cc``; :func:`line`, its vectorised form, takes an ``(N, 4)`` array of such
+  rows and returns the same pixels segment after segment (and which segment each belongs to).
   The course's ``x`` is the column and ``y`` the row, so ``bresenham_integer(c0, r0, c1, r1)``
-  returns ``cc, rr`` of ``line(r0, c0, r1, c1)`` in the first octant.
+  returns ``cc, rr`` of ``line_simple(r0, c0, r1, c1)`` in the first octant.
 
 Every segment includes both end points. The course's Bresenham loops (``while (x < x2)
 { AfficherPixel(x, y); ... }``) stop before plotting ``(x2, y2)``; we plot it too, as the
@@ -16,7 +18,7 @@ course's cartesian example does ("Tracé : (1,1) à (5,6)" lists (5,6)) and as
 
 Limits: coordinates must lie within ``±MAX_COORDINATE`` (2**53, where floats still hold every
 integer exactly) and a segment may not have more than ``MAX_LINE_PIXELS`` (10**7) pixels; a batch
-given to :func:`lines` may not have more than ``MAX_BATCH_PIXELS`` (5 * 10**7) pixels in all
+given to :func:`line` may not have more than ``MAX_BATCH_PIXELS`` (5 * 10**7) pixels in all
 (about 2 GB of int64 work arrays). Beyond these an :class:`InvalidInputError` says so, rather than
 a long loop or a MemoryError.
 """
@@ -199,7 +201,7 @@ def _first_octant(x1, y1, x2, y2):
     if not 0 <= dy <= dx:
         raise InvalidInputError(f"x1, y1, x2, y2: the course's forms need the first octant "
                                 f"x2 >= x1, y2 >= y1, x2 - x1 >= y2 - y1; got dx={dx}, dy={dy} "
-                                f"(use line() for the other octants)")
+                                f"(use line_simple() for the other octants)")
     return x1, y1, x2, dx, dy
 
 
@@ -404,11 +406,14 @@ BRESENHAM_FORMS = (bresenham_float, bresenham_no_division, bresenham_no_half,
 
 
 # ---------------------------------------------------------------------------------------------
-# LINE-02 in all eight octants: scalar loop and vectorised batch
+# LINE-02 in all eight octants: the course's loop (line_simple) and its vectorised form (line)
 # ---------------------------------------------------------------------------------------------
 
-def line(r0, c0, r1, c1):
-    """Bresenham's line between two pixels, in any of the eight octants.
+def line_simple(r0, c0, r1, c1):
+    """Bresenham's line between two pixels, in any of the eight octants (the course's loop).
+
+    The simple, course-following form of :func:`line`, one segment at a time; :func:`line` draws
+    the same pixels for many segments at once.
 
     Parameters
     ----------
@@ -435,15 +440,16 @@ def line(r0, c0, r1, c1):
     frame: ``x`` is the axis with the larger extent (columns when ``|dc| >= |dr|``), and both
     axes step by the sign of their extent. The decision ``e > 0`` is strict, so at an exact
     midpoint tie the pixel stays on the row (column) of the previous one, counted from the start:
-    the line is not symmetric, ``line(a, b)`` and ``line(b, a)`` differ where ties occur.
+    the line is not symmetric: ``line_simple(a, b)`` and ``line_simple(b, a)`` differ where
+    ties occur.
     ``skimage.draw.line`` uses ``d >= 0`` instead, i.e. steps at ties.
 
     Examples
     --------
-    >>> rr, cc = line(0, 0, 2, 6)
+    >>> rr, cc = line_simple(0, 0, 2, 6)
     >>> rr
     array([0, 0, 1, 1, 1, 2, 2])
-    >>> line(3, 3, 3, 3)
+    >>> line_simple(3, 3, 3, 3)
     (array([3]), array([3]))
     """
     names = ("r0", "c0", "r1", "c1")
@@ -495,14 +501,17 @@ def _segments(segments) -> np.ndarray:
     return array.astype(np.int64)
 
 
-def lines(segments):
+def line(segments):
     """Bresenham's lines of many segments at once, vectorised (no Python loop per segment).
+
+    The vectorised form of :func:`line_simple` (the course's loop): the same pixels, for an
+    ``(N, 4)`` array of the segments it takes one at a time.
 
     Parameters
     ----------
     segments : (N, 4) array_like of int
-        One segment a row, ``(r0, c0, r1, c1)`` as in :func:`line`; an empty sequence draws
-        nothing.
+        One segment a row, ``(r0, c0, r1, c1)`` as in :func:`line_simple`; an empty sequence
+        draws nothing.
 
     Returns
     -------
@@ -514,7 +523,7 @@ def lines(segments):
     Raises
     ------
     InvalidInputError
-        As :func:`line`, for any segment; also a total of more than ``MAX_BATCH_PIXELS``.
+        As :func:`line_simple`, for any segment; also a total of more than ``MAX_BATCH_PIXELS``.
 
     Notes
     -----
@@ -526,11 +535,11 @@ def lines(segments):
         y_k = ceil((2 k dy - dx) / (2 dx)) = floor((2 k dy + dx - 1) / (2 dx))
 
     numpy evaluates it for all pixels of a run of segments at once. The result equals
-    :func:`line` segment by segment (tested).
+    :func:`line_simple` segment by segment (tested).
 
     Examples
     --------
-    >>> rr, cc, index = lines([[0, 0, 2, 6], [5, 5, 5, 5]])
+    >>> rr, cc, index = line([[0, 0, 2, 6], [5, 5, 5, 5]])
     >>> rr, index
     (array([0, 0, 1, 1, 1, 2, 2, 5]), array([0, 0, 0, 0, 0, 0, 0, 1]))
     """
@@ -569,7 +578,7 @@ _RUN = 1 << 16
 
 
 def _segment_table(seg: np.ndarray):
-    """Per segment: float64 rows of what the closed form of :func:`lines` needs, steep, counts."""
+    """Per segment: float64 rows of what the closed form of :func:`line` needs, steep, counts."""
     r0, c0, r1, c1 = seg.T
     dr, dc = r1 - r0, c1 - c0
     steep = np.abs(dr) > np.abs(dc)
@@ -622,7 +631,7 @@ def is_connected(rr, cc, connectivity: int = 8) -> bool:
     Parameters
     ----------
     rr, cc : (N,) array_like of int
-        Pixels in drawing order (as :func:`line` returns them).
+        Pixels in drawing order (as :func:`line_simple` returns them).
     connectivity : {4, 8}
 
     Returns
@@ -750,7 +759,7 @@ def meets_segment_requirements(rr, cc, r0, c0, r1, c1) -> dict[str, bool]:
 
     Examples
     --------
-    >>> meets_segment_requirements(*line(0, 0, 3, 7), 0, 0, 3, 7)
+    >>> meets_segment_requirements(*line_simple(0, 0, 3, 7), 0, 0, 3, 7)
     {'connected': True, 'minimal': True, 'within_half_pixel': True}
     """
     return {"connected": is_connected(rr, cc, 8),

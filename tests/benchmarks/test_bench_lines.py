@@ -1,11 +1,11 @@
-"""LINE-02 speed: the vectorised batch Bresenham (``lines``) on 100,000 random segments in a
+"""LINE-02 speed: the vectorised batch Bresenham (``line``) on 100,000 random segments in a
 512 x 512 range, next to a Python loop of ``skimage.draw.line`` over the same segments."""
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from reference_impl.raster.lines import lines
+from reference_impl.raster.lines import line
 
 pytestmark = pytest.mark.benchmark_suite
 GROUP = "bresenham-batch-100k"
@@ -20,7 +20,7 @@ def test_bench_reference_lines_batch(benchmark):
     segments = _segments()
     benchmark.group, benchmark.extra_info["side"] = GROUP, "reference"
     benchmark.extra_info["seed"] = SEED
-    rr, cc, index = benchmark.pedantic(lines, args=(segments,), rounds=3, iterations=1,
+    rr, cc, index = benchmark.pedantic(line, args=(segments,), rounds=3, iterations=1,
                                        warmup_rounds=1)
     assert index[-1] == len(segments) - 1 and rr.size == cc.size > 10 * len(segments)
 
