@@ -12,7 +12,7 @@ from reference_impl.clip.cohen_sutherland import (
                                                   Z_BELOW,
                                                   cohen_sutherland,
                                                   cohen_sutherland_3d,
-                                                  cohen_sutherland_segments,
+                                                  cohen_sutherland_simple,
                                                   outcode,
                                                   outcode_3d,
 )
@@ -22,5 +22,5 @@ from reference_impl.clip.sutherland_hodgman import boundary_bridges, sutherland_
 
 __all__ = ["ABOVE", "BELOW", "LEFT", "RIGHT", "Z_ABOVE", "Z_BELOW", "MAX_COORDINATE",
            "boundary_bridges", "cohen_sutherland", "cohen_sutherland_3d",
-           "cohen_sutherland_segments", "liang_barsky", "liang_barsky_segments", "outcode",
+           "cohen_sutherland_simple", "liang_barsky", "liang_barsky_segments", "outcode",
            "outcode_3d", "point_in_window", "sutherland_hodgman"]

@@ -103,8 +103,10 @@ def _clip_loop(a: np.ndarray, b: np.ndarray, boundaries):
             b, code_b = moved, new_code
 
 
-def cohen_sutherland(p0, p1, window):
+def cohen_sutherland_simple(p0, p1, window):
     """Clip the segment p0-p1 to a window with Cohen-Sutherland's outcodes (the course's form).
+
+    The simple, course-following form of :func:`cohen_sutherland`, one segment at a time.
 
     Parameters
     ----------
@@ -138,10 +140,10 @@ def cohen_sutherland(p0, p1, window):
 
     Examples
     --------
-    >>> q0, q1 = cohen_sutherland((-1, 0.5), (3, 0.5), (0, 0, 2, 2))
+    >>> q0, q1 = cohen_sutherland_simple((-1, 0.5), (3, 0.5), (0, 0, 2, 2))
     >>> q0.tolist(), q1.tolist()
     ([0.0, 0.5], [2.0, 0.5])
-    >>> cohen_sutherland((-1, 3), (3, 3), (0, 0, 2, 2)) is None
+    >>> cohen_sutherland_simple((-1, 3), (3, 3), (0, 0, 2, 2)) is None
     True
     """
     a = check_magnitude(finite_array(p0, "p0", shape=(2,)), "p0")
@@ -149,8 +151,10 @@ def cohen_sutherland(p0, p1, window):
     return _clip_loop(a.copy(), b.copy(), _boundaries_2d(as_window(window)))
 
 
-def cohen_sutherland_segments(p0, p1, window):
-    """Cohen-Sutherland on N segments at once (vectorised form of :func:`cohen_sutherland`).
+def cohen_sutherland(p0, p1, window):
+    """Cohen-Sutherland on N segments at once (vectorised form of :func:`cohen_sutherland_simple`).
+
+    Takes arrays of the end points :func:`cohen_sutherland_simple` takes one at a time.
 
     Parameters
     ----------
@@ -175,8 +179,7 @@ def cohen_sutherland_segments(p0, p1, window):
 
     Examples
     --------
-    >>> ok, q0, q1 = cohen_sutherland_segments([[-1, 0.5], [3, 3]], [[3, 0.5], [4, 4]],
-    ...                                        (0, 0, 2, 2))
+    >>> ok, q0, q1 = cohen_sutherland([[-1, 0.5], [3, 3]], [[3, 0.5], [4, 4]], (0, 0, 2, 2))
     >>> ok.tolist(), q0[0].tolist(), q1[0].tolist()
     ([True, False], [0.0, 0.5], [2.0, 0.5])
     """
