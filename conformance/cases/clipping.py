@@ -28,7 +28,7 @@ from reference_impl.clip import (
     cohen_sutherland_3d,
     cohen_sutherland_simple,
     liang_barsky,
-    liang_barsky_segments,
+    liang_barsky_simple,
     point_in_window,
     sutherland_hodgman,
 )
@@ -481,7 +481,7 @@ def cohen_sutherland_against_shapely(oracle) -> Measurement:
     clipped part is a single point); end points agree to 1e-9. Also reports the difference to
     Liang-Barsky on the same segments.
     """
-    return _segment_case(oracle, cohen_sutherland_simple, cohen_sutherland, liang_barsky,
+    return _segment_case(oracle, cohen_sutherland_simple, cohen_sutherland, liang_barsky_simple,
                          "liang_barsky")
 
 
@@ -494,7 +494,7 @@ def liang_barsky_against_shapely(oracle) -> Measurement:
 
     Same rules as the Cohen-Sutherland case; also reports the difference to Cohen-Sutherland.
     """
-    return _segment_case(oracle, liang_barsky, liang_barsky_segments, cohen_sutherland_simple,
+    return _segment_case(oracle, liang_barsky_simple, liang_barsky, cohen_sutherland_simple,
                          "cohen_sutherland")
 
 

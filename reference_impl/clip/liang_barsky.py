@@ -43,8 +43,10 @@ def _cut_end(point: np.ndarray, side: int | None, box: np.ndarray) -> np.ndarray
     return np.clip(point, box[:2], box[2:])
 
 
-def liang_barsky(p0, p1, window):
+def liang_barsky_simple(p0, p1, window):
     """Clip the segment p0-p1 to a window with Liang and Barsky's parametric method.
+
+    The simple, course-following form of :func:`liang_barsky`, one segment at a time.
 
     Parameters
     ----------
@@ -75,10 +77,10 @@ def liang_barsky(p0, p1, window):
 
     Examples
     --------
-    >>> q0, q1 = liang_barsky((-1, 0.5), (3, 0.5), (0, 0, 2, 2))
+    >>> q0, q1 = liang_barsky_simple((-1, 0.5), (3, 0.5), (0, 0, 2, 2))
     >>> q0.tolist(), q1.tolist()
     ([0.0, 0.5], [2.0, 0.5])
-    >>> liang_barsky((-1, 1.5), (1.5, 4), (0, 0, 2, 2)) is None
+    >>> liang_barsky_simple((-1, 1.5), (1.5, 4), (0, 0, 2, 2)) is None
     True
     """
     a = check_magnitude(finite_array(p0, "p0", shape=(2,)), "p0")
@@ -109,8 +111,10 @@ def liang_barsky(p0, p1, window):
     return q0, q1
 
 
-def liang_barsky_segments(p0, p1, window):
-    """Liang-Barsky on N segments at once (vectorised form of :func:`liang_barsky`).
+def liang_barsky(p0, p1, window):
+    """Liang-Barsky on N segments at once (vectorised form of :func:`liang_barsky_simple`).
+
+    Takes arrays of the end points :func:`liang_barsky_simple` takes one at a time.
 
     Parameters
     ----------
@@ -132,7 +136,7 @@ def liang_barsky_segments(p0, p1, window):
 
     Examples
     --------
-    >>> ok, q0, q1 = liang_barsky_segments([[-1, 0.5], [3, 3]], [[3, 0.5], [4, 4]], (0, 0, 2, 2))
+    >>> ok, q0, q1 = liang_barsky([[-1, 0.5], [3, 3]], [[3, 0.5], [4, 4]], (0, 0, 2, 2))
     >>> ok.tolist(), q0[0].tolist(), q1[0].tolist()
     ([True, False], [0.0, 0.5], [2.0, 0.5])
     """

@@ -16,7 +16,7 @@ from reference_impl.clip import (
     cohen_sutherland,
     cohen_sutherland_3d,
     cohen_sutherland_simple,
-    liang_barsky,
+    liang_barsky_simple,
     outcode,
     outcode_3d,
     point_in_window,
@@ -164,8 +164,8 @@ def test_cohen_sutherland_simple_inside_and_on_the_segment(p0, p1):
 
 @settings(max_examples=300, deadline=None)
 @given(point, point)
-def test_cohen_sutherland_simple_equals_liang_barsky(p0, p1):
-    cs, lb = cohen_sutherland_simple(p0, p1, WINDOW), liang_barsky(p0, p1, WINDOW)
+def test_cohen_sutherland_simple_equals_liang_barsky_simple(p0, p1):
+    cs, lb = cohen_sutherland_simple(p0, p1, WINDOW), liang_barsky_simple(p0, p1, WINDOW)
     if (cs is None) != (lb is None):      # only a graze of the window may be decided by rounding
         piece = cs if cs is not None else lb
         assert np.hypot(*(piece[1] - piece[0])) <= 1e-9
