@@ -6,7 +6,7 @@ from conformance.mutants import Mutant
 AL = "reference_impl/raster/antialiased_lines.py"
 MUTANTS = [
     Mutant("AA-04-pixel-square-too-small", "AA-04", AL,
-           "polygons, count = clip_convex_polygons(polygons, count, normals, np.full(len(rr), 0.5))",
-           "polygons, count = clip_convex_polygons(polygons, count, normals, np.full(len(rr), 0.45))",
+           "polygons, count = clip_convex_polygon(polygons, count, normals, np.full(len(rr), 0.5))",
+           "polygons, count = clip_convex_polygon(polygons, count, normals, np.full(len(rr), 0.45))",
            "the band clipped to a pixel square of side 0.9 instead of 1"),
 ]

@@ -3,8 +3,9 @@
 Plane geometry shared by the reference (the antialiasing code) and the harness (the pictures of
 the clipping cases). A polygon is an (N, 2) array of (x, y) vertices, in order. The course's
 window clipping (CLIP-05, axis-aligned boundaries, crossings snapped onto them) is
-``reference_impl.clip.sutherland_hodgman``; :func:`clip_convex_polygon` here is the general
-half-plane step the Voronoi cells and the antialiased lines' pixel pieces need.
+``reference_impl.clip.sutherland_hodgman``; :func:`clip_convex_polygon` here (vectorised, with
+its one-polygon form :func:`clip_convex_polygon_simple`) is the general half-plane step the Voronoi
+cells and the antialiased lines' pixel pieces need.
 """
 from __future__ import annotations
 
@@ -71,13 +72,13 @@ def polygon_area(vertices) -> float:
     return abs(float(np.sum(p[:, 0] * q[:, 1] - p[:, 1] * q[:, 0]))) / 2
 
 
-def clip_convex_polygon(vertices, normal, offset) -> np.ndarray:
+def clip_convex_polygon_simple(vertices, normal, offset) -> np.ndarray:
     """Sutherland-Hodgman step: the part of a convex polygon where ``normal . p <= offset``.
 
     The simple one-polygon version (a loop over edges), kept beside the vectorised
-    :func:`clip_convex_polygons` that the algorithms use.
+    :func:`clip_convex_polygon` that the algorithms use.
 
-    >>> clip_convex_polygon([(0, 0), (2, 0), (2, 2), (0, 2)], (1, 0), 1.0).tolist()
+    >>> clip_convex_polygon_simple([(0, 0), (2, 0), (2, 2), (0, 2)], (1, 0), 1.0).tolist()
     [[0.0, 0.0], [1.0, 0.0], [1.0, 2.0], [0.0, 2.0]]
     """
     p = _polygon_vertices(vertices)
@@ -94,7 +95,7 @@ def clip_convex_polygon(vertices, normal, offset) -> np.ndarray:
 
 
 def _polygon_batch(vertices, count) -> tuple[np.ndarray, np.ndarray]:
-    """(P, M, 2) vertices and (P,) counts in 0..M, checked (the layout of clip_convex_polygons)."""
+    """(P, M, 2) vertices and (P,) counts in 0..M, checked (the layout of clip_convex_polygon)."""
     vertices = finite_array(vertices, "vertices", shape=(None, None, 2))
     count = finite_array(count, "count", shape=(len(vertices),))
     if np.any(count != np.round(count)) or np.any((count < 0) | (count > vertices.shape[1])):
@@ -102,8 +103,11 @@ def _polygon_batch(vertices, count) -> tuple[np.ndarray, np.ndarray]:
     return vertices, count.astype(np.intp)
 
 
-def clip_convex_polygons(vertices, count, normal, offset):
+def clip_convex_polygon(vertices, count, normal, offset):
     """Vectorised Sutherland-Hodgman: clip P convex polygons by one half-plane each.
+
+    The vectorised form of :func:`clip_convex_polygon_simple`: arrays of the polygons, normals
+    and offsets it takes one at a time (the polygons padded to one length, with their counts).
 
     Parameters
     ----------
@@ -124,7 +128,7 @@ def clip_convex_polygons(vertices, count, normal, offset):
     Examples
     --------
     >>> squares = np.array([[(0, 0), (2, 0), (2, 2), (0, 2)]] * 2, float)
-    >>> clipped, count = clip_convex_polygons(squares, [4, 4], [(1, 0), (0, 1)], [1.0, 0.5])
+    >>> clipped, count = clip_convex_polygon(squares, [4, 4], [(1, 0), (0, 1)], [1.0, 0.5])
     >>> polygons_area(clipped, count)
     array([2., 1.])
     """
@@ -155,7 +159,7 @@ def clip_convex_polygons(vertices, count, normal, offset):
 
 
 def polygons_area(vertices, count) -> np.ndarray:
-    """Shoelace areas (absolute) of the polygons of :func:`clip_convex_polygons`' layout."""
+    """Shoelace areas (absolute) of the polygons in :func:`clip_convex_polygon`'s layout."""
     vertices, count = _polygon_batch(vertices, count)
     index = np.arange(vertices.shape[1])
     valid = index < count[:, None]

@@ -27,7 +27,7 @@ import numpy as np
 from reference_impl.errors import InvalidInputError, finite_array, finite_scalar
 from reference_impl.geometry.polygon import (
     clip_convex_polygon,
-    clip_convex_polygons,
+    clip_convex_polygon_simple,
     polygon_area,
     polygons_area,
 )
@@ -131,7 +131,7 @@ def line_aa_area(r0, c0, r1, c1, width: float = 1.0):
     The band is the rectangle of ``width`` around the segment with flat caps. Its intersection
     with each candidate pixel square is clipped exactly (Sutherland-Hodgman against the
     square's four sides, vectorised over pixels, see :func:`~reference_impl.geometry.polygon.
-    clip_convex_polygons`) and measured by the shoelace formula, in coordinates relative to the
+    clip_convex_polygon`) and measured by the shoelace formula, in coordinates relative to the
     pixel centre for precision. A zero-length segment covers no area: empty arrays.
 
     Examples
@@ -149,7 +149,7 @@ def line_aa_area(r0, c0, r1, c1, width: float = 1.0):
     count = np.full(len(rr), 4)
     for normal in ((1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0)):   # |x| <= 0.5, |y| <= 0.5
         normals = np.broadcast_to(normal, (len(rr), 2))
-        polygons, count = clip_convex_polygons(polygons, count, normals, np.full(len(rr), 0.5))
+        polygons, count = clip_convex_polygon(polygons, count, normals, np.full(len(rr), 0.5))
     val = polygons_area(polygons, count)
     keep = val > AREA_EPSILON
     return _shifted(rr[keep], cc[keep], val[keep], origin)
@@ -169,7 +169,7 @@ def line_aa_area_simple(r0, c0, r1, c1, width: float = 1.0):
         piece = _band(p0, p1, width)
         for normal, offset in (((1, 0), c + 0.5), ((-1, 0), 0.5 - c), ((0, 1), r + 0.5),
                                ((0, -1), 0.5 - r)):
-            piece = clip_convex_polygon(piece, normal, offset)
+            piece = clip_convex_polygon_simple(piece, normal, offset)
         area = polygon_area(piece)
         if area > AREA_EPSILON:
             rows.append(r), cols.append(c), vals.append(area)

@@ -7,7 +7,7 @@ from hypothesis import strategies as st
 from reference_impl.errors import InvalidInputError
 from reference_impl.geometry.polygon import (
     clip_convex_polygon,
-    clip_convex_polygons,
+    clip_convex_polygon_simple,
     polygon_area,
     polygons_area,
 )
@@ -351,25 +351,25 @@ def test_polygon_area_literal():
     assert polygon_area([(0, 0), (1, 1)]) == 0.0
 
 
-def test_clip_convex_polygon_literal():
-    clipped = clip_convex_polygon(SQUARE, (1.0, 1.0), 1.0)        # x + y <= 1
+def test_clip_convex_polygon_simple_literal():
+    clipped = clip_convex_polygon_simple(SQUARE, (1.0, 1.0), 1.0)      # x + y <= 1
     assert polygon_area(clipped) == pytest.approx(0.5)
-    assert len(clip_convex_polygon(SQUARE, (1.0, 0.0), -1.0)) == 0
+    assert len(clip_convex_polygon_simple(SQUARE, (1.0, 0.0), -1.0)) == 0
 
 
 @settings(max_examples=40, deadline=None)
 @given(seed=st.integers(0, 2**31))
-def test_clip_convex_polygons_matches_simple(seed):
+def test_clip_convex_polygon_matches_simple(seed):
     rng = np.random.default_rng(seed)
     angles = np.sort(rng.uniform(0, 2 * np.pi, 6))
     polygon = np.stack([np.cos(angles), np.sin(angles)], axis=1)
     normals = rng.normal(size=(5, 2))
     offsets = rng.uniform(-1, 1, 5)
-    vertices, count = clip_convex_polygons(np.repeat(polygon[None], 5, axis=0), np.full(5, 6),
+    vertices, count = clip_convex_polygon(np.repeat(polygon[None], 5, axis=0), np.full(5, 6),
                                            normals, offsets)
     areas = polygons_area(vertices, count)
     for i in range(5):
-        expected = polygon_area(clip_convex_polygon(polygon, normals[i], offsets[i]))
+        expected = polygon_area(clip_convex_polygon_simple(polygon, normals[i], offsets[i]))
         assert areas[i] == pytest.approx(expected, abs=1e-14)
 
 
@@ -430,15 +430,15 @@ def test_polygon_helpers_bad_input():
     with pytest.raises(InvalidInputError, match="vertices"):
         polygon_area("abc")
     with pytest.raises(InvalidInputError, match="offset"):
-        clip_convex_polygon(square, (1, 0), np.nan)
+        clip_convex_polygon_simple(square, (1, 0), np.nan)
     with pytest.raises(InvalidInputError, match="normal"):
-        clip_convex_polygon(square, "ab", 1.0)
+        clip_convex_polygon_simple(square, "ab", 1.0)
     with pytest.raises(InvalidInputError, match="count"):
-        clip_convex_polygons([square], [5], [(1, 0)], [1.0])
+        clip_convex_polygon([square], [5], [(1, 0)], [1.0])
     with pytest.raises(InvalidInputError, match="vertices"):
         polygons_area([[(0, 0, 0)]], [1])
     assert polygon_area([]) == 0.0
-    clipped, count = clip_convex_polygons([square], [4], [(1, 0)], [1.0])   # lists accepted
+    clipped, count = clip_convex_polygon([square], [4], [(1, 0)], [1.0])   # lists accepted
     assert polygons_area(clipped, count).tolist() == [2.0]
 
 
