@@ -59,10 +59,12 @@ def even_odd_inside(vertices, x, y) -> np.ndarray:
     return inside
 
 
-def polygon_area(vertices) -> float:
+def polygon_area_simple(vertices) -> float:
     """Area of a simple polygon by the shoelace formula (absolute value).
 
-    >>> polygon_area([(0, 0), (2, 0), (0, 1)])
+    The one-polygon form of :func:`polygon_area`, which measures many polygons at once.
+
+    >>> polygon_area_simple([(0, 0), (2, 0), (0, 1)])
     1.0
     """
     p = _polygon_vertices(vertices)
@@ -129,7 +131,7 @@ def clip_convex_polygon(vertices, count, normal, offset):
     --------
     >>> squares = np.array([[(0, 0), (2, 0), (2, 2), (0, 2)]] * 2, float)
     >>> clipped, count = clip_convex_polygon(squares, [4, 4], [(1, 0), (0, 1)], [1.0, 0.5])
-    >>> polygons_area(clipped, count)
+    >>> polygon_area(clipped, count)
     array([2., 1.])
     """
     vertices, count = _polygon_batch(vertices, count)
@@ -158,8 +160,15 @@ def clip_convex_polygon(vertices, count, normal, offset):
     return out, new_count
 
 
-def polygons_area(vertices, count) -> np.ndarray:
-    """Shoelace areas (absolute) of the polygons in :func:`clip_convex_polygon`'s layout."""
+def polygon_area(vertices, count) -> np.ndarray:
+    """Shoelace areas (absolute) of the polygons in :func:`clip_convex_polygon`'s layout.
+
+    The vectorised form of :func:`polygon_area_simple`: polygon p is the first ``count[p]``
+    vertices of ``vertices[p]``.
+
+    >>> polygon_area([[(0, 0), (2, 0), (0, 1), (0, 0)]] * 2, [3, 2]).tolist()
+    [1.0, 0.0]
+    """
     vertices, count = _polygon_batch(vertices, count)
     index = np.arange(vertices.shape[1])
     valid = index < count[:, None]

@@ -29,7 +29,7 @@ from reference_impl.geometry.polygon import (
     clip_convex_polygon,
     clip_convex_polygon_simple,
     polygon_area,
-    polygons_area,
+    polygon_area_simple,
 )
 from reference_impl.raster.lines import integer_coordinate
 
@@ -150,7 +150,7 @@ def line_aa_area(r0, c0, r1, c1, width: float = 1.0):
     for normal in ((1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0)):   # |x| <= 0.5, |y| <= 0.5
         normals = np.broadcast_to(normal, (len(rr), 2))
         polygons, count = clip_convex_polygon(polygons, count, normals, np.full(len(rr), 0.5))
-    val = polygons_area(polygons, count)
+    val = polygon_area(polygons, count)
     keep = val > AREA_EPSILON
     return _shifted(rr[keep], cc[keep], val[keep], origin)
 
@@ -170,7 +170,7 @@ def line_aa_area_simple(r0, c0, r1, c1, width: float = 1.0):
         for normal, offset in (((1, 0), c + 0.5), ((-1, 0), 0.5 - c), ((0, 1), r + 0.5),
                                ((0, -1), 0.5 - r)):
             piece = clip_convex_polygon_simple(piece, normal, offset)
-        area = polygon_area(piece)
+        area = polygon_area_simple(piece)
         if area > AREA_EPSILON:
             rows.append(r), cols.append(c), vals.append(area)
     return _shifted(np.array(rows, np.intp), np.array(cols, np.intp), np.array(vals, float), origin)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from reference_impl.geometry.polygon import clip_convex_polygon, polygons_area
+from reference_impl.geometry.polygon import clip_convex_polygon, polygon_area
 from reference_impl.raster.antialias._checks import (
     check_budget,
 )
@@ -61,4 +61,4 @@ def voronoi_weights(samples: PixelSamples) -> np.ndarray:
         normal = other - owners
         offset = (np.sum(other ** 2, axis=1) - np.sum(owners ** 2, axis=1)) / 2
         cells, count = clip_convex_polygon(cells, count, normal, offset)
-    return polygons_area(cells, count)
+    return polygon_area(cells, count)
