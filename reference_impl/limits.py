@@ -73,8 +73,39 @@ MAX_FRAGMENTS = 400_000_000
 
 # An absolute bound on every coordinate in the file and in world space: products of two such
 # numbers (norms, cross products, the viewing and projection transforms) stay far below the
-# largest double (1.8e308), so no stage can overflow.
+# largest double (1.8e308), so no stage can overflow. The one coordinate limit of the reference:
+# the 2D algorithms' bounds below are derived from it (or, for clipping, from the same overflow
+# argument), each with the reason an algorithm needs it.
 MAX_COORDINATE = 1e100
+
+# Significant bits of a float64 (numpy's nmant, 52 stored, and the implicit leading bit): every
+# integer of magnitude at most 2**53 is a double exactly, 2**53 + 1 is not.
+EXACT_INTEGER_BITS = int(np.finfo(np.float64).nmant) + 1
+
+# Integer pixel coordinates (LINE-01..03, CIRC-01, CIRC-02: the cartesian equation, Bresenham,
+# the midpoint circle and ellipse, the segment requirements). They are exact integers, and an
+# integral float beyond 2**53 no longer says which integer it is; within it the integer
+# arithmetic is exact and so is the batch line's float64 closed form (reference_impl/raster/
+# lines.py says why). MAX_COORDINATE tightened to 2**53 (an int, compared exactly with int64 and
+# Python ints); the refusals say "2**53".
+MAX_INTEGER_COORDINATE = min(int(MAX_COORDINATE), 2 ** EXACT_INTEGER_BITS)
+
+# Coordinates whose differences must stay exact (FILL-01..05: the point-in-polygon tools and the
+# scan-line fill decide the limit cases, a pixel centre exactly on an edge, by exact arithmetic on
+# differences) or whose pixel fraction must survive (AA-04..06: antialiased line end points, taken
+# relative to their integer pixel): half of MAX_INTEGER_COORDINATE, 2**52, so that a difference of
+# two coordinates stays within 2**53 and a coordinate's doubles are at most 1 apart. A float;
+# the refusals say "2**52".
+MAX_EXACT_COORDINATE = MAX_INTEGER_COORDINATE / 2
+
+# The clipping algorithms (CLIP-01, 02, 04, 05) only subtract coordinates (x1 - x0, xmax - x) and
+# scale a difference by a parameter t in [0, 1], never multiply two coordinates: the bound is the
+# same overflow argument as MAX_COORDINATE's, applied to differences, so that every difference
+# (at most twice the bound) stays finite below the largest double (1.8e308). It is looser than
+# MAX_COORDINATE on purpose: the far-segment checks of CLIP-02 and CLIP-04 (conformance/cases/
+# clipping.py, far_segments) clip end points up to 2e100 away from the window, and the refusal
+# names the value ("must not exceed 1e+300").
+MAX_CLIP_COORDINATE = 1e300
 
 # Exactness. A corner of a triangle is carried to clip space by a 4x4 product, and a triangle
 # reaching outside the guard band is cut by up to six planes (homogeneous clipping). In float64

@@ -17,10 +17,10 @@ from reference_impl.clip.cohen_sutherland import (
                                                   outcode_3d,
 )
 from reference_impl.clip.liang_barsky import liang_barsky, liang_barsky_simple
-from reference_impl.clip.point import MAX_COORDINATE, point_in_window
+from reference_impl.clip.point import point_in_window
 from reference_impl.clip.sutherland_hodgman import boundary_bridges, sutherland_hodgman
 
-__all__ = ["ABOVE", "BELOW", "LEFT", "RIGHT", "Z_ABOVE", "Z_BELOW", "MAX_COORDINATE",
+__all__ = ["ABOVE", "BELOW", "LEFT", "RIGHT", "Z_ABOVE", "Z_BELOW",
            "boundary_bridges", "cohen_sutherland", "cohen_sutherland_3d",
            "cohen_sutherland_simple", "liang_barsky", "liang_barsky_simple", "outcode",
            "outcode_3d", "point_in_window", "sutherland_hodgman"]

@@ -125,7 +125,7 @@ def cohen_sutherland_simple(p0, p1, window):
     Raises
     ------
     InvalidInputError
-        NaN/inf or wrong shapes, an inverted window, coordinates above ``MAX_COORDINATE``.
+        NaN/inf or wrong shapes, an inverted window, coordinates above ``MAX_CLIP_COORDINATE``.
 
     Notes
     -----

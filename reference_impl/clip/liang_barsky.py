@@ -63,7 +63,7 @@ def liang_barsky_simple(p0, p1, window):
     Raises
     ------
     InvalidInputError
-        NaN/inf or wrong shapes, an inverted window, coordinates above ``MAX_COORDINATE``.
+        NaN/inf or wrong shapes, an inverted window, coordinates above ``MAX_CLIP_COORDINATE``.
 
     Notes
     -----

@@ -9,16 +9,21 @@ from __future__ import annotations
 import numpy as np
 
 from reference_impl.errors import InvalidInputError, finite_array
-
-# Coordinates up to 1e300 keep every difference (x1 - x0, xmax - x) finite in float64 (max about
-# 1.8e308); beyond that a difference could overflow to inf, so larger values are refused.
-MAX_COORDINATE = 1e300
+from reference_impl.limits import MAX_CLIP_COORDINATE
 
 
 def check_magnitude(array: np.ndarray, name: str) -> np.ndarray:
-    """Refuse coordinates whose differences could overflow float64 (see ``MAX_COORDINATE``)."""
-    if array.size and np.max(np.abs(array)) > MAX_COORDINATE:
-        raise InvalidInputError(f"{name}: coordinates must not exceed {MAX_COORDINATE:g} in "
+    """Refuse coordinates whose differences could overflow float64.
+
+    Coordinates up to ``MAX_CLIP_COORDINATE`` (1e300, ``reference_impl.limits``) keep every
+    difference (``x1 - x0``, ``xmax - x``) finite in float64 (max about 1.8e308); beyond that a
+    difference could overflow to inf, so larger values are refused.
+
+    >>> check_magnitude(np.array([1e300, -2.0]), "p0").tolist()
+    [1e+300, -2.0]
+    """
+    if array.size and np.max(np.abs(array)) > MAX_CLIP_COORDINATE:
+        raise InvalidInputError(f"{name}: coordinates must not exceed {MAX_CLIP_COORDINATE:g} in "
                                 f"magnitude (differences would overflow), got "
                                 f"{np.max(np.abs(array)):g}")
     return array
@@ -64,7 +69,7 @@ def point_in_window(points, window) -> np.ndarray:
     ------
     InvalidInputError
         NaN or infinite coordinates, a wrong shape, an inverted window, or coordinates above
-        ``MAX_COORDINATE`` in magnitude.
+        ``MAX_CLIP_COORDINATE`` in magnitude.
 
     Notes
     -----

@@ -67,7 +67,7 @@ def sutherland_hodgman(subject_vertices, window) -> np.ndarray:
     ------
     InvalidInputError
         Fewer than 3 vertices (an empty polygon included), NaN/inf, a wrong shape, an inverted
-        window, coordinates above ``MAX_COORDINATE``.
+        window, coordinates above ``MAX_CLIP_COORDINATE``.
 
     Notes
     -----

@@ -31,6 +31,7 @@ from reference_impl.geometry.polygon import (
     polygon_area,
     polygon_area_simple,
 )
+from reference_impl.limits import MAX_EXACT_COORDINATE
 from reference_impl.raster.lines import integer_coordinate
 
 #: Refuse segments whose candidate pixels exceed this (a clear error instead of a MemoryError).
@@ -45,7 +46,8 @@ CONE_VOLUME = np.pi / 3        # cone of height 1 over the unit disk: pi r^2 h /
 
 def _coordinate(value, name: str) -> float:
     number = finite_scalar(value, name)
-    if abs(number) > 2.0 ** 52:         # beyond, doubles no longer tell neighbouring pixels apart
+    # beyond, doubles no longer tell neighbouring pixels apart (reference_impl.limits)
+    if abs(number) > MAX_EXACT_COORDINATE:
         raise InvalidInputError(f"{name}: expected |value| <= 2**52, got {value!r}")
     return number
 

@@ -25,7 +25,8 @@ from __future__ import annotations
 import numpy as np
 
 from reference_impl.errors import InvalidInputError, finite_array
-from reference_impl.raster.lines import MAX_COORDINATE, integer_coordinate
+from reference_impl.limits import MAX_INTEGER_COORDINATE
+from reference_impl.raster.lines import integer_coordinate
 
 MAX_RADIUS = 10 ** 6            # about 5.7 million pixels, a few seconds of the Python loop
 
@@ -156,7 +157,7 @@ def _octant_points(x, y) -> tuple[np.ndarray, np.ndarray]:
     if len(x) != len(y):
         raise InvalidInputError(f"x, y: expected the same length, got {len(x)} and {len(y)}")
     for name, values in (("x", x), ("y", y)):
-        if np.any(values != np.round(values)) or np.any(np.abs(values) > MAX_COORDINATE):
+        if np.any(values != np.round(values)) or np.any(np.abs(values) > MAX_INTEGER_COORDINATE):
             raise InvalidInputError(f"{name}: expected integers within ±2**53")
     return x.astype(np.intp), y.astype(np.intp)
 

@@ -16,19 +16,19 @@ Every segment includes both end points. The course's Bresenham loops (``while (x
 course's cartesian example does ("Tracé : (1,1) à (5,6)" lists (5,6)) and as
 ``skimage.draw.line`` does.
 
-Limits: coordinates must lie within ``±MAX_COORDINATE`` (2**53, where floats still hold every
-integer exactly) and a segment may not have more than ``MAX_LINE_PIXELS`` (10**7) pixels; a batch
-given to :func:`line` may not have more than ``MAX_BATCH_PIXELS`` (5 * 10**7) pixels in all
-(about 2 GB of int64 work arrays). Beyond these an :class:`InvalidInputError` says so, rather than
-a long loop or a MemoryError.
+Limits: coordinates must lie within ``±MAX_INTEGER_COORDINATE`` (2**53, where floats still hold
+every integer exactly; ``reference_impl.limits`` derives it) and a segment may not have more than
+``MAX_LINE_PIXELS`` (10**7) pixels; a batch given to :func:`line` may not have more than
+``MAX_BATCH_PIXELS`` (5 * 10**7) pixels in all (about 2 GB of int64 work arrays). Beyond these
+an :class:`InvalidInputError` says so, rather than a long loop or a MemoryError.
 """
 from __future__ import annotations
 
 import numpy as np
 
 from reference_impl.errors import InvalidInputError, finite_array, integer_scalar
+from reference_impl.limits import MAX_INTEGER_COORDINATE
 
-MAX_COORDINATE = 2 ** 53
 MAX_LINE_PIXELS = 10 ** 7
 MAX_BATCH_PIXELS = 5 * 10 ** 7
 ROUNDINGS = ("truncate", "nearest")
@@ -39,7 +39,7 @@ ROUNDINGS = ("truncate", "nearest")
 # ---------------------------------------------------------------------------------------------
 
 def integer_coordinate(value, name: str) -> int:
-    """``value`` as an exact Python int within ``±MAX_COORDINATE``, or InvalidInputError.
+    """``value`` as an exact Python int within ``±MAX_INTEGER_COORDINATE``, or InvalidInputError.
 
     Integers are kept as they are (``integer_scalar`` goes through a float, which would round
     values beyond 2**53); floats must be finite and integral.
@@ -48,7 +48,7 @@ def integer_coordinate(value, name: str) -> int:
         number = int(value)
     else:
         number = integer_scalar(value, name)
-    if abs(number) > MAX_COORDINATE:
+    if abs(number) > MAX_INTEGER_COORDINATE:
         raise InvalidInputError(f"{name}: expected a coordinate within ±2**53, got {number}")
     return number
 
@@ -431,8 +431,8 @@ def line_simple(r0, c0, r1, c1):
     Raises
     ------
     InvalidInputError
-        Non-integral or non-finite coordinates, coordinates beyond ``±MAX_COORDINATE``, more
-        than ``MAX_LINE_PIXELS`` pixels.
+        Non-integral or non-finite coordinates, coordinates beyond ``±MAX_INTEGER_COORDINATE``,
+        more than ``MAX_LINE_PIXELS`` pixels.
 
     Notes
     -----
@@ -496,7 +496,8 @@ def _segments(segments) -> np.ndarray:
             raise InvalidInputError(f"segments: expected integer coordinates, got "
                                     f"{array[tuple(bad[0])]} at index {tuple(map(int, bad[0]))}")
     # max and min apart: np.abs of the most negative int64 is negative
-    if array.size and (array.max() > MAX_COORDINATE or array.min() < -MAX_COORDINATE):
+    if array.size and (array.max() > MAX_INTEGER_COORDINATE
+                       or array.min() < -MAX_INTEGER_COORDINATE):
         raise InvalidInputError("segments: expected coordinates within ±2**53")
     return array.astype(np.int64)
 
@@ -608,7 +609,7 @@ def _pixels(rr, cc):
     both = np.stack([rr, cc])
     if np.any(both != np.round(both)):
         raise InvalidInputError("rr, cc: expected integer pixel indices")
-    if np.abs(both).max() > MAX_COORDINATE:
+    if np.abs(both).max() > MAX_INTEGER_COORDINATE:
         raise InvalidInputError("rr, cc: expected pixel indices within ±2**53")
     rr, cc = both.astype(np.int64)
     return rr, cc

@@ -30,22 +30,22 @@ Conventions
   inequalities); FILL-03 follows the half-open rule (see :func:`crossing_count`), the rule the
   scan-line fill uses, so that a point on the shared edge of two polygons belongs to exactly one.
   :func:`on_polygon_boundary` finds them.
-- Coordinates are limited to ``MAX_COORDINATE = 2**52`` in magnitude: below it differences of
-  coordinates are exact for integers and products of two differences cannot overflow, which
-  the exact limit-case decisions rely on.
+- Coordinates are limited to ``MAX_EXACT_COORDINATE`` (2**52, ``reference_impl.limits``) in
+  magnitude: below it differences of coordinates are exact for integers and products of two
+  differences cannot overflow, which the exact limit-case decisions rely on.
 """
 from __future__ import annotations
 
 import numpy as np
 
 from reference_impl.errors import InvalidInputError, finite_array
+from reference_impl.limits import MAX_EXACT_COORDINATE
 
-MAX_COORDINATE = 2.0 ** 52
 _CHUNK_ELEMENTS = 1 << 20     # points x edges evaluated at once: bounds the temporary arrays
 
 
 def _check_magnitude(array: np.ndarray, name: str) -> np.ndarray:
-    if array.size and np.max(np.abs(array)) > MAX_COORDINATE:
+    if array.size and np.max(np.abs(array)) > MAX_EXACT_COORDINATE:
         raise InvalidInputError(f"{name}: coordinates must not exceed 2**52 in magnitude, got "
                                 f"{np.max(np.abs(array)):g}")
     return array

@@ -31,7 +31,8 @@ Coordinate convention (scikit-image's, so that ``skimage.draw.polygon`` compares
 - Limits: the scanned bounding box (after clipping) may hold at most ``MAX_PIXELS = 2**25``
   pixels and the polygon may cross the scan lines at most ``MAX_CROSSINGS = 2**25`` times;
   beyond that an :class:`InvalidInputError` asks for ``shape``. Coordinates beyond
-  ``2**52`` in magnitude are refused (exactness of the limit cases, see ``point_in_polygon``).
+  ``MAX_EXACT_COORDINATE`` (2**52) in magnitude are refused (exactness of the limit cases, see
+  ``point_in_polygon`` and ``reference_impl.limits``).
 """
 from __future__ import annotations
 
@@ -41,7 +42,8 @@ from typing import NamedTuple
 import numpy as np
 
 from reference_impl.errors import InvalidInputError, finite_array, integer_scalar
-from reference_impl.raster.point_in_polygon import MAX_COORDINATE, _edges_low_high, crossing_x
+from reference_impl.limits import MAX_EXACT_COORDINATE
+from reference_impl.raster.point_in_polygon import _edges_low_high, crossing_x
 
 MAX_PIXELS = 1 << 25
 MAX_CROSSINGS = 1 << 25
@@ -74,7 +76,7 @@ def _as_polygon(rows, cols) -> tuple[np.ndarray, np.ndarray]:
         raise InvalidInputError(f"rows, cols: expected two 1-D arrays of the same length, got "
                                 f"shapes {r.shape} and {c.shape}")
     for name, values in (("rows", r), ("cols", c)):
-        if values.size and np.max(np.abs(values)) > MAX_COORDINATE:
+        if values.size and np.max(np.abs(values)) > MAX_EXACT_COORDINATE:
             raise InvalidInputError(f"{name}: coordinates must not exceed 2**52 in magnitude, "
                                     f"got {np.max(np.abs(values)):g}")
     return r, c

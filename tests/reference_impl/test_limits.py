@@ -151,3 +151,45 @@ def test_deep_chain_is_linear_in_time_and_memory():
     small, large = cost(1000), cost(10_000)
     assert large[1] < 15 * small[1]          # memory linear: 10x the depth, not 100x
     assert large[0] < 30 * small[0] + 1.0    # time linear (with slack for a shared machine)
+
+
+# --- The coordinate limits derived from MAX_COORDINATE -----------------------------------------
+
+def test_coordinate_limits_derived_and_ordered():
+    # 2**53 is the largest integer below which every integer is a float64; 2**52 its half
+    assert limits.MAX_INTEGER_COORDINATE == 2 ** 53
+    assert isinstance(limits.MAX_INTEGER_COORDINATE, int)
+    assert float(limits.MAX_INTEGER_COORDINATE - 1) == limits.MAX_INTEGER_COORDINATE - 1
+    assert float(limits.MAX_INTEGER_COORDINATE + 1) != limits.MAX_INTEGER_COORDINATE + 1
+    assert limits.MAX_EXACT_COORDINATE == 2.0 ** 52
+    assert (limits.MAX_EXACT_COORDINATE < limits.MAX_INTEGER_COORDINATE < limits.MAX_COORDINATE
+            < limits.MAX_CLIP_COORDINATE)
+    # differences of clipping coordinates stay finite
+    edge = np.float64(limits.MAX_CLIP_COORDINATE)
+    assert np.isfinite(edge - (-edge))
+
+
+def test_max_integer_coordinate_edge_of_the_lines():
+    from reference_impl.raster.lines import line_simple
+    edge = limits.MAX_INTEGER_COORDINATE
+    rr, cc = line_simple(edge, 0, edge, 1)
+    assert rr.tolist() == [edge, edge] and cc.tolist() == [0, 1]
+    with pytest.raises(InvalidInputError, match=r"r0: expected a coordinate within ±2\*\*53"):
+        line_simple(edge + 1, 0, edge + 1, 1)
+
+
+def test_max_exact_coordinate_edge_of_the_fill():
+    from reference_impl.raster.point_in_polygon import crossing_count
+    edge = limits.MAX_EXACT_COORDINATE
+    square = [(edge - 4, 0), (edge, 0), (edge, 4), (edge - 4, 4)]
+    assert crossing_count([(edge - 2, 2)], square).tolist() == [1]
+    with pytest.raises(InvalidInputError, match=r"coordinates must not exceed 2\*\*52"):
+        crossing_count([(edge + 2, 2)], square)
+
+
+def test_max_clip_coordinate_edge_of_the_window():
+    from reference_impl.clip import point_in_window
+    edge = limits.MAX_CLIP_COORDINATE
+    assert point_in_window([[edge, 0]], (0, -1, edge, 1)).tolist() == [True]
+    with pytest.raises(InvalidInputError, match=r"points: coordinates must not exceed 1e\+300"):
+        point_in_window([[np.nextafter(edge, np.inf), 0]], (0, -1, edge, 1))

@@ -4,9 +4,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from reference_impl.clip import MAX_COORDINATE, outcode, point_in_window
+from reference_impl.clip import outcode, point_in_window
 from reference_impl.clip.point import as_window
 from reference_impl.errors import InvalidInputError
+from reference_impl.limits import MAX_CLIP_COORDINATE
 
 WINDOW = (0, 0, 2, 2)
 
@@ -43,7 +44,7 @@ def test_point_in_window_degenerate_window_is_a_segment():
 
 
 def test_point_in_window_huge_coordinates():
-    points = [[MAX_COORDINATE, 0], [1, 1]]
+    points = [[MAX_CLIP_COORDINATE, 0], [1, 1]]
     np.testing.assert_array_equal(point_in_window(points, (-1e300, -1, 1e300, 2)), [True, True])
     np.testing.assert_array_equal(point_in_window(points, WINDOW), [False, True])
 
