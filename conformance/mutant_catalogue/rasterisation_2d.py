@@ -140,10 +140,10 @@ MUTANTS = [
             "4 * aa * y ** 2 - 4 * aa * bb   # 4 f(x + 1/2, y - 1)",
             "region 2's first decision at (x + 1/2, y) instead of (x + 1/2, y - 1)"),
     _mutant("CIRC-02-radii-swapped", "CIRC-02", ELLIPSES,
-            'x, y = ellipse_quadrant(_radius(c_radius, "c_radius"), _radius(r_radius, '
-            '"r_radius"))',
-            'x, y = ellipse_quadrant(_radius(r_radius, "r_radius"), _radius(c_radius, '
-            '"c_radius"))',
+            'x, y = ellipse_quadrant(integer_radius(c_radius, "c_radius"),\n'
+            '                            integer_radius(r_radius, "r_radius"))',
+            'x, y = ellipse_quadrant(integer_radius(r_radius, "r_radius"),\n'
+            '                            integer_radius(c_radius, "c_radius"))',
             "the ellipse's half-axes exchanged (rows for columns)"),
     _mutant("CIRC-02-flat-tip", "CIRC-02", ELLIPSES,
             "    xs.extend(range(x + 1, a + 1))                      # the tip of a flat ellipse",

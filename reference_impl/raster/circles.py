@@ -31,7 +31,16 @@ from reference_impl.raster.lines import integer_coordinate
 MAX_RADIUS = 10 ** 6            # about 5.7 million pixels, a few seconds of the Python loop
 
 
-def _radius(value, name: str = "radius") -> int:
+def integer_radius(value, name: str = "radius") -> int:
+    """``value`` as an exact Python int radius in ``0..MAX_RADIUS``, or InvalidInputError.
+
+    The input check of every radius of the circle and ellipse modules (a half-axis is a radius):
+    an integer as :func:`~reference_impl.raster.lines.integer_coordinate` takes it, not negative,
+    and small enough for the Python loop.
+
+    >>> integer_radius(5.0)
+    5
+    """
     radius = integer_coordinate(value, name)
     if radius < 0:
         raise InvalidInputError(f"{name}: expected a radius >= 0, got {radius}")
@@ -65,7 +74,7 @@ def circle_octant_float(radius):
     >>> list(zip(x.tolist(), y.tolist()))
     [(0, 5), (1, 5), (2, 5), (3, 4), (4, 3)]
     """
-    radius = _radius(radius)
+    radius = integer_radius(radius)
     x, y = 0, radius
     e = 5.0 / 4.0 - radius          # midpoint (1, r - 1/2) of the first choice
     xs, ys = [x], [y]
@@ -109,7 +118,7 @@ def circle_octant(radius):
     >>> circle_octant(0)
     (array([0]), array([0]))
     """
-    radius = _radius(radius)
+    radius = integer_radius(radius)
     x, y = 0, radius
     h = 1 - radius
     xs, ys = [x], [y]
@@ -148,7 +157,7 @@ def eight_way_symmetry(x, y):
     x, y = _octant_points(x, y)
     x8 = np.stack([x, x, -x, -x, y, y, -y, -y], axis=1).ravel()
     y8 = np.stack([y, -y, y, -y, x, -x, x, -x], axis=1).ravel()
-    return _unique_in_order(x8, y8)
+    return unique_in_order(x8, y8)
 
 
 def _octant_points(x, y) -> tuple[np.ndarray, np.ndarray]:
@@ -162,7 +171,15 @@ def _octant_points(x, y) -> tuple[np.ndarray, np.ndarray]:
     return x.astype(np.intp), y.astype(np.intp)
 
 
-def _unique_in_order(a, b):
+def unique_in_order(a, b):
+    """The distinct pairs ``(a[i], b[i])``, each kept at its first occurrence, in order.
+
+    The mirror images of an octant (a quadrant) repeat the pixels on the axes and diagonals; this
+    drops the repeats without reordering the curve.
+
+    >>> [v.tolist() for v in unique_in_order(np.array([0, 1, 0, 2]), np.array([5, 4, 5, 3]))]
+    [[0, 1, 2], [5, 4, 3]]
+    """
     _, first = np.unique(np.stack([a, b]), axis=1, return_index=True)
     keep = np.sort(first)
     return a[keep], b[keep]

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from reference_impl.raster.circles import MAX_RADIUS, _radius, _unique_in_order
+from reference_impl.raster.circles import MAX_RADIUS, integer_radius, unique_in_order
 from reference_impl.raster.lines import integer_coordinate
 
 
@@ -56,7 +56,7 @@ def ellipse_quadrant(a, b):
     >>> list(zip(x.tolist(), y.tolist()))
     [(0, 2), (1, 2), (2, 2), (3, 1), (4, 0)]
     """
-    a, b = _radius(a, "a"), _radius(b, "b")
+    a, b = integer_radius(a, "a"), integer_radius(b, "b")
     aa, bb = a * a, b * b
     x, y = 0, b
     xs, ys = [x], [y]
@@ -93,7 +93,7 @@ def ellipse_quadrant_direct(a, b):
     >>> [p.tolist() for p in ellipse_quadrant_direct(4, 2)]
     [[0, 1, 2, 3, 4], [2, 2, 2, 1, 0]]
     """
-    a, b = _radius(a, "a"), _radius(b, "b")
+    a, b = integer_radius(a, "a"), integer_radius(b, "b")
 
     def four_f(twice_x, twice_y):                      # 4 f(x, y) from 2x, 2y
         return b * b * twice_x ** 2 + a * a * twice_y ** 2 - 4 * a * a * b * b
@@ -154,10 +154,11 @@ def ellipse_perimeter(r, c, r_radius, c_radius):
            [0, 0, 1, 1, 1, 1, 1, 0, 0]], dtype=uint8)
     """
     r, c = integer_coordinate(r, "r"), integer_coordinate(c, "c")
-    x, y = ellipse_quadrant(_radius(c_radius, "c_radius"), _radius(r_radius, "r_radius"))
+    x, y = ellipse_quadrant(integer_radius(c_radius, "c_radius"),
+                            integer_radius(r_radius, "r_radius"))
     x4 = np.stack([x, -x, x, -x], axis=1).ravel()
     y4 = np.stack([y, y, -y, -y], axis=1).ravel()
-    x4, y4 = _unique_in_order(x4, y4)
+    x4, y4 = unique_in_order(x4, y4)
     return r + y4, c + x4
 
 

@@ -98,8 +98,15 @@ def crossing_x(x_low, y_low, dx, dy, y):
         return x_low + ((y - y_low) * dx) / dy
 
 
-def _edges_low_high(poly: np.ndarray):
-    """Each edge as (x_low, y_low, x_high, y_high), its lower-y end first (ties: either)."""
+def edges_low_high(poly: np.ndarray):
+    """Each edge as (x_low, y_low, x_high, y_high), its lower-y end first (ties: either).
+
+    The edges' layout of the crossing count and of the scan-line fill's edge table: edge i joins
+    vertex i to vertex i + 1 (the last to the first).
+
+    >>> [v.tolist() for v in edges_low_high(np.array([[0.0, 0.0], [2.0, 1.0], [0.0, 3.0]]))]
+    [[0.0, 2.0, 0.0], [0.0, 1.0, 0.0], [2.0, 0.0, 0.0], [1.0, 3.0, 3.0]]
+    """
     start, end = poly, np.roll(poly, -1, axis=0)
     start_is_low = start[:, 1] <= end[:, 1]
     low = np.where(start_is_low[:, None], start, end)
@@ -320,7 +327,7 @@ def crossing_count(points, vertices) -> np.ndarray:
     count = np.zeros(len(pts), np.intp)
     if len(poly) < 2:
         return count
-    x_low, y_low, x_high, y_high = _edges_low_high(poly)
+    x_low, y_low, x_high, y_high = edges_low_high(poly)
     dx, dy = x_high - x_low, y_high - y_low
     for part in _chunks(len(pts), len(poly)):
         px, py = pts[part, 0, None], pts[part, 1, None]

@@ -43,7 +43,7 @@ import numpy as np
 
 from reference_impl.errors import InvalidInputError, finite_array, integer_scalar
 from reference_impl.limits import MAX_EXACT_COORDINATE
-from reference_impl.raster.point_in_polygon import _edges_low_high, crossing_x
+from reference_impl.raster.point_in_polygon import crossing_x, edges_low_high
 
 MAX_PIXELS = 1 << 25
 MAX_CROSSINGS = 1 << 25
@@ -145,7 +145,7 @@ def edge_table(rows, cols, first_row: int | None = None) -> dict[int, list[EdgeE
     table: dict[int, list[EdgeEntry]] = {}
     if r.size < 2:
         return table
-    x_low, y_low, x_high, y_high = _edges_low_high(np.stack([c, r], axis=1))
+    x_low, y_low, x_high, y_high = edges_low_high(np.stack([c, r], axis=1))
     for xl, yl, xh, yh in zip(x_low.tolist(), y_low.tolist(), x_high.tolist(), y_high.tolist()):
         first = math.ceil(yl) if first_row is None else max(math.ceil(yl), first_row)
         if yh == yl or first >= yh:
@@ -240,7 +240,7 @@ def polygon(rows, cols, shape=None) -> tuple[np.ndarray, np.ndarray]:
     if window is None:
         return empty
     row0, row1, col0, col1 = window
-    x_low, y_low, x_high, y_high = _edges_low_high(np.stack([c, r], axis=1))
+    x_low, y_low, x_high, y_high = edges_low_high(np.stack([c, r], axis=1))
     first = np.maximum(np.ceil(y_low), row0)
     lines = np.where(y_high > y_low, np.minimum(np.ceil(y_high) - 1, row1) - first + 1, 0)
     lines = np.maximum(lines, 0).astype(np.intp)
