@@ -265,7 +265,8 @@ def _filters(cases: list[dict], oracles: list[str]) -> str:
 
 
 # Filters the matrix (rows by family, ID and status, columns by oracle) and the cases table.
-# Plain DOM calls, no library: it runs from file:// in any browser.
+# Plain DOM calls, no library: it runs from file:// in any browser. A backslash at the end of a
+# line joins it to the next in the string (source lines stay within 100 characters).
 FILTER_SCRIPT = """<script>
 (function () {
   function value(id) { var e = document.getElementById(id); return e ? e.value : ""; }
@@ -288,7 +289,8 @@ FILTER_SCRIPT = """<script>
         (!query || d.algorithm.toUpperCase().indexOf(query) >= 0);
       if (ok && status) {
         ok = Array.prototype.some.call(row.querySelectorAll("td[data-col]"), function (cell) {
-          return !cell.hidden && (" " + cell.dataset.statuses + " ").indexOf(" " + status + " ") >= 0;
+          return !cell.hidden && (" " + cell.dataset.statuses + " ").indexOf(" " + status + \
+" ") >= 0;
         });
       }
       row.hidden = !ok;
@@ -482,8 +484,10 @@ def _cases_table(cases: list[dict]) -> str:
     head = ("<tr><th>ID</th><th>Case</th><th>Scene</th><th>Oracle</th><th>Metric</th>"
             "<th>Value</th><th>Threshold</th><th>Status</th><th>Reason</th><th>s</th></tr>")
     rows = "".join(
-        f'<tr id="case-{_esc(_slug(entry.get("key", "")))}" data-case="{_esc(entry.get("key", ""))}" '
-        f'data-id="{_esc(entry.get("algorithm", ""))}" data-status="{_esc(entry.get("status", ""))}" '
+        f'<tr id="case-{_esc(_slug(entry.get("key", "")))}" '
+        f'data-case="{_esc(entry.get("key", ""))}" '
+        f'data-id="{_esc(entry.get("algorithm", ""))}" '
+        f'data-status="{_esc(entry.get("status", ""))}" '
         f'data-family="{_esc(_family(entry.get("algorithm", "")))}" '
         f'data-oracle="{_esc(entry.get("oracle", ""))}"><td>{_esc(entry.get("algorithm", ""))}'
         f"</td><td>{_case_link(entry)}</td><td>{_esc(entry.get('scene', ''))}</td>"
@@ -658,7 +662,8 @@ def _mutants_page(mutation: dict) -> str:
     summary = mutation["summary"]
     families = "".join(
         f"<tr><td>{_esc(family)}</td><td class=\"num\">{t['killed']}/{t['total']}</td>"
-        f"<td class=\"num\">{t['equivalent']}</td></tr>" for family, t in summary["families"].items())
+        f"<td class=\"num\">{t['equivalent']}</td></tr>"
+        for family, t in summary["families"].items())
     survivors = [m for m in mutation["mutants"] if m["status"] != "killed"]
     survivor_rows = "".join(
         f"<tr><td>{_esc(m['algorithm'])}</td><td><code>{_esc(m['id'])}</code></td>"

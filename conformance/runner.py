@@ -622,8 +622,12 @@ class _Store:
 
 def progress_line(done: int, total: int, record: dict) -> str:
     value = record["value"]
-    shown = "" if value is None else (f"{record['metric']} = {value:.4g}" if isinstance(value, float)
-                                      else f"{record['metric']} = {value}")
+    if value is None:
+        shown = ""
+    elif isinstance(value, float):
+        shown = f"{record['metric']} = {value:.4g}"
+    else:
+        shown = f"{record['metric']} = {value}"
     bound = f" ({record['criterion']['text']})" if shown else ""
     reason = f"  [{record['reason'][:90]}]" if record["reason"] else ""
     return (f"[{done:>{len(str(total))}}/{total}] {record['status']:<16} {record['algorithm']:<8} "

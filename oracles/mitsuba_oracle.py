@@ -17,10 +17,11 @@ one pinned in ``tests/oracles/test_mitsuba_oracle.py``):
   API from the node's steps (``Node.steps``, never the reference's ``parent_from_node``):
   ``world_from_parent.translate(...)``, ``.rotate(axis, degrees)``, ``.scale(...)`` and
   ``@ mi.ScalarTransform4f(matrix)``, called in the order written (Mitsuba's chained calls
-  multiply on the right, so the last step acts first, as in the scene format). Every mesh becomes one ``mi.Mesh``
-  (float32 positions, uint32 faces, no vertex normals) inside one ``shapegroup``; every node that
-  draws it is an ``instance`` of that group with ``to_world = world_from_node``, so instancing is
-  Mitsuba's own. A mesh without faces draws nothing but still takes its id.
+  multiply on the right, so the last step acts first, as in the scene format). Every mesh
+  becomes one ``mi.Mesh`` (float32 positions, uint32 faces, no vertex normals) inside one
+  ``shapegroup``; every node that draws it is an ``instance`` of that group with
+  ``to_world = world_from_node``, so instancing is Mitsuba's own. A mesh without faces draws
+  nothing but still takes its id.
 - Camera: the sensor's ``to_world`` is Mitsuba's ``look_at(origin=position, target, up)``, whose
   local frame looks along +Z with +X to the image's left (the OpenGL pose times diag(-1, 1, -1));
   the image is not mirrored: film u grows to the right, v downwards, as the framebuffer's rows.
@@ -40,14 +41,14 @@ one pinned in ``tests/oracles/test_mitsuba_oracle.py``):
   term is the near plane (pinned), so ``z = near + t cos(theta)``. ``eye`` and ``forward`` are
   the sensor's ``world_transform()`` translation and +Z axis. Misses are ``inf``.
 - Back faces: Mitsuba intersects both sides of a triangle; the course culls back faces (counter-
-  clockwise is front). A hit whose facet normal (below) does not face the ray (``n . d >= 0``) is rejected and the ray is
-  traced again from just beyond it, ``o' = o + (t + BACKFACE_STEP (1 + t)) d``, until a front face
-  or nothing is hit. A back face may lie in the plane of another object's front face (a box
-  standing on a floor, seen from inside the box where the near plane cuts it: measured on
-  near_plane, 13 pixels lost): every ray that crossed a back face is traced again in one scene
-  per instance and the nearest front face over the instances wins (lowest id on a tie, as the
-  Z-buffer's first-drawn). Within one mesh, surfaces closer than the step behind a culled back
-  face are skipped.
+  clockwise is front). A hit whose facet normal (below) does not face the ray (``n . d >= 0``)
+  is rejected and the ray is traced again from just beyond it,
+  ``o' = o + (t + BACKFACE_STEP (1 + t)) d``, until a front face or nothing is hit. A back face
+  may lie in the plane of another object's front face (a box standing on a floor, seen from
+  inside the box where the near plane cuts it: measured on near_plane, 13 pixels lost): every ray
+  that crossed a back face is traced again in one scene per instance and the nearest front face
+  over the instances wins (lowest id on a tie, as the Z-buffer's first-drawn). Within one mesh,
+  surfaces closer than the step behind a culled back face are skipped.
 - Hits: Mitsuba's preliminary intersection (``scene.ray_intersect_preliminary``: ``t``, the
   instance, the triangle's index in its mesh); the full surface interaction is a virtual call
   over every shape whose kernel Dr.Jit rebuilds for every scene loaded (3.5 s on many_small,
@@ -66,8 +67,8 @@ one pinned in ``tests/oracles/test_mitsuba_oracle.py``):
   centre (:meth:`MitsubaOracle.texture_colour`: ``filter_type`` nearest or bilinear, the scene's
   wrap, uv from the mesh's per-vertex texcoords with v flipped, :func:`mitsuba_uv`, because
   Mitsuba's bitmap puts its data's row 0 at v = 0 and the scene's image has it at v = 1; texel
-  centres at ((j + 0.5) / W, (i + 0.5) / H) of Mitsuba's uv, as the scene's; pinned by tests). Lit colour comes from
-  :meth:`MitsubaOracle.render_direct` (below).
+  centres at ((j + 0.5) / W, (i + 0.5) / H) of Mitsuba's uv, as the scene's; pinned by tests).
+  Lit colour comes from :meth:`MitsubaOracle.render_direct` (below).
 - Lighting (``render_direct``), Mitsuba's ``direct`` integrator, ``diffuse`` BSDF with
   ``reflectance = pd C``, one pixel-centre sample (``stratified``, ``sample_count = 1``,
   ``jitter = false``), ``box`` reconstruction filter, 1 spp. Mitsuba's Lambertian BSDF is
@@ -93,9 +94,9 @@ one pinned in ``tests/oracles/test_mitsuba_oracle.py``):
   lighting is linear in the lights, LIGHT-08). Mitsuba also traces shadow rays (the course's
   local model has no shadows): compare where nothing stands between a point and its lights.
   Directional emitters are rendered in ``scalar_rgb`` (``LLVM_ABORTS``: llvm aborts the process
-  compiling them here). Emission (LIGHT-02) and specular are not converted (``NotSupported``). Spot lights: not
-  converted (Mitsuba's spot has a smooth falloff between two angles, not the course's
-  ``cos^n``): not supported.
+  compiling them here). Emission (LIGHT-02) and specular are not converted (``NotSupported``).
+  Spot lights: not converted (Mitsuba's spot has a smooth falloff between two angles, not the
+  course's ``cos^n``): not supported.
 """
 from __future__ import annotations
 
@@ -370,7 +371,8 @@ class MitsubaOracle:
                      for i in drawn_instances(_mitsuba(), scene)}
         for index, base in materials.items():
             colour[ids == index] = base
-        textured = {i.id: scene.materials[i.node.material] for i in drawn_instances(_mitsuba(), scene)
+        textured = {i.id: scene.materials[i.node.material]
+                    for i in drawn_instances(_mitsuba(), scene)
                     if scene.materials[i.node.material].texture is not None}
         if textured:
             texels = self.texture_colour(scene)
