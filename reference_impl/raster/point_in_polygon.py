@@ -30,22 +30,22 @@ Conventions
   inequalities); FILL-03 follows the half-open rule (see :func:`crossing_count`), the rule the
   scan-line fill uses, so that a point on the shared edge of two polygons belongs to exactly one.
   :func:`on_polygon_boundary` finds them.
-- Coordinates are limited to ``MAX_COORDINATE = 2**52`` in magnitude: below it differences of
-  coordinates are exact for integers and products of two differences cannot overflow, which
-  the exact limit-case decisions rely on.
+- Coordinates are limited to ``MAX_EXACT_COORDINATE`` (2**52, ``reference_impl.limits``) in
+  magnitude: below it differences of coordinates are exact for integers and products of two
+  differences cannot overflow, which the exact limit-case decisions rely on.
 """
 from __future__ import annotations
 
 import numpy as np
 
 from reference_impl.errors import InvalidInputError, finite_array
+from reference_impl.limits import MAX_EXACT_COORDINATE
 
-MAX_COORDINATE = 2.0 ** 52
 _CHUNK_ELEMENTS = 1 << 20     # points x edges evaluated at once: bounds the temporary arrays
 
 
 def _check_magnitude(array: np.ndarray, name: str) -> np.ndarray:
-    if array.size and np.max(np.abs(array)) > MAX_COORDINATE:
+    if array.size and np.max(np.abs(array)) > MAX_EXACT_COORDINATE:
         raise InvalidInputError(f"{name}: coordinates must not exceed 2**52 in magnitude, got "
                                 f"{np.max(np.abs(array)):g}")
     return array
@@ -98,8 +98,15 @@ def crossing_x(x_low, y_low, dx, dy, y):
         return x_low + ((y - y_low) * dx) / dy
 
 
-def _edges_low_high(poly: np.ndarray):
-    """Each edge as (x_low, y_low, x_high, y_high), its lower-y end first (ties: either)."""
+def edges_low_high(poly: np.ndarray):
+    """Each edge as (x_low, y_low, x_high, y_high), its lower-y end first (ties: either).
+
+    The edges' layout of the crossing count and of the scan-line fill's edge table: edge i joins
+    vertex i to vertex i + 1 (the last to the first).
+
+    >>> [v.tolist() for v in edges_low_high(np.array([[0.0, 0.0], [2.0, 1.0], [0.0, 3.0]]))]
+    [[0.0, 2.0, 0.0], [0.0, 1.0, 0.0], [2.0, 0.0, 0.0], [1.0, 3.0, 3.0]]
+    """
     start, end = poly, np.roll(poly, -1, axis=0)
     start_is_low = start[:, 1] <= end[:, 1]
     low = np.where(start_is_low[:, None], start, end)
@@ -320,7 +327,7 @@ def crossing_count(points, vertices) -> np.ndarray:
     count = np.zeros(len(pts), np.intp)
     if len(poly) < 2:
         return count
-    x_low, y_low, x_high, y_high = _edges_low_high(poly)
+    x_low, y_low, x_high, y_high = edges_low_high(poly)
     dx, dy = x_high - x_low, y_high - y_low
     for part in _chunks(len(pts), len(poly)):
         px, py = pts[part, 0, None], pts[part, 1, None]
