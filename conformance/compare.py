@@ -85,7 +85,7 @@ def rebuild_tree(scene: Scene, flat: tuple[list, list]) -> Scene:
     return dataclasses.replace(scene, root=nodes[0])
 
 
-def _die_with_parent():
+def die_with_parent():
     """Ask Linux to kill this process when its parent dies (prctl PR_SET_PDEATHSIG, SIGKILL)."""
     try:
         import ctypes
@@ -98,7 +98,7 @@ def _die_with_parent():
 
 def _oracle_worker(name: str, scene: Scene, flat: tuple, connection):
     """In the worker: the oracle's render of ``scene``, or why not, sent as (kind, value)."""
-    _die_with_parent()
+    die_with_parent()
     try:
         scene = rebuild_tree(scene, flat)
         from oracles import NotSupported, get_oracle

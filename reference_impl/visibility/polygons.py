@@ -29,9 +29,9 @@ import numpy as np
 from reference_impl.visibility.zbuffer import (
     DepthBuffers,
     Edges,
-    _empty,
-    _fragments,
     correct_weights,
+    empty_buffers,
+    fragment_chunks,
     interpolate_depth,
     pixel_bounds,
 )
@@ -204,7 +204,7 @@ def paint_simple(order, planes: Planes, inv_w, depth_over_w, width: int, height:
 
     With ``front_to_back`` the pieces come nearest first and a pixel is written only once.
     """
-    buffers = _empty(width, height)
+    buffers = empty_buffers(width, height)
     screen = planes.screen
     edges = Edges.of(screen)
     c0, c1, r0, r1 = pixel_bounds(screen, width, height)
@@ -232,7 +232,7 @@ def paint(order, planes: Planes, inv_w, depth_over_w, width: int, height: int) -
     the source triangles, each given to the piece of its source whose cuts keep it, then a
     scatter-maximum of the pieces' rank in the painting order.
     """
-    buffers = _empty(width, height)
+    buffers = empty_buffers(width, height)
     if not order:
         return buffers
     screen = planes.screen
@@ -250,7 +250,7 @@ def paint(order, planes: Planes, inv_w, depth_over_w, width: int, height: int) -
     best_rank = np.full(width * height, -1, np.int64)
     best_lam = np.zeros((width * height, 3))
     best_triangle = buffers.triangle.reshape(-1)
-    for pixel, triangle, lam in _fragments(hidden, width, height):
+    for pixel, triangle, lam in fragment_chunks(hidden, width, height):
         rank = rank_of_source[triangle]
         for source, parts in split_sources.items():
             mine = np.flatnonzero(triangle == source)

@@ -21,8 +21,8 @@ import numpy as np
 from reference_impl.visibility.zbuffer import (
     DepthBuffers,
     Edges,
-    _empty,
     correct_weights,
+    empty_buffers,
     interpolate_depth,
 )
 
@@ -86,7 +86,7 @@ def scanline_zbuffer(screen, inv_w, depth_over_w, width: int, height: int) -> De
     [0, 0, 0, 0, 1, 1]
     """
     screen, inv_w, depth_over_w = (np.asarray(a, float) for a in (screen, inv_w, depth_over_w))
-    buffers = _empty(width, height)
+    buffers = empty_buffers(width, height)
     edges = Edges.of(screen)
     for row in range(height):
         line_depth = np.full(width, np.inf)       # the depth buffer, one scan line long

@@ -39,8 +39,8 @@ from reference_impl.visibility.polygons import pseudo_depth
 from reference_impl.visibility.zbuffer import (
     DepthBuffers,
     Edges,
-    _empty,
     correct_weights,
+    empty_buffers,
     interpolate_depth,
 )
 
@@ -163,7 +163,7 @@ def warnock(screen, inv_w, depth_over_w, width: int, height: int) -> WarnockBuff
     """
     screen, inv_w, depth_over_w = (np.asarray(a, float) for a in (screen, inv_w, depth_over_w))
     scene = _Scene(screen, inv_w, depth_over_w)
-    buffers = _empty(width, height)
+    buffers = empty_buffers(width, height)
     statistics: dict[str, Any] = {name: 0 for name in CASES}
     statistics.update(levels=[], depth=0)
     stack = [(0, height, 0, width, np.flatnonzero(scene.edges.area > 0), 0)]

@@ -26,8 +26,8 @@ from reference_impl.visibility.scanline_zbuffer import row_spans
 from reference_impl.visibility.zbuffer import (
     DepthBuffers,
     Edges,
-    _empty,
     correct_weights,
+    empty_buffers,
     interpolate_depth,
 )
 
@@ -89,7 +89,7 @@ def watkins(screen, inv_w, depth_over_w, width: int, height: int,
     [0, 0, 0, 0, 1, 1]
     """
     screen, inv_w, depth_over_w = (np.asarray(a, float) for a in (screen, inv_w, depth_over_w))
-    buffers = _empty(width, height)
+    buffers = empty_buffers(width, height)
     edges = Edges.of(screen)
     z = pseudo_depth(inv_w, depth_over_w)
     p = np.concatenate([screen, z[..., None]], axis=-1)

@@ -188,7 +188,7 @@ def zbuffer_simple(screen, inv_w, depth_over_w, width: int, height: int,
     mask : (H, W) bool array, optional
         CLIP-06 during conversion: a fragment is written only where the mask is set.
     """
-    buffers = _empty(width, height)
+    buffers = empty_buffers(width, height)
     edges = Edges.of(screen)
     c0, c1, r0, r1 = pixel_bounds(screen, width, height)
     for t in range(len(screen)):
@@ -208,8 +208,8 @@ def zbuffer_simple(screen, inv_w, depth_over_w, width: int, height: int,
 def zbuffer(screen, inv_w, depth_over_w, width: int, height: int, mask=None) -> DepthBuffers:
     """Vectorised Z-buffer: same inputs and result as :func:`zbuffer_simple`.
 
-    Fragments come in drawing order (triangle after triangle, see ``_fragments``), many at once;
-    the depth test of a chunk is a scatter-minimum of depth per pixel. A fragment wins where it
+    Fragments come in drawing order (triangle after triangle, see ``fragment_chunks``), many at
+    once; the depth test of a chunk is a scatter-minimum of depth per pixel. A fragment wins where it
     is that minimum and strictly nearer than what earlier chunks left (earlier triangles win a
     tie); two winners at one pixel (an exact tie inside the chunk) leave it to the first drawn.
 
@@ -280,15 +280,21 @@ def fragments(screen, width: int, height: int, mask=None):
     >>> pixel.tolist(), triangle.tolist()
     ([0, 1, 2], [0, 0, 0])
     """
-    pieces = list(_fragments(np.asarray(screen, np.float64), width, height, mask))
+    pieces = list(fragment_chunks(np.asarray(screen, np.float64), width, height, mask))
     if not pieces:
         return np.zeros(0, np.int64), np.zeros(0, np.int64), np.zeros((0, 3))
     return tuple(np.concatenate(column) for column in zip(*pieces))
 
 
-def _fragments(screen, width: int, height: int, mask=None):
+def fragment_chunks(screen, width: int, height: int, mask=None):
     """Yield (pixel index, triangle index, screen barycentrics (N, 3)) of covered pixel centres,
-    in drawing order, in chunks of about FRAGMENTS_PER_CHUNK."""
+    in drawing order, in chunks of about FRAGMENTS_PER_CHUNK: :func:`fragments` without
+    holding them all at once.
+
+    >>> [pixel.tolist() for pixel, _, _ in fragment_chunks(np.array([[[0, 0], [3, 0], [0, 3.]]]),
+    ...                                                    2, 2)]
+    [[0, 1, 2]]
+    """
     for pixel, triangle, lam, _ in _fragment_rows(screen, width, height, mask):
         yield pixel, triangle, lam.T
 
@@ -420,6 +426,11 @@ def _ragged_arange(counts):
     return np.arange(int(ends[-1]) if len(ends) else 0) - np.repeat(ends - counts, counts)
 
 
-def _empty(width: int, height: int) -> DepthBuffers:
+def empty_buffers(width: int, height: int) -> DepthBuffers:
+    """Buffers before any triangle: depth inf (far), triangle -1 (background), weights 0.
+
+    >>> empty_buffers(2, 1).triangle.tolist()
+    [[-1, -1]]
+    """
     return DepthBuffers(np.full((height, width), np.inf), np.full((height, width), -1, np.int64),
                         np.zeros((height, width, 3)))
