@@ -209,9 +209,10 @@ def zbuffer(screen, inv_w, depth_over_w, width: int, height: int, mask=None) -> 
     """Vectorised Z-buffer: same inputs and result as :func:`zbuffer_simple`.
 
     Fragments come in drawing order (triangle after triangle, see ``fragment_chunks``), many at
-    once; the depth test of a chunk is a scatter-minimum of depth per pixel. A fragment wins where it
-    is that minimum and strictly nearer than what earlier chunks left (earlier triangles win a
-    tie); two winners at one pixel (an exact tie inside the chunk) leave it to the first drawn.
+    once; the depth test of a chunk is a scatter-minimum of depth per pixel. A fragment wins
+    where it is that minimum and strictly nearer than what earlier chunks left (earlier
+    triangles win a tie); two winners at one pixel (an exact tie inside the chunk) leave it to
+    the first drawn.
 
     >>> screen = np.array([[[0, 0], [4, 0], [0, 4]], [[0, 0], [2, 0], [0, 2]]], float)
     >>> zbuffer(screen, np.ones((2, 3)), np.array([[2.0] * 3, [1.0] * 3]), 3, 3).triangle.tolist()
