@@ -17,6 +17,7 @@ full render, its window copied): ``render(..., clip_moment=...)``.
 """
 from __future__ import annotations
 
+import inspect
 from dataclasses import dataclass
 
 import numpy as np
@@ -567,10 +568,23 @@ def _without_region(scene: Scene) -> Scene:
 
 
 def _masked(rasterize, mask):
-    """The rasteriser with CLIP-06's mask checked for every fragment."""
-    def masked(screen, inv_w, depth_over_w, width, height):
-        return rasterize(screen, inv_w, depth_over_w, width, height, mask=mask)
-    return masked
+    """The rasteriser with CLIP-06's mask checked for every fragment.
+
+    A visibility stage that takes no mask (painter, BSP, Warnock, ...) has its buffers cleared
+    outside it instead: each pixel is decided alone, so dropping the fragments outside the mask
+    or the pixels they made gives the same buffers.
+    """
+    if "mask" in inspect.signature(rasterize).parameters:
+        def masked(screen, inv_w, depth_over_w, width, height):
+            return rasterize(screen, inv_w, depth_over_w, width, height, mask=mask)
+        return masked
+
+    def cleared(screen, inv_w, depth_over_w, width, height):
+        buffers = rasterize(screen, inv_w, depth_over_w, width, height)
+        buffers.depth[~mask], buffers.triangle[~mask] = np.inf, -1
+        buffers.weights[~mask] = 0
+        return buffers
+    return cleared
 
 
 class _Fragments:

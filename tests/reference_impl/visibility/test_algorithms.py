@@ -83,3 +83,14 @@ def test_visibility_stages_share_the_signature():
         buffers = stage(screen, np.ones((1, 3)), np.full((1, 3), 2.0), 4, 4)
         assert buffers.triangle.shape == (4, 4) and buffers.weights.shape == (4, 4, 3), name
         assert (buffers.triangle == 0).sum() == 6, name
+
+
+@pytest.mark.parametrize("name", sorted(VISIBILITY))
+def test_visibility_clip_region_during_conversion(name):
+    # CLIP-06 during conversion: a stage without a mask has its buffers cleared outside it,
+    # which gives the Z-buffer's own masked buffers.
+    subject = scene("gl_clip_star")
+    expected = render(subject, rasterize=VISIBILITY["zbuffer"])
+    result = render(subject, rasterize=VISIBILITY[name])
+    np.testing.assert_array_equal(result.ids, expected.ids)
+    np.testing.assert_array_equal(result.depth, expected.depth)
