@@ -9,6 +9,8 @@ import os
 
 import numpy as np
 
+from reference_impl.geometry.polygon import distance_to_segments
+
 # Distance (in pixels) from a pixel centre to a projected edge under which the two renderers may
 # legitimately disagree about coverage (dEQP's PARTIAL pixels). Mesa's llvmpipe snaps vertices
 # to 1/256 of a pixel (8 sub-pixel bits) and evaluates its edge functions in fixed point, so a
@@ -28,28 +30,13 @@ FLIP_PARAMETERS = {"vc": [0.7, 3840, 0.7]}
 FLIP_PIXELS_PER_DEGREE = 67.0     # what flip-evaluator derives from FLIP_PARAMETERS (67.02)
 
 
-def distance_to_segments(points: np.ndarray, segments: np.ndarray, chunk: int = 128) -> np.ndarray:
-    """Distance from each of N points (N, 2) to the nearest of E segments (E, 2, 2)."""
-    if len(segments) == 0:
-        return np.full(len(points), np.inf)
-    a, ab = segments[:, 0], segments[:, 1] - segments[:, 0]
-    length2 = np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300)
-    nearest = np.empty(len(points))
-    for start in range(0, len(points), chunk):
-        p = points[start:start + chunk, None, :]
-        t = np.clip(np.einsum("nej,ej->ne", p - a, ab) / length2, 0.0, 1.0)
-        offset = p - (a + t[..., None] * ab)
-        nearest[start:start + chunk] = np.sqrt(np.einsum("nej,nej->ne", offset, offset).min(axis=1))
-    return nearest
-
-
 def near_edges(mask: np.ndarray, edges: np.ndarray | None, epsilon: float = EDGE_EPSILON_PX):
     """Of the pixels in ``mask``, which have their centre within ``epsilon`` of an edge."""
     rows, cols = np.nonzero(mask)
     if edges is None:
         return np.zeros(len(rows), bool), rows, cols
     centres = np.stack([cols + 0.5, rows + 0.5], axis=1).astype(np.float64)
-    return distance_to_segments(centres, edges) <= epsilon, rows, cols
+    return distance_to_segments(centres, edges[:, 0], edges[:, 1]) <= epsilon, rows, cols
 
 
 def silhouette(reference: np.ndarray, oracle: np.ndarray, edges=None,

@@ -99,6 +99,7 @@ import os
 import numpy as np
 
 from oracles.base import NotSupported
+from oracles.id_colours import id_to_rgb, rgb_to_id
 from reference_impl.framebuffer import RenderResult
 from reference_impl.scene.model import Node, Scene
 
@@ -166,7 +167,7 @@ class OpenGLFixedOracle:
             color = target.read_rgb().astype(np.float32) / 255.0
             _clear(GL, (0.0, 0.0, 0.0))
             self._id_pass(GL, drawn)
-            ids = _rgb_to_id(target.read_rgb())
+            ids = rgb_to_id(target.read_rgb())
             depth = _linear_depth(target.read_depth(), scene.camera)
         finally:
             for texture in getattr(self, "_textures", {}).values():
@@ -289,7 +290,7 @@ class OpenGLFixedOracle:
         GL.glDisable(GL.GL_BLEND)
         for index, modelview, arrays in drawn:
             GL.glLoadMatrixd(modelview.T)
-            GL.glColor3ub(*_id_to_rgb(index))
+            GL.glColor3ub(*id_to_rgb(index))
             arrays.draw(GL, "unlit", arrays.all_faces)
 
     def _material(self, GL, scene: Scene, node: Node, material):
@@ -728,13 +729,3 @@ def _linear_depth(window_z: np.ndarray, camera) -> np.ndarray:
     else:
         depth = near + window_z * (far - near)
     return np.where(hit, depth, np.inf)
-
-
-def _id_to_rgb(index: int) -> tuple[int, int, int]:
-    code = index + 1
-    return code & 0xFF, (code >> 8) & 0xFF, (code >> 16) & 0xFF
-
-
-def _rgb_to_id(rgb: np.ndarray) -> np.ndarray:
-    rgb = rgb.astype(np.int64)
-    return (rgb[..., 0] + (rgb[..., 1] << 8) + (rgb[..., 2] << 16) - 1).astype(np.int32)

@@ -69,6 +69,7 @@ import os
 import numpy as np
 
 from oracles.base import NotSupported
+from oracles.id_colours import id_to_rgb, rgb_to_id
 from oracles.projections import affine_depth, oblique_projection
 from oracles.traversal import walk
 from reference_impl.framebuffer import RenderResult
@@ -123,9 +124,9 @@ class PyrenderOracle:
         gl_scene, nodes, camera = self._build(pyrender, scene)
         renderer = self._renderer(pyrender, scene.width, scene.height)
         color, depth = renderer.render(gl_scene, flags=pyrender.RenderFlags.FLAT)
-        seg_map = {node: _id_to_rgb(index) for index, node in nodes}
+        seg_map = {node: np.array(id_to_rgb(index), np.uint8) for index, node in nodes}
         seg, _ = renderer.render(gl_scene, flags=pyrender.RenderFlags.SEG, seg_node_map=seg_map)
-        ids = _rgb_to_id(seg)
+        ids = rgb_to_id(seg)
         if scene.camera.type != "perspective":
             depth = _affine_from_perspective_depth(
                 depth, scene.camera.near, scene.camera.far,
@@ -291,13 +292,3 @@ def _affine_from_perspective_depth(perspective_depth: np.ndarray, near: float, f
     hit = d > 0
     z_ndc = (far + near - 2 * near * far / np.where(hit, d, 1.0)) / (far - near)
     return np.where(hit, affine_depth(z_ndc, ndc_from_camera), 0.0)
-
-
-def _id_to_rgb(index: int) -> np.ndarray:
-    code = index + 1
-    return np.array([code & 0xFF, (code >> 8) & 0xFF, (code >> 16) & 0xFF], np.uint8)
-
-
-def _rgb_to_id(seg: np.ndarray) -> np.ndarray:
-    seg = seg[..., :3].astype(np.int64)
-    return (seg[..., 0] + (seg[..., 1] << 8) + (seg[..., 2] << 16) - 1).astype(np.int32)

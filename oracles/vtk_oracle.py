@@ -97,6 +97,7 @@ from pathlib import Path
 import numpy as np
 
 from oracles.base import NotSupported
+from oracles.id_colours import id_to_rgb, rgb_to_id
 from oracles.projections import affine_depth, oblique_projection
 from oracles.traversal import walk
 from reference_impl.framebuffer import RenderResult
@@ -162,10 +163,10 @@ class VtkOracle:
             depth = _linear_depth(_read_z(plotter.render_window, width, height), camera,
                                   width / height)
             for index, actor in actors:        # second pass: flat unlit id colours
-                _unlit(actor.GetProperty(), _id_to_rgb(index) / 255.0)
+                _unlit(actor.GetProperty(), np.array(id_to_rgb(index), np.float64) / 255.0)
             plotter.renderer.SetBackground(0.0, 0.0, 0.0)
             plotter.render_window.Render()
-            ids = _rgb_to_id(_read_rgb(plotter.render_window, width, height))
+            ids = rgb_to_id(_read_rgb(plotter.render_window, width, height))
         finally:
             plotter.close()
         return RenderResult(color, depth.astype(np.float32), ids)
@@ -430,13 +431,3 @@ def _linear_depth(window_z: np.ndarray, camera, aspect: float = 1.0) -> np.ndarr
     else:
         depth = 2.0 * near * far / (far + near - z_ndc * (far - near))
     return np.where(hit, depth, np.inf)
-
-
-def _id_to_rgb(index: int) -> np.ndarray:
-    code = index + 1
-    return np.array([code & 0xFF, (code >> 8) & 0xFF, (code >> 16) & 0xFF], np.float64)
-
-
-def _rgb_to_id(rgb: np.ndarray) -> np.ndarray:
-    rgb = rgb.astype(np.int64)
-    return (rgb[..., 0] + (rgb[..., 1] << 8) + (rgb[..., 2] << 16) - 1).astype(np.int32)

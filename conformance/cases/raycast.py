@@ -47,6 +47,7 @@ from conformance.criteria import AtMost, Exact
 from conformance.measurement import Measurement
 from conformance.registry import case
 from reference_impl.framebuffer import RenderResult
+from reference_impl.geometry.polygon import distance_to_segments
 from reference_impl.pipeline import camera_matrices, render
 from reference_impl.visibility.raycast import raycast
 
@@ -162,8 +163,9 @@ def measure_world_rays(oracle, scene: str) -> Measurement:
     ids_differ = both & (ours.ids != theirs.ids)
     near = np.zeros(len(positions), bool)           # on an edge: asked of the mismatches only
     differ = np.flatnonzero(cover_differ | ids_differ)
-    near[differ] = metrics.distance_to_segments(
-        positions[differ], scenes.reference_render(scene).edges) <= metrics.EDGE_EPSILON_PX
+    edges = scenes.reference_render(scene).edges
+    near[differ] = distance_to_segments(positions[differ], edges[:, 0],
+                                        edges[:, 1]) <= metrics.EDGE_EPSILON_PX
     with np.errstate(invalid="ignore"):
         tie = np.abs(depth - theirs.depth) <= 1e-4 * depth
     same = both & (ours.ids == theirs.ids)

@@ -1,7 +1,9 @@
-"""Plane polygons: the even-odd inside test, the shoelace area, clipping by a half-plane.
+"""Plane polygons: the even-odd inside test, the shoelace area, clipping by a half-plane, the
+distance to segments and to a polygon's boundary.
 
 Plane geometry shared by the reference (the antialiasing code) and the harness (the pictures of
-the clipping cases). A polygon is an (N, 2) array of (x, y) vertices, in order. The course's
+the clipping cases, their areas, the fill cases' boundary rule, the edge tolerance of the image
+metrics). A polygon is an (N, 2) array of (x, y) vertices, in order. The course's
 window clipping (CLIP-05, axis-aligned boundaries, crossings snapped onto them) is
 ``reference_impl.clip.sutherland_hodgman``; :func:`clip_convex_polygon` here is the general
 half-plane step the Voronoi cells and the antialiased lines' pixel pieces need.
@@ -59,16 +61,37 @@ def even_odd_inside(vertices, x, y) -> np.ndarray:
 
 
 def polygon_area(vertices) -> float:
-    """Area of a simple polygon by the shoelace formula (absolute value).
+    """Area of a polygon by the shoelace formula (absolute value), computed about its mean vertex.
 
+    Parameters
+    ----------
+    vertices : (N, 2) array_like
+        Polygon vertices (x, y), either orientation; fewer than three enclose nothing.
+
+    Returns
+    -------
+    float
+        ``|sum(x_i y_(i+1) - x_(i+1) y_i)| / 2``, the area of a simple polygon (a polygon with
+        zero-area bridge edges, as Sutherland-Hodgman leaves them, keeps the area of its pieces).
+
+    Notes
+    -----
+    Subtracting the mean vertex first keeps the products small, so a small polygon far from the
+    origin keeps its relative accuracy (the clipping cases compare areas to 1e-9 relative).
+
+    Examples
+    --------
     >>> polygon_area([(0, 0), (2, 0), (0, 1)])
     1.0
+    >>> polygon_area([(1e8, 1e8), (1e8 + 1, 1e8), (1e8, 1e8 + 1)])
+    0.5
     """
     p = _polygon_vertices(vertices)
     if len(p) < 3:
         return 0.0
-    q = np.roll(p, -1, axis=0)
-    return abs(float(np.sum(p[:, 0] * q[:, 1] - p[:, 1] * q[:, 0]))) / 2
+    p = p - p.mean(axis=0)
+    x, y = p[:, 0], p[:, 1]
+    return abs(float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))) / 2
 
 
 def clip_convex_polygon(vertices, normal, offset) -> np.ndarray:
@@ -163,3 +186,69 @@ def polygons_area(vertices, count) -> np.ndarray:
     b = np.take_along_axis(vertices, following[..., None], axis=1)
     cross = vertices[..., 0] * b[..., 1] - vertices[..., 1] * b[..., 0]
     return np.abs(np.sum(np.where(valid, cross, 0.0), axis=1)) / 2
+
+
+def distance_to_segments(points, starts, ends, chunk: int = 128) -> np.ndarray:
+    """Distance from each point to the nearest of the closed segments ``starts[e]``-``ends[e]``.
+
+    Parameters
+    ----------
+    points : (N, D) array_like
+        Points of any dimension D (the plane here, 3D for the clipping box's rule).
+    starts, ends : (E, D) array_like
+        Segment end points; a segment with ``starts[e] == ends[e]`` is that point.
+    chunk : int
+        Points handled at once (memory grows as ``chunk * E``; the result does not depend on it).
+
+    Returns
+    -------
+    (N,) float array
+        ``min_e |p - (a_e + t (b_e - a_e))|`` with ``t`` the projection's parameter clamped to
+        [0, 1]; ``inf`` for every point when there is no segment.
+
+    Examples
+    --------
+    >>> distance_to_segments([(0, 1), (3, 0), (1, 0)], [(0, 0)], [(2, 0)]).tolist()
+    [1.0, 1.0, 0.0]
+    >>> distance_to_segments([(1, 1, 1)], [(1, 1, 3)], [(1, 1, 3)]).tolist()
+    [2.0]
+    """
+    pts = finite_array(points, "points", shape=(None, None))
+    starts = finite_array(starts, "starts")
+    if starts.size == 0:
+        return np.full(len(pts), np.inf)
+    starts = finite_array(starts, "starts", shape=(None, pts.shape[1]))
+    ends = finite_array(ends, "ends", shape=starts.shape)
+    edge = ends - starts
+    length2 = np.sum(edge * edge, axis=1)
+    nearest = np.empty(len(pts))
+    for first in range(0, len(pts), chunk):
+        offset = pts[first:first + chunk, None, :] - starts[None, :, :]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = np.clip(np.sum(offset * edge, axis=2) / length2, 0, 1)
+        t = np.where(length2 > 0, t, 0.0)               # a point segment: its only point
+        away = offset - t[..., None] * edge
+        nearest[first:first + chunk] = np.sqrt(np.min(np.sum(away * away, axis=2), axis=1))
+    return nearest
+
+
+def distance_to_boundary(points, vertices) -> np.ndarray:
+    """Distance from each point to the nearest edge of the closed polygon (inside or outside).
+
+    Parameters
+    ----------
+    points : (N, 2) array_like
+    vertices : (M, 2) array_like
+        Polygon vertices, in order; the last joins the first.
+
+    Returns
+    -------
+    (N,) float array; ``inf`` for a polygon with no vertex.
+
+    Examples
+    --------
+    >>> distance_to_boundary([(1, 1), (3, 1), (1, 2)], [(0, 0), (2, 0), (2, 2), (0, 2)]).tolist()
+    [1.0, 1.0, 0.0]
+    """
+    v = _polygon_vertices(vertices)
+    return distance_to_segments(points, v, np.roll(v, -1, axis=0))

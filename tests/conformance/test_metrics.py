@@ -7,13 +7,6 @@ import pytest
 from conformance import metrics
 
 
-def test_distance_to_segments_literal():
-    segments = np.array([[[0.0, 0.0], [4.0, 0.0]], [[0.0, 1.0], [0.0, 3.0]]])
-    points = np.array([[2.0, 1.0], [5.0, 0.0], [-1.0, 2.0], [0.0, 0.0]])
-    np.testing.assert_allclose(metrics.distance_to_segments(points, segments), [1, 1, 1, 0])
-    assert np.isinf(metrics.distance_to_segments(points, np.zeros((0, 2, 2)))).all()
-
-
 def test_silhouette_splits_edge_and_outside_mismatches():
     reference = np.zeros((4, 4), bool)
     reference[1:3, 1:3] = True

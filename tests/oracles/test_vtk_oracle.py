@@ -340,14 +340,6 @@ def test_vtk_window_is_offscreen_egl_and_caches_stay_put(vtk_oracle):
     assert os.environ["MESA_SHADER_CACHE_DISABLE"] == "true"
 
 
-def test_vtk_id_colour_round_trip():
-    from oracles.vtk_oracle import _id_to_rgb, _rgb_to_id
-    ids = [0, 1, 254, 255, 65535, 2 ** 24 - 2]
-    rgb = np.array([_id_to_rgb(i) for i in ids]).astype(np.uint8)
-    assert _rgb_to_id(rgb).tolist() == ids
-    assert _rgb_to_id(np.zeros((1, 3), np.uint8)).tolist() == [-1]
-
-
 def test_vtk_unavailable_says_why(monkeypatch):
     from oracles.vtk_oracle import VtkOracle
     oracle = VtkOracle()

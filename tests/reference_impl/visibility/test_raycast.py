@@ -140,11 +140,12 @@ def test_raycast_nearest_wins_with_perspective_depth():
 
 def _on_an_edge(screen, width, height, tolerance=1e-9):
     """Pixels whose centre lies within ``tolerance`` of a triangle's edge line segment."""
-    from conformance.metrics import distance_to_segments
+    from reference_impl.geometry.polygon import distance_to_segments
     rows, cols = np.mgrid[0:height, 0:width]
     centres = np.stack([cols.ravel() + 0.5, rows.ravel() + 0.5], axis=1)
     edges = np.stack([screen, np.roll(screen, -1, axis=1)], axis=2).reshape(-1, 2, 2)
-    return (distance_to_segments(centres, edges) <= tolerance).reshape(height, width)
+    near = distance_to_segments(centres, edges[:, 0], edges[:, 1]) <= tolerance
+    return near.reshape(height, width)
 
 
 @settings(max_examples=40, deadline=None)
