@@ -9,6 +9,9 @@ import zlib
 
 import numpy as np
 
+from conformance.inputs import window_polygon
+from reference_impl.geometry.polygon import even_odd_inside
+
 BACKGROUND_DEPTH = (0.10, 0.12, 0.25)   # where depth is inf or NaN: nothing was hit
 
 
@@ -166,3 +169,208 @@ def magnify(rgb8: np.ndarray, min_size: int = 256) -> np.ndarray:
     """Nearest-neighbour enlargement of small images so that single pixels stay visible."""
     factor = max(1, min_size // max(rgb8.shape[:2]))
     return rgb8.repeat(factor, axis=0).repeat(factor, axis=1) if factor > 1 else rgb8
+
+
+# ----------------------------------------------------------------------------------------------
+# The 2D cases' own drawings: plane geometry on a pixel grid, two sides' pixel sets side by side
+# ----------------------------------------------------------------------------------------------
+# The eight directions of the LINE pictures' fan: even major and odd minor extent, so that every
+# segment has an exact midpoint tie (one in each octant).
+FAN_ENDS = ((30, 7), (7, 30), (-30, 7), (-7, 30), (30, -7), (7, -30), (-30, -7), (-7, -30))
+WINDOW_COLOUR = (1.0, 0.85, 0.2)          # the clip window's outline: yellow
+BRIDGE_COLOUR = (1.0, 0.2, 0.2)           # a clipped polygon's bridge edges: red
+
+
+def view_around(window, margin: float) -> tuple[float, float, float, float]:
+    """The rectangle ``(x0, y0, x1, y1)`` a picture shows: the window grown by ``margin`` times
+    its size on every side.
+
+    >>> view_around((0.0, 0.0, 2.0, 1.0), 0.5)
+    (-1.0, -0.5, 3.0, 1.5)
+    """
+    xmin, ymin, xmax, ymax = window
+    w, h = xmax - xmin, ymax - ymin
+    return xmin - margin * w, ymin - margin * h, xmax + margin * w, ymax + margin * h
+
+
+def to_pixels(points, view, size: int):
+    """Plane points (x, y) as pixel indices ``(rr, cc)`` of a ``size x size`` grid over
+    ``view``, y up (row 0 at the top); indices beyond the grid are kept (callers drop them).
+
+    >>> [a.tolist() for a in to_pixels([(0.1, 0.1), (0.9, 0.6)], (0.0, 0.0, 1.0, 1.0), 4)]
+    [[3, 1], [0, 3]]
+    """
+    x0, y0, x1, y1 = view
+    points = np.asarray(points, float).reshape(-1, 2)
+    cc = np.floor((points[:, 0] - x0) / (x1 - x0) * size).astype(np.intp)
+    rr = size - 1 - np.floor((points[:, 1] - y0) / (y1 - y0) * size).astype(np.intp)
+    return rr, cc
+
+
+def segment_pixels(p0, p1, view, size: int, samples: int = 400):
+    """The pixels ``(rr, cc)`` of segments ``p0[i]``-``p1[i]`` sampled at ``samples`` points
+    each (enough for the pictures' 128 to 256 pixels).
+
+    >>> rr, cc = segment_pixels([(0.1, 0.1)], [(0.9, 0.1)], (0.0, 0.0, 1.0, 1.0), 4, samples=4)
+    >>> rr.tolist(), cc.tolist()
+    ([3, 3, 3, 3], [0, 1, 2, 3])
+    """
+    t = np.linspace(0, 1, samples)[:, None, None]
+    points = (np.asarray(p0)[None] * (1 - t) + np.asarray(p1)[None] * t).reshape(-1, 2)
+    return to_pixels(points, view, size)
+
+
+def _on_grid(rr, cc, size: int):
+    keep = (rr >= 0) & (rr < size) & (cc >= 0) & (cc < size)
+    return rr[keep], cc[keep]
+
+
+def polygon_mask(vertices, view, size: int) -> np.ndarray:
+    """Which pixel centres of the ``size x size`` grid over ``view`` the polygon covers
+    (even-odd rule, :func:`reference_impl.geometry.polygon.even_odd_inside`).
+
+    >>> polygon_mask([(0, 0), (1, 0), (1, 0.5), (0, 0.5)], (0.0, 0.0, 1.0, 1.0), 2).tolist()
+    [[False, False], [True, True]]
+    """
+    x0, y0, x1, y1 = view
+    centres = (np.arange(size) + 0.5) / size
+    px = x0 + centres[None, :] * (x1 - x0)
+    py = y1 - centres[:, None] * (y1 - y0)
+    return even_odd_inside(np.asarray(vertices, float).reshape(-1, 2), px, py)
+
+
+def draw_window(rgb: np.ndarray, view, window) -> None:
+    """Draw the window's outline on the square picture ``rgb`` (over ``view``), in yellow.
+
+    >>> rgb = np.zeros((4, 4, 3), np.float32)
+    >>> draw_window(rgb, (-0.5, -0.5, 1.5, 1.5), (0.0, 0.0, 1.0, 1.0))
+    >>> rgb[..., 2].astype(bool).astype(int).tolist()    # the outline, blue 0.2
+    [[0, 1, 1, 1], [0, 1, 0, 1], [0, 1, 1, 1], [0, 0, 0, 0]]
+    """
+    size = rgb.shape[0]
+    corners = window_polygon(window)
+    rr, cc = _on_grid(*segment_pixels(corners, np.roll(corners, -1, axis=0), view, size), size)
+    rgb[rr, cc] = WINDOW_COLOUR
+
+
+def polygon_tile(subject, clipped, window, size: int = 128, bridges=()) -> np.ndarray:
+    """A clipped polygon's picture: the subject in grey, the clipped result in green, the window
+    in yellow, the clipped polygon's bridge edges (``(i, j)`` pairs, edge ``i`` drawn) in red.
+
+    >>> square = [(0, 0), (1, 0), (1, 1), (0, 1)]
+    >>> polygon_tile(square, np.array(square, float), (0, 0, 1, 1), size=8).shape
+    (8, 8, 3)
+    """
+    view = view_around(window, 0.6)
+    rgb = np.zeros((size, size, 3), np.float32)
+    rgb[polygon_mask(subject, view, size)] = 0.35
+    if len(clipped) >= 3:
+        rgb[polygon_mask(clipped, view, size)] = (0.2, 0.75, 0.3)
+    draw_window(rgb, view, window)
+    for i, _ in bridges:
+        rr, cc = _on_grid(*segment_pixels(clipped[i][None], clipped[(i + 1) % len(clipped)][None],
+                                          view, size), size)
+        rgb[rr, cc] = BRIDGE_COLOUR
+    return rgb
+
+
+def mosaic(tiles, columns: int = 3) -> np.ndarray:
+    """Tiles side by side, ``columns`` a row, the last row padded with black.
+
+    >>> mosaic([np.ones((2, 2, 3))] * 4).shape
+    (4, 6, 3)
+    """
+    tiles = list(tiles) + [np.zeros_like(tiles[0])] * (-len(tiles) % columns)
+    rows = [np.concatenate(tiles[i:i + columns], axis=1) for i in range(0, len(tiles), columns)]
+    return np.concatenate(rows, axis=0)
+
+
+def clipped_segments_picture(p0, p1, reference, oracle, window, size: int = 256,
+                             count: int = 60) -> np.ndarray:
+    """The first ``count`` clipped pieces, reference versus oracle (both white, reference only
+    red, oracle only cyan), over the original segments in dark grey and the window in yellow.
+
+    ``reference`` and ``oracle`` hold, per segment, ``(q0, q1)`` or None (nothing kept).
+
+    >>> ends = np.array([(0.2, 0.5)]), np.array([(0.8, 0.5)])
+    >>> kept = [(ends[0][0], ends[1][0])]
+    >>> clipped_segments_picture(*ends, kept, kept, (0, 0, 1, 1), size=8).shape
+    (8, 8, 3)
+    """
+    view = view_around(window, 0.6)
+    pieces = [[], []]
+    for side, results in enumerate((reference, oracle)):
+        for result in results[:count]:
+            if result is not None:
+                pieces[side].append(segment_pixels(result[0][None], result[1][None], view, size))
+    as_set = [tuple(np.concatenate(a) for a in zip(*found)) if found else (np.zeros(0, int),) * 2
+              for found in pieces]
+    rgb = pixel_sets_to_rgb((size, size), *as_set)
+    rr, cc = _on_grid(*segment_pixels(p0[:count], p1[:count], view, size), size)
+    background = rgb[rr, cc].sum(axis=1) == 0
+    rgb[rr[background], cc[background]] = 0.3
+    draw_window(rgb, view, window)
+    return rgb
+
+
+def concatenated_pixels(parts):
+    """One ``(rr, cc)`` of several, scalars (skimage's zero-radius ellipse) included.
+
+    >>> [a.tolist() for a in concatenated_pixels([([1, 2], [3, 4]), (5, 6)])]
+    [[1, 2, 5], [3, 4, 6]]
+    """
+    return tuple(np.concatenate([np.atleast_1d(p[i]) for p in parts]) for i in (0, 1))
+
+
+def rings_picture(draw_reference, draw_oracle, radii=(3, 8, 14, 21, 29)) -> np.ndarray:
+    """Concentric circles about (32, 32) in a 64 x 64 grid, drawn by both sides
+    (``draw(r, c, radius) -> (rr, cc)``), as :func:`pixel_sets_to_rgb`.
+
+    >>> def plus(r, c, radius):
+    ...     return [r - radius, r, r + radius, r], [c, c + radius, c, c - radius]
+    >>> rgb = rings_picture(plus, plus, radii=(3,))
+    >>> rgb.shape, float(rgb[29, 32, 0])
+    ((64, 64, 3), 1.0)
+    """
+    return pixel_sets_to_rgb((64, 64), concatenated_pixels([draw_reference(32, 32, r)
+                                                            for r in radii]),
+                             concatenated_pixels([draw_oracle(32, 32, r) for r in radii]))
+
+
+def fan_picture(draw_reference, draw_oracle, ends=FAN_ENDS) -> np.ndarray:
+    """Segments from the centre of a 64 x 64 grid to ``(32 + dr, 32 + dc)`` for each of
+    ``ends``, drawn by both sides: ``draw_reference(segments (N, 4)) -> (rr, cc)`` at once,
+    ``draw_oracle(r0, c0, r1, c1) -> (rr, cc)`` one segment at a time.
+
+    >>> def dots(r0, c0, r1, c1):
+    ...     return np.array([r0, r1]), np.array([c0, c1])
+    >>> def batch(segments):
+    ...     return concatenated_pixels([dots(*s) for s in segments.tolist()])
+    >>> float(fan_picture(batch, dots, ends=((3, 1),))[35, 33, 1])
+    1.0
+    """
+    segments = np.array([(32, 32, 32 + dr, 32 + dc) for dr, dc in ends])
+    rr, cc = draw_reference(segments)
+    ora = [draw_oracle(*s) for s in segments.tolist()]
+    return pixel_sets_to_rgb((64, 64), (rr, cc), (np.concatenate([a for a, _ in ora]),
+                                                  np.concatenate([b for _, b in ora])))
+
+
+def centres_picture(inside_reference, inside_oracle, vertices, size: int = 64) -> np.ndarray:
+    """The pixel centres (x = col, y = row) of a ``size x size`` grid that each side's point test
+    (``inside(points, vertices) -> bool``) puts in the polygon, moved so that its lowest vertex
+    lies one pixel in from the grid's corner, as :func:`pixel_sets_to_rgb`.
+
+    >>> def box(points, vertices):
+    ...     return (points[:, 0] <= 3) & (points[:, 1] <= 3)
+    >>> int(centres_picture(box, box, np.array([[0.0, 0.0]]), size=8)[..., 0].sum())
+    16
+    """
+    shift = np.floor(vertices.min(axis=0)) - 1
+    local = vertices - shift
+    rr, cc = np.mgrid[:size, :size]
+    centres = np.column_stack([cc.ravel(), rr.ravel()]).astype(float)
+    ref = np.asarray(inside_reference(centres, local), bool)
+    ora = np.asarray(inside_oracle(centres, local), bool)
+    return pixel_sets_to_rgb((size, size), (rr.ravel()[ref], cc.ravel()[ref]),
+                             (rr.ravel()[ora], cc.ravel()[ora]))

@@ -19,10 +19,12 @@ An error bound alone would let a pattern that is not what the course names pass 
 happens to stay low, so each pattern's definition is checked on its samples as well: one
 jittered sample per stratum with independent offsets, no two Poisson samples closer than r, the
 adaptive pattern's cost, Voronoi cells that tile the pixel, and at Bresenham's exact midpoint
-ties the Gupta-Sproull triple centred where the course's ``e > 0`` puts it.
+ties the Gupta-Sproull triple centred where the course's ``e > 0`` puts it
+(:mod:`conformance.rules.antialiasing`).
 
 The polygon scene is a 7-point star (inner radius 6.1, outer 14.3) on a 32 x 32 image with
-non-integer vertices, so that no edge lies on a pixel border. "Edge pixels" are those whose
+non-integer vertices, so that no edge lies on a pixel border
+(:func:`conformance.inputs.star_polygon`). "Edge pixels" are those whose
 exact coverage is strictly between 0 and 1: elsewhere every estimator is exact (checked, and
 reported as ``error.off_edge_max``).
 """
@@ -32,9 +34,16 @@ import numpy as np
 
 from conformance.criteria import AtLeast, AtMost, Exact, KnownDivergence, Within
 from conformance.images import signed_to_rgb
+from conformance.inputs import float_segments, line_drawings, star_polygon
 from conformance.measurement import Measurement
 from conformance.metrics import ssim
 from conformance.registry import case
+from conformance.rules.antialiasing import (
+    gupta_sproull_tie_violations,
+    jitter_statistics,
+    min_sample_distance,
+    opencv_sigma,
+)
 from reference_impl.raster.antialias import (
     adaptive_pattern,
     downsample,
@@ -60,14 +69,6 @@ PATTERN_SEED = 0          # random patterns; measured numbers below are for this
 SEGMENT_SEED = 7          # AA-04 random segments
 WEIGHTED_SEED = 5         # AA-05 segments for the quadrature check
 LINES_SEED = 11           # AA-05 / AA-06 line drawings
-
-
-def star_polygon(points: int = 7, inner: float = 6.1, outer: float = 14.3,
-                 center=(16.2, 15.9), phase: float = 0.1) -> np.ndarray:
-    """The star scene's vertices (x, y): ``2 * points`` vertices, alternately outer and inner."""
-    angle = np.linspace(0, 2 * np.pi, 2 * points, endpoint=False) + phase
-    radius = np.where(np.arange(2 * points) % 2 == 0, outer, inner)
-    return np.stack([center[0] + radius * np.cos(angle), center[1] + radius * np.sin(angle)], 1)
 
 
 STAR = star_polygon()
@@ -129,16 +130,6 @@ def box_supersampling_against_downscale_local_mean(oracle) -> Measurement:
 
 
 GAUSSIAN_CASES = ((3, 3), (5, 5), (7, 7), (3, 5), (3, 7), (5, 7), (5, 3), (7, 3), (7, 5))
-
-
-def opencv_sigma(size: int) -> float:
-    """OpenCV's documented sigma of a ``size``-tap Gaussian kernel (``getGaussianKernel``):
-    ``0.3 * ((size - 1) / 2 - 1) + 0.8``.
-
-    >>> [round(opencv_sigma(s), 3) for s in (3, 5, 7)]
-    [0.8, 1.1, 1.4]
-    """
-    return 0.3 * ((size - 1) / 2 - 1) + 0.8
 
 
 @case("AA-03", scene="7-point star on 32x32, supersampled x3/x5/x7, Gaussian 3x3, 5x5, 7x7",
@@ -342,45 +333,6 @@ def uniform_pattern_against_exact_coverage(oracle) -> Measurement:
                                  {"seed": PATTERN_SEED})
 
 
-def jitter_statistics(samples, side: int) -> dict[str, float]:
-    """The jittered pattern's definition, checked on its samples: one sample in each of the
-    ``side x side`` strata of every pixel (``strata_violations``: strata with none or several),
-    and independent uniform offsets within the strata (``jitter_correlation``: |Pearson
-    correlation| of the x and y offsets)."""
-    fx, fy = samples.x * side, samples.y * side
-    stratum = (np.floor(fy).astype(np.int64) * (SHAPE[1] * side) + np.floor(fx).astype(np.int64))
-    counts = np.bincount(stratum, minlength=SHAPE[0] * SHAPE[1] * side * side)
-    jx, jy = fx - np.floor(fx), fy - np.floor(fy)
-    return {"strata_violations": float(np.sum(counts != 1)),
-            "jitter_correlation": float(abs(np.corrcoef(jx, jy)[0, 1]))}
-
-
-def min_sample_distance(samples) -> float:
-    """The smallest distance between two samples of the whole image, or 1 if it is larger.
-
-    Two samples less than a pixel apart lie in the same or neighbouring pixels, so each pixel's
-    samples are compared with those of its 3 x 3 neighbourhood (slots padded with inf).
-    """
-    rows, cols = SHAPE
-    flat = samples.rr * cols + samples.cc
-    order = np.argsort(flat, kind="stable")
-    slot = np.arange(len(flat)) - np.searchsorted(flat[order], flat[order])
-    grid = np.full((rows + 2, cols + 2, int(slot.max()) + 1, 2), np.inf)
-    grid[samples.rr[order] + 1, samples.cc[order] + 1, slot] = np.stack(
-        [samples.x[order], samples.y[order]], axis=1)
-    own = grid[1:-1, 1:-1]
-    best = 1.0
-    for dr in (-1, 0, 1):
-        for dc in (-1, 0, 1):
-            other = grid[1 + dr:rows + 1 + dr, 1 + dc:cols + 1 + dc]
-            with np.errstate(invalid="ignore"):
-                d2 = np.sum((own[:, :, :, None, :] - other[:, :, None, :, :]) ** 2, axis=4)
-            if dr == dc == 0:
-                d2[:, :, np.arange(d2.shape[2]), np.arange(d2.shape[2])] = np.inf
-            best = min(best, float(np.sqrt(np.nanmin(np.where(np.isnan(d2), np.inf, d2)))))
-    return best
-
-
 # Independent offsets: with 16,384 samples the correlation of two independent uniforms has a
 # standard deviation of 1/128 = 0.0078; measured 0.0103. 0.05 is six standard deviations.
 JITTER_CORRELATION_BOUND = 0.05
@@ -399,7 +351,7 @@ def jittered_pattern_against_exact_coverage(oracle) -> Measurement:
     return _coverage_measurement(estimate, exact,
                                  {"samples_per_pixel": 16.0,
                                   "theory.rms_bound": _theory(exact, 16) / 16 ** 0.25,
-                                  **jitter_statistics(samples, 4)},
+                                  **jitter_statistics(samples, 4, SHAPE)},
                                  {"seed": PATTERN_SEED})
 
 
@@ -417,7 +369,7 @@ def poisson_pattern_against_exact_coverage(oracle) -> Measurement:
     return _coverage_measurement(estimate, exact,
                                  {"samples_per_pixel": per_pixel,
                                   "theory.uniform_rms_bound": _theory(exact, per_pixel),
-                                  "min_sample_distance": min_sample_distance(samples)},
+                                  "min_sample_distance": min_sample_distance(samples, SHAPE)},
                                  {"seed": PATTERN_SEED, "min_distance": 0.2})
 
 
@@ -471,23 +423,6 @@ def voronoi_weighting_against_exact_coverage(oracle) -> Measurement:
 # ----------------------------------------------------------------------------------------------
 # AA-04 unweighted area sampling: exact
 # ----------------------------------------------------------------------------------------------
-def random_segments(seed: int, count: int, lo: float, hi: float):
-    """Float segments (r0, c0, r1, c1); every 10th horizontal, vertical, then 45 degrees."""
-    rng = np.random.default_rng(seed)
-    segments = []
-    for i in range(count):
-        r0, c0, r1, c1 = rng.uniform(lo, hi, 4)
-        if i % 10 == 0:
-            r1 = r0
-        elif i % 10 == 1:
-            c1 = c0
-        elif i % 10 == 2:
-            r1 = r0 + abs(c1 - c0) * (1 if r0 < (lo + hi) / 2 else -1) * 0.5
-            c1 = c0 + (c1 - c0) * 0.5
-        segments.append((r0, c0, r1, c1))
-    return segments
-
-
 def _scatter(shape, rr, cc, val, combine=np.maximum):
     image = np.zeros(shape)
     keep = (rr >= 0) & (rr < shape[0]) & (cc >= 0) & (cc < shape[1])
@@ -511,7 +446,7 @@ def area_sampling_against_shapely(oracle) -> Measurement:
     """
     shape = (48, 48)
     worst, means, worst_pair = 0.0, [], None
-    for segment in random_segments(SEGMENT_SEED, 200, 3.0, 44.0):
+    for segment in float_segments(SEGMENT_SEED, 200, 3.0, 44.0):
         ours = _scatter(shape, *line_aa_area(*segment))
         exact = _shapely_line(oracle, *segment, shape)
         error = np.abs(ours - exact)
@@ -587,16 +522,6 @@ def _largest_missing(cells, returned, shape, factor, x, y) -> float:
     return largest
 
 
-def _line_drawings(seed: int, count: int = 24, size: int = 64):
-    rng = np.random.default_rng(seed)
-    segments = []
-    while len(segments) < count:
-        r0, c0, r1, c1 = (int(v) for v in rng.integers(4, size - 4, 4))
-        if (r0, c0) != (r1, c1):
-            segments.append((r0, c0, r1, c1))
-    return segments
-
-
 def _per_line_error(draw, exact_of, segments, shape):
     """Mean over segments of the mean |value - exact| over the pixels either side lights."""
     errors = []
@@ -629,7 +554,7 @@ def weighted_sampling_against_exact_area(oracle) -> Measurement:
     pixels either side lights.
     """
     shape = (64, 64)
-    segments = _line_drawings(LINES_SEED)
+    segments = line_drawings(LINES_SEED)
     value = _per_line_error(line_aa_weighted,
                             lambda s: _shapely_line(oracle, *s, shape), segments, shape)
     weighted = np.zeros(shape)
@@ -673,34 +598,6 @@ TIE_SEGMENTS = [(32, 32, 32 + dr, 32 + dc) for dr, dc in
                  (12, 5), (-20, 9), (26, -3), (-4, -1))]
 
 
-def gupta_sproull_tie_violations(segments) -> tuple[int, int]:
-    """(tie steps, tie steps whose lit pixels are not centred on the nearer candidate).
-
-    At step ``k`` of a segment with extents ``major >= minor``, the ideal minor offset is
-    ``k minor / major``; it is a tie when that is ``near + 1/2`` exactly (``2 k minor = major
-    (mod 2 major)``). Offsets are counted from the start towards the end on both axes.
-    """
-    ties = bad = 0
-    for r0, c0, r1, c1 in segments:
-        dr, dc = r1 - r0, c1 - c0
-        steep = abs(dr) > abs(dc)
-        major, minor = (abs(dr), abs(dc)) if steep else (abs(dc), abs(dr))
-        if major == 0:
-            continue
-        sign_r, sign_c = (1 if dr >= 0 else -1), (1 if dc >= 0 else -1)
-        rr, cc, val = line_gupta_sproull(r0, c0, r1, c1)
-        k = np.where(steep, (rr - r0) * sign_r, (cc - c0) * sign_c)
-        offset = np.where(steep, (cc - c0) * sign_c, (rr - r0) * sign_r)
-        lit = set(zip(k[val > 0].tolist(), offset[val > 0].tolist()))
-        for step in range(major + 1):
-            if (2 * step * minor) % (2 * major) != major:
-                continue
-            ties += 1
-            near = step * minor // major
-            bad += (step, near + 2) in lit or (step, near - 1) not in lit
-    return ties, bad
-
-
 @case("AA-06", scene=f"24 random integer segments in 64x64 (seed {LINES_SEED}), max-combined",
       oracle="skimage", metric="ssim.gaussian_vs_line_aa",
       criterion=KnownDivergence(GUPTA_SPROULL_SSIM_BOUND, GUPTA_SPROULL_SSIM_UPPER,
@@ -714,7 +611,7 @@ def gupta_sproull_against_line_aa(oracle) -> Measurement:
     from the reference's AA-04 (equal to shapely's to 1e-14, see that case).
     """
     shape = (64, 64)
-    segments = _line_drawings(LINES_SEED)
+    segments = line_drawings(LINES_SEED)
 
     def drawing(draw):
         image = np.zeros(shape)
@@ -767,7 +664,7 @@ def gupta_sproull_against_exact_area(oracle) -> Measurement:
     pixels either side lights.
     """
     shape = (64, 64)
-    segments = _line_drawings(LINES_SEED)
+    segments = line_drawings(LINES_SEED)
 
     def exact_of(segment):
         return _shapely_line(oracle, *segment, shape)

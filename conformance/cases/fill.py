@@ -14,20 +14,21 @@ What each side does on the boundary, which is the only place the definitions dif
   FILL-05 scan-line use the half-open rule (a point on a left/lower edge is in, on a right/upper
   edge out: top-left on screen).
 
-So every difference must be a point (or pixel centre) on the boundary. :func:`boundary_rule`
-decides that independently of both sides: exactly (a vertex, or a point on the half-integer grid
-of an integer polygon lying on an edge), or, where only rounding separates a point from an edge,
-within ``BOUNDARY_TOLERANCE`` times the polygon's size. :func:`classify_differences` counts the
-differences per rule (which side says inside); only the side the two conventions allow may say
-inside on the boundary (skimage against every reference test; the reference's half-open FILL-03
-against shapely; neither for the strict FILL-01/02 against shapely). A difference anywhere else,
-or on the boundary the other way round, is unclassified and fails the case. And where the
-geometry decides it exactly (points on the boundary of integer polygons), the reference's
-answer must be its own convention's (:func:`predicted_boundary_inside`): a strict test that
-became closed, or a half-open rule facing the other way, fails even where the oracle's
-convention would excuse it. FILL-04 disagreements are allowed only at near-collinear float
-vertices (:func:`near_collinear_rule`); FILL-06 must match exactly (no boundary question
-arises).
+So every difference must be a point (or pixel centre) on the boundary. The rules of
+:mod:`conformance.rules.fill` decide that independently of both sides: :func:`boundary_rule`,
+exactly (a vertex, or a point on the half-integer grid of an integer polygon lying on an edge),
+or, where only rounding separates a point from an edge, within ``BOUNDARY_TOLERANCE`` times the
+polygon's size. :func:`classify_differences` counts the differences per rule (which side says
+inside); only the side the two conventions allow may say inside on the boundary (skimage
+against every reference test; the reference's half-open FILL-03 against shapely; neither for
+the strict FILL-01/02 against shapely). A difference anywhere else, or on the boundary the other
+way round, is unclassified and fails the case. And where the geometry decides it exactly (points
+on the boundary of integer polygons), the reference's answer must be its own convention's
+(:func:`predicted_boundary_inside`): a strict test that became closed, or a half-open rule facing
+the other way, fails even where the oracle's convention would excuse it. FILL-04 disagreements
+are allowed only at near-collinear float vertices (:func:`near_collinear_rule`); FILL-06 must
+match exactly (no boundary question arises). The seeded polygons, points and flood images are
+:mod:`conformance.inputs`'.
 
 FILL-04 asks shapely's adapter for validity, orientation and convexity (``is_valid``,
 ``is_ccw``, ``is_convex``).
@@ -37,9 +38,22 @@ from __future__ import annotations
 import numpy as np
 
 from conformance.criteria import AtMost, Exact
-from conformance.images import pixel_sets_to_rgb
+from conformance.images import centres_picture, pixel_sets_to_rgb
+from conformance.inputs import POLYGON_KINDS as KINDS
+from conformance.inputs import fill_polygons, flood_images, sample_points
 from conformance.measurement import Measurement
 from conformance.registry import case
+from conformance.rules.fill import (
+    OFF_BOUNDARY,
+    ON_BOUNDARY,
+    boundary_rule,
+    classify_differences,
+    near_collinear_rule,
+    on_half_integer_grid,
+    predicted_boundary_inside,
+    unexplained_differences,
+)
+from reference_impl.geometry.polygon import distance_to_boundary
 from reference_impl.raster.point_in_polygon import (
     is_convex,
     point_in_convex_polygon,
@@ -53,273 +67,10 @@ from reference_impl.raster.seed_fill import seed_fill_scanline, seed_fill_stack
 POLYGON_SEED, POINT_SEED, ORIENTATION_SEED, FLOOD_SEED = 7605, 7606, 7607, 7608
 GRID = 64                    # FILL-05 image size; polygons reach 15 % beyond it on every side
 FLOOD_SIZE = 96
-# Differences are only allowed on the boundary. Exactly on it for integer coordinates; for
-# fractional ones a point "on" an edge (an edge midpoint) is off by rounding, ~1e-15 times the
-# polygon's size. 1e-9 leaves six orders of magnitude for that and none for a real mistake: the
-# nearest off-boundary pixel centre of a random polygon is ~1e-4 away (see the metrics).
-BOUNDARY_TOLERANCE = 1e-9
-KINDS = ("convex", "star", "self-intersecting")
-
-
-# ----------------------------------------------------------------------------------------------
-# Inputs
-# ----------------------------------------------------------------------------------------------
-def _cross(u, v) -> float:
-    return float(u[0] * v[1] - u[1] * v[0])
-
-
-def convex_hull(points) -> np.ndarray:
-    """Counter-clockwise convex hull (Andrew's monotone chain), collinear points dropped."""
-    pts = np.unique(np.asarray(points, float), axis=0)
-    if len(pts) < 3:
-        return pts
-
-    def half(sequence):
-        chain: list[np.ndarray] = []
-        for p in sequence:
-            while len(chain) >= 2 and _cross(chain[-1] - chain[-2], p - chain[-2]) <= 0:
-                chain.pop()
-            chain.append(p)
-        return chain[:-1]
-    return np.array(half(pts) + half(pts[::-1]))
-
-
-def random_polygons(seed: int, count: int, size: float = GRID):
-    """``count`` polygons ``(kind, integer, vertices (x, y))``, kinds and integrality in turn.
-
-    Kinds: convex (hull of random points), star-shaped (jittered sorted angles, random radii:
-    simple and mostly concave), self-intersecting (random points in random order). Every second
-    triple has its vertices rounded to integers, which puts pixel centres exactly on edges and
-    vertices. Half of them are reversed (clockwise). Vertices reach 15 % beyond ``[0, size]``.
-    """
-    rng = np.random.default_rng(seed)
-    lo, hi = -0.15 * size, 1.15 * size
-    polygons = []
-    for i in range(count):
-        kind, integer = KINDS[i % 3], (i // 3) % 2 == 1
-        if kind == "convex":
-            raw = rng.uniform(lo, hi, (int(rng.integers(4, 20)), 2))
-            vertices = convex_hull(np.round(raw) if integer else raw)
-        elif kind == "star":
-            k = int(rng.integers(5, 30))
-            angles = (np.arange(k) + rng.uniform(0, 0.9, k)) * (2 * np.pi / k)
-            radii = rng.uniform(0.1, 0.6) * size * rng.uniform(0.2, 1.0, k)
-            centre = rng.uniform(0.2 * size, 0.8 * size, 2)
-            vertices = centre + radii[:, None] * np.column_stack([np.cos(angles), np.sin(angles)])
-        else:
-            vertices = rng.uniform(lo, hi, (int(rng.integers(4, 10)), 2))
-        if integer:
-            vertices = np.round(vertices)
-            vertices = vertices[np.any(vertices != np.roll(vertices, 1, axis=0), axis=1)]
-        if rng.random() < 0.5:
-            vertices = vertices[::-1]
-        polygons.append((kind, integer, np.ascontiguousarray(vertices)))
-    return polygons
-
-
-def sample_points(rng, vertices, count: int = 300) -> np.ndarray:
-    """Random points around a polygon, its integer grid points, vertices and edge midpoints."""
-    lo, hi = vertices.min(axis=0) - 2, vertices.max(axis=0) + 2
-    grid = np.stack(np.meshgrid(np.arange(np.floor(lo[0]), np.ceil(hi[0]) + 1),
-                                np.arange(np.floor(lo[1]), np.ceil(hi[1]) + 1)), -1).reshape(-1, 2)
-    grid = grid[rng.choice(len(grid), min(len(grid), count), replace=False)]
-    midpoints = (vertices + np.roll(vertices, -1, axis=0)) / 2
-    return np.concatenate([rng.uniform(lo, hi, (count, 2)), grid, vertices, midpoints])
-
-
-def maze(rng, cells: int) -> np.ndarray:
-    """A perfect maze (iterative depth-first carving): walls 1, corridors 0, side 2 cells + 1."""
-    grid = np.ones((2 * cells + 1, 2 * cells + 1), np.int16)
-    grid[1::2, 1::2] = 0
-    visited = np.zeros((cells, cells), bool)
-    visited[0, 0], stack = True, [(0, 0)]
-    while stack:
-        r, c = stack[-1]
-        options = [(r + dr, c + dc) for dr, dc in ((0, 1), (1, 0), (0, -1), (-1, 0))
-                   if 0 <= r + dr < cells and 0 <= c + dc < cells and not visited[r + dr, c + dc]]
-        if not options:
-            stack.pop()
-            continue
-        nr, nc = options[int(rng.integers(len(options)))]
-        grid[r + nr + 1, c + nc + 1] = 0             # the wall between the two cells
-        visited[nr, nc] = True
-        stack.append((nr, nc))
-    return grid
-
-
-def nested_rings(size: int) -> np.ndarray:
-    """Concentric square walls (1) two pixels apart, each with one opening, on alternate sides:
-    one long winding corridor (0), the deepest recursion a seed fill can meet."""
-    grid = np.zeros((size, size), np.int16)
-    for k in range(0, size // 2 - 1, 2):
-        far = size - 1 - k
-        grid[k, k:far + 1] = grid[far, k:far + 1] = 1
-        grid[k:far + 1, k] = grid[k:far + 1, far] = 1
-        if k:
-            grid[(k, k + 1) if (k // 2) % 2 else (far, far - 1)] = 0
-    return grid
-
-
-def random_flood_images(seed: int, size: int = FLOOD_SIZE):
-    """Named int16 test images: thresholded noise, blocky 3-level labels, mazes, nested rings."""
-    rng = np.random.default_rng(seed)
-    images = [(f"noise p={p}", (rng.random((size, size)) < p).astype(np.int16))
-              for p in (0.35, 0.45, 0.55, 0.65)]
-    for flips in (0.0, 0.1):
-        labels = np.kron(rng.integers(0, 3, (size // 4, size // 4)), np.ones((4, 4), np.int16))
-        noise = rng.random(labels.shape) < flips
-        labels[noise] = rng.integers(0, 3, int(noise.sum()))
-        images.append((f"3-level blocks, {flips:.0%} flipped", labels.astype(np.int16)))
-    perfect = maze(rng, (size - 1) // 2)
-    holed = perfect.copy()
-    holed[rng.random(holed.shape) < 0.05] = 0
-    images += [("perfect maze", perfect), ("maze with 5% walls removed", holed),
-               ("nested rings", nested_rings(size))]
-    return images
-
-
-# ----------------------------------------------------------------------------------------------
-# Divergence rules (each unit-tested in tests/reference_impl/raster/)
-# ----------------------------------------------------------------------------------------------
-def distance_to_boundary(points, vertices) -> np.ndarray:
-    """Euclidean distance from each point to the nearest edge of the closed polygon."""
-    pts = np.asarray(points, float).reshape(-1, 2)
-    a = np.asarray(vertices, float)
-    if len(a) == 0:
-        return np.full(len(pts), np.inf)
-    edge = np.roll(a, -1, axis=0) - a
-    length2 = np.sum(edge * edge, axis=1)
-    offset = pts[:, None, :] - a[None, :, :]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t = np.clip(np.sum(offset * edge, axis=2) / length2, 0, 1)
-    t = np.where(length2 > 0, t, 0.0)
-    nearest = offset - t[..., None] * edge
-    return np.sqrt(np.min(np.sum(nearest * nearest, axis=2), axis=1))
-
-
-OFF_BOUNDARY, ON_BOUNDARY, NEAR_BOUNDARY = 0, 1, 2
-
-
-def exactly_on_boundary(points, vertices) -> np.ndarray:
-    """On an edge [a, b]: ``(a - p) x (b - p) == 0`` and ``(a - p) . (b - p) <= 0``, in floats.
-
-    Exact when every coordinate is a multiple of 1/2 below 2**24 (then every difference and
-    product is computed without rounding); otherwise rounding may call a point near an edge on
-    it, which is why :func:`boundary_rule` trusts it only for such points.
-    """
-    pts = np.asarray(points, float).reshape(-1, 2)
-    a = np.asarray(vertices, float)[None, :, :] - pts[:, None, :]
-    b = np.roll(a, -1, axis=1)
-    cross = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
-    dot = a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1]
-    return np.any((cross == 0) & (dot <= 0), axis=1)
-
-
-def boundary_rule(points, vertices, tolerance: float = BOUNDARY_TOLERANCE) -> np.ndarray:
-    """The rule every FILL difference must satisfy: the point is on the polygon's boundary.
-
-    Returns, per point, ``ON_BOUNDARY`` (equal to a vertex, or exactly on an edge when that is
-    decidable exactly: point and vertices on the half-integer grid, see
-    :func:`exactly_on_boundary`), ``NEAR_BOUNDARY``
-    (other points within ``tolerance`` times the polygon's size, at least 1, of an edge: only
-    the rounding of the coordinates, e.g. of an edge midpoint, separates them from it, so either
-    side's answer is right) or ``OFF_BOUNDARY``. For exactly decidable points there is no
-    tolerance: near but not on is off.
-    """
-    a = np.asarray(vertices, float)
-    pts = np.asarray(points, float).reshape(-1, 2)
-    scale = max(1.0, float(np.max(np.abs(a)))) if a.size else 1.0
-    labels = np.where(distance_to_boundary(pts, a) <= tolerance * scale,
-                      NEAR_BOUNDARY, OFF_BOUNDARY).astype(np.int8)
-    if _exact_grid(a) and scale < 2.0 ** 24:
-        exact = (np.all(2 * pts == np.round(2 * pts), axis=1)
-                 & (np.max(np.abs(pts), axis=1) < 2.0 ** 24))
-        labels[exact] = np.where(exactly_on_boundary(pts[exact], a), ON_BOUNDARY, OFF_BOUNDARY)
-    if a.size and pts.size:                     # a vertex itself is on the boundary, exactly
-        labels[np.any(np.all(pts[:, None, :] == a[None, :, :], axis=2), axis=1)] = ON_BOUNDARY
-    return labels
-
-
-def _exact_grid(values: np.ndarray) -> bool:
-    return bool(np.all(2 * values == np.round(2 * values)))
-
-
-BOUNDARY_SIDES = ("boundary_oracle_inside", "boundary_reference_inside")
-
-
-def classify_differences(reference: np.ndarray, oracle: np.ndarray, labels: np.ndarray,
-                         allowed: tuple[str, ...] = BOUNDARY_SIDES):
-    """Counts of differing points per rule, and of those no rule explains.
-
-    Rules: ``boundary_oracle_inside`` / ``boundary_reference_inside`` (exactly on the boundary,
-    the named side says inside), ``near_boundary_rounding`` (within rounding of it, either side).
-    ``allowed`` names the boundary rules the two sides' conventions explain: a closed oracle
-    against a strict or half-open reference can only say inside where the reference does not,
-    so a boundary difference the other way is a real difference and counts as unclassified.
-    Returns ``(rules, unclassified)``.
-    """
-    reference, oracle = np.asarray(reference, bool), np.asarray(oracle, bool)
-    differ = reference != oracle
-    on, near = labels == ON_BOUNDARY, labels == NEAR_BOUNDARY
-    rules = {"boundary_oracle_inside": int(np.sum(differ & on & oracle)),
-             "boundary_reference_inside": int(np.sum(differ & on & reference)),
-             "near_boundary_rounding": int(np.sum(differ & near))}
-    return rules, int(np.sum(unexplained_differences(reference, oracle, labels, allowed)))
-
-
-def unexplained_differences(reference, oracle, labels, allowed=BOUNDARY_SIDES) -> np.ndarray:
-    """Mask of the differences that :func:`classify_differences` counts as unclassified."""
-    reference, oracle = np.asarray(reference, bool), np.asarray(oracle, bool)
-    on = labels == ON_BOUNDARY
-    wrong_side = (on & oracle & ("boundary_oracle_inside" not in allowed)
-                  | on & reference & ("boundary_reference_inside" not in allowed))
-    return (reference != oracle) & ((labels == OFF_BOUNDARY) | wrong_side)
-
-
 # Disagreements at near-collinear float vertices (rounding decides the turn): measured 1 on
 # the FILL-04 set (one of 88 polygons with inserted float midpoints); the rule may excuse no
 # more than that.
 NEAR_COLLINEAR_MEASURED = 1
-
-
-def near_collinear_rule(vertices, tolerance: float = 1e-9) -> bool:
-    """A non-integer polygon with a vertex whose turn is below ``tolerance`` (sine of the angle).
-
-    There float rounding, not the algorithm, decides whether the vertex turns left, right or not
-    at all, so orientation and convexity may legitimately differ from GEOS's exact predicates.
-    With integer vertices every turn is computed exactly and this rule never applies.
-    """
-    v = np.asarray(vertices, float)
-    if np.all(v == np.round(v)):
-        return False
-    incoming, outgoing = v - np.roll(v, 1, axis=0), np.roll(v, -1, axis=0) - v
-    cross = incoming[:, 0] * outgoing[:, 1] - incoming[:, 1] * outgoing[:, 0]
-    lengths = np.linalg.norm(incoming, axis=1) * np.linalg.norm(outgoing, axis=1)
-    return bool(np.any(np.abs(cross) <= tolerance * lengths))
-
-
-# The half-open rule's infinitesimal offsets (FILL-03, FILL-05: a boundary point is inside when
-# (x + e', y + e) is, 0 < e << e'), made finite. It is applied only to points exactly on the
-# boundary of polygons with integer vertices (here within [-30, 90]): a non-horizontal edge
-# has |dx/dy| <= 120, below e' / e = 1e4, so the two offsets keep their order; and an edge not
-# through a half-integer point is at least 0.5 / 170 ~ 3e-3 away from it (a cross product of
-# half-integers is a multiple of 1/2), so the nudge of 1e-5 crosses no other edge.
-HALF_OPEN_NUDGE = (1e-5, 1e-9)
-
-
-def predicted_boundary_inside(oracle_inside, points, rule: str) -> np.ndarray:
-    """What the reference's boundary convention says at points exactly on the boundary.
-
-    ``rule`` is ``"strict"`` (FILL-01/02: boundary points are outside) or ``"half-open"``
-    (FILL-03/05: inside when the point moved by ``HALF_OPEN_NUDGE`` is, i.e. where the interior
-    lies towards +x, or along a horizontal edge or at a vertex towards +y then +x).
-    ``oracle_inside(points)`` classifies the moved points, which are off the boundary, so the
-    oracle's own boundary convention plays no part.
-    """
-    pts = np.asarray(points, float).reshape(-1, 2)
-    if rule == "strict" or len(pts) == 0:
-        return np.zeros(len(pts), bool)
-    return np.asarray(oracle_inside(pts + np.array(HALF_OPEN_NUDGE)), bool)
 
 
 def _shapely_predicate(oracle, name: str, vertices) -> bool:
@@ -331,17 +82,15 @@ def _shapely_predicate(oracle, name: str, vertices) -> bool:
 # FILL-01..03: point in polygon
 # ----------------------------------------------------------------------------------------------
 def _oracle_inside(oracle, vertices):
-    """The oracle's point test for ``vertices``: skimage's closed points_in_poly, or shapely's
-    strict contains."""
-    if oracle.name == "skimage":
-        return lambda points: oracle.points_in_poly(points, vertices)
-    return lambda points: oracle.point_in_polygon(points, vertices)
+    """The oracle's point test for ``vertices`` (:func:`_oracle_test`), as ``inside(points)``."""
+    test = _oracle_test(oracle)
+    return lambda points: test(points, vertices)
 
 
 def _points_case(oracle, test, kinds, convention: str, simple_only: bool,
                  allowed: tuple[str, ...]) -> Measurement:
     rng = np.random.default_rng(POINT_SEED)
-    polygons = [p for p in random_polygons(POLYGON_SEED, 150) if p[0] in kinds]
+    polygons = [p for p in fill_polygons(POLYGON_SEED, 150, GRID) if p[0] in kinds]
     rules = {"boundary_oracle_inside": 0, "boundary_reference_inside": 0,
              "near_boundary_rounding": 0}
     unclassified, points_total, boundary_points, skipped, examples = 0, 0, 0, 0, []
@@ -366,7 +115,7 @@ def _points_case(oracle, test, kinds, convention: str, simple_only: bool,
         boundary_points += int(boundary.sum())
         # The convention is checked where the geometry decides it exactly: polygons with
         # integer vertices (a float polygon's vertex can have edges too flat for the nudge).
-        on = (labels == ON_BOUNDARY) & _exact_grid(vertices)
+        on = (labels == ON_BOUNDARY) & on_half_integer_grid(vertices)
         exact_boundary += int(on.sum())
         against += int(np.sum(reference[on] != predicted_boundary_inside(inside, points[on],
                                                                          convention)))
@@ -377,7 +126,7 @@ def _points_case(oracle, test, kinds, convention: str, simple_only: bool,
             examples.append({"kind": kind, "vertices": vertices.tolist(),
                              "point": points[bad].tolist(), "reference": bool(reference[bad])})
         if picture is None and integer and kind == kinds[-1]:
-            picture = _point_picture(oracle, test, vertices)
+            picture = centres_picture(test, _oracle_test(oracle), vertices, GRID)
     details = {"seed": {"polygons": POLYGON_SEED, "points": POINT_SEED},
                "unclassified_examples": examples, "polygons_skipped_invalid": skipped,
                "reference_boundary_rule": _BOUNDARY_WORDS[convention],
@@ -397,17 +146,12 @@ def _points_case(oracle, test, kinds, convention: str, simple_only: bool,
     return Measurement(metrics, rules, details, images, notes)
 
 
-def _point_picture(oracle, test, vertices) -> np.ndarray:
-    """Pixel centres (x = col, y = row) of a 64 x 64 grid classified by both sides."""
-    shift = np.floor(vertices.min(axis=0)) - 1
-    local = vertices - shift
-    rr, cc = np.mgrid[:GRID, :GRID]
-    centres = np.column_stack([cc.ravel(), rr.ravel()]).astype(float)
-    ref = np.asarray(test(centres, local), bool)
-    ora = np.asarray(oracle.points_in_poly(centres, local) if oracle.name == "skimage"
-                     else oracle.point_in_polygon(centres, local), bool)
-    return pixel_sets_to_rgb((GRID, GRID), (rr.ravel()[ref], cc.ravel()[ref]),
-                             (rr.ravel()[ora], cc.ravel()[ora]))
+def _oracle_test(oracle):
+    """The oracle's point test as ``test(points, vertices)``: skimage's closed points_in_poly,
+    or shapely's strict contains."""
+    if oracle.name == "skimage":
+        return oracle.points_in_poly
+    return oracle.point_in_polygon
 
 
 _BOUNDARY_WORDS = {
@@ -497,7 +241,7 @@ def _with_collinear_midpoints(vertices: np.ndarray) -> np.ndarray:
       expect={"rules.near_collinear_vertex": AtMost(NEAR_COLLINEAR_MEASURED)})
 def orientation_and_convexity_against_shapely(oracle) -> Measurement:
     """polygon_orientation vs exterior.is_ccw, is_convex vs 'equals its convex hull'."""
-    polygons = random_polygons(ORIENTATION_SEED, 300)
+    polygons = fill_polygons(ORIENTATION_SEED, 300, GRID)
     rng = np.random.default_rng(ORIENTATION_SEED)
     orientation_bad = convexity_bad = invalid_convex = 0
     rules = {"near_collinear_vertex": 0}
@@ -563,7 +307,7 @@ def scanline_fill_against_skimage(oracle) -> Measurement:
     shape = (GRID, GRID)
     rr_all, cc_all = np.mgrid[:GRID, :GRID]
     all_centres = np.column_stack([cc_all.ravel(), rr_all.ravel()]).astype(float)
-    for kind, integer, vertices in random_polygons(POLYGON_SEED, 300):
+    for kind, integer, vertices in fill_polygons(POLYGON_SEED, 300, GRID):
         rows, cols = vertices[:, 1], vertices[:, 0]
         ref_rr, ref_cc = polygon(rows, cols, shape=shape)
         simple_rr, simple_cc = polygon_simple(rows, cols, shape=shape)
@@ -619,7 +363,7 @@ def _flood_case(oracle, connectivity: int) -> Measurement:
     new_value = 99                                   # in no test image: marks skimage's region
     differing = {"scanline": 0, "stack": 0, "scanline_boundary_mode": 0}
     regions, region_pixels, examples, picture = 0, 0, [], {}
-    for name, image in random_flood_images(FLOOD_SEED):
+    for name, image in flood_images(FLOOD_SEED, FLOOD_SIZE):
         for _ in range(3):
             seed = tuple(int(v) for v in rng.integers(0, image.shape, 2))
             truth = np.asarray(oracle.flood_fill(image, seed, new_value, connectivity)) == new_value

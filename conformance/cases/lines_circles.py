@@ -27,6 +27,9 @@ What each side does, measured on this version (pinned by the unit tests of the r
   other set and the pixel counts within a measured bound, reported as known divergences whose
   size (pixel count ratios, differing radii) is bounded by the values measured.
 
+The rules are :mod:`conformance.rules.lines`' and the seeded segments and radii
+:mod:`conformance.inputs`'.
+
 Circles and ellipses are drawn about a centre off the origin, and LINE-03's requirement tests
 must also reject broken lines (negative controls), so that a test accepting everything fails.
 LINE-03 is also judged by shapely's geometry with none of the reference's predicates
@@ -38,9 +41,17 @@ from __future__ import annotations
 import numpy as np
 
 from conformance.criteria import Exact, KnownDivergence, Within
-from conformance.images import pixel_sets_to_rgb
+from conformance.images import concatenated_pixels, fan_picture, pixel_sets_to_rgb, rings_picture
+from conformance.inputs import SEGMENT_KINDS, line_segments, radii_pairs
 from conformance.measurement import Measurement
 from conformance.registry import case
+from conformance.rules.lines import (
+    half_up_rule,
+    is_midpoint_tie,
+    pixels_far_from,
+    predicted_tie_pixels,
+    tie_step_rule,
+)
 from reference_impl.raster.circles import circle_perimeter
 from reference_impl.raster.ellipses import ellipse_perimeter
 from reference_impl.raster.lines import (
@@ -84,111 +95,8 @@ CONTROL_SEGMENTS = 500
 # pixels) and 500 broken copies of each kind; the first 300 segments (every kind of segment 40
 # times over) and 150 copies of each kind keep it near 4 s.
 GEOMETRY_SEGMENTS, GEOMETRY_CONTROLS = 300, 150
-FAN_ENDS = [(30, 7), (7, 30), (-30, 7), (-7, 30), (30, -7), (7, -30), (-30, -7), (-7, -30)]
 
 _IMAGE_KEY = "pixels (white both, red reference only, cyan skimage only)"
-
-
-# ----------------------------------------------------------------------------------------------
-# Inputs
-# ----------------------------------------------------------------------------------------------
-SEGMENT_KINDS = ("uniform", "shallow", "steep", "diagonal", "zero-length", "axis-aligned",
-                 "forced-tie")
-
-
-def random_segments(seed: int = SEGMENT_SEED, count: int = N_SEGMENTS):
-    """``(segments (N, 4) int64 (r0, c0, r1, c1), kinds (N,) str)``, kinds in turn.
-
-    uniform: both end points uniform in the span; shallow/steep: the minor extent under a
-    quarter of the major one; diagonal: ``|dr| == |dc|``; zero-length; axis-aligned; forced-tie:
-    even major and odd minor extent, so that the ideal segment crosses a midpoint exactly at
-    half its length (other ties occur in every kind).
-    """
-    rng = np.random.default_rng(seed)
-    kinds = np.array([SEGMENT_KINDS[i % len(SEGMENT_KINDS)] for i in range(count)])
-    start = rng.integers(-SPAN, SPAN + 1, (count, 2))
-    major = rng.integers(1, SPAN + 1, count)
-    minor = rng.integers(0, major + 1)                            # any slope up to 1
-    quarter = np.isin(kinds, ("shallow", "steep"))
-    minor[quarter] = rng.integers(0, major // 4 + 1)[quarter]
-    minor[kinds == "diagonal"] = major[kinds == "diagonal"]
-    minor[kinds == "axis-aligned"] = 0
-    tie = kinds == "forced-tie"
-    major[tie] = 2 * rng.integers(1, SPAN // 2 + 1, tie.sum())
-    minor[tie] = 2 * rng.integers(0, major[tie] // 2) + 1       # odd, below the major extent
-    major[kinds == "zero-length"] = minor[kinds == "zero-length"] = 0
-    along_rows = (kinds == "steep") | ((kinds != "shallow") & (rng.random(count) < 0.5))
-    delta = np.where(along_rows[:, None], np.stack([major, minor], 1),
-                     np.stack([minor, major], 1)) * rng.choice([-1, 1], (count, 2))
-    end = np.where((kinds == "uniform")[:, None], rng.integers(-SPAN, SPAN + 1, (count, 2)),
-                   start + delta)
-    return np.concatenate([start, end], axis=1).astype(np.int64), kinds
-
-
-def random_radii_pairs(seed: int = ELLIPSE_SEED, count: int = N_ELLIPSES) -> np.ndarray:
-    """(N, 2) ``(r_radius, c_radius)``: 60 % uniform, 20 % thin (one radius 0..3), 10 % equal,
-    10 % small (both 0..6)."""
-    rng = np.random.default_rng(seed)
-    pairs = rng.integers(0, MAX_ELLIPSE_RADIUS + 1, (count, 2))
-    kind = np.arange(count) % 10
-    thin = kind >= 8
-    pairs[thin, kind[thin] - 8] = rng.integers(0, 4, thin.sum())
-    pairs[kind == 7, 1] = pairs[kind == 7, 0]
-    pairs[kind == 6] = rng.integers(0, 7, ((kind == 6).sum(), 2))
-    return pairs
-
-
-# ----------------------------------------------------------------------------------------------
-# Divergence rules (each unit-tested in tests/reference_impl/raster/)
-# ----------------------------------------------------------------------------------------------
-def is_midpoint_tie(k, major, minor) -> np.ndarray:
-    """Whether the ideal segment passes exactly half-way between two pixels at step ``k``.
-
-    ``major`` and ``minor`` are the absolute extents (``major >= minor``, ``major > 0``): the
-    ideal minor offset ``k minor / major`` has fraction exactly 1/2, i.e.
-    ``2 k minor = major (mod 2 major)``, in integers.
-    """
-    k, major, minor = (np.asarray(v, np.int64) for v in (k, major, minor))
-    return (major > 0) & ((2 * k * minor) % (2 * np.maximum(major, 1)) == major)
-
-
-def tie_step_rule(k, major, minor, reference_offset, oracle_offset) -> np.ndarray:
-    """LINE-02 rule "midpoint-tie": at an exact tie the reference keeps the nearer candidate
-    (the course's strict ``e > 0``) and skimage the one further towards the end (``d >= 0``).
-
-    Offsets are minor-axis offsets from the start, counted positive towards the end point.
-    """
-    near = (2 * np.asarray(k, np.int64) * np.asarray(minor, np.int64)
-            - np.asarray(major, np.int64)) // np.maximum(2 * np.asarray(major, np.int64), 1)
-    return (is_midpoint_tie(k, major, minor) & (np.asarray(reference_offset) == near)
-            & (np.asarray(oracle_offset) == near + 1))
-
-
-def half_up_rule(k, major, minor, minor_sign, reference_offset, oracle_offset) -> np.ndarray:
-    """LINE-01 rule "half-up-at-negative-tie": rounding the exact ordinate half up (towards
-    +inf) picks the nearer candidate at a tie when the minor axis runs negative, where skimage
-    steps towards the end; with a positive minor axis both take the same pixel."""
-    return (np.asarray(minor_sign) < 0) & tie_step_rule(k, major, minor, reference_offset,
-                                                        oracle_offset)
-
-
-def pixels_far_from(pixels, other) -> int:
-    """How many distinct pixels of ``pixels`` have no pixel of ``other`` within one pixel
-    (Chebyshev distance <= 1, the dEQP tolerance for rasterised curves)."""
-    (pr, pc), (orr, occ) = (np.asarray(pixels, np.int64), np.asarray(other, np.int64))
-    if pr.size == 0:
-        return 0
-    if orr.size == 0:
-        return len(set(zip(pr.tolist(), pc.tolist())))
-    lo_r, lo_c = min(pr.min(), orr.min()) - 1, min(pc.min(), occ.min()) - 1
-    shape = (max(pr.max(), orr.max()) - lo_r + 2, max(pc.max(), occ.max()) - lo_c + 2)
-    near = np.zeros(shape, bool)
-    for dr in (-1, 0, 1):
-        for dc in (-1, 0, 1):
-            near[orr - lo_r + dr, occ - lo_c + dc] = True
-    mask = np.zeros(shape, bool)
-    mask[pr - lo_r, pc - lo_c] = True
-    return int(np.sum(mask & ~near))
 
 
 # ----------------------------------------------------------------------------------------------
@@ -280,15 +188,6 @@ def _compare_lines(segments, reference, oracle, rule):
     return int(explained.sum()), int((~explained).sum()), segments_differing
 
 
-def _fan_picture(oracle, draw_reference) -> np.ndarray:
-    """Eight tie segments (even major, odd minor extent) from the centre of a 64 x 64 grid."""
-    segments = np.array([(32, 32, 32 + dr, 32 + dc) for dr, dc in FAN_ENDS])
-    rr, cc = draw_reference(segments)
-    ora = [oracle.line(*s) for s in segments.tolist()]
-    return pixel_sets_to_rgb((64, 64), (rr, cc), (np.concatenate([a for a, _ in ora]),
-                                                  np.concatenate([b for _, b in ora])))
-
-
 def _bresenham_batch(segments):
     return lines(segments)[:2]
 
@@ -299,26 +198,6 @@ def _equation_lines(segments, rounding="nearest"):
     cc = np.concatenate([xx for xx, _ in drawn]).astype(np.int64)
     rr = np.concatenate([yy for _, yy in drawn]).astype(np.int64)
     return rr, cc, np.repeat(np.arange(len(segments)), [len(xx) for xx, _ in drawn])
-
-
-def predicted_tie_pixels(segments, minor_sign=None) -> int:
-    """How many differing pixels the tie conventions predict: two (one per side) at every step
-    ``k`` of every segment where the ideal segment passes exactly half-way between two pixels
-    (:func:`is_midpoint_tie`), counted from the segments alone.
-
-    ``minor_sign`` keeps only the segments whose minor axis runs that way (+1 or -1): LINE-01's
-    half-up rounding differs from skimage only where it runs negative.
-    """
-    segments = np.asarray(segments, np.int64).reshape(-1, 4)
-    dr, dc = segments[:, 2] - segments[:, 0], segments[:, 3] - segments[:, 1]
-    major, minor = np.maximum(np.abs(dr), np.abs(dc)), np.minimum(np.abs(dr), np.abs(dc))
-    if minor_sign is not None:
-        steep = np.abs(dr) > np.abs(dc)
-        keep = np.sign(np.where(steep, dc, dr)) == minor_sign
-        major, minor = major[keep], minor[keep]
-    index = np.repeat(np.arange(len(major)), major + 1)
-    k = np.arange(len(index)) - np.repeat(np.cumsum(major + 1) - major - 1, major + 1)
-    return 2 * int(np.sum(is_midpoint_tie(k, major[index], minor[index])))
 
 
 def _line_measurement(rule_name, rule_counts, unclassified, differing_segments, predicted,
@@ -393,12 +272,12 @@ def bresenham_against_skimage_line(oracle) -> Measurement:
     steps: the two must differ at exactly the ties and nowhere else. The scalar loop and the
     course's successive first-octant forms must draw the batch form's pixels.
     """
-    segments, kinds = random_segments()
+    segments, kinds = line_segments(SEGMENT_SEED, N_SEGMENTS, SPAN)
     reference = lines(segments)
     counts, unclassified, differing = _compare_lines(
         segments, reference, _oracle_lines(oracle, segments),
         lambda k, n, m, sign, ref, ora: tie_step_rule(k, n, m, ref, ora))
-    images = {_IMAGE_KEY: _fan_picture(oracle, _bresenham_batch)}
+    images = {_IMAGE_KEY: fan_picture(_bresenham_batch, oracle.line)}
     head = segments[:SCALAR_SEGMENTS]
     consistency = {"scalar_vs_batch_mismatches": float(scalar_mismatches(head, lines(head))),
                    "course_forms_vs_batch_mismatches": float(course_form_mismatches(
@@ -428,7 +307,7 @@ def equation_against_skimage_line(oracle) -> Measurement:
     measured too (``truncate.*``): it differs from any nearest-pixel line wherever the
     ordinate's fraction is >= 1/2, by a count measured once.
     """
-    segments, kinds = random_segments()
+    segments, kinds = line_segments(SEGMENT_SEED, N_SEGMENTS, SPAN)
     reference = _equation_lines(segments)
     oracle_pixels = _oracle_lines(oracle, segments)
     counts, unclassified, differing = _compare_lines(segments, reference, oracle_pixels,
@@ -436,7 +315,7 @@ def equation_against_skimage_line(oracle) -> Measurement:
     truncated = _equation_lines(segments, "truncate")
     truncate_differing = _symmetric_difference(_pixel_keys(*truncated),
                                                _pixel_keys(*oracle_pixels)).size
-    images = {_IMAGE_KEY: _fan_picture(oracle, lambda s: _equation_lines(s)[:2])}
+    images = {_IMAGE_KEY: fan_picture(lambda s: _equation_lines(s)[:2], oracle.line)}
     return _line_measurement("half-up-at-negative-tie", counts, unclassified, differing,
                              predicted_tie_pixels(segments, minor_sign=-1), segments, kinds,
                              len(reference[0]), images,
@@ -505,7 +384,7 @@ def segment_requirements(oracle) -> Measurement:
     ``control_misses`` the broken copies of skimage's lines that a requirement test accepts
     (:func:`requirement_control_misses`): a test that accepts everything would pass otherwise.
     """
-    segments = random_segments()[0]
+    segments = line_segments(SEGMENT_SEED, N_SEGMENTS, SPAN)[0]
     reference = lines(segments)
     oracle_pixels = _oracle_lines(oracle, segments)
     ref_fail = requirement_failures(segments, *reference)
@@ -521,7 +400,7 @@ def segment_requirements(oracle) -> Measurement:
         "connected": "consecutive pixels 8-adjacent",
         "minimal": "max(|dr|, |dc|) + 1 distinct pixels",
         "within_half_pixel": "minor-axis distance to the ideal segment <= 1/2"}}
-    images = {_IMAGE_KEY: _fan_picture(oracle, _bresenham_batch)}
+    images = {_IMAGE_KEY: fan_picture(_bresenham_batch, oracle.line)}
     return Measurement(metrics, {}, details, images,
                        f"segments failing a requirement: reference {ref_fail}, skimage {ora_fail}")
 
@@ -622,7 +501,7 @@ def segment_requirements_geometry(oracle) -> Measurement:
     broken copies of the reference's lines that a geometric judge accepts
     (:func:`geometric_control_misses`).
     """
-    segments = random_segments()[0][:GEOMETRY_SEGMENTS]
+    segments = line_segments(SEGMENT_SEED, N_SEGMENTS, SPAN)[0][:GEOMETRY_SEGMENTS]
     rr, cc, index = lines(segments)
     failures = geometric_failures(oracle, segments, rr, cc, index)
     misses = geometric_control_misses(oracle, segments, rr, cc, index)
@@ -651,17 +530,6 @@ def _unique_pixels(rr_cc):
     return pixels[0], pixels[1]
 
 
-def _concatenated(parts):
-    """One (rr, cc) of several, scalars (skimage's zero-radius ellipse) included."""
-    return tuple(np.concatenate([np.atleast_1d(p[i]) for p in parts]) for i in (0, 1))
-
-
-def _rings_picture(reference, oracle, radii=(3, 8, 14, 21, 29)) -> np.ndarray:
-    """Concentric circles in a 64 x 64 grid, by both sides."""
-    return pixel_sets_to_rgb((64, 64), _concatenated([reference(32, 32, r) for r in radii]),
-                             _concatenated([oracle(32, 32, r) for r in radii]))
-
-
 @case("CIRC-01", scene=f"every radius 0..{MAX_CIRCLE_RADIUS}", oracle="skimage",
       metric="differing_pixels", criterion=Exact(0))
 def midpoint_circle_against_skimage_bresenham(oracle) -> Measurement:
@@ -682,7 +550,7 @@ def midpoint_circle_against_skimage_bresenham(oracle) -> Measurement:
                         "radii_differing": float(len(radii_differing))}, {},
                        {"seed": None, "radii": [0, MAX_CIRCLE_RADIUS],
                         "radii_differing": radii_differing[:50]},
-                       {_IMAGE_KEY: _rings_picture(
+                       {_IMAGE_KEY: rings_picture(
                            circle_perimeter, lambda r, c, s: oracle.circle_perimeter(r, c, s))},
                        f"{differing} differing pixels over radii 0..{MAX_CIRCLE_RADIUS}, at "
                        f"radii {radii_differing[:20]}")
@@ -733,7 +601,7 @@ def midpoint_circle_against_skimage_andres(oracle) -> Measurement:
                "radii_identical": float(identical)}
     details = {"seed": None, "count_ratio_band": list(ANDRES_COUNT_RATIO),
                "radii_outside_count_band": violations[:20]}
-    images = {_IMAGE_KEY: _rings_picture(
+    images = {_IMAGE_KEY: rings_picture(
         circle_perimeter, lambda r, c, s: oracle.circle_perimeter(r, c, s, method="andres"))}
     notes = (f"{identical} of {len(counts)} radii identical; {far} pixels farther than 1 px from "
              f"the other set; Andres/midpoint pixel count ratio {ratio.min():.3f}.."
@@ -759,7 +627,7 @@ ZINGL_REASON = ("different algorithms: the midpoint ellipse (regions 1 and 2 of 
               "rules.zingl-algorithm": Exact(168)})
 def midpoint_ellipse_against_skimage(oracle) -> Measurement:
     """Midpoint ellipse against ellipse_perimeter (Zingl's algorithm): dEQP-style check."""
-    pairs = random_radii_pairs()
+    pairs = radii_pairs(ELLIPSE_SEED, N_ELLIPSES, MAX_ELLIPSE_RADIUS)
     triples = ((tuple(p), _unique_pixels(ellipse_perimeter(*CENTRE, *p)),
                 _unique_pixels(oracle.ellipse_perimeter(*CENTRE, *p))) for p in pairs.tolist())
     far, violations, counts, identical = _deqp(
@@ -777,8 +645,8 @@ def midpoint_ellipse_against_skimage(oracle) -> Measurement:
                "worst_radii": worst, "outside_count_bound": [list(v) for v in violations[:20]]}
     shown = ((30, 12), (6, 28), (20, 20), (29, 1))
     images = {_IMAGE_KEY: pixel_sets_to_rgb(
-        (64, 64), _concatenated([ellipse_perimeter(32, 32, a, b) for a, b in shown]),
-        _concatenated([oracle.ellipse_perimeter(32, 32, a, b) for a, b in shown]))}
+        (64, 64), concatenated_pixels([ellipse_perimeter(32, 32, a, b) for a, b in shown]),
+        concatenated_pixels([oracle.ellipse_perimeter(32, 32, a, b) for a, b in shown]))}
     notes = (f"{identical} of {len(pairs)} ellipses identical; {far} pixels farther than 1 px "
              f"from the other set; count difference at most {relative.max():.3f} of skimage's "
              f"(radii {worst})")
