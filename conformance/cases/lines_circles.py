@@ -145,7 +145,7 @@ def _contained(values: np.ndarray, sorted_set: np.ndarray) -> np.ndarray:
     return sorted_set[at] == values if sorted_set.size else np.zeros(len(values), bool)
 
 
-def _compare_lines(segments, reference, oracle, rule):
+def compare_lines(segments, reference, oracle, rule):
     """(rule count, unclassified count, differing segments) over the symmetric difference.
 
     Pixels are aligned by (segment, major offset) when both sides draw exactly one pixel per
@@ -274,7 +274,7 @@ def bresenham_against_skimage_line(oracle) -> Measurement:
     """
     segments, kinds = line_segments(SEGMENT_SEED, N_SEGMENTS, SPAN)
     reference = lines(segments)
-    counts, unclassified, differing = _compare_lines(
+    counts, unclassified, differing = compare_lines(
         segments, reference, _oracle_lines(oracle, segments),
         lambda k, n, m, sign, ref, ora: tie_step_rule(k, n, m, ref, ora))
     images = {_IMAGE_KEY: fan_picture(_bresenham_batch, oracle.line)}
@@ -310,7 +310,7 @@ def equation_against_skimage_line(oracle) -> Measurement:
     segments, kinds = line_segments(SEGMENT_SEED, N_SEGMENTS, SPAN)
     reference = _equation_lines(segments)
     oracle_pixels = _oracle_lines(oracle, segments)
-    counts, unclassified, differing = _compare_lines(segments, reference, oracle_pixels,
+    counts, unclassified, differing = compare_lines(segments, reference, oracle_pixels,
                                                      half_up_rule)
     truncated = _equation_lines(segments, "truncate")
     truncate_differing = _symmetric_difference(_pixel_keys(*truncated),

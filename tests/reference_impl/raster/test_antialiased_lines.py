@@ -299,16 +299,3 @@ def test_line_aa_huge_width_error(draw):
     for width in (1e300, 1.7e308):
         with pytest.raises(InvalidInputError, match="width"):
             draw(0, 0, 3, 3, width)
-
-
-def test_gupta_sproull_tie_violations_literal(monkeypatch):
-    # (0,0)-(1,4): the tie at k = 2 keeps row 0 (course: e > 0), so rows -1, 0, 1 are lit there
-    from conformance.cases import antialiasing as cases
-    assert cases.gupta_sproull_tie_violations([(0, 0, 1, 4), (0, 0, 3, 9)]) == (1, 0)
-    assert cases.gupta_sproull_tie_violations(cases.TIE_SEGMENTS)[1] == 0
-
-    def stepping_at_ties(r0, c0, r1, c1, filter="gaussian"):    # the lit triple one row lower
-        rr, cc, val = line_gupta_sproull(r0, c0, r1, c1, filter)
-        return rr + (cc == 2), cc, val
-    monkeypatch.setattr(cases, "line_gupta_sproull", stepping_at_ties)
-    assert cases.gupta_sproull_tie_violations([(0, 0, 1, 4)]) == (1, 1)

@@ -142,19 +142,6 @@ def test_circle_perimeter_huge_radius_refused():
 # ---------------------------------------------------------------------------------------------
 # The CIRC conformance rules (conformance/cases/lines_circles.py)
 # ---------------------------------------------------------------------------------------------
-def test_pixels_far_from_literal():
-    square = (np.array([0, 0, 1, 1]), np.array([0, 1, 0, 1]))
-    assert cases.pixels_far_from(square, square) == 0
-    assert cases.pixels_far_from((np.array([2, 3, 3]), np.array([2, 0, 3])), square) == 2
-    assert cases.pixels_far_from((np.array([5]), np.array([5])), (np.array([]), np.array([]))) == 1
-    assert cases.pixels_far_from((np.array([]), np.array([])), square) == 0
-
-
-def test_pixels_far_from_counts_distinct_pixels():
-    twice = (np.array([4, 4]), np.array([4, 4]))
-    assert cases.pixels_far_from(twice, (np.array([0]), np.array([0]))) == 1
-
-
 def test_skimage_bresenham_circle_pinned():
     # skimage 0.26's d = 3 - 2r is 2h + 1: same decisions, same pixels
     skimage_draw = pytest.importorskip("skimage.draw")

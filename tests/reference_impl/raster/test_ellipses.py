@@ -5,6 +5,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from conformance.cases import lines_circles as cases
+from conformance.inputs import radii_pairs
+from conformance.rules.lines import pixels_far_from
 from reference_impl.errors import InvalidInputError
 from reference_impl.raster import ellipses
 from reference_impl.raster.ellipses import (
@@ -118,7 +120,7 @@ def test_ellipse_perimeter_equal_radii_near_circle():
     for radius in range(0, 40):
         ellipse = ellipse_perimeter(0, 0, radius, radius)
         circle = circle_perimeter(0, 0, radius)
-        assert cases.pixels_far_from(ellipse, circle) == cases.pixels_far_from(circle, ellipse) == 0
+        assert pixels_far_from(ellipse, circle) == pixels_far_from(circle, ellipse) == 0
     assert pixel_set(*ellipse_perimeter(0, 0, 4, 4)) != pixel_set(*circle_perimeter(0, 0, 4))
 
 
@@ -148,8 +150,8 @@ def test_ellipse_perimeter_huge_radius_refused():
         ellipse_perimeter(0, 0, ellipses.MAX_RADIUS + 1, 3)
 
 
-def test_random_radii_pairs_kinds():
-    pairs = cases.random_radii_pairs(count=100)
+def test_radii_pairs_kinds():
+    pairs = radii_pairs(11, 100, cases.MAX_ELLIPSE_RADIUS)
     kind = np.arange(100) % 10
     assert np.all(pairs[kind == 7, 0] == pairs[kind == 7, 1])
     assert np.all(pairs[kind == 8, 0] <= 3) and np.all(pairs[kind == 9, 1] <= 3)
@@ -163,4 +165,4 @@ def test_skimage_ellipse_is_not_the_midpoint_ellipse():
     theirs = skimage_draw.ellipse_perimeter(0, 0, 1, 6)
     ours = ellipse_perimeter(0, 0, 1, 6)
     assert pixel_set(*theirs) != pixel_set(*ours)
-    assert cases.pixels_far_from(ours, theirs) == cases.pixels_far_from(theirs, ours) == 0
+    assert pixels_far_from(ours, theirs) == pixels_far_from(theirs, ours) == 0

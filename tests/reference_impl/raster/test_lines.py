@@ -6,6 +6,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from conformance.cases import lines_circles as cases
+from conformance.inputs import line_segments
+from conformance.rules.lines import is_midpoint_tie, tie_step_rule
 from reference_impl.errors import InvalidInputError
 from reference_impl.raster import lines as lines_module
 from reference_impl.raster.lines import (
@@ -439,43 +441,6 @@ def test_requirements_bad_pixels(rr, cc, match):
 # ---------------------------------------------------------------------------------------------
 # The LINE conformance rules (conformance/cases/lines_circles.py)
 # ---------------------------------------------------------------------------------------------
-def test_is_midpoint_tie_literal():
-    # major 4, minor 1: ideal offsets 0, .25, .5, .75, 1
-    np.testing.assert_array_equal(cases.is_midpoint_tie(np.arange(5), 4, 1),
-                                  [False, False, True, False, False])
-    # odd major: never a tie; zero-length: never a tie
-    assert not cases.is_midpoint_tie(np.arange(8), 7, 3).any()
-    assert not cases.is_midpoint_tie(0, 0, 0)
-
-
-def test_tie_step_rule_literal():
-    # at the tie of (0,0)-(1,4) the reference keeps offset 0, skimage takes 1
-    assert cases.tie_step_rule(2, 4, 1, 0, 1)
-    assert not cases.tie_step_rule(2, 4, 1, 1, 0)           # the other way round
-    assert not cases.tie_step_rule(1, 4, 1, 0, 1)           # not a tie
-    assert not cases.tie_step_rule(2, 4, 1, 0, 2)           # not the two candidates
-
-
-def test_half_up_rule_only_negative_minor_axis():
-    assert cases.half_up_rule(2, 4, 1, -1, 0, 1)
-    assert not cases.half_up_rule(2, 4, 1, 1, 0, 1)
-
-
-def test_predicted_tie_pixels_literal():
-    # (0,0)-(1,4): one tie at k = 2 (two differing pixels); (0,0)-(3,9): odd major, none;
-    # (0,0)-(-1,4): the minor axis runs negative; zero-length: none
-    segments = np.array([[0, 0, 1, 4], [0, 0, 3, 9], [0, 0, -1, 4], [5, 5, 5, 5]])
-    assert cases.predicted_tie_pixels(segments) == 4
-    assert cases.predicted_tie_pixels(segments, minor_sign=-1) == 2
-    assert cases.predicted_tie_pixels(segments, minor_sign=1) == 2
-
-
-def test_predicted_tie_pixels_counts_every_tie_of_a_steep_segment():
-    # (0,0)-(6,1) steep: minor 1, major 6, tie at k = 3 only; (0,0)-(8,2): ties at k = 2, 6
-    assert cases.predicted_tie_pixels(np.array([[0, 0, 6, 1]])) == 2
-    assert cases.predicted_tie_pixels(np.array([[0, 0, 8, 2]])) == 4
-
-
 def test_skimage_line_steps_at_ties():
     # pins the oracle behaviour the midpoint-tie rule describes (skimage 0.26: d >= 0)
     skimage_draw = pytest.importorskip("skimage.draw")
@@ -485,7 +450,7 @@ def test_skimage_line_steps_at_ties():
 
 
 def _tie_rule(k, n, m, sign, ref, ora):
-    return cases.tie_step_rule(k, n, m, ref, ora)
+    return tie_step_rule(k, n, m, ref, ora)
 
 
 def test_compare_lines_counts_a_wrong_pixel_unclassified():
@@ -494,20 +459,20 @@ def test_compare_lines_counts_a_wrong_pixel_unclassified():
     tie_shifted = (np.array([0, 0, 1, 1, 1]), np.arange(5), np.zeros(5, int))
     oracle = tuple(np.concatenate([a, b[index == 1]]) for a, b, index in
                    zip(tie_shifted, reference, [reference[2]] * 3))
-    assert cases._compare_lines(segments, reference, oracle, _tie_rule) == (2, 0, 1)
+    assert cases.compare_lines(segments, reference, oracle, _tie_rule) == (2, 0, 1)
     wrong = (oracle[0].copy(), oracle[1], oracle[2])
     wrong[0][-1] += 1                                       # the last pixel of segment 1 moved
-    assert cases._compare_lines(segments, reference, wrong, _tie_rule) == (2, 2, 2)
+    assert cases.compare_lines(segments, reference, wrong, _tie_rule) == (2, 2, 2)
 
 
-def test_random_segments_kinds():
-    segments, kinds = cases.random_segments(count=700)
+def test_line_segments_kinds():
+    segments, kinds = line_segments(7, 700, 256)
     dr, dc = (np.abs(segments[:, 2] - segments[:, 0]), np.abs(segments[:, 3] - segments[:, 1]))
     assert np.all(dr[kinds == "diagonal"] == dc[kinds == "diagonal"])
     assert np.all((dr == 0)[kinds == "zero-length"] & (dc == 0)[kinds == "zero-length"])
     tie = kinds == "forced-tie"
     major, minor = np.maximum(dr, dc)[tie], np.minimum(dr, dc)[tie]
-    assert np.all(cases.is_midpoint_tie(major // 2, major, minor))
+    assert np.all(is_midpoint_tie(major // 2, major, minor))
     assert np.all(dr[kinds == "steep"] > dc[kinds == "steep"])
 
 
@@ -593,5 +558,5 @@ def test_compare_lines_missing_pixel_is_unclassified_not_an_error():
     segments = np.array([[0, 0, 1, 4], [0, 0, 3, 9]])
     reference = lines(segments)
     short = tuple(a[1:] for a in reference)                 # the first pixel left out
-    rules, unclassified, differing = cases._compare_lines(segments, short, reference, _tie_rule)
+    rules, unclassified, differing = cases.compare_lines(segments, short, reference, _tie_rule)
     assert rules == 0 and unclassified == 1 and differing == 1

@@ -288,7 +288,7 @@ def test_polygon_closing_vertex_repeated_is_the_same():
 # ---------------------------------------------------------------------------------------------
 def test_polygon_matches_skimage_off_the_boundary():
     draw = pytest.importorskip("skimage.draw")
-    from conformance.cases.fill import OFF_BOUNDARY, boundary_rule
+    from conformance.rules.fill import OFF_BOUNDARY, boundary_rule
     rng = np.random.default_rng(11)
     for integer in (False, True):
         for _ in range(20):

@@ -440,31 +440,3 @@ def test_polygon_helpers_bad_input():
     assert polygon_area([]) == 0.0
     clipped, count = clip_convex_polygons([square], [4], [(1, 0)], [1.0])   # lists accepted
     assert polygons_area(clipped, count).tolist() == [2.0]
-
-
-# ---------------------------------------------------------------------------------------------
-# The AA-02/AA-03 conformance checks of the patterns' definitions (conformance/cases)
-# ---------------------------------------------------------------------------------------------
-def test_opencv_sigma_documented_values():
-    from conformance.cases.antialiasing import opencv_sigma
-    assert [opencv_sigma(s) for s in (3, 5, 7)] == [gaussian_sigma(s) for s in (3, 5, 7)]
-    np.testing.assert_allclose([opencv_sigma(s) for s in (3, 5, 7)], [0.8, 1.1, 1.4])
-
-
-def test_jitter_statistics_of_the_jittered_and_a_shared_jitter():
-    from conformance.cases.antialiasing import SHAPE, jitter_statistics
-    samples = jittered_pattern(SHAPE, 16, 0)
-    stats = jitter_statistics(samples, 4)
-    assert stats["strata_violations"] == 0 and stats["jitter_correlation"] < 0.05
-    fx = samples.x - np.floor(samples.x * 4) / 4                  # x's jitter reused for y
-    shared = samples._replace(y=np.floor(samples.y * 4) / 4 + fx)
-    assert jitter_statistics(shared, 4)["jitter_correlation"] > 0.99
-    assert jitter_statistics(uniform_pattern(SHAPE, 16, 0), 4)["strata_violations"] > 0
-
-
-def test_min_sample_distance_across_pixels():
-    from conformance.cases.antialiasing import min_sample_distance
-    samples = PixelSamples(np.array([0, 0, 5]), np.array([0, 1, 5]), np.array([0.95, 1.05, 5.5]),
-                           np.array([0.5, 0.5, 5.5]), np.ones(3))
-    np.testing.assert_allclose(min_sample_distance(samples), 0.1)
-    assert min_sample_distance(poisson_disk_pattern((8, 8), 0.25, 1)) >= 0.25
