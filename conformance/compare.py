@@ -82,8 +82,15 @@ def rebuild_tree(scene: Scene, flat: tuple[list, list]) -> Scene:
     return dataclasses.replace(scene, root=nodes[0])
 
 
-def _die_with_parent():
-    """Ask Linux to kill this process when its parent dies (prctl PR_SET_PDEATHSIG, SIGKILL)."""
+def die_with_parent() -> None:
+    """Ask Linux to kill this process when its parent dies (prctl PR_SET_PDEATHSIG, SIGKILL).
+
+    Called first thing in a worker process (an oracle render here, a case in the runner), so
+    that a killed run leaves no orphan holding a GL context; elsewhere than Linux it does
+    nothing, and the timeout still holds.
+
+    >>> die_with_parent()            # in this process too: it returns, and does nothing visible
+    """
     try:
         import ctypes
         import signal
@@ -95,7 +102,7 @@ def _die_with_parent():
 
 def _oracle_worker(name: str, scene: Scene, flat: tuple, connection):
     """In the worker: the oracle's render of ``scene``, or why not, sent as (kind, value)."""
-    _die_with_parent()
+    die_with_parent()
     try:
         scene = rebuild_tree(scene, flat)
         from oracles import NotSupported, get_oracle

@@ -223,9 +223,34 @@ def color(reference: np.ndarray, oracle: np.ndarray) -> dict[str, float]:
 GEOMETRY_UNDECIDED_PX = 1e-9
 
 
-def _edge_sides(point, triangle):
+def edge_sides(point, triangle):
     """Exact signed side of ``point`` against each edge of ``triangle`` (positive inside), the
-    distance in pixels, and whether each edge is a top or left one (y points down)."""
+    distance in pixels, and whether each edge is a top or left one (y points down).
+
+    Parameters
+    ----------
+    point : (2,) array_like
+        A pixel centre (x, y).
+    triangle : (3, 2) array_like
+        Screen-space corners; edge k runs from corner k to corner k + 1.
+
+    Returns
+    -------
+    sides : list of 3 fractions.Fraction
+        The side of the point against each edge, in exact rational arithmetic: positive towards
+        the third corner, 0 exactly on the edge's line.
+    distances : list of 3 float
+        The point's distance to each edge's line, in pixels.
+    top_left : list of 3 bool
+        Whether each edge is a left edge (inward normal towards +x) or a top one (horizontal,
+        the inside below, y down): the edges the top-left rule keeps.
+
+    Examples
+    --------
+    >>> sides, distances, top_left = edge_sides((1, 1), [(0, 0), (4, 0), (0, 4)])
+    >>> [float(s) for s in sides], distances, top_left
+    ([4.0, 8.0, 4.0], [1.0, 1.414213562373095, 1.0], [True, False, True])
+    """
     from fractions import Fraction
     corners = [(Fraction(float(x)), Fraction(float(y))) for x, y in triangle]
     px, py = Fraction(float(point[0])), Fraction(float(point[1]))
@@ -269,7 +294,7 @@ def coverage_by_geometry(points: np.ndarray, triangles: np.ndarray):
             (ax, ay), (bx, by), (cx, cy) = triangles[t].tolist()
             if (bx - ax) * (cy - ay) == (by - ay) * (cx - ax):
                 continue                        # degenerate: no area, no coverage
-            sides, distances, top_left = _edge_sides(point, triangles[t])
+            sides, distances, top_left = edge_sides(point, triangles[t])
             inside = all(s > 0 or (s == 0 and tl) for s, tl in zip(sides, top_left))
             if any(0 < d <= GEOMETRY_UNDECIDED_PX for s, d in zip(sides, distances) if s != 0):
                 decided[i] = False

@@ -176,8 +176,8 @@ def die_with_parent(parent_pid: int | None = None):
     The check against ``parent_pid`` closes the window between the fork and the ``prctl``:
     a parent killed in it has already been replaced by init, and no signal would come.
     """
-    from conformance.compare import _die_with_parent
-    _die_with_parent()
+    from conformance.compare import die_with_parent
+    die_with_parent()
     if parent_pid is not None and os.getppid() != parent_pid:
         os._exit(1)
 

@@ -92,7 +92,7 @@ def coverage_inclusive(points: np.ndarray, triangles: np.ndarray):
             (ax, ay), (bx, by), (cx, cy) = triangles[t].tolist()
             if (bx - ax) * (cy - ay) == (by - ay) * (cx - ax):
                 continue                        # degenerate: no area, no coverage
-            sides, distances, _ = metrics._edge_sides(point, triangles[t])
+            sides, distances, _ = metrics.edge_sides(point, triangles[t])
             if any(0 < d <= metrics.GEOMETRY_UNDECIDED_PX for s, d in zip(sides, distances)
                    if s != 0):
                 decided[i] = False

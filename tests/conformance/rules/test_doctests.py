@@ -1,5 +1,6 @@
-"""The doctests of the 2D harness modules (rules, inputs, pictures), which pytest's
-``--doctest-modules`` does not collect outside ``testpaths``."""
+"""The doctests of the harness's rules, inputs and pictures (and of the helpers shared with the
+3D cases: metrics, compare, the adapters' id colours), which pytest's ``--doctest-modules`` does
+not collect outside ``testpaths``."""
 from __future__ import annotations
 
 import doctest
@@ -9,7 +10,7 @@ import pytest
 
 MODULES = ("conformance.rules.clipping", "conformance.rules.fill", "conformance.rules.lines",
            "conformance.rules.antialiasing", "conformance.inputs", "conformance.images",
-           "oracles.id_colours")
+           "oracles.id_colours", "conformance.metrics", "conformance.compare")
 
 
 @pytest.mark.parametrize("name", MODULES)
