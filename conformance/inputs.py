@@ -161,18 +161,24 @@ def convex_polygons(seed: int, count: int, window) -> list[np.ndarray]:
     [True, True]
     """
     rng = np.random.default_rng(seed)
+    return [_ellipse_polygon(rng, window) for _ in range(count)]
+
+
+def _centre_around(rng, window, margin: float) -> np.ndarray:
+    """A uniform point of the window grown by ``margin`` on every side."""
     xmin, ymin, xmax, ymax = window
-    polygons = []
-    for _ in range(count):
-        k = int(rng.integers(3, 25))
-        angles = np.sort(rng.uniform(0, 2 * np.pi, k))
-        radii = rng.uniform(0.2, 3.0, 2)
-        rotation = rng.uniform(0, np.pi)
-        centre = rng.uniform([xmin - 2, ymin - 2], [xmax + 2, ymax + 2])
-        local = np.column_stack([radii[0] * np.cos(angles), radii[1] * np.sin(angles)])
-        c, s = np.cos(rotation), np.sin(rotation)
-        polygons.append(centre + local @ np.array([[c, s], [-s, c]]))
-    return polygons
+    return rng.uniform([xmin - margin, ymin - margin], [xmax + margin, ymax + margin])
+
+
+def _ellipse_polygon(rng, window) -> np.ndarray:
+    k = int(rng.integers(3, 25))
+    angles = np.sort(rng.uniform(0, 2 * np.pi, k))
+    radii = rng.uniform(0.2, 3.0, 2)
+    rotation = rng.uniform(0, np.pi)
+    centre = _centre_around(rng, window, 2)
+    local = np.column_stack([radii[0] * np.cos(angles), radii[1] * np.sin(angles)])
+    c, s = np.cos(rotation), np.sin(rotation)
+    return centre + local @ np.array([[c, s], [-s, c]])
 
 
 def star_polygons(seed: int, count: int, window) -> list[np.ndarray]:
@@ -185,16 +191,16 @@ def star_polygons(seed: int, count: int, window) -> list[np.ndarray]:
     [True, True]
     """
     rng = np.random.default_rng(seed)
-    xmin, ymin, xmax, ymax = window
-    polygons = []
-    for _ in range(count):
-        k = int(rng.integers(5, 30))
-        # Jittered even angles: consecutive gaps stay below pi, so the polygon is simple.
-        angles = (np.arange(k) + rng.uniform(0, 0.9, k)) * (2 * np.pi / k)
-        radii = rng.uniform(0.3, 4.0) * rng.uniform(0.15, 1.0, k)
-        centre = rng.uniform([xmin - 1, ymin - 1], [xmax + 1, ymax + 1])
-        polygons.append(centre + radii[:, None] * np.column_stack([np.cos(angles), np.sin(angles)]))
-    return polygons
+    return [_star_polygon(rng, window) for _ in range(count)]
+
+
+def _star_polygon(rng, window) -> np.ndarray:
+    k = int(rng.integers(5, 30))
+    # Jittered even angles: consecutive gaps stay below pi, so the polygon is simple.
+    angles = (np.arange(k) + rng.uniform(0, 0.9, k)) * (2 * np.pi / k)
+    radii = rng.uniform(0.3, 4.0) * rng.uniform(0.15, 1.0, k)
+    return _centre_around(rng, window, 1) + radii[:, None] * np.column_stack([np.cos(angles),
+                                                                             np.sin(angles)])
 
 
 def grid_polygons(is_valid, seed: int, count: int, window) -> list[np.ndarray]:

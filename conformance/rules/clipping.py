@@ -43,10 +43,15 @@ def distance_to_window_boundary(points, window) -> np.ndarray:
     return np.min([x - xmin, xmax - x, y - ymin, ymax - y], axis=0)
 
 
-def _on_segment(piece, p0, p1, tolerance: float) -> bool:
-    """Whether both ends of ``piece`` lie within ``tolerance`` of the segment p0-p1."""
+def _disputed_piece(p0, p1, reference, oracle_piece, tolerance: float):
+    """The piece only one side kept, when it lies on the segment p0-p1 within ``tolerance``
+    (both ends); None when the sides agree on keeping something or not, or the piece is off the
+    segment (a wrong result, which no rule excuses)."""
+    if (reference is None) == (oracle_piece is None):
+        return None
+    piece = reference if reference is not None else oracle_piece
     ends = np.asarray(piece, float).reshape(2, -1)
-    return not np.any(distance_to_segments(ends, [p0], [p1]) > tolerance)
+    return None if np.any(distance_to_segments(ends, [p0], [p1]) > tolerance) else piece
 
 
 def segment_divergence_rule(p0, p1, reference, oracle_piece, point_covered: bool, window,
@@ -90,10 +95,8 @@ def segment_divergence_rule(p0, p1, reference, oracle_piece, point_covered: bool
     ...                         (corner, corner), True, (0, 0, 2, 2)) is None     # both agree
     True
     """
-    if (reference is None) == (oracle_piece is None):
-        return None
-    piece = reference if reference is not None else oracle_piece
-    if not _on_segment(piece, p0, p1, tolerance):
+    piece = _disputed_piece(p0, p1, reference, oracle_piece, tolerance)
+    if piece is None:
         return None
     length = float(np.hypot(*(np.asarray(piece[1]) - np.asarray(piece[0]))))
     if reference is not None and length == 0 and point_covered:
@@ -151,10 +154,8 @@ def segment_divergence_rule_3d(p0, p1, reference, oracle_piece, box,
     ...                            None, (0, 0, 0, 1, 1, 1)) is None     # a whole piece lost
     True
     """
-    if (reference is None) == (oracle_piece is None):
-        return None
-    piece = reference if reference is not None else oracle_piece
-    if not _on_segment(piece, p0, p1, tolerance):
+    piece = _disputed_piece(p0, p1, reference, oracle_piece, tolerance)
+    if piece is None:
         return None
     length = float(np.linalg.norm(np.asarray(piece[1]) - np.asarray(piece[0])))
     lo, hi = np.array(box[:3]), np.array(box[3:])
@@ -164,6 +165,21 @@ def segment_divergence_rule_3d(p0, p1, reference, oracle_piece, box,
     if length <= tolerance and np.all(distance_to_box_surface(piece, box) <= tolerance):
         return "sub_tolerance_piece"
     return None
+
+
+def _exact_interval(half_planes) -> tuple[Fraction, Fraction] | None:
+    """Liang-Barsky's parameter interval ``[t_enter, t_exit]`` of a segment in the half-planes
+    ``p t <= q`` (``(p, q)`` Fractions, one pair a boundary), or None when it is empty."""
+    t_enter, t_exit = Fraction(0), Fraction(1)
+    for p, q in half_planes:
+        if p == 0:
+            if q < 0:
+                return None
+        elif p < 0:
+            t_enter = max(t_enter, q / p)
+        else:
+            t_exit = min(t_exit, q / p)
+    return None if t_enter > t_exit else (t_enter, t_exit)
 
 
 def exact_clip(p0, p1, window) -> tuple[str, float]:
@@ -200,18 +216,11 @@ def exact_clip(p0, p1, window) -> tuple[str, float]:
     """
     (x0, y0), (x1, y1) = ((Fraction(float(v)) for v in p) for p in (p0, p1))
     xmin, ymin, xmax, ymax = (Fraction(float(v)) for v in window)
-    t_enter, t_exit = Fraction(0), Fraction(1)
-    for p, q in ((y0 - y1, y0 - ymin), (x0 - x1, x0 - xmin), (y1 - y0, ymax - y0),
-                 (x1 - x0, xmax - x0)):
-        if p == 0:
-            if q < 0:
-                return "miss", 0.0
-        elif p < 0:
-            t_enter = max(t_enter, q / p)
-        else:
-            t_exit = min(t_exit, q / p)
-    if t_enter > t_exit:
+    interval = _exact_interval(((y0 - y1, y0 - ymin), (x0 - x1, x0 - xmin), (y1 - y0, ymax - y0),
+                                (x1 - x0, xmax - x0)))
+    if interval is None:
         return "miss", 0.0
+    t_enter, t_exit = interval
     if t_enter == t_exit or (x0 == x1 and y0 == y1):
         return "point", 0.0
     return "piece", float(t_exit - t_enter) * float(np.hypot(float(x1 - x0), float(y1 - y0)))
@@ -231,19 +240,12 @@ def exact_clip_3d(p0, p1, box) -> tuple[str, float]:
     """
     a, b = [Fraction(float(v)) for v in p0], [Fraction(float(v)) for v in p1]
     lo, hi = [Fraction(float(v)) for v in box[:3]], [Fraction(float(v)) for v in box[3:]]
-    t_enter, t_exit = Fraction(0), Fraction(1)
-    for axis in range(3):
-        for p, q in ((a[axis] - b[axis], a[axis] - lo[axis]), (b[axis] - a[axis],
-                                                               hi[axis] - a[axis])):
-            if p == 0:
-                if q < 0:
-                    return "miss", 0.0
-            elif p < 0:
-                t_enter = max(t_enter, q / p)
-            else:
-                t_exit = min(t_exit, q / p)
-    if t_enter > t_exit:
+    interval = _exact_interval(pair for axis in range(3)
+                               for pair in ((a[axis] - b[axis], a[axis] - lo[axis]),
+                                            (b[axis] - a[axis], hi[axis] - a[axis])))
+    if interval is None:
         return "miss", 0.0
+    t_enter, t_exit = interval
     if t_enter == t_exit or a == b:
         return "point", 0.0
     length = float(np.linalg.norm(np.subtract(np.asarray(p1, float), np.asarray(p0, float))))

@@ -4,15 +4,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from conformance.rules import clipping as rules
 from conformance.rules.clipping import (
-    distance_to_box_surface,
     distance_to_window_boundary,
     exact_clip,
-    exact_clip_3d,
-    kept_outside,
-    relative_area_error,
     segment_divergence_rule,
-    segment_divergence_rule_3d,
 )
 
 WINDOW = (0, 0, 2, 2)
@@ -89,52 +85,52 @@ def test_distance_to_window_boundary():
 
 def test_exact_clip_3d_kinds():
     box = (0.0, 0.0, 0.0, 2.0, 2.0, 2.0)
-    assert exact_clip_3d((1, 1, -1), (1, 1, 3), box) == ("piece", 2.0)
-    assert exact_clip_3d((3, 1, 1), (4, 1, 1), box) == ("miss", 0.0)
-    assert exact_clip_3d((2, 2, 2), (3, 3, 3), box) == ("point", 0.0)     # touches a corner
-    assert exact_clip_3d((1, 1, 1), (1, 1, 1), box) == ("point", 0.0)
+    assert rules.exact_clip_3d((1, 1, -1), (1, 1, 3), box) == ("piece", 2.0)
+    assert rules.exact_clip_3d((3, 1, 1), (4, 1, 1), box) == ("miss", 0.0)
+    assert rules.exact_clip_3d((2, 2, 2), (3, 3, 3), box) == ("point", 0.0)     # touches a corner
+    assert rules.exact_clip_3d((1, 1, 1), (1, 1, 1), box) == ("point", 0.0)
 
 
 def test_segment_divergence_rule_3d_literal():
     box = (0.0, 0.0, 0.0, 2.0, 2.0, 2.0)
     corner = np.array([2.0, 2.0, 2.0])
     a, b = np.array([3.0, 1.0, 1.0]), corner                # touches the box at its corner
-    assert segment_divergence_rule_3d(a, b, (corner, corner), None, box) == "single_point"
+    assert rules.segment_divergence_rule_3d(a, b, (corner, corner), None, box) == "single_point"
     tiny = (corner, corner - 1e-12)
-    assert segment_divergence_rule_3d(a, b, None, tiny, box) == "sub_tolerance_piece"
+    assert rules.segment_divergence_rule_3d(a, b, None, tiny, box) == "sub_tolerance_piece"
     off = (np.array([1.0, 1.0, 1.0]),) * 2                  # a point, but not on the segment
-    assert segment_divergence_rule_3d(a, b, off, None, box) is None
-    assert segment_divergence_rule_3d(a, b, None, None, box) is None
+    assert rules.segment_divergence_rule_3d(a, b, off, None, box) is None
+    assert rules.segment_divergence_rule_3d(a, b, None, None, box) is None
     long_piece = (np.array([2.0, 1.5, 1.5]), corner)          # on the segment, but not tiny
-    assert segment_divergence_rule_3d(a, b, long_piece, None, box) is None
+    assert rules.segment_divergence_rule_3d(a, b, long_piece, None, box) is None
 
 
 def test_distance_to_box_surface_inside_and_outside():
     box = (0, 0, 0, 2, 2, 2)
-    np.testing.assert_allclose(distance_to_box_surface([[1, 1, 1], [1, 1, 0], [1, 1, 5],
+    np.testing.assert_allclose(rules.distance_to_box_surface([[1, 1, 1], [1, 1, 0], [1, 1, 5],
                                                         [3, 3, 1]], box), [1, 0, 3, np.sqrt(2)])
 
 
 def test_kept_outside_counts_ends_an_ulp_out():
     inside = (np.array([0.0, 0.0]), np.array([2.0, 1.0]))
     ulp_out = (np.array([0.0, 0.0]), np.array([np.nextafter(2.0, 3.0), 1.0]))
-    assert kept_outside([inside, None], WINDOW) == 0
-    assert kept_outside([inside, ulp_out, ulp_out], WINDOW) == 2
+    assert rules.kept_outside([inside, None], WINDOW) == 0
+    assert rules.kept_outside([inside, ulp_out, ulp_out], WINDOW) == 2
 
 
 def test_kept_outside_nothing_kept():
-    assert kept_outside([None, None], WINDOW) == 0
+    assert rules.kept_outside([None, None], WINDOW) == 0
 
 
 def test_relative_area_error_either_order():
-    assert relative_area_error(4.0, 3.0) == 0.25
-    assert relative_area_error(3.0, 4.0) == 0.25
-    assert relative_area_error(0.0, 0.0) == 0.0
-    assert relative_area_error(0.0, 1.0) == 1.0
+    assert rules.relative_area_error(4.0, 3.0) == 0.25
+    assert rules.relative_area_error(3.0, 4.0) == 0.25
+    assert rules.relative_area_error(0.0, 0.0) == 0.0
+    assert rules.relative_area_error(0.0, 1.0) == 1.0
 
 
 def test_relative_area_error_literal():
-    assert relative_area_error(0.0, 0.0) == 0
-    assert relative_area_error(1.0, 1.0 + 1e-10) == pytest.approx(1e-10 / (1 + 1e-10))
-    assert relative_area_error(1e-3, 0.0) == 1
+    assert rules.relative_area_error(0.0, 0.0) == 0
+    assert rules.relative_area_error(1.0, 1.0 + 1e-10) == pytest.approx(1e-10 / (1 + 1e-10))
+    assert rules.relative_area_error(1e-3, 0.0) == 1
 
