@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from reference_impl.geometry.polygon import polygon_area
+from reference_impl.geometry.polygon import polygon_area_simple
 
 
 # ----------------------------------------------------------------------------------------------
@@ -229,7 +229,7 @@ def grid_polygons(is_valid, seed: int, count: int, window) -> list[np.ndarray]:
     for vertices in star_polygons(seed, 4 * count, window):
         grid = np.round(vertices * 4) / 4
         grid = grid[np.any(grid != np.roll(grid, 1, axis=0), axis=1)]
-        if len(grid) >= 3 and is_valid(grid) and polygon_area(grid) > 0:
+        if len(grid) >= 3 and is_valid(grid) and polygon_area_simple(grid) > 0:
             polygons.append(grid)
         if len(polygons) == count:
             break

@@ -50,15 +50,15 @@ from conformance.rules.clipping import (
 )
 from reference_impl.clip import (
     boundary_bridges,
-    cohen_sutherland,
+    cohen_sutherland_simple,
     cohen_sutherland_3d,
-    cohen_sutherland_segments,
+    cohen_sutherland,
+    liang_barsky_simple,
     liang_barsky,
-    liang_barsky_segments,
     point_in_window,
     sutherland_hodgman,
 )
-from reference_impl.geometry.polygon import polygon_area
+from reference_impl.geometry.polygon import polygon_area_simple
 
 WINDOW = (-1.5, 0.25, 3.0, 2.75)        # deliberately not integral, not centred on 0
 BOX = (-1.5, 0.25, -0.75, 3.0, 2.75, 1.5)  # CLIP-03: (xmin, ymin, zmin, xmax, ymax, zmax)
@@ -207,7 +207,7 @@ def cohen_sutherland_against_shapely(oracle) -> Measurement:
     clipped part is a single point); end points agree to 1e-9. Also reports the difference to
     Liang-Barsky on the same segments.
     """
-    return _segment_case(oracle, cohen_sutherland, cohen_sutherland_segments, liang_barsky,
+    return _segment_case(oracle, cohen_sutherland_simple, cohen_sutherland, liang_barsky_simple,
                          "liang_barsky")
 
 
@@ -220,7 +220,7 @@ def liang_barsky_against_shapely(oracle) -> Measurement:
 
     Same rules as the Cohen-Sutherland case; also reports the difference to Cohen-Sutherland.
     """
-    return _segment_case(oracle, liang_barsky, liang_barsky_segments, cohen_sutherland,
+    return _segment_case(oracle, liang_barsky_simple, liang_barsky, cohen_sutherland_simple,
                          "cohen_sutherland")
 
 
@@ -349,7 +349,7 @@ def _measure_polygons(oracle, polygons):
         twice = clipped[np.all(clipped == np.roll(clipped, -1, axis=0), axis=1)
                         & (len(clipped) > 1)]
         repeated += bool(np.any(~np.any(np.all(twice[:, None] == corners[None], axis=2), axis=1)))
-        area = polygon_area(clipped)
+        area = polygon_area_simple(clipped)
         errors.append(relative_area_error(area, oracle.clip_polygon_area(subject, WINDOW)))
         found = boundary_bridges(clipped, WINDOW)
         bridges.append(len(found))

@@ -59,9 +59,9 @@ from reference_impl.raster.lines import (
     is_connected,
     is_minimal,
     is_within_half_pixel,
-    line,
+    line_simple,
     line_equation,
-    lines,
+    line,
 )
 
 SEGMENT_SEED, ELLIPSE_SEED = 7, 11
@@ -189,7 +189,7 @@ def compare_lines(segments, reference, oracle, rule):
 
 
 def _bresenham_batch(segments):
-    return lines(segments)[:2]
+    return line(segments)[:2]
 
 
 def _equation_lines(segments, rounding="nearest"):
@@ -229,7 +229,7 @@ def scalar_mismatches(segments, batch) -> int:
     order) than the batch form ``batch = lines(segments)``."""
     bounds = np.searchsorted(batch[2], np.arange(len(segments) + 1))
     return sum(not (np.array_equal(rr, batch[0][lo:hi]) and np.array_equal(cc, batch[1][lo:hi]))
-               for (rr, cc), lo, hi in zip((line(*s) for s in segments.tolist()), bounds[:-1],
+               for (rr, cc), lo, hi in zip((line_simple(*s) for s in segments.tolist()), bounds[:-1],
                                            bounds[1:]))
 
 
@@ -243,7 +243,7 @@ def course_form_mismatches(segments) -> int:
     """
     dr, dc = np.abs(segments[:, 2] - segments[:, 0]), np.abs(segments[:, 3] - segments[:, 1])
     major, minor = np.maximum(dr, dc), np.minimum(dr, dc)
-    rr, cc, index = lines(np.stack([np.zeros_like(major), np.zeros_like(major), minor, major], 1))
+    rr, cc, index = line(np.stack([np.zeros_like(major), np.zeros_like(major), minor, major], 1))
     bounds = np.searchsorted(index, np.arange(len(major) + 1))
     bad = 0
     for i, (x2, y2) in enumerate(zip(major.tolist(), minor.tolist())):
@@ -273,13 +273,13 @@ def bresenham_against_skimage_line(oracle) -> Measurement:
     course's successive first-octant forms must draw the batch form's pixels.
     """
     segments, kinds = line_segments(SEGMENT_SEED, N_SEGMENTS, SPAN)
-    reference = lines(segments)
+    reference = line(segments)
     counts, unclassified, differing = compare_lines(
         segments, reference, _oracle_lines(oracle, segments),
         lambda k, n, m, sign, ref, ora: tie_step_rule(k, n, m, ref, ora))
     images = {_IMAGE_KEY: fan_picture(_bresenham_batch, oracle.line)}
     head = segments[:SCALAR_SEGMENTS]
-    consistency = {"scalar_vs_batch_mismatches": float(scalar_mismatches(head, lines(head))),
+    consistency = {"scalar_vs_batch_mismatches": float(scalar_mismatches(head, line(head))),
                    "course_forms_vs_batch_mismatches": float(course_form_mismatches(
                        segments[:COURSE_FORM_SEGMENTS]))}
     return _line_measurement("midpoint-tie", counts, unclassified, differing,
@@ -385,7 +385,7 @@ def segment_requirements(oracle) -> Measurement:
     (:func:`requirement_control_misses`): a test that accepts everything would pass otherwise.
     """
     segments = line_segments(SEGMENT_SEED, N_SEGMENTS, SPAN)[0]
-    reference = lines(segments)
+    reference = line(segments)
     oracle_pixels = _oracle_lines(oracle, segments)
     ref_fail = requirement_failures(segments, *reference)
     ora_fail = requirement_failures(segments, *oracle_pixels)
@@ -502,7 +502,7 @@ def segment_requirements_geometry(oracle) -> Measurement:
     (:func:`geometric_control_misses`).
     """
     segments = line_segments(SEGMENT_SEED, N_SEGMENTS, SPAN)[0][:GEOMETRY_SEGMENTS]
-    rr, cc, index = lines(segments)
+    rr, cc, index = line(segments)
     failures = geometric_failures(oracle, segments, rr, cc, index)
     misses = geometric_control_misses(oracle, segments, rr, cc, index)
     metrics = {"failures": float(sum(failures.values())), "segments": float(len(segments)),

@@ -60,7 +60,7 @@ def even_odd_inside(vertices, x, y) -> np.ndarray:
     return inside
 
 
-def polygon_area(vertices) -> float:
+def polygon_area_simple(vertices) -> float:
     """Area of a polygon by the shoelace formula (absolute value), computed about its mean vertex.
 
     Parameters
@@ -94,7 +94,7 @@ def polygon_area(vertices) -> float:
     return abs(float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))) / 2
 
 
-def clip_convex_polygon(vertices, normal, offset) -> np.ndarray:
+def clip_convex_polygon_simple(vertices, normal, offset) -> np.ndarray:
     """Sutherland-Hodgman step: the part of a convex polygon where ``normal . p <= offset``.
 
     The simple one-polygon version (a loop over edges), kept beside the vectorised
@@ -125,7 +125,7 @@ def _polygon_batch(vertices, count) -> tuple[np.ndarray, np.ndarray]:
     return vertices, count.astype(np.intp)
 
 
-def clip_convex_polygons(vertices, count, normal, offset):
+def clip_convex_polygon(vertices, count, normal, offset):
     """Vectorised Sutherland-Hodgman: clip P convex polygons by one half-plane each.
 
     Parameters
@@ -177,7 +177,7 @@ def clip_convex_polygons(vertices, count, normal, offset):
     return out, new_count
 
 
-def polygons_area(vertices, count) -> np.ndarray:
+def polygon_area(vertices, count) -> np.ndarray:
     """Shoelace areas (absolute) of the polygons of :func:`clip_convex_polygons`' layout."""
     vertices, count = _polygon_batch(vertices, count)
     index = np.arange(vertices.shape[1])

@@ -13,10 +13,10 @@ from reference_impl.clip import (
     RIGHT,
     Z_ABOVE,
     Z_BELOW,
-    cohen_sutherland,
+    cohen_sutherland_simple,
     cohen_sutherland_3d,
-    cohen_sutherland_segments,
-    liang_barsky,
+    cohen_sutherland,
+    liang_barsky_simple,
     outcode,
     outcode_3d,
     point_in_window,
@@ -84,25 +84,25 @@ def test_outcode_bad_input(points, window, name):
     ((3, 1), (1, 3), [[2, 2], [2, 2]]),                   # touches the corner (2, 2) only
 ])
 def test_cohen_sutherland_literal(p0, p1, expected):
-    assert as_lists(cohen_sutherland(p0, p1, WINDOW)) == expected
+    assert as_lists(cohen_sutherland_simple(p0, p1, WINDOW)) == expected
 
 
 def test_cohen_sutherland_returns_new_arrays():
     p0, p1 = np.array([0.5, 0.5]), np.array([1.0, 1.0])
-    q0, q1 = cohen_sutherland(p0, p1, WINDOW)
+    q0, q1 = cohen_sutherland_simple(p0, p1, WINDOW)
     q0[0] = 9
     assert p0[0] == 0.5
 
 
 def test_cohen_sutherland_huge_coordinates():
     # Axis-parallel segments are exact; others are accurate to a few ulps of 1e300.
-    assert as_lists(cohen_sutherland((-1e300, 0.5), (1e300, 0.5), WINDOW)) == [[0, 0.5], [2, 0.5]]
-    assert as_lists(cohen_sutherland((0.5, 1e300), (0.5, -1e300), WINDOW)) == [[0.5, 2], [0.5, 0]]
-    q0, q1 = cohen_sutherland((-1e300, -1e300), (1e300, 1e300), WINDOW)
+    assert as_lists(cohen_sutherland_simple((-1e300, 0.5), (1e300, 0.5), WINDOW)) == [[0, 0.5], [2, 0.5]]
+    assert as_lists(cohen_sutherland_simple((0.5, 1e300), (0.5, -1e300), WINDOW)) == [[0.5, 2], [0.5, 0]]
+    q0, q1 = cohen_sutherland_simple((-1e300, -1e300), (1e300, 1e300), WINDOW)
     assert point_in_window([q0, q1], WINDOW).all()
     assert np.max(np.abs(np.array([q0, q1]) - [[0, 0], [2, 2]])) <= 4 * np.finfo(float).eps * 1e300
     with pytest.raises(InvalidInputError, match="p1: coordinates must not exceed"):
-        cohen_sutherland((0, 0), (1e308, 0), WINDOW)
+        cohen_sutherland_simple((0, 0), (1e308, 0), WINDOW)
 
 
 @pytest.mark.parametrize("p0, p1, window, name", [
@@ -112,7 +112,7 @@ def test_cohen_sutherland_huge_coordinates():
     (("a", 0), (1, 1), WINDOW, "p0")])
 def test_cohen_sutherland_bad_input(p0, p1, window, name):
     with pytest.raises(InvalidInputError, match=name):
-        cohen_sutherland(p0, p1, window)
+        cohen_sutherland_simple(p0, p1, window)
 
 
 # ------------------------------------------------------------------------------ vectorised
@@ -120,9 +120,9 @@ def test_cohen_sutherland_segments_matches_scalar():
     rng = np.random.default_rng(3)
     p0, p1 = rng.uniform(-3, 5, (2000, 2)), rng.uniform(-3, 5, (2000, 2))
     p1[:100] = p0[:100]                                      # zero-length ones too
-    accepted, q0, q1 = cohen_sutherland_segments(p0, p1, WINDOW)
+    accepted, q0, q1 = cohen_sutherland(p0, p1, WINDOW)
     for i in range(len(p0)):
-        scalar = cohen_sutherland(p0[i], p1[i], WINDOW)
+        scalar = cohen_sutherland_simple(p0[i], p1[i], WINDOW)
         assert accepted[i] == (scalar is not None)
         if scalar is None:
             assert np.isnan(q0[i]).all() and np.isnan(q1[i]).all()
@@ -131,24 +131,24 @@ def test_cohen_sutherland_segments_matches_scalar():
 
 
 def test_cohen_sutherland_segments_empty():
-    accepted, q0, q1 = cohen_sutherland_segments(np.empty((0, 2)), np.empty((0, 2)), WINDOW)
+    accepted, q0, q1 = cohen_sutherland(np.empty((0, 2)), np.empty((0, 2)), WINDOW)
     assert accepted.shape == (0,) and q0.shape == q1.shape == (0, 2)
 
 
 def test_cohen_sutherland_segments_bad_input():
     with pytest.raises(InvalidInputError, match="p0, p1: expected the same number"):
-        cohen_sutherland_segments([[0, 0]], [[1, 1], [2, 2]], WINDOW)
+        cohen_sutherland([[0, 0]], [[1, 1], [2, 2]], WINDOW)
     with pytest.raises(InvalidInputError, match="p1"):
-        cohen_sutherland_segments([[0, 0]], [[1, np.nan]], WINDOW)
+        cohen_sutherland([[0, 0]], [[1, np.nan]], WINDOW)
     with pytest.raises(InvalidInputError, match="p0"):
-        cohen_sutherland_segments([0, 0], [[1, 1]], WINDOW)
+        cohen_sutherland([0, 0], [[1, 1]], WINDOW)
 
 
 # ------------------------------------------------------------------------------ properties
 @settings(max_examples=300, deadline=None)
 @given(point, point)
 def test_cohen_sutherland_inside_and_on_the_segment(p0, p1):
-    result = cohen_sutherland(p0, p1, WINDOW)
+    result = cohen_sutherland_simple(p0, p1, WINDOW)
     if result is None:
         return
     q0, q1 = result
@@ -163,7 +163,7 @@ def test_cohen_sutherland_inside_and_on_the_segment(p0, p1):
 @settings(max_examples=300, deadline=None)
 @given(point, point)
 def test_cohen_sutherland_equals_liang_barsky(p0, p1):
-    cs, lb = cohen_sutherland(p0, p1, WINDOW), liang_barsky(p0, p1, WINDOW)
+    cs, lb = cohen_sutherland_simple(p0, p1, WINDOW), liang_barsky_simple(p0, p1, WINDOW)
     if (cs is None) != (lb is None):      # only a graze of the window may be decided by rounding
         piece = cs if cs is not None else lb
         assert np.hypot(*(piece[1] - piece[0])) <= 1e-9
@@ -175,15 +175,15 @@ def test_cohen_sutherland_equals_liang_barsky(p0, p1):
 @settings(max_examples=200, deadline=None)
 @given(point, point)
 def test_cohen_sutherland_is_idempotent(p0, p1):
-    first = cohen_sutherland(p0, p1, WINDOW)
+    first = cohen_sutherland_simple(p0, p1, WINDOW)
     if first is not None:
-        np.testing.assert_array_equal(np.array(cohen_sutherland(*first, WINDOW)), np.array(first))
+        np.testing.assert_array_equal(np.array(cohen_sutherland_simple(*first, WINDOW)), np.array(first))
 
 
 @settings(max_examples=100, deadline=None)
 @given(st.tuples(st.floats(0, 2), st.floats(0, 2)), st.tuples(st.floats(0, 2), st.floats(0, 2)))
 def test_cohen_sutherland_inside_unchanged(p0, p1):
-    assert as_lists(cohen_sutherland(p0, p1, WINDOW)) == [list(p0), list(p1)]
+    assert as_lists(cohen_sutherland_simple(p0, p1, WINDOW)) == [list(p0), list(p1)]
 
 
 # -------------------------------------------------------------------------------------- 3D
@@ -228,7 +228,7 @@ def test_cohen_sutherland_3d_bad_input(p0, p1, box, name):
 def test_cohen_sutherland_3d_reduces_to_2d(p0, p1, z0, z1):
     # With both z inside the box no z bit is ever set: the same cuts as in 2D, bit for bit.
     result = cohen_sutherland_3d((*p0, z0), (*p1, z1), (0, 0, 0, 2, 2, 1))
-    flat = cohen_sutherland(p0, p1, WINDOW)
+    flat = cohen_sutherland_simple(p0, p1, WINDOW)
     assert (result is None) == (flat is None)
     if flat is not None:
         np.testing.assert_array_equal(np.array(result)[:, :2], np.array(flat))

@@ -7,7 +7,7 @@ from hypothesis import strategies as st
 
 from reference_impl.clip import boundary_bridges, point_in_window, sutherland_hodgman
 from reference_impl.errors import InvalidInputError
-from reference_impl.geometry.polygon import polygon_area
+from reference_impl.geometry.polygon import polygon_area_simple
 
 WINDOW = (0, 0, 2, 2)
 
@@ -30,7 +30,7 @@ def test_sutherland_hodgman_triangle_crossing_three_sides():
     result = sutherland_hodgman([[-1, 0.5], [3, 0.5], [1, 3]], WINDOW)
     np.testing.assert_allclose(result, [[0.2, 2], [0, 1.75], [0, 0.5], [2, 0.5], [2, 1.75],
                                         [1.8, 2]], rtol=0, atol=1e-15)
-    assert polygon_area(result) == pytest.approx(2 * 1.25 + 2 * 0.25 - 2 * 0.5 * 0.2 * 0.25)
+    assert polygon_area_simple(result) == pytest.approx(2 * 1.25 + 2 * 0.25 - 2 * 0.5 * 0.2 * 0.25)
 
 
 def test_sutherland_hodgman_inside_unchanged():
@@ -57,7 +57,7 @@ def test_sutherland_hodgman_vertex_on_boundary_not_doubled():
 
 def test_sutherland_hodgman_touching_along_an_edge_is_degenerate():
     result = sutherland_hodgman([[2, 0], [3, 0], [3, 2], [2, 2]], WINDOW)
-    assert result.tolist() == [[2, 0], [2, 2]] and polygon_area(result) == 0
+    assert result.tolist() == [[2, 0], [2, 2]] and polygon_area_simple(result) == 0
 
 
 def test_sutherland_hodgman_keeps_orientation():
@@ -73,7 +73,7 @@ def test_sutherland_hodgman_concave_gives_a_bridge():
     result = sutherland_hodgman(arch, window)
     assert result.tolist() == [[0, 2], [0, 0], [1, 0], [1, 2], [3, 2], [3, 0], [4, 0], [4, 2]]
     assert boundary_bridges(result, window).tolist() == [[3, 7]]   # (1,2)-(3,2) and (4,2)-(0,2)
-    assert polygon_area(result) == 4                               # the two 1 x 2 pieces
+    assert polygon_area_simple(result) == 4                               # the two 1 x 2 pieces
 
 
 def test_sutherland_hodgman_corner_spike():
@@ -84,7 +84,7 @@ def test_sutherland_hodgman_corner_spike():
     np.testing.assert_allclose(result, [[0, 0], [0, 7 / 12], [1, 0.75], [0, 0.875], [0, 0]],
                                rtol=0, atol=1e-15)
     assert boundary_bridges(result, WINDOW).tolist() == [[0, 3]]
-    assert polygon_area(result) == pytest.approx(0.5 * (0.875 - 7 / 12))
+    assert polygon_area_simple(result) == pytest.approx(0.5 * (0.875 - 7 / 12))
 
 
 def test_sutherland_hodgman_huge_coordinates():
@@ -166,8 +166,8 @@ def test_sutherland_hodgman_convex_result(centre, radius, count, phase):
     subject = convex_polygon(centre, radius, count, phase)
     result = sutherland_hodgman(subject, WINDOW)
     assert point_in_window(result, WINDOW).all()
-    assert polygon_area(result) <= polygon_area(subject) * (1 + 1e-12) + 1e-15
-    assert polygon_area(result) <= 4 * (1 + 1e-12)
+    assert polygon_area_simple(result) <= polygon_area_simple(subject) * (1 + 1e-12) + 1e-15
+    assert polygon_area_simple(result) <= 4 * (1 + 1e-12)
     assert boundary_bridges(result, WINDOW).shape == (0, 2)     # convex: one piece
     if len(result) >= 3:                                        # clipping again changes nothing
         np.testing.assert_array_equal(sutherland_hodgman(result, WINDOW), result)
@@ -175,8 +175,8 @@ def test_sutherland_hodgman_convex_result(centre, radius, count, phase):
 
 # ------------------------------------------------------------- measures of the conformance case
 def test_shoelace_area_literal():
-    assert polygon_area([[0, 0], [2, 0], [2, 1], [0, 1]]) == 2
-    assert polygon_area([[0, 0], [0, 1], [2, 1], [2, 0]]) == 2     # either orientation
-    assert polygon_area([[1e6, 1e6], [1e6 + 1e-3, 1e6], [1e6, 1e6 + 1e-3]]) == pytest.approx(
+    assert polygon_area_simple([[0, 0], [2, 0], [2, 1], [0, 1]]) == 2
+    assert polygon_area_simple([[0, 0], [0, 1], [2, 1], [2, 0]]) == 2     # either orientation
+    assert polygon_area_simple([[1e6, 1e6], [1e6 + 1e-3, 1e6], [1e6, 1e6 + 1e-3]]) == pytest.approx(
         5e-7, rel=1e-9)                                             # small and far away
-    assert polygon_area(np.empty((0, 2))) == 0 and polygon_area([[0, 0], [1, 1]]) == 0
+    assert polygon_area_simple(np.empty((0, 2))) == 0 and polygon_area_simple([[0, 0], [1, 1]]) == 0

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from reference_impl.errors import InvalidInputError
-from reference_impl.geometry.polygon import distance_to_boundary, distance_to_segments, polygon_area
+from reference_impl.geometry.polygon import distance_to_boundary, distance_to_segments, polygon_area_simple
 
 SQUARE = np.array([[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0]])
 
@@ -61,17 +61,17 @@ def test_distance_to_boundary_empty_polygon():
 
 
 def test_polygon_area_literal():
-    assert polygon_area(SQUARE) == 16.0
-    assert polygon_area(SQUARE[::-1]) == 16.0                  # either orientation
-    assert polygon_area(SQUARE[:2]) == 0.0
+    assert polygon_area_simple(SQUARE) == 16.0
+    assert polygon_area_simple(SQUARE[::-1]) == 16.0                  # either orientation
+    assert polygon_area_simple(SQUARE[:2]) == 0.0
 
 
 def test_polygon_area_far_from_the_origin_keeps_its_digits():
     # about the mean vertex: a unit triangle 1e8 away keeps its area exactly
-    assert polygon_area(np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]) + 1e8) == 0.5
+    assert polygon_area_simple(np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]) + 1e8) == 0.5
 
 
 def test_polygon_area_bridge_edges_add_nothing():
     # two 1 x 1 squares joined by a zero-area bridge along y = 0
     joined = [(0, 0), (1, 0), (1, 1), (0, 1), (0, 0), (3, 0), (3, 1), (2, 1), (2, 0)]
-    assert polygon_area(joined) == 2.0
+    assert polygon_area_simple(joined) == 2.0

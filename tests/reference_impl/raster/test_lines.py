@@ -21,10 +21,10 @@ from reference_impl.raster.lines import (
     is_connected,
     is_minimal,
     is_within_half_pixel,
-    line,
+    line_simple,
     line_equation,
     line_equation_x,
-    lines,
+    line,
     meets_segment_requirements,
 )
 
@@ -210,38 +210,38 @@ def test_bresenham_each_form_listed():
 # LINE-02: eight octants, scalar and batch
 # ---------------------------------------------------------------------------------------------
 def test_line_literal_first_octant():
-    rr, cc = line(0, 0, 2, 6)
+    rr, cc = line_simple(0, 0, 2, 6)
     np.testing.assert_array_equal(rr, [0, 0, 1, 1, 1, 2, 2])
     np.testing.assert_array_equal(cc, np.arange(7))
     assert rr.dtype == np.intp and cc.dtype == np.intp
 
 
 def test_line_literal_steep_negative():
-    rr, cc = line(0, 0, -6, -2)
+    rr, cc = line_simple(0, 0, -6, -2)
     np.testing.assert_array_equal(rr, -np.arange(7))
     np.testing.assert_array_equal(cc, [0, 0, -1, -1, -1, -2, -2])
 
 
 def test_line_zero_length_one_pixel():
-    rr, cc = line(7, -3, 7, -3)
+    rr, cc = line_simple(7, -3, 7, -3)
     assert pixels(rr, cc) == [(7, -3)]
 
 
 def test_line_accepts_integral_floats():
-    assert pixels(*line(0.0, 0.0, 1.0, 3.0)) == pixels(*line(0, 0, 1, 3))
+    assert pixels(*line_simple(0.0, 0.0, 1.0, 3.0)) == pixels(*line_simple(0, 0, 1, 3))
 
 
 def test_line_tie_not_symmetric():
     # tie at c = 2 (r = 0.5): the pixel nearer the start wins, in both directions
-    assert pixels(*line(0, 0, 1, 4)) == [(0, 0), (0, 1), (0, 2), (1, 3), (1, 4)]
-    assert pixels(*line(1, 4, 0, 0)) == [(1, 4), (1, 3), (1, 2), (0, 1), (0, 0)]
+    assert pixels(*line_simple(0, 0, 1, 4)) == [(0, 0), (0, 1), (0, 2), (1, 3), (1, 4)]
+    assert pixels(*line_simple(1, 4, 0, 0)) == [(1, 4), (1, 3), (1, 2), (0, 1), (0, 0)]
 
 
 @settings(max_examples=200, deadline=None)
 @given(first_octant())
 def test_line_first_octant_is_bresenham_integer(s):
     x1, y1, x2, y2 = s
-    rr, cc = line(y1, x1, y2, x2)                   # x is the column, y the row
+    rr, cc = line_simple(y1, x1, y2, x2)                   # x is the column, y the row
     xx, yy = bresenham_integer(x1, y1, x2, y2)
     np.testing.assert_array_equal(cc, xx)
     np.testing.assert_array_equal(rr, yy)
@@ -251,12 +251,12 @@ def test_line_first_octant_is_bresenham_integer(s):
 @given(segment)
 def test_line_octant_symmetry(s):
     r0, c0, r1, c1 = s
-    rr, cc = line(r0, c0, r1, c1)
+    rr, cc = line_simple(r0, c0, r1, c1)
     for sr, sc in ((-1, 1), (1, -1), (-1, -1)):
-        mirrored = line(sr * r0, sc * c0, sr * r1, sc * c1)
+        mirrored = line_simple(sr * r0, sc * c0, sr * r1, sc * c1)
         np.testing.assert_array_equal(mirrored[0], sr * rr)
         np.testing.assert_array_equal(mirrored[1], sc * cc)
-    swapped = line(c0, r0, c1, r1)                  # transposing keeps the pixels (ties too)
+    swapped = line_simple(c0, r0, c1, r1)                  # transposing keeps the pixels (ties too)
     np.testing.assert_array_equal(swapped[0], cc)
     np.testing.assert_array_equal(swapped[1], rr)
 
@@ -264,16 +264,16 @@ def test_line_octant_symmetry(s):
 @settings(max_examples=200, deadline=None)
 @given(segment)
 def test_line_meets_requirements(s):
-    assert all(meets_segment_requirements(*line(*s), *s).values())
+    assert all(meets_segment_requirements(*line_simple(*s), *s).values())
 
 
 @settings(max_examples=100, deadline=None)
 @given(st.lists(segment, min_size=1, max_size=30))
 def test_lines_batch_equals_scalar(segments):
-    rr, cc, index = lines(segments)
+    rr, cc, index = line(segments)
     assert rr.dtype == cc.dtype == index.dtype == np.intp
     for i, s in enumerate(segments):
-        expected = line(*s)
+        expected = line_simple(*s)
         np.testing.assert_array_equal(rr[index == i], expected[0])
         np.testing.assert_array_equal(cc[index == i], expected[1])
     assert np.all(np.diff(index) >= 0)
@@ -282,27 +282,27 @@ def test_lines_batch_equals_scalar(segments):
 def test_lines_batch_equals_scalar_many_runs():
     # enough pixels for several internal runs, each a different stretch of segments
     segments = np.random.default_rng(3).integers(-400, 400, (600, 4))
-    rr, cc, index = lines(segments)
+    rr, cc, index = line(segments)
     assert rr.size > 2 * lines_module._RUN
     starts = np.searchsorted(index, np.arange(len(segments) + 1))
     for i in range(len(segments)):
-        expected = line(*segments[i])
+        expected = line_simple(*segments[i])
         np.testing.assert_array_equal(rr[starts[i]:starts[i + 1]], expected[0])
         np.testing.assert_array_equal(cc[starts[i]:starts[i + 1]], expected[1])
 
 
 def test_lines_zero_length_and_empty():
-    rr, cc, index = lines([[2, 3, 2, 3], [0, 0, 0, 2]])
+    rr, cc, index = line([[2, 3, 2, 3], [0, 0, 0, 2]])
     assert pixels(rr, cc) == [(2, 3), (0, 0), (0, 1), (0, 2)]
     np.testing.assert_array_equal(index, [0, 1, 1, 1])
-    empty = lines(np.zeros((0, 4), int))
+    empty = line(np.zeros((0, 4), int))
     assert all(a.size == 0 for a in empty)
 
 
 def test_lines_huge_coordinates_exact():
     big = 2 ** 53 - 10
-    rr, cc, _ = lines([[big, -big, big - 7, -big + 3]])
-    expected = line(big, -big, big - 7, -big + 3)
+    rr, cc, _ = line([[big, -big, big - 7, -big + 3]])
+    expected = line_simple(big, -big, big - 7, -big + 3)
     np.testing.assert_array_equal(rr, expected[0])
     np.testing.assert_array_equal(cc, expected[1])
     assert rr[0] == big and rr[-1] == big - 7
@@ -317,7 +317,7 @@ def test_line_bad_coordinate_names_argument(position, name, bad):
     args = [0, 0, 3, 4]
     args[position] = bad
     with pytest.raises(InvalidInputError, match=name):
-        line(*args)
+        line_simple(*args)
 
 
 @pytest.mark.parametrize("function", [line_equation, line_equation_x, bresenham_integer,
@@ -335,8 +335,8 @@ def test_course_forms_bad_coordinate_names_argument(function, position, name):
 
 def test_line_too_long_refused():
     with pytest.raises(InvalidInputError, match="limit"):
-        line(0, 0, 0, lines_module.MAX_LINE_PIXELS)
-    assert len(line(0, 0, 0, 1000)[0]) == 1001
+        line_simple(0, 0, 0, lines_module.MAX_LINE_PIXELS)
+    assert len(line_simple(0, 0, 0, 1000)[0]) == 1001
 
 
 @pytest.mark.parametrize("function", [line_equation, line_equation_x, bresenham_integer])
@@ -347,28 +347,28 @@ def test_course_forms_too_long_refused(function):
 
 def test_line_coordinate_beyond_2_53_refused():
     with pytest.raises(InvalidInputError, match="2\\*\\*53"):
-        line(2 ** 60, 0, 2 ** 60, 1)
+        line_simple(2 ** 60, 0, 2 ** 60, 1)
     with pytest.raises(InvalidInputError, match="2\\*\\*53"):
-        lines([[2 ** 60, 0, 2 ** 60, 1]])
+        line([[2 ** 60, 0, 2 ** 60, 1]])
 
 
 def test_lines_extreme_integer_dtypes_refused():
     for bad in (np.array([[-2 ** 63, 0, 0, 0]]), np.array([[2 ** 64 - 1, 0, 0, 0]], np.uint64)):
         with pytest.raises(InvalidInputError, match="2\\*\\*53"):
-            lines(bad)
-    rr, cc, _ = lines(np.array([[1, 2, 3, 4]], np.uint8))
+            line(bad)
+    rr, cc, _ = line(np.array([[1, 2, 3, 4]], np.uint8))
     assert pixels(rr, cc) == [(1, 2), (2, 3), (3, 4)]
 
 
 def test_lines_too_long_segment_refused():
     with pytest.raises(InvalidInputError, match="segment 1"):
-        lines([[0, 0, 1, 1], [0, 0, 10 ** 9, 0]])
+        line([[0, 0, 1, 1], [0, 0, 10 ** 9, 0]])
 
 
 def test_lines_batch_total_refused(monkeypatch):
     monkeypatch.setattr(lines_module, "MAX_BATCH_PIXELS", 100)
     with pytest.raises(InvalidInputError, match="batch"):
-        lines([[0, 0, 0, 60], [0, 0, 60, 0]])
+        line([[0, 0, 0, 60], [0, 0, 60, 0]])
 
 
 @pytest.mark.parametrize("bad, match", [
@@ -377,7 +377,7 @@ def test_lines_batch_total_refused(monkeypatch):
     ([["a", 0, 1, 1]], "numbers")])
 def test_lines_bad_segments(bad, match):
     with pytest.raises(InvalidInputError, match=f"segments.*{match}|{match}"):
-        lines(bad)
+        line(bad)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -446,7 +446,7 @@ def test_skimage_line_steps_at_ties():
     skimage_draw = pytest.importorskip("skimage.draw")
     rr, _ = skimage_draw.line(0, 0, 1, 4)
     np.testing.assert_array_equal(rr, [0, 0, 1, 1, 1])
-    np.testing.assert_array_equal(line(0, 0, 1, 4)[0], [0, 0, 0, 1, 1])
+    np.testing.assert_array_equal(line_simple(0, 0, 1, 4)[0], [0, 0, 0, 1, 1])
 
 
 def _tie_rule(k, n, m, sign, ref, ora):
@@ -455,7 +455,7 @@ def _tie_rule(k, n, m, sign, ref, ora):
 
 def test_compare_lines_counts_a_wrong_pixel_unclassified():
     segments = np.array([[0, 0, 1, 4], [0, 0, 3, 9]])
-    reference = lines(segments)
+    reference = line(segments)
     tie_shifted = (np.array([0, 0, 1, 1, 1]), np.arange(5), np.zeros(5, int))
     oracle = tuple(np.concatenate([a, b[index == 1]]) for a, b, index in
                    zip(tie_shifted, reference, [reference[2]] * 3))
@@ -528,7 +528,7 @@ def test_is_minimal_huge_ranges():
 # ---------------------------------------------------------------------------------------------
 def test_scalar_mismatches_counts_a_changed_segment():
     segments = np.array([[0, 0, 1, 4], [0, 0, -3, 9], [2, 2, 2, 2]])
-    batch = lines(segments)
+    batch = line(segments)
     assert cases.scalar_mismatches(segments, batch) == 0
     moved = (batch[0].copy(), batch[1], batch[2])
     moved[0][2] += 1                                        # the tie pixel of segment 0 stepped
@@ -543,7 +543,7 @@ def test_course_form_mismatches_none_on_the_course_forms():
 
 def test_requirement_control_misses_none_for_the_real_tests():
     segments = np.array([[0, 0, 1, 4], [0, 0, -3, 9], [0, 0, 7, 7], [0, 0, 5, 0], [1, 1, 1, 1]])
-    assert cases.requirement_control_misses(segments, *lines(segments)) == {
+    assert cases.requirement_control_misses(segments, *line(segments)) == {
         "connected": 0, "minimal": 0, "within_half_pixel": 0}
 
 
@@ -551,12 +551,12 @@ def test_requirement_control_misses_counts_a_lax_test(monkeypatch):
     # a connectivity test that accepts everything misses both broken copies of each segment
     segments = np.array([[0, 0, 1, 4], [0, 0, -3, 9]])
     monkeypatch.setattr(cases, "is_connected", lambda rr, cc, connectivity=8: True)
-    assert cases.requirement_control_misses(segments, *lines(segments))["connected"] == 4
+    assert cases.requirement_control_misses(segments, *line(segments))["connected"] == 4
 
 
 def test_compare_lines_missing_pixel_is_unclassified_not_an_error():
     segments = np.array([[0, 0, 1, 4], [0, 0, 3, 9]])
-    reference = lines(segments)
+    reference = line(segments)
     short = tuple(a[1:] for a in reference)                 # the first pixel left out
     rules, unclassified, differing = cases.compare_lines(segments, short, reference, _tie_rule)
     assert rules == 0 and unclassified == 1 and differing == 1

@@ -6,10 +6,10 @@ from hypothesis import strategies as st
 
 from reference_impl.errors import InvalidInputError
 from reference_impl.geometry.polygon import (
+    clip_convex_polygon_simple,
     clip_convex_polygon,
-    clip_convex_polygons,
+    polygon_area_simple,
     polygon_area,
-    polygons_area,
 )
 from reference_impl.raster.antialias import (
     PixelSamples,
@@ -346,15 +346,15 @@ def test_voronoi_weights_varying_counts():
 
 # ------------------------------------------------------------------ polygon clipping helpers
 def test_polygon_area_literal():
-    assert polygon_area(SQUARE) == 1.0
-    assert polygon_area([(0, 0), (3, 0), (0, 2)]) == 3.0
-    assert polygon_area([(0, 0), (1, 1)]) == 0.0
+    assert polygon_area_simple(SQUARE) == 1.0
+    assert polygon_area_simple([(0, 0), (3, 0), (0, 2)]) == 3.0
+    assert polygon_area_simple([(0, 0), (1, 1)]) == 0.0
 
 
 def test_clip_convex_polygon_literal():
-    clipped = clip_convex_polygon(SQUARE, (1.0, 1.0), 1.0)        # x + y <= 1
-    assert polygon_area(clipped) == pytest.approx(0.5)
-    assert len(clip_convex_polygon(SQUARE, (1.0, 0.0), -1.0)) == 0
+    clipped = clip_convex_polygon_simple(SQUARE, (1.0, 1.0), 1.0)        # x + y <= 1
+    assert polygon_area_simple(clipped) == pytest.approx(0.5)
+    assert len(clip_convex_polygon_simple(SQUARE, (1.0, 0.0), -1.0)) == 0
 
 
 @settings(max_examples=40, deadline=None)
@@ -365,11 +365,11 @@ def test_clip_convex_polygons_matches_simple(seed):
     polygon = np.stack([np.cos(angles), np.sin(angles)], axis=1)
     normals = rng.normal(size=(5, 2))
     offsets = rng.uniform(-1, 1, 5)
-    vertices, count = clip_convex_polygons(np.repeat(polygon[None], 5, axis=0), np.full(5, 6),
+    vertices, count = clip_convex_polygon(np.repeat(polygon[None], 5, axis=0), np.full(5, 6),
                                            normals, offsets)
-    areas = polygons_area(vertices, count)
+    areas = polygon_area(vertices, count)
     for i in range(5):
-        expected = polygon_area(clip_convex_polygon(polygon, normals[i], offsets[i]))
+        expected = polygon_area_simple(clip_convex_polygon_simple(polygon, normals[i], offsets[i]))
         assert areas[i] == pytest.approx(expected, abs=1e-14)
 
 
@@ -426,17 +426,17 @@ def test_samples_must_be_pixel_samples():
 def test_polygon_helpers_bad_input():
     square = [(0, 0), (2, 0), (2, 2), (0, 2)]
     with pytest.raises(InvalidInputError, match="vertices"):
-        polygon_area([[np.nan, 0], [1, 0], [0, 1]])
+        polygon_area_simple([[np.nan, 0], [1, 0], [0, 1]])
     with pytest.raises(InvalidInputError, match="vertices"):
-        polygon_area("abc")
+        polygon_area_simple("abc")
     with pytest.raises(InvalidInputError, match="offset"):
-        clip_convex_polygon(square, (1, 0), np.nan)
+        clip_convex_polygon_simple(square, (1, 0), np.nan)
     with pytest.raises(InvalidInputError, match="normal"):
-        clip_convex_polygon(square, "ab", 1.0)
+        clip_convex_polygon_simple(square, "ab", 1.0)
     with pytest.raises(InvalidInputError, match="count"):
-        clip_convex_polygons([square], [5], [(1, 0)], [1.0])
+        clip_convex_polygon([square], [5], [(1, 0)], [1.0])
     with pytest.raises(InvalidInputError, match="vertices"):
-        polygons_area([[(0, 0, 0)]], [1])
-    assert polygon_area([]) == 0.0
-    clipped, count = clip_convex_polygons([square], [4], [(1, 0)], [1.0])   # lists accepted
-    assert polygons_area(clipped, count).tolist() == [2.0]
+        polygon_area([[(0, 0, 0)]], [1])
+    assert polygon_area_simple([]) == 0.0
+    clipped, count = clip_convex_polygon([square], [4], [(1, 0)], [1.0])   # lists accepted
+    assert polygon_area(clipped, count).tolist() == [2.0]
