@@ -85,8 +85,15 @@ def rebuild_tree(scene: Scene, flat: tuple[list, list]) -> Scene:
     return dataclasses.replace(scene, root=nodes[0])
 
 
-def die_with_parent():
-    """Ask Linux to kill this process when its parent dies (prctl PR_SET_PDEATHSIG, SIGKILL)."""
+def die_with_parent() -> None:
+    """Ask Linux to kill this process when its parent dies (prctl PR_SET_PDEATHSIG, SIGKILL).
+
+    Called first thing in a worker process (an oracle render here, a case in the runner), so
+    that a killed run leaves no orphan holding a GL context; elsewhere than Linux it does
+    nothing, and the timeout still holds.
+
+    >>> die_with_parent()            # in this process too: it returns, and does nothing visible
+    """
     try:
         import ctypes
         import signal

@@ -9,6 +9,8 @@ import os
 
 import numpy as np
 
+from reference_impl.geometry.polygon import distance_to_segments
+
 # Distance (in pixels) from a pixel centre to a projected edge under which the two renderers may
 # legitimately disagree about coverage (dEQP's PARTIAL pixels). Mesa's llvmpipe snaps vertices
 # to 1/256 of a pixel (8 sub-pixel bits) and evaluates its edge functions in fixed point, so a
@@ -28,28 +30,13 @@ FLIP_PARAMETERS = {"vc": [0.7, 3840, 0.7]}
 FLIP_PIXELS_PER_DEGREE = 67.0     # what flip-evaluator derives from FLIP_PARAMETERS (67.02)
 
 
-def distance_to_segments(points: np.ndarray, segments: np.ndarray, chunk: int = 128) -> np.ndarray:
-    """Distance from each of N points (N, 2) to the nearest of E segments (E, 2, 2)."""
-    if len(segments) == 0:
-        return np.full(len(points), np.inf)
-    a, ab = segments[:, 0], segments[:, 1] - segments[:, 0]
-    length2 = np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300)
-    nearest = np.empty(len(points))
-    for start in range(0, len(points), chunk):
-        p = points[start:start + chunk, None, :]
-        t = np.clip(np.einsum("nej,ej->ne", p - a, ab) / length2, 0.0, 1.0)
-        offset = p - (a + t[..., None] * ab)
-        nearest[start:start + chunk] = np.sqrt(np.einsum("nej,nej->ne", offset, offset).min(axis=1))
-    return nearest
-
-
 def near_edges(mask: np.ndarray, edges: np.ndarray | None, epsilon: float = EDGE_EPSILON_PX):
     """Of the pixels in ``mask``, which have their centre within ``epsilon`` of an edge."""
     rows, cols = np.nonzero(mask)
     if edges is None:
         return np.zeros(len(rows), bool), rows, cols
     centres = np.stack([cols + 0.5, rows + 0.5], axis=1).astype(np.float64)
-    return distance_to_segments(centres, edges) <= epsilon, rows, cols
+    return distance_to_segments(centres, edges[:, 0], edges[:, 1]) <= epsilon, rows, cols
 
 
 def silhouette(reference: np.ndarray, oracle: np.ndarray, edges=None,
@@ -236,9 +223,34 @@ def color(reference: np.ndarray, oracle: np.ndarray) -> dict[str, float]:
 GEOMETRY_UNDECIDED_PX = 1e-9
 
 
-def _edge_sides(point, triangle):
+def edge_sides(point, triangle):
     """Exact signed side of ``point`` against each edge of ``triangle`` (positive inside), the
-    distance in pixels, and whether each edge is a top or left one (y points down)."""
+    distance in pixels, and whether each edge is a top or left one (y points down).
+
+    Parameters
+    ----------
+    point : (2,) array_like
+        A pixel centre (x, y).
+    triangle : (3, 2) array_like
+        Screen-space corners; edge k runs from corner k to corner k + 1.
+
+    Returns
+    -------
+    sides : list of 3 fractions.Fraction
+        The side of the point against each edge, in exact rational arithmetic: positive towards
+        the third corner, 0 exactly on the edge's line.
+    distances : list of 3 float
+        The point's distance to each edge's line, in pixels.
+    top_left : list of 3 bool
+        Whether each edge is a left edge (inward normal towards +x) or a top one (horizontal,
+        the inside below, y down): the edges the top-left rule keeps.
+
+    Examples
+    --------
+    >>> sides, distances, top_left = edge_sides((1, 1), [(0, 0), (4, 0), (0, 4)])
+    >>> [float(s) for s in sides], distances, top_left
+    ([4.0, 8.0, 4.0], [1.0, 1.414213562373095, 1.0], [True, False, True])
+    """
     from fractions import Fraction
     corners = [(Fraction(float(x)), Fraction(float(y))) for x, y in triangle]
     px, py = Fraction(float(point[0])), Fraction(float(point[1]))
@@ -282,7 +294,7 @@ def coverage_by_geometry(points: np.ndarray, triangles: np.ndarray):
             (ax, ay), (bx, by), (cx, cy) = triangles[t].tolist()
             if (bx - ax) * (cy - ay) == (by - ay) * (cx - ax):
                 continue                        # degenerate: no area, no coverage
-            sides, distances, top_left = _edge_sides(point, triangles[t])
+            sides, distances, top_left = edge_sides(point, triangles[t])
             inside = all(s > 0 or (s == 0 and tl) for s, tl in zip(sides, top_left))
             if any(0 < d <= GEOMETRY_UNDECIDED_PX for s, d in zip(sides, distances) if s != 0):
                 decided[i] = False

@@ -47,6 +47,7 @@ from conformance.criteria import AtMost, Exact
 from conformance.measurement import Measurement
 from conformance.registry import case
 from reference_impl.framebuffer import RenderResult
+from reference_impl.geometry.polygon import distance_to_segments
 from reference_impl.pipeline import camera_matrices, render
 from reference_impl.visibility.raycast import raycast
 
@@ -91,7 +92,7 @@ def coverage_inclusive(points: np.ndarray, triangles: np.ndarray):
             (ax, ay), (bx, by), (cx, cy) = triangles[t].tolist()
             if (bx - ax) * (cy - ay) == (by - ay) * (cx - ax):
                 continue                        # degenerate: no area, no coverage
-            sides, distances, _ = metrics._edge_sides(point, triangles[t])
+            sides, distances, _ = metrics.edge_sides(point, triangles[t])
             if any(0 < d <= metrics.GEOMETRY_UNDECIDED_PX for s, d in zip(sides, distances)
                    if s != 0):
                 decided[i] = False
@@ -166,7 +167,8 @@ def measure_world_rays(oracle, scene: str) -> Measurement:
     differ = np.flatnonzero(cover_differ | ids_differ)
     edges = scenes.reference_render(scene).edges
     assert edges is not None, "the reference's renders keep their edges"
-    near[differ] = metrics.distance_to_segments(positions[differ], edges) <= metrics.EDGE_EPSILON_PX
+    near[differ] = distance_to_segments(positions[differ], edges[:, 0],
+                                        edges[:, 1]) <= metrics.EDGE_EPSILON_PX
     with np.errstate(invalid="ignore"):
         tie = np.abs(depth - theirs.depth) <= 1e-4 * depth
     same = both & (ours.ids == theirs.ids)
