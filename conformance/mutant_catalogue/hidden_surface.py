@@ -5,15 +5,18 @@ from conformance.mutants import Mutant
 B, Z = "reference_impl/visibility/backface.py", "reference_impl/visibility/zbuffer.py"
 MUTANTS = [
     Mutant("HSR-01-culling-disabled", "HSR-01", B,
-           'return np.einsum("ij,ij->i", to_eye, normals) > 0',
-           'return np.einsum("ij,ij->i", to_eye, normals) > -np.inf',
+           "+ (eye[2] - eye[3] * z0) * normal_z, 0, out=seen",
+           "+ (eye[2] - eye[3] * z0) * normal_z, -np.inf, out=seen",
            "backface culling disabled: every face is drawn"),
     Mutant("HSR-01-culling-inverted", "HSR-01", B,
-           'return np.einsum("ij,ij->i", to_eye, normals) > 0',
-           'return np.einsum("ij,ij->i", to_eye, normals) < 0',
+           "np.greater((eye[0] - eye[3] * x0) * normal_x",
+           "np.less((eye[0] - eye[3] * x0) * normal_x",
            "front faces culled instead of back faces"),
-    Mutant("HSR-01-eye-at-origin", "HSR-01", B, "to_eye = eye[:3] - eye[3] * triangles[:, 0]",
-           "to_eye = eye[:3] - triangles[:, 0]",
+    Mutant("HSR-01-eye-at-origin", "HSR-01", B,
+           "np.greater((eye[0] - eye[3] * x0) * normal_x + (eye[1] - eye[3] * y0) * normal_y\n"
+           "                   + (eye[2] - eye[3] * z0) * normal_z",
+           "np.greater((eye[0] - x0) * normal_x + (eye[1] - y0) * normal_y\n"
+           "                   + (eye[2] - z0) * normal_z",
            "the view vector always from a finite eye (wrong for parallel projections)"),
     Mutant("HSR-07-top-left-inverted", "HSR-07", Z,
            "return (e > 0) | ((e == 0) & rule)",
@@ -29,11 +32,11 @@ MUTANTS = [
            "return lam[0] * d[0] / i[0] + lam[1] * d[1] / i[1] + lam[2] * d[2] / i[2]",
            "depth interpolated linearly in screen space (not perspective-correct)"),
     Mutant("HSR-07-farthest-wins", "HSR-07", Z,
-           "before = best_depth[pixel]\n        np.minimum.at(best_depth, pixel, depth)\n"
-           "        win = np.flatnonzero((depth == best_depth[pixel]) & (depth < before))",
-           "before = np.where(np.isinf(best_depth[pixel]), -np.inf, best_depth[pixel])\n"
-           "        best_depth[pixel] = before\n        np.maximum.at(best_depth, pixel, depth)\n"
-           "        win = np.flatnonzero((depth == best_depth[pixel]) & (depth > before))",
+           "before = depth_buffer[pixel]\n        np.minimum.at(depth_buffer, pixel, depth)\n"
+           "        win = np.flatnonzero((depth == depth_buffer[pixel]) & (depth < before))",
+           "before = np.where(np.isinf(depth_buffer[pixel]), -np.inf, depth_buffer[pixel])\n"
+           "        depth_buffer[pixel] = before\n        np.maximum.at(depth_buffer, pixel, depth)\n"
+           "        win = np.flatnonzero((depth == depth_buffer[pixel]) & (depth > before))",
            "the depth test keeps the farthest fragment"),
 
 ]
