@@ -50,9 +50,6 @@ RAYS_PER_CHUNK = 1 << 15      # rays traced together (bounds the candidate pairs
 # one batch, about 25 float64 columns). Measured on the icosphere at 512x512 (the whole render):
 # 1.06 s and a 147 MB process with 2**18, 1.2 s with 2**17, 2**19 and 2**20.
 PAIRS_PER_BATCH = 1 << 18
-# Stand-in for 1/0 in the slab test: a ray parallel to a slab and inside it gets (lo - o) * BIG
-# = -BIG..+BIG (inside for every t), outside it +-inf (never inside), with no 0 * inf = nan.
-_BIG = 1e300
 
 
 @dataclass
@@ -197,14 +194,21 @@ def nearest_hits(origins, directions, triangles, t_min=0.0, t_max=np.inf, cull="
 
 def _chunk_hits(bvh: BVH, triangles, origins, directions, t_min, t_max, cull):
     n = len(origins)
-    inv = 1.0 / np.where(directions == 0, 1.0 / _BIG, directions)
+    parallel = directions == 0
+    inv = 1.0 / np.where(parallel, 1.0, directions)
     ray: np.ndarray = np.arange(n)
     node: np.ndarray = np.zeros(n, np.int64)
     for level, (lo, hi) in enumerate(zip(bvh.lo, bvh.hi)):
         if level:
             ray, node = np.repeat(ray, 2), (2 * node[:, None] + [0, 1]).ravel()
+        box_lo, box_hi, start = lo[node], hi[node], origins[ray]
         with np.errstate(over="ignore", invalid="ignore"):
-            t1, t2 = (lo[node] - origins[ray]) * inv[ray], (hi[node] - origins[ray]) * inv[ray]
+            t1, t2 = (box_lo - start) * inv[ray], (box_hi - start) * inv[ray]
+        # A ray parallel to a slab is inside it for every t or for none, boundary included (a
+        # product by 1/0 would make a ray on the boundary inside for t <= 0 only, and miss).
+        inside = (box_lo <= start) & (start <= box_hi)
+        t1 = np.where(parallel[ray], np.where(inside, -np.inf, np.inf), t1)
+        t2 = np.where(parallel[ray], np.inf, t2)
         near = np.minimum(t1, t2).max(axis=1)
         far = np.maximum(t1, t2).min(axis=1)
         keep = (near <= far) & (far >= t_min[ray]) & (near <= t_max[ray])

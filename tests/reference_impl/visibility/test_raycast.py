@@ -233,3 +233,13 @@ def test_camera_rays_perspective_pass_through_the_eye_and_start_on_the_near_plan
     back = origins - 0.5 / (-directions[:, 2:3]) * directions             # back to z = 5
     np.testing.assert_allclose(back, [[1, 2, 5]] * 2, atol=1e-12)
     np.testing.assert_allclose(origins[:, 2] + far * directions[:, 2], -5.0)   # far plane
+
+
+def test_nearest_hits_ray_on_a_box_face_parallel_to_it():
+    # The ray runs along x = 1.5 and y = 1.5, the faces of the triangle's bounding box, through
+    # its vertex (1.5, 1.5): the inclusive test hits it, and the BVH must not lose it.
+    triangle = np.array([[[0.0, 0.0, 2.0], [0.0, 1.0, 2.0], [1.5, 1.5, 2.0]]])
+    hits = nearest_hits([[1.5, 1.5, -1.0]], [[0.0, 0.0, 1.0]], triangle, cull="none")
+    assert hits.triangle.tolist() == [0] and hits.t.tolist() == [3.0]
+    outside = nearest_hits([[1.5 + 1e-9, 1.5, -1.0]], [[0.0, 0.0, 1.0]], triangle, cull="none")
+    assert outside.triangle.tolist() == [-1]
