@@ -52,16 +52,23 @@ MAX_INSTANCES = 100_000
 
 # --- Memory and work of one render -----------------------------------------------------------
 
-# Measured peak memory of the reference render (tracemalloc, Phong shading, the worst mode):
-# 433 bytes a pixel (a 2048 x 2048 image fully covered: 1,732 MiB) and 690 bytes a triangle
-# instance (an icosphere of 1,310,720 faces: 861 MiB), rounded up.
-BYTES_PER_PIXEL = 450
-BYTES_PER_TRIANGLE = 700
+# Measured peak memory of the reference render (tracemalloc), by what a pixel and a triangle
+# cost. A pixel: 64 bytes flat or unlit, 78 with Phong shading (a 2048 x 2048 image fully covered;
+# pixels shaded one by one go in chunks, pipeline.PIXELS_PER_CHUNK). A triangle instance: 100
+# bytes flat (an icosphere of 1,310,720 faces), 909 with Gouraud, Phong or a texture (its corner
+# values ride through projection and clipping). A transparent surface keeps every fragment of
+# its layer: four transparent panes over a 2048 x 2048 image peaked at 1,109 bytes a pixel, that
+# is 261 a pixel and a layer (the instances are counted as layers: a self-overlapping one has
+# more). All rounded up.
+BYTES_PER_PIXEL = 80
+BYTES_PER_LAYER = 300
+BYTES_PER_TRIANGLE = 110
+BYTES_PER_SMOOTH_TRIANGLE = 950
 
-# The estimate ``BYTES_PER_PIXEL * pixels + BYTES_PER_TRIANGLE * triangle instances`` may not
-# exceed this. 1 GiB leaves room, under a 2 GB cap, for Python, numpy, the comparison metrics
-# and an oracle; it allows e.g. a 1536 x 1536 image, or 1.5 million triangle instances. (An
-# 8192 x 8192 image, allowed before, needed 16.6 GB.)
+# The estimate of :func:`render_bytes` may not exceed this. 1 GiB leaves room, under a 2 GB cap,
+# for Python, numpy, the comparison metrics and an oracle; it allows e.g. a 3072 x 3072 flat
+# image, or 9 million flat triangle instances, or 1.1 million smooth ones. (An 8192 x 8192 image,
+# allowed once, needed 16.6 GB.)
 MAX_RENDER_BYTES = 1 << 30
 
 # Candidate pixels the Z-buffer tests: the sum over visible triangles of their pixel bounding
@@ -138,16 +145,23 @@ PRECISION_PX = 1.0 / 256.0
 MAX_MESSAGE_CHARS = 400
 
 
-def render_bytes(width: int, height: int, triangles: int) -> int:
-    """Estimated peak memory of the reference render of ``triangles`` triangle instances.
+def render_bytes(width: int, height: int, triangles: int, smooth: int = 0,
+                 layers: int = 0) -> int:
+    """Estimated peak memory of the reference render of ``triangles`` triangle instances, of
+    which ``smooth`` are Gouraud, Phong or textured, with ``layers`` transparent instances.
 
     >>> render_bytes(1024, 1024, 12) // MiB
-    450
+    80
+    >>> render_bytes(1024, 1024, 12, layers=2) // MiB
+    680
     """
-    return BYTES_PER_PIXEL * width * height + BYTES_PER_TRIANGLE * triangles
+    return ((BYTES_PER_PIXEL + BYTES_PER_LAYER * layers) * width * height
+            + BYTES_PER_TRIANGLE * triangles + (BYTES_PER_SMOOTH_TRIANGLE - BYTES_PER_TRIANGLE)
+            * smooth)
 
 
-def budget_error(width: int, height: int, triangles: int) -> str | None:
+def budget_error(width: int, height: int, triangles: int, smooth: int = 0,
+                 layers: int = 0) -> str | None:
     """Why a render of this size is refused (naming MAX_RENDER_BYTES), or None when it fits.
 
     >>> budget_error(64, 48, 12) is None
@@ -155,10 +169,11 @@ def budget_error(width: int, height: int, triangles: int) -> str | None:
     >>> budget_error(8192, 8192, 12)[:42]
     'an image of 8192 x 8192 pixels with 12 tri'
     """
-    need = render_bytes(width, height, triangles)
+    need = render_bytes(width, height, triangles, smooth, layers)
     if need <= MAX_RENDER_BYTES:
         return None
-    return (f"an image of {width} x {height} pixels with {triangles:,} triangle instances needs "
-            f"about "
-            f"{need / MiB:,.0f} MiB, over MAX_RENDER_BYTES ({MAX_RENDER_BYTES // MiB} MiB: "
-            f"{BYTES_PER_PIXEL} B a pixel + {BYTES_PER_TRIANGLE} B a triangle)")
+    return (f"an image of {width} x {height} pixels with {triangles:,} triangle instances "
+            f"({smooth:,} smooth, {layers} transparent layers) needs about {need / MiB:,.0f} MiB, "
+            f"over MAX_RENDER_BYTES ({MAX_RENDER_BYTES // MiB} MiB: {BYTES_PER_PIXEL} B a pixel "
+            f"+ {BYTES_PER_LAYER} B a pixel a layer + {BYTES_PER_TRIANGLE} B a triangle, "
+            f"{BYTES_PER_SMOOTH_TRIANGLE} B a smooth one)")

@@ -46,6 +46,9 @@ from reference_impl.visibility.zbuffer import (
 
 GOURAUD = SHADING_MODES.index("gouraud")      # shading modes from here on interpolate corners
 VERTICES_PER_BLOCK = 3 << 14      # vertices transformed at once (a multiple of 3, see _times)
+# Pixels shaded one by one (Gouraud, Phong, textures) at once: each carries its corners' values
+# (about 300 bytes) through interpolation and lighting, so chunks bound the memory per pixel.
+PIXELS_PER_CHUNK = 1 << 16
 
 # World coordinates beyond this would overflow the products of the viewing and projection
 # transforms (about 1e308 in double precision); within it every stage stays finite.
@@ -346,8 +349,11 @@ def check_budget(scene: Scene):
     if len(found) > limits.MAX_INSTANCES:
         raise InvalidInputError(f"{len(found):,} instances, over MAX_INSTANCES "
                                 f"({limits.MAX_INSTANCES:,})")
-    too_big = limits.budget_error(scene.width, scene.height,
-                                  sum(len(scene.meshes[i.mesh].faces) for i in found))
+    faces = [len(scene.meshes[i.mesh].faces) for i in found]
+    smooth = sum(n for n, i in zip(faces, found) if i.shading in ("gouraud", "phong")
+                 or scene.materials[i.material].texture is not None)
+    layers = sum(1 for i in found if scene.materials[i.material].transparency > 0)
+    too_big = limits.budget_error(scene.width, scene.height, sum(faces), smooth, layers)
     if too_big:
         raise InvalidInputError(too_big)
 
@@ -419,8 +425,9 @@ def _render(scene: Scene, rasterize, interpolation: str, clip_moment: str) -> Re
     face_colours, face_normals, row = fragment.faces.tables(face, per_pixel, scene.background)
     color = face_colours.take(row, axis=0).reshape(height, width, 3)
     normals = face_normals.take(row, axis=0).reshape(height, width, 3)
-    pixels = np.flatnonzero(per_pixel.take(face))
-    if len(pixels):
+    per_pixel_at = np.flatnonzero(per_pixel.take(face))
+    for at in range(0, len(per_pixel_at), PIXELS_PER_CHUNK):
+        pixels = per_pixel_at[at:at + PIXELS_PER_CHUNK]
         triangle = buffers.triangle.reshape(-1)[pixels]
         weights = buffers.weights_at(pixels) if fragment.needs_weights(triangle) else None
         colours, shading_normals = fragment.shade(triangle, weights)

@@ -245,12 +245,18 @@ def pixel_weights(screen, inv_w, triangle, pixels, width: int) -> np.ndarray:
     >>> pixel_weights(screen, np.ones((1, 3)), np.array([0]), np.array([5]), 4).tolist()
     [[0.25, 0.375, 0.375]]
     """
-    rows, cols = np.divmod(np.asarray(pixels, np.int64), width)
     edges = Edges.of(screen)
-    dx, dy, x, y = (a.T[:, triangle] for a in (edges.dx, edges.dy, edges.x, edges.y))
-    edge = dx * ((rows + 0.5) - y) - dy * ((cols + 0.5) - x)
-    lam = edge / edges.area[triangle]
-    return np.ascontiguousarray(_weights(lam, np.asarray(inv_w, np.float64).T[:, triangle]).T)
+    corner_rows = [a.T for a in (edges.dx, edges.dy, edges.x, edges.y)]
+    inv_w = np.asarray(inv_w, np.float64).T
+    pixels, triangle = np.asarray(pixels, np.int64), np.asarray(triangle, np.int64)
+    out = np.empty((len(pixels), 3))
+    for at in range(0, len(pixels), FRAGMENTS_PER_CHUNK):      # (temporaries in the cache)
+        mine = triangle[at:at + FRAGMENTS_PER_CHUNK]
+        rows, cols = np.divmod(pixels[at:at + FRAGMENTS_PER_CHUNK], width)
+        dx, dy, x, y = (a[:, mine] for a in corner_rows)
+        edge = dx * ((rows + 0.5) - y) - dy * ((cols + 0.5) - x)
+        out[at:at + len(mine)] = _weights(edge / edges.area[mine], inv_w[:, mine]).T
+    return out
 
 
 def _first_per_pixel(index, pixel, stamp):

@@ -67,12 +67,8 @@ def _renderer(side: str):
 
 @pytest.mark.parametrize("side", SIDES)
 @pytest.mark.parametrize("subdivisions, size, rounds", POINTS)
-def test_bench_zbuffer_scaling(benchmark, monkeypatch, subdivisions, size, rounds, side):
+def test_bench_zbuffer_scaling(benchmark, subdivisions, size, rounds, side):
     subject = sphere_scene(subdivisions, size)
-    # The render budget (limits.BYTES_PER_PIXEL, measured with Phong shading, the worst mode)
-    # refuses 2048 x 2048; this flat render peaks at about 420 MiB there (105 B a pixel, RSS
-    # measured), so the budget is lifted for this point only.
-    monkeypatch.setattr("reference_impl.limits.MAX_RENDER_BYTES", 4 << 30)
     draw = _renderer(side)
     faces = len(subject.meshes["sphere"].faces)
     benchmark.group = f"zbuffer-scaling-{faces}-{size}"

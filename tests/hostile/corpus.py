@@ -264,9 +264,9 @@ def size_cases() -> list[Hostile]:
                                                      oracle=True)),
         json_case("triangle_instances_budget", "sizes",
                   {**with_("meshes.sq", ball), "nodes": [{"name": f"n{i}", "mesh": "sq"}
-                                                         for i in range(2)],
+                                                         for i in range(9)],
                    "image": {"width": 1024, "height": 1024}},
-                  Error(r"image: expected a render within the memory budget: .*2,621,440 "
+                  Error(r"image: expected a render within the memory budget: .*11,796,480 "
                         r"triangle instances.*MAX_RENDER_BYTES")),
         json_case("mesh_faces_budget", "sizes",
                   with_("meshes", {f"b{i}": ball for i in range(4)}),

@@ -97,10 +97,11 @@ def test_budget_over_the_memory_limit_is_refused_before_any_work():
 
 
 def test_budget_triangles_times_instances_counts():
-    ball = {"primitive": "icosphere", "subdivisions": 7}          # 327,680 faces
-    assert parse_scene(_image(16, 16, nodes=3, mesh=ball))
-    with pytest.raises(SceneError, match="327,680 triangle|MAX_RENDER_BYTES"):
-        parse_scene(_image(16, 16, nodes=5, mesh=ball))
+    # 327,680 faces an instance at BYTES_PER_TRIANGLE: 29 instances fit in 1 GiB, 31 do not
+    ball = {"primitive": "icosphere", "subdivisions": 7}
+    assert parse_scene(_image(16, 16, nodes=29, mesh=ball))
+    with pytest.raises(SceneError, match="10,158,080 triangle instances.*MAX_RENDER_BYTES"):
+        parse_scene(_image(16, 16, nodes=31, mesh=ball))
 
 
 def test_budget_render_refuses_a_model_built_without_the_loader():
