@@ -193,7 +193,7 @@ def view_around(window, margin: float) -> tuple[float, float, float, float]:
     return xmin - margin * w, ymin - margin * h, xmax + margin * w, ymax + margin * h
 
 
-def to_pixels(points, view, size: int):
+def to_pixels(points, view, size: int) -> tuple[np.ndarray, np.ndarray]:
     """Plane points (x, y) as pixel indices ``(rr, cc)`` of a ``size x size`` grid over
     ``view``, y up (row 0 at the top); indices beyond the grid are kept (callers drop them).
 
@@ -207,7 +207,8 @@ def to_pixels(points, view, size: int):
     return rr, cc
 
 
-def segment_pixels(p0, p1, view, size: int, samples: int = 400):
+def segment_pixels(p0, p1, view, size: int,
+                   samples: int = 400) -> tuple[np.ndarray, np.ndarray]:
     """The pixels ``(rr, cc)`` of segments ``p0[i]``-``p1[i]`` sampled at ``samples`` points
     each (enough for the pictures' 128 to 256 pixels).
 
@@ -220,7 +221,7 @@ def segment_pixels(p0, p1, view, size: int, samples: int = 400):
     return to_pixels(points, view, size)
 
 
-def _on_grid(rr, cc, size: int):
+def _on_grid(rr, cc, size: int) -> tuple[np.ndarray, np.ndarray]:
     keep = (rr >= 0) & (rr < size) & (cc >= 0) & (cc < size)
     return rr[keep], cc[keep]
 
@@ -298,7 +299,7 @@ def clipped_segments_picture(p0, p1, reference, oracle, window, size: int = 256,
     (8, 8, 3)
     """
     view = view_around(window, 0.6)
-    pieces = [[], []]
+    pieces: list[list[tuple[np.ndarray, np.ndarray]]] = [[], []]   # reference's, oracle's
     for side, results in enumerate((reference, oracle)):
         for result in results[:count]:
             if result is not None:

@@ -524,7 +524,7 @@ def line_drawings(seed: int, count: int = 24, size: int = 64) -> list[tuple[int,
     True
     """
     rng = np.random.default_rng(seed)
-    segments = []
+    segments: list[tuple[int, int, int, int]] = []
     while len(segments) < count:
         r0, c0, r1, c1 = (int(v) for v in rng.integers(4, size - 4, 4))
         if (r0, c0) != (r1, c1):

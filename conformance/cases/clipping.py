@@ -121,7 +121,7 @@ def _segment_case(oracle, clip, clip_segments, other_clip, other_name) -> Measur
     vertices = window_polygon(WINDOW)
     covered = (np.asarray(oracle.point_in_polygon(points, vertices))
                | np.asarray(oracle.on_boundary(points, vertices)))
-    applied = []
+    applied: list[tuple[int, str]] = []     # (segment index, rule), filled by the comparison
     rules, unclassified, value, examples = _compare_segments(p0, p1, reference, shapely_result,
                                                              covered, applied)
     batch_mismatch = _vectorised_mismatches(clip_segments, p0, p1, reference)
@@ -275,8 +275,9 @@ def cohen_sutherland_3d_against_shapely(oracle) -> Measurement:
     reference = [cohen_sutherland_3d(a, b, BOX) for a, b in zip(p0, p1)]
     theirs = [shapely_clip_3d(oracle, a, b) for a, b in zip(p0, p1)]
     exact = [exact_clip_3d(a, b, BOX) for a, b in zip(p0, p1)]
-    rules = {"single_point": 0, "sub_tolerance_piece": 0}
-    error, unclassified, excused, examples = 0.0, 0, 0, []
+    rules: dict[str, float] = {"single_point": 0, "sub_tolerance_piece": 0}
+    examples: list[dict] = []
+    error, unclassified, excused = 0.0, 0, 0
     for i, (a, b, ref, oth) in enumerate(zip(p0, p1, reference, theirs)):
         if ref is not None and oth is not None:
             error = max(error, _max_end_difference(ref, oth))

@@ -91,9 +91,10 @@ def _points_case(oracle, test, kinds, convention: str, simple_only: bool,
                  allowed: tuple[str, ...]) -> Measurement:
     rng = np.random.default_rng(POINT_SEED)
     polygons = [p for p in fill_polygons(POLYGON_SEED, 150, GRID) if p[0] in kinds]
-    rules = {"boundary_oracle_inside": 0, "boundary_reference_inside": 0,
-             "near_boundary_rounding": 0}
-    unclassified, points_total, boundary_points, skipped, examples = 0, 0, 0, 0, []
+    rules: dict[str, float] = {"boundary_oracle_inside": 0, "boundary_reference_inside": 0,
+                               "near_boundary_rounding": 0}
+    examples: list[dict] = []
+    unclassified, points_total, boundary_points, skipped = 0, 0, 0, 0
     exact_boundary, against = 0, 0
     nearest_off_boundary = np.inf
     picture = None
@@ -244,9 +245,9 @@ def orientation_and_convexity_against_shapely(oracle) -> Measurement:
     polygons = fill_polygons(ORIENTATION_SEED, 300, GRID)
     rng = np.random.default_rng(ORIENTATION_SEED)
     orientation_bad = convexity_bad = invalid_convex = 0
-    rules = {"near_collinear_vertex": 0}
+    rules: dict[str, float] = {"near_collinear_vertex": 0}
     counts = {"valid": 0, "invalid_skipped": 0, "ccw": 0, "convex": 0, "with_collinear": 0}
-    examples = []
+    examples: list[dict] = []
     for kind, _integer, vertices in polygons:
         if rng.random() < 0.3:
             vertices = _with_collinear_midpoints(vertices)
@@ -299,11 +300,12 @@ def _mask(shape, rr, cc) -> np.ndarray:
               "boundary.against_convention": Exact(0)})
 def scanline_fill_against_skimage(oracle) -> Measurement:
     """Scan-line fill (SI/LCA, parity, half-open boundary) against skimage.draw.polygon."""
-    rules = {"boundary_oracle_inside": 0, "boundary_reference_inside": 0,
-             "near_boundary_rounding": 0}
+    rules: dict[str, float] = {"boundary_oracle_inside": 0, "boundary_reference_inside": 0,
+                               "near_boundary_rounding": 0}
     per_kind = {f"{k}{' (integer)' if i else ''}": 0 for k in KINDS for i in (False, True)}
     unclassified = simple_mismatch = pixels = exact_boundary = against = 0
-    examples, pictures = [], {}
+    examples: list[dict] = []
+    pictures: dict[str, np.ndarray] = {}
     shape = (GRID, GRID)
     rr_all, cc_all = np.mgrid[:GRID, :GRID]
     all_centres = np.column_stack([cc_all.ravel(), rr_all.ravel()]).astype(float)
@@ -362,7 +364,9 @@ def _flood_case(oracle, connectivity: int) -> Measurement:
     rng = np.random.default_rng(FLOOD_SEED + connectivity)
     new_value = 99                                   # in no test image: marks skimage's region
     differing = {"scanline": 0, "stack": 0, "scanline_boundary_mode": 0}
-    regions, region_pixels, examples, picture = 0, 0, [], {}
+    regions, region_pixels = 0, 0
+    examples: list[dict] = []
+    picture: dict[str, np.ndarray] = {}
     for name, image in flood_images(FLOOD_SEED, FLOOD_SIZE):
         for _ in range(3):
             seed = tuple(int(v) for v in rng.integers(0, image.shape, 2))

@@ -450,8 +450,9 @@ def geometric_control_misses(oracle, segments, rr, cc, index) -> dict[str, int]:
     ``crossed``: its square still meets the segment in 83 of 500 copies (measured
     2026-12-16), at a corner or along a side."""
     bounds = np.searchsorted(index, np.arange(len(segments) + 1))
-    copies = {"gap": [], "repeated": [], "short": [], "moved": [], "beyond": []}
-    kept = []
+    copies: dict[str, list[tuple[np.ndarray, np.ndarray]]] = {
+        "gap": [], "repeated": [], "short": [], "moved": [], "beyond": []}
+    kept: list[int] = []
     for i, (r0, c0, r1, c1) in enumerate(segments.tolist()):
         pr, pc = rr[bounds[i]:bounds[i + 1]], cc[bounds[i]:bounds[i + 1]]
         if len(pr) < 3 or len(kept) == GEOMETRY_CONTROLS:
