@@ -30,6 +30,8 @@ reported as ``error.off_edge_max``).
 """
 from __future__ import annotations
 
+from functools import partial
+
 import numpy as np
 
 from conformance.criteria import AtLeast, AtMost, Exact, KnownDivergence, Within
@@ -430,9 +432,22 @@ def _scatter(shape, rr, cc, val, combine=np.maximum):
     return image
 
 
-def _shapely_line(oracle, r0, c0, r1, c1, shape, width=1.0):
-    """shapely's exact coverage; the reference's point (r, c) is shapely's (c + 0.5, r + 0.5)."""
+def _shapely_line(oracle, segment, shape, width=1.0):
+    """shapely's exact coverage of ``segment = (r0, c0, r1, c1)``; the reference's point (r, c)
+    is shapely's (c + 0.5, r + 0.5)."""
+    r0, c0, r1, c1 = segment
     return oracle.line_coverage((c0 + 0.5, r0 + 0.5), (c1 + 0.5, r1 + 0.5), shape, width)
+
+
+def _last_worst(values) -> int:
+    """The index of the last largest of ``values``, a NaN counting as the largest: a segment
+    whose error is NaN is the worst one, never skipped by a comparison that NaN makes False.
+
+    >>> _last_worst([1.0, 3.0, 2.0, 3.0]), _last_worst([1.0, float("nan"), 3.0])
+    (3, 1)
+    """
+    backwards = np.asarray(values, float)[::-1]
+    return len(backwards) - 1 - int(np.argmax(backwards))   # argmax stops at the first NaN
 
 
 @case("AA-04", scene=f"200 random float segments in 48x48 (seed {SEGMENT_SEED}), width 1; "
@@ -445,15 +460,19 @@ def area_sampling_against_shapely(oracle) -> Measurement:
     precision the oracle's own docstring claims.
     """
     shape = (48, 48)
-    worst, means, worst_pair = 0.0, [], None
+    means: list[float] = []
+    maxima: list[float] = []
+    pairs: list[tuple[np.ndarray, np.ndarray, tuple]] = []     # (ours, exact, segment)
     for segment in float_segments(SEGMENT_SEED, 200, 3.0, 44.0):
         ours = _scatter(shape, *line_aa_area(*segment))
-        exact = _shapely_line(oracle, *segment, shape)
+        exact = _shapely_line(oracle, segment, shape)
         error = np.abs(ours - exact)
         means.append(float(error[(ours > 0) | (exact > 0)].mean()))
-        if error.max() >= worst:
-            worst, worst_pair = float(error.max()), (ours, exact, segment)
-    ours, exact, segment = worst_pair
+        maxima.append(float(error.max()))
+        pairs.append((ours, exact, segment))
+    worst_index = _last_worst(maxima)
+    worst = maxima[worst_index]
+    ours, exact, segment = pairs[worst_index]
     return Measurement({"error.max": worst, "error.mean": float(np.mean(means))}, {},
                        {"seed": SEGMENT_SEED, "segments": 200, "worst_segment": list(segment)},
                        {"worst segment": ours,
@@ -556,12 +575,12 @@ def weighted_sampling_against_exact_area(oracle) -> Measurement:
     shape = (64, 64)
     segments = line_drawings(LINES_SEED)
     value = _per_line_error(line_aa_weighted,
-                            lambda s: _shapely_line(oracle, *s, shape), segments, shape)
+                            lambda s: _shapely_line(oracle, s, shape), segments, shape)
     weighted = np.zeros(shape)
     exact = np.zeros(shape)
     for segment in segments:
         weighted = np.maximum(weighted, _scatter(shape, *line_aa_weighted(*segment)))
-        exact = np.maximum(exact, _shapely_line(oracle, *segment, shape))
+        exact = np.maximum(exact, _shapely_line(oracle, segment, shape))
     return Measurement({"mean_abs_difference": value,
                         "max_abs_difference": float(np.abs(weighted - exact).max())}, {},
                        {"seed": LINES_SEED, "segments": len(segments)},
@@ -619,7 +638,7 @@ def gupta_sproull_against_line_aa(oracle) -> Measurement:
             image = np.maximum(image, _scatter(shape, *draw(*segment)))
         return image
     gaussian, skimage_aa = drawing(line_gupta_sproull), drawing(oracle.line_aa)
-    cone = drawing(lambda *s: line_gupta_sproull(*s, filter="cone"))
+    cone = drawing(partial(line_gupta_sproull, filter="cone"))
     area = drawing(line_aa_area)
     value = ssim(gaussian, skimage_aa)
 
@@ -667,10 +686,9 @@ def gupta_sproull_against_exact_area(oracle) -> Measurement:
     segments = line_drawings(LINES_SEED)
 
     def exact_of(segment):
-        return _shapely_line(oracle, *segment, shape)
+        return _shapely_line(oracle, segment, shape)
     value = _per_line_error(line_gupta_sproull, exact_of, segments, shape)
-    cone = _per_line_error(lambda *s: line_gupta_sproull(*s, filter="cone"), exact_of,
-                           segments, shape)
+    cone = _per_line_error(partial(line_gupta_sproull, filter="cone"), exact_of, segments, shape)
     return Measurement({"error.gaussian": value, "error.cone": cone}, {},
                        {"seed": LINES_SEED, "segments": len(segments)}, {},
                        f"mean |Gupta-Sproull - exact area| per line {value:.4f} (cone filter "
