@@ -118,6 +118,7 @@ def write_report(results: dict, out_dir: pathlib.Path) -> pathlib.Path:
     pathlib.Path
         ``out_dir / "index.html"``.
     """
+    from conformance.scaling import scaling_section
     from conformance.sparklines import benchmark_charts, case_trends
     out_dir = pathlib.Path(out_dir)
     (out_dir / "cases").mkdir(parents=True, exist_ok=True)
@@ -127,7 +128,7 @@ def write_report(results: dict, out_dir: pathlib.Path) -> pathlib.Path:
         page = out_dir / "cases" / _page_name(entry)
         page.write_text(_case_page(entry, out_dir, trends.get(entry.get("key", ""), "")),
                         encoding="utf-8")
-    charts = benchmark_charts(out_dir)
+    charts = benchmark_charts(out_dir) + scaling_section(out_dir / "benchmarks")
     (out_dir / "trends.html").write_text(_trends_page(charts), encoding="utf-8")
     mutation = _read_mutants(out_dir)
     if mutation:
