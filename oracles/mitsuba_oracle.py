@@ -728,15 +728,18 @@ def _intersect(mi, mi_scene, lookup: "_Lookup", origins, directions, maxt):
         t, instance = np.full(len(origins), np.inf), np.full(len(origins), None, dtype=object)
         prim = np.zeros(len(origins), np.int64)
         for k, (o, d, m) in enumerate(zip(origins, directions, maxt)):
-            pi = mi_scene.ray_intersect_preliminary(
-                mi.Ray3f(mi.Point3f(*o), mi.Vector3f(*d), float(m)))
+            ray = mi.Ray3f(mi.Point3f(*o), mi.Vector3f(*d))
+            ray.maxt = float(m)         # (a third positional argument binds to time, not maxt)
+            pi = mi_scene.ray_intersect_preliminary(ray)
             if pi.is_valid():
                 t[k], instance[k], prim[k] = pi.t, pi.instance, pi.prim_index
     else:
         f32 = [np.ascontiguousarray(a, np.float32) for a in (origins, directions)]
         ray = mi.Ray3f(mi.Point3f(*(mi.Float(c) for c in f32[0].T)),
-                       mi.Vector3f(*(mi.Float(c) for c in f32[1].T)),
-                       mi.Float(np.minimum(maxt, np.finfo(np.float32).max).astype(np.float32)))
+                       mi.Vector3f(*(mi.Float(c) for c in f32[1].T)))
+        # Set by name: Ray3f(o, d, x) binds x to the time, and the ray would run past the far
+        # plane (measured on ortho_near_far: 2,022 hits up to eye depth 10.5 beyond far = 7).
+        ray.maxt = mi.Float(np.minimum(maxt, np.finfo(np.float32).max).astype(np.float32))
         pi = mi_scene.ray_intersect_preliminary(ray, True)
         outputs = (pi.is_valid(), pi.t, dr.reinterpret_array(mi.UInt32, pi.instance),
                    pi.prim_index)

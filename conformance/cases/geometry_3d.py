@@ -210,6 +210,11 @@ for _oracle in GEOMETRY_ORACLES:
     _check("VIEW-03", _oracle, "ortho_cubes", "depth",
            "Orthographic (axonometric) projection: depth affine in screen space.",
            label="depth_max_rel")
+    if "ortho_near_far" in scenes.suite():
+        _check("VIEW-03", _oracle, "ortho_near_far", "coverage",
+               "Orthographic near and far planes cutting a slab and a box: the projection's "
+               "depth mapping decides which pixels remain.",
+               label="silhouette_mismatch_outside_edge")
     _check("VIEW-05", _oracle, "icosphere", "depth",
            "Perspective projection: eye depth of a curved surface through the homogeneous divide.",
            label="depth_max_rel")

@@ -5,8 +5,8 @@ P, VW = "reference_impl/camera/projection.py", "reference_impl/camera/viewing.py
 PIPE, PORT = "reference_impl/pipeline.py", "reference_impl/camera/viewport.py"
 H = "reference_impl/clip/homogeneous.py"
 MUTANTS = [
-    Mutant("VIEW-01-background-ignored", "VIEW-01", PIPE, "color[..., channel] = value",
-           "color[..., channel] = 0.0", "the colour buffer is not cleared to the background"),
+    Mutant("VIEW-01-background-ignored", "VIEW-01", PIPE, "colour_table[-1] = background",
+           "colour_table[-1] = 0.0", "the colour buffer is not cleared to the background"),
     Mutant("VIEW-01-unlit-channels", "VIEW-01", PIPE,
            "colors = np.broadcast_to(np.asarray(material.color, float), corners.shape)",
            "colors = np.broadcast_to(np.asarray(material.color, float)[::-1], corners.shape)",

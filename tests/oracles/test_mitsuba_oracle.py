@@ -54,6 +54,15 @@ def test_mitsuba_depth_is_positive_eye_z_and_inf_background(mitsuba, camera_type
 
 
 @pytest.mark.parametrize("camera_type", ["perspective", "orthographic"])
+def test_mitsuba_rays_end_on_the_far_plane(mitsuba, camera_type):
+    # A quad at eye z 4 + 8 = 12 lies beyond the far plane (10): no ray may reach it (the ray's
+    # maxt set by name: a third positional argument of Ray3f is its time).
+    result = mitsuba.render(_quad_scene(camera_type, z=-8.0, size=3.0))
+    assert (result.ids == -1).all() and np.isinf(result.depth).all()
+    assert (mitsuba.render(_quad_scene(camera_type, z=-5.0, size=3.0)).ids == 0).any()
+
+
+@pytest.mark.parametrize("camera_type", ["perspective", "orthographic"])
 def test_mitsuba_rays_start_on_the_near_plane(mitsuba, camera_type):
     from oracles.mitsuba_oracle import _sensor_frame, _sensor_rays, pixel_centres
     mi = mitsuba._import()
