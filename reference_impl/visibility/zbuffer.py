@@ -378,6 +378,28 @@ def _block_fragments(screen, boxed, bounds, width: int, mask, carried):
 
 
 def _row_spans(row_part, dy, x, top_left, first, end):
+    """:func:`_searched_spans`, with the spans of one candidate column (most of a fine mesh's:
+    triangles under a pixel) decided by the edge functions at that column alone."""
+    single = np.flatnonzero(end - first == 1)
+    if not len(single):
+        return _searched_spans(row_part, dy, x, top_left, first, end)
+    start, stop = first.copy(), end.copy()
+    column = first[single]
+    inside = np.ones(len(single), bool)
+    for part, slope, at, rule in zip(row_part[:, single], dy[:, single], x[:, single],
+                                     top_left[:, single]):
+        e = part - slope * ((column + 0.5) - at)       # (the very test of _searched_spans)
+        inside &= (e > 0) | ((e == 0) & rule)
+    stop[single] = column + inside
+    others = np.flatnonzero(end - first != 1)
+    if len(others):
+        start[others], stop[others] = _searched_spans(
+            row_part[:, others], dy[:, others], x[:, others], top_left[:, others],
+            first[others], end[others])
+    return start, stop
+
+
+def _searched_spans(row_part, dy, x, top_left, first, end):
     """Per (triangle, row of centres) span: the half-open range [start, end) of the covered
     columns within [first, end), from the row's part ``dx (py - y)`` of the edge functions and
     dy, x, top-left of each edge ((3, S) arrays).
