@@ -388,8 +388,7 @@ def _row_spans(row_part, dy, x, top_left, first, end):
     inside = np.ones(len(single), bool)
     for part, slope, at, rule in zip(row_part[:, single], dy[:, single], x[:, single],
                                      top_left[:, single]):
-        e = part - slope * ((column + 0.5) - at)       # (the very test of _searched_spans)
-        inside &= (e > 0) | ((e == 0) & rule)
+        inside &= _edge_covers(part, slope, at, rule, column)
     stop[single] = column + inside
     others = np.flatnonzero(end - first != 1)
     if len(others):
@@ -413,8 +412,7 @@ def _searched_spans(row_part, dy, x, top_left, first, end):
     for part, slope, at, rule in zip(row_part, dy, x, top_left):
 
         def covered(column, part=part, slope=slope, at=at, rule=rule):
-            e = part - slope * ((column + 0.5) - at)
-            return (e > 0) | ((e == 0) & rule)
+            return _edge_covers(part, slope, at, rule, column)
 
         # dy > 0: the bound is the last covered column (first - 1 if none), outwards is +1;
         # dy < 0: the first covered column (end if none), outwards is -1.
@@ -430,6 +428,13 @@ def _searched_spans(row_part, dy, x, top_left, first, end):
         hi = np.where(prefix, np.minimum(hi, bound), hi)
         lo = np.where(prefix, lo, np.maximum(lo, bound))
     return lo, np.maximum(hi + 1, lo)
+
+
+def _edge_covers(part, slope, at, rule, column):
+    """Whether edge k covers the centre of ``column`` on a span's row, from the row's part
+    ``dx (py - y)``, dy, x and the top-left rule of the edge."""
+    e = part - slope * ((column + 0.5) - at)
+    return (e > 0) | ((e == 0) & rule)
 
 
 def _settle(bound, covered, first, last, outer, fixed):
