@@ -336,6 +336,28 @@ def requirement_failures(segments, rr, cc, index) -> dict[str, int]:
     return failures
 
 
+def middle_moved_away(pr, pc, r0, c0, r1, c1):
+    """A copy of a line's pixels (pr, pc) with the middle pixel moved one pixel further from the
+    ideal segment along the minor axis: a broken line the half-pixel tests must reject.
+
+    >>> rows, cols = middle_moved_away(np.array([0, 0, 1]), np.array([0, 1, 2]), 0, 0, 1, 2)
+    >>> rows.tolist(), cols.tolist()
+    ([0, -1, 1], [0, 1, 2])
+    """
+    mid = len(pr) // 2
+    steep = abs(r1 - r0) > abs(c1 - c0)
+    # the ideal minor coordinate at the middle pixel, against the pixel's: move away from it
+    t = (pr[mid] - r0) / (r1 - r0) if steep else (pc[mid] - c0) / (c1 - c0)
+    ideal = c0 + t * (c1 - c0) if steep else r0 + t * (r1 - r0)
+    away = 1 if (pc[mid] if steep else pr[mid]) >= ideal else -1
+    moved_r, moved_c = pr.copy(), pc.copy()
+    if steep:
+        moved_c[mid] += away
+    else:
+        moved_r[mid] += away
+    return moved_r, moved_c
+
+
 def requirement_control_misses(segments, rr, cc, index) -> dict[str, int]:
     """How many broken copies of the given lines each requirement test fails to reject.
 
@@ -353,16 +375,7 @@ def requirement_control_misses(segments, rr, cc, index) -> dict[str, int]:
             continue
         done += 1
         mid = len(pr) // 2
-        steep = abs(r1 - r0) > abs(c1 - c0)
-        # the ideal minor coordinate at the middle pixel, against the pixel's: move away from it
-        t = (pr[mid] - r0) / (r1 - r0) if steep else (pc[mid] - c0) / (c1 - c0)
-        ideal = c0 + t * (c1 - c0) if steep else r0 + t * (r1 - r0)
-        away = 1 if (pc[mid] if steep else pr[mid]) >= ideal else -1
-        moved_r, moved_c = pr.copy(), pc.copy()
-        if steep:
-            moved_c[mid] += away
-        else:
-            moved_r[mid] += away
+        moved_r, moved_c = middle_moved_away(pr, pc, r0, c0, r1, c1)
         beyond = (np.append(pr, 2 * pr[-1] - pr[-2]), np.append(pc, 2 * pc[-1] - pc[-2]))
         gap = (np.delete(pr, mid), np.delete(pc, mid))
         repeated = (np.insert(pr, mid, pr[mid]), np.insert(pc, mid, pc[mid]))
@@ -459,15 +472,7 @@ def geometric_control_misses(oracle, segments, rr, cc, index) -> dict[str, int]:
             continue
         kept.append(i)
         mid = len(pr) // 2
-        steep = abs(r1 - r0) > abs(c1 - c0)
-        t = (pr[mid] - r0) / (r1 - r0) if steep else (pc[mid] - c0) / (c1 - c0)
-        ideal = c0 + t * (c1 - c0) if steep else r0 + t * (r1 - r0)
-        away = 1 if (pc[mid] if steep else pr[mid]) >= ideal else -1
-        moved_r, moved_c = pr.copy(), pc.copy()
-        if steep:
-            moved_c[mid] += away
-        else:
-            moved_r[mid] += away
+        moved_r, moved_c = middle_moved_away(pr, pc, r0, c0, r1, c1)
         copies["gap"].append((np.delete(pr, mid), np.delete(pc, mid)))
         copies["repeated"].append((np.insert(pr, mid, pr[mid]), np.insert(pc, mid, pc[mid])))
         copies["short"].append((pr[:-1], pc[:-1]))
