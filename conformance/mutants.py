@@ -11,25 +11,25 @@ A survivor is either a defect of the cases (fix the case) or an equivalent mutan
 changes no result the course defines (its ``equivalent`` field says why); the report lists
 every survivor with that reason.
 
-The catalogue lives in ``conformance/mutant_catalogue/``, one module a family, each defining
-``MUTANTS``, a list of :class:`Mutant`.
+The catalogue is data: ``conformance/mutant_catalogue/``, one TOML file a family of algorithms,
+each a list of ``[[mutant]]`` tables with the fields of :class:`Mutant`.
 """
 from __future__ import annotations
 
-import importlib
 import json
 import os
-import pkgutil
 import shutil
 import subprocess
 import sys
 import tempfile
 import time
+import tomllib
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+CATALOGUE = Path(__file__).resolve().parent / "mutant_catalogue"
 # What a mutant's copy of the project needs: the three packages and the scene suite.
 COPIED = ("reference_impl", "oracles", "conformance", "scenes")
 
@@ -50,12 +50,25 @@ class Mutant:
         return self.algorithm.split("-")[0]
 
 
-def catalogue() -> list[Mutant]:
-    """Every mutant of every module of ``conformance.mutant_catalogue``, in ID order."""
-    import conformance.mutant_catalogue as package
+def catalogue(folder: Path = CATALOGUE) -> list[Mutant]:
+    """Every mutant of every ``*.toml`` file of the catalogue ``folder``, in ID order.
+
+    A table with a field missing, unknown or not a string is refused in one line naming the
+    file and the mutant.
+    """
+    names = [f.name for f in fields(Mutant)]
+    required = [f.name for f in fields(Mutant) if f.name != "equivalent"]
     mutants = []
-    for module in pkgutil.iter_modules(package.__path__):
-        mutants += importlib.import_module(f"{package.__name__}.{module.name}").MUTANTS
+    for path in sorted(folder.glob("*.toml")):
+        for index, table in enumerate(tomllib.loads(path.read_text()).get("mutant", [])):
+            where = f"{path.name}: mutant {table.get('id', index)!r}"
+            unknown = sorted(set(table) - set(names))
+            missing = [name for name in required if name not in table]
+            if unknown or missing or not all(isinstance(v, str) for v in table.values()):
+                raise ValueError(f"{where}: fields must be strings, {', '.join(required)} "
+                                 f"(and optionally equivalent); unknown {unknown}, missing "
+                                 f"{missing}")
+            mutants.append(Mutant(**table))
     ids = [m.id for m in mutants]
     duplicates = sorted({i for i in ids if ids.count(i) > 1})
     if duplicates:

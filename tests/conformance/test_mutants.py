@@ -15,7 +15,7 @@ import sys
 
 import pytest
 
-from conformance.mutants import ROOT, apply, catalogue, score
+from conformance.mutants import ROOT, Mutant, apply, catalogue, score
 from conformance.registry import all_cases
 from tests.conftest import get_available_oracle
 
@@ -37,6 +37,27 @@ def test_catalogue_has_two_mutants_for_every_algorithm_with_a_case():
         if mutant.algorithm in counts and not mutant.equivalent:
             counts[mutant.algorithm] += 1
     assert {a: n for a, n in counts.items() if n < 2} == {}
+
+
+def test_catalogue_reads_toml_tables(tmp_path):
+    (tmp_path / "f.toml").write_text("[[mutant]]\nid = 'X-01-a'\nalgorithm = 'X-01'\n"
+                                     "file = 'a.py'\nfind = 'a'\nreplace = 'b'\n"
+                                     "description = 'd'\n")
+    assert catalogue(tmp_path) == [Mutant("X-01-a", "X-01", "a.py", "a", "b", "d")]
+
+
+@pytest.mark.parametrize("table, named", [
+    ("id = 'X-01-a'\nalgorithm = 'X-01'\nfile = 'a.py'\nfind = 'a'\nreplace = 'b'\n", "missing"),
+    ("id = 'X-01-a'\nalgorithm = 'X-01'\nfile = 'a.py'\nfind = 'a'\nreplace = 'b'\n"
+     "description = 'd'\nwhy = 'e'\n", "unknown ['why']"),
+    ("id = 'X-01-a'\nalgorithm = 'X-01'\nfile = 'a.py'\nfind = 1\nreplace = 'b'\n"
+     "description = 'd'\n", "must be strings"),
+])
+def test_catalogue_refuses_malformed_table(tmp_path, table, named):
+    (tmp_path / "f.toml").write_text("[[mutant]]\n" + table)
+    with pytest.raises(ValueError, match=r"f\.toml: mutant 'X-01-a'") as refused:
+        catalogue(tmp_path)
+    assert named in str(refused.value)
 
 
 def test_score_tallies_killed_and_equivalent():

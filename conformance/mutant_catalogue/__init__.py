@@ -1,1 +1,0 @@
-"""The mutant catalogue, one module a family of algorithms (see conformance.mutants)."""
