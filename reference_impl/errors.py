@@ -65,6 +65,23 @@ def finite_array(value, name: str, shape: tuple[int | None, ...] | None = None,
     return array
 
 
+def check_faces(faces, vertex_count: int, name: str = "faces") -> np.ndarray:
+    """Return ``faces`` as an array, checked: (T, 3) integers, each a vertex index in
+    [0, ``vertex_count``).
+
+    >>> check_faces([[0, 1, 3]], 3)
+    Traceback (most recent call last):
+    ...
+    reference_impl.errors.InvalidInputError: faces: expected a Tx3 array of vertex indices in ...
+    """
+    faces = np.asarray(faces)
+    if faces.ndim != 2 or faces.shape[1] != 3 or faces.dtype.kind not in "iu" or (
+            faces.size and not (faces.min() >= 0 and faces.max() < vertex_count)):
+        raise InvalidInputError(f"{name}: expected a Tx3 array of vertex indices in [0, "
+                                f"{vertex_count}), got {faces.dtype} {faces.shape}")
+    return faces
+
+
 def finite_scalar(value, name: str) -> float:
     """Return ``value`` as a finite float."""
     return float(finite_array(value, name, shape=()))

@@ -4,7 +4,10 @@
   scene model and the framebuffer contract, never the reference's maths, traversal, camera or
   lighting (otherwise a bug planted there would be copied into the oracle and go unseen);
 - the reference is clean-room numpy: nothing from ``oracles`` or ``conformance``, and no
-  third-party package but numpy, except the one mesh-file reader (trimesh parses files there).
+  third-party package but numpy, except the one mesh-file reader (trimesh parses files there);
+- no module of the three packages imports another's private name (``_name``): what two modules
+  share is public, with its docstring (a private module, such as a package's ``_checks``, may
+  be imported by its own package).
 
 Imports inside functions count as much as those at the top of a module.
 """
@@ -24,6 +27,7 @@ REFERENCE_THIRD_PARTY = {"numpy"}
 FILE_READERS = {"reference_impl/scene/mesh_files.py": "trimesh",
                 "reference_impl/scene/image_files.py": "PIL"}
 MESH_FILE_READER = "reference_impl/scene/mesh_files.py"
+PROJECT_PACKAGES = ("reference_impl", "oracles", "conformance")
 
 
 def imported_names(source: str, package: str) -> list[tuple[int, str]]:
@@ -67,6 +71,23 @@ def reference_violations(source: str, package: str, reader_package: str | None =
             if name.split(".")[0] not in allowed]
 
 
+def private_imports(source: str, package: str) -> list[str]:
+    """The private names (``_name``, not a module) that a module imports from the project.
+
+    >>> private_imports("from reference_impl.errors import _x, finite_array", "reference_impl")
+    ['line 1: reference_impl.errors._x']
+    """
+    found = []
+    for line, name in imported_names(source, package):
+        parent, _, last = name.rpartition(".")
+        module_path = ROOT / Path(*name.split("."))
+        if (name.split(".")[0] in PROJECT_PACKAGES and last.startswith("_")
+                and not last.startswith("__") and not module_path.with_suffix(".py").is_file()
+                and not module_path.is_dir()):
+            found.append(f"line {line}: {name}")
+    return found
+
+
 def _modules(package: str) -> list[Path]:
     return sorted((ROOT / package).rglob("*.py"))
 
@@ -88,6 +109,13 @@ def test_reference_imports_numpy_and_itself_only(path):
     bad = reference_violations(path.read_text(encoding="utf-8"), _package_of(path), reader)
     assert not bad, f"{path.relative_to(ROOT)} imports only numpy, the standard library and " \
                     f"reference_impl: {'; '.join(bad)}"
+
+
+@pytest.mark.parametrize("path", [p for package in PROJECT_PACKAGES for p in _modules(package)],
+                         ids=lambda p: str(p.relative_to(ROOT)))
+def test_no_private_name_imported_across_modules(path):
+    bad = private_imports(path.read_text(encoding="utf-8"), _package_of(path))
+    assert not bad, f"{path.relative_to(ROOT)} imports private names: {'; '.join(bad)}"
 
 
 def test_reference_trimesh_only_in_the_mesh_file_reader():

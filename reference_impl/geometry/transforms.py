@@ -161,12 +161,23 @@ def transform_normals(target_from_source, normals) -> np.ndarray:
     return transformed / length
 
 
-def to_homogeneous(points) -> np.ndarray:
-    """Nx3 points to Nx4 with w = 1 (any leading shape)."""
-    points = finite_array(points, "points")
-    if points.ndim == 0 or points.shape[-1] != 3:
-        raise InvalidInputError(f"points: expected (..., 3) coordinates, got shape {points.shape}")
-    return np.concatenate([points, np.ones(points.shape[:-1] + (1,))], axis=-1)
+def to_homogeneous(points, check_input: bool = True) -> np.ndarray:
+    """Nx3 points to Nx4 with w = 1 (any leading shape).
+
+    ``check_input=False`` skips the checks (finite numbers, a last axis of 3) for a caller
+    that has made them already: the pipeline, whose scene the loader checked.
+
+    >>> to_homogeneous([[1.0, 2.0, 3.0]]).tolist()
+    [[1.0, 2.0, 3.0, 1.0]]
+    """
+    if check_input:
+        points = finite_array(points, "points")
+        if points.ndim == 0 or points.shape[-1] != 3:
+            raise InvalidInputError(f"points: expected (..., 3) coordinates, got shape "
+                                    f"{points.shape}")
+    out = np.empty(points.shape[:-1] + (4,))
+    out[..., :3], out[..., 3] = points, 1.0
+    return out
 
 
 def _axis_index(axis: str) -> int:

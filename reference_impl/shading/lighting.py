@@ -44,7 +44,28 @@ def ambient_light(lights: list[Light]) -> np.ndarray:
                 if light.type == "ambient"), np.zeros(3))
 
 
-def light_vectors(light: Light, points: np.ndarray):
+def check_light(light: Light) -> None:
+    """Refuse, in one line, a light the model cannot use: a position or direction that is not
+    three finite numbers, a zero direction, attenuation terms negative or all zero.
+
+    >>> check_light(Light("directional", direction=(0, 0, 0)))
+    Traceback (most recent call last):
+    ...
+    reference_impl.errors.InvalidInputError: light.direction: a zero vector points nowhere
+    """
+    if light.type in ("directional", "spot"):
+        direction = finite_array(light.direction, "light.direction", shape=(3,))
+        if not np.any(direction):
+            raise InvalidInputError("light.direction: a zero vector points nowhere")
+    if light.type in ("point", "spot"):
+        finite_array(light.position, "light.position", shape=(3,))
+        k0, k1, k2 = finite_array(light.attenuation, "light.attenuation", shape=(3,))
+        if min(k0, k1, k2) < 0 or k0 + k1 + k2 <= 0:
+            raise InvalidInputError(f"light.attenuation: expected k0, k1, k2 >= 0 not all zero, "
+                                    f"got {tuple(light.attenuation)}")
+
+
+def light_vectors(light: Light, points: np.ndarray, check_input: bool = True):
     """Unit vectors from the points towards the light, and the light's strength there.
 
     Directional light: parallel rays. Point: from its position, isotropic. Spot: a point light
@@ -56,11 +77,11 @@ def light_vectors(light: Light, points: np.ndarray):
     >>> np.round(strength, 6).tolist()          # cos(45 deg)^2 = 0.5; 71.6 deg is outside
     [1.0, 0.5, 0.0]
     """
-    points = finite_array(points, "points", shape=(None, 3))
+    if check_input:
+        points = finite_array(points, "points", shape=(None, 3))
+        check_light(light)
     if light.type in ("directional", "spot"):
-        direction = finite_array(light.direction, "light.direction", shape=(3,))
-        if not np.any(direction):
-            raise InvalidInputError("light.direction: a zero vector points nowhere")
+        direction = np.asarray(light.direction, np.float64)
         # Scaled by its largest component first: a direction of length 1e-170 would underflow
         # to a zero length when squared, and its light would silently vanish.
         direction = direction / np.max(np.abs(direction))
@@ -68,7 +89,7 @@ def light_vectors(light: Light, points: np.ndarray):
     if light.type == "directional":
         to_light = -np.broadcast_to(direction, points.shape)
     else:
-        to_light = finite_array(light.position, "light.position", shape=(3,)) - points
+        to_light = np.asarray(light.position, np.float64) - points
     length = np.linalg.norm(to_light, axis=-1, keepdims=True)
     # A point at the light's own position receives no defined direction: it gets no light.
     to_light = np.divide(to_light, length, out=np.zeros_like(to_light), where=length > 0)
@@ -80,7 +101,7 @@ def light_vectors(light: Light, points: np.ndarray):
     return to_light, strength
 
 
-def attenuation(light: Light, points: np.ndarray) -> np.ndarray:
+def attenuation(light: Light, points: np.ndarray, check_input: bool = True) -> np.ndarray:
     """LIGHT-07: ``Fd = 1 / (k0 + k1 d + k2 d^2)``, d the distance from each point to the light.
 
     A directional light is at infinity and keeps its strength (Fd = 1).
@@ -89,13 +110,12 @@ def attenuation(light: Light, points: np.ndarray) -> np.ndarray:
     >>> attenuation(lamp, np.array([[0, 0, 0], [2, 0, 0.]])).tolist()   # 1/1, 1/(1 + 1 + 1)
     [1.0, 0.3333333333333333]
     """
-    points = finite_array(points, "points", shape=(None, 3))
+    if check_input:
+        points = finite_array(points, "points", shape=(None, 3))
+        check_light(light)
     if light.type not in ("point", "spot"):
         return np.ones(len(points))
-    k0, k1, k2 = finite_array(light.attenuation, "light.attenuation", shape=(3,))
-    if min(k0, k1, k2) < 0 or k0 + k1 + k2 <= 0:
-        raise InvalidInputError(f"light.attenuation: expected k0, k1, k2 >= 0 not all zero, "
-                                f"got {tuple(light.attenuation)}")
+    k0, k1, k2 = (float(k) for k in light.attenuation)
     distance = np.linalg.norm(np.asarray(light.position, float) - points, axis=1)
     denominator = k0 + k1 * distance + k2 * distance ** 2
     # Only k0 = 0 at the light's own position divides by zero; light_vectors gives 0 light there.
@@ -129,7 +149,8 @@ def specular_cosine(model: str, normals, to_light, to_viewer) -> np.ndarray:
     raise InvalidInputError(f"specular_model: expected 'phong' or 'blinn-phong', got {model!r}")
 
 
-def illumination_terms(points, normals, to_viewer, material: Material, lights: list[Light]):
+def illumination_terms(points, normals, to_viewer, material: Material, lights: list[Light],
+                       check_input: bool = True):
     """The model's two parts at points (N, 3), unclipped: (reflected, added), each (N, 3).
 
     ``reflected`` is what the surface's colour C multiplies (ambient and diffuse, so a texture
@@ -143,12 +164,19 @@ def illumination_terms(points, normals, to_viewer, material: Material, lights: l
     >>> reflected, added = illumination_terms(np.zeros((1, 3)), up, up, m, lights)
     >>> reflected.round(6).tolist(), added.round(6).tolist()   # 0.5*0.2*C + 0.5*C; E + 0.25
     ([[0.6, 0.3, 0.0]], [[0.35, 0.25, 0.25]])
+
+    ``check_input=False`` skips the checks of the arrays (finite, matching shapes, no zero
+    normal) and of the lights (:func:`check_light`), for a caller that has made them: the
+    pipeline checks the scene's lights once and derives the arrays from checked geometry.
     """
-    points = finite_array(points, "points", shape=(None, 3))
-    normals = finite_array(normals, "normals", shape=(len(points), 3))
-    to_viewer = finite_array(to_viewer, "to_viewer", shape=(len(points), 3))
-    if np.any(np.all(normals == 0, axis=1)):
-        raise InvalidInputError("normals: a zero normal has no direction to light")
+    if check_input:
+        points = finite_array(points, "points", shape=(None, 3))
+        normals = finite_array(normals, "normals", shape=(len(points), 3))
+        to_viewer = finite_array(to_viewer, "to_viewer", shape=(len(points), 3))
+        if np.any(np.all(normals == 0, axis=1)):
+            raise InvalidInputError("normals: a zero normal has no direction to light")
+        for light in lights:
+            check_light(light)
     colour = np.asarray(material.color, float)
     reflected = np.broadcast_to(material.ambient * ambient_light(lights) * colour,
                                 points.shape).copy()
@@ -156,8 +184,8 @@ def illumination_terms(points, normals, to_viewer, material: Material, lights: l
     for light in lights:
         if light.type == "ambient":
             continue
-        to_light, strength = light_vectors(light, points)
-        weight = strength * attenuation(light, points)                    # S Fd
+        to_light, strength = light_vectors(light, points, check_input=False)
+        weight = strength * attenuation(light, points, check_input=False)  # S Fd
         radiance = np.asarray(light.color, float) * light.intensity      # Il
         reflected += (material.ambient * weight)[:, None] * (np.asarray(light.ambient, float)
                                                              * light.intensity * colour)

@@ -14,10 +14,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from reference_impl.errors import finite_array
+from reference_impl.errors import check_faces, finite_array
 
 
-def vertex_normals(vertices, faces) -> np.ndarray:
+def vertex_normals(vertices, faces, check_input: bool = True) -> np.ndarray:
     """Unit normal of each vertex: the mean of its faces' unit normals, renormalised.
 
     A triangle counts as one face (so a quad split in two counts twice at its diagonal). A
@@ -27,8 +27,13 @@ def vertex_normals(vertices, faces) -> np.ndarray:
     >>> v = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], float)
     >>> np.round(vertex_normals(v, np.array([[0, 2, 1], [0, 1, 3]])) * np.sqrt(2), 6).tolist()[0]
     [0.0, -1.0, -1.0]
+
+    ``check_input=False`` skips the checks (finite vertices, faces indexing them) for a caller
+    that has made them: the pipeline, whose meshes the loader checked.
     """
-    vertices = finite_array(vertices, "vertices", shape=(None, 3))
+    if check_input:
+        vertices = finite_array(vertices, "vertices", shape=(None, 3))
+        faces = check_faces(faces, len(vertices))
     faces = np.asarray(faces, dtype=np.int64)
     corners = vertices[faces]
     normals = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from reference_impl.errors import InvalidInputError, finite_array
+from reference_impl.errors import check_faces, finite_array
 
 FACES_PER_BLOCK = 1 << 15      # faces tested at once: 32k x 8 bytes per temporary, in the cache
 
@@ -50,7 +50,8 @@ def front_facing(triangles, centre_of_projection) -> np.ndarray:
     return product[:, 0] + product[:, 1] + product[:, 2] > 0
 
 
-def front_facing_mesh(vertices, faces, centre_of_projection) -> np.ndarray:
+def front_facing_mesh(vertices, faces, centre_of_projection, check_input: bool = True
+                      ) -> np.ndarray:
     """:func:`front_facing` of an indexed mesh's faces, ``front_facing(vertices[faces], eye)``,
     without building their (T, 3, 3) corners.
 
@@ -65,6 +66,9 @@ def front_facing_mesh(vertices, faces, centre_of_projection) -> np.ndarray:
         Counter-clockwise seen from the front, each index in [0, V).
     centre_of_projection : (4,) array
         As for :func:`front_facing`.
+    check_input : bool
+        False skips the checks of ``vertices`` and ``faces`` (finite, indices in range), for a
+        caller that has made them: the pipeline, whose meshes the loader checked.
 
     Examples
     --------
@@ -72,13 +76,10 @@ def front_facing_mesh(vertices, faces, centre_of_projection) -> np.ndarray:
     >>> front_facing_mesh(vertices, np.array([[0, 1, 2], [0, 2, 1]]), [0, 0, 5, 1]).tolist()
     [True, False]
     """
-    vertices = finite_array(vertices, "vertices", shape=(None, 3))
+    if check_input:
+        vertices = finite_array(vertices, "vertices", shape=(None, 3))
+        faces = check_faces(faces, len(vertices))
     eye = finite_array(centre_of_projection, "centre_of_projection", shape=(4,))
-    faces = np.asarray(faces)
-    if faces.ndim != 2 or faces.shape[1] != 3 or faces.dtype.kind not in "iu" or (
-            faces.size and not (faces.min() >= 0 and faces.max() < len(vertices))):
-        raise InvalidInputError(f"faces: expected a Tx3 array of vertex indices in [0, "
-                                f"{len(vertices)}), got {faces.dtype} {faces.shape}")
     x, y, z = (np.ascontiguousarray(vertices[:, k]) for k in range(3))
     seen = np.empty(len(faces), bool)
     # In blocks: their temporaries stay in the cache and are reused, where those of a whole

@@ -1,0 +1,189 @@
+"""From world to screen: projection, clipping in homogeneous space and the viewport of the faces
+seen (VIEW-02..06, CLIP-05), with the limits on what is rasterised (``reference_impl.limits``:
+every corner placed within PRECISION_PX, at most MAX_FRAGMENTS candidate pixels).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from reference_impl import limits
+from reference_impl.camera.viewport import screen_from_ndc
+from reference_impl.clip.homogeneous import clip_with_rounding
+from reference_impl.errors import InvalidInputError
+from reference_impl.geometry.transforms import to_homogeneous
+from reference_impl.pipeline.world import stacked_product
+from reference_impl.visibility.zbuffer import TRIANGLES_PER_BLOCK, pixel_bounds
+
+
+def screen_triangles(world, visible, camera_from_world, ndc_from_world, planes, width, height):
+    """Projection, clipping in homogeneous space and viewport of the faces seen.
+
+    Returns the triangles to rasterise: screen corners (T, 3, 2), 1/w and eye depth / w (T, 3),
+    corner attributes (T, 3, K) and the face each comes from (T,).
+
+    Each vertex is projected once (about six faces share it); a triangle inside every plane,
+    most of a scene's, takes its vertices' values, and only the others are clipped, corner by
+    corner (``clip_to_view_volume``). The values are those of the corners projected one by one,
+    bit for bit, in the same order.
+
+    >>> from reference_impl.clip.homogeneous import VIEW_VOLUME_PLANES
+    >>> from reference_impl.pipeline import camera_matrices
+    >>> from reference_impl.pipeline.world import world_triangles
+    >>> from reference_impl.scene.examples import one_triangle
+    >>> scene = one_triangle()
+    >>> camera_from_world, ndc_from_camera = camera_matrices(scene.camera, 4, 4)
+    >>> screen, inv_w, depth_over_w, _, faces = screen_triangles(
+    ...     world_triangles(scene, np.array([0, 0, 1.0, 0])), np.array([0]), camera_from_world,
+    ...     ndc_from_camera @ camera_from_world, VIEW_VOLUME_PLANES, 4, 4)
+    >>> screen.tolist(), depth_over_w.tolist(), faces.tolist()   # y points down; w = 1
+    ([[[2.0, 2.0], [4.0, 2.0], [2.0, 0.0]]], [[5.0, 5.0, 5.0]], [0])
+    """
+    corner_of = world.vertex_index[visible]
+    # Only the vertices of the faces seen (a third of a closed mesh's), renumbered; they are
+    # within MAX_COORDINATE (world_triangles checked every corner).
+    used = np.zeros(len(world.vertices), bool)
+    used[corner_of] = True
+    vertices = world.vertices[used]
+    corner_of = (np.cumsum(used) - 1).take(corner_of)
+    homogeneous = to_homogeneous(vertices, check_input=False)
+    clip = stacked_product(homogeneous, ndc_from_world)
+    eye_depth = -stacked_product(homogeneous, camera_from_world)[:, 2:3]
+    inside = _inside(clip, planes).take(corner_of)
+    inside = inside[:, 0] & inside[:, 1] & inside[:, 2]
+    with np.errstate(divide="ignore", invalid="ignore"):    # w <= 0 only outside the volume
+        screen, inv_w, depth_over_w = _viewport(clip, eye_depth[:, 0], width, height)
+    screen, inv_w, depth_over_w = (a.take(corner_of, axis=0) for a in
+                                   (screen, inv_w, depth_over_w))
+    # Everything interpolated across a triangle rides through clipping as a corner attribute
+    # (linear in clip space): eye depth, and where some face needs them colour, shading normal,
+    # world position, the colour added after a texel, texture coordinates.
+    attributes = eye_depth.take(corner_of, axis=0)
+    if world.corner_values is not None:
+        values = world.corner_values[visible]
+        attributes = np.concatenate([attributes, values[..., 0:6], world.corners_of(visible),
+                                     values[..., 6:11]], axis=2)
+    if inside.all():
+        # One bound for every vertex first: when it passes (nearly always) so does each.
+        if len(clip) and not _placed(np.array([_bound_of_all(homogeneous, ndc_from_world)]),
+                                     clip[:, 3].min(), width, height):
+            _check(_vertex_error(homogeneous, ndc_from_world).take(corner_of),
+                   clip[:, 3].take(corner_of), width, height)
+        _check_fragments(screen, width, height)
+        return screen, inv_w, depth_over_w, attributes, visible
+    corner_error = _vertex_error(homogeneous, ndc_from_world).take(corner_of)
+    keep, cut = np.flatnonzero(inside), np.flatnonzero(~inside)
+    pieces, piece_attributes, piece_of, piece_error = clip_with_rounding(
+        clip.take(corner_of[cut], axis=0), attributes[cut], corner_error[cut], planes)
+    piece_screen, piece_inv_w, piece_depth = _viewport(pieces, piece_attributes[..., 0], width,
+                                                       height)
+    _check(np.concatenate([corner_error[keep], np.repeat(piece_error[:, None], 3, axis=1)]),
+           np.concatenate([clip[:, 3].take(corner_of[keep]), pieces[..., 3]]), width, height)
+    _check_fragments(np.concatenate([screen[keep], piece_screen]), width, height)
+    # In drawing order, the pieces of a triangle where it was (as clip_to_view_volume does).
+    source = np.concatenate([keep, cut[piece_of]])
+    order = np.argsort(source, kind="stable")
+    return (np.concatenate([screen[keep], piece_screen])[order],
+            np.concatenate([inv_w[keep], piece_inv_w])[order],
+            np.concatenate([depth_over_w[keep], piece_depth])[order],
+            np.concatenate([attributes[keep], piece_attributes])[order], visible[source[order]])
+
+
+def check_precision(error_clip: np.ndarray, w_min: np.ndarray, width: int, height: int):
+    """Refuse triangles whose projected corners float64 cannot place within PRECISION_PX.
+
+    ``error_clip`` bounds the rounding error of each triangle's clip-space corners, ``w_min``
+    is its smallest w; the error in pixels is ``error_clip / w_min * max(width, height) / 2``
+    (reference_impl.limits says how the bound is derived).
+
+    >>> check_precision(np.array([1e-12]), np.array([1.0]), 64, 64)
+    >>> check_precision(np.array([1.0]), np.array([1.0]), 64, 64)
+    Traceback (most recent call last):
+    ...
+    reference_impl.errors.InvalidInputError: coordinates too large for exact float64 arithmetic: ...
+    """
+    if not len(error_clip):
+        return
+    error_px = error_clip / w_min * max(width, height) / 2
+    worst = int(np.argmax(error_px))
+    if not error_px[worst] <= limits.PRECISION_PX:
+        raise InvalidInputError(
+            "coordinates too large for exact float64 arithmetic: a projected corner may be off "
+            f"by {error_px[worst]:.3g} px, over PRECISION_PX ({limits.PRECISION_PX:g} px); "
+            "bring the geometry closer to the camera's scale (README, Limits)")
+
+
+def _inside(clip, planes):
+    """Which clip-space points (N, 4) lie on the inner side (>= 0) of every plane (P, 4).
+
+    Each plane's dot product is summed over its nonzero coefficients only, in the order of a
+    matrix product, on contiguous coordinates: the view volume's planes have two, of which a 1
+    needs no product, and the zero terms of finite points add nothing to the sum (only the sign
+    of a zero could differ, which the test ``>= 0`` does not see).
+    """
+    coordinates = clip.T.copy()
+    inside = np.ones(len(clip), bool)
+    for plane in np.asarray(planes, np.float64):
+        value = None
+        for k in np.flatnonzero(plane):
+            term = coordinates[k] if plane[k] == 1 else coordinates[k] * plane[k]
+            value = term if value is None else value + term
+        if value is not None:
+            inside &= value >= 0
+    return inside
+
+
+def _vertex_error(homogeneous, ndc_from_world):
+    """(V,) rounding bound of each vertex's clip-space coordinates (reference_impl.limits):
+    the largest of its product's terms, summed."""
+    terms = stacked_product(np.abs(homogeneous), np.abs(ndc_from_world)).T    # (max of rows: faster
+    return limits.TRANSFORM_ULPS * limits.EPSILON * np.maximum(      # than a reduction)
+        np.maximum(terms[0], terms[1]), np.maximum(terms[2], terms[3]))
+
+
+def _bound_of_all(homogeneous, ndc_from_world) -> float:
+    """A bound of every vertex's :func:`_vertex_error` at once, from the largest magnitude of
+    each coordinate: each product term grows with its factors, so do the sums and their largest
+    (rounding is monotonic); the factor 1 + 2**-40 covers a product summed in another order or
+    with fused multiply-adds (a few units in the last place)."""
+    largest = np.maximum(homogeneous.max(axis=0), -homogeneous.min(axis=0))
+    terms = np.abs(ndc_from_world) @ largest
+    return float(limits.TRANSFORM_ULPS * limits.EPSILON * terms.max() * (1 + 2.0 ** -40))
+
+
+def _placed(error, w_min, width, height) -> bool:
+    """Whether clip-space rounding ``error`` over ``w_min`` stays within PRECISION_PX."""
+    return bool(len(error) and error.max() / w_min * max(width, height) / 2
+                <= limits.PRECISION_PX)
+
+
+def _check(error, w, width, height):
+    """Each triangle's corners placed within PRECISION_PX: ``error`` (T, 3) bounds its corners'
+    rounding in clip space, ``w`` (T, 3) holds their w."""
+    worst = np.maximum(np.maximum(error[:, 0], error[:, 1]), error[:, 2])
+    check_precision(worst, np.minimum(np.minimum(w[:, 0], w[:, 1]), w[:, 2]), width, height)
+
+
+def _check_fragments(screen, width, height):
+    """At most MAX_FRAGMENTS candidate pixels in all (the screen triangles' boxes)."""
+    candidates = 0
+    for at in range(0, len(screen), TRIANGLES_PER_BLOCK):      # (temporaries in the cache)
+        c0, c1, r0, r1 = pixel_bounds(screen[at:at + TRIANGLES_PER_BLOCK], width, height)
+        candidates += int(np.sum((c1 - c0) * (r1 - r0)))
+    if candidates > limits.MAX_FRAGMENTS:
+        raise InvalidInputError(f"{candidates:,} candidate pixels to rasterise, over "
+                                f"MAX_FRAGMENTS ({limits.MAX_FRAGMENTS:,})")
+
+
+def _viewport(clip, eye_depth, width, height):
+    """Screen positions (..., 2), 1/w and eye depth / w of clip-space points (..., 4): the
+    divide by w, then the viewport (VIEW-06)."""
+    w = clip[..., 3]
+    viewport = screen_from_ndc(width, height)
+    screen = np.empty(clip.shape[:-1] + (2,))
+    for axis in (0, 1):
+        # The viewport matrix's row, its terms in the order of a matrix product; the others
+        # are zeros, which add nothing to a finite sum (a point whose w <= 0, outside the
+        # view volume, is replaced by its clipped pieces).
+        np.multiply(clip[..., axis] / w, viewport[axis, axis], out=screen[..., axis])
+        screen[..., axis] += viewport[axis, 3]
+    return screen, 1.0 / w, eye_depth / w

@@ -1,0 +1,101 @@
+"""The pipeline's stages one by one: what each promises its neighbours (bit-identical products,
+bounds that hold, checks made once at the boundary)."""
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from reference_impl.errors import InvalidInputError
+from reference_impl.geometry.transforms import to_homogeneous
+from reference_impl.pipeline import check_scene, render
+from reference_impl.pipeline.screen import _bound_of_all, _inside, _vertex_error
+from reference_impl.pipeline.world import stacked_product
+from reference_impl.scene.examples import one_triangle
+from reference_impl.scene.model import Light, Material
+from reference_impl.shading.lighting import illumination_terms
+from reference_impl.shading.smooth import vertex_normals
+from reference_impl.visibility.backface import front_facing_mesh
+
+RNG = np.random.default_rng(20261216)
+
+
+@pytest.mark.parametrize("count", [1, 2, 3, 4, 5, 7, 3 << 5])
+def test_stacked_product_row_independent_of_its_neighbours(count):
+    rows = RNG.normal(size=(count, 4)) * 10.0 ** RNG.integers(-3, 4, size=(count, 1))
+    matrix = RNG.normal(size=(4, 4))
+    product = stacked_product(rows, matrix)
+    # The padded last stack computes its rows as a full stack does: each row alone, bit for bit.
+    assert np.array_equal(product, np.vstack([stacked_product(rows[i:i + 1], matrix)
+                                              for i in range(count)]))
+    np.testing.assert_allclose(product, rows @ matrix.T, rtol=1e-12, atol=1e-300)
+
+
+@pytest.mark.parametrize("exponent", [-3, 0, 30, 90])
+def test_bound_of_all_bounds_every_vertex_error(exponent):
+    points = RNG.normal(size=(301, 3)) * 10.0 ** exponent
+    points[RNG.integers(0, 301, 20)] *= RNG.uniform(0, 1e-3, size=(20, 1))
+    matrix = RNG.normal(size=(4, 4)) * 10.0 ** RNG.integers(-2, 3, size=(4, 4))
+    homogeneous = to_homogeneous(points)
+    assert _bound_of_all(homogeneous, matrix) >= _vertex_error(homogeneous, matrix).max()
+
+
+def test_inside_literal():
+    clip = np.array([[0.0, 0, 0, 1], [2, 0, 0, 1], [-1, -1, -1, 1], [0, 0, 1.5, 1]])
+    planes = np.array([[1.0, 0, 0, 1], [-1, 0, 0, 1], [0, 0, -1, 1]])     # -w <= x <= w, z <= w
+    assert _inside(clip, planes).tolist() == [True, False, True, False]
+
+
+def test_inside_equals_the_plane_products():
+    # Small integers: every product and sum is exact, so the two must agree everywhere.
+    clip = RNG.integers(-4, 5, size=(500, 4)).astype(float)
+    planes = RNG.integers(-2, 3, size=(6, 4)).astype(float)
+    assert np.array_equal(_inside(clip, planes), np.all(clip @ planes.T >= 0, axis=1))
+    assert _inside(clip, np.zeros((1, 4))).all()      # a plane of zeros keeps every point
+
+
+def test_check_input_false_changes_no_result():
+    vertices = RNG.normal(size=(40, 3))
+    faces = RNG.integers(0, 40, size=(60, 3))
+    eye = np.array([0.3, -0.2, 4.0, 1.0])
+    assert np.array_equal(to_homogeneous(vertices), to_homogeneous(vertices, check_input=False))
+    assert np.array_equal(front_facing_mesh(vertices, faces, eye),
+                          front_facing_mesh(vertices, faces, eye, check_input=False))
+    assert np.array_equal(vertex_normals(vertices, faces),
+                          vertex_normals(vertices, faces, check_input=False))
+    normals = vertices / np.linalg.norm(vertices, axis=1, keepdims=True)
+    lights = [Light("ambient", intensity=0.2), Light("point", position=(1.0, 2.0, 3.0)),
+              Light("spot", position=(0.0, 0.0, 3.0), direction=(0.0, 0.0, -1.0))]
+    material = Material(specular=0.5)
+    for checked, unchecked in zip(
+            illumination_terms(vertices, normals, normals, material, lights),
+            illumination_terms(vertices, normals, normals, material, lights, check_input=False)):
+        assert np.array_equal(checked, unchecked)
+
+
+@pytest.mark.parametrize("light, named", [
+    (Light("directional", direction=(0.0, 0.0, 0.0)), "light.direction: a zero vector"),
+    (Light("point", position=(0.0, float("nan"), 1.0)), "light.position: expected finite"),
+    (Light("spot", position=(0.0, 0.0, 1.0), direction=(0.0, 0.0, -1.0),
+           attenuation=(0.0, 0.0, 0.0)), "light.attenuation: expected k0, k1, k2 >= 0"),
+])
+def test_render_refuses_a_bad_light_built_in_code(light, named):
+    scene = dataclasses.replace(one_triangle(), lights=[Light("ambient"), light])
+    with pytest.raises(InvalidInputError, match=f"one_triangle: render: lights\\[1\\]: {named}"):
+        render(scene)
+    with pytest.raises(InvalidInputError, match=f"lights\\[1\\]: {named}"):
+        check_scene(scene)
+
+
+def test_render_vertex_at_the_eye_gives_no_nan():
+    # A Gouraud face through the centre of projection is culled edge-on; its corner at the eye
+    # has no view vector, which must not make the face's neighbours' colours NaN.
+    scene = one_triangle(shading="gouraud")
+    mesh = scene.meshes["triangle"]
+    vertices = np.vstack([mesh.vertices, [[0.0, 0.0, 5.0]]])
+    faces = np.array([[0, 1, 2], [0, 1, 3]])
+    scene = dataclasses.replace(scene, meshes={"triangle": dataclasses.replace(
+        mesh, vertices=vertices, faces=faces)})
+    result = render(scene)
+    assert np.isfinite(result.color).all() and (result.ids == 0).sum() == 1
