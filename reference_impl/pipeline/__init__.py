@@ -34,7 +34,7 @@ from reference_impl.clip.moments import CLIP_MOMENTS, copy_window, region_mask, 
 from reference_impl.errors import InvalidInputError
 from reference_impl.framebuffer import RenderResult
 from reference_impl.pipeline.illumination import lighting_viewer
-from reference_impl.pipeline.screen import screen_triangles
+from reference_impl.pipeline.screen import check_fragments, screen_triangles
 from reference_impl.pipeline.shading import Fragments
 from reference_impl.pipeline.world import world_triangles
 from reference_impl.scene.graph import instances
@@ -147,7 +147,6 @@ def _render(scene: Scene, rasterize, interpolation: str, clip_moment: str) -> Re
                                region_mask(region, scene.width, scene.height), scene.background)
         if clip_moment == "during":
             mask = region_mask(region, scene.width, scene.height)
-            rasterize = _masked(rasterize, mask)
         else:
             planes = np.vstack([VIEW_VOLUME_PLANES,
                                 region_planes(region, scene.width, scene.height)])
@@ -164,7 +163,9 @@ def _render(scene: Scene, rasterize, interpolation: str, clip_moment: str) -> Re
 
     screen, inv_w, depth_over_w, attributes, visible = screen_triangles(
         world, visible, camera_from_world, ndc_from_world, planes, width, height)
-    buffers = rasterize(screen, inv_w, depth_over_w, width, height)      # HSR-07
+    bounds = check_fragments(screen, width, height)
+    buffers = _rasterized(rasterize, screen, inv_w, depth_over_w, width, height, mask,
+                          bounds)      # HSR-07
     fragment = Fragments(scene, world, visible, attributes, inv_w, viewer, interpolation)
 
     # The world face of every pixel, the background a last row: flat faces are read off tables
@@ -188,7 +189,8 @@ def _render(scene: Scene, rasterize, interpolation: str, clip_moment: str) -> Re
         for channel, value in enumerate(scene.background):
             color[..., channel] = value
         opaque = np.flatnonzero(~clear)
-        solid = rasterize(screen[opaque], inv_w[opaque], depth_over_w[opaque], width, height)
+        solid = _rasterized(rasterize, screen[opaque], inv_w[opaque], depth_over_w[opaque],
+                            width, height, mask, tuple(b[opaque] for b in bounds))
         seen = solid.triangle >= 0
         color[seen] = fragment.shade(opaque[solid.triangle[seen]], solid.weights[seen])[0]
         see_through = np.flatnonzero(clear)
@@ -209,21 +211,20 @@ def _without_region(scene: Scene) -> Scene:
     return dataclasses.replace(scene, clip_region=None)
 
 
-def _masked(rasterize, mask):
-    """The rasteriser with CLIP-06's mask checked for every fragment.
+def _rasterized(rasterize, screen, inv_w, depth_over_w, width, height, mask, bounds):
+    """The visibility stage's buffers, with CLIP-06's mask (None: none) checked for every
+    fragment and the triangles' pixel boxes ``bounds`` handed over, where it takes them.
 
     A visibility stage that takes no mask (painter, BSP, Warnock, ...) has its buffers cleared
     outside it instead: each pixel is decided alone, so dropping the fragments outside the mask
     or the pixels they made gives the same buffers.
     """
-    if "mask" in inspect.signature(rasterize).parameters:
-        def masked(screen, inv_w, depth_over_w, width, height):
-            return rasterize(screen, inv_w, depth_over_w, width, height, mask=mask)
-        return masked
-
-    def cleared(screen, inv_w, depth_over_w, width, height):
-        buffers = rasterize(screen, inv_w, depth_over_w, width, height)
+    takes = inspect.signature(rasterize).parameters
+    extra = {"bounds": bounds} if "bounds" in takes else {}
+    if mask is not None and "mask" in takes:
+        extra["mask"] = mask
+    buffers = rasterize(screen, inv_w, depth_over_w, width, height, **extra)
+    if mask is not None and "mask" not in takes:
         buffers.depth[~mask], buffers.triangle[~mask] = np.inf, -1
         buffers.weights[~mask] = 0
-        return buffers
-    return cleared
+    return buffers

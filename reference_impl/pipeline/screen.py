@@ -12,7 +12,7 @@ from reference_impl.clip.homogeneous import clip_with_rounding
 from reference_impl.errors import InvalidInputError
 from reference_impl.geometry.transforms import to_homogeneous
 from reference_impl.pipeline.world import stacked_product
-from reference_impl.visibility.zbuffer import TRIANGLES_PER_BLOCK, pixel_bounds
+from reference_impl.visibility.zbuffer import pixel_bounds
 
 
 def screen_triangles(world, visible, camera_from_world, ndc_from_world, planes, width, height):
@@ -68,7 +68,6 @@ def screen_triangles(world, visible, camera_from_world, ndc_from_world, planes, 
                                      clip[:, 3].min(), width, height):
             _check(_vertex_error(homogeneous, ndc_from_world).take(corner_of),
                    clip[:, 3].take(corner_of), width, height)
-        _check_fragments(screen, width, height)
         return screen, inv_w, depth_over_w, attributes, visible
     corner_error = _vertex_error(homogeneous, ndc_from_world).take(corner_of)
     keep, cut = np.flatnonzero(inside), np.flatnonzero(~inside)
@@ -78,7 +77,6 @@ def screen_triangles(world, visible, camera_from_world, ndc_from_world, planes, 
                                                        height)
     _check(np.concatenate([corner_error[keep], np.repeat(piece_error[:, None], 3, axis=1)]),
            np.concatenate([clip[:, 3].take(corner_of[keep]), pieces[..., 3]]), width, height)
-    _check_fragments(np.concatenate([screen[keep], piece_screen]), width, height)
     # In drawing order, the pieces of a triangle where it was (as clip_to_view_volume does).
     source = np.concatenate([keep, cut[piece_of]])
     order = np.argsort(source, kind="stable")
@@ -163,15 +161,21 @@ def _check(error, w, width, height):
     check_precision(worst, np.minimum(np.minimum(w[:, 0], w[:, 1]), w[:, 2]), width, height)
 
 
-def _check_fragments(screen, width, height):
-    """At most MAX_FRAGMENTS candidate pixels in all (the screen triangles' boxes)."""
-    candidates = 0
-    for at in range(0, len(screen), TRIANGLES_PER_BLOCK):      # (temporaries in the cache)
-        c0, c1, r0, r1 = pixel_bounds(screen[at:at + TRIANGLES_PER_BLOCK], width, height)
-        candidates += int(np.sum((c1 - c0) * (r1 - r0)))
+def check_fragments(screen, width: int, height: int):
+    """Refuse triangles over MAX_FRAGMENTS candidate pixels in all (their boxes' centres), and
+    return the boxes, ``pixel_bounds(screen, width, height)``, for a rasteriser to reuse.
+
+    >>> c0, c1, r0, r1 = check_fragments(np.array([[[0, 0], [4, 0], [0, 4.]]]), 8, 8)
+    >>> c0.tolist(), c1.tolist(), r0.tolist(), r1.tolist()
+    ([0], [4], [0], [4])
+    """
+    bounds = pixel_bounds(screen, width, height)
+    c0, c1, r0, r1 = bounds
+    candidates = int(np.dot(c1 - c0, r1 - r0))
     if candidates > limits.MAX_FRAGMENTS:
         raise InvalidInputError(f"{candidates:,} candidate pixels to rasterise, over "
                                 f"MAX_FRAGMENTS ({limits.MAX_FRAGMENTS:,})")
+    return bounds
 
 
 def _viewport(clip, eye_depth, width, height):

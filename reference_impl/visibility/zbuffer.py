@@ -205,14 +205,16 @@ def zbuffer_simple(screen, inv_w, depth_over_w, width: int, height: int,
     return buffers
 
 
-def zbuffer(screen, inv_w, depth_over_w, width: int, height: int, mask=None) -> DepthBuffers:
+def zbuffer(screen, inv_w, depth_over_w, width: int, height: int, mask=None,
+            bounds=None) -> DepthBuffers:
     """Vectorised Z-buffer: same inputs and result as :func:`zbuffer_simple`.
 
     Fragments come in drawing order (triangle after triangle, see ``fragment_chunks``), many at
     once; the depth test of a chunk is a scatter-minimum of depth per pixel. A fragment wins
     where it is that minimum and strictly nearer than what earlier chunks left (earlier
     triangles win a tie); two winners at one pixel (an exact tie inside the chunk) leave it to
-    the first drawn.
+    the first drawn. ``bounds``, when given, are the triangles' ``pixel_bounds`` (which the
+    pipeline computes for its limit on fragments).
 
     >>> screen = np.array([[[0, 0], [4, 0], [0, 4]], [[0, 0], [2, 0], [0, 2]]], float)
     >>> zbuffer(screen, np.ones((2, 3)), np.array([[2.0] * 3, [1.0] * 3]), 3, 3).triangle.tolist()
@@ -222,7 +224,8 @@ def zbuffer(screen, inv_w, depth_over_w, width: int, height: int, mask=None) -> 
     triangle_buffer = np.full(width * height, -1, np.int64)
     stamp = np.empty(width * height, np.int32)     # scratch for finding repeated pixels
     carried = (np.asarray(inv_w, np.float64), np.asarray(depth_over_w, np.float64))
-    for pixel, triangle, lam, (w, d) in _fragment_rows(screen, width, height, mask, carried):
+    for pixel, triangle, lam, (w, d) in _fragment_rows(screen, width, height, mask, carried,
+                                                       bounds):
         # lam, w, d: (3, N), one row per corner (contiguous rows: the fast layout for numpy)
         depth = _depth(lam, w, d)
         before = depth_buffer[pixel]
@@ -306,7 +309,7 @@ def fragment_chunks(screen, width: int, height: int, mask=None):
         yield pixel, triangle, lam.T
 
 
-def _fragment_rows(screen, width: int, height: int, mask=None, carried=()):
+def _fragment_rows(screen, width: int, height: int, mask=None, carried=(), bounds=None):
     """Fragments in drawing order, in chunks: (pixel, triangle, lam, [carried]) where lam (3, N)
     holds the screen barycentrics and ``carried`` the (T, 3) per-corner arrays of their
     triangles, as (3, N) too.
@@ -319,7 +322,8 @@ def _fragment_rows(screen, width: int, height: int, mask=None, carried=()):
     """
     screen = np.asarray(screen, np.float64)
     carried = [np.asarray(a, np.float64) for a in carried]
-    bounds = pixel_bounds(screen, width, height)
+    if bounds is None:
+        bounds = pixel_bounds(screen, width, height)
     c0, c1, r0, r1 = bounds
     boxed = np.flatnonzero((c1 > c0) & (r1 > r0))     # only triangles whose box holds a centre
     # In blocks of triangles, in drawing order: the per-triangle and per-span tables of a fine

@@ -7,16 +7,18 @@ import dataclasses
 import numpy as np
 import pytest
 
+from reference_impl import limits
 from reference_impl.errors import InvalidInputError
 from reference_impl.geometry.transforms import to_homogeneous
 from reference_impl.pipeline import check_scene, render
-from reference_impl.pipeline.screen import _bound_of_all, _inside, _vertex_error
+from reference_impl.pipeline.screen import _bound_of_all, _inside, _vertex_error, check_fragments
 from reference_impl.pipeline.world import stacked_product
 from reference_impl.scene.examples import one_triangle
 from reference_impl.scene.model import Light, Material
 from reference_impl.shading.lighting import illumination_terms
 from reference_impl.shading.smooth import vertex_normals
 from reference_impl.visibility.backface import front_facing_mesh
+from reference_impl.visibility.zbuffer import zbuffer
 
 RNG = np.random.default_rng(20261216)
 
@@ -99,3 +101,20 @@ def test_render_vertex_at_the_eye_gives_no_nan():
         mesh, vertices=vertices, faces=faces)})
     result = render(scene)
     assert np.isfinite(result.color).all() and (result.ids == 0).sum() == 1
+
+
+def test_check_fragments_boxes_are_the_zbuffers():
+    screen = RNG.uniform(-4, 36, size=(200, 3, 2))
+    inv_w, depth_over_w = RNG.uniform(0.5, 1, size=(200, 3)), RNG.uniform(1, 2, size=(200, 3))
+    bounds = check_fragments(screen, 32, 24)
+    given = zbuffer(screen, inv_w, depth_over_w, 32, 24, bounds=bounds)
+    found = zbuffer(screen, inv_w, depth_over_w, 32, 24)
+    assert np.array_equal(given.triangle, found.triangle) and np.array_equal(given.depth,
+                                                                             found.depth)
+
+
+def test_check_fragments_refuses_over_the_limit(monkeypatch):
+    monkeypatch.setattr(limits, "MAX_FRAGMENTS", 15)
+    with pytest.raises(InvalidInputError, match="16 candidate pixels to rasterise, over "
+                                                "MAX_FRAGMENTS"):
+        check_fragments(np.array([[[0, 0], [4, 0], [0, 4.0]]]), 8, 8)
