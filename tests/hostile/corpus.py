@@ -15,6 +15,8 @@ import os
 import struct
 from dataclasses import dataclass
 
+from tests.reference_impl.scene.documents import doubling, toml_text
+
 W = H = 32          # the base image; orthographic, half-height 1: pixel = 1/16 world unit
 
 
@@ -202,7 +204,7 @@ def non_finite_cases() -> list[Hostile]:
     for i, (light, where) in enumerate(lights):
         cases.append(json_case(f"nonfinite_light_{i}", "nonfinite", with_("lights", [light]),
                                Error(where + r": expected a finite number, got (nan|inf|-inf)")))
-    toml = TOML_BASE.replace("target = [0.0, 0.0, 0.0]", "target = [0.0, nan, 0.0]")
+    toml = TOML_BASE.replace("target = [0, 0, 0]", "target = [0, nan, 0]")
     cases.append(Hostile("nonfinite_toml_nan", "nonfinite", {"scene.toml": toml},
                          Error(r"camera\.target\[1\]: expected a finite number, got nan"),
                          scene="scene.toml"))
@@ -213,38 +215,7 @@ def non_finite_cases() -> list[Hostile]:
     return cases
 
 
-TOML_BASE = """\
-[image]
-width = 32
-height = 32
-
-[camera]
-type = "orthographic"
-position = [0.0, 0.0, 3.0]
-target = [0.0, 0.0, 0.0]
-ymag = 1.0
-near = 0.5
-far = 10.0
-
-[meshes.sq]
-primitive = "triangles"
-vertices = [[-0.5, -0.5, 0.0], [0.5, -0.5, 0.0], [0.5, 0.5, 0.0], [-0.5, 0.5, 0.0]]
-faces = [[0, 1, 2], [0, 2, 3]]
-
-[[nodes]]
-name = "a"
-mesh = "sq"
-shading = "unlit"
-"""
-
-
-def doubling(links: int) -> list:
-    """Nodes where n_k draws n_(k-1) twice (instancing): 2^links - 1 drawn squares."""
-    nodes = [{"name": "n0", "mesh": "sq"}]
-    for k in range(1, links):
-        nodes += [{"name": f"n{k}"}, {"name": f"a{k}", "parent": f"n{k}", "instance": f"n{k - 1}"},
-                  {"name": f"b{k}", "parent": f"n{k}", "instance": f"n{k - 1}"}]
-    return nodes
+TOML_BASE = toml_text(base())      # the base scene, written as a TOML file
 
 
 def size_cases() -> list[Hostile]:
@@ -272,7 +243,7 @@ def size_cases() -> list[Hostile]:
                   with_("meshes", {f"b{i}": ball for i in range(4)}),
                   Error(r"meshes\.b3\.subdivisions: expected meshes of at most MAX_MESH_FACES "
                         r"\(4,000,000\) faces in all")),
-        json_case("instances_doubling_131071", "sizes", with_("nodes", doubling(17)),
+        json_case("instances_doubling_131071", "sizes", with_("nodes", doubling(17, "sq")),
                   Error(r"nodes: expected at most MAX_INSTANCES \(100,000\) drawn meshes once "
                         r"instances are expanded, got 131071")),
         json_case("nodes_100001", "sizes",
@@ -395,7 +366,7 @@ def graph_cases() -> list[Hostile]:
         # wins is the renderers' draw order, not a difference of geometry (and a tie with no
         # crossing in sight is not excused: it looks like a relabelled object). The pixel count
         # is judged.
-        json_case("instancing_doubling_63", "graph", with_("nodes", doubling(6)),
+        json_case("instancing_doubling_63", "graph", with_("nodes", doubling(6, "sq")),
                   Render(SQUARE_PIXELS)),
         json_case("instance_cycle", "graph",
                   with_("nodes", [{"name": "a"}, {"name": "b", "parent": "a", "instance": "a"}]),

@@ -10,49 +10,24 @@ from reference_impl.geometry.transforms import compose, rotation, scaling, trans
 from reference_impl.scene.graph import instances
 from reference_impl.scene.loader import MAX_IMAGE_SIDE, SceneError, load_scene, parse_scene
 from reference_impl.scene.model import SHADING_MODES
+from tests.reference_impl.scene.documents import doubling, toml_text
 
 SCENES_DIR = Path(__file__).resolve().parents[3] / "scenes"
 
-MINIMAL_TOML = """\
-[image]
-width = 4
-height = 3
-
-[camera]
-type = "perspective"
-position = [0.0, 0.0, 3.0]
-target = [0.0, 0.0, 0.0]
-near = 0.5
-far = 20.0
-
-[meshes.tri]
-primitive = "triangles"
-vertices = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]
-faces = [[0, 1, 2]]
-
-[[nodes]]
-name = "a"
-mesh = "tri"
-"""
-
-CAMERA_BLOCK = """\
-[camera]
-type = "perspective"
-position = [0.0, 0.0, 3.0]
-target = [0.0, 0.0, 0.0]
-near = 0.5
-far = 20.0
-"""
-
-
 def minimal_document():
     return {"image": {"width": 4, "height": 3},
-            "camera": {"type": "perspective", "position": [0, 0, 3], "target": [0, 0, 0],
-                       "near": 0.5, "far": 20.0},
+            "camera": {"type": "perspective", "position": [0.0, 0.0, 3.0],
+                       "target": [0.0, 0.0, 0.0], "near": 0.5, "far": 20.0},
             "meshes": {"tri": {"primitive": "triangles",
-                               "vertices": [[0, 0, 0], [1, 0, 0], [0, 1, 0]],
+                               "vertices": [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]],
                                "faces": [[0, 1, 2]]}},
             "nodes": [{"name": "a", "mesh": "tri"}]}
+
+
+# The same scene in TOML, and two of its sections as they stand in it.
+MINIMAL_TOML = toml_text(minimal_document())
+CAMERA_BLOCK = toml_text({"camera": minimal_document()["camera"]})
+NODES_BLOCK = toml_text({"nodes": minimal_document()["nodes"]})
 
 
 def write(tmp_path, text, name="scene.toml"):
@@ -164,150 +139,142 @@ def test_parse_scene_without_a_file():
 
 
 # -------------------------------------------------------------------------------- malformed
-def remove_camera(text):
-    return text.replace(CAMERA_BLOCK, "")
+APPEND = ""          # the ``old`` of an edit that appends its ``new`` line(s) to the file's end
+
+
+def edited(text: str, old: str, new: str) -> str:
+    """``text`` with its one ``old`` replaced by ``new``; ``old = APPEND`` adds ``new`` at the
+    end, which is the minimal scene's node (or a new section, where ``new`` opens one)."""
+    if old == APPEND:
+        return text + new + "\n"
+    assert text.count(old) == 1, f"the edit's text {old!r} occurs once"
+    return text.replace(old, new)
 
 
 MALFORMED = {
-    # name: (edit of MINIMAL_TOML, the field, the expectation)
-    "wrong type": (lambda t: t.replace("width = 4", 'width = "big"'),
+    # name: (the text of MINIMAL_TOML edited, its replacement, the field, the expectation)
+    "wrong type": ("width = 4", 'width = "big"',
                    "image.width", "expected an integer, got 'big'"),
-    "non-integral width": (lambda t: t.replace("width = 4", "width = 4.5"),
+    "non-integral width": ("width = 4", "width = 4.5",
                            "image.width", "expected an integer, got 4.5"),
-    "boolean width": (lambda t: t.replace("width = 4", "width = true"),
+    "boolean width": ("width = 4", "width = true",
                       "image.width", "expected an integer, got True"),
-    "missing width": (lambda t: t.replace("width = 4\n", ""), "image.width", "expected an integer"),
-    "missing camera": (remove_camera, "camera", "expected this section to be present"),
-    "missing nodes": (lambda t: t[:t.index("[[nodes]]")], "nodes",
-                      "expected this section to be present"),
-    "no nodes": (lambda t: "nodes = []\n" + t[:t.index("[[nodes]]")], "nodes",
-                 "expected at least one node"),
-    "NaN vertex": (lambda t: t.replace("[0.0, 1.0, 0.0]]", "[0.0, 1.0, nan]]"),
+    "missing width": ("width = 4\n", "",
+                      "image.width", "expected an integer"),
+    "missing camera": (CAMERA_BLOCK, "",
+                       "camera", "expected this section to be present"),
+    "missing nodes": (NODES_BLOCK, "",
+                      "nodes", "expected this section to be present"),
+    "no nodes": (MINIMAL_TOML, "nodes = []\n" + MINIMAL_TOML.replace(NODES_BLOCK, ""),
+                 "nodes", "expected at least one node"),
+    "NaN vertex": ("[0.0, 1.0, 0.0]]", "[0.0, 1.0, nan]]",
                    "meshes.tri.vertices[2][2]", "expected a finite number, got nan"),
-    "inf position": (lambda t: t.replace("position = [0.0, 0.0, 3.0]",
-                                         "position = [0.0, -inf, 3.0]"),
+    "inf position": ("position = [0.0, 0.0, 3.0]", "position = [0.0, -inf, 3.0]",
                      "camera.position[1]", "expected a finite number, got -inf"),
-    "short vertex": (lambda t: t.replace("[1.0, 0.0, 0.0],", "[1.0, 0.0],"),
+    "short vertex": ("[1.0, 0.0, 0.0],", "[1.0, 0.0],",
                      "meshes.tri.vertices[1]", "expected a list of 3 numbers"),
-    "unknown key": (lambda t: t.replace("height = 3", "height = 3\ncolour = 1"),
+    "unknown key": ("height = 3", "height = 3\ncolour = 1",
                     "image.colour", "expected a known key (background, clip, height, width)"),
-    "unknown section": (lambda t: "lighting = 1\n" + t, "lighting", "expected a known key"),
-    "unknown camera key": (lambda t: t.replace("near = 0.5", "near = 0.5\nfocal = 2"),
+    "unknown section": ("[image]", "lighting = 1\n[image]",
+                        "lighting", "expected a known key"),
+    "unknown camera key": ("near = 0.5", "near = 0.5\nfocal = 2",
                            "camera.focal", "expected a known key"),
-    "face index too large": (lambda t: t.replace("faces = [[0, 1, 2]]", "faces = [[0, 1, 3]]"),
+    "face index too large": ("faces = [[0, 1, 2]]", "faces = [[0, 1, 3]]",
                              "meshes.tri.faces", "expected vertex indices in [0, 2], got 3"),
-    "negative face index": (lambda t: t.replace("faces = [[0, 1, 2]]", "faces = [[0, -1, 2]]"),
+    "negative face index": ("faces = [[0, 1, 2]]", "faces = [[0, -1, 2]]",
                             "meshes.tri.faces", "expected vertex indices in [0, 2], got -1"),
-    "fractional face index": (lambda t: t.replace("faces = [[0, 1, 2]]",
-                                                  "faces = [[0, 1.5, 2]]"),
+    "fractional face index": ("faces = [[0, 1, 2]]", "faces = [[0, 1.5, 2]]",
                               "meshes.tri.faces[0][1]", "expected an integer, got 1.5"),
-    "far below near": (lambda t: t.replace("far = 20.0", "far = 0.25"),
+    "far below near": ("far = 20.0", "far = 0.25",
                        "camera.far", "expected a number greater than camera.near (0.5), got 0.25"),
-    "far equal to near": (lambda t: t.replace("far = 20.0", "far = 0.5"),
+    "far equal to near": ("far = 20.0", "far = 0.5",
                           "camera.far", "expected a number greater than camera.near"),
-    "zero near": (lambda t: t.replace("near = 0.5", "near = 0.0"), "camera.near",
-                  "expected a number in"),
-    "target is position": (lambda t: t.replace("target = [0.0, 0.0, 0.0]",
-                                               "target = [0.0, 0.0, 3.0]"),
+    "zero near": ("near = 0.5", "near = 0.0",
+                  "camera.near", "expected a number in"),
+    "target is position": ("target = [0.0, 0.0, 0.0]", "target = [0.0, 0.0, 3.0]",
                            "camera.target", "expected a point different from camera.position"),
-    "up parallel to view": (lambda t: t.replace("near = 0.5", "up = [0.0, 0.0, -2.0]\nnear = 0.5"),
+    "up parallel to view": ("near = 0.5", "up = [0.0, 0.0, -2.0]\nnear = 0.5",
                             "camera.up", "expected a direction not parallel to the viewing"),
-    "unknown camera type": (lambda t: t.replace('type = "perspective"', 'type = "fisheye"'),
-                            "camera.type", "expected one of 'perspective', 'orthographic', "
-                                           "'oblique', got 'fisheye'"),
-    "yfov 180": (lambda t: t.replace("near = 0.5", "yfov_deg = 180\nnear = 0.5"),
+    "unknown camera type": ('type = "perspective"', 'type = "fisheye"', "camera.type",
+                            "expected one of 'perspective', 'orthographic', "
+                            "'oblique', got 'fisheye'"),
+    "yfov 180": ("near = 0.5", "yfov_deg = 180\nnear = 0.5",
                  "camera.yfov_deg", "expected a number in [0.001, 179.0], got 180"),
-    "unknown mesh": (lambda t: t.replace('mesh = "tri"', 'mesh = "trio"'),
+    "unknown mesh": ('mesh = "tri"', 'mesh = "trio"',
                      "nodes[0].mesh", "expected one of the meshes (tri), got 'trio'"),
-    "unknown material": (lambda t: t + 'material = "gold"\n',
-                         "nodes[0].material", "expected one of the materials (default), "
-                                              "got 'gold'"),
-    "unknown parent": (lambda t: t + 'parent = "ghost"\n',
-                       "nodes[0].parent", "expected the name of a node defined before this one, "
-                                          "got 'ghost'"),
-    "parent defined later": (lambda t: t.replace('name = "a"', 'name = "a"\nparent = "b"')
-                             + '\n[[nodes]]\nname = "b"\n',
-                             "nodes[0].parent", "expected the name of a node defined before"),
-    "duplicate node names": (lambda t: t + '\n[[nodes]]\nname = "a"\n',
+    "unknown material": (APPEND, 'material = "gold"', "nodes[0].material",
+                         "expected one of the materials (default), got 'gold'"),
+    "unknown parent": (APPEND, 'parent = "ghost"', "nodes[0].parent",
+                       "expected the name of a node defined before this one, got 'ghost'"),
+    "parent defined later": (NODES_BLOCK, NODES_BLOCK.replace('"a"', '"a"\nparent = "b"')
+                             + '[[nodes]]\nname = "b"\n', "nodes[0].parent",
+                             "expected the name of a node defined before this one, got 'b'"),
+    "duplicate node names": (APPEND, '[[nodes]]\nname = "a"',
                              "nodes[1].name", "expected a name not used by another node, got 'a'"),
-    "empty node name": (lambda t: t.replace('name = "a"', 'name = ""'),
+    "empty node name": ('name = "a"', 'name = ""',
                         "nodes[0].name", "expected a non-empty string"),
-    "unknown shading": (lambda t: t + 'shading = "toon"\n',
-                        "nodes[0].shading", "expected one of " + ", ".join(map(repr, SHADING_MODES))
-                        + ", got 'toon'"),
-    "zero scale": (lambda t: t + "transform = [{ scale = [1.0, 0.0, 1.0] }]\n",
+    "unknown shading": (APPEND, 'shading = "toon"', "nodes[0].shading",
+                        "expected one of " + ", ".join(map(repr, SHADING_MODES)) + ", got 'toon'"),
+    "zero scale": (APPEND, "transform = [{ scale = [1.0, 0.0, 1.0] }]",
                    "nodes[0].transform[0].scale", "expected non-zero factors"),
-    "zero isotropic scale": (lambda t: t + "transform = [{ scale = 0 }]\n",
+    "zero isotropic scale": (APPEND, "transform = [{ scale = 0 }]",
                              "nodes[0].transform[0].scale", "expected non-zero factors"),
-    "zero rotate axis": (lambda t: t + "transform = [{ rotate = { axis = [0, 0, 0], "
-                                       "degrees = 30 } }]\n",
+    "zero rotate axis": (APPEND, "transform = [{ rotate = { axis = [0, 0, 0], degrees = 30 } }]",
                          "nodes[0].transform[0].rotate.axis", "expected a non-zero axis"),
-    "short rotate axis": (lambda t: t + "transform = [{ rotate = { axis = [0, 1], "
-                                        "degrees = 30 } }]\n",
+    "short rotate axis": (APPEND, "transform = [{ rotate = { axis = [0, 1], degrees = 30 } }]",
                           "nodes[0].transform[0].rotate.axis", "expected a list of 3 numbers"),
-    "rotate without degrees": (lambda t: t + "transform = [{ rotate = { axis = [0, 1, 0] } }]\n",
-                               "nodes[0].transform[0].rotate.degrees",
-                               "expected a finite number"),
-    "unknown transform step": (lambda t: t + "transform = [{ rotate_w = 30 }]\n",
+    "rotate without degrees": (APPEND, "transform = [{ rotate = { axis = [0, 1, 0] } }]",
+                               "nodes[0].transform[0].rotate.degrees", "expected a finite number"),
+    "unknown transform step": (APPEND, "transform = [{ rotate_w = 30 }]",
                                "nodes[0].transform[0].rotate_w",
                                "expected one of translate, scale"),
-    "two steps in one": (lambda t: t + "transform = [{ rotate_x = 30, rotate_y = 10 }]\n",
+    "two steps in one": (APPEND, "transform = [{ rotate_x = 30, rotate_y = 10 }]",
                          "nodes[0].transform[0]", "expected exactly one of translate"),
-    "transform not a list": (lambda t: t + "transform = { translate = [1, 0, 0] }\n",
+    "transform not a list": (APPEND, "transform = { translate = [1, 0, 0] }",
                              "nodes[0].transform", "expected a list of tables"),
-    "singular matrix": (lambda t: t + "transform = [{ matrix = [[1, 0, 0, 0], [0, 1, 0, 0], "
-                                      "[0, 0, 0, 0], [0, 0, 0, 1]] }]\n",
+    "singular matrix": (APPEND, "transform = [{ matrix = [[1, 0, 0, 0], [0, 1, 0, 0], "
+                                "[0, 0, 0, 0], [0, 0, 0, 1]] }]",
                         "nodes[0].transform[0].matrix", "expected an invertible 4x4 matrix"),
-    "3x4 matrix": (lambda t: t + "transform = [{ matrix = [[1, 0, 0, 0], [0, 1, 0, 0], "
-                                 "[0, 0, 1, 0]] }]\n",
+    "3x4 matrix": (APPEND, "transform = [{ matrix = [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0]] }]",
                    "nodes[0].transform[0].matrix", "expected an invertible 4x4 matrix"),
-    "image too large": (lambda t: t.replace("width = 4", "width = 10000"),
+    "image too large": ("width = 4", "width = 10000",
                         "image.width", f"expected a number in [1, {MAX_IMAGE_SIDE}], got 10000"),
-    "zero height": (lambda t: t.replace("height = 3", "height = 0"),
+    "zero height": ("height = 3", "height = 0",
                     "image.height", "expected a number in [1, 8192], got 0"),
-    "background out of range": (lambda t: t.replace("height = 3",
-                                                    "height = 3\nbackground = [0, 2, 0]"),
+    "background out of range": ("height = 3", "height = 3\nbackground = [0, 2, 0]",
                                 "image.background[1]", "expected a number in [0, 1], got 2"),
-    "unknown primitive": (lambda t: t.replace('primitive = "triangles"', 'primitive = "torus"'),
+    "unknown primitive": ('primitive = "triangles"', 'primitive = "torus"',
                           "meshes.tri.primitive", "expected one of 'triangles', 'cube'"),
-    "key of another primitive": (lambda t: t.replace('primitive = "triangles"',
-                                                     'primitive = "triangles"\nradius = 2'),
+    "key of another primitive": ('primitive = "triangles"', 'primitive = "triangles"\nradius = 2',
                                  "meshes.tri.radius", "expected a known key"),
-    "no vertices": (lambda t: t.replace("vertices = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], "
-                                        "[0.0, 1.0, 0.0]]", "vertices = []"),
+    "no vertices": ("[[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]", "[]",
                     "meshes.tri.vertices", "expected a non-empty list of 3-number lists"),
-    "too many subdivisions": (lambda t: t + '\n[meshes.ball]\nprimitive = "icosphere"\n'
-                                            'subdivisions = 9\n',
+    "too many subdivisions": (APPEND, '[meshes.ball]\nprimitive = "icosphere"\nsubdivisions = 9',
                               "meshes.ball.subdivisions", "expected a number in [0, 8], got 9"),
-    "missing mesh file": (lambda t: t + '\n[meshes.bunny]\nprimitive = "file"\n'
-                                        'path = "no_such_bunny.obj"\n',
+    "missing mesh file": (APPEND, '[meshes.bunny]\nprimitive = "file"\npath = "no_such_bunny.obj"',
                           "meshes.bunny.path", "expected"),
-    "material colour out of range": (lambda t: t + '\n[materials.red]\ncolor = [1.5, 0, 0]\n',
+    "material colour out of range": (APPEND, "[materials.red]\ncolor = [1.5, 0, 0]",
                                      "materials.red.color[0]", "expected a number in [0, 1]"),
-    "negative shininess": (lambda t: t + '\n[materials.red]\nshininess = -1\n',
+    "negative shininess": (APPEND, "[materials.red]\nshininess = -1",
                            "materials.red.shininess", "expected a number in [0, 10000.0]"),
-    "unknown light type": (lambda t: t + '\n[[lights]]\ntype = "laser"\n',
+    "unknown light type": (APPEND, '[[lights]]\ntype = "laser"',
                            "lights[0].type", "expected one of 'ambient', 'directional'"),
-    "point light without position": (lambda t: t + '\n[[lights]]\ntype = "point"\n',
-                                     "lights[0].position", "expected a list of 3 numbers for a "
-                                                           "point light"),
-    "zero light direction": (lambda t: t + '\n[[lights]]\ntype = "directional"\n'
-                                           'direction = [0, 0, 0]\n',
+    "point light without position": (APPEND, '[[lights]]\ntype = "point"', "lights[0].position",
+                                     "expected a list of 3 numbers for a point light"),
+    "zero light direction": (APPEND, '[[lights]]\ntype = "directional"\ndirection = [0, 0, 0]',
                              "lights[0].direction", "expected a non-zero direction"),
-    "spot cutoff above 90": (lambda t: t + '\n[[lights]]\ntype = "spot"\nposition = [0, 1, 0]\n'
-                                           'direction = [0, -1, 0]\ncutoff_deg = 120\n',
+    "spot cutoff above 90": (APPEND, '[[lights]]\ntype = "spot"\nposition = [0, 1, 0]\n'
+                                     'direction = [0, -1, 0]\ncutoff_deg = 120',
                              "lights[0].cutoff_deg", "expected a number in [0, 90]"),
-    "ambient light with a position": (lambda t: t + '\n[[lights]]\ntype = "ambient"\n'
-                                                    'position = [0, 1, 0]\n',
+    "ambient light with a position": (APPEND, '[[lights]]\ntype = "ambient"\nposition = [0, 1, 0]',
                                       "lights[0].position", "expected a known key"),
 }
 
 
-@pytest.mark.parametrize("edit, field, expectation", MALFORMED.values(), ids=MALFORMED.keys())
-def test_load_scene_malformed(tmp_path, edit, field, expectation):
-    text = edit(MINIMAL_TOML)
-    assert text != MINIMAL_TOML, "the edit changed the file"
-    message = scene_error(write(tmp_path, text))
+@pytest.mark.parametrize("old, new, field, expectation", MALFORMED.values(),
+                         ids=MALFORMED.keys())
+def test_load_scene_malformed(tmp_path, old, new, field, expectation):
+    message = scene_error(write(tmp_path, edited(MINIMAL_TOML, old, new)))
     assert f": {field}: {expectation}" in message
 
 
@@ -463,11 +430,7 @@ def test_parse_scene_cycle_through_a_second_parent_is_found():
 def test_parse_scene_instance_doubling_chain_is_limited():
     from reference_impl.scene.loader import MAX_OCCURRENCES
     document = minimal_document()
-    nodes = [{"name": "n0", "mesh": "tri"}]
-    for k in range(1, 20):       # n_k draws n_(k-1) twice: 2^k occurrences; the root holds them all
-        nodes += [{"name": f"n{k}"}, {"name": f"a{k}", "parent": f"n{k}", "instance": f"n{k - 1}"},
-                  {"name": f"b{k}", "parent": f"n{k}", "instance": f"n{k - 1}"}]
-    document["nodes"] = nodes
+    document["nodes"] = doubling(20, "tri")     # the root holds n0 .. n19: 2^20 - 1 occurrences
     with pytest.raises(SceneError) as info:
         parse_scene(document, source="chain.toml")
     assert str(info.value) == (f"chain.toml: nodes: expected at most MAX_INSTANCES "
