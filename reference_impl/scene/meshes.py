@@ -58,10 +58,8 @@ def mesh_from_table(read: Reader, key: str, data, base_dir: Path, faces_left: in
     ----------
     read : Reader
         The reader of the scene document.
-    key : str
-        The mesh's name (``meshes.<key>``).
-    data : dict
-        Its table.
+    key, data : str, dict
+        The mesh's name (``meshes.<key>``) and its table.
     base_dir : Path
         The scene file's folder, where a mesh file lies.
     faces_left : int
