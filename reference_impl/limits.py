@@ -30,8 +30,7 @@ MAX_MESH_FILE_BYTES = 64 * MiB
 
 # A texture image file (SHADE-04) is read whole, then decoded; its side is at most 4096 pixels
 # (reference_impl.scene.appearance.MAX_TEXTURE_SIDE, checked from the header before decoding),
-# and a raw PPM of
-# 4096 x 4096 x 3 bytes is 48 MiB: 64 MiB holds it with its header.
+# and a raw PPM of 4096 x 4096 x 3 bytes is 48 MiB: 64 MiB holds it with its header.
 MAX_TEXTURE_FILE_BYTES = 64 * MiB
 
 # Mesh formats read: those trimesh parses from bytes alone (glTF with external buffers would
