@@ -168,20 +168,24 @@ def _render(scene: Scene, rasterize, interpolation: str, clip_moment: str) -> Re
                           bounds)      # HSR-07
     fragment = Fragments(scene, world, visible, attributes, inv_w, viewer, interpolation)
 
-    # The world face of every pixel, the background a last row: flat faces are read off tables
-    # of their values, and only the pixels of smooth or textured faces are shaded one by one.
-    face = np.append(visible, len(world.ids)).take(buffers.triangle.reshape(-1))
-    ids = np.append(world.ids, -1).astype(np.int32).take(face).reshape(height, width)
+    # Tables over the rasterised triangles, the background a last row (the triangle -1 of its
+    # pixels), each read once per pixel: the world face's id, whether the face is shaded pixel
+    # by pixel (smooth or textured), and the row of the flat faces' colours and normals.
+    triangle = buffers.triangle.reshape(-1)
+    face_of = np.append(visible, len(world.ids))
+    ids = np.append(world.ids, -1).astype(np.int32).take(face_of).take(triangle)
     per_pixel = np.append(fragment.per_pixel_faces(), False)
-    face_colours, face_normals, row = fragment.faces.tables(face, per_pixel, scene.background)
+    face_colours, face_normals, row_of = fragment.faces.tables(face_of, triangle, per_pixel,
+                                                               scene.background)
+    row = row_of.take(triangle)
     color = face_colours.take(row, axis=0).reshape(height, width, 3)
     normals = face_normals.take(row, axis=0).reshape(height, width, 3)
-    per_pixel_at = np.flatnonzero(per_pixel.take(face))
+    per_pixel_at = np.flatnonzero(per_pixel.take(face_of).take(triangle))
     for at in range(0, len(per_pixel_at), PIXELS_PER_CHUNK):
         pixels = per_pixel_at[at:at + PIXELS_PER_CHUNK]
-        triangle = buffers.triangle.reshape(-1)[pixels]
-        weights = buffers.weights_at(pixels) if fragment.needs_weights(triangle) else None
-        colours, shading_normals = fragment.shade(triangle, weights)
+        shaded = triangle[pixels]
+        weights = buffers.weights_at(pixels) if fragment.needs_weights(shaded) else None
+        colours, shading_normals = fragment.shade(shaded, weights)
         color.reshape(-1, 3)[pixels] = colours
         normals.reshape(-1, 3)[pixels] = shading_normals
     clear = world.alpha[visible] < 1
@@ -204,7 +208,8 @@ def _render(scene: Scene, rasterize, interpolation: str, clip_moment: str) -> Re
         color.reshape(-1, 3)[:] = composite(color.reshape(-1, 3), pixel, depth, layer_colours,
                                             world.alpha[visible[triangle]])
     edges = screen.take([0, 1, 1, 2, 2, 0], axis=1).reshape(-1, 2, 2)    # corner k to k + 1
-    return RenderResult(color, buffers.depth.astype(np.float32), ids, normals, edges, screen)
+    return RenderResult(color, buffers.depth.astype(np.float32), ids.reshape(height, width),
+                        normals, edges, screen)
 
 
 def _without_region(scene: Scene) -> Scene:

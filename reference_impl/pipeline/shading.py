@@ -46,19 +46,23 @@ class FaceShading:
         return (colours.take(at, axis=0), extra.take(at, axis=0) if added else None,
                 normals.take(at, axis=0))
 
-    def tables(self, face, per_pixel, background):
+    def tables(self, face_of, triangle, per_pixel, background):
         """The framebuffer's flat part at once, from tables of the faces seen.
 
-        ``face`` (P,) is the world face of each pixel, ``len(faces)`` for the background, and
-        ``per_pixel`` (F + 1,) marks the faces shaded pixel by pixel (their rows are left to
-        them). Returns colour and normal tables (S + 1, 3) float32 of the S flat faces seen, the
-        last row the background's (colour, zero normal), and each pixel's row (P,).
+        ``face_of`` (T + 1,) is the world face of each rasterised triangle, ``len(faces)`` for
+        the background (the last row), ``triangle`` (P,) each pixel's triangle (-1 for the
+        background), and ``per_pixel`` (F + 1,) marks the faces shaded pixel by pixel (their
+        rows are left to them). Returns colour and normal tables (S + 1, 3) float32 of the S
+        flat faces seen, the last row the background's (colour, zero normal), and each
+        triangle's row in them (T + 1,).
         """
+        shown = np.zeros(len(face_of), bool)
+        shown[triangle] = True
         seen = np.zeros(len(per_pixel), bool)
-        seen[face] = True
+        seen[face_of[shown]] = True
         seen &= ~per_pixel
         seen[-1] = True
-        row = (np.cumsum(seen) - 1).take(face)
+        row = (np.cumsum(seen) - 1).astype(np.int32).take(face_of)
         colours, _, normals = self.values(np.flatnonzero(seen[:-1]))
         colour_table, normal_table = (np.zeros((len(colours) + 1, 3), np.float32)
                                       for _ in range(2))
