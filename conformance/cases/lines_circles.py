@@ -54,15 +54,9 @@ from conformance.rules.lines import (
 )
 from reference_impl.raster.circles import circle_perimeter
 from reference_impl.raster.ellipses import ellipse_perimeter
-from reference_impl.raster.lines import (
-    BRESENHAM_FORMS,
-    is_connected,
-    is_minimal,
-    is_within_half_pixel,
-    line,
-    line_equation,
-    line_simple,
-)
+from reference_impl.raster.line_equation import line_equation
+from reference_impl.raster.line_requirements import is_connected, is_minimal, is_within_half_pixel
+from reference_impl.raster.lines import BRESENHAM_FORMS, line, line_simple
 
 SEGMENT_SEED, ELLIPSE_SEED = 7, 11
 N_SEGMENTS = 10_000

@@ -32,7 +32,7 @@ from reference_impl.geometry.polygon import (
     polygon_area_simple,
 )
 from reference_impl.limits import MAX_EXACT_COORDINATE
-from reference_impl.raster.lines import integer_coordinate
+from reference_impl.raster._checks import END_POINTS, integer_coordinates
 
 #: Refuse segments whose candidate pixels exceed this (a clear error instead of a MemoryError).
 MAX_PIXELS = 10_000_000
@@ -332,12 +332,6 @@ def distance_filter(distance, filter: str = "gaussian", sigma: float = GAUSSIAN_
     return np.where(flat < 1.5, val, 0.0).reshape(d.shape)     # exact zero, not rounding noise
 
 
-def _integer_endpoints(r0, c0, r1, c1):
-    # within ±2**53 (lines.integer_coordinate): the pixel arithmetic then stays exact in int64
-    return tuple(integer_coordinate(v, n)
-                 for v, n in ((r0, "r0"), (c0, "c0"), (r1, "r1"), (c1, "c1")))
-
-
 def _octant(r0, c0, r1, c1):
     """The course's first-octant frame: major/minor deltas >= 0 and how to map back."""
     dx, dy = c1 - c0, r1 - r0
@@ -358,7 +352,8 @@ def _unfold(r0, c0, steep, step_major, step_minor, k, j):
 def _gupta_sproull_octant(r0, c0, r1, c1):
     """Both forms' start: integer end points, the first-octant frame, and the pixel budget (three
     pixels a step along the major axis)."""
-    r0, c0, r1, c1 = _integer_endpoints(r0, c0, r1, c1)
+    # within ±2**53 (_checks.integer_coordinate): the pixel arithmetic then stays exact in int64
+    r0, c0, r1, c1 = integer_coordinates((r0, c0, r1, c1), END_POINTS)
     dx, dy, steep, sm, sn = _octant(r0, c0, r1, c1)
     if 3 * (dx + 1) > MAX_PIXELS:
         raise InvalidInputError(f"r0, c0, r1, c1: {3 * (dx + 1)} pixels, more than MAX_PIXELS")

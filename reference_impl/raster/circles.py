@@ -26,7 +26,7 @@ import numpy as np
 
 from reference_impl.errors import InvalidInputError, finite_array
 from reference_impl.limits import MAX_INTEGER_COORDINATE
-from reference_impl.raster.lines import integer_coordinate
+from reference_impl.raster._checks import integer_coordinate
 
 MAX_RADIUS = 10 ** 6            # about 5.7 million pixels, a few seconds of the Python loop
 
@@ -35,7 +35,7 @@ def integer_radius(value, name: str = "radius") -> int:
     """``value`` as an exact Python int radius in ``0..MAX_RADIUS``, or InvalidInputError.
 
     The input check of every radius of the circle and ellipse modules (a half-axis is a radius):
-    an integer as :func:`~reference_impl.raster.lines.integer_coordinate` takes it, not negative,
+    an integer as :func:`~reference_impl.raster._checks.integer_coordinate` takes it, not negative,
     and small enough for the Python loop.
 
     >>> integer_radius(5.0)
@@ -50,8 +50,7 @@ def integer_radius(value, name: str = "radius") -> int:
     return radius
 
 
-# CIRC-01 in the course's two forms, a deliberate pair: the float decision variable
-# (circle_octant_float) and its integer rewrite (circle_octant), the same octant.
+# Course form (CIRC-01, step 1 of 2: float decision), kept beside its neighbour on purpose.
 def circle_octant_float(radius):
     """CIRC-01, the course's first form: float decision ``e0 = 5/4 - r``.
 
@@ -92,6 +91,7 @@ def circle_octant_float(radius):
     return np.asarray(xs, np.intp), np.asarray(ys, np.intp)
 
 
+# Course form (CIRC-01, step 2 of 2: integer decision), kept beside its neighbour on purpose.
 def circle_octant(radius):
     """CIRC-01, the integer form: ``h0 = 1 - r``, E ``h += 2x + 3``, SE ``h += 2(x - y) + 5``.
 

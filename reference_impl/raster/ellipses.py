@@ -25,8 +25,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from reference_impl.raster._checks import integer_coordinate
 from reference_impl.raster.circles import MAX_RADIUS, integer_radius, unique_in_order
-from reference_impl.raster.lines import integer_coordinate
 
 
 def ellipse_quadrant(a, b):
@@ -132,7 +132,8 @@ def ellipse_perimeter(r, c, r_radius, c_radius):
     Raises
     ------
     InvalidInputError
-        Non-integral or non-finite values, a negative radius, a radius above ``MAX_RADIUS``.
+        A non-integral or non-finite centre or half-axis, a negative half-axis, or one above
+        ``MAX_RADIUS``.
 
     Notes
     -----

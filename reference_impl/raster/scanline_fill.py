@@ -155,8 +155,7 @@ def edge_table(rows, cols, first_row: int | None = None) -> dict[int, list[EdgeE
     return table
 
 
-# FILL-05 in its two forms, a deliberate pair (same docstring example, same pixels): the
-# course's line-by-line LCA (polygon_simple) checks the all-lines-at-once one (polygon).
+# Course form (FILL-05, the course's line-by-line LCA), kept beside polygon on purpose.
 def polygon_simple(rows, cols, shape=None) -> tuple[np.ndarray, np.ndarray]:
     """FILL-05, the course's procedure line by line (Python loops; same pixels as :func:`polygon`).
 
@@ -199,6 +198,7 @@ def polygon_simple(rows, cols, shape=None) -> tuple[np.ndarray, np.ndarray]:
     return np.array(rr, np.intp), np.array(cc, np.intp)
 
 
+# Vectorised form of polygon_simple (FILL-05): the same docstring example, the same pixels.
 def polygon(rows, cols, shape=None) -> tuple[np.ndarray, np.ndarray]:
     """FILL-05: pixels inside a polygon, by the scan-line algorithm (vectorised).
 

@@ -10,6 +10,13 @@ from conformance.inputs import line_segments
 from conformance.rules.lines import is_midpoint_tie, tie_step_rule
 from reference_impl.errors import InvalidInputError
 from reference_impl.raster import lines as lines_module
+from reference_impl.raster.line_equation import line_equation, line_equation_x
+from reference_impl.raster.line_requirements import (
+    is_connected,
+    is_minimal,
+    is_within_half_pixel,
+    meets_segment_requirements,
+)
 from reference_impl.raster.lines import (
     BRESENHAM_FORMS,
     bresenham_float,
@@ -18,14 +25,8 @@ from reference_impl.raster.lines import (
     bresenham_no_half,
     bresenham_sign_test,
     bresenham_single_update,
-    is_connected,
-    is_minimal,
-    is_within_half_pixel,
     line,
-    line_equation,
-    line_equation_x,
     line_simple,
-    meets_segment_requirements,
 )
 
 EXACT_FORMS = BRESENHAM_FORMS[1:]                    # every form but the float one
@@ -481,19 +482,19 @@ def test_line_equation_huge_coordinates_no_overflow():
     # y1 dx and dy x overflowed int64 (OverflowError) near 2**53; the pixels are those of the
     # same segment drawn near the origin, shifted.
     big = 2 ** 53 - 10 ** 6
-    xx, yy = lines_module.line_equation(0, big, 10 ** 6, big - 10 ** 6 + 3, rounding="nearest")
-    near_x, near_y = lines_module.line_equation(0, 0, 10 ** 6, -10 ** 6 + 3, rounding="nearest")
+    xx, yy = line_equation(0, big, 10 ** 6, big - 10 ** 6 + 3, rounding="nearest")
+    near_x, near_y = line_equation(0, 0, 10 ** 6, -10 ** 6 + 3, rounding="nearest")
     np.testing.assert_array_equal(xx, near_x)
     np.testing.assert_array_equal(yy - big, near_y)
-    xx, yy = lines_module.line_equation_x(2 ** 53 - 7, 0, 2 ** 53, 5)
+    xx, yy = line_equation_x(2 ** 53 - 7, 0, 2 ** 53, 5)
     np.testing.assert_array_equal(xx - (2 ** 53 - 7), np.arange(8))
-    np.testing.assert_array_equal(yy, lines_module.line_equation_x(0, 0, 7, 5)[1])
+    np.testing.assert_array_equal(yy, line_equation_x(0, 0, 7, 5)[1])
 
 
 def test_line_equation_truncates_towards_zero_for_negative_ordinates():
     # -1, -4/3, -5/3, -2: the (int) cast gives -1, -1, -1, -2; rounding half up -1, -1, -2, -2
-    assert lines_module.line_equation(0, -1, 3, -2)[1].tolist() == [-1, -1, -1, -2]
-    assert lines_module.line_equation(0, -1, 3, -2, "nearest")[1].tolist() == [-1, -1, -2, -2]
+    assert line_equation(0, -1, 3, -2)[1].tolist() == [-1, -1, -1, -2]
+    assert line_equation(0, -1, 3, -2, "nearest")[1].tolist() == [-1, -1, -2, -2]
 
 
 def test_line_ragged_segments_error():
@@ -511,16 +512,16 @@ def test_line_empty_batch():
 
 def test_is_within_half_pixel_huge_coordinates_exact():
     # 2 (minor - minor0) dmajor overflowed int64 and the garbage said True
-    assert not lines_module.is_within_half_pixel([0, 2 ** 40], [0, 2 ** 52], 0, 0, 2 ** 52, 2 ** 53)
-    assert lines_module.is_within_half_pixel([0, 2 ** 51], [0, 2 ** 52], 0, 0, 2 ** 52, 2 ** 53)
+    assert not is_within_half_pixel([0, 2 ** 40], [0, 2 ** 52], 0, 0, 2 ** 52, 2 ** 53)
+    assert is_within_half_pixel([0, 2 ** 51], [0, 2 ** 52], 0, 0, 2 ** 52, 2 ** 53)
     with pytest.raises(InvalidInputError, match="rr, cc"):
-        lines_module.is_within_half_pixel([0, 2.0 ** 60], [0, 1], 0, 0, 1, 1)
+        is_within_half_pixel([0, 2.0 ** 60], [0, 1], 0, 0, 1, 1)
 
 
 def test_is_minimal_huge_ranges():
     # the sort keys (row offset * column range) overflowed int64 here
-    assert lines_module.is_minimal([0, 2 ** 52, 3], [0, -2 ** 52, 0], 0, 0, 2, 2)
-    assert not lines_module.is_minimal([0, 2 ** 52, 0], [0, -2 ** 52, 0], 0, 0, 2, 2)
+    assert is_minimal([0, 2 ** 52, 3], [0, -2 ** 52, 0], 0, 0, 2, 2)
+    assert not is_minimal([0, 2 ** 52, 0], [0, -2 ** 52, 0], 0, 0, 2, 2)
 
 
 # ---------------------------------------------------------------------------------------------
