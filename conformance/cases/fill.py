@@ -55,12 +55,11 @@ from conformance.rules.fill import (
 )
 from reference_impl.geometry.polygon import distance_to_boundary
 from reference_impl.raster.point_in_polygon import (
-    is_convex,
     point_in_convex_polygon,
     point_in_polygon_crossings,
     point_in_polygon_winding,
-    polygon_orientation,
 )
+from reference_impl.raster.polygon_shape import is_convex, polygon_orientation
 from reference_impl.raster.scanline_fill import polygon, polygon_simple
 from reference_impl.raster.seed_fill import seed_fill_scanline, seed_fill_stack
 

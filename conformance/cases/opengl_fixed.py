@@ -147,7 +147,7 @@ def _moments(name: str) -> dict:
 
 
 def _is_convex(polygon) -> bool:
-    from reference_impl.raster.point_in_polygon import is_convex
+    from reference_impl.raster.polygon_shape import is_convex
     return bool(is_convex(np.asarray(polygon, float)))
 
 

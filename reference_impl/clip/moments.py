@@ -21,11 +21,8 @@ import numpy as np
 
 from reference_impl.errors import InvalidInputError
 from reference_impl.framebuffer import RenderResult
-from reference_impl.raster.point_in_polygon import (
-    is_convex,
-    point_in_polygon_crossings,
-    polygon_orientation,
-)
+from reference_impl.raster.point_in_polygon import point_in_polygon_crossings
+from reference_impl.raster.polygon_shape import is_convex, polygon_orientation
 from reference_impl.scene.model import ClipRegion
 
 CLIP_MOMENTS = ("before", "during", "after")

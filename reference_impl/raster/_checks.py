@@ -1,15 +1,17 @@
-"""Input checks shared by the line, circle and ellipse rasterisers (one place, one wording).
+"""Input checks shared by the rasterisers of ``reference_impl.raster`` (one place, one wording).
 
 Private to ``reference_impl.raster``: each public function of ``line_equation``, ``lines``,
-``line_requirements``, ``circles``, ``ellipses`` and ``antialiased_lines`` checks its input once
-with these, then trusts it. (The antialiasing package keeps its own, ``antialias._checks``.)
+``line_requirements``, ``circles``, ``ellipses`` and ``antialiased_lines`` (integer pixel
+coordinates), and of ``polygon_shape``, ``point_in_polygon`` and ``scanline_fill`` (continuous
+vertices and points) checks its input once with these, then trusts it. (The antialiasing package
+keeps its own, ``antialias._checks``.)
 """
 from __future__ import annotations
 
 import numpy as np
 
-from reference_impl.errors import InvalidInputError, integer_scalar
-from reference_impl.limits import MAX_INTEGER_COORDINATE
+from reference_impl.errors import InvalidInputError, finite_array, integer_scalar
+from reference_impl.limits import MAX_EXACT_COORDINATE, MAX_INTEGER_COORDINATE
 
 #: A segment may not have more pixels than this: about 10 s of the course's Python loop and
 #: 80 MB a coordinate array; beyond it a clear error instead of a long loop or a MemoryError.
@@ -142,3 +144,84 @@ def index_arrays(*sequences) -> tuple[np.ndarray, ...]:
     (array([0, 1]), array([2, 3]))
     """
     return tuple(np.asarray(s, dtype=np.intp) for s in sequences)
+
+
+def check_exact_magnitude(array: np.ndarray, name: str) -> np.ndarray:
+    """Refuse continuous coordinates beyond ``MAX_EXACT_COORDINATE`` (2**52) in magnitude.
+
+    Below it differences of coordinates are exact for integers and products of two differences
+    cannot overflow, which the exact limit-case decisions of the fill algorithms rely on
+    (``reference_impl.limits`` derives the bound).
+
+    Parameters
+    ----------
+    array : ndarray of float
+        Coordinates, already finite.
+    name : str
+        The argument's name, for the error message.
+
+    Returns
+    -------
+    ndarray
+        ``array`` itself.
+
+    Examples
+    --------
+    >>> check_exact_magnitude(np.array([2.0 ** 52, -1.0]), "rows").tolist()
+    [4503599627370496.0, -1.0]
+    """
+    if array.size and np.max(np.abs(array)) > MAX_EXACT_COORDINATE:
+        raise InvalidInputError(f"{name}: coordinates must not exceed 2**52 in magnitude, got "
+                                f"{np.max(np.abs(array)):g}")
+    return array
+
+
+def as_vertices(vertices, name: str = "vertices") -> np.ndarray:
+    """``vertices`` as a finite float ``(N, 2)`` array; an empty sequence gives ``(0, 2)``.
+
+    Parameters
+    ----------
+    vertices : (N, 2) array_like
+        Polygon vertices ``(x, y)``, within ``MAX_EXACT_COORDINATE``.
+    name : str
+        The argument's name, for the error message.
+
+    Returns
+    -------
+    (N, 2) ndarray of float
+
+    Examples
+    --------
+    >>> as_vertices([[0, 0], [2, 1]]).tolist(), as_vertices([]).shape
+    ([[0.0, 0.0], [2.0, 1.0]], (0, 2))
+    """
+    array = finite_array(vertices, name)
+    if array.size == 0:
+        return np.zeros((0, 2))
+    return check_exact_magnitude(finite_array(array, name, shape=(None, 2)), name)
+
+
+def as_points(points, name: str = "points") -> np.ndarray:
+    """``points`` as a finite float ``(N, 2)`` array (a single ``(x, y)`` becomes ``(1, 2)``).
+
+    Parameters
+    ----------
+    points : (N, 2) or (2,) array_like
+        Points ``(x, y)``, within ``MAX_EXACT_COORDINATE``.
+    name : str
+        The argument's name, for the error message.
+
+    Returns
+    -------
+    (N, 2) ndarray of float
+
+    Examples
+    --------
+    >>> as_points((1, 2)).tolist()
+    [[1.0, 2.0]]
+    """
+    array = finite_array(points, name)
+    if array.size == 0:
+        return np.zeros((0, 2))
+    array = finite_array(array, name, shape=(2,) if array.ndim == 1 else (None, 2))
+    return check_exact_magnitude(array, name).reshape(-1, 2)

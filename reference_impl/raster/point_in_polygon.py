@@ -1,16 +1,16 @@
-"""FILL-01..FILL-04: point-in-polygon tests, polygon orientation and convexity.
+"""FILL-01..FILL-03: point-in-polygon tests.
 
-The course ("Remplissage : test de l'appartenance d'un point à un polygone", "Identification
-d'un polygone") gives four tools, implemented here, all vectorised over many points:
+The course ("Remplissage : test de l'appartenance d'un point à un polygone") gives three tests,
+implemented here, all vectorised over many points:
 
 - FILL-01 :func:`point_in_convex_polygon`: outward edge normals and half-plane tests;
 - FILL-02 :func:`winding_number` / :func:`point_in_polygon_winding`: the angle test;
 - FILL-03 :func:`crossing_count` / :func:`point_in_polygon_crossings`: counting crossings of a
   ray ("4 points d'intersection / 3 points d'intersection"), with the limit cases settled by the
-  half-open rule;
-- FILL-04 :func:`vertex_turns`, :func:`polygon_orientation`, :func:`is_convex`,
-  :func:`reentrant_vertices`: signs of the cross products of consecutive edges (the course's
-  S1..S4 and S1..S5 tables).
+  half-open rule.
+
+The polygon's orientation and convexity, which FILL-01 needs (FILL-04, "Identification d'un
+polygone"), are in ``reference_impl.raster.polygon_shape``.
 
 Conventions
 -----------
@@ -19,12 +19,9 @@ Conventions
   :func:`reference_impl.raster.scanline_fill.polygon` fills them, pass ``x = col, y = row``
   (scikit-image's ``points_in_poly`` convention: pixel centres at integer coordinates; see
   ``scanline_fill`` for the 0.5 shift to docs/conventions.md's ``x = c + 0.5`` centres).
-- Orientation: ``+1`` is counter-clockwise in a frame with x to the right and y up (positive
-  signed area, shapely's ``is_ccw``). In image coordinates (x = col, y = row, rows going down)
-  the same polygon looks clockwise on screen.
-- A polygon is closed implicitly (the last vertex joins the first); a repeated closing vertex and
-  repeated consecutive vertices are dropped. Zero vertices, or fewer than 3 distinct vertices,
-  is a polygon of zero area: every point is outside, orientation 0, not convex.
+- Orientation and closing as in ``polygon_shape``: ``+1`` is counter-clockwise with y up; the
+  last vertex joins the first, repeated vertices are dropped. Zero vertices, or fewer than 3
+  distinct vertices, is a polygon of zero area: every point is outside.
 - Boundary points (on an edge or a vertex), exactly, in floating point:
   FILL-01 and FILL-02 report them *outside* (strict interior, as the course's strict
   inequalities); FILL-03 follows the half-open rule (see :func:`crossing_count`), the rule the
@@ -38,52 +35,35 @@ from __future__ import annotations
 
 import numpy as np
 
-from reference_impl.errors import InvalidInputError, finite_array
-from reference_impl.limits import MAX_EXACT_COORDINATE
+from reference_impl.errors import InvalidInputError
+from reference_impl.raster._checks import as_points, as_vertices
+from reference_impl.raster.polygon_shape import (
+    distinct_vertices,
+    is_convex,
+    polygon_orientation,
+    reentrant_vertices,
+)
 
 _CHUNK_ELEMENTS = 1 << 20     # points x edges evaluated at once: bounds the temporary arrays
-
-
-def _check_magnitude(array: np.ndarray, name: str) -> np.ndarray:
-    if array.size and np.max(np.abs(array)) > MAX_EXACT_COORDINATE:
-        raise InvalidInputError(f"{name}: coordinates must not exceed 2**52 in magnitude, got "
-                                f"{np.max(np.abs(array)):g}")
-    return array
-
-
-def as_vertices(vertices, name: str = "vertices") -> np.ndarray:
-    """``vertices`` as a finite float ``(N, 2)`` array; an empty sequence gives ``(0, 2)``."""
-    array = finite_array(vertices, name)
-    if array.size == 0:
-        return np.zeros((0, 2))
-    return _check_magnitude(finite_array(array, name, shape=(None, 2)), name)
-
-
-def as_points(points, name: str = "points") -> np.ndarray:
-    """``points`` as a finite float ``(N, 2)`` array (a single ``(x, y)`` becomes ``(1, 2)``)."""
-    array = finite_array(points, name)
-    if array.size == 0:
-        return np.zeros((0, 2))
-    array = finite_array(array, name, shape=(2,) if array.ndim == 1 else (None, 2))
-    return _check_magnitude(array, name).reshape(-1, 2)
-
-
-def distinct_vertices(vertices: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Drop vertices equal to their predecessor (cyclically); return them and the kept indices.
-
-    A zero-length edge has no direction, so no normal and no turn: it must not vote.
-    """
-    if len(vertices) == 0:
-        return vertices, np.zeros(0, np.intp)
-    keep = np.any(vertices != np.roll(vertices, 1, axis=0), axis=1)
-    keep[0] |= not keep.any()          # every vertex the same point: keep one
-    return vertices[keep], np.flatnonzero(keep)
 
 
 def _chunks(n_points: int, n_edges: int):
     step = max(1, _CHUNK_ELEMENTS // max(n_edges, 1))
     for start in range(0, n_points, step):
         yield slice(start, min(start + step, n_points))
+
+
+def _cross_and_dot(poly: np.ndarray, pts: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``a x b`` and ``a . b`` of the vectors from each point to the two ends of each edge.
+
+    (P, N) arrays: the sign and angle of edge i seen from point p (the winding test), and
+    whether p lies on it (collinear, between the ends).
+    """
+    a = poly[None, :, :] - pts[:, None, :]
+    b = np.roll(a, -1, axis=1)
+    cross = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+    dot = a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1]
+    return cross, dot
 
 
 def crossing_x(x_low, y_low, dx, dy, y):
@@ -145,10 +125,7 @@ def on_polygon_boundary(points, vertices) -> np.ndarray:
     if len(poly) == 0:
         return result
     for part in _chunks(len(pts), len(poly)):
-        a = poly[None, :, :] - pts[part, None, :]
-        b = np.roll(a, -1, axis=1)
-        cross = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
-        dot = a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1]
+        cross, dot = _cross_and_dot(poly, pts[part])
         result[part] = np.any((cross == 0) & (dot <= 0), axis=1)
     return result
 
@@ -244,10 +221,7 @@ def winding_number(points, vertices) -> np.ndarray:
     if len(poly) < 3:
         return winding
     for part in _chunks(len(pts), len(poly)):
-        a = poly[None, :, :] - pts[part, None, :]
-        b = np.roll(a, -1, axis=1)
-        cross = a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
-        dot = a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1]
+        cross, dot = _cross_and_dot(poly, pts[part])
         winding[part] = np.rint(np.arctan2(cross, dot).sum(axis=1) / (2 * np.pi))
     return winding
 
@@ -357,138 +331,3 @@ def point_in_polygon_crossings(points, vertices) -> np.ndarray:
     array([ True, False])
     """
     return crossing_count(points, vertices) % 2 == 1
-
-
-def vertex_turns(vertices) -> np.ndarray:
-    """FILL-04: cross product ``S_{i-1}S_i ^ S_iS_{i+1}`` at every vertex (the course's table).
-
-    Parameters
-    ----------
-    vertices : (N, 2) array_like
-        Polygon vertices, used as given (no duplicate removal).
-
-    Returns
-    -------
-    turns : (N,) ndarray of float
-        Positive where the boundary turns left (counter-clockwise), negative where it turns
-        right, zero for collinear edges.
-
-    Examples
-    --------
-    The course's convex polygon S1..S4 ("Si p1 x p2 > 0 alors ccw"):
-
-    >>> vertex_turns([[0, 0], [2, 1], [2, 3], [0, 3]])
-    array([6., 4., 4., 6.])
-    """
-    poly = as_vertices(vertices)
-    incoming = poly - np.roll(poly, 1, axis=0)
-    outgoing = np.roll(poly, -1, axis=0) - poly
-    return incoming[:, 0] * outgoing[:, 1] - incoming[:, 1] * outgoing[:, 0]
-
-
-def polygon_orientation(vertices) -> int:
-    """FILL-04: +1 for a counter-clockwise polygon, -1 for clockwise, 0 for zero area.
-
-    Parameters
-    ----------
-    vertices : (N, 2) array_like
-        Vertices of a simple polygon ``(x, y)`` (for a self-intersecting one: the orientation
-        of its outer loop at the lowest-x vertex).
-
-    Returns
-    -------
-    orientation : int
-        ``+1``, ``-1`` or ``0``; counter-clockwise with x to the right and y up.
-
-    Notes
-    -----
-    The course reads the orientation from the sign of the turns ``p1 x p2``; they all agree for a
-    convex polygon, not for a concave one (the re-entrant vertex has the other sign). The turn
-    at the lowest-x (then lowest-y) vertex always has the polygon's sign: that vertex is on the
-    convex hull, so it cannot be re-entrant. Only if that turn is zero (a degenerate spike, or all
-    vertices collinear) does the signed (shoelace) area decide.
-
-    Examples
-    --------
-    >>> polygon_orientation([[0, 0], [2, 1], [1, 2], [2, 3], [0, 3]])
-    1
-    >>> polygon_orientation([[0, 3], [2, 3], [1, 2], [2, 1], [0, 0]])
-    -1
-    """
-    poly, _ = distinct_vertices(as_vertices(vertices))
-    if len(poly) < 3:
-        return 0
-    extreme = np.lexsort((poly[:, 1], poly[:, 0]))[0]
-    turn = vertex_turns(poly)[extreme]
-    if turn != 0:
-        return int(np.sign(turn))
-    area2 = np.sum(poly[:, 0] * np.roll(poly[:, 1], -1) - np.roll(poly[:, 0], -1) * poly[:, 1])
-    return int(np.sign(area2))
-
-
-def is_convex(vertices) -> bool:
-    """FILL-04: True when the polygon is convex (no sign change among the turns, one loop).
-
-    Parameters
-    ----------
-    vertices : (N, 2) array_like
-        Polygon vertices, in either order.
-
-    Returns
-    -------
-    convex : bool
-
-    Notes
-    -----
-    The course: a change of sign along the boundary marks a re-entrant vertex, hence a concave
-    polygon. Two more checks make the test complete: collinear vertices (turn 0) are allowed
-    unless the boundary turns back on itself there, and the total turning must be one full
-    turn, since a star polygon (a pentagram) turns the same way at every vertex but twice around.
-    Zero-area polygons are not convex.
-
-    Examples
-    --------
-    >>> is_convex([[0, 0], [2, 1], [2, 3], [0, 3]])
-    True
-    >>> is_convex([[0, 0], [2, 1], [1, 2], [2, 3], [0, 3]])
-    False
-    """
-    poly, _ = distinct_vertices(as_vertices(vertices))
-    orientation = polygon_orientation(poly)
-    if orientation == 0:
-        return False
-    turns = vertex_turns(poly)
-    incoming = poly - np.roll(poly, 1, axis=0)
-    outgoing = np.roll(poly, -1, axis=0) - poly
-    dots = np.sum(incoming * outgoing, axis=1)
-    if np.any((turns == 0) & (dots < 0)) or np.any(np.sign(turns) == -orientation):
-        return False
-    return bool(abs(np.arctan2(turns, dots).sum()) < 3 * np.pi)
-
-
-def reentrant_vertices(vertices) -> np.ndarray:
-    """FILL-04: indices of the re-entrant vertices (turn of the sign opposite to the polygon's).
-
-    Parameters
-    ----------
-    vertices : (N, 2) array_like
-        Polygon vertices.
-
-    Returns
-    -------
-    indices : ndarray of intp
-        Indices into ``vertices`` (repeated vertices are skipped); empty for a convex or a
-        zero-area polygon.
-
-    Examples
-    --------
-    The course's concave polygon S1..S5, where S3 (index 2) is re-entrant:
-
-    >>> reentrant_vertices([[0, 0], [2, 1], [1, 2], [2, 3], [0, 3]])
-    array([2])
-    """
-    poly, kept = distinct_vertices(as_vertices(vertices))
-    orientation = polygon_orientation(poly)
-    if orientation == 0:
-        return np.zeros(0, np.intp)
-    return kept[np.sign(vertex_turns(poly)) == -orientation]

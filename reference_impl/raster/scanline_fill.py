@@ -42,7 +42,7 @@ from typing import NamedTuple
 import numpy as np
 
 from reference_impl.errors import InvalidInputError, finite_array, integer_scalar
-from reference_impl.limits import MAX_EXACT_COORDINATE
+from reference_impl.raster._checks import check_exact_magnitude
 from reference_impl.raster.point_in_polygon import crossing_x, edges_low_high
 
 MAX_PIXELS = 1 << 25
@@ -75,11 +75,7 @@ def _as_polygon(rows, cols) -> tuple[np.ndarray, np.ndarray]:
     if r.ndim != 1 or c.ndim != 1 or r.shape != c.shape:
         raise InvalidInputError(f"rows, cols: expected two 1-D arrays of the same length, got "
                                 f"shapes {r.shape} and {c.shape}")
-    for name, values in (("rows", r), ("cols", c)):
-        if values.size and np.max(np.abs(values)) > MAX_EXACT_COORDINATE:
-            raise InvalidInputError(f"{name}: coordinates must not exceed 2**52 in magnitude, "
-                                    f"got {np.max(np.abs(values)):g}")
-    return r, c
+    return check_exact_magnitude(r, "rows"), check_exact_magnitude(c, "cols")
 
 
 def _as_shape(shape) -> tuple[int, int] | None:

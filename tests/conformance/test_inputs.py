@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from conformance import inputs
-from reference_impl.raster.point_in_polygon import is_convex, polygon_orientation
+from reference_impl.raster.polygon_shape import is_convex, polygon_orientation
 
 WINDOW = (-1.5, 0.25, 3.0, 2.75)
 

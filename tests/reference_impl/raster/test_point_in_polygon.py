@@ -7,16 +7,18 @@ from hypothesis import strategies as st
 from reference_impl.errors import InvalidInputError
 from reference_impl.raster.point_in_polygon import (
     crossing_count,
-    distinct_vertices,
-    is_convex,
     on_polygon_boundary,
     point_in_convex_polygon,
     point_in_polygon_crossings,
     point_in_polygon_winding,
+    winding_number,
+)
+from reference_impl.raster.polygon_shape import (
+    distinct_vertices,
+    is_convex,
     polygon_orientation,
     reentrant_vertices,
     vertex_turns,
-    winding_number,
 )
 
 # The course's figures ("Identification d'un polygone"), vertices read back from its vectors:
