@@ -20,7 +20,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from reference_impl.clip.point import as_points, as_window, check_magnitude
+from reference_impl.clip.point import (
+    as_points,
+    as_window,
+    check_magnitude,
+    segment_batch,
+    segment_end_points,
+)
 from reference_impl.errors import InvalidInputError, finite_array
 
 LEFT, RIGHT, BELOW, ABOVE = 1, 2, 4, 8
@@ -146,8 +152,7 @@ def cohen_sutherland_simple(p0, p1, window):
     >>> cohen_sutherland_simple((-1, 3), (3, 3), (0, 0, 2, 2)) is None
     True
     """
-    a = check_magnitude(finite_array(p0, "p0", shape=(2,)), "p0")
-    b = check_magnitude(finite_array(p1, "p1", shape=(2,)), "p1")
+    a, b = segment_end_points(p0, p1)
     return _clip_loop(a.copy(), b.copy(), _boundaries_2d(as_window(window)))
 
 
@@ -183,11 +188,7 @@ def cohen_sutherland(p0, p1, window):
     >>> ok.tolist(), q0[0].tolist(), q1[0].tolist()
     ([True, False], [0.0, 0.5], [2.0, 0.5])
     """
-    a = check_magnitude(finite_array(p0, "p0", shape=(None, 2)), "p0").copy()
-    b = check_magnitude(finite_array(p1, "p1", shape=(None, 2)), "p1").copy()
-    if len(a) != len(b):
-        raise InvalidInputError(f"p0, p1: expected the same number of end points, got {len(a)} "
-                                f"and {len(b)}")
+    a, b = (ends.copy() for ends in segment_batch(p0, p1))
     boundaries = _boundaries_2d(as_window(window))
     code_a, code_b = _codes(a, boundaries), _codes(b, boundaries)
     accepted = np.zeros(len(a), bool)
@@ -269,6 +270,5 @@ def cohen_sutherland_3d(p0, p1, box):
     >>> q0.tolist(), q1.tolist()
     ([0.5, 0.5, 0.0], [0.5, 0.5, 1.0])
     """
-    a = check_magnitude(finite_array(p0, "p0", shape=(3,)), "p0")
-    b = check_magnitude(finite_array(p1, "p1", shape=(3,)), "p1")
+    a, b = segment_end_points(p0, p1, dimension=3)
     return _clip_loop(a.copy(), b.copy(), _boundaries_3d(_as_box(box)))

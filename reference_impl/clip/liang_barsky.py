@@ -20,8 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from reference_impl.clip.point import as_window, check_magnitude
-from reference_impl.errors import InvalidInputError, finite_array
+from reference_impl.clip.point import as_window, segment_batch, segment_end_points
 
 BOTTOM, LEFT, TOP, RIGHT = range(4)            # the course's order
 _AXIS = np.array([1, 0, 1, 0])                 # which coordinate each boundary fixes
@@ -51,19 +50,21 @@ def liang_barsky_simple(p0, p1, window):
     Parameters
     ----------
     p0, p1 : (2,) array_like
-        End points (x, y). ``p0 == p1`` is allowed.
+        The segment ``P(t) = p0 + t (p1 - p0)``, ``0 <= t <= 1``; ``p0 == p1`` is allowed.
     window : (4,) array_like
-        ``(xmin, ymin, xmax, ymax)``, closed.
+        The closed window ``(xmin, ymin, xmax, ymax)`` whose four boundaries bound ``t``.
 
     Returns
     -------
     clipped : tuple of two (2,) float ndarrays, or None
-        ``(q0, q1)`` in the direction p0 -> p1, or None when the segment misses the window.
+        ``(P(t_enter), P(t_exit))``, in the direction p0 -> p1, or None when the segment misses
+        the window.
 
     Raises
     ------
     InvalidInputError
-        NaN/inf or wrong shapes, an inverted window, coordinates above ``MAX_CLIP_COORDINATE``.
+        Coordinates that are NaN, infinite or above ``MAX_CLIP_COORDINATE``, wrong shapes, an
+        inverted window.
 
     Notes
     -----
@@ -77,14 +78,14 @@ def liang_barsky_simple(p0, p1, window):
 
     Examples
     --------
-    >>> q0, q1 = liang_barsky_simple((-1, 0.5), (3, 0.5), (0, 0, 2, 2))
-    >>> q0.tolist(), q1.tolist()
-    ([0.0, 0.5], [2.0, 0.5])
+    Entering by the bottom (``t = 1/2``), leaving by the right (``t = 3/4``):
+
+    >>> [q.tolist() for q in liang_barsky_simple((0.5, -1), (2.5, 1), (0, 0, 2, 2))]
+    [[1.5, 0.0], [2.0, 0.5]]
     >>> liang_barsky_simple((-1, 1.5), (1.5, 4), (0, 0, 2, 2)) is None
     True
     """
-    a = check_magnitude(finite_array(p0, "p0", shape=(2,)), "p0")
-    b = check_magnitude(finite_array(p1, "p1", shape=(2,)), "p1")
+    a, b = segment_end_points(p0, p1)
     box = as_window(window)
     xmin, ymin, xmax, ymax = box
     d = b - a
@@ -119,15 +120,16 @@ def liang_barsky(p0, p1, window):
     Parameters
     ----------
     p0, p1 : (N, 2) array_like
-        End points of the segments.
+        One segment ``p0[i] + t (p1[i] - p0[i])`` a row.
     window : (4,) array_like
-        ``(xmin, ymin, xmax, ymax)``, closed.
+        The closed window, as in :func:`liang_barsky_simple`.
 
     Returns
     -------
     accepted : (N,) ndarray of bool
+        Whether ``t_enter <= t_exit`` (something of the segment is kept).
     q0, q1 : (N, 2) ndarray of float
-        Clipped end points (direction p0 -> p1); NaN where not accepted.
+        ``P(t_enter)`` and ``P(t_exit)`` of each accepted segment; NaN where not accepted.
 
     Notes
     -----
@@ -140,11 +142,7 @@ def liang_barsky(p0, p1, window):
     >>> ok.tolist(), q0[0].tolist(), q1[0].tolist()
     ([True, False], [0.0, 0.5], [2.0, 0.5])
     """
-    a = check_magnitude(finite_array(p0, "p0", shape=(None, 2)), "p0")
-    b = check_magnitude(finite_array(p1, "p1", shape=(None, 2)), "p1")
-    if len(a) != len(b):
-        raise InvalidInputError(f"p0, p1: expected the same number of end points, got {len(a)} "
-                                f"and {len(b)}")
+    a, b = segment_batch(p0, p1)
     box = as_window(window)
     xmin, ymin, xmax, ymax = box
     d = b - a

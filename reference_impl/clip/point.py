@@ -49,6 +49,58 @@ def as_points(points, name: str) -> np.ndarray:
     return check_magnitude(array, name).reshape(-1, 2)
 
 
+def segment_end_points(p0, p1, dimension: int = 2) -> tuple[np.ndarray, np.ndarray]:
+    """The two end points of one segment, checked: finite, of ``dimension`` coordinates each.
+
+    Parameters
+    ----------
+    p0, p1 : (dimension,) array_like
+        End points, within ``MAX_CLIP_COORDINATE``.
+    dimension : int
+        2 for a window, 3 for a box (CLIP-03).
+
+    Returns
+    -------
+    a, b : (dimension,) ndarray of float
+
+    Examples
+    --------
+    >>> [p.tolist() for p in segment_end_points((0, 1), (2, 3))]
+    [[0.0, 1.0], [2.0, 3.0]]
+    """
+    a = check_magnitude(finite_array(p0, "p0", shape=(dimension,)), "p0")
+    b = check_magnitude(finite_array(p1, "p1", shape=(dimension,)), "p1")
+    return a, b
+
+
+def segment_batch(p0, p1) -> tuple[np.ndarray, np.ndarray]:
+    """The end points of N plane segments, checked: two ``(N, 2)`` arrays of the same length.
+
+    The input of the vectorised clippers (``cohen_sutherland``, ``liang_barsky``).
+
+    Parameters
+    ----------
+    p0, p1 : (N, 2) array_like
+        Start and end points, one segment a row, within ``MAX_CLIP_COORDINATE``.
+
+    Returns
+    -------
+    a, b : (N, 2) ndarray of float
+
+    Examples
+    --------
+    >>> a, b = segment_batch([[0, 1]], [[2, 3]])
+    >>> a.shape, b.tolist()
+    ((1, 2), [[2.0, 3.0]])
+    """
+    a = check_magnitude(finite_array(p0, "p0", shape=(None, 2)), "p0")
+    b = check_magnitude(finite_array(p1, "p1", shape=(None, 2)), "p1")
+    if len(a) != len(b):
+        raise InvalidInputError(f"p0, p1: expected the same number of end points, got {len(a)} "
+                                f"and {len(b)}")
+    return a, b
+
+
 def point_in_window(points, window) -> np.ndarray:
     """Which points lie in the closed window ``xmin <= x <= xmax`` and ``ymin <= y <= ymax``.
 

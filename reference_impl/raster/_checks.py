@@ -189,6 +189,7 @@ def as_vertices(vertices, name: str = "vertices") -> np.ndarray:
     Returns
     -------
     (N, 2) ndarray of float
+        The vertices in order, ``(0, 2)`` for none.
 
     Examples
     --------
@@ -214,6 +215,7 @@ def as_points(points, name: str = "points") -> np.ndarray:
     Returns
     -------
     (N, 2) ndarray of float
+        One row a point.
 
     Examples
     --------

@@ -133,9 +133,9 @@ def is_within_half_pixel(rr, cc, r0, c0, r1, c1) -> bool:
     Parameters
     ----------
     rr, cc : (N,) array_like of int
-        The pixels of the discrete segment.
+        The pixels to judge, in any order.
     r0, c0, r1, c1 : int
-        Its end points.
+        The end points of the ideal (continuous) segment.
 
     Returns
     -------

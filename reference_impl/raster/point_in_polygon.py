@@ -100,9 +100,9 @@ def on_polygon_boundary(points, vertices) -> np.ndarray:
     Parameters
     ----------
     points : (P, 2) array_like
-        Points ``(x, y)``.
+        Points ``(x, y)`` to locate.
     vertices : (N, 2) array_like
-        Polygon vertices.
+        Polygon vertices; the last joins the first.
 
     Returns
     -------
@@ -136,7 +136,7 @@ def point_in_convex_polygon(points, vertices) -> np.ndarray:
     Parameters
     ----------
     points : (P, 2) array_like
-        Points ``(x, y)``.
+        Points ``(x, y)`` to test.
     vertices : (N, 2) array_like
         Vertices of a convex polygon, in either order.
 
@@ -192,7 +192,7 @@ def winding_number(points, vertices) -> np.ndarray:
     Parameters
     ----------
     points : (P, 2) array_like
-        Points ``(x, y)``.
+        Points ``(x, y)``, each the centre the edges' angles are measured from.
     vertices : (N, 2) array_like
         Polygon vertices (simple or self-intersecting).
 
@@ -232,9 +232,9 @@ def point_in_polygon_winding(points, vertices, rule: str = "nonzero") -> np.ndar
     Parameters
     ----------
     points : (P, 2) array_like
-        Points ``(x, y)``.
+        Points ``(x, y)`` to classify.
     vertices : (N, 2) array_like
-        Polygon vertices.
+        Polygon vertices, any orientation.
     rule : {"nonzero", "evenodd"}
         Inside when the winding number is non-zero, or when it is odd (the parity rule of the
         crossing test and of the scan-line fill; the two differ only for self-intersecting
@@ -266,7 +266,7 @@ def crossing_count(points, vertices) -> np.ndarray:
     Parameters
     ----------
     points : (P, 2) array_like
-        Points ``(x, y)``.
+        Points ``(x, y)``, each the start of a ray towards ``+x``.
     vertices : (N, 2) array_like
         Polygon vertices (simple or self-intersecting).
 
@@ -316,7 +316,7 @@ def point_in_polygon_crossings(points, vertices) -> np.ndarray:
     Parameters
     ----------
     points : (P, 2) array_like
-        Points ``(x, y)``.
+        Points ``(x, y)`` to classify by parity.
     vertices : (N, 2) array_like
         Polygon vertices (simple or self-intersecting: the even-odd rule).
 

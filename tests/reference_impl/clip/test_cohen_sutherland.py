@@ -7,29 +7,15 @@ from hypothesis import strategies as st
 
 from conformance.rules.clipping import distance_to_window_boundary
 from reference_impl.clip import (
-    ABOVE,
-    BELOW,
-    LEFT,
-    RIGHT,
-    Z_ABOVE,
-    Z_BELOW,
-    cohen_sutherland,
     cohen_sutherland_3d,
     cohen_sutherland_simple,
     liang_barsky_simple,
     outcode,
     outcode_3d,
-    point_in_window,
 )
+from reference_impl.clip.cohen_sutherland import ABOVE, BELOW, LEFT, RIGHT, Z_ABOVE, Z_BELOW
 from reference_impl.errors import InvalidInputError
-
-WINDOW = (0, 0, 2, 2)
-coordinate = st.floats(-5, 5, allow_nan=False)
-point = st.tuples(coordinate, coordinate)
-
-
-def as_lists(result):
-    return None if result is None else [q.tolist() for q in result]
+from tests.reference_impl.clip.segment_checks import WINDOW, as_lists, coordinate, point
 
 
 # ---------------------------------------------------------------------------------- outcodes
@@ -95,73 +81,15 @@ def test_cohen_sutherland_simple_returns_new_arrays():
 
 
 def test_cohen_sutherland_simple_huge_coordinates():
-    # Axis-parallel segments are exact; others are accurate to a few ulps of 1e300.
-    assert (as_lists(cohen_sutherland_simple((-1e300, 0.5), (1e300, 0.5), WINDOW))
-            == [[0, 0.5], [2, 0.5]])
-    assert (as_lists(cohen_sutherland_simple((0.5, 1e300), (0.5, -1e300), WINDOW))
-            == [[0.5, 2], [0.5, 0]])
+    # Axis-parallel segments are exact (test_segment_clippers); others are accurate to a few
+    # ulps of 1e300.
     q0, q1 = cohen_sutherland_simple((-1e300, -1e300), (1e300, 1e300), WINDOW)
-    assert point_in_window([q0, q1], WINDOW).all()
     assert np.max(np.abs(np.array([q0, q1]) - [[0, 0], [2, 2]])) <= 4 * np.finfo(float).eps * 1e300
     with pytest.raises(InvalidInputError, match="p1: coordinates must not exceed"):
         cohen_sutherland_simple((0, 0), (1e308, 0), WINDOW)
 
 
-@pytest.mark.parametrize("p0, p1, window, name", [
-    ((np.nan, 0), (1, 1), WINDOW, "p0"), ((0, 0), (np.inf, 1), WINDOW, "p1"),
-    ((0, 0, 0), (1, 1), WINDOW, "p0"), ((0, 0), [[1, 1]], WINDOW, "p1"),
-    ((0, 0), (1, 1), (2, 0, 0, 2), "window"), ((0, 0), (1, 1), (0, 0, 2), "window"),
-    (("a", 0), (1, 1), WINDOW, "p0")])
-def test_cohen_sutherland_simple_bad_input(p0, p1, window, name):
-    with pytest.raises(InvalidInputError, match=name):
-        cohen_sutherland_simple(p0, p1, window)
-
-
-# ------------------------------------------------------------------------------ vectorised
-def test_cohen_sutherland_matches_cohen_sutherland_simple():
-    rng = np.random.default_rng(3)
-    p0, p1 = rng.uniform(-3, 5, (2000, 2)), rng.uniform(-3, 5, (2000, 2))
-    p1[:100] = p0[:100]                                      # zero-length ones too
-    accepted, q0, q1 = cohen_sutherland(p0, p1, WINDOW)
-    for i in range(len(p0)):
-        scalar = cohen_sutherland_simple(p0[i], p1[i], WINDOW)
-        assert accepted[i] == (scalar is not None)
-        if scalar is None:
-            assert np.isnan(q0[i]).all() and np.isnan(q1[i]).all()
-        else:
-            np.testing.assert_array_equal([q0[i], q1[i]], scalar)
-
-
-def test_cohen_sutherland_empty():
-    accepted, q0, q1 = cohen_sutherland(np.empty((0, 2)), np.empty((0, 2)), WINDOW)
-    assert accepted.shape == (0,) and q0.shape == q1.shape == (0, 2)
-
-
-def test_cohen_sutherland_bad_input():
-    with pytest.raises(InvalidInputError, match="p0, p1: expected the same number"):
-        cohen_sutherland([[0, 0]], [[1, 1], [2, 2]], WINDOW)
-    with pytest.raises(InvalidInputError, match="p1"):
-        cohen_sutherland([[0, 0]], [[1, np.nan]], WINDOW)
-    with pytest.raises(InvalidInputError, match="p0"):
-        cohen_sutherland([0, 0], [[1, 1]], WINDOW)
-
-
 # ------------------------------------------------------------------------------ properties
-@settings(max_examples=300, deadline=None)
-@given(point, point)
-def test_cohen_sutherland_simple_inside_and_on_the_segment(p0, p1):
-    result = cohen_sutherland_simple(p0, p1, WINDOW)
-    if result is None:
-        return
-    q0, q1 = result
-    assert point_in_window([q0, q1], WINDOW).all()
-    a, d = np.asarray(p0), np.subtract(p1, p0)
-    for q in (q0, q1):   # on the line, and between the end points
-        assert abs(d[0] * (q - a)[1] - d[1] * (q - a)[0]) <= 1e-12 * (1 + np.dot(d, d))
-        assert np.all(q >= np.minimum(p0, p1) - 1e-12) and np.all(q <= np.maximum(p0, p1) + 1e-12)
-    assert np.dot(q1 - q0, d) >= -1e-12 * np.dot(d, d)       # direction p0 -> p1 kept
-
-
 @settings(max_examples=300, deadline=None)
 @given(point, point)
 def test_cohen_sutherland_simple_equals_liang_barsky_simple(p0, p1):
@@ -181,12 +109,6 @@ def test_cohen_sutherland_simple_is_idempotent(p0, p1):
     if first is not None:
         np.testing.assert_array_equal(np.array(cohen_sutherland_simple(*first, WINDOW)),
                                       np.array(first))
-
-
-@settings(max_examples=100, deadline=None)
-@given(st.tuples(st.floats(0, 2), st.floats(0, 2)), st.tuples(st.floats(0, 2), st.floats(0, 2)))
-def test_cohen_sutherland_simple_inside_unchanged(p0, p1):
-    assert as_lists(cohen_sutherland_simple(p0, p1, WINDOW)) == [list(p0), list(p1)]
 
 
 # -------------------------------------------------------------------------------------- 3D

@@ -14,10 +14,7 @@ from reference_impl.raster.circles import (
     circle_perimeter,
     eight_way_symmetry,
 )
-
-
-def pixel_set(rr, cc):
-    return set(zip(np.atleast_1d(rr).tolist(), np.atleast_1d(cc).tolist()))
+from tests.reference_impl.raster.pixels import pixel_set
 
 
 # ---------------------------------------------------------------------------------------------

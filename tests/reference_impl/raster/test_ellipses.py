@@ -14,10 +14,7 @@ from reference_impl.raster.ellipses import (
     ellipse_quadrant,
     ellipse_quadrant_direct,
 )
-
-
-def pixel_set(rr, cc):
-    return set(zip(np.atleast_1d(rr).tolist(), np.atleast_1d(cc).tolist()))
+from tests.reference_impl.raster.pixels import pixel_set
 
 
 def test_ellipse_quadrant_literal_4_2():

@@ -14,18 +14,9 @@ from reference_impl.raster.scanline_fill import (
     polygon,
     polygon_simple,
 )
+from tests.reference_impl.raster.pixels import pixel_mask, same_pixels
 
 FILLS = (polygon, polygon_simple)
-
-
-def image(rr, cc, shape):
-    out = np.zeros(shape, int)
-    out[rr, cc] = 1
-    return out
-
-
-def same(a, b):
-    return np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
 
 
 def random_vertices(rng, n, size, integer):
@@ -71,7 +62,7 @@ def test_polygon_square_half_open(fill):
     # Integer square 1..4: the centres on its top and left edges are filled, bottom and right not.
     expected = np.zeros((6, 6), int)
     expected[1:4, 1:4] = 1
-    np.testing.assert_array_equal(image(*fill([1, 1, 4, 4], [1, 4, 4, 1]), (6, 6)), expected)
+    np.testing.assert_array_equal(pixel_mask(*fill([1, 1, 4, 4], [1, 4, 4, 1]), (6, 6)), expected)
 
 
 @pytest.mark.parametrize("fill", FILLS)
@@ -89,7 +80,7 @@ def test_polygon_skimage_docstring_triangle(fill):
                          [0, 0, 0, 0, 1, 0, 0, 0, 0, 0],
                          [0, 0, 0, 0, 0, 0, 0, 0, 0, 0],
                          [0, 0, 0, 0, 0, 0, 0, 0, 0, 0]])
-    np.testing.assert_array_equal(image(*fill([1, 2, 8], [1, 7, 4]), (10, 10)), expected)
+    np.testing.assert_array_equal(pixel_mask(*fill([1, 2, 8], [1, 7, 4]), (10, 10)), expected)
 
 
 @pytest.mark.parametrize("fill", FILLS)
@@ -102,7 +93,7 @@ def test_polygon_concave_parity_spans(fill):
                          [1, 1, 0, 0, 1, 1, 0],
                          [1, 1, 0, 0, 1, 1, 0],
                          [0, 0, 0, 0, 0, 0, 0]])
-    np.testing.assert_array_equal(image(*fill(rows, cols), (6, 7)), expected)
+    np.testing.assert_array_equal(pixel_mask(*fill(rows, cols), (6, 7)), expected)
 
 
 @pytest.mark.parametrize("fill", FILLS)
@@ -110,7 +101,7 @@ def test_polygon_self_intersecting_parity_hole(fill):
     # A pentagram: the centre is wound twice, so the parity rule leaves it empty.
     angles = np.pi / 2 + np.arange(5) * 4 * np.pi / 5
     rows, cols = 10 - 9.5 * np.sin(angles), 10 + 9.5 * np.cos(angles)
-    filled = image(*fill(rows, cols), (21, 21))
+    filled = pixel_mask(*fill(rows, cols), (21, 21))
     assert filled[10, 10] == 0 and filled[3, 10] == 1 and filled[8, 3] == 1
 
 
@@ -138,7 +129,7 @@ def test_polygon_output_dtype_and_order(fill):
 @pytest.mark.parametrize("fill", FILLS)
 def test_polygon_clipped_to_shape(fill):
     rr, cc = fill([-5, -5, 20, 20], [-5, 20, 20, -5], shape=(4, 3))
-    np.testing.assert_array_equal(image(rr, cc, (4, 3)), np.ones((4, 3), int))
+    np.testing.assert_array_equal(pixel_mask(rr, cc, (4, 3)), np.ones((4, 3), int))
     rr, cc = fill([-5, -5, 20, 20], [-5, 20, 20, -5], shape=(4, 3, 3))   # colour image shape
     assert rr.size == 12
 
@@ -162,7 +153,7 @@ def test_polygon_huge_coordinates_clipped(fill):
     big = 1e15
     rr, cc = fill([-big, -big, big + 7.5], [-big, big + 7.5, -big], shape=(8, 8))
     expected = (np.add.outer(np.arange(8), np.arange(8)) < 7.5).astype(int)
-    np.testing.assert_array_equal(image(rr, cc, (8, 8)), expected)
+    np.testing.assert_array_equal(pixel_mask(rr, cc, (8, 8)), expected)
 
 
 @pytest.mark.parametrize("fill", FILLS)
@@ -222,7 +213,7 @@ def test_polygon_simple_and_vectorised_identical(n, seed, integer, clip):
     rng = np.random.default_rng(seed)
     v = random_vertices(rng, n, 40, integer)
     shape = (30, 35) if clip else None
-    assert same(polygon(v[:, 0], v[:, 1], shape), polygon_simple(v[:, 0], v[:, 1], shape))
+    assert same_pixels(polygon(v[:, 0], v[:, 1], shape), polygon_simple(v[:, 0], v[:, 1], shape))
 
 
 @settings(max_examples=60, deadline=None)
@@ -232,8 +223,8 @@ def test_polygon_equals_crossing_test_on_pixel_centres(n, seed, integer):
     v = random_vertices(rng, n, 30, integer)
     rr, cc = np.mgrid[:40, :40]
     inside = point_in_polygon_crossings(np.column_stack([cc.ravel(), rr.ravel()]), v[:, ::-1])
-    np.testing.assert_array_equal(image(*polygon(v[:, 0], v[:, 1], (40, 40)), (40, 40)).ravel(),
-                                  inside.astype(int))
+    filled = pixel_mask(*polygon(v[:, 0], v[:, 1], (40, 40)), (40, 40))
+    np.testing.assert_array_equal(filled.ravel(), inside.astype(int))
 
 
 @settings(max_examples=40, deadline=None)
@@ -252,8 +243,8 @@ def test_polygon_shared_edges_partition(n, seed, integer):
     counts = np.zeros((32, 32), int)
     for i in range(n):
         tri = np.array([centre, ring[i], ring[(i + 1) % n]])
-        counts += image(*polygon(tri[:, 0], tri[:, 1], (32, 32)), (32, 32))
-    whole = image(*polygon(ring[:, 0], ring[:, 1], (32, 32)), (32, 32))
+        counts += pixel_mask(*polygon(tri[:, 0], tri[:, 1], (32, 32)), (32, 32))
+    whole = pixel_mask(*polygon(ring[:, 0], ring[:, 1], (32, 32)), (32, 32))
     np.testing.assert_array_equal(counts, whole)
 
 
@@ -264,7 +255,7 @@ def test_polygon_integer_translation(n, seed, dr, dc):
     v = np.round(rng.uniform(0, 30, (n, 2)) * 4) / 4            # quarter pixels: exact shifts
     rr, cc = polygon(v[:, 0], v[:, 1])
     moved = polygon(v[:, 0] + dr, v[:, 1] + dc)
-    assert same((rr + dr, cc + dc), moved)
+    assert same_pixels((rr + dr, cc + dc), moved)
 
 
 @settings(max_examples=40, deadline=None)
@@ -274,13 +265,13 @@ def test_polygon_vertex_order_and_start_irrelevant(n, seed):
     v = random_vertices(rng, n, 30, bool(seed % 2))
     reference = polygon(v[:, 0], v[:, 1])
     k = int(rng.integers(n))
-    assert same(reference, polygon(v[::-1, 0], v[::-1, 1]))
-    assert same(reference, polygon(np.roll(v[:, 0], k), np.roll(v[:, 1], k)))
+    assert same_pixels(reference, polygon(v[::-1, 0], v[::-1, 1]))
+    assert same_pixels(reference, polygon(np.roll(v[:, 0], k), np.roll(v[:, 1], k)))
 
 
 def test_polygon_closing_vertex_repeated_is_the_same():
     rows, cols = [1, 2, 8], [1, 7, 4]
-    assert same(polygon(rows, cols), polygon(rows + rows[:1], cols + cols[:1]))
+    assert same_pixels(polygon(rows, cols), polygon(rows + rows[:1], cols + cols[:1]))
 
 
 # ---------------------------------------------------------------------------------------------
@@ -293,8 +284,8 @@ def test_polygon_matches_skimage_off_the_boundary():
     for integer in (False, True):
         for _ in range(20):
             v = random_vertices(rng, int(rng.integers(3, 9)), 30, integer)
-            ours = image(*polygon(v[:, 0], v[:, 1], (32, 32)), (32, 32))
-            theirs = image(*draw.polygon(v[:, 0], v[:, 1], shape=(32, 32)), (32, 32))
+            ours = pixel_mask(*polygon(v[:, 0], v[:, 1], (32, 32)), (32, 32))
+            theirs = pixel_mask(*draw.polygon(v[:, 0], v[:, 1], shape=(32, 32)), (32, 32))
             r, c = np.nonzero(ours != theirs)
             assert np.all(boundary_rule(np.column_stack([c, r]), v[:, ::-1]) != OFF_BOUNDARY)
             assert np.all(theirs[r, c] == 1)        # only skimage's closed boundary is extra
@@ -320,8 +311,8 @@ def test_polygon_boundary_rule_is_inside_test_just_below_right(n, seed):
     rr, cc = np.mgrid[:42, :42]
     shifted = np.column_stack([cc.ravel() + 1e-4, rr.ravel() + 1e-8])
     inside = point_in_polygon_crossings(shifted, v[:, ::-1])
-    np.testing.assert_array_equal(image(*polygon(v[:, 0], v[:, 1], (42, 42)), (42, 42)).ravel(),
-                                  inside.astype(int))
+    filled = pixel_mask(*polygon(v[:, 0], v[:, 1], (42, 42)), (42, 42))
+    np.testing.assert_array_equal(filled.ravel(), inside.astype(int))
 
 
 def test_edge_table_first_row_bad_input():

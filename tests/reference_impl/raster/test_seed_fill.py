@@ -6,6 +6,7 @@ from hypothesis import strategies as st
 
 from reference_impl.errors import InvalidInputError
 from reference_impl.raster.seed_fill import flood_fill, seed_fill_scanline, seed_fill_stack
+from tests.reference_impl.raster.pixels import pixel_mask, same_pixels
 
 FILLS = (seed_fill_stack, seed_fill_scanline)
 
@@ -18,28 +19,18 @@ ROOMS = np.array([[1, 1, 1, 1, 1, 1, 1, 1],
                   [1, 1, 1, 1, 1, 1, 1, 1]])
 
 
-def mask(rr, cc, shape):
-    out = np.zeros(shape, int)
-    out[rr, cc] = 1
-    return out
-
-
-def same(a, b):
-    return np.array_equal(a[0], b[0]) and np.array_equal(a[1], b[1])
-
-
 @pytest.mark.parametrize("fill", FILLS)
 def test_seed_fill_rooms_4_connected(fill):
     expected = np.zeros_like(ROOMS)
     expected[1:4, 1:4] = 1
     expected[3, 4] = 1
-    np.testing.assert_array_equal(mask(*fill(ROOMS, (1, 1)), ROOMS.shape), expected)
+    np.testing.assert_array_equal(pixel_mask(*fill(ROOMS, (1, 1)), ROOMS.shape), expected)
 
 
 @pytest.mark.parametrize("fill", FILLS)
 def test_seed_fill_rooms_8_connected_leaks_through_corner(fill):
     expected = (ROOMS == 0).astype(int)
-    np.testing.assert_array_equal(mask(*fill(ROOMS, (1, 1), 8), ROOMS.shape), expected)
+    np.testing.assert_array_equal(pixel_mask(*fill(ROOMS, (1, 1), 8), ROOMS.shape), expected)
 
 
 @pytest.mark.parametrize("fill", FILLS)
@@ -48,10 +39,10 @@ def test_seed_fill_boundary_mode(fill):
     # its own value (2 and 3 inside the room).
     image = ROOMS.copy()
     image[2, 2], image[1, 3] = 2, 3
-    region = mask(*fill(image, (1, 1), boundary_value=1), image.shape)
+    region = pixel_mask(*fill(image, (1, 1), boundary_value=1), image.shape)
     assert region[2, 2] == 1 and region[1, 3] == 1 and region.sum() == 10
     # Seed-value mode stops at the other colours.
-    assert mask(*fill(image, (1, 1)), image.shape).sum() == 8
+    assert pixel_mask(*fill(image, (1, 1)), image.shape).sum() == 8
 
 
 @pytest.mark.parametrize("fill", FILLS)
@@ -67,7 +58,7 @@ def test_seed_fill_on_the_wall_fills_the_walls(fill):
 
 @pytest.mark.parametrize("fill", FILLS)
 def test_seed_fill_single_pixel_and_uniform(fill):
-    assert same(fill(np.zeros((1, 1)), (0, 0)), (np.array([0]), np.array([0])))
+    assert same_pixels(fill(np.zeros((1, 1)), (0, 0)), (np.array([0]), np.array([0])))
     rr, cc = fill(np.full((3, 4), 7.5), (2, 3))
     assert rr.size == 12
 
@@ -87,7 +78,7 @@ def test_seed_fill_scanline_pushes_leftmost_of_each_run():
                      [1, 0, 1, 0, 1, 0, 1],
                      [1, 0, 1, 0, 1, 0, 1],
                      [1, 1, 1, 1, 1, 1, 1]])
-    np.testing.assert_array_equal(mask(*seed_fill_scanline(comb, (1, 3)), comb.shape),
+    np.testing.assert_array_equal(pixel_mask(*seed_fill_scanline(comb, (1, 3)), comb.shape),
                                   (comb == 0).astype(int))
 
 
@@ -147,8 +138,8 @@ def test_seed_fill_stack_equals_scanline(height, width, density, seed, connectiv
     image = (rng.random((height, width)) < density).astype(np.int8)
     start = (int(rng.integers(height)), int(rng.integers(width)))
     a = seed_fill_stack(image, start, connectivity)
-    assert same(a, seed_fill_scanline(image, start, connectivity))
-    assert same(a, seed_fill_scanline(image, start, connectivity,
+    assert same_pixels(a, seed_fill_scanline(image, start, connectivity))
+    assert same_pixels(a, seed_fill_scanline(image, start, connectivity,
                                       boundary_value=1 - int(image[start])))
 
 
@@ -158,7 +149,7 @@ def test_seed_fill_region_is_closed_and_connected(height, width, seed):
     rng = np.random.default_rng(seed)
     image = rng.integers(0, 3, (height, width))
     start = (int(rng.integers(height)), int(rng.integers(width)))
-    region = mask(*seed_fill_scanline(image, start), image.shape).astype(bool)
+    region = pixel_mask(*seed_fill_scanline(image, start), image.shape).astype(bool)
     assert region[start] and np.all(image[region] == image[start])
     # Closed: no 4-neighbour of the region has the seed's value without being in it.
     padded = np.pad(region, 1)
@@ -174,7 +165,7 @@ def test_seed_fill_matches_skimage_flood(height, width, seed, connectivity):
     image = rng.integers(0, 2, (height, width))
     start = (int(rng.integers(height)), int(rng.integers(width)))
     expected = segmentation.flood(image, start, connectivity={4: 1, 8: 2}[connectivity])
-    got = mask(*seed_fill_scanline(image, start, connectivity), image.shape).astype(bool)
+    got = pixel_mask(*seed_fill_scanline(image, start, connectivity), image.shape).astype(bool)
     np.testing.assert_array_equal(got, expected)
 
 
