@@ -42,6 +42,9 @@ from reference_impl.raster._checks import (
 )
 
 MAX_BATCH_PIXELS = 5 * 10 ** 7
+#: :func:`line` evaluates its closed form over runs of whole segments of about this many pixels:
+#: 2**16 pixels' eight float64 work arrays (4 MB) stay in the CPU cache.
+RUN_PIXELS = 1 << 16
 
 
 # ---------------------------------------------------------------------------------------------
@@ -403,8 +406,8 @@ def line(segments):
     total = int(ends[-1]) if len(ends) else 0
     check_pixel_count(total, MAX_BATCH_PIXELS, "the batch of segments")
     rr, cc = np.empty(total, np.intp), np.empty(total, np.intp)
-    # runs of whole segments of about _RUN pixels keep the work arrays in the CPU cache
-    cuts = np.unique(np.searchsorted(ends, np.arange(0, total, _RUN), side="right"))
+    # runs of whole segments of about RUN_PIXELS pixels keep the work arrays in the CPU cache
+    cuts = np.unique(np.searchsorted(ends, np.arange(0, total, RUN_PIXELS), side="right"))
     for lo, hi in zip(cuts, np.append(cuts[1:], len(counts))):
         p0, p1, reps = int(ends[lo] - counts[lo]), int(ends[hi - 1]), counts[lo:hi]
         first, twice_minor, bias, twice_major, major0, minor0, major_step, minor_step = (
@@ -424,9 +427,6 @@ def line(segments):
         cc[p0:p1] = np.where(steep_here, minor, k)
     segment_index = np.repeat(np.arange(len(counts), dtype=np.intp), counts)
     return rr, cc, segment_index
-
-
-_RUN = 1 << 16
 
 
 def _segment_table(seg: np.ndarray):

@@ -284,7 +284,7 @@ def test_line_equals_line_simple_many_runs():
     # enough pixels for several internal runs, each a different stretch of segments
     segments = np.random.default_rng(3).integers(-400, 400, (600, 4))
     rr, cc, index = line(segments)
-    assert rr.size > 2 * lines_module._RUN
+    assert rr.size > 2 * lines_module.RUN_PIXELS
     starts = np.searchsorted(index, np.arange(len(segments) + 1))
     for i in range(len(segments)):
         expected = line_simple(*segments[i])
