@@ -282,6 +282,37 @@ def bresenham_against_skimage_line(oracle) -> Measurement:
                              convention="the course's e > 0 stays, skimage's d >= 0 steps")
 
 
+# Every segment between two points of a small grid, zero-length ones included: each octant,
+# every slope with a denominator up to GRID_SIDE - 1 and every midpoint tie those hold, where
+# the random segments above draw from a few kinds. The same two conditions: measured 5,536 tie
+# pixels in 2,000 of 6,561 segments, equal to the prediction, nothing unclassified.
+GRID_SIDE = 9
+
+
+@case("LINE-02", scene=f"every segment between two points of a {GRID_SIDE} x {GRID_SIDE} grid",
+      oracle="skimage", metric="unclassified", criterion=Exact(0),
+      expect={"tie_pixels.missing": Exact(0)})
+def bresenham_grid_against_skimage_line(oracle) -> Measurement:
+    """Eight-octant Bresenham (batch form) against skimage.draw.line on every segment of a
+    grid: pixel sets per segment, differing at exactly the midpoint ties."""
+    side = np.arange(GRID_SIDE)
+    points = np.stack(np.meshgrid(side, side, indexing="ij"), axis=-1).reshape(-1, 2)
+    segments = np.hstack([np.repeat(points, len(points), axis=0),
+                          np.tile(points, (len(points), 1))])
+    counts, unclassified, differing = compare_lines(
+        segments, line(segments), _oracle_lines(oracle, segments),
+        lambda k, n, m, sign, ref, ora: tie_step_rule(k, n, m, ref, ora))
+    predicted = predicted_tie_pixels(segments)
+    return Measurement(
+        {"unclassified": float(unclassified), "tie_pixels.predicted": float(predicted),
+         "tie_pixels.missing": float(predicted - counts), "segments": float(len(segments)),
+         "segments_differing": float(differing)},
+        {"midpoint-tie": counts}, {"grid_side": GRID_SIDE},
+        notes=f"{counts} differing pixels at exact midpoint ties in {differing} of "
+              f"{len(segments):,} segments; the ties predict {predicted}; {unclassified} "
+              f"differing pixels no rule explains")
+
+
 # The course's truncating form, (int)(a x + b) towards zero, differs from skimage wherever the
 # ordinate's fraction is at least 1/2 (or, below zero, wherever it is not an integer): measured
 # 873,550 differing pixels on these segments, a deterministic count (both sides exact integer
