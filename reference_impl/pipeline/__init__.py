@@ -31,7 +31,7 @@ from reference_impl import limits
 from reference_impl.camera import projection, viewing
 from reference_impl.clip.homogeneous import VIEW_VOLUME_PLANES
 from reference_impl.clip.moments import CLIP_MOMENTS, copy_window, region_mask, region_planes
-from reference_impl.errors import InvalidInputError
+from reference_impl.errors import InvalidInputError, check_faces
 from reference_impl.framebuffer import RenderResult
 from reference_impl.pipeline.illumination import lighting_viewer
 from reference_impl.pipeline.screen import check_fragments, screen_triangles
@@ -100,7 +100,9 @@ def camera_matrices(camera: Camera, width: int, height: int):
 
 def check_scene(scene: Scene):
     """Refuse, before any work, what the render cannot take: more instances than
-    MAX_INSTANCES, a render over the memory budget, a light the model cannot use.
+    MAX_INSTANCES, a face whose vertex index is not one of its mesh's, uv coordinates not one
+    pair a vertex, a render over the memory budget, a light the model cannot use (non-finite
+    coordinates are refused by the first stage, on the world coordinates).
 
     This is the pipeline's boundary (a scene built in code has not been through the loader);
     the stages after it trust what they receive.
@@ -122,6 +124,12 @@ def check_scene(scene: Scene):
     if len(found) > limits.MAX_INSTANCES:
         raise InvalidInputError(f"{len(found):,} instances, over MAX_INSTANCES "
                                 f"({limits.MAX_INSTANCES:,})")
+    for name in sorted({i.mesh for i in found}):
+        mesh = scene.meshes[name]
+        check_faces(mesh.faces, len(mesh.vertices), f"mesh {name!r}: faces")
+        if mesh.uv is not None and np.shape(mesh.uv) != (len(mesh.vertices), 2):
+            raise InvalidInputError(f"mesh {name!r}: uv: expected one (u, v) a vertex, shape "
+                                    f"({len(mesh.vertices)}, 2), got {np.shape(mesh.uv)}")
     faces = [len(scene.meshes[i.mesh].faces) for i in found]
     smooth = sum(n for n, i in zip(faces, found) if i.shading in ("gouraud", "phong")
                  or scene.materials[i.material].texture is not None)

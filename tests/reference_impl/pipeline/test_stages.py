@@ -118,3 +118,15 @@ def test_check_fragments_refuses_over_the_limit(monkeypatch):
     with pytest.raises(InvalidInputError, match="16 candidate pixels to rasterise, over "
                                                 "MAX_FRAGMENTS"):
         check_fragments(np.array([[[0, 0], [4, 0], [0, 4.0]]]), 8, 8)
+
+
+@pytest.mark.parametrize("change, named", [
+    ({"faces": np.array([[0, 1, 3]])}, "mesh 'triangle': faces: expected a Tx3 array of vertex "
+                                       "indices in \\[0, 3\\)"),
+    ({"uv": np.zeros((2, 2))}, "mesh 'triangle': uv: expected one \\(u, v\\) a vertex"),
+])
+def test_render_refuses_a_bad_mesh_built_in_code(change, named):
+    scene = one_triangle()
+    mesh = dataclasses.replace(scene.meshes["triangle"], **change)
+    with pytest.raises(InvalidInputError, match=f"one_triangle: render: {named}"):
+        render(dataclasses.replace(scene, meshes={"triangle": mesh}))
