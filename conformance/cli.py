@@ -117,23 +117,27 @@ def seconds(text: str) -> float:
 def _run(args) -> int:
     """Run the cases into ``args.out``, which stays locked until the report is written too: a
     second run into the same folder is refused at once (conformance.runner.FolderBusy)."""
-    from conformance.runner import FolderBusy, folder_lock
     from oracles import ORACLES
     for name in args.oracle or []:
         if name not in ORACLES:
             return _error(f"unknown oracle {name!r}; known: {', '.join(ORACLES)}")
+    return _locked(args.out, _run_locked, args)
+
+
+def _locked(out: Path, work, *arguments) -> int:
+    """``work(*arguments)`` with the output folder ``out`` locked: a second command writing into
+    the same folder is refused at once (conformance.runner.FolderBusy), with its one line."""
+    from conformance.runner import FolderBusy, folder_lock
     try:
-        with folder_lock(args.out):
-            return _run_locked(args)
+        with folder_lock(out):
+            return work(*arguments)
     except FolderBusy as exc:
         return _error(str(exc))
 
 
 def _run_locked(args) -> int:
-    from conformance.history import append_history, changes_since, read_history
-    from conformance.junit import write_junit
+    from conformance.history import append_history, read_history
     from conformance.progress import Progress
-    from conformance.report import write_report
     from conformance.runner import run_all
     try:
         with Progress("cases", quiet=args.quiet) as progress:
@@ -144,9 +148,9 @@ def _run_locked(args) -> int:
                               shard=args.shard)
     except ModuleNotFoundError as exc:
         return _error(f"--case-module: {exc}")
-    counts = {s: sum(c["status"] == s for c in results["cases"]) for s in STATUSES}
+    counts = _tally(results)
     if args.no_report:
-        print(", ".join(f"{n} {s}" for s, n in counts.items() if n))
+        print(_summary(counts))
         return 1 if any(counts[s] for s in FAILING) else 0
     # A resumed run whose line is in the history already (killed after writing it, or resumed
     # once complete) is the same run: compared with the run before it, and not appended twice.
@@ -154,16 +158,42 @@ def _run_locked(args) -> int:
     history = read_history(args.out / "history.jsonl")
     before = [h for h in history if (h.get("commit"), h.get("date")) != (run["commit"],
                                                                           run["date"])]
-    run["changes"] = changes_since(before[-1] if before else None, results)
-    index = write_report(results, args.out)
-    write_junit(results, args.out / "conformance-junit.xml")
+    index = _publish(args, results, before[-1] if before else None)
     _record(args, results)           # the run itself is in the store already, case by case
     if len(before) == len(history):
         append_history(results, args.out / "history.jsonl")
     for change in results["run"]["changes"]:
         print(f"{'REGRESSION' if change['regression'] else 'changed'}: {change['key']} "
               f"{change['before']} -> {change['after']}")
-    print(", ".join(f"{n} {s}" for s, n in counts.items() if n))
+    return _verdict(args, counts, index, _summary(counts))
+
+
+def _tally(results) -> dict[str, int]:
+    """How many cases of ``results`` have each status."""
+    return {s: sum(c["status"] == s for c in results["cases"]) for s in STATUSES}
+
+
+def _summary(counts) -> str:
+    """``"12 pass, 1 fail"``: the statuses that occur, with their counts."""
+    return ", ".join(f"{n} {s}" for s, n in counts.items() if n)
+
+
+def _publish(args, results, previous) -> Path:
+    """The run's changes since ``previous`` (the history line before it, or None), its report
+    and its JUnit file; the path of the report's index page."""
+    from conformance.history import changes_since
+    from conformance.junit import write_junit
+    from conformance.report import write_report
+    results["run"]["changes"] = changes_since(previous, results)
+    index = write_report(results, args.out)
+    write_junit(results, args.out / "conformance-junit.xml")
+    return index
+
+
+def _verdict(args, counts, index, summary: str) -> int:
+    """Print the summary, the report's path and the regressions; the exit status: 1 when a case
+    fails, or a regression does with ``--fail-on-regression``."""
+    print(summary)
     print(f"report: {index}")
     regressed = _regressions(args)
     return 1 if any(counts[s] for s in FAILING) or regressed else 0
@@ -290,14 +320,9 @@ def _mutants(args) -> int:
         return 0
     if not mutants:
         return _error(f"no mutant of {', '.join(args.only)} in the catalogue")
-    from conformance.runner import FolderBusy, folder_lock
-    try:
-        # The mutants' own runs write into their copies; this folder gets mutants.json and the
-        # report, so a `conformance run` into it must not write at the same time.
-        with folder_lock(args.out):
-            return _mutants_locked(args, mutants)
-    except FolderBusy as exc:
-        return _error(str(exc))
+    # The mutants' own runs write into their copies; this folder gets mutants.json and the
+    # report, so a `conformance run` into it must not write at the same time.
+    return _locked(args.out, _mutants_locked, args, mutants)
 
 
 def _mutants_locked(args, mutants) -> int:
@@ -513,36 +538,23 @@ def _merge_parser(commands):
 
 
 def _merge(args) -> int:
-    from conformance.runner import FolderBusy, folder_lock
-    try:
-        with folder_lock(args.out):
-            return _merge_locked(args)
-    except FolderBusy as exc:
-        return _error(str(exc))
+    return _locked(args.out, _merge_locked, args)
 
 
 def _merge_locked(args) -> int:
-    from conformance.history import append_history, changes_since, read_history
-    from conformance.junit import write_junit
-    from conformance.report import write_report
+    from conformance.history import append_history, read_history
     from conformance.scheduling import merge_results
     from conformance.store import record_run
     try:
         results = merge_results(args.shards, args.out)
     except ValueError as exc:
         return _error(str(exc))
-    counts = {s: sum(c["status"] == s for c in results["cases"]) for s in STATUSES}
+    counts = _tally(results)
     history = read_history(args.out / "history.jsonl")
-    results["run"]["changes"] = changes_since(history[-1] if history else None, results)
-    index = write_report(results, args.out)
-    write_junit(results, args.out / "conformance-junit.xml")
+    index = _publish(args, results, history[-1] if history else None)
     record_run(args.out, results, args.benchmarks)    # the shards ran without a store
     append_history(results, args.out / "history.jsonl")
-    print(f"merged {len(args.shards)} shards: "
-          + ", ".join(f"{n} {s}" for s, n in counts.items() if n))
-    print(f"report: {index}")
-    regressed = _regressions(args)
-    return 1 if any(counts[s] for s in FAILING) or regressed else 0
+    return _verdict(args, counts, index, f"merged {len(args.shards)} shards: " + _summary(counts))
 
 
 def _error(message: str, code: int = 2) -> int:

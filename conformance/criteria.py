@@ -26,7 +26,9 @@ not measured, which is always a failure: a case that measured nothing cannot pas
 from __future__ import annotations
 
 import math
+import operator
 from dataclasses import dataclass
+from typing import ClassVar
 
 from conformance.statuses import FAIL, KNOWN_DIVERGENCE, PASS, QUALITY_WARNING
 
@@ -39,8 +41,47 @@ def _unmeasured(value) -> bool:
     return value is None or (isinstance(value, float) and math.isnan(value))
 
 
+# The two directions of a bound: its JSON kind, the symbol of a miss, and the verb that says a
+# value is past the strict bound, with the comparison that holds on the bound's side.
+_DIRECTIONS = {"<=": ("at_most", ">", "exceeds", operator.le),
+               ">=": ("at_least", "<", "misses", operator.ge)}
+
+
 @dataclass(frozen=True)
-class AtMost:
+class _Bound:
+    """A one-sided bound ``value <symbol> bound``, with an optional ``loose`` one that turns a
+    miss into a quality warning; :class:`AtMost` and :class:`AtLeast` are its two directions."""
+    bound: float
+    loose: float | None = None
+    SYMBOL: ClassVar[str]
+
+    def judge(self, value) -> tuple[str, str]:
+        _, miss, verb, meets = _DIRECTIONS[self.SYMBOL]
+        if _unmeasured(value):
+            return FAIL, "nothing was measured (value is NaN)"
+        if meets(value, self.bound):
+            return PASS, ""
+        if self.loose is not None and meets(value, self.loose):
+            return QUALITY_WARNING, (f"value {_fmt(value)} {verb} the strict bound "
+                                     f"{_fmt(self.bound)} but meets the loose bound "
+                                     f"{_fmt(self.loose)}")
+        return FAIL, f"value {_fmt(value)} {miss} {_fmt(self.bound)}"
+
+    def text(self) -> str:
+        loose = f" (loose {_fmt(self.loose)})" if self.loose is not None else ""
+        return f"{self.SYMBOL} {_fmt(self.bound)}{loose}"
+
+    @property
+    def threshold(self):
+        return self.bound
+
+    def to_json(self) -> dict:
+        return {"kind": _DIRECTIONS[self.SYMBOL][0], "bound": self.bound, "loose": self.loose,
+                "text": self.text()}
+
+
+@dataclass(frozen=True)
+class AtMost(_Bound):
     """Pass when ``value <= bound``; a quality warning when only ``value <= loose`` holds.
 
     >>> AtMost(1, loose=2).judge(1.5)
@@ -48,34 +89,11 @@ class AtMost:
     >>> AtMost(0).text()
     '<= 0'
     """
-    bound: float
-    loose: float | None = None
-
-    def judge(self, value) -> tuple[str, str]:
-        if _unmeasured(value):
-            return FAIL, "nothing was measured (value is NaN)"
-        if value <= self.bound:
-            return PASS, ""
-        if self.loose is not None and value <= self.loose:
-            return QUALITY_WARNING, (f"value {_fmt(value)} exceeds the strict bound "
-                                     f"{_fmt(self.bound)} but meets the loose bound "
-                                     f"{_fmt(self.loose)}")
-        return FAIL, f"value {_fmt(value)} > {_fmt(self.bound)}"
-
-    def text(self) -> str:
-        loose = f" (loose {_fmt(self.loose)})" if self.loose is not None else ""
-        return f"<= {_fmt(self.bound)}{loose}"
-
-    @property
-    def threshold(self):
-        return self.bound
-
-    def to_json(self) -> dict:
-        return {"kind": "at_most", "bound": self.bound, "loose": self.loose, "text": self.text()}
+    SYMBOL: ClassVar[str] = "<="
 
 
 @dataclass(frozen=True)
-class AtLeast:
+class AtLeast(_Bound):
     """Pass when ``value >= bound``; a quality warning when only ``value >= loose`` holds.
 
     >>> AtLeast(0.99).judge(0.995)
@@ -83,30 +101,7 @@ class AtLeast:
     >>> AtLeast(0.99).judge(0.9)
     ('fail', 'value 0.9 < 0.99')
     """
-    bound: float
-    loose: float | None = None
-
-    def judge(self, value) -> tuple[str, str]:
-        if _unmeasured(value):
-            return FAIL, "nothing was measured (value is NaN)"
-        if value >= self.bound:
-            return PASS, ""
-        if self.loose is not None and value >= self.loose:
-            return QUALITY_WARNING, (f"value {_fmt(value)} misses the strict bound "
-                                     f"{_fmt(self.bound)} but meets the loose bound "
-                                     f"{_fmt(self.loose)}")
-        return FAIL, f"value {_fmt(value)} < {_fmt(self.bound)}"
-
-    def text(self) -> str:
-        loose = f" (loose {_fmt(self.loose)})" if self.loose is not None else ""
-        return f">= {_fmt(self.bound)}{loose}"
-
-    @property
-    def threshold(self):
-        return self.bound
-
-    def to_json(self) -> dict:
-        return {"kind": "at_least", "bound": self.bound, "loose": self.loose, "text": self.text()}
+    SYMBOL: ClassVar[str] = ">="
 
 
 @dataclass(frozen=True)

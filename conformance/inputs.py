@@ -160,8 +160,14 @@ def convex_polygons(seed: int, count: int, window) -> list[np.ndarray]:
     >>> [len(p) >= 3 for p in convex_polygons(1, 2, (0.0, 0.0, 1.0, 1.0))]
     [True, True]
     """
+    return _drawn(_ellipse_polygon, seed, count, window)
+
+
+def _drawn(make, seed: int, count: int, window) -> list[np.ndarray]:
+    """``count`` polygons ``make(rng, window)``, one after the other from one generator seeded
+    with ``seed``."""
     rng = np.random.default_rng(seed)
-    return [_ellipse_polygon(rng, window) for _ in range(count)]
+    return [make(rng, window) for _ in range(count)]
 
 
 def _centre_around(rng, window, margin: float) -> np.ndarray:
@@ -190,8 +196,7 @@ def star_polygons(seed: int, count: int, window) -> list[np.ndarray]:
     >>> [len(p) >= 5 for p in star_polygons(1, 2, (0.0, 0.0, 1.0, 1.0))]
     [True, True]
     """
-    rng = np.random.default_rng(seed)
-    return [_star_polygon(rng, window) for _ in range(count)]
+    return _drawn(_star_polygon, seed, count, window)
 
 
 def _star_polygon(rng, window) -> np.ndarray:

@@ -178,6 +178,58 @@ def measure_oblique(oracle, scene: str, unlit_colour: bool) -> Measurement:
     return measured
 
 
+# One check of one scene each: (algorithm, scene, check, description, label of the case's name,
+# None for the check's own), judged against every 3D oracle by _check. A scene that the suite
+# does not hold (scenes/) is passed over.
+SCENE_CHECKS = (
+    ("SCENE-01", "scene_graph", "ids",
+     "World transforms as products along each path: every instance lands where the oracle's own "
+     "hierarchy puts the same node.", "ids_unexplained"),
+    ("SCENE-02", "scene_graph", "ids",
+     "One mesh drawn by three nodes (a DAG): each instance keeps its own id and place.",
+     "ids_unexplained"),
+    ("SCENE-03", "scene_graph", "coverage",
+     "The transform stack's traversal covers the same pixels as the oracle's node tree.",
+     "silhouette_mismatch_outside_edge"),
+    *((_algorithm, "scene_dag", _check_name, _description, None)
+      for _algorithm in ("SCENE-01", "SCENE-02", "SCENE-03")
+      for _check_name, _description in (
+          ("ids", "A group node (a subtree of several meshes) instanced twice under parents with "
+                  "rotations and a non-uniform scale: each occurrence's place and id."),
+          ("coverage", "The instanced group's silhouette, built by the oracle's own hierarchy."))),
+    ("VIEW-02", "cube", "coverage",
+     "Look-at viewing transform: the cube seen at an angle covers the same pixels.",
+     "silhouette_mismatch_outside_edge"),
+    ("VIEW-02", "open_box", "ids",
+     "Look-at from an oblique viewpoint: which of four objects is seen at each pixel.", None),
+    ("VIEW-03", "ortho_cubes", "depth",
+     "Orthographic (axonometric) projection: depth affine in screen space.", "depth_max_rel"),
+    ("VIEW-03", "ortho_near_far", "coverage",
+     "Orthographic near and far planes cutting a slab and a box: the projection's depth mapping "
+     "decides which pixels remain.", "silhouette_mismatch_outside_edge"),
+    ("VIEW-05", "icosphere", "depth",
+     "Perspective projection: eye depth of a curved surface through the homogeneous divide.",
+     "depth_max_rel"),
+    ("VIEW-06", "triangle", "coverage",
+     "Viewport transform and pixel centres at +0.5: one triangle's pixels.",
+     "silhouette_mismatch_outside_edge"),
+    ("CLIP-07", "near_plane", "depth",
+     "Clipping in homogeneous space: boxes cut by the near plane keep the right depth.",
+     "depth_max_rel"),
+    ("CLIP-07", "near_plane", "coverage",
+     "Clipping in homogeneous space: the near-plane cut leaves the same pixels.",
+     "silhouette_mismatch_outside_edge"),
+    *(("HSR-01", "open_box", _check_name,
+       "Backface culling on an open mesh with objects inside and behind it: through the opening "
+       "the inner walls face away and are culled, so what is seen there is culling's decision.",
+       f"culling_{_check_name}") for _check_name in ("coverage", "ids")),
+    ("VIEW-04", "oblique_cavalier", "coverage",
+     "Cavalier projection of two boxes, one behind the other: the receding direction and length "
+     "(1) decide what overlaps.", "oblique_coverage"),
+    ("VIEW-04", "oblique_cavalier", "depth",
+     "Cavalier projection: depth affine in screen space after the shear.", "oblique_depth"),
+)
+
 for _oracle in GEOMETRY_ORACLES:
     for _scene in scenes.suite():
         _check("HSR-07", _oracle, _scene, "coverage",
@@ -186,52 +238,9 @@ for _oracle in GEOMETRY_ORACLES:
                "Perspective-correct eye depth against the oracle's linearised depth buffer.")
         _check("HSR-07", _oracle, _scene, "ids",
                "Which object is visible at each pixel (the oracle's flat id pass).")
-    _check("SCENE-01", _oracle, "scene_graph", "ids",
-           "World transforms as products along each path: every instance lands where the "
-           "oracle's own hierarchy puts the same node.", label="ids_unexplained")
-    _check("SCENE-02", _oracle, "scene_graph", "ids",
-           "One mesh drawn by three nodes (a DAG): each instance keeps its own id and place.",
-           label="ids_unexplained")
-    _check("SCENE-03", _oracle, "scene_graph", "coverage",
-           "The transform stack's traversal covers the same pixels as the oracle's node tree.",
-           label="silhouette_mismatch_outside_edge")
-    if "scene_dag" in scenes.suite():
-        for _algorithm in ("SCENE-01", "SCENE-02", "SCENE-03"):
-            _check(_algorithm, _oracle, "scene_dag", "ids",
-                   "A group node (a subtree of several meshes) instanced twice under parents "
-                   "with rotations and a non-uniform scale: each occurrence's place and id.")
-            _check(_algorithm, _oracle, "scene_dag", "coverage",
-                   "The instanced group's silhouette, built by the oracle's own hierarchy.")
-    _check("VIEW-02", _oracle, "cube", "coverage",
-           "Look-at viewing transform: the cube seen at an angle covers the same pixels.",
-           label="silhouette_mismatch_outside_edge")
-    _check("VIEW-02", _oracle, "open_box", "ids",
-           "Look-at from an oblique viewpoint: which of four objects is seen at each pixel.")
-    _check("VIEW-03", _oracle, "ortho_cubes", "depth",
-           "Orthographic (axonometric) projection: depth affine in screen space.",
-           label="depth_max_rel")
-    if "ortho_near_far" in scenes.suite():
-        _check("VIEW-03", _oracle, "ortho_near_far", "coverage",
-               "Orthographic near and far planes cutting a slab and a box: the projection's "
-               "depth mapping decides which pixels remain.",
-               label="silhouette_mismatch_outside_edge")
-    _check("VIEW-05", _oracle, "icosphere", "depth",
-           "Perspective projection: eye depth of a curved surface through the homogeneous divide.",
-           label="depth_max_rel")
-    _check("VIEW-06", _oracle, "triangle", "coverage",
-           "Viewport transform and pixel centres at +0.5: one triangle's pixels.",
-           label="silhouette_mismatch_outside_edge")
-    _check("CLIP-07", _oracle, "near_plane", "depth",
-           "Clipping in homogeneous space: boxes cut by the near plane keep the right depth.",
-           label="depth_max_rel")
-    _check("CLIP-07", _oracle, "near_plane", "coverage",
-           "Clipping in homogeneous space: the near-plane cut leaves the same pixels.",
-           label="silhouette_mismatch_outside_edge")
-    for _check_name in ("coverage", "ids"):
-        _check("HSR-01", _oracle, "open_box", _check_name,
-               "Backface culling on an open mesh with objects inside and behind it: through the "
-               "opening the inner walls face away and are culled, so what is seen there is "
-               "culling's decision.", label=f"culling_{_check_name}")
+    for _algorithm, _scene, _check_name, _description, _label in SCENE_CHECKS:
+        if _scene in scenes.suite():
+            _check(_algorithm, _oracle, _scene, _check_name, _description, label=_label)
     # The cabinet cube is one axis-aligned box seen face on, so its receding factor can be read
     # off the reference image (receding_ratio). The factor can be off by the pixel quantisation
     # of each extent (0.011 in x and 0.020 in y for this cube); 0.03 allows both, and a
@@ -250,13 +259,6 @@ for _oracle in GEOMETRY_ORACLES:
              description="Cabinet projection (shear then orthographic, built by the adapter "
                          "from the course's definition) against the reference; the receding "
                          "edges' factor (1/2) measured on the reference image.")(measure_oblique)
-    if "oblique_cavalier" in scenes.suite():
-        _check("VIEW-04", _oracle, "oblique_cavalier", "coverage",
-               "Cavalier projection of two boxes, one behind the other: the receding direction "
-               "and length (1) decide what overlaps.", label="oblique_coverage")
-        _check("VIEW-04", _oracle, "oblique_cavalier", "depth",
-               "Cavalier projection: depth affine in screen space after the shear.",
-               label="oblique_depth")
 
 # Culling alone, against VTK's lit colour (pyrender's unlit colour cannot tell two faces of one
 # object apart). One step of 1/255, as for every lit case (pipeline_vtk: rounding is 0.5).

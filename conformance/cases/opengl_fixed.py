@@ -216,61 +216,71 @@ _AFFINE_TEXTURE = ("the affine (screen-linear) mapping interpolates u and v line
                    "mapping is perspective-correct (as the reference's default, judged within "
                    "one step)")
 
-# SHADE-01: GL_FLAT with the adapter's centroid fans lights each facet at its centre.
-for _scene in ("gl_flat_directional", "lit_directional", "icosphere"):
-    _lit("SHADE-01", _scene, "flat",
-         "Flat shading, the model once per facet at its centre under directional lights, against "
-         "GL_FLAT (the adapter's fans make GL's provoking vertex the facet's centre).")
-# LIGHT-06: Blinn-Phong's half vector, local and infinite viewer (GL_LIGHT_MODEL_LOCAL_VIEWER).
-_lit("LIGHT-06", "gl_blinn_phong_local", "blinn_phong_local_viewer",
+# The lit cases, each judged within LIT_STEPS (_lit): (algorithm, scene, label of the case's
+# name, description).
+LIT_CASES = (
+    # SHADE-01: GL_FLAT with the adapter's centroid fans lights each facet at its centre.
+    *(("SHADE-01", _scene, "flat", "Flat shading, the model once per facet at its centre under "
+       "directional lights, against GL_FLAT (the adapter's fans make GL's provoking vertex the "
+       "facet's centre).") for _scene in ("gl_flat_directional", "lit_directional", "icosphere")),
+    # LIGHT-06: Blinn-Phong's half vector, local and infinite viewer (GL_LIGHT_MODEL_LOCAL_VIEWER).
+    ("LIGHT-06", "gl_blinn_phong_local", "blinn_phong_local_viewer",
      "Blinn-Phong specular ps Il (N.H)^n, V towards the eye at every vertex (GL's local viewer), "
-     "point and directional lights, Gouraud.")
-_lit("LIGHT-06", "gl_blinn_phong_infinite", "blinn_phong_infinite_viewer",
+     "point and directional lights, Gouraud."),
+    ("LIGHT-06", "gl_blinn_phong_infinite", "blinn_phong_infinite_viewer",
      "Blinn-Phong specular with an infinite viewer (V the camera's backward axis everywhere, "
-     "GL's default viewer).")
-# SHADE-02: Gouraud, perspective-correct variant judged; the course's affine one a divergence.
-_lit("SHADE-02", "gl_gouraud_perspective", "gouraud_perspective_correct",
+     "GL's default viewer)."),
+    # SHADE-02: Gouraud, perspective-correct variant judged; the course's affine one a divergence.
+    ("SHADE-02", "gl_gouraud_perspective", "gouraud_perspective_correct",
      "Gouraud shading (the model at the vertices, colours interpolated perspective-correctly) "
-     "on a steeply receding floor of two triangles, against GL_SMOOTH.")
-_lit("SHADE-02", "gl_blinn_phong_local", "gouraud_perspective_correct",
-     "Gouraud shading of a sphere and a floor with Blinn-Phong highlights, against GL_SMOOTH.")
-# Measured 2026-12-17: max 24.93, mean 15.504 steps.
-_affine("SHADE-02", "gl_gouraud_perspective", "gouraud_affine",
-        "The course's screen-linear Gouraud interpolation against GL's perspective-correct one "
-        "on a receding floor (a known divergence, measured).", _AFFINE_GOURAUD,
-        "lit.mean_abs_255", 24.93, 15.504)
-# LIGHT-07: the full model with Fd = 1 / (k0 + k1 d + k2 d^2), GL's attenuation.
-_lit("LIGHT-07", "gl_attenuation", "attenuation",
+     "on a steeply receding floor of two triangles, against GL_SMOOTH."),
+    ("SHADE-02", "gl_blinn_phong_local", "gouraud_perspective_correct",
+     "Gouraud shading of a sphere and a floor with Blinn-Phong highlights, against GL_SMOOTH."),
+    # LIGHT-07: the full model with Fd = 1 / (k0 + k1 d + k2 d^2), GL's attenuation.
+    ("LIGHT-07", "gl_attenuation", "attenuation",
      "The complete model with attenuation: one light with every term, one quadratic only "
-     "(k0 = 0: Fd > 1 near it, unclamped as GL), Gouraud.")
-# LIGHT-01: spot lights (GL_SPOT_CUTOFF, GL_SPOT_EXPONENT).
-_lit("LIGHT-01", "gl_spot", "spot",
+     "(k0 = 0: Fd > 1 near it, unclamped as GL), Gouraud."),
+    # LIGHT-01: spot lights (GL_SPOT_CUTOFF, GL_SPOT_EXPONENT).
+    ("LIGHT-01", "gl_spot", "spot",
      "Spot lights cos(alpha)^exponent inside the cut-off half-angle, 0 outside, per vertex on a "
-     "tessellated floor, against GL's spot.")
-_lit("LIGHT-01", "lit_spot", "spot",
-     "The suite's spot light over a floor, flat shading, against GL's spot.")
-# LIGHT-02 emission, LIGHT-03 ambient (global and per light).
-_lit("LIGHT-02", "gl_emission", "emission",
-     "Emission E: an emissive sphere shows E whatever the lights (GL_EMISSION).")
-_lit("LIGHT-03", "gl_emission", "ambient_per_light",
+     "tessellated floor, against GL's spot."),
+    ("LIGHT-01", "lit_spot", "spot",
+     "The suite's spot light over a floor, flat shading, against GL's spot."),
+    # LIGHT-02 emission, LIGHT-03 ambient (global and per light).
+    ("LIGHT-02", "gl_emission", "emission",
+     "Emission E: an emissive sphere shows E whatever the lights (GL_EMISSION)."),
+    ("LIGHT-03", "gl_emission", "ambient_per_light",
      "Ambient per light: a directional light's own ambient colour reflected with pa C "
-     "(GL_AMBIENT of the light), plus the global ambient.")
-_lit("LIGHT-03", "lit_ambient", "ambient_global",
+     "(GL_AMBIENT of the light), plus the global ambient."),
+    ("LIGHT-03", "lit_ambient", "ambient_global",
      "Global ambient pa Ia C from two coloured ambient lights (GL_LIGHT_MODEL_AMBIENT, GL's "
-     "default 0.2 grey replaced), with emission.")
-# SHADE-04: textures, perspective-correct, GL_NEAREST and GL_LINEAR.
-for _filter in ("nearest", "bilinear"):
-    _lit("SHADE-04", f"gl_texture_{_filter}", f"texture_{_filter}",
-         f"Texture mapping, {_filter} lookup, perspective-correct coordinates, on a receding "
-         f"checkerboard floor, against GL's "
-         f"{'GL_NEAREST' if _filter == 'nearest' else 'GL_LINEAR'}.")
-# Measured 2026-12-17: mean 97.142 / 95.365 steps, max 216.5 (the checkerboard's contrast).
-_affine("SHADE-04", "gl_texture_nearest", "texture_affine",
-        "The affine texture mapping against GL's perspective-correct one (a known divergence: "
-        "the course's distortion, measured).", _AFFINE_TEXTURE, "lit.mean_abs_255", 216.5, 97.142)
-_affine("SHADE-04", "gl_texture_bilinear", "texture_affine",
-        "The affine mapping with bilinear lookup against GL's (a known divergence, measured).",
-        _AFFINE_TEXTURE, "lit.mean_abs_255", 216.5, 95.365)
+     "default 0.2 grey replaced), with emission."),
+    # SHADE-04: textures, perspective-correct, GL_NEAREST and GL_LINEAR.
+    *(("SHADE-04", f"gl_texture_{_filter}", f"texture_{_filter}",
+       f"Texture mapping, {_filter} lookup, perspective-correct coordinates, on a receding "
+       f"checkerboard floor, against GL's {_gl_filter}.")
+      for _filter, _gl_filter in (("nearest", "GL_NEAREST"), ("bilinear", "GL_LINEAR"))),
+)
+for _row in LIT_CASES:
+    _lit(*_row)
+
+# The affine variants, known divergences judged on their mean (_affine): (algorithm, scene,
+# label, description, reason, measured max, measured mean).
+AFFINE_CASES = (
+    # Measured 2026-12-17: max 24.93, mean 15.504 steps.
+    ("SHADE-02", "gl_gouraud_perspective", "gouraud_affine",
+     "The course's screen-linear Gouraud interpolation against GL's perspective-correct one on a "
+     "receding floor (a known divergence, measured).", _AFFINE_GOURAUD, 24.93, 15.504),
+    # Measured 2026-12-17: mean 97.142 / 95.365 steps, max 216.5 (the checkerboard's contrast).
+    ("SHADE-04", "gl_texture_nearest", "texture_affine",
+     "The affine texture mapping against GL's perspective-correct one (a known divergence: the "
+     "course's distortion, measured).", _AFFINE_TEXTURE, 216.5, 97.142),
+    ("SHADE-04", "gl_texture_bilinear", "texture_affine",
+     "The affine mapping with bilinear lookup against GL's (a known divergence, measured).",
+     _AFFINE_TEXTURE, 216.5, 95.365),
+)
+for _algorithm, _scene, _label, _description, _reason, _max, _mean in AFFINE_CASES:
+    _affine(_algorithm, _scene, _label, _description, _reason, "lit.mean_abs_255", _max, _mean)
 
 # LIGHT-08: three transparent panes (up to three layers at a pixel) over an opaque cube.
 case("LIGHT-08", scene="gl_transparency", oracle=ORACLE, metric="transparency.max_excess_255",

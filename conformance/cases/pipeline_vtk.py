@@ -116,48 +116,63 @@ _FINITE_VIEWER = ("VTK's parallel projection keeps a viewer at the camera positi
                   "infinity")
 
 
-_lit_case("LIGHT-03", "lit_ambient", "ambient",
-          "Ambient term E + pa Ia C (two coloured ambient lights, emission) against VTK's ambient "
-          "colour, in 1/255 steps.")
-_lit_case("LIGHT-04", "lit_directional", "lambert",
-          "Lambert diffuse pd Il C cos(theta) from two coloured directional lights plus ambient.")
-_lit_case("LIGHT-04", "icosphere", "lambert",
-          "Lambert diffuse on the 20,480-facet icosphere under a directional light.")
-# Measured 2026-12-16 (VTK 9.7.2, Mesa 22.3.6): max 20.436, mean 1.208 steps.
-_divergence_case("LIGHT-05", "lit_specular", "phong_specular_orthographic",
-                 "Phong specular ps Il cos(theta')^n under an orthographic camera and a "
-                 "directional light, where the course's flat shading is exact per facet; VTK keeps "
-                 "a finite viewer (a known divergence, measured; the model with VTK's viewer is "
-                 "judged).", _FINITE_VIEWER, 20.436, 1.208)
-_lit_case("LIGHT-05", "lit_point", "phong_specular_per_pixel",
-          "Phong specular in perspective with a point light: the model at each pixel's point.",
-          per_pixel=True)
-_lit_case("SHADE-01", "icosphere", "flat",
-          "Flat shading: one colour per facet from its face normal (directional light), against "
-          "VTK's interpolation='flat'.")
-_lit_case("SHADE-01", "lit_directional", "flat",
-          "Flat shading of a cube and a coarse sphere under two directional lights.")
-# Measured 2026-12-16: max 80.655, mean 23.828 steps.
-_divergence_case("SHADE-01", "lit_point", "flat_point_light",
-                 "Flat shading under a point light: the course's one value per facet against "
-                 "VTK's per-fragment light vector (a known divergence, measured).",
-                 _PER_FRAGMENT, 80.655, 23.828)
-_lit_case("LIGHT-01", "lit_directional", "directional",
-          "Directional light: parallel rays along the scene's direction (VTK scene light, "
-          "position = -direction, focal point 0).")
-_lit_case("LIGHT-01", "lit_point", "point",
-          "Point light, isotropic and unattenuated: the model at each pixel's point.",
-          per_pixel=True)
-_lit_case("LIGHT-01", "cube", "point",
-          "Point light on the suite's cube, the model at each pixel's point.", per_pixel=True)
-_lit_case("LIGHT-01", "lit_spot", "spot",
-          "Spot light: cos(alpha)^exponent inside the cone of half-angle cutoff_deg, 0 outside; "
-          "the model at each pixel's point.", per_pixel=True)
-_lit_case("SHADE-03", "lit_phong", "phong",
-          "Phong shading: vertex normals interpolated and the model evaluated at every pixel, "
-          "against VTK's interpolation='phong' with vertex normals VTK computes itself.")
-# Measured 2026-12-16: max 116.831, mean 4.151 steps (vertex colours halved: 180.4).
-_divergence_case("SHADE-02", "lit_gouraud", "gouraud",
-                 "Gouraud shading: the model at the vertices, colours interpolated; VTK has no "
-                 "per-vertex lighting (a known divergence, measured; Phong at each pixel is "
-                 "judged).", _GOURAUD, 116.831, 4.151)
+# The lit cases judged within one step against the reference's flat render:
+# (algorithm, scene, label of the case's name, description).
+FLAT_CASES = (
+    ("LIGHT-03", "lit_ambient", "ambient",
+     "Ambient term E + pa Ia C (two coloured ambient lights, emission) against VTK's ambient "
+     "colour, in 1/255 steps."),
+    ("LIGHT-04", "lit_directional", "lambert",
+     "Lambert diffuse pd Il C cos(theta) from two coloured directional lights plus ambient."),
+    ("LIGHT-04", "icosphere", "lambert",
+     "Lambert diffuse on the 20,480-facet icosphere under a directional light."),
+    ("SHADE-01", "icosphere", "flat",
+     "Flat shading: one colour per facet from its face normal (directional light), against "
+     "VTK's interpolation='flat'."),
+    ("SHADE-01", "lit_directional", "flat",
+     "Flat shading of a cube and a coarse sphere under two directional lights."),
+    ("LIGHT-01", "lit_directional", "directional",
+     "Directional light: parallel rays along the scene's direction (VTK scene light, "
+     "position = -direction, focal point 0)."),
+    ("SHADE-03", "lit_phong", "phong",
+     "Phong shading: vertex normals interpolated and the model evaluated at every pixel, "
+     "against VTK's interpolation='phong' with vertex normals VTK computes itself."),
+)
+# The lit cases judged within one step against the course's model at each pixel's own point
+# (VTK lights every fragment): as FLAT_CASES.
+PER_PIXEL_CASES = (
+    ("LIGHT-05", "lit_point", "phong_specular_per_pixel",
+     "Phong specular in perspective with a point light: the model at each pixel's point."),
+    ("LIGHT-01", "lit_point", "point",
+     "Point light, isotropic and unattenuated: the model at each pixel's point."),
+    ("LIGHT-01", "cube", "point",
+     "Point light on the suite's cube, the model at each pixel's point."),
+    ("LIGHT-01", "lit_spot", "spot",
+     "Spot light: cos(alpha)^exponent inside the cone of half-angle cutoff_deg, 0 outside; the "
+     "model at each pixel's point."),
+)
+for _per_pixel, _rows in ((False, FLAT_CASES), (True, PER_PIXEL_CASES)):
+    for _algorithm, _scene, _label, _description in _rows:
+        _lit_case(_algorithm, _scene, _label, _description, per_pixel=_per_pixel)
+
+# Known divergences (_divergence_case): (algorithm, scene, label, description, reason, measured
+# max, measured mean), measured 2026-12-16 (VTK 9.7.2, Mesa 22.3.6).
+DIVERGENCES = (
+    # max 20.436, mean 1.208 steps
+    ("LIGHT-05", "lit_specular", "phong_specular_orthographic",
+     "Phong specular ps Il cos(theta')^n under an orthographic camera and a directional light, "
+     "where the course's flat shading is exact per facet; VTK keeps a finite viewer (a known "
+     "divergence, measured; the model with VTK's viewer is judged).", _FINITE_VIEWER,
+     20.436, 1.208),
+    # max 80.655, mean 23.828 steps
+    ("SHADE-01", "lit_point", "flat_point_light",
+     "Flat shading under a point light: the course's one value per facet against VTK's "
+     "per-fragment light vector (a known divergence, measured).", _PER_FRAGMENT, 80.655, 23.828),
+    # max 116.831, mean 4.151 steps (vertex colours halved: 180.4)
+    ("SHADE-02", "lit_gouraud", "gouraud",
+     "Gouraud shading: the model at the vertices, colours interpolated; VTK has no per-vertex "
+     "lighting (a known divergence, measured; Phong at each pixel is judged).", _GOURAUD,
+     116.831, 4.151),
+)
+for _row in DIVERGENCES:
+    _divergence_case(*_row)
