@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import math
 import operator
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import ClassVar
 
 from conformance.statuses import FAIL, KNOWN_DIVERGENCE, PASS, QUALITY_WARNING
@@ -105,35 +105,49 @@ class AtLeast(_Bound):
 
 
 @dataclass(frozen=True)
-class Within:
-    """Pass when ``low <= value <= high``.
-
-    >>> Within(1.0, 2.0).judge(2.5)
-    ('fail', 'value 2.5 outside [1, 2]')
-    """
+class _Band:
+    """A band ``[low, high]`` of values, which may not be empty: :class:`Within` and
+    :class:`KnownDivergence` judge against one."""
     low: float
     high: float
+    KIND: ClassVar[str]
+    WORDS: ClassVar[str]            # what the text says before the band
 
     def __post_init__(self):
         if not self.low <= self.high:
             raise ValueError(f"empty band [{self.low}, {self.high}]")
 
-    def judge(self, value) -> tuple[str, str]:
-        if _unmeasured(value):
-            return FAIL, "nothing was measured (value is NaN)"
-        if self.low <= value <= self.high:
-            return PASS, ""
-        return FAIL, f"value {_fmt(value)} outside [{_fmt(self.low)}, {_fmt(self.high)}]"
+    def band(self) -> str:
+        return f"[{_fmt(self.low)}, {_fmt(self.high)}]"
 
     def text(self) -> str:
-        return f"in [{_fmt(self.low)}, {_fmt(self.high)}]"
+        return f"{self.WORDS} {self.band()}"
 
     @property
     def threshold(self):
         return [self.low, self.high]
 
     def to_json(self) -> dict:
-        return {"kind": "within", "low": self.low, "high": self.high, "text": self.text()}
+        return {"kind": self.KIND, **{f.name: getattr(self, f.name) for f in fields(self)},
+                "text": self.text()}
+
+
+@dataclass(frozen=True)
+class Within(_Band):
+    """Pass when ``low <= value <= high``.
+
+    >>> Within(1.0, 2.0).judge(2.5)
+    ('fail', 'value 2.5 outside [1, 2]')
+    """
+    KIND: ClassVar[str] = "within"
+    WORDS: ClassVar[str] = "in"
+
+    def judge(self, value) -> tuple[str, str]:
+        if _unmeasured(value):
+            return FAIL, "nothing was measured (value is NaN)"
+        if self.low <= value <= self.high:
+            return PASS, ""
+        return FAIL, f"value {_fmt(value)} outside {self.band()}"
 
 
 @dataclass(frozen=True)
@@ -164,7 +178,7 @@ class Exact:
 
 
 @dataclass(frozen=True)
-class KnownDivergence:
+class KnownDivergence(_Band):
     """Two algorithms that differ by design, by an amount measured to lie in ``[low, high]``.
 
     ``reason`` says why they differ. Inside the band the status is ``known-divergence``; outside
@@ -179,20 +193,19 @@ class KnownDivergence:
     >>> KnownDivergence(110, 125, "Gouraud loses highlights").judge(180.4)[1]
     'divergence 180.4 grew past its measured bound [110, 125]: Gouraud loses highlights'
     """
-    low: float
-    high: float
     reason: str
+    KIND: ClassVar[str] = "known_divergence"
+    WORDS: ClassVar[str] = "known divergence in"
 
     def __post_init__(self):
-        if not self.low <= self.high:
-            raise ValueError(f"empty band [{self.low}, {self.high}]")
+        super().__post_init__()
         if not self.reason:
             raise ValueError("a known divergence needs its reason")
 
     def judge(self, value) -> tuple[str, str]:
         if _unmeasured(value):
             return FAIL, f"nothing was measured (value is NaN): {self.reason}"
-        band = f"[{_fmt(self.low)}, {_fmt(self.high)}]"
+        band = self.band()
         if value > self.high:
             return FAIL, (f"divergence {_fmt(value)} grew past its measured bound {band}: "
                           f"{self.reason}")
@@ -200,17 +213,6 @@ class KnownDivergence:
             return FAIL, (f"divergence {_fmt(value)} fell below its measured bound {band}, where "
                           f"the convention predicts it: {self.reason}")
         return KNOWN_DIVERGENCE, f"{self.reason} (measured {_fmt(value)}, bound {band})"
-
-    def text(self) -> str:
-        return f"known divergence in [{_fmt(self.low)}, {_fmt(self.high)}]"
-
-    @property
-    def threshold(self):
-        return [self.low, self.high]
-
-    def to_json(self) -> dict:
-        return {"kind": "known_divergence", "low": self.low, "high": self.high,
-                "reason": self.reason, "text": self.text()}
 
 
 Criterion = AtMost | AtLeast | Within | Exact | KnownDivergence

@@ -30,6 +30,7 @@ from __future__ import annotations
 import json
 import math
 import sqlite3
+import time
 from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import Callable
@@ -287,6 +288,22 @@ def since_date(connection: sqlite3.Connection, since: str | None) -> str:
     if row[0] is None:
         raise LookupError(f"no recorded run at a commit starting with {since!r}")
     return row[0]
+
+
+def timed_rounds(function: Callable[[], object], rounds: int) -> list[float]:
+    """Seconds of each of ``rounds`` calls of ``function``, after one warm-up call (as
+    pytest-benchmark times its rounds): rounds as :func:`speed_regressions` judges them.
+
+    >>> len(timed_rounds(lambda: None, 3))
+    3
+    """
+    function()
+    seconds = []
+    for _ in range(rounds):
+        started = time.perf_counter()
+        function()
+        seconds.append(time.perf_counter() - started)
+    return seconds
 
 
 def speed_regressions(connection: sqlite3.Connection, machine: str | None = None,

@@ -28,21 +28,16 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from conformance.store import open_store, record_benchmark_rounds  # noqa: E402
-from conformance.trends import benchmark_series, detect_steps, speed_regressions  # noqa: E402
+from conformance.trends import (  # noqa: E402
+    benchmark_series,
+    detect_steps,
+    speed_regressions,
+    timed_rounds,
+)
 
 SEGMENTS = 2000
 GROUP = "bresenham-batch-2k"
 VARIANTS = (1.0, 1.1, 1.25, 1.5)      # minimum effects compared in the output
-
-
-def timed(function, rounds: int) -> list[float]:
-    function()                                   # one warm-up round, as the benchmarks do
-    seconds = []
-    for _ in range(rounds):
-        started = time.perf_counter()
-        function()
-        seconds.append(time.perf_counter() - started)
-    return seconds
 
 
 def main(argv=None) -> int:
@@ -77,8 +72,8 @@ def main(argv=None) -> int:
                 reference()
                 if extra:                 # noqa: B023
                     time.sleep(extra)     # noqa: B023
-            ref = timed(slowed if planted else reference, args.rounds)
-            ora = timed(oracle, args.rounds)
+            ref = timed_rounds(slowed if planted else reference, args.rounds)
+            ora = timed_rounds(oracle, args.rounds)
             if not planted:
                 medians_ref = medians_ref + [float(np.median(ref))]
             record_benchmark_rounds(connection, {"commit": f"run-{run:02d}",

@@ -59,6 +59,10 @@ CAMERA = {"type": "perspective", "position": [0.0, 2.5, 5.0], "target": [0.0, 0.
           "yfov_deg": 45.0, "near": 1.0, "far": 20.0}
 SPHERE = {"primitive": "icosphere", "subdivisions": 3, "radius": 0.7}
 FLOOR = grid(16, 3.0, -0.7)
+# The cube beside the sphere (gl_flat_directional, gl_emission): its mesh and its node.
+BOX = {"primitive": "cube", "size": 0.9}
+BOX_NODE = {"name": "box", "mesh": "box", "material": "box", "shading": "flat",
+            "transform": [{"translate": [-1.0, 0.0, -0.5]}, {"rotate_y": 30.0}]}
 
 write("gl_flat_directional", """
 SHADE-01 flat shading under directional lights (and LIGHT-06 Blinn-Phong, local viewer): one
@@ -71,11 +75,9 @@ colour per facet, the model evaluated at its centre; GL_FLAT with the adapter's 
       {"clay": {"color": [0.8, 0.5, 0.3], "ambient": 0.5, "diffuse": 0.8, "specular": 0.4,
                 "shininess": 24.0, "specular_model": "blinn-phong"},
        "box": {"color": [0.3, 0.7, 0.4], "ambient": 0.4, "diffuse": 0.7}},
-      {"sphere": SPHERE, "box": {"primitive": "cube", "size": 0.9}},
+      {"sphere": SPHERE, "box": BOX},
       [{"name": "ball", "mesh": "sphere", "material": "clay", "shading": "flat",
-        "transform": [{"translate": [0.6, 0.0, 0.0]}]},
-       {"name": "box", "mesh": "box", "material": "box", "shading": "flat",
-        "transform": [{"translate": [-1.0, 0.0, -0.5]}, {"rotate_y": 30.0}]}])
+        "transform": [{"translate": [0.6, 0.0, 0.0]}]}, BOX_NODE])
 
 for viewer in ("local", "infinite"):
     write(f"gl_blinn_phong_{viewer}", f"""
@@ -133,11 +135,9 @@ a directional light carrying its own ambient colour; flat and Gouraud.""",
       {"lamp": {"color": [0.9, 0.9, 0.5], "ambient": 0.3, "diffuse": 0.5,
                 "emission": [0.4, 0.3, 0.0]},
        "box": {"color": [0.4, 0.6, 0.8], "ambient": 0.6, "diffuse": 0.6}},
-      {"sphere": SPHERE, "box": {"primitive": "cube", "size": 0.9}},
+      {"sphere": SPHERE, "box": BOX},
       [{"name": "lamp", "mesh": "sphere", "material": "lamp", "shading": "gouraud",
-        "transform": [{"translate": [0.7, 0.0, 0.0]}]},
-       {"name": "box", "mesh": "box", "material": "box", "shading": "flat",
-        "transform": [{"translate": [-1.0, 0.0, -0.5]}, {"rotate_y": 30.0}]}])
+        "transform": [{"translate": [0.7, 0.0, 0.0]}]}, BOX_NODE])
 
 TEX_CAMERA = {"type": "perspective", "position": [0.0, 1.2, 3.2], "target": [0.0, -0.2, -1.0],
               "yfov_deg": 50.0, "near": 0.5, "far": 20.0}

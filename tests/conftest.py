@@ -1,12 +1,14 @@
 """Shared fixtures: one oracle fixture per backend that skips itself, with the reason, when the
-backend is missing here; and keeping every cache inside the work tree."""
+backend is missing here (``conformance.pytest_plugin``); and keeping every cache inside the work
+tree."""
 from __future__ import annotations
 
 import os
 from pathlib import Path
 
-import pytest
 from hypothesis import settings
+
+from conformance.pytest_plugin import available_oracle
 
 ROOT = Path(__file__).resolve().parent.parent
 FAILURES_DIR = ROOT / "tests" / "_failures"
@@ -25,38 +27,10 @@ settings.register_profile("ci", derandomize=True, database=None)
 if os.environ.get("CI"):
     settings.load_profile("ci")
 
-_oracles: dict[str, object] = {}
-_availability: dict[str, tuple[bool, str]] = {}
+# The oracle fixtures (``<name>_oracle``, session-wide, skipping with the reason where the
+# backend is missing) are the pytest plugin's, the same that other projects' tests use.
+pytest_plugins = ("conformance.pytest_plugin",)
 
-
-def get_available_oracle(name: str):
-    """The oracle adapter ``name``, or a pytest skip saying why it is not available here."""
-    from oracles import get_oracle
-    if name not in _availability:
-        _oracles[name] = get_oracle(name)
-        _availability[name] = _oracles[name].available()
-    ok, why = _availability[name]
-    if not ok:
-        pytest.skip(f"oracle {name} not available: {why}")
-    return _oracles[name]
-
-
-@pytest.fixture
-def pyrender_oracle():
-    return get_available_oracle("pyrender")
-
-
-@pytest.fixture
-def skimage_oracle():
-    return get_available_oracle("skimage")
-
-
-@pytest.fixture
-def shapely_oracle():
-    return get_available_oracle("shapely")
-
-
-@pytest.fixture
-def mitsuba_oracle():
-    return get_available_oracle("mitsuba")
-
+# The name the mutation tests and the benchmarks import (tests/conformance/test_mutants.py,
+# tests/benchmarks/): the plugin's function itself.
+get_available_oracle = available_oracle

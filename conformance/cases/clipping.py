@@ -361,7 +361,22 @@ def _measure_polygons(oracle, polygons):
     return np.array(errors), np.array(bridges), np.array(pieces), tiles, repeated
 
 
-def _polygon_case(oracle, polygons, seed) -> Measurement:
+# The seeded subjects of the CLIP-05 cases against shapely: name -> (seed, subjects drawn for
+# an oracle, whose validity test the grid's polygons need).
+SUBJECTS = {
+    "convex": (CONVEX_SEED, lambda oracle: convex_polygons(CONVEX_SEED, 2000, WINDOW)),
+    "concave": (CONCAVE_SEED, lambda oracle: star_polygons(CONCAVE_SEED, 1000, WINDOW)),
+    "on_boundary": (GRID_SEED,
+                    lambda oracle: grid_polygons(oracle.is_valid, GRID_SEED, 1000, WINDOW)),
+}
+
+
+def measure_polygons(oracle, subjects: str) -> Measurement:
+    """Shoelace area of the Sutherland-Hodgman result against shapely's intersection area, for
+    each polygon of ``SUBJECTS[subjects]``, with the bridge edges the single vertex list
+    carries."""
+    seed, draw = SUBJECTS[subjects]
+    polygons = draw(oracle)
     errors, bridges, pieces, tiles, repeated = _measure_polygons(oracle, polygons)
     value, bridged = float(errors.max()), int(np.sum(bridges > 0))
     multipart = pieces > 1
@@ -386,44 +401,39 @@ def _polygon_case(oracle, polygons, seed) -> Measurement:
                        images, notes)
 
 
-# A convex polygon meets a rectangle in one convex piece: no bridge may appear.
-@case("CLIP-05", scene=f"2,000 random convex polygons, 3-24 vertices (seed {CONVEX_SEED}), "
-      f"window {WINDOW}", oracle="shapely", metric="max_relative_area_error",
-      criterion=AtMost(AREA_TOLERANCE),
-      expect={"rules.bridge_edges_along_window_boundary": Exact(0),
-              "shapely_multipolygons": Exact(0),
-              "polygons_with_repeated_vertex_off_corner": Exact(0)})
-def sutherland_hodgman_convex_against_shapely(oracle) -> Measurement:
-    """Shoelace area of the Sutherland-Hodgman result against shapely's intersection area."""
-    return _polygon_case(oracle, convex_polygons(CONVEX_SEED, 2000, WINDOW), CONVEX_SEED)
-
-
-# Sutherland-Hodgman returns one vertex list, so where the intersection falls apart (shapely: a
-# MultiPolygon) the pieces must come joined by bridges along the window boundary: a
-# multipolygon without a bridge is a lost piece. A subject that goes round a window corner
-# outside leaves a spike out to that corner and back, a bridge too. Measured: 143 of the 1,000
-# subjects bridged, 130 of them multipolygons in shapely (the other 13 are corner spikes).
-@case("CLIP-05", scene=f"1,000 random star-shaped concave polygons, 5-29 vertices "
-      f"(seed {CONCAVE_SEED}), window {WINDOW}", oracle="shapely",
-      metric="max_relative_area_error", criterion=AtMost(AREA_TOLERANCE),
-      expect={"multipolygon_without_bridge": Exact(0),
-              "rules.bridge_edges_along_window_boundary": Exact(143),
-              "polygons_with_repeated_vertex_off_corner": Exact(0)})
-def sutherland_hodgman_concave_against_shapely(oracle) -> Measurement:
-    """Concave subjects: areas still agree, but the output may carry zero-area bridge edges."""
-    return _polygon_case(oracle, star_polygons(CONCAVE_SEED, 1000, WINDOW), CONCAVE_SEED)
-
-
-# Vertices and edges exactly on the window's boundary lines: where Sutherland-Hodgman's four
-# cases meet their limit (an end on the boundary is inside, and is its own crossing, so no
-# vertex may come twice but a corner). Measured: 158 of the 1,000 subjects bridged; shapely
-# finds 106 multipolygons, 59 of them bridged: the other pieces touch at a vertex on the
-# boundary, through which the single vertex list passes without a bridge.
-@case("CLIP-05", scene=f"1,000 random simple polygons on the 1/4 grid of the window's edges "
-      f"(seed {GRID_SEED}), window {WINDOW}", oracle="shapely",
-      metric="max_relative_area_error", criterion=AtMost(AREA_TOLERANCE),
-      expect={"polygons_with_repeated_vertex_off_corner": Exact(0),
-              "rules.bridge_edges_along_window_boundary": Exact(158)})
-def sutherland_hodgman_on_boundary_against_shapely(oracle) -> Measurement:
-    """Subjects with vertices on the window's boundary lines: areas, bridges, no vertex twice."""
-    return _polygon_case(oracle, grid_polygons(oracle.is_valid, GRID_SEED, 1000, WINDOW), GRID_SEED)
+# The CLIP-05 cases against shapely, one for each family of subjects (measure_polygons):
+# (subjects, case name, scene, expectations, description).
+POLYGON_CASES = (
+    # A convex polygon meets a rectangle in one convex piece: no bridge may appear.
+    ("convex", "sutherland_hodgman_convex_against_shapely",
+     f"2,000 random convex polygons, 3-24 vertices (seed {CONVEX_SEED})",
+     {"rules.bridge_edges_along_window_boundary": Exact(0), "shapely_multipolygons": Exact(0),
+      "polygons_with_repeated_vertex_off_corner": Exact(0)},
+     "Shoelace area of the Sutherland-Hodgman result against shapely's intersection area."),
+    # Sutherland-Hodgman returns one vertex list, so where the intersection falls apart
+    # (shapely: a MultiPolygon) the pieces must come joined by bridges along the window
+    # boundary: a multipolygon without a bridge is a lost piece. A subject that goes round a
+    # window corner outside leaves a spike out to that corner and back, a bridge too. Measured:
+    # 143 of the 1,000 subjects bridged, 130 of them multipolygons in shapely (the other 13 are
+    # corner spikes).
+    ("concave", "sutherland_hodgman_concave_against_shapely",
+     f"1,000 random star-shaped concave polygons, 5-29 vertices (seed {CONCAVE_SEED})",
+     {"multipolygon_without_bridge": Exact(0),
+      "rules.bridge_edges_along_window_boundary": Exact(143),
+      "polygons_with_repeated_vertex_off_corner": Exact(0)},
+     "Concave subjects: areas still agree, but the output may carry zero-area bridge edges."),
+    # Vertices and edges exactly on the window's boundary lines: where Sutherland-Hodgman's four
+    # cases meet their limit (an end on the boundary is inside, and is its own crossing, so no
+    # vertex may come twice but a corner). Measured: 158 of the 1,000 subjects bridged; shapely
+    # finds 106 multipolygons, 59 of them bridged: the other pieces touch at a vertex on the
+    # boundary, through which the single vertex list passes without a bridge.
+    ("on_boundary", "sutherland_hodgman_on_boundary_against_shapely",
+     f"1,000 random simple polygons on the 1/4 grid of the window's edges (seed {GRID_SEED})",
+     {"polygons_with_repeated_vertex_off_corner": Exact(0),
+      "rules.bridge_edges_along_window_boundary": Exact(158)},
+     "Subjects with vertices on the window's boundary lines: areas, bridges, no vertex twice."),
+)
+for _subjects, _name, _scene, _expect, _description in POLYGON_CASES:
+    case("CLIP-05", scene=f"{_scene}, window {WINDOW}", oracle="shapely",
+         metric="max_relative_area_error", criterion=AtMost(AREA_TOLERANCE), expect=_expect,
+         name=_name, params={"subjects": _subjects}, description=_description)(measure_polygons)

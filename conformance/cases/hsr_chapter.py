@@ -182,6 +182,19 @@ for _algorithm, _scenes in SCENES.items():
                  params={"algorithm": _algorithm, "scene": _scene},
                  description=DESCRIPTIONS[_algorithm])(measure_algorithm)
 
+
+def _step_left_out(algorithm_id: str, variant: str, scene: str, pixels: int, reason: str,
+                   seen: str, description: str):
+    """``variant``, the algorithm without one of the course's steps, on the scene that needs it:
+    a known divergence of exactly ``pixels`` against the Z-buffer (float64 on both sides), and
+    the same pixels' ids against pyrender (``seen``), its coverage unchanged."""
+    case(algorithm_id, scene=scene, oracle="pyrender", metric="zbuffer.unexplained",
+         criterion=KnownDivergence(pixels, pixels, reason),
+         expect={IDS: KnownDivergence(pixels, pixels, seen), COVERAGE: Exact(0)},
+         name=f"{variant}_{scene}", params={"algorithm": variant, "scene": scene},
+         description=description)(measure_algorithm)
+
+
 # The painter without splitting on cyclic_overlap (measured 2026-12-17): its three polygons
 # form a cycle, so the order it settles on paints one of the three crossings the wrong way
 # round: 180 pixels show the lower polygon where the Z-buffer shows the upper one. The count is
@@ -190,17 +203,12 @@ for _algorithm, _scenes in SCENES.items():
 # pixels differ by object id (each polygon is its own node), the smallest gap 4.7e-2 (470 times
 # the 1e-4 tie rule) and no centre within 1/256 px of an edge, so renderer rounding cannot move
 # one of them into a rule: the same exact band.
-case("HSR-02", scene="cyclic_overlap", oracle="pyrender", metric="zbuffer.unexplained",
-     criterion=KnownDivergence(180, 180, "the painter without splitting cannot order a cyclic "
-                                         "overlap: one crossing is painted the wrong way round "
-                                         "(the course: cut one polygon by the other's plane)"),
-     expect={IDS: KnownDivergence(180, 180, "the same crossing, seen by the oracle"),
-             COVERAGE: Exact(0)},
-     name="painter_no_split_cyclic_overlap",
-     params={"algorithm": "painter_no_split", "scene": "cyclic_overlap"},
-     description="The painter's algorithm with splitting disabled on three polygons in a "
-                 "cycle: the course's case for cutting a polygon by another's plane.")(
-    measure_algorithm)
+_step_left_out("HSR-02", "painter_no_split", "cyclic_overlap", 180,
+               "the painter without splitting cannot order a cyclic overlap: one crossing is "
+               "painted the wrong way round (the course: cut one polygon by the other's plane)",
+               "the same crossing, seen by the oracle",
+               "The painter's algorithm with splitting disabled on three polygons in a cycle: the "
+               "course's case for cutting a polygon by another's plane.")
 
 # Watkins without the crossing points on interpenetrating (measured 2026-12-17): along each scan
 # line where the two triangles pass through each other, the interval between two span ends
@@ -210,14 +218,9 @@ case("HSR-02", scene="cyclic_overlap", oracle="pyrender", metric="zbuffer.unexpl
 # band, and against pyrender the same 4,276 pixels differ, the smallest gap 1.5e-3 (15 times
 # the 1e-4 tie rule, pyrender's depth being within 1.5e-5) and no centre within 1/256 px of an
 # edge: exact bands on both.
-case("HSR-05", scene="interpenetrating", oracle="pyrender", metric="zbuffer.unexplained",
-     criterion=KnownDivergence(4276, 4276, "Watkins without the crossing points: an interval "
-                                           "between two span ends keeps one segment where two "
-                                           "segments cross in depth (the course: add the "
-                                           "intersection point to the scan line)"),
-     expect={IDS: KnownDivergence(4276, 4276, "the same intervals, seen by the oracle"),
-             COVERAGE: Exact(0)},
-     name="watkins_no_crossings_interpenetrating",
-     params={"algorithm": "watkins_no_crossings", "scene": "interpenetrating"},
-     description="Watkins' scan line without the crossing points, on two triangles passing "
-                 "through each other: the course's case for them.")(measure_algorithm)
+_step_left_out("HSR-05", "watkins_no_crossings", "interpenetrating", 4276,
+               "Watkins without the crossing points: an interval between two span ends keeps "
+               "one segment where two segments cross in depth (the course: add the intersection "
+               "point to the scan line)", "the same intervals, seen by the oracle",
+               "Watkins' scan line without the crossing points, on two triangles passing through "
+               "each other: the course's case for them.")

@@ -157,46 +157,40 @@ LAMBERT_CASES = (
     ("LIGHT-03", "mitsuba_ambient", "Ambient pa Ia C from two coloured ambient lights, as "
                                     "Mitsuba's constant environment on a convex object."),
 )
-for _algorithm, _scene, _description in LAMBERT_CASES:
-    case(_algorithm, scene=LIGHTING + _scene, oracle="mitsuba", metric="lambert.max_rel",
-         criterion=AtMost(LAMBERT_MAX_REL), expect={"lambert.pixels": AtLeast(MIN_PIXELS)},
-         name=f"direct_{_scene}", params={"scene": _scene},
-         description=_description)(measure_lambert)
-
-case("LIGHT-01", scene=LIGHTING + "mitsuba_area", oracle="mitsuba", metric="stats.failures",
-     criterion=Exact(0), expect={"area.pixels": AtLeast(MIN_PIXELS)}, name="area_light_floor",
-     params={"scene": "mitsuba_area"},
-     description="An extended source (a square of total intensity Il, Lambertian emission): "
-                 "the reference's Monte Carlo mean of pd C Il cos cos' / d^2 against Mitsuba's "
-                 "area emitter, per-pixel Welch test at alpha 0.01 (Sidak).")(measure_area_light)
-
-case("LIGHT-08", scene=LIGHTING + "mitsuba_halo", oracle="mitsuba",
-     metric="halo.thickness_max_abs_over_size", criterion=AtMost(HALO_THICKNESS_MAX),
-     expect={"halo.coverage_mismatch": Exact(0), "halo.negative_thickness": Exact(0),
-             "halo.pixels": AtLeast(MIN_PIXELS)},
-     name="halo_thickness", params={"scene": "mitsuba_halo"},
-     description="Halo: the thickness crossed between the entry and the exit of each pixel's "
-                 "ray, which colours t = 1 - exp(-density e).")(measure_halo)
-
-case("AA-01", scene=LIGHTING + "mitsuba_aa", oracle="mitsuba", metric="stats.failures",
-     criterion=Exact(0), expect={"aa.edge_pixels": AtLeast(50)}, name="supersampling_3d",
-     params={"scene": "mitsuba_aa"},
-     description="Supersampling in 3D (64 jittered rays a pixel, box filter) against Mitsuba "
-                 "with 8 x 256 samples a pixel: per-pixel Welch at alpha 0.01 "
-                 "(Sidak).")(measure_antialiasing)
-
-case("AA-04", scene=LIGHTING + "mitsuba_aa_line", oracle="mitsuba", metric="stats.failures",
-     criterion=Exact(0), expect={"aa.partial_pixels": AtLeast(50)}, name="line_area_3d",
-     params={"scene": "mitsuba_aa_line"},
-     description="Unweighted area sampling of a width-1 line drawn in 3D: the exact covered "
-                 "areas against Mitsuba with 8 x 1,024 samples a pixel (Welch, "
-                 "Sidak).")(measure_line)
-
-case("AA-01", scene=LIGHTING + "mitsuba_aa", oracle="mitsuba",
-     metric="aa.pixels_over_half_sample", criterion=Exact(0),
-     expect={"aa.edge_pixels": AtLeast(50), "aa.max_abs": AtMost(1e-6)},
-     name="supersampling_regular_3d", params={"scene": "mitsuba_aa"},
-     description="The course's supersampling in 3D (x5: the 25 sub-square centres of each "
-                 "pixel, seen by HSR-08 rays, box filter) against Mitsuba's stratified sampler "
-                 "without jitter (the same 25 positions): equal up to float32 "
-                 "rounding.")(measure_regular)
+# Every case of a lighting scene against Mitsuba: (algorithm, scene of scenes/lighting/, case
+# name, measurement, judged metric, its criterion, further expectations, description).
+LIGHTING_CASES = (
+    *((_algorithm, _scene, f"direct_{_scene}", measure_lambert, "lambert.max_rel",
+       AtMost(LAMBERT_MAX_REL), {"lambert.pixels": AtLeast(MIN_PIXELS)}, _description)
+      for _algorithm, _scene, _description in LAMBERT_CASES),
+    ("LIGHT-01", "mitsuba_area", "area_light_floor", measure_area_light, "stats.failures",
+     Exact(0), {"area.pixels": AtLeast(MIN_PIXELS)},
+     "An extended source (a square of total intensity Il, Lambertian emission): the "
+     "reference's Monte Carlo mean of pd C Il cos cos' / d^2 against Mitsuba's area emitter, "
+     "per-pixel Welch test at alpha 0.01 (Sidak)."),
+    ("LIGHT-08", "mitsuba_halo", "halo_thickness", measure_halo,
+     "halo.thickness_max_abs_over_size", AtMost(HALO_THICKNESS_MAX),
+     {"halo.coverage_mismatch": Exact(0), "halo.negative_thickness": Exact(0),
+      "halo.pixels": AtLeast(MIN_PIXELS)},
+     "Halo: the thickness crossed between the entry and the exit of each pixel's ray, which "
+     "colours t = 1 - exp(-density e)."),
+    ("AA-01", "mitsuba_aa", "supersampling_3d", measure_antialiasing, "stats.failures", Exact(0),
+     {"aa.edge_pixels": AtLeast(50)},
+     "Supersampling in 3D (64 jittered rays a pixel, box filter) against Mitsuba with 8 x 256 "
+     "samples a pixel: per-pixel Welch at alpha 0.01 (Sidak)."),
+    ("AA-04", "mitsuba_aa_line", "line_area_3d", measure_line, "stats.failures", Exact(0),
+     {"aa.partial_pixels": AtLeast(50)},
+     "Unweighted area sampling of a width-1 line drawn in 3D: the exact covered areas against "
+     "Mitsuba with 8 x 1,024 samples a pixel (Welch, Sidak)."),
+    ("AA-01", "mitsuba_aa", "supersampling_regular_3d", measure_regular,
+     "aa.pixels_over_half_sample", Exact(0),
+     {"aa.edge_pixels": AtLeast(50), "aa.max_abs": AtMost(1e-6)},
+     "The course's supersampling in 3D (x5: the 25 sub-square centres of each pixel, seen by "
+     "HSR-08 rays, box filter) against Mitsuba's stratified sampler without jitter (the same 25 "
+     "positions): equal up to float32 rounding."),
+)
+for (_algorithm, _scene, _name, _measure, _metric, _criterion, _expect,
+     _description) in LIGHTING_CASES:
+    case(_algorithm, scene=LIGHTING + _scene, oracle="mitsuba", metric=_metric,
+         criterion=_criterion, expect=_expect, name=_name, params={"scene": _scene},
+         description=_description)(_measure)

@@ -12,9 +12,7 @@ than pyrender's (1 and 2 steps), which keeps textures and colour in 8 bits.
 """
 from __future__ import annotations
 
-from conformance.cases.textures_pyrender import measure_texture
-from conformance.criteria import AtMost, Exact
-from conformance.registry import case
+from conformance.cases.textures_pyrender import texture_cases
 
 # Max |reference - Mitsuba| in 1/255 steps, measured 2026-12-16 over 17,430 pixels each:
 # - nearest: 1.5e-5 (the float32 colour; every pixel picks the same texel as the reference).
@@ -26,11 +24,5 @@ from conformance.registry import case
 #   bilinear read as nearest 108, a half-texel shift of the texel centres tens of steps.
 MITSUBA_STEPS = {"nearest": 0.01, "bilinear": 0.05}
 
-for _filter, _bound in MITSUBA_STEPS.items():
-    case("SHADE-04", scene=f"gl_texture_{_filter}", oracle="mitsuba", metric="lit.max_abs_255",
-         criterion=AtMost(_bound), expect={"ids.mismatch_unexplained": Exact(0)},
-         name=f"texture_{_filter}_gl_texture_{_filter}",
-         params={"scene": f"gl_texture_{_filter}"},
-         description=f"Texture mapping, {_filter} lookup with perspective-correct coordinates, "
-                     f"repeat and mirror wraps, against Mitsuba's bitmap texture "
-                     f"(filter_type={_filter}) at its ray hit's uv.")(measure_texture)
+texture_cases("mitsuba", MITSUBA_STEPS,
+              "Mitsuba's bitmap texture (filter_type={filter}) at its ray hit's uv")

@@ -53,11 +53,24 @@ def measure_texture(oracle, scene: str) -> Measurement:
                              f" steps of pyrender (mean {measured['lit.mean_abs_255']:.3f})")
 
 
-for _filter, _bound in (("nearest", NEAREST_STEPS), ("bilinear", BILINEAR_STEPS)):
-    case("SHADE-04", scene=f"gl_texture_{_filter}", oracle="pyrender", metric="lit.max_abs_255",
-         criterion=AtMost(_bound), expect={"ids.mismatch_unexplained": Exact(0)},
-         name=f"texture_{_filter}_gl_texture_{_filter}",
-         params={"scene": f"gl_texture_{_filter}"},
-         description=f"Texture mapping, {_filter} lookup with perspective-correct coordinates, "
-                     f"repeat and mirror wraps, against pyrender's base-colour texture in FLAT "
-                     f"mode.")(measure_texture)
+def texture_cases(oracle: str, bounds: dict[str, float], against: str) -> None:
+    """Declare SHADE-04 on ``gl_texture_<filter>`` against ``oracle`` for each filter of
+    ``bounds`` (filter -> bound in 1/255 steps), measured by :func:`measure_texture`;
+    ``against`` ends each description, with ``{filter}`` for the filter's name.
+
+    >>> from conformance.registry import all_cases
+    >>> [c.name for c in all_cases() if c.oracle == "mitsuba" and c.algorithm == "SHADE-04"]
+    ['texture_bilinear_gl_texture_bilinear', 'texture_nearest_gl_texture_nearest']
+    """
+    for filter_, bound in bounds.items():
+        case("SHADE-04", scene=f"gl_texture_{filter_}", oracle=oracle, metric="lit.max_abs_255",
+             criterion=AtMost(bound), expect={"ids.mismatch_unexplained": Exact(0)},
+             name=f"texture_{filter_}_gl_texture_{filter_}",
+             params={"scene": f"gl_texture_{filter_}"},
+             description=f"Texture mapping, {filter_} lookup with perspective-correct "
+                         f"coordinates, repeat and mirror wraps, against "
+                         f"{against.format(filter=filter_)}.")(measure_texture)
+
+
+texture_cases("pyrender", {"nearest": NEAREST_STEPS, "bilinear": BILINEAR_STEPS},
+              "pyrender's base-colour texture in FLAT mode")

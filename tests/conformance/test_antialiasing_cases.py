@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 
 from conformance.cases import antialiasing as cases
+from conformance.pytest_plugin import available_oracle
 from conformance.registry import all_cases
 from conformance.runner import execute
 from conformance.statuses import FAILING
-from tests.conftest import get_available_oracle
 
 
 def test_last_worst_ties_and_nan():
@@ -29,5 +29,5 @@ def test_area_sampling_against_shapely_nan_coverage_fails(monkeypatch, tmp_path)
     monkeypatch.setattr(cases, "line_aa_area", nan_on_vertical)
     declared = next(c for c in all_cases()
                     if c.algorithm == "AA-04" and c.oracle == "shapely")
-    record = execute(declared, get_available_oracle("shapely"), tmp_path)
+    record = execute(declared, available_oracle("shapely"), tmp_path)
     assert record["status"] in FAILING, record["reason"]

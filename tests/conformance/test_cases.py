@@ -12,10 +12,11 @@ from pathlib import Path
 import pytest
 
 from conformance import criteria
+from conformance.pytest_plugin import available_oracle
 from conformance.registry import all_cases
 from conformance.runner import execute
 from conformance.statuses import FAILING, NEEDS_REASON, STATUSES
-from tests.conftest import FAILURES_DIR, get_available_oracle
+from tests.conftest import FAILURES_DIR
 
 CASES = all_cases()
 CASES_DIR = Path(__file__).resolve().parents[2] / "conformance" / "cases"
@@ -23,7 +24,7 @@ CASES_DIR = Path(__file__).resolve().parents[2] / "conformance" / "cases"
 
 @pytest.mark.parametrize("case", CASES, ids=[c.key for c in CASES])
 def test_case(case):
-    oracle = get_available_oracle(case.oracle)
+    oracle = available_oracle(case.oracle)
     folder = FAILURES_DIR / "images"
     shutil.rmtree(folder / case.key, ignore_errors=True)
     record = execute(case, oracle, folder)

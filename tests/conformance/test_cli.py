@@ -9,7 +9,8 @@ from pathlib import Path
 import pytest
 
 from conformance.cli import main
-from tests.conftest import ROOT, get_available_oracle
+from conformance.pytest_plugin import available_oracle
+from tests.conftest import ROOT
 
 
 def _cli(*args, cwd=ROOT):
@@ -111,7 +112,7 @@ def test_run_unknown_case_module_one_line_error(tmp_path):
 
 
 def test_compare_lit_oracle_uses_the_lit_reference(capsys):
-    vtk = get_available_oracle("vtk")
+    vtk = available_oracle("vtk")
     assert "lit-color" in vtk.capabilities
     assert main(["compare", "lit_directional", "--oracle", "vtk", "--json"]) == 0
     result = json.loads(capsys.readouterr().out)

@@ -21,6 +21,7 @@ from conformance.trends import (
     format_history,
     mann_whitney_u,
     speed_regressions,
+    timed_rounds,
 )
 from tests.conformance.test_store import saved_benchmark
 
@@ -90,15 +91,6 @@ def _record(connection, commit, date, reference, oracle):
                             {(GROUP, "reference"): reference, (GROUP, "oracle:numpy"): oracle})
 
 
-def _timed(function, rounds=7):
-    seconds = []
-    for _ in range(rounds):
-        started = time.perf_counter()
-        function()
-        seconds.append(time.perf_counter() - started)
-    return seconds
-
-
 def test_speed_regressions_real_sleep_flagged_at_its_commit(tmp_path):
     # Real rounds: the "reference" sorts like the oracle, then at commit b sleeps 20 ms more than
     # the sort's few milliseconds (a factor of several, far above MIN_EFFECT and the noise).
@@ -108,7 +100,8 @@ def test_speed_regressions_real_sleep_flagged_at_its_commit(tmp_path):
         def reference():        # timed within this iteration, so extra is the current one
             np.sort(data)
             time.sleep(extra)   # noqa: B023
-        _record(connection, commit, date, _timed(reference), _timed(lambda: np.sort(data)))
+        _record(connection, commit, date, timed_rounds(reference, 7),
+                timed_rounds(lambda: np.sort(data), 7))
     found = speed_regressions(connection)
     assert [(r["group"], r["oracle"], r["commit"]) for r in found] == [(GROUP, "numpy", "b")]
     assert found[0]["factor"] > MIN_EFFECT

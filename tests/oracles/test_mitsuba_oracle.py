@@ -19,8 +19,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 
 @pytest.fixture(scope="module")
 def mitsuba():
-    from tests.conftest import get_available_oracle
-    return get_available_oracle("mitsuba")
+    from conformance.pytest_plugin import available_oracle
+    return available_oracle("mitsuba")
 
 
 def _quad_scene(camera_type="perspective", faces=((0, 1, 2), (0, 2, 3)), z=0.0, nodes=None,
@@ -204,21 +204,31 @@ def test_mitsuba_has_no_oblique_camera(mitsuba):
         mitsuba.render(_quad_scene("oblique"))
 
 
+def _python(code: str, env: dict) -> subprocess.CompletedProcess:
+    """``code`` run by a Python process of its own at the project's root (Mitsuba's variant and
+    Dr.Jit's cache are per process), with ``json`` and this module's ``_quad_scene`` imported."""
+    code = "import json; from tests.oracles.test_mitsuba_oracle import _quad_scene; " + code
+    return subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
+                          timeout=300, env={**env, "PYTHONPATH": ROOT})
+
+
+def _last_json(out: subprocess.CompletedProcess):
+    """The JSON value of the last line that a :func:`_python` process printed."""
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
 def test_mitsuba_writes_its_kernel_cache_inside_the_work_tree(tmp_path):
     """With HOME an empty folder and no DRJIT_CACHE_DIR, an llvm render writes nothing there."""
     home = tmp_path / "home"
     home.mkdir()
     env = {k: v for k, v in os.environ.items() if k != "DRJIT_CACHE_DIR"}
-    env.update(HOME=str(home), PYTHONPATH=ROOT)
-    code = ("import json; from oracles.mitsuba_oracle import MitsubaOracle, _ROOT;"
-            "from tests.oracles.test_mitsuba_oracle import _quad_scene;"
-            "o = MitsubaOracle(); ok, why = o.available(); "
-            "r = o.render(_quad_scene()) if ok else None;"
-            "import os; print(json.dumps([ok, why, os.environ['DRJIT_CACHE_DIR']]))")
-    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, env=env, capture_output=True,
-                         text=True, timeout=300)
+    env.update(HOME=str(home))
+    out = _python("from oracles.mitsuba_oracle import MitsubaOracle, _ROOT;"
+                  "o = MitsubaOracle(); ok, why = o.available(); "
+                  "r = o.render(_quad_scene()) if ok else None;"
+                  "import os; print(json.dumps([ok, why, os.environ['DRJIT_CACHE_DIR']]))", env)
     assert out.returncode == 0, out.stderr
-    ok, why, cache = json.loads(out.stdout.strip().splitlines()[-1])
+    ok, why, cache = _last_json(out)
     if not ok:
         pytest.skip(f"oracle mitsuba not available: {why}")
     assert list(home.iterdir()) == []
@@ -338,17 +348,15 @@ def test_mitsuba_antialiasing_matches_the_reference_supersampling(mitsuba):
 
 def test_mitsuba_scalar_variant_gives_the_same_geometry():
     """The fallback variant (one ray at a time) in a process of its own: variants are global."""
-    code = ("import json, numpy as np, oracles.mitsuba_oracle as mo;"
-            "mo._variant_choice = ('scalar_rgb', 'scalar_rgb');"
-            "from tests.oracles.test_mitsuba_oracle import _quad_scene;"
-            "r = mo.MitsubaOracle().render(_quad_scene(z=1.0));"
-            "print(json.dumps([int((r.ids == 0).sum()), float(r.depth[r.ids == 0].max())]))")
-    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
-                         timeout=300, env={**os.environ, "PYTHONPATH": ROOT})
+    out = _python("import oracles.mitsuba_oracle as mo;"
+                  "mo._variant_choice = ('scalar_rgb', 'scalar_rgb');"
+                  "r = mo.MitsubaOracle().render(_quad_scene(z=1.0));"
+                  "print(json.dumps([int((r.ids == 0).sum()), float(r.depth[r.ids == 0].max())]))",
+                  dict(os.environ))
     if out.returncode != 0 and "No module named 'mitsuba'" in out.stderr:
         pytest.skip("mitsuba is not installed")
     assert out.returncode == 0, out.stderr
-    covered, deepest = json.loads(out.stdout.strip().splitlines()[-1])
+    covered, deepest = _last_json(out)
     assert covered > 50 and deepest == pytest.approx(3.0, rel=1e-6)
 
 

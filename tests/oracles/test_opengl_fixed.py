@@ -20,8 +20,8 @@ CENTRE = (HEIGHT // 2, WIDTH // 2)
 
 @pytest.fixture(scope="module")
 def gl_oracle():
-    from tests.conftest import get_available_oracle
-    return get_available_oracle("opengl")
+    from conformance.pytest_plugin import available_oracle
+    return available_oracle("opengl")
 
 
 def _scene(lights=(), material=None, camera=None, shading="flat", vertices=None, faces=None,

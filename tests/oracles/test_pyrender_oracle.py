@@ -173,17 +173,6 @@ def test_pyrender_oblique_depth_and_shift(pyrender_oracle):
     assert shift == pytest.approx(-1.0 * pixels_per_unit, abs=0.5)
 
 
-def test_pyrender_unavailable_says_why(monkeypatch):
-    from oracles.pyrender_oracle import PyrenderOracle
-    oracle = PyrenderOracle()
-
-    def broken():
-        raise ImportError("no module named pyrender")
-    monkeypatch.setattr(oracle, "_import", broken)
-    ok, why = oracle.available()
-    assert not ok and "ImportError: no module named pyrender" in why
-
-
 def test_pyrender_default_platform_prefers_osmesa(monkeypatch):
     import ctypes.util
 

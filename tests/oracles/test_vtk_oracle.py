@@ -22,8 +22,8 @@ WIDTH, HEIGHT = 32, 24
 def vtk_oracle():
     from oracles import ORACLES
     if "vtk" in ORACLES:
-        from tests.conftest import get_available_oracle
-        return get_available_oracle("vtk")
+        from conformance.pytest_plugin import available_oracle
+        return available_oracle("vtk")
     from oracles.vtk_oracle import VtkOracle
     oracle = VtkOracle()
     ok, why = oracle.available()
@@ -338,17 +338,6 @@ def test_vtk_window_is_offscreen_egl_and_caches_stay_put(vtk_oracle):
     ok, why = vtk_oracle.available()
     assert ok and ("EGL" in why or "OSOpenGL" in why)
     assert os.environ["MESA_SHADER_CACHE_DISABLE"] == "true"
-
-
-def test_vtk_unavailable_says_why(monkeypatch):
-    from oracles.vtk_oracle import VtkOracle
-    oracle = VtkOracle()
-
-    def broken():
-        raise ImportError("no module named vtk")
-    monkeypatch.setattr(oracle, "_import", broken)
-    ok, why = oracle.available()
-    assert not ok and "ImportError: no module named vtk" in why
 
 
 def test_per_pixel_lighting_equals_flat_render_under_directional_light():

@@ -18,9 +18,9 @@ from reference_impl.geometry.transforms import (
     transform_points,
     translation,
 )
+from tests.reference_impl.geometry.strategies import vectors3
 
-coordinate = st.floats(-10, 10, allow_nan=False, allow_infinity=False)
-vector3 = st.lists(coordinate, min_size=3, max_size=3).map(np.array)
+vector3 = vectors3(10)
 points = st.lists(vector3, min_size=4, max_size=4).map(np.array)
 # Similarity scales stay clear of 1 so that they are not (numerically) rigid.
 scale_factor = st.one_of(st.floats(0.2, 0.8), st.floats(1.25, 5))

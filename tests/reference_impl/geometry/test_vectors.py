@@ -2,7 +2,6 @@
 import numpy as np
 import pytest
 from hypothesis import given, settings
-from hypothesis import strategies as st
 
 from reference_impl.errors import InvalidInputError
 from reference_impl.geometry.vectors import (
@@ -14,9 +13,9 @@ from reference_impl.geometry.vectors import (
     plane_normal,
     project_onto,
 )
+from tests.reference_impl.geometry.strategies import vectors3
 
-coordinate = st.floats(-100, 100, allow_nan=False, allow_infinity=False)
-vector3 = st.lists(coordinate, min_size=3, max_size=3).map(np.array)
+vector3 = vectors3(100)
 
 
 # -------------------------------------------------------------------------------- literals
