@@ -40,12 +40,13 @@ worker process, where a crash is that case's failure, not the run's.
 """
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping
 from typing import TypedDict
 
 import numpy as np
 
 from conformance import scenes
-from conformance.criteria import AtLeast, AtMost, Exact
+from conformance.criteria import AtLeast, AtMost, Criterion, Exact
 from conformance.measurement import Measurement
 from conformance.mitsuba_checks import (
     LAMBERT_MAX_REL,
@@ -159,7 +160,9 @@ LAMBERT_CASES = (
 )
 # Every case of a lighting scene against Mitsuba: (algorithm, scene of scenes/lighting/, case
 # name, measurement, judged metric, its criterion, further expectations, description).
-LIGHTING_CASES = (
+LightingCase = tuple[str, str, str, Callable[..., Measurement], str, Criterion,
+                     Mapping[str, Criterion], str]
+LIGHTING_CASES: tuple[LightingCase, ...] = (
     *((_algorithm, _scene, f"direct_{_scene}", measure_lambert, "lambert.max_rel",
        AtMost(LAMBERT_MAX_REL), {"lambert.pixels": AtLeast(MIN_PIXELS)}, _description)
       for _algorithm, _scene, _description in LAMBERT_CASES),
