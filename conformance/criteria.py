@@ -26,7 +26,9 @@ not measured, which is always a failure: a case that measured nothing cannot pas
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+import operator
+from dataclasses import dataclass, fields
+from typing import ClassVar
 
 from conformance.statuses import FAIL, KNOWN_DIVERGENCE, PASS, QUALITY_WARNING
 
@@ -39,8 +41,47 @@ def _unmeasured(value) -> bool:
     return value is None or (isinstance(value, float) and math.isnan(value))
 
 
+# The two directions of a bound: its JSON kind, the symbol of a miss, and the verb that says a
+# value is past the strict bound, with the comparison that holds on the bound's side.
+_DIRECTIONS = {"<=": ("at_most", ">", "exceeds", operator.le),
+               ">=": ("at_least", "<", "misses", operator.ge)}
+
+
 @dataclass(frozen=True)
-class AtMost:
+class _Bound:
+    """A one-sided bound ``value <symbol> bound``, with an optional ``loose`` one that turns a
+    miss into a quality warning; :class:`AtMost` and :class:`AtLeast` are its two directions."""
+    bound: float
+    loose: float | None = None
+    SYMBOL: ClassVar[str]
+
+    def judge(self, value) -> tuple[str, str]:
+        _, miss, verb, meets = _DIRECTIONS[self.SYMBOL]
+        if _unmeasured(value):
+            return FAIL, "nothing was measured (value is NaN)"
+        if meets(value, self.bound):
+            return PASS, ""
+        if self.loose is not None and meets(value, self.loose):
+            return QUALITY_WARNING, (f"value {_fmt(value)} {verb} the strict bound "
+                                     f"{_fmt(self.bound)} but meets the loose bound "
+                                     f"{_fmt(self.loose)}")
+        return FAIL, f"value {_fmt(value)} {miss} {_fmt(self.bound)}"
+
+    def text(self) -> str:
+        loose = f" (loose {_fmt(self.loose)})" if self.loose is not None else ""
+        return f"{self.SYMBOL} {_fmt(self.bound)}{loose}"
+
+    @property
+    def threshold(self):
+        return self.bound
+
+    def to_json(self) -> dict:
+        return {"kind": _DIRECTIONS[self.SYMBOL][0], "bound": self.bound, "loose": self.loose,
+                "text": self.text()}
+
+
+@dataclass(frozen=True)
+class AtMost(_Bound):
     """Pass when ``value <= bound``; a quality warning when only ``value <= loose`` holds.
 
     >>> AtMost(1, loose=2).judge(1.5)
@@ -48,34 +89,11 @@ class AtMost:
     >>> AtMost(0).text()
     '<= 0'
     """
-    bound: float
-    loose: float | None = None
-
-    def judge(self, value) -> tuple[str, str]:
-        if _unmeasured(value):
-            return FAIL, "nothing was measured (value is NaN)"
-        if value <= self.bound:
-            return PASS, ""
-        if self.loose is not None and value <= self.loose:
-            return QUALITY_WARNING, (f"value {_fmt(value)} exceeds the strict bound "
-                                     f"{_fmt(self.bound)} but meets the loose bound "
-                                     f"{_fmt(self.loose)}")
-        return FAIL, f"value {_fmt(value)} > {_fmt(self.bound)}"
-
-    def text(self) -> str:
-        loose = f" (loose {_fmt(self.loose)})" if self.loose is not None else ""
-        return f"<= {_fmt(self.bound)}{loose}"
-
-    @property
-    def threshold(self):
-        return self.bound
-
-    def to_json(self) -> dict:
-        return {"kind": "at_most", "bound": self.bound, "loose": self.loose, "text": self.text()}
+    SYMBOL: ClassVar[str] = "<="
 
 
 @dataclass(frozen=True)
-class AtLeast:
+class AtLeast(_Bound):
     """Pass when ``value >= bound``; a quality warning when only ``value >= loose`` holds.
 
     >>> AtLeast(0.99).judge(0.995)
@@ -83,62 +101,53 @@ class AtLeast:
     >>> AtLeast(0.99).judge(0.9)
     ('fail', 'value 0.9 < 0.99')
     """
-    bound: float
-    loose: float | None = None
-
-    def judge(self, value) -> tuple[str, str]:
-        if _unmeasured(value):
-            return FAIL, "nothing was measured (value is NaN)"
-        if value >= self.bound:
-            return PASS, ""
-        if self.loose is not None and value >= self.loose:
-            return QUALITY_WARNING, (f"value {_fmt(value)} misses the strict bound "
-                                     f"{_fmt(self.bound)} but meets the loose bound "
-                                     f"{_fmt(self.loose)}")
-        return FAIL, f"value {_fmt(value)} < {_fmt(self.bound)}"
-
-    def text(self) -> str:
-        loose = f" (loose {_fmt(self.loose)})" if self.loose is not None else ""
-        return f">= {_fmt(self.bound)}{loose}"
-
-    @property
-    def threshold(self):
-        return self.bound
-
-    def to_json(self) -> dict:
-        return {"kind": "at_least", "bound": self.bound, "loose": self.loose, "text": self.text()}
+    SYMBOL: ClassVar[str] = ">="
 
 
 @dataclass(frozen=True)
-class Within:
-    """Pass when ``low <= value <= high``.
-
-    >>> Within(1.0, 2.0).judge(2.5)
-    ('fail', 'value 2.5 outside [1, 2]')
-    """
+class _Band:
+    """A band ``[low, high]`` of values, which may not be empty: :class:`Within` and
+    :class:`KnownDivergence` judge against one."""
     low: float
     high: float
+    KIND: ClassVar[str]
+    WORDS: ClassVar[str]            # what the text says before the band
 
     def __post_init__(self):
         if not self.low <= self.high:
             raise ValueError(f"empty band [{self.low}, {self.high}]")
 
-    def judge(self, value) -> tuple[str, str]:
-        if _unmeasured(value):
-            return FAIL, "nothing was measured (value is NaN)"
-        if self.low <= value <= self.high:
-            return PASS, ""
-        return FAIL, f"value {_fmt(value)} outside [{_fmt(self.low)}, {_fmt(self.high)}]"
+    def band(self) -> str:
+        return f"[{_fmt(self.low)}, {_fmt(self.high)}]"
 
     def text(self) -> str:
-        return f"in [{_fmt(self.low)}, {_fmt(self.high)}]"
+        return f"{self.WORDS} {self.band()}"
 
     @property
     def threshold(self):
         return [self.low, self.high]
 
     def to_json(self) -> dict:
-        return {"kind": "within", "low": self.low, "high": self.high, "text": self.text()}
+        return {"kind": self.KIND, **{f.name: getattr(self, f.name) for f in fields(self)},
+                "text": self.text()}
+
+
+@dataclass(frozen=True)
+class Within(_Band):
+    """Pass when ``low <= value <= high``.
+
+    >>> Within(1.0, 2.0).judge(2.5)
+    ('fail', 'value 2.5 outside [1, 2]')
+    """
+    KIND: ClassVar[str] = "within"
+    WORDS: ClassVar[str] = "in"
+
+    def judge(self, value) -> tuple[str, str]:
+        if _unmeasured(value):
+            return FAIL, "nothing was measured (value is NaN)"
+        if self.low <= value <= self.high:
+            return PASS, ""
+        return FAIL, f"value {_fmt(value)} outside {self.band()}"
 
 
 @dataclass(frozen=True)
@@ -169,7 +178,7 @@ class Exact:
 
 
 @dataclass(frozen=True)
-class KnownDivergence:
+class KnownDivergence(_Band):
     """Two algorithms that differ by design, by an amount measured to lie in ``[low, high]``.
 
     ``reason`` says why they differ. Inside the band the status is ``known-divergence``; outside
@@ -184,20 +193,19 @@ class KnownDivergence:
     >>> KnownDivergence(110, 125, "Gouraud loses highlights").judge(180.4)[1]
     'divergence 180.4 grew past its measured bound [110, 125]: Gouraud loses highlights'
     """
-    low: float
-    high: float
     reason: str
+    KIND: ClassVar[str] = "known_divergence"
+    WORDS: ClassVar[str] = "known divergence in"
 
     def __post_init__(self):
-        if not self.low <= self.high:
-            raise ValueError(f"empty band [{self.low}, {self.high}]")
+        super().__post_init__()
         if not self.reason:
             raise ValueError("a known divergence needs its reason")
 
     def judge(self, value) -> tuple[str, str]:
         if _unmeasured(value):
             return FAIL, f"nothing was measured (value is NaN): {self.reason}"
-        band = f"[{_fmt(self.low)}, {_fmt(self.high)}]"
+        band = self.band()
         if value > self.high:
             return FAIL, (f"divergence {_fmt(value)} grew past its measured bound {band}: "
                           f"{self.reason}")
@@ -205,17 +213,6 @@ class KnownDivergence:
             return FAIL, (f"divergence {_fmt(value)} fell below its measured bound {band}, where "
                           f"the convention predicts it: {self.reason}")
         return KNOWN_DIVERGENCE, f"{self.reason} (measured {_fmt(value)}, bound {band})"
-
-    def text(self) -> str:
-        return f"known divergence in [{_fmt(self.low)}, {_fmt(self.high)}]"
-
-    @property
-    def threshold(self):
-        return [self.low, self.high]
-
-    def to_json(self) -> dict:
-        return {"kind": "known_divergence", "low": self.low, "high": self.high,
-                "reason": self.reason, "text": self.text()}
 
 
 Criterion = AtMost | AtLeast | Within | Exact | KnownDivergence
