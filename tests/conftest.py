@@ -8,8 +8,6 @@ from pathlib import Path
 
 from hypothesis import settings
 
-from conformance.pytest_plugin import available_oracle
-
 ROOT = Path(__file__).resolve().parent.parent
 FAILURES_DIR = ROOT / "tests" / "_failures"
 
@@ -30,7 +28,3 @@ if os.environ.get("CI"):
 # The oracle fixtures (``<name>_oracle``, session-wide, skipping with the reason where the
 # backend is missing) are the pytest plugin's, the same that other projects' tests use.
 pytest_plugins = ("conformance.pytest_plugin",)
-
-# The name the mutation tests and the benchmarks import (tests/conformance/test_mutants.py,
-# tests/benchmarks/): the plugin's function itself.
-get_available_oracle = available_oracle

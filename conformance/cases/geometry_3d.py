@@ -179,8 +179,8 @@ def measure_oblique(oracle, scene: str, unlit_colour: bool) -> Measurement:
 
 
 # One check of one scene each: (algorithm, scene, check, description, label of the case's name,
-# None for the check's own), judged against every 3D oracle by _check. A scene that the suite
-# does not hold (scenes/) is passed over.
+# None for the check's own), judged against every 3D oracle by _check. A scene missing from the
+# suite (scenes/) fails its cases: a check is not dropped quietly.
 SCENE_CHECKS = (
     ("SCENE-01", "scene_graph", "ids",
      "World transforms as products along each path: every instance lands where the oracle's own "
@@ -239,8 +239,7 @@ for _oracle in GEOMETRY_ORACLES:
         _check("HSR-07", _oracle, _scene, "ids",
                "Which object is visible at each pixel (the oracle's flat id pass).")
     for _algorithm, _scene, _check_name, _description, _label in SCENE_CHECKS:
-        if _scene in scenes.suite():
-            _check(_algorithm, _oracle, _scene, _check_name, _description, label=_label)
+        _check(_algorithm, _oracle, _scene, _check_name, _description, label=_label)
     # The cabinet cube is one axis-aligned box seen face on, so its receding factor can be read
     # off the reference image (receding_ratio). The factor can be off by the pixel quantisation
     # of each extent (0.011 in x and 0.020 in y for this cube); 0.03 allows both, and a

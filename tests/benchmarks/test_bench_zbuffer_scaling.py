@@ -61,8 +61,8 @@ def sphere_scene(subdivisions: int, size: int):
 def _renderer(side: str):
     if side == "reference":
         return render
-    from tests.conftest import get_available_oracle
-    return get_available_oracle(side.split(":", 1)[1]).render
+    from conformance.pytest_plugin import available_oracle
+    return available_oracle(side.split(":", 1)[1]).render
 
 
 @pytest.mark.parametrize("side", SIDES)

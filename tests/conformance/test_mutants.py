@@ -16,8 +16,8 @@ import sys
 import pytest
 
 from conformance.mutants import ROOT, Mutant, apply, catalogue, score
+from conformance.pytest_plugin import available_oracle
 from conformance.registry import all_cases
-from tests.conftest import get_available_oracle
 
 MUTANTS = {m.id: m for m in catalogue()}
 
@@ -108,7 +108,7 @@ def issue_runs(tmp_path_factory):
 @pytest.mark.parametrize("mutant_id, algorithm, oracle", JUDGES,
                          ids=[f"{m}-by-{a}-{o}" for m, a, o in JUDGES])
 def test_issue_mutant_killed_by_each_oracle(mutant_id, algorithm, oracle, issue_runs):
-    get_available_oracle(oracle)
+    available_oracle(oracle)
     records, stderr = issue_runs(mutant_id, algorithm)
     mine = [c for c in records if c["oracle"] == oracle]
     failing = [c["key"] for c in mine if c["status"] in ("fail", "crash", "timeout")]

@@ -6,7 +6,7 @@ import copy
 import math
 
 import numpy as np
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from reference_impl.errors import InvalidInputError
@@ -70,6 +70,7 @@ def test_parse_scene_any_field_any_value_is_a_scene_or_one_line_error(path, valu
 @settings(max_examples=200, deadline=None)
 @given(st.lists(st.tuples(st.floats(-40, 72), st.floats(-40, 72)), min_size=3, max_size=3),
        st.floats(0.1, 10))
+@example([(1.0, 0.0), (1.0, 1.0), (4.56e-69, 0.0)], 1.0)
 def test_zbuffer_pixels_inside_the_image_and_same_as_the_course_version(corners, depth):
     screen = np.array([corners], dtype=np.float64)
     inv_w, depth_over_w = np.ones((1, 3)), np.full((1, 3), depth)
@@ -78,7 +79,11 @@ def test_zbuffer_pixels_inside_the_image_and_same_as_the_course_version(corners,
     assert fast.triangle.shape == (24, 32)
     np.testing.assert_array_equal(fast.triangle, simple.triangle)
     # Every covered pixel's centre is inside the triangle (or on a top-left edge): checked with
-    # the exact sign of the edge functions computed in rationals.
+    # the exact sign of the edge functions computed in rationals, up to the rounding of their
+    # float64 evaluation, dx (py - y) - dy (px - x) from either end with each difference and
+    # product rounded (at most 4 units of 2**-53 of its terms' magnitude, both ends' counted).
+    # Hypothesis found a centre 2.3e-69 px outside an edge, which float64 puts on it
+    # (0.5 - 4.6e-69 rounds to 0.5).
     from fractions import Fraction
     (ax, ay), (bx, by), (cx, cy) = [(Fraction(x), Fraction(y)) for x, y in corners]
     area = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
@@ -86,7 +91,10 @@ def test_zbuffer_pixels_inside_the_image_and_same_as_the_course_version(corners,
         px, py = Fraction(2 * int(c) + 1, 2), Fraction(2 * int(r) + 1, 2)
         edges = (((ax, ay), (bx, by)), ((bx, by), (cx, cy)), ((cx, cy), (ax, ay)))
         for (x0, y0), (x1, y1) in edges:
-            assert ((x1 - x0) * (py - y0) - (y1 - y0) * (px - x0)) * area >= 0
+            value = (x1 - x0) * (py - y0) - (y1 - y0) * (px - x0)
+            rounding = Fraction(4, 2 ** 53) * (abs(x1 - x0) * (abs(py - y0) + abs(py - y1))
+                                               + abs(y1 - y0) * (abs(px - x0) + abs(px - x1)))
+            assert value * (1 if area > 0 else -1) >= -rounding
 
 
 @settings(max_examples=60, deadline=None)
