@@ -60,11 +60,8 @@ from reference_impl.raster.antialias import (
     uniform_pattern,
     voronoi_weights,
 )
-from reference_impl.raster.antialiased_lines import (
-    line_aa_area,
-    line_aa_weighted,
-    line_gupta_sproull,
-)
+from reference_impl.raster.antialiased_lines import line_aa_area, line_aa_weighted
+from reference_impl.raster.gupta_sproull import line_gupta_sproull
 
 SHAPE = (32, 32)
 PATTERN_SEED = 0          # random patterns; measured numbers below are for this seed

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from reference_impl.raster.antialiased_lines import line_gupta_sproull
+from reference_impl.raster.gupta_sproull import line_gupta_sproull
 
 
 def opencv_sigma(size: int) -> float:

@@ -14,7 +14,7 @@ from reference_impl.raster.antialias import (
     poisson_disk_pattern,
     uniform_pattern,
 )
-from reference_impl.raster.antialiased_lines import line_gupta_sproull
+from reference_impl.raster.gupta_sproull import line_gupta_sproull
 
 SHAPE = (32, 32)
 

@@ -7,13 +7,15 @@ from hypothesis import strategies as st
 from reference_impl.errors import InvalidInputError
 from reference_impl.raster.antialias import polygon_scene
 from reference_impl.raster.antialiased_lines import (
-    GAUSSIAN_SIGMA,
     MAX_PIXELS,
     cone_weighted_coverage,
-    distance_filter,
     line_aa_area,
     line_aa_area_simple,
     line_aa_weighted,
+)
+from reference_impl.raster.gupta_sproull import (
+    GAUSSIAN_SIGMA,
+    distance_filter,
     line_gupta_sproull,
     line_gupta_sproull_simple,
 )
