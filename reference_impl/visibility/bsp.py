@@ -27,11 +27,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from reference_impl.visibility.buffers import stage_inputs
+from reference_impl.visibility.painting import paint, paint_simple
 from reference_impl.visibility.polygons import (
     PieceTable,
     Planes,
-    paint,
-    paint_simple,
     split,
     triangle_pieces,
 )
@@ -172,7 +172,7 @@ def traverse(root: Node | None, planes: Planes, eye=EYE, front_to_back: bool = F
 
 
 def _bsp(paint_function, screen, inv_w, depth_over_w, width, height, front_to_back):
-    screen, inv_w, depth_over_w = (np.asarray(a, float) for a in (screen, inv_w, depth_over_w))
+    screen, inv_w, depth_over_w = stage_inputs(screen, inv_w, depth_over_w)
     pieces, planes = triangle_pieces(screen, inv_w, depth_over_w)
     root, statistics = build(pieces, planes)
     order = traverse(root, planes, EYE, front_to_back)
@@ -187,15 +187,11 @@ def _bsp(paint_function, screen, inv_w, depth_over_w, width, height, front_to_ba
 
 def bsp_simple(screen, inv_w, depth_over_w, width: int, height: int,
                front_to_back: bool = False) -> BSPBuffers:
-    """The course's BSP tree, painted piece after piece (reference for :func:`bsp`).
+    """The course's BSP tree, painted piece after piece (reference for :func:`bsp`): a
+    visibility stage, whose inputs and result :mod:`reference_impl.visibility.buffers` describes.
 
     Parameters
     ----------
-    screen : (T, 3, 2) array
-        Screen-space corners (x right, y down, pixel centres at +0.5).
-    inv_w, depth_over_w : (T, 3) arrays
-        1/w and eye depth / w of each corner.
-    width, height : int
     front_to_back : bool
         Draw nearest first, writing each pixel once, instead of the painter's back to front.
 
@@ -209,8 +205,9 @@ def bsp_simple(screen, inv_w, depth_over_w, width: int, height: int,
     --------
     >>> screen = np.array([[[0, 0], [6, 0], [0, 6]], [[1, 1], [6, 1], [6, 6]]], float)
     >>> depth = np.array([[1.0] * 3, [2.0] * 3])
-    >>> bsp_simple(screen, np.ones((2, 3)), depth, 6, 6).triangle[1].tolist()
-    [0, 0, 0, 0, 1, 1]
+    >>> result = bsp_simple(screen, np.ones((2, 3)), depth, 6, 6)
+    >>> result.triangle[1].tolist(), result.statistics["nodes"], result.statistics["splits"]
+    ([0, 0, 0, 0, 1, 1], 2, 0)
     """
     return _bsp(paint_simple, screen, inv_w, depth_over_w, width, height, front_to_back)
 

@@ -37,12 +37,12 @@ from typing import Any
 import numpy as np
 
 from reference_impl.errors import InvalidInputError
+from reference_impl.visibility.buffers import stage_inputs
+from reference_impl.visibility.painting import paint, paint_simple
 from reference_impl.visibility.polygons import (
     Piece,
     PieceTable,
     Planes,
-    paint,
-    paint_simple,
     split,
     triangle_pieces,
 )
@@ -242,7 +242,7 @@ def _vector_tests(p: Piece, candidates, table: PieceTable, planes: Planes) -> np
 
 
 def _painter(order_function, paint_function, screen, inv_w, depth_over_w, width, height, split):
-    screen, inv_w, depth_over_w = (np.asarray(a, float) for a in (screen, inv_w, depth_over_w))
+    screen, inv_w, depth_over_w = stage_inputs(screen, inv_w, depth_over_w)
     pieces, planes = triangle_pieces(screen, inv_w, depth_over_w)
     order, statistics = order_function(pieces, planes, split=split)
     buffers = paint_function(order, planes, inv_w, depth_over_w, width, height)
@@ -252,15 +252,11 @@ def _painter(order_function, paint_function, screen, inv_w, depth_over_w, width,
 
 def painter_simple(screen, inv_w, depth_over_w, width: int, height: int,
                    split: bool = True) -> PainterBuffers:
-    """The course's painter's algorithm (reference for :func:`painter`).
+    """The course's painter's algorithm (reference for :func:`painter`), a visibility stage
+    (inputs and result as :mod:`reference_impl.visibility.buffers` says).
 
     Parameters
     ----------
-    screen : (T, 3, 2) array
-        Screen-space corners (x right, y down, pixel centres at +0.5).
-    inv_w, depth_over_w : (T, 3) arrays
-        1/w and eye depth / w of each corner.
-    width, height : int
     split : bool
         Split polygons in cyclic overlaps and interpenetrations (the complete algorithm); False
         paints the head polygon as it is instead.
@@ -277,8 +273,9 @@ def painter_simple(screen, inv_w, depth_over_w, width: int, height: int,
     --------
     >>> screen = np.array([[[0, 0], [6, 0], [0, 6]], [[1, 1], [6, 1], [6, 6]]], float)
     >>> depth = np.array([[1.0] * 3, [2.0] * 3])          # triangle 0 is nearer
-    >>> painter_simple(screen, np.ones((2, 3)), depth, 6, 6).triangle[1].tolist()
-    [0, 0, 0, 0, 1, 1]
+    >>> result = painter_simple(screen, np.ones((2, 3)), depth, 6, 6)
+    >>> [piece.source for piece in result.order], result.triangle[1].tolist()   # farther first
+    ([1, 0], [0, 0, 0, 0, 1, 1])
     """
     return _painter(newell_order_simple, paint_simple, screen, inv_w, depth_over_w, width,
                     height, split)
@@ -290,9 +287,14 @@ def painter(screen, inv_w, depth_over_w, width: int, height: int,
 
     Examples
     --------
-    >>> screen = np.array([[[0, 0], [6, 0], [0, 6]], [[1, 1], [6, 1], [6, 6]]], float)
-    >>> depth = np.array([[1.0] * 3, [2.0] * 3])
-    >>> painter(screen, np.ones((2, 3)), depth, 6, 6).triangle[1].tolist()
-    [0, 0, 0, 0, 1, 1]
+    One triangle twice, leaning opposite ways (they interpenetrate): one is split.
+
+    >>> screen = np.array([[[0, 0], [8, 0], [8, 8]]] * 2, float)
+    >>> depth = np.array([[1.0, 3.0, 3.0], [3.0, 1.0, 1.0]])
+    >>> result = painter(screen, np.ones((2, 3)), depth, 8, 8)
+    >>> result.statistics["splits"], result.triangle[0].tolist()
+    (1, [0, 0, 0, 0, 1, 1, 1, 1])
+    >>> painter(screen, np.ones((2, 3)), depth, 8, 8, split=False).triangle[0].tolist()
+    [1, 1, 1, 1, 1, 1, 1, 1]
     """
     return _painter(newell_order, paint, screen, inv_w, depth_over_w, width, height, split)

@@ -16,9 +16,7 @@ A polygon here is a :class:`Piece`: a convex polygon cut out of one input triang
 ``source``) by the planes of others. Its pixels are those the Z-buffer's coverage test gives to
 the source triangle (pixel centres, top-left rule) that also lie on the kept side of each cut
 line, so that the pieces of a triangle tile exactly the pixels of the triangle: splitting never
-adds nor loses a pixel. Painting writes the source triangle's id, depth and weights, computed
-as the Z-buffer computes them, so that an algorithm agrees with the Z-buffer wherever it picks
-the same triangle.
+adds nor loses a pixel (``painting`` paints pieces in a given order).
 """
 from __future__ import annotations
 
@@ -26,15 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from reference_impl.visibility.zbuffer import (
-    DepthBuffers,
-    Edges,
-    correct_weights,
-    empty_buffers,
-    fragment_chunks,
-    interpolate_depth,
-    pixel_bounds,
-)
+from reference_impl.visibility.zbuffer import Edges
 
 # Relative tolerance of the plane-side tests. A vertex on a plane (a shared vertex, a coplanar
 # neighbour) leaves a residual of a few units of rounding of the terms A x + B y + C - z (measured
@@ -128,6 +118,28 @@ def pseudo_depth(inv_w, depth_over_w) -> np.ndarray:
     return np.asarray(depth_over_w, float) - np.asarray(inv_w, float)
 
 
+def triangle_planes(screen, inv_w, depth_over_w) -> Planes:
+    """The plane z_s = A x + B y + C of each triangle in window coordinates (x, y, z_s).
+
+    A degenerate triangle (no area on the screen) has no such plane: its A, B, C are not finite.
+
+    Examples
+    --------
+    >>> screen = np.array([[[0, 0], [4, 0], [0, 4]]], float)
+    >>> planes = triangle_planes(screen, np.ones((1, 3)), np.array([[2.0, 4.0, 6.0]]))
+    >>> float(planes.a[0]), float(planes.b[0]), float(planes.c[0])      # z_s = x / 2 + y + 1
+    (0.5, 1.0, 1.0)
+    """
+    screen = np.asarray(screen, float)
+    z = pseudo_depth(inv_w, depth_over_w)
+    p = np.concatenate([screen, z[..., None]], axis=-1)
+    normal = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        a, b = -normal[:, 0] / normal[:, 2], -normal[:, 1] / normal[:, 2]
+    c = p[:, 0, 2] - a * p[:, 0, 0] - b * p[:, 0, 1]
+    return Planes(a, b, c, screen, z)
+
+
 def triangle_pieces(screen, inv_w, depth_over_w):
     """One :class:`Piece` per triangle that covers some area, and the triangles' planes.
 
@@ -138,15 +150,9 @@ def triangle_pieces(screen, inv_w, depth_over_w):
     >>> [p.source for p in pieces], float(planes.c[0])
     ([0], 1.0)
     """
-    screen = np.asarray(screen, float)
-    z = pseudo_depth(inv_w, depth_over_w)
-    p = np.concatenate([screen, z[..., None]], axis=-1)
-    normal = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
-    area = Edges.of(screen).area
-    with np.errstate(divide="ignore", invalid="ignore"):
-        a, b = -normal[:, 0] / normal[:, 2], -normal[:, 1] / normal[:, 2]
-    c = p[:, 0, 2] - a * p[:, 0, 0] - b * p[:, 0, 1]
-    planes = Planes(a, b, c, screen, z)
+    planes = triangle_planes(screen, inv_w, depth_over_w)
+    p = np.concatenate([planes.screen, planes.z[..., None]], axis=-1)
+    area = Edges.of(planes.screen).area
     return [Piece(int(t), p[t]) for t in np.flatnonzero(area > 0)], planes
 
 
@@ -187,86 +193,3 @@ def split(piece: Piece, planes: Planes, t: int):
     return (Piece(piece.source, np.array(behind), piece.cuts + ((*cut, False),)),
             Piece(piece.source, np.array(front),
                   piece.cuts + ((-cut[0], -cut[1], -cut[2], True),)))
-
-
-def _keeps(cuts, px, py) -> np.ndarray:
-    """Which pixel centres (px, py) are on the kept side of every cut line."""
-    keep = np.ones(len(px), bool)
-    for a, b, c, strict in cuts:
-        value = a * px + b * py + c
-        keep &= (value > 0) if strict else (value >= 0)
-    return keep
-
-
-def paint_simple(order, planes: Planes, inv_w, depth_over_w, width: int, height: int,
-                 front_to_back: bool = False) -> DepthBuffers:
-    """The course's painting: piece after piece, each pixel overwritten (back to front).
-
-    With ``front_to_back`` the pieces come nearest first and a pixel is written only once.
-    """
-    buffers = empty_buffers(width, height)
-    screen = planes.screen
-    edges = Edges.of(screen)
-    c0, c1, r0, r1 = pixel_bounds(screen, width, height)
-    written = np.zeros((height, width), bool)
-    for piece in order:
-        t = piece.source
-        rows, cols = (g.ravel() for g in np.mgrid[r0[t]:r1[t], c0[t]:c1[t]])
-        edge, inside = edges.covers(np.full(len(rows), t), cols + 0.5, rows + 0.5)
-        inside &= _keeps(piece.cuts, cols + 0.5, rows + 0.5)
-        for r, c, e in zip(rows[inside], cols[inside], edge[inside]):
-            if front_to_back and written[r, c]:
-                continue
-            written[r, c] = True
-            lam = e / edges.area[t]
-            buffers.depth[r, c] = interpolate_depth(lam, inv_w[t], depth_over_w[t])
-            buffers.triangle[r, c] = t
-            buffers.weights[r, c] = correct_weights(lam, inv_w[t])
-    return buffers
-
-
-def paint(order, planes: Planes, inv_w, depth_over_w, width: int, height: int) -> DepthBuffers:
-    """Vectorised painting, same result as :func:`paint_simple` for a back-to-front ``order``.
-
-    Each pixel keeps the fragment of the last piece painted over it: the Z-buffer's fragments of
-    the source triangles, each given to the piece of its source whose cuts keep it, then a
-    scatter-maximum of the pieces' rank in the painting order.
-    """
-    buffers = empty_buffers(width, height)
-    if not order:
-        return buffers
-    screen = planes.screen
-    rank_of_source = np.full(len(screen), -1, np.int64)
-    split_sources: dict[int, list[tuple[int, Piece]]] = {}
-    for rank, piece in enumerate(order):
-        if piece.cuts:
-            split_sources.setdefault(piece.source, []).append((rank, piece))
-        else:
-            rank_of_source[piece.source] = rank
-    drawn = np.zeros(len(screen), bool)
-    drawn[[piece.source for piece in order]] = True
-    # Only the drawn triangles' fragments: move the others off screen (they cover no pixel).
-    hidden = np.where(drawn[:, None, None], screen, -8.0)
-    best_rank = np.full(width * height, -1, np.int64)
-    best_lam = np.zeros((width * height, 3))
-    best_triangle = buffers.triangle.reshape(-1)
-    for pixel, triangle, lam in fragment_chunks(hidden, width, height):
-        rank = rank_of_source[triangle]
-        for source, parts in split_sources.items():
-            mine = np.flatnonzero(triangle == source)
-            if not len(mine):
-                continue
-            px = pixel[mine] % width + 0.5
-            py = pixel[mine] // width + 0.5
-            for part_rank, part in parts:
-                rank[mine[_keeps(part.cuts, px, py)]] = part_rank
-        top = best_rank.copy()
-        np.maximum.at(top, pixel, rank)
-        win = np.flatnonzero((rank == top[pixel]) & (rank >= 0))
-        best_rank[pixel[win]], best_triangle[pixel[win]] = rank[win], triangle[win]
-        best_lam[pixel[win]] = lam[win]
-    hit = np.flatnonzero(best_triangle >= 0)
-    t = best_triangle[hit]
-    buffers.depth.reshape(-1)[hit] = interpolate_depth(best_lam[hit], inv_w[t], depth_over_w[t])
-    buffers.weights.reshape(-1, 3)[hit] = correct_weights(best_lam[hit], inv_w[t])
-    return buffers

@@ -18,13 +18,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from reference_impl.visibility.zbuffer import (
-    DepthBuffers,
-    Edges,
-    correct_weights,
-    empty_buffers,
-    interpolate_depth,
-)
+from reference_impl.visibility.buffers import centre_weights, show, stage_inputs
+from reference_impl.visibility.zbuffer import DepthBuffers, Edges, empty_buffers, interpolate_depth
 
 
 def row_spans(edges: Edges, screen, row: int, width: int, triangles=None):
@@ -69,36 +64,30 @@ def row_spans(edges: Edges, screen, row: int, width: int, triangles=None):
 
 
 def scanline_zbuffer(screen, inv_w, depth_over_w, width: int, height: int) -> DepthBuffers:
-    """The scan-line Z-buffer: same inputs and result as ``zbuffer``.
-
-    Parameters
-    ----------
-    screen : (T, 3, 2) array
-        Screen-space corners (x right, y down, pixel centres at +0.5).
-    inv_w, depth_over_w : (T, 3) arrays
-        1/w and eye depth / w of each corner.
+    """The scan-line Z-buffer: same inputs and result as ``zbuffer``, those of every visibility
+    stage (:mod:`reference_impl.visibility.buffers`).
 
     Examples
     --------
+    >>> from reference_impl.visibility.zbuffer import zbuffer
     >>> screen = np.array([[[0, 0], [6, 0], [0, 6]], [[1, 1], [6, 1], [6, 6]]], float)
-    >>> depth = np.array([[1.0] * 3, [2.0] * 3])
-    >>> scanline_zbuffer(screen, np.ones((2, 3)), depth, 6, 6).triangle[1].tolist()
-    [0, 0, 0, 0, 1, 1]
+    >>> inputs = (screen, np.ones((2, 3)), np.array([[1.0] * 3, [2.0] * 3]), 6, 6)
+    >>> line, whole = scanline_zbuffer(*inputs), zbuffer(*inputs)
+    >>> line.triangle[1].tolist(), bool((line.depth == whole.depth).all())
+    ([0, 0, 0, 0, 1, 1], True)
     """
-    screen, inv_w, depth_over_w = (np.asarray(a, float) for a in (screen, inv_w, depth_over_w))
+    screen, inv_w, depth_over_w = stage_inputs(screen, inv_w, depth_over_w)
     buffers = empty_buffers(width, height)
     edges = Edges.of(screen)
     for row in range(height):
         line_depth = np.full(width, np.inf)       # the depth buffer, one scan line long
         for t, c0, c1 in zip(*row_spans(edges, screen, row, width)):
             cols = np.arange(c0, c1)
-            edge, _ = edges.covers(np.full(len(cols), t), cols + 0.5, np.full(len(cols), row + 0.5))
-            lam = edge / edges.area[t]
+            lam, _ = centre_weights(edges, t, row, cols)
             depth = interpolate_depth(lam, inv_w[t], depth_over_w[t])
             nearer = depth < line_depth[cols]       # strict: the first drawn wins a tie
             cols = cols[nearer]
             line_depth[cols] = depth[nearer]
-            buffers.triangle[row, cols] = t
-            buffers.weights[row, cols] = correct_weights(lam[nearer], inv_w[t])
-        buffers.depth[row] = line_depth
+            # The image row takes the same fragments: its depth row ends equal to line_depth.
+            show(buffers, row, cols, t, lam[nearer], inv_w, depth_over_w)
     return buffers

@@ -35,14 +35,9 @@ from typing import Any
 
 import numpy as np
 
-from reference_impl.visibility.polygons import pseudo_depth
-from reference_impl.visibility.zbuffer import (
-    DepthBuffers,
-    Edges,
-    correct_weights,
-    empty_buffers,
-    interpolate_depth,
-)
+from reference_impl.visibility.buffers import centre_weights, show, stage_inputs
+from reference_impl.visibility.polygons import triangle_planes
+from reference_impl.visibility.zbuffer import DepthBuffers, Edges, empty_buffers, interpolate_depth
 
 CASES = ("empty", "single", "surrounding", "pixel", "subdivided")
 
@@ -60,12 +55,8 @@ class _Scene:
         self.screen, self.inv_w, self.depth_over_w = screen, inv_w, depth_over_w
         self.edges = Edges.of(screen)
         self.lo, self.hi = screen.min(axis=1), screen.max(axis=1)
-        z = pseudo_depth(inv_w, depth_over_w)
-        p = np.concatenate([screen, z[..., None]], axis=-1)
-        normal = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
-        with np.errstate(divide="ignore", invalid="ignore"):
-            self.a, self.b = -normal[:, 0] / normal[:, 2], -normal[:, 1] / normal[:, 2]
-        self.c = z[:, 0] - self.a * screen[:, 0, 0] - self.b * screen[:, 0, 1]
+        planes = triangle_planes(screen, inv_w, depth_over_w)
+        self.a, self.b, self.c = planes.a, planes.b, planes.c
 
     def corners(self, r0, r1, c0, c1):
         """The four corner centres of the block rows [r0, r1) x columns [c0, c1)."""
@@ -108,41 +99,27 @@ def _surrounding_in_front(scene: _Scene, triangles, px, py):
 def _draw(scene: _Scene, buffers: DepthBuffers, triangle: int, r0, r1, c0, c1, only_covered):
     """Write triangle ``triangle`` into the block (its covered pixels, or all of them)."""
     rows, cols = (g.ravel() for g in np.mgrid[r0:r1, c0:c1])
-    edge, inside = scene.edges.covers(np.full(len(rows), triangle), cols + 0.5, rows + 0.5)
+    lam, inside = centre_weights(scene.edges, triangle, rows, cols)
     if only_covered:
-        rows, cols, edge = rows[inside], cols[inside], edge[inside]
-    lam = edge / scene.edges.area[triangle]
-    buffers.depth[rows, cols] = interpolate_depth(lam, scene.inv_w[triangle],
-                                                  scene.depth_over_w[triangle])
-    buffers.triangle[rows, cols] = triangle
-    buffers.weights[rows, cols] = correct_weights(lam, scene.inv_w[triangle])
+        rows, cols, lam = rows[inside], cols[inside], lam[inside]
+    show(buffers, rows, cols, triangle, lam, scene.inv_w, scene.depth_over_w)
 
 
 def _pixel(scene: _Scene, buffers: DepthBuffers, triangles, r: int, c: int):
     """A one-pixel quadrant: the nearest polygon at its centre, as the Z-buffer decides."""
-    edge, inside = scene.edges.covers(triangles, np.full(len(triangles), c + 0.5),
-                                      np.full(len(triangles), r + 0.5))
+    lam, inside = centre_weights(scene.edges, triangles, r, c)
     if not inside.any():
         return
-    t, edge = triangles[inside], edge[inside]
-    lam = edge / scene.edges.area[t, None]
+    t, lam = triangles[inside], lam[inside]
     depth = interpolate_depth(lam, scene.inv_w[t], scene.depth_over_w[t])
     best = np.flatnonzero(depth == depth.min())
     k = best[np.argmin(t[best])]                   # a tie: the first triangle drawn wins
-    buffers.depth[r, c], buffers.triangle[r, c] = depth[k], t[k]
-    buffers.weights[r, c] = correct_weights(lam[k], scene.inv_w[t[k]])
+    show(buffers, r, c, t[k], lam[k], scene.inv_w, scene.depth_over_w)
 
 
 def warnock(screen, inv_w, depth_over_w, width: int, height: int) -> WarnockBuffers:
-    """Warnock's area subdivision, the course's recursion over quadrants.
-
-    Parameters
-    ----------
-    screen : (T, 3, 2) array
-        Screen-space corners (x right, y down, pixel centres at +0.5).
-    inv_w, depth_over_w : (T, 3) arrays
-        1/w and eye depth / w of each corner.
-    width, height : int
+    """Warnock's area subdivision, the course's recursion over quadrants; a visibility stage
+    (its inputs: :mod:`reference_impl.visibility.buffers`).
 
     Returns
     -------
@@ -161,8 +138,7 @@ def warnock(screen, inv_w, depth_over_w, width: int, height: int) -> WarnockBuff
     >>> result.statistics["surrounding"] > 0, result.statistics["depth"]
     (True, 3)
     """
-    screen, inv_w, depth_over_w = (np.asarray(a, float) for a in (screen, inv_w, depth_over_w))
-    scene = _Scene(screen, inv_w, depth_over_w)
+    scene = _Scene(*stage_inputs(screen, inv_w, depth_over_w))
     buffers = empty_buffers(width, height)
     statistics: dict[str, Any] = {name: 0 for name in CASES}
     statistics.update(levels=[], depth=0)

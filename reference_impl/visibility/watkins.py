@@ -21,15 +21,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from reference_impl.visibility.polygons import pseudo_depth
+from reference_impl.visibility.buffers import centre_weights, show, stage_inputs
+from reference_impl.visibility.polygons import triangle_planes
 from reference_impl.visibility.scanline_zbuffer import row_spans
-from reference_impl.visibility.zbuffer import (
-    DepthBuffers,
-    Edges,
-    correct_weights,
-    empty_buffers,
-    interpolate_depth,
-)
+from reference_impl.visibility.zbuffer import DepthBuffers, Edges, empty_buffers
 
 
 def span_intervals(z_lo, z_hi, start, end, crossings: bool = True):
@@ -69,34 +64,30 @@ def span_intervals(z_lo, z_hi, start, end, crossings: bool = True):
 
 def watkins(screen, inv_w, depth_over_w, width: int, height: int,
             crossings: bool = True) -> DepthBuffers:
-    """Watkins' scan-line hidden-surface removal.
+    """Watkins' scan-line hidden-surface removal, a visibility stage: for its inputs and
+    result, see :mod:`reference_impl.visibility.buffers`.
 
     Parameters
     ----------
-    screen : (T, 3, 2) array
-        Screen-space corners (x right, y down, pixel centres at +0.5).
-    inv_w, depth_over_w : (T, 3) arrays
-        1/w and eye depth / w of each corner.
-    width, height : int
     crossings : bool
         Add the points where overlapping segments cross in depth (the complete algorithm).
 
     Examples
     --------
-    >>> screen = np.array([[[0, 0], [6, 0], [0, 6]], [[1, 1], [6, 1], [6, 6]]], float)
-    >>> depth = np.array([[1.0] * 3, [2.0] * 3])
-    >>> watkins(screen, np.ones((2, 3)), depth, 6, 6).triangle[1].tolist()
-    [0, 0, 0, 0, 1, 1]
+    One triangle twice, leaning opposite ways: they cross in depth at x = 4.
+
+    >>> screen = np.array([[[0, 0], [8, 0], [8, 8]]] * 2, float)
+    >>> depth = np.array([[1.0, 3.0, 3.0], [3.0, 1.0, 1.0]])
+    >>> watkins(screen, np.ones((2, 3)), depth, 8, 8).triangle[0].tolist()
+    [0, 0, 0, 0, 1, 1, 1, 1]
+    >>> watkins(screen, np.ones((2, 3)), depth, 8, 8, crossings=False).triangle[0].tolist()
+    [1, 1, 1, 1, 1, 1, 1, 1]
     """
-    screen, inv_w, depth_over_w = (np.asarray(a, float) for a in (screen, inv_w, depth_over_w))
+    screen, inv_w, depth_over_w = stage_inputs(screen, inv_w, depth_over_w)
     buffers = empty_buffers(width, height)
     edges = Edges.of(screen)
-    z = pseudo_depth(inv_w, depth_over_w)
-    p = np.concatenate([screen, z[..., None]], axis=-1)
-    normal = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
-    with np.errstate(divide="ignore", invalid="ignore"):
-        a, b = -normal[:, 0] / normal[:, 2], -normal[:, 1] / normal[:, 2]
-    c = z[:, 0] - a * screen[:, 0, 0] - b * screen[:, 0, 1]
+    planes = triangle_planes(screen, inv_w, depth_over_w)
+    a, b, c = planes.a, planes.b, planes.c
     for row in range(height):
         t, start, end = row_spans(edges, screen, row, width)
         if not len(t):
@@ -110,9 +101,6 @@ def watkins(screen, inv_w, depth_over_w, width: int, height: int,
         for k in np.flatnonzero((visible >= 0) & (last > first)):
             cols = np.arange(first[k], last[k])
             s = t[visible[k]]
-            edge, _ = edges.covers(np.full(len(cols), s), cols + 0.5, np.full(len(cols), y))
-            lam = edge / edges.area[s]
-            buffers.depth[row, cols] = interpolate_depth(lam, inv_w[s], depth_over_w[s])
-            buffers.triangle[row, cols] = s
-            buffers.weights[row, cols] = correct_weights(lam, inv_w[s])
+            lam, _ = centre_weights(edges, s, row, cols)
+            show(buffers, row, cols, s, lam, inv_w, depth_over_w)
     return buffers

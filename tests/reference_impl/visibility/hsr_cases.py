@@ -17,12 +17,11 @@ TWO_FRONT_0 = np.array([[0, 0, 0, 0, 0, -1],
                         [0, 0, -1, 1, 1, 1],
                         [0, -1, -1, -1, 1, 1],
                         [-1, -1, -1, -1, -1, 1]])
-TWO_FRONT_1 = np.array([[0, 0, 0, 0, 0, -1],
-                        [0, 1, 1, 1, 1, 1],
-                        [0, 0, 1, 1, 1, 1],
-                        [0, 0, -1, 1, 1, 1],
-                        [0, -1, -1, -1, 1, 1],
-                        [-1, -1, -1, -1, -1, 1]])
+# Triangle 1 in front: the same, but for the four centres both cover (rows, columns), which it
+# now shows.
+TWO_BOTH = (np.array([1, 1, 1, 2]), np.array([1, 2, 3, 2]))
+TWO_FRONT_1 = TWO_FRONT_0.copy()
+TWO_FRONT_1[TWO_BOTH] = 1
 
 # Two triangles passing through each other on 8 x 8 (orthographic): triangle 0 leans from depth
 # 1 (left) to 3 (right), triangle 1 from 3 to 1, both the same shape; they cross at x = 4, where
