@@ -12,9 +12,10 @@ with
 
 and returns ``DepthBuffers`` (depth, triangle, weights). The algorithms differ in how they find
 the visible triangle at each pixel centre (a depth buffer, a depth sort, a tree, a subdivision,
-scan-line segments); what the pixel then holds is the same for all of them (:func:`show`): the
-triangle's eye depth and perspective-correct weights computed as the Z-buffer computes them, so
-that two algorithms that pick the same triangle leave the same numbers, bit for bit.
+scan-line segments, rays); what the pixel then holds is the same for all of them
+(:func:`show`): the triangle's eye depth and perspective-correct weights computed as the
+Z-buffer computes them, so that two algorithms that pick the same triangle leave the same
+numbers, bit for bit.
 """
 from __future__ import annotations
 

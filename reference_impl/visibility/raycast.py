@@ -41,7 +41,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from reference_impl.errors import InvalidInputError, finite_array
-from reference_impl.visibility.zbuffer import DepthBuffers, correct_weights, interpolate_depth
+from reference_impl.visibility.buffers import show
+from reference_impl.visibility.zbuffer import DepthBuffers, empty_buffers
 
 CULL_MODES = ("back", "front", "none")
 LEAF_SIZE = 4                 # triangles per BVH leaf (measured on the icosphere: 4 is fastest)
@@ -311,14 +312,10 @@ def raycast(screen, inv_w, depth_over_w, width: int, height: int, mask=None) -> 
         won, where = first[better], pixel[first[better]]
         best_t[where], best_tri[where] = t[won], tri[won]
         best_uv[where] = np.stack([u[won], v[won]], axis=1)
-    buffers = DepthBuffers(np.full((height, width), np.inf),
-                           np.full((height, width), -1, np.int64), np.zeros((height, width, 3)))
-    hit = best_tri >= 0
-    tri = best_tri[hit]
+    buffers = empty_buffers(width, height)
+    hit = np.flatnonzero(best_tri >= 0)
     lam = np.concatenate([1.0 - best_uv[hit].sum(axis=1, keepdims=True), best_uv[hit]], axis=1)
-    buffers.depth.reshape(-1)[hit] = interpolate_depth(lam, inv_w[tri], depth_over_w[tri])
-    buffers.triangle.reshape(-1)[hit] = tri
-    buffers.weights.reshape(-1, 3)[hit] = correct_weights(lam, inv_w[tri])
+    show(buffers, *np.divmod(hit, width), best_tri[hit], lam, inv_w, depth_over_w)
     return buffers
 
 
