@@ -46,8 +46,8 @@ def centre_weights(edges: Edges, triangle, rows, cols):
     """Screen barycentrics of ``triangle`` at the centres of pixels (rows, cols), and whether the
     triangle covers each centre (the Z-buffer's rule: centres, top-left edges).
 
-    ``triangle``, ``rows`` and ``cols`` broadcast together: one triangle at many pixels, or many
-    triangles at one pixel.
+    Each of ``triangle``, ``rows`` and ``cols`` is an int or an array of one length N: one
+    triangle at many pixels, or many triangles at one pixel.
 
     Examples
     --------
@@ -56,12 +56,18 @@ def centre_weights(edges: Edges, triangle, rows, cols):
     >>> lam.tolist(), inside.tolist()
     ([[0.5, 0.125, 0.375], [-0.25, 0.875, 0.375]], [True, False])
     """
-    triangle, rows, cols = np.broadcast_arrays(triangle, rows, cols)
-    edge, inside = edges.covers(triangle, cols + 0.5, rows + 0.5)
-    return edge / edges.area[triangle, None], inside
+    # One triangle stays an int (the edge arrays broadcast over the pixels); only the pixel
+    # centres need one entry each. Not np.broadcast_arrays: on the few pixels of a span it would
+    # take a third of the call's time.
+    px, py = np.asarray(cols) + 0.5, np.asarray(rows) + 0.5
+    count = max(np.size(triangle), px.size, py.size)
+    px, py = (np.full(count, p) if p.ndim == 0 else p for p in (px, py))
+    edge, inside = edges.covers(triangle, px, py)
+    return edge / edges.area[triangle][..., None], inside
 
 
-def show(buffers: DepthBuffers, rows, cols, triangle, screen_weights, inv_w, depth_over_w):
+def show(buffers: DepthBuffers, rows, cols, triangle, screen_weights, inv_w, depth_over_w,
+         depth=None):
     """Pixels (rows, cols) show ``triangle``, hit at ``screen_weights``: write its eye depth, its
     index and its perspective-correct weights there, as the Z-buffer writes them.
 
@@ -77,6 +83,9 @@ def show(buffers: DepthBuffers, rows, cols, triangle, screen_weights, inv_w, dep
         Its screen barycentrics at the pixel centres (:func:`centre_weights`).
     inv_w, depth_over_w : (T, 3) arrays
         The stage's inputs, for every triangle.
+    depth : array, optional
+        The eye depth there, where a depth test has just computed it from the same weights
+        (``interpolate_depth``: the same numbers); computed here otherwise.
 
     Examples
     --------
@@ -87,7 +96,8 @@ def show(buffers: DepthBuffers, rows, cols, triangle, screen_weights, inv_w, dep
     >>> buffers.depth.tolist(), buffers.triangle.tolist(), buffers.weights[0, 1].tolist()
     ([[inf, 1.5, 1.0]], [[-1, 0, 0]], [0.75, 0.25, 0.0])
     """
-    buffers.depth[rows, cols] = interpolate_depth(screen_weights, inv_w[triangle],
-                                                  depth_over_w[triangle])
+    if depth is None:
+        depth = interpolate_depth(screen_weights, inv_w[triangle], depth_over_w[triangle])
+    buffers.depth[rows, cols] = depth
     buffers.triangle[rows, cols] = triangle
     buffers.weights[rows, cols] = correct_weights(screen_weights, inv_w[triangle])

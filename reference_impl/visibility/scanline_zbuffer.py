@@ -89,5 +89,5 @@ def scanline_zbuffer(screen, inv_w, depth_over_w, width: int, height: int) -> De
             cols = cols[nearer]
             line_depth[cols] = depth[nearer]
             # The image row takes the same fragments: its depth row ends equal to line_depth.
-            show(buffers, row, cols, t, lam[nearer], inv_w, depth_over_w)
+            show(buffers, row, cols, t, lam[nearer], inv_w, depth_over_w, depth[nearer])
     return buffers

@@ -114,7 +114,7 @@ def _pixel(scene: _Scene, buffers: DepthBuffers, triangles, r: int, c: int):
     depth = interpolate_depth(lam, scene.inv_w[t], scene.depth_over_w[t])
     best = np.flatnonzero(depth == depth.min())
     k = best[np.argmin(t[best])]                   # a tie: the first triangle drawn wins
-    show(buffers, r, c, t[k], lam[k], scene.inv_w, scene.depth_over_w)
+    show(buffers, r, c, t[k], lam[k], scene.inv_w, scene.depth_over_w, depth[k])
 
 
 def warnock(screen, inv_w, depth_over_w, width: int, height: int) -> WarnockBuffers:

@@ -54,3 +54,10 @@ def test_show_one_pixel_leaves_the_others():
     assert buffers.triangle.tolist() == [[-1, -1], [0, -1]]
     assert buffers.depth.tolist() == [[np.inf, np.inf], [2.0, np.inf]]
     assert buffers.weights[1, 0].tolist() == [0.0, 1.0, 0.0]
+
+
+def test_show_depth_of_the_depth_test_taken_as_given():
+    # the scan-line Z-buffer and Warnock pass the depth their depth test computed
+    buffers = empty_buffers(1, 1)
+    show(buffers, 0, 0, 0, np.array([1.0, 0.0, 0.0]), np.ones((1, 3)), np.ones((1, 3)), 7.0)
+    assert buffers.depth.tolist() == [[7.0]] and buffers.triangle.tolist() == [[0]]
