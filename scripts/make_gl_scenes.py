@@ -172,28 +172,34 @@ magnified board (wrap = mirror).""",
            {"name": "poster", "mesh": "quad", "material": "poster", "shading": "gouraud",
             "transform": [{"translate": [0.9, 0.3, -1.5]}, {"rotate_y": -35.0}]}])
 
+# gl_transparency: three panes in front of the cube (the base of gl_clip_star, below), then a
+# fourth behind the cube (amber), added to gl_transparency alone.
+TRANSPARENCY_LIGHTS = [{"type": "ambient", "intensity": 0.3},
+                       {"type": "directional", "direction": [-0.3, -0.5, -1.0], "intensity": 0.8}]
+TRANSPARENCY_MATERIALS = {
+    "box": {"color": [0.9, 0.8, 0.2], "ambient": 0.5, "diffuse": 0.8},
+    "red": {"color": [1.0, 0.1, 0.1], "ambient": 0.5, "diffuse": 0.7, "transparency": 0.5},
+    "green": {"color": [0.1, 0.9, 0.2], "ambient": 0.5, "diffuse": 0.7, "transparency": 0.6},
+    "blue": {"color": [0.2, 0.3, 1.0], "transparency": 0.3}}
+TRANSPARENCY_MESHES = {
+    "box": {"primitive": "cube", "size": 1.0},
+    "pane": {"primitive": "triangles",
+             "vertices": [[-0.8, -0.6, 0.0], [0.8, -0.6, 0.0], [0.8, 0.6, 0.0], [-0.8, 0.6, 0.0]],
+             "faces": [[0, 1, 2], [0, 2, 3]]}}
+TRANSPARENCY_NODES = [
+    {"name": "box", "mesh": "box", "material": "box", "shading": "flat",
+     "transform": [{"translate": [0.0, 0.0, -1.5]}, {"rotate_y": 30.0}]},
+    {"name": "red", "mesh": "pane", "material": "red", "shading": "flat",
+     "transform": [{"translate": [-0.5, 0.2, -0.5]}]},
+    {"name": "green", "mesh": "pane", "material": "green", "shading": "gouraud",
+     "transform": [{"translate": [0.3, -0.1, 0.3]}]},
+    {"name": "blue", "mesh": "pane", "material": "blue", "shading": "unlit",
+     "transform": [{"translate": [0.0, 0.4, 1.0]}, {"scale": 0.6}]}]
 write("gl_transparency", """
 LIGHT-08 transparency I = t I(P) + (1 - t) I(behind P): three overlapping transparent panes in
 front of an opaque cube and the background, drawn back to front (t = 1 - transparency).""",
-      IMAGE, dict(CAMERA, position=[0.5, 1.0, 5.0]),
-      [{"type": "ambient", "intensity": 0.3},
-       {"type": "directional", "direction": [-0.3, -0.5, -1.0], "intensity": 0.8}],
-      {"box": {"color": [0.9, 0.8, 0.2], "ambient": 0.5, "diffuse": 0.8},
-       "red": {"color": [1.0, 0.1, 0.1], "ambient": 0.5, "diffuse": 0.7, "transparency": 0.5},
-       "green": {"color": [0.1, 0.9, 0.2], "ambient": 0.5, "diffuse": 0.7, "transparency": 0.6},
-       "blue": {"color": [0.2, 0.3, 1.0], "transparency": 0.3}},
-      {"box": {"primitive": "cube", "size": 1.0},
-       "pane": {"primitive": "triangles",
-                "vertices": [[-0.8, -0.6, 0.0], [0.8, -0.6, 0.0], [0.8, 0.6, 0.0],
-                             [-0.8, 0.6, 0.0]], "faces": [[0, 1, 2], [0, 2, 3]]}},
-      [{"name": "box", "mesh": "box", "material": "box", "shading": "flat",
-        "transform": [{"translate": [0.0, 0.0, -1.5]}, {"rotate_y": 30.0}]},
-       {"name": "red", "mesh": "pane", "material": "red", "shading": "flat",
-        "transform": [{"translate": [-0.5, 0.2, -0.5]}]},
-       {"name": "green", "mesh": "pane", "material": "green", "shading": "gouraud",
-        "transform": [{"translate": [0.3, -0.1, 0.3]}]},
-       {"name": "blue", "mesh": "pane", "material": "blue", "shading": "unlit",
-        "transform": [{"translate": [0.0, 0.4, 1.0]}, {"scale": 0.6}]}])
+      IMAGE, dict(CAMERA, position=[0.5, 1.0, 5.0]), TRANSPARENCY_LIGHTS, TRANSPARENCY_MATERIALS,
+      TRANSPARENCY_MESHES, TRANSPARENCY_NODES)
 
 
 def write_with_clip(name, comment, clip, base="gl_flat_directional"):
@@ -219,3 +225,15 @@ CLIP-06 with a non-convex, self-intersecting region (a five-pointed star, even-o
 a mask (during conversion, GL's stencil with GL_INVERT) or a window copy (after) can clip to it.""",
                 {"polygon": [[100.2, 5.3], [158.9, 140.1], [20.4, 50.7], [179.6, 50.2],
                              [41.3, 140.4]]}, base="gl_transparency")
+write("gl_transparency", """
+LIGHT-08 transparency I = t I(P) + (1 - t) I(behind P): three overlapping transparent panes in
+front of an opaque cube and the background, and a fourth behind the cube, hidden where the cube
+covers it, drawn back to front (t = 1 - transparency).""",
+      IMAGE, dict(CAMERA, position=[0.5, 1.0, 5.0]), TRANSPARENCY_LIGHTS,
+      {**{k: v for k, v in TRANSPARENCY_MATERIALS.items() if k != "blue"},
+       "amber": {"color": [1.0, 0.7, 0.1], "ambient": 0.6, "diffuse": 0.6, "transparency": 0.4},
+       "blue": TRANSPARENCY_MATERIALS["blue"]},
+      TRANSPARENCY_MESHES,
+      TRANSPARENCY_NODES + [{"name": "amber", "mesh": "pane", "material": "amber",
+                             "shading": "flat", "transform": [{"translate": [0.9, -0.4, -2.6]},
+                                                              {"scale": 1.3}]}])
