@@ -62,7 +62,7 @@ class FaceShading:
         seen[face_of[shown]] = True
         seen &= ~per_pixel
         seen[-1] = True
-        row = (np.cumsum(seen) - 1).astype(np.int32).take(face_of)
+        row = (np.cumsum(seen) - 1).take(face_of)
         colours, _, normals = self.values(np.flatnonzero(seen[:-1]))
         colour_table, normal_table = (np.zeros((len(colours) + 1, 3), np.float32)
                                       for _ in range(2))
