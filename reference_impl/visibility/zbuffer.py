@@ -383,9 +383,10 @@ def _block_fragments(screen, boxed, bounds, width: int, mask, carried):
 
 def _row_spans(row_part, dy, x, top_left, first, end):
     """:func:`_searched_spans`, with the spans of one candidate column (most of a fine mesh's:
-    triangles under a pixel) decided by the edge functions at that column alone."""
+    triangles under a pixel) decided by the edge functions at that column alone, where they are
+    more than an eighth of the spans (both give the same covered columns)."""
     single = np.flatnonzero(end - first == 1)
-    if not len(single):
+    if 8 * len(single) < len(first):      # few: separating them would cost more than it saves
         return _searched_spans(row_part, dy, x, top_left, first, end)
     start, stop = first.copy(), end.copy()
     column = first[single]
