@@ -38,7 +38,7 @@ def screen_triangles(world, visible, camera_from_world, ndc_from_world, planes, 
     >>> screen.tolist(), depth_over_w.tolist(), faces.tolist()   # y points down; w = 1
     ([[[2.0, 2.0], [4.0, 2.0], [2.0, 0.0]]], [[5.0, 5.0, 5.0]], [0])
     """
-    corner_of = world.vertex_index[visible]
+    corner_of = world.vertex_index.take(visible, axis=0)
     # Only the vertices of the faces seen (a third of a closed mesh's), renumbered; they are
     # within MAX_COORDINATE (world_triangles checked every corner).
     used = np.zeros(len(world.vertices), bool)
@@ -64,7 +64,7 @@ def screen_triangles(world, visible, camera_from_world, ndc_from_world, planes, 
                                      values[..., 6:11]], axis=2)
     if inside.all():
         # One bound for every vertex first: when it passes (nearly always) so does each.
-        if len(clip) and not _placed(np.array([_bound_of_all(homogeneous, ndc_from_world)]),
+        if len(clip) and not _placed(np.array([_bound_of_all(world.vertices, ndc_from_world)]),
                                      clip[:, 3].min(), width, height):
             _check(_vertex_error(homogeneous, ndc_from_world).take(corner_of),
                    clip[:, 3].take(corner_of), width, height)
@@ -138,12 +138,13 @@ def _vertex_error(homogeneous, ndc_from_world):
         np.maximum(terms[0], terms[1]), np.maximum(terms[2], terms[3]))
 
 
-def _bound_of_all(homogeneous, ndc_from_world) -> float:
-    """A bound of every vertex's :func:`_vertex_error` at once, from the largest magnitude of
-    each coordinate: each product term grows with its factors, so do the sums and their largest
-    (rounding is monotonic); the factor 1 + 2**-40 covers a product summed in another order or
-    with fused multiply-adds (a few units in the last place)."""
-    largest = np.maximum(homogeneous.max(axis=0), -homogeneous.min(axis=0))
+def _bound_of_all(points, ndc_from_world) -> float:
+    """A bound of :func:`_vertex_error` for every point of ``points`` (V, 3) at once (w = 1),
+    from the largest magnitude of each coordinate: each product term grows with its factors,
+    so do the sums and their largest (rounding is monotonic); the factor 1 + 2**-40 covers a
+    product summed in another order or with fused multiply-adds (a few units in the last
+    place). Taken over all of a scene's vertices, it bounds those of the faces seen too."""
+    largest = np.array([max(points[:, k].max(), -points[:, k].min()) for k in range(3)] + [1.0])
     terms = np.abs(ndc_from_world) @ largest
     return float(limits.TRANSFORM_ULPS * limits.EPSILON * terms.max() * (1 + 2.0 ** -40))
 

@@ -40,7 +40,7 @@ def test_bound_of_all_bounds_every_vertex_error(exponent):
     points[RNG.integers(0, 301, 20)] *= RNG.uniform(0, 1e-3, size=(20, 1))
     matrix = RNG.normal(size=(4, 4)) * 10.0 ** RNG.integers(-2, 3, size=(4, 4))
     homogeneous = to_homogeneous(points)
-    assert _bound_of_all(homogeneous, matrix) >= _vertex_error(homogeneous, matrix).max()
+    assert _bound_of_all(points, matrix) >= _vertex_error(homogeneous, matrix).max()
 
 
 def test_inside_literal():
