@@ -64,8 +64,9 @@ def screen_triangles(world, visible, camera_from_world, ndc_from_world, planes, 
                                      values[..., 6:11]], axis=2)
     if inside.all():
         # One bound for every vertex first: when it passes (nearly always) so does each.
-        if len(clip) and not _placed(np.array([_bound_of_all(world.vertices, ndc_from_world)]),
-                                     clip[:, 3].min(), width, height):
+        if len(clip) and not (_pixels_off(_bound_of_all(world.vertices, ndc_from_world),
+                                          clip[:, 3].min(), width, height)
+                              <= limits.PRECISION_PX):
             _check(_vertex_error(homogeneous, ndc_from_world).take(corner_of),
                    clip[:, 3].take(corner_of), width, height)
         return screen, inv_w, depth_over_w, attributes, visible
@@ -101,7 +102,7 @@ def check_precision(error_clip: np.ndarray, w_min: np.ndarray, width: int, heigh
     """
     if not len(error_clip):
         return
-    error_px = error_clip / w_min * max(width, height) / 2
+    error_px = _pixels_off(error_clip, w_min, width, height)
     worst = int(np.argmax(error_px))
     if not error_px[worst] <= limits.PRECISION_PX:
         raise InvalidInputError(
@@ -133,8 +134,9 @@ def _inside(clip, planes):
 def _vertex_error(homogeneous, ndc_from_world):
     """(V,) rounding bound of each vertex's clip-space coordinates (reference_impl.limits):
     the largest of its product's terms, summed."""
-    terms = stacked_product(np.abs(homogeneous), np.abs(ndc_from_world)).T    # (max of rows: faster
-    return limits.TRANSFORM_ULPS * limits.EPSILON * np.maximum(      # than a reduction)
+    terms = stacked_product(np.abs(homogeneous), np.abs(ndc_from_world)).T
+    # (the largest of four rows: faster than a reduction over an axis of 4)
+    return limits.TRANSFORM_ULPS * limits.EPSILON * np.maximum(
         np.maximum(terms[0], terms[1]), np.maximum(terms[2], terms[3]))
 
 
@@ -149,10 +151,10 @@ def _bound_of_all(points, ndc_from_world) -> float:
     return float(limits.TRANSFORM_ULPS * limits.EPSILON * terms.max() * (1 + 2.0 ** -40))
 
 
-def _placed(error, w_min, width, height) -> bool:
-    """Whether clip-space rounding ``error`` over ``w_min`` stays within PRECISION_PX."""
-    return bool(len(error) and error.max() / w_min * max(width, height) / 2
-                <= limits.PRECISION_PX)
+def _pixels_off(error_clip, w_min, width: int, height: int):
+    """How far, in pixels, a clip-space rounding ``error_clip`` at ``w_min`` may move a projected
+    corner (reference_impl.limits)."""
+    return error_clip / w_min * max(width, height) / 2
 
 
 def _check(error, w, width, height):
