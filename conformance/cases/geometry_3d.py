@@ -40,7 +40,7 @@ from __future__ import annotations
 import numpy as np
 
 from conformance import scenes
-from conformance.criteria import AtMost, Criterion, Exact
+from conformance.criteria import AtMost, Criterion, Exact, KnownDivergence
 from conformance.images import signed_to_rgb
 from conformance.lit_colour import lit_errors
 from conformance.measurement import Measurement
@@ -229,6 +229,29 @@ SCENE_CHECKS = (
     ("VIEW-04", "oblique_cavalier", "depth",
      "Cavalier projection: depth affine in screen space after the shear.", "oblique_depth"),
 )
+
+# HSR-07's tie rule, on a scene outside the suite (scenes/ties/coplanar_decals.toml: pyrender
+# draws its meshes in no fixed order). Every depth there is exactly 10 on both sides (corners on
+# a quarter-pixel grid and power-of-two areas make the reference's arithmetic exact; OpenGL's
+# depth plane is constant), so the order of drawing alone decides each pixel, and no mismatch is
+# explained by any rule. OpenGL's GL_LESS, like the course's strict test, gives a tie to the first
+# drawn: measured 0 of 3,072 pixels differ. VTK's depth test is GL_LEQUAL (its renderer expects
+# it), which gives a tie to the last drawn: measured 66 pixels, the 32 of the stamps drawn before
+# the wall and the 34 of the decals drawn after it, a band of exactly that.
+TIES = "ties/coplanar_decals"
+TIE_DESCRIPTION = ("Coplanar triangles at one exact depth: the first drawn wins each tie (the "
+                   "strict depth test), small triangles drawn before and after a large one.")
+case("HSR-07", scene=TIES, oracle="opengl", metric="ids.mismatch", criterion=Exact(0),
+     expect={"silhouette.mismatch": Exact(0)}, name="tie_rule_coplanar_decals",
+     params={"scene": TIES, "unlit_colour": GEOMETRY_ORACLES["opengl"]},
+     description=TIE_DESCRIPTION)(measure_scene)
+case("HSR-07", scene=TIES, oracle="vtk", metric="ids.mismatch",
+     criterion=KnownDivergence(66, 66, "VTK's depth test is GL_LEQUAL: an exact tie goes to "
+                                       "the last triangle drawn, not the first"),
+     expect={"silhouette.mismatch": Exact(0)}, name="tie_rule_coplanar_decals",
+     params={"scene": TIES, "unlit_colour": GEOMETRY_ORACLES["vtk"]},
+     description=TIE_DESCRIPTION)(measure_scene)
+
 
 for _oracle in GEOMETRY_ORACLES:
     for _scene in scenes.suite():

@@ -22,6 +22,7 @@ import numpy as np
 
 FRAGMENTS_PER_CHUNK = 1 << 14     # fragments processed at once: their arrays stay in the cache
 TRIANGLES_PER_BLOCK = 1 << 15     # triangles set up at once, for the same reason
+SMALL_BOX = 5                     # pixel boxes of at most this many centres a side: tested whole
 
 
 @dataclass
@@ -228,12 +229,15 @@ def zbuffer(screen, inv_w, depth_over_w, width: int, height: int, mask=None,
             bounds=None) -> DepthBuffers:
     """Vectorised Z-buffer: same inputs and result as :func:`zbuffer_simple`.
 
-    Fragments come in drawing order (triangle after triangle, see ``fragment_chunks``), many at
-    once; the depth test of a chunk is a scatter-minimum of depth per pixel. A fragment wins
-    where it is that minimum and strictly nearer than what earlier chunks left (earlier
-    triangles win a tie); two winners at one pixel (an exact tie inside the chunk) leave it to
-    the first drawn. ``bounds``, when given, are the triangles' ``pixel_bounds`` (which the
-    pipeline computes for its limit on fragments).
+    Drawing triangle after triangle with a strict test leaves at each pixel the nearest
+    fragment, and of equally near ones the first drawn: the smallest (depth, triangle). That
+    needs no order, so fragments come in chunks in any order (small triangles apart, see
+    :func:`_fragments_by_size`), many at once; the depth test of a chunk is a scatter-minimum of
+    depth per pixel. A fragment wins where it is that minimum and strictly nearer than what
+    earlier chunks left, or as near and of an earlier triangle; two winners at one pixel (an
+    exact tie inside the chunk, whose fragments are in drawing order) leave it to the first.
+    ``bounds``, when given, are the triangles' ``pixel_bounds`` (which the pipeline computes for
+    its limit on fragments).
 
     >>> screen = np.array([[[0, 0], [4, 0], [0, 4]], [[0, 0], [2, 0], [0, 2]]], float)
     >>> zbuffer(screen, np.ones((2, 3)), np.array([[2.0] * 3, [1.0] * 3]), 3, 3).triangle.tolist()
@@ -243,14 +247,18 @@ def zbuffer(screen, inv_w, depth_over_w, width: int, height: int, mask=None,
     triangle_buffer = np.full(width * height, -1, np.int64)
     stamp = np.empty(width * height, np.int32)     # scratch for finding repeated pixels
     carried = (np.asarray(inv_w, np.float64), np.asarray(depth_over_w, np.float64))
-    for pixel, triangle, lam, (w, d) in _fragment_rows(screen, width, height, mask, carried,
-                                                       bounds):
+    for pixel, triangle, lam, (w, d) in _fragments_by_size(screen, width, height, mask, carried,
+                                                           bounds):
         # lam, w, d: (3, N), one row per corner (contiguous rows: the fast layout for numpy)
         depth = _depth(lam, w, d)
         before = depth_buffer[pixel]
         np.minimum.at(depth_buffer, pixel, depth)
-        win = np.flatnonzero((depth == depth_buffer[pixel]) & (depth < before))
-        win = _first_per_pixel(win, pixel[win], stamp)
+        nearest = depth == depth_buffer[pixel]
+        win = nearest & (depth < before)
+        tie = np.flatnonzero(nearest & (depth == before))
+        if len(tie):          # as near as an earlier chunk's: the first drawn of the two
+            win[tie] = triangle[tie] < triangle_buffer[pixel[tie]]
+        win = _first_per_pixel(np.flatnonzero(win), pixel[win], stamp)
         if len(win) < len(pixel):
             pixel, triangle = pixel[win], triangle[win]
         triangle_buffer[pixel] = triangle
@@ -328,10 +336,11 @@ def fragment_chunks(screen, width: int, height: int, mask=None):
         yield pixel, triangle, lam.T
 
 
-def _fragment_rows(screen, width: int, height: int, mask=None, carried=(), bounds=None):
+def _fragment_rows(screen, width: int, height: int, mask=None, carried=(), bounds=None,
+                   triangles=None):
     """Fragments in drawing order, in chunks: (pixel, triangle, lam, [carried]) where lam (3, N)
     holds the screen barycentrics and ``carried`` the (T, 3) per-corner arrays of their
-    triangles, as (3, N) too.
+    triangles, as (3, N) too; of the triangles ``triangles`` (increasing), by default all.
 
     Triangle after triangle, row after row of its bounding box, a triangle's covered centres on
     a row form one span (it is convex), found exactly by :func:`_row_spans`; the fragments are
@@ -345,11 +354,76 @@ def _fragment_rows(screen, width: int, height: int, mask=None, carried=(), bound
         bounds = pixel_bounds(screen, width, height)
     c0, c1, r0, r1 = bounds
     boxed = np.flatnonzero((c1 > c0) & (r1 > r0))     # only triangles whose box holds a centre
+    if triangles is not None:
+        boxed = np.intersect1d(boxed, triangles, assume_unique=True)
     # In blocks of triangles, in drawing order: the per-triangle and per-span tables of a fine
     # mesh (twenty rows of hundreds of thousands) would otherwise cost a page fault every 4 kB.
     for at in range(0, len(boxed), TRIANGLES_PER_BLOCK):
         yield from _block_fragments(screen, boxed[at:at + TRIANGLES_PER_BLOCK], bounds, width,
                                     mask, carried)
+
+
+def _fragments_by_size(screen, width: int, height: int, mask, carried, bounds):
+    """Every fragment of :func:`_fragment_rows`, the small triangles' found apart.
+
+    A fine mesh's triangles cover a pixel or two: finding the spans of their rows costs more
+    than testing every centre of their pixel boxes (:func:`_box_fragments`). The chunks are in
+    drawing order within the large triangles and within the small ones, not across the two.
+    """
+    screen = np.asarray(screen, np.float64)
+    if bounds is None:
+        bounds = pixel_bounds(screen, width, height)
+    c0, c1, r0, r1 = bounds
+    small = (c1 - c0 <= SMALL_BOX) & (r1 - r0 <= SMALL_BOX)
+    yield from _fragment_rows(screen, width, height, mask, carried, bounds,
+                              triangles=np.flatnonzero(~small))
+    yield from _box_fragments(screen, np.flatnonzero(small & (c1 > c0) & (r1 > r0)), bounds,
+                              width, mask, carried)
+
+
+def _box_fragments(screen, small, bounds, width: int, mask, carried):
+    """Fragments of the triangles ``small`` (increasing), every centre of their pixel boxes
+    tested: (pixel, triangle, lam, [carried]) as :func:`_fragment_rows` gives them.
+
+    Grouped by the shape of their boxes, rows x columns, the edge functions of K triangles at
+    their boxes' centres are one (3, rows, columns, K) array, broadcast from the triangles'
+    values: no table repeated per span or per fragment, and the triangles the long inner axis
+    (an inner axis of 2 or 3 columns ran six times slower). They are the products of
+    :meth:`Edges.covers`, the row's part ``dx (py - y)`` first, as the spans compute them.
+    """
+    c0, c1, r0, r1 = bounds
+    shape = (r1[small] - r0[small]) * (SMALL_BOX + 1) + (c1[small] - c0[small])
+    carried = [np.ascontiguousarray(a.T) for a in carried]      # (3, T): corner rows
+    for key in np.unique(shape):
+        rows, cols = divmod(int(key), SMALL_BOX + 1)
+        group = small[shape == key]
+        step = max(FRAGMENTS_PER_CHUNK // (rows * cols), 1)
+        for at in range(0, len(group), step):
+            triangles = group[at:at + step]
+            edges = Edges.of(screen[triangles])
+            live = edges.area > 0
+            triangles, area = triangles[live], edges.area[live]
+            if not len(triangles):
+                continue
+            dx, dy, x, y, rule = (a.T[:, None, None, live] for a in
+                                  (edges.dx, edges.dy, edges.x, edges.y, edges.top_left))
+            top, left = r0[triangles], c0[triangles]
+            centre_y = (np.arange(rows)[:, None] + top) + 0.5
+            column = (np.arange(cols)[:, None] + left)[None, None]
+            edge = _edge_at(dx * (centre_y[None, :, None] - y), dy, x, column)
+            inside = (_covered(edge[0], rule[0]) & _covered(edge[1], rule[1])
+                      & _covered(edge[2], rule[2]))
+            # Triangle after triangle (the drawing order of the chunk), each box row by row.
+            k, cell = np.divmod(np.flatnonzero(inside.reshape(-1, len(triangles)).T),
+                                rows * cols)
+            pixel = (top[k] + cell // cols) * width + (left[k] + cell % cols)
+            if mask is not None:            # CLIP-06: each fragment checked against the mask
+                kept = mask.reshape(-1)[pixel]
+                k, cell, pixel = k[kept], cell[kept], pixel[kept]
+            if len(pixel):
+                triangle = triangles[k]
+                yield (pixel, triangle, edge.reshape(3, -1)[:, cell * len(triangles) + k] / area[k],
+                       [a[:, triangle] for a in carried])
 
 
 def _block_fragments(screen, boxed, bounds, width: int, mask, carried):
@@ -457,7 +531,18 @@ def _searched_spans(row_part, dy, x, top_left, first, end):
 def _edge_covers(part, slope, at, rule, column):
     """Whether edge k covers the centre of ``column`` on a span's row, from the row's part
     ``dx (py - y)``, dy, x and the top-left rule of the edge."""
-    e = part - slope * ((column + 0.5) - at)
+    return _covered(_edge_at(part, slope, at, column), rule)
+
+
+def _edge_at(part, slope, at, column):
+    """Edge k's function ``dx (py - y) - dy (px - x)`` at the centre of ``column`` on a row
+    whose part is ``part``."""
+    return part - slope * ((column + 0.5) - at)
+
+
+def _covered(e, rule):
+    """Whether a centre where an edge's function is ``e`` is on its inner side, an exact 0
+    counting under the top-left rule ``rule``."""
     return (e > 0) | ((e == 0) & rule)
 
 

@@ -261,3 +261,42 @@ def test_zbuffer_ties_across_chunks_equal_simple(seed, chunk):
     np.testing.assert_array_equal(vectorised.triangle, simple.triangle)
     np.testing.assert_array_equal(vectorised.depth, simple.depth)
     np.testing.assert_array_equal(vectorised.weights, simple.weights)
+
+
+def _tiny_and_large(rng, count):
+    """Triangles of every size, from under a pixel to the image, corners often on half-pixels."""
+    centres = rng.uniform(-1, 13, (count, 1, 2))
+    sizes = rng.choice([0.6, 1.5, 3.0, 5.0, 8.0, 20.0], (count, 1, 1))
+    screen = centres + rng.uniform(-1, 1, (count, 3, 2)) * sizes
+    return np.where(rng.random(screen.shape) < 0.4, np.round(screen * 2) / 2, screen)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(0, 2 ** 31), st.booleans())
+def test_zbuffer_small_and_large_triangles_equal_simple(seed, masked):
+    # Small triangles are rasterised apart from large ones (their boxes tested whole), so their
+    # fragments meet the large ones' out of drawing order: coincident copies at equal depths,
+    # and a CLIP-06 mask, must still leave what the course's one-at-a-time loop leaves.
+    rng = np.random.default_rng(seed)
+    base = _tiny_and_large(rng, 12)
+    screen = np.concatenate([base, base[::-1], base[:4]])
+    depth = np.repeat(rng.choice([1.0, 2.0], (len(screen), 1)), 3, axis=1)
+    inv_w = rng.uniform(0.5, 1.5, (len(screen), 3)) if rng.random() < 0.5 else np.ones_like(depth)
+    mask = rng.random((12, 14)) < 0.7 if masked else None
+    simple = zbuffer_simple(screen, inv_w, depth * inv_w, 14, 12, mask)
+    vectorised = zbuffer(screen, inv_w, depth * inv_w, 14, 12, mask)
+    np.testing.assert_array_equal(vectorised.triangle, simple.triangle)
+    np.testing.assert_array_equal(vectorised.depth, simple.depth)
+    np.testing.assert_array_equal(vectorised.weights, simple.weights)
+
+
+@pytest.mark.parametrize("large_first", [True, False])
+def test_zbuffer_tie_between_small_and_large_triangle_goes_to_the_first_drawn(large_first):
+    # A 3-pixel triangle (its 3 x 3 box tested whole) on a 15-pixel one (6 x 6: by spans) at
+    # the same depth: the three pixels they share go to the one drawn first.
+    large, small = [[0, 0], [6, 0], [0, 6]], [[0, 0], [3, 0], [0, 3]]
+    screen = np.array([large, small] if large_first else [small, large], float)
+    ones = np.ones((2, 3))
+    triangle = zbuffer(screen, ones, ones, 6, 6).triangle
+    assert triangle[0, 0] == 0 and triangle[0, 1] == 0 and triangle[1, 0] == 0
+    assert (triangle == 0).sum() == (15 if large_first else 3)
