@@ -7,7 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from reference_impl.pipeline.illumination import lit, towards_viewer
-from reference_impl.pipeline.world import WorldTriangles, unit_normals
+from reference_impl.pipeline.world import WorldTriangles, cross_of_columns
 from reference_impl.scene.graph import instances
 from reference_impl.scene.model import SHADING_MODES, Scene
 from reference_impl.shading.smooth import interpolate
@@ -85,13 +85,15 @@ class FaceShading:
 
     def _shade(self, instance, faces):
         material = self.scene.materials[instance.material]
-        corners = self.world.corners_of(faces)
-        normals = unit_normals(corners)
+        corners = self.world.corner_columns(faces)        # [corner][axis] (N,) columns
+        cross, length = cross_of_columns(*corners)
+        normals = np.stack([c / length for c in cross], axis=1)     # (unit_normals, by column)
         added = np.zeros_like(normals)
         if instance.shading == "unlit":
-            colors = np.broadcast_to(np.asarray(material.color, float), corners.shape)[:, 0]
-        else:      # the model once per facet, at its centre (SHADE-01)
-            centres = corners.mean(axis=1)
+            colors = np.broadcast_to(np.asarray(material.color, float), normals.shape)
+        else:      # the model once per facet, at its centre (SHADE-01), as mean(axis=1) sums
+            centres = np.stack([(corners[0][axis] + corners[1][axis] + corners[2][axis]) / 3
+                                for axis in range(3)], axis=1)
             colors, added = lit(centres, normals, towards_viewer(self.eye, centres), material,
                                  self.scene.lights)
         return colors, added, normals

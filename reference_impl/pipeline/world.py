@@ -49,6 +49,14 @@ class WorldTriangles:
         """(N, 3, 3) world corners of ``faces``."""
         return self.vertices.take(self.vertex_index.take(faces, axis=0), axis=0)
 
+    def corner_columns(self, faces) -> list[list[np.ndarray]]:
+        """The world corners of ``faces`` as nine contiguous (N,) columns, ``[corner][axis]``:
+        the layout in which numpy computes fastest, gathered a coordinate at a time (a fine
+        mesh's (N, 3, 3) corners, gathered and then read across, took three times longer)."""
+        index = self.vertex_index.take(faces, axis=0)
+        axes = [np.ascontiguousarray(self.vertices[:, axis]) for axis in range(3)]
+        return [[column.take(index[:, corner]) for column in axes] for corner in range(3)]
+
     def normals(self, faces) -> np.ndarray:
         """Unit face normals (counter-clockwise = front) of ``faces``."""
         return unit_normals(self.corners_of(faces))
@@ -65,17 +73,32 @@ def unit_normals(corners):
 
 
 def _cross(corners):
-    """(c1 - c0) x (c2 - c0) of (T, 3, 3) corners scaled by its largest component, and its
-    length (summed as np.linalg.norm sums, bit for bit, without its reduction over an axis of
-    3, ten times slower)."""
-    cross = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
+    """(c1 - c0) x (c2 - c0) of (T, 3, 3) corners scaled by its largest component (T, 3), and
+    its length: :func:`cross_of_columns` on their columns."""
+    cross, length = cross_of_columns(*([corners[:, corner, axis] for axis in range(3)]
+                                       for corner in range(3)))
+    return np.stack(cross, axis=1), length
+
+
+def cross_of_columns(c0, c1, c2):
+    """(c1 - c0) x (c2 - c0) scaled by its largest component, and its length, of corners given
+    as three columns each (x, y, z): np.cross's products, and the length summed as
+    np.linalg.norm sums (bit for bit, tested), without a reduction over an axis of 3, ten times
+    slower.
+
+    >>> cross, length = cross_of_columns(*np.array([[[0.], [0], [0]], [[2], [0], [0]],
+    ...                                             [[0], [2], [0]]]))
+    >>> [c.tolist() for c in cross], length.tolist()
+    ([[0.0], [0.0], [1.0]], [1.0])
+    """
+    ax, ay, az = (c1[axis] - c0[axis] for axis in range(3))
+    bx, by, bz = (c2[axis] - c0[axis] for axis in range(3))
+    cross = [ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx]
     # Scaled by the largest component first: the squared length of a cross product of
     # large (1e99) or tiny (1e-170) edges would overflow or underflow.
-    size = np.abs(cross)
-    largest = np.maximum(np.maximum(size[:, 0], size[:, 1]), size[:, 2])[:, None]
-    cross = np.divide(cross, largest, out=np.zeros_like(cross), where=largest > 0)
-    return cross, np.sqrt(cross[:, 0] * cross[:, 0] + cross[:, 1] * cross[:, 1]
-                          + cross[:, 2] * cross[:, 2])
+    largest = np.maximum(np.maximum(np.abs(cross[0]), np.abs(cross[1])), np.abs(cross[2]))
+    cross = [np.divide(c, largest, out=np.zeros_like(c), where=largest > 0) for c in cross]
+    return cross, np.sqrt(cross[0] * cross[0] + cross[1] * cross[1] + cross[2] * cross[2])
 
 
 def stacked_product(rows, matrix):

@@ -22,7 +22,12 @@ import numpy as np
 
 FRAGMENTS_PER_CHUNK = 1 << 14     # fragments processed at once: their arrays stay in the cache
 TRIANGLES_PER_BLOCK = 1 << 15     # triangles set up at once, for the same reason
-SMALL_BOX = 5                     # pixel boxes of at most this many centres a side: tested whole
+UNDRAWN = np.iinfo(np.int64).max  # above every triangle index, for the scatter-minimum of ties
+# Pixel boxes of at most this many centres a side are tested whole, centre by centre, not by
+# spans. Measured (the Z-buffer alone, icosphere at 512 px): 80k faces 48 -> 28 ms, 330k 110 ->
+# 50 ms, 1.3M 195 -> 118 ms; 20k faces (boxes of about 7 px) and 2048 px unchanged; sides of
+# 4 to 12 within 10% of each other.
+SMALL_BOX = 5
 
 
 @dataclass
@@ -234,8 +239,8 @@ def zbuffer(screen, inv_w, depth_over_w, width: int, height: int, mask=None,
     needs no order, so fragments come in chunks in any order (small triangles apart, see
     :func:`_fragments_by_size`), many at once; the depth test of a chunk is a scatter-minimum of
     depth per pixel. A fragment wins where it is that minimum and strictly nearer than what
-    earlier chunks left, or as near and of an earlier triangle; two winners at one pixel (an
-    exact tie inside the chunk, whose fragments are in drawing order) leave it to the first.
+    earlier chunks left, or as near and of an earlier triangle; of two winners at one pixel (an
+    exact tie inside the chunk) the pixel keeps the smaller triangle, a scatter-minimum too.
     ``bounds``, when given, are the triangles' ``pixel_bounds`` (which the pipeline computes for
     its limit on fragments).
 
@@ -245,7 +250,6 @@ def zbuffer(screen, inv_w, depth_over_w, width: int, height: int, mask=None,
     """
     depth_buffer = np.full(width * height, np.inf)
     triangle_buffer = np.full(width * height, -1, np.int64)
-    stamp = np.empty(width * height, np.int32)     # scratch for finding repeated pixels
     carried = (np.asarray(inv_w, np.float64), np.asarray(depth_over_w, np.float64))
     for pixel, triangle, lam, (w, d) in _fragments_by_size(screen, width, height, mask, carried,
                                                            bounds):
@@ -258,10 +262,12 @@ def zbuffer(screen, inv_w, depth_over_w, width: int, height: int, mask=None,
         tie = np.flatnonzero(nearest & (depth == before))
         if len(tie):          # as near as an earlier chunk's: the first drawn of the two
             win[tie] = triangle[tie] < triangle_buffer[pixel[tie]]
-        win = _first_per_pixel(np.flatnonzero(win), pixel[win], stamp)
+        win = np.flatnonzero(win)
         if len(win) < len(pixel):
             pixel, triangle = pixel[win], triangle[win]
-        triangle_buffer[pixel] = triangle
+        # Two winners at one pixel (an exact tie inside the chunk): the first drawn.
+        triangle_buffer[pixel] = UNDRAWN
+        np.minimum.at(triangle_buffer, pixel, triangle)
     return LazyWeights(depth_buffer.reshape(height, width), triangle_buffer.reshape(height, width),
                        screen, carried[0])
 
@@ -287,24 +293,6 @@ def pixel_weights(screen, inv_w, triangle, pixels, width: int) -> np.ndarray:
         edge = dx * ((rows + 0.5) - y) - dy * ((cols + 0.5) - x)
         out[at:at + len(mine)] = _weights(edge / edges.area[mine], inv_w[:, mine]).T
     return out
-
-
-def _first_per_pixel(index, pixel, stamp):
-    """``index`` (increasing) without the later of two entries on one pixel.
-
-    Each entry writes its position into ``stamp`` at its pixel: where two share a pixel, one
-    write is lost, which shows them; only those few are then ordered.
-    """
-    position = np.arange(len(index), dtype=stamp.dtype)
-    stamp[pixel] = position
-    clash = stamp[pixel] != position
-    if not clash.any():
-        return index
-    shared = np.isin(pixel, pixel[clash])
-    mine = np.flatnonzero(shared)
-    order = mine[np.lexsort((index[mine], pixel[mine]))]
-    first = order[np.diff(pixel[order], prepend=-1) != 0]
-    return np.sort(np.concatenate([index[~shared], index[first]]))
 
 
 def fragments(screen, width: int, height: int, mask=None):
@@ -367,8 +355,8 @@ def _fragments_by_size(screen, width: int, height: int, mask, carried, bounds):
     """Every fragment of :func:`_fragment_rows`, the small triangles' found apart.
 
     A fine mesh's triangles cover a pixel or two: finding the spans of their rows costs more
-    than testing every centre of their pixel boxes (:func:`_box_fragments`). The chunks are in
-    drawing order within the large triangles and within the small ones, not across the two.
+    than testing every centre of their pixel boxes (:func:`_box_fragments`). The fragments come
+    in no particular order: the depth test needs none.
     """
     screen = np.asarray(screen, np.float64)
     if bounds is None:
@@ -413,16 +401,15 @@ def _box_fragments(screen, small, bounds, width: int, mask, carried):
             edge = _edge_at(dx * (centre_y[None, :, None] - y), dy, x, column)
             inside = (_covered(edge[0], rule[0]) & _covered(edge[1], rule[1])
                       & _covered(edge[2], rule[2]))
-            # Triangle after triangle (the drawing order of the chunk), each box row by row.
-            k, cell = np.divmod(np.flatnonzero(inside.reshape(-1, len(triangles)).T),
-                                rows * cols)
+            hit = np.flatnonzero(inside)            # box cell after box cell (any order will do)
+            cell, k = np.divmod(hit, len(triangles))
             pixel = (top[k] + cell // cols) * width + (left[k] + cell % cols)
             if mask is not None:            # CLIP-06: each fragment checked against the mask
                 kept = mask.reshape(-1)[pixel]
-                k, cell, pixel = k[kept], cell[kept], pixel[kept]
+                hit, k, pixel = hit[kept], k[kept], pixel[kept]
             if len(pixel):
                 triangle = triangles[k]
-                yield (pixel, triangle, edge.reshape(3, -1)[:, cell * len(triangles) + k] / area[k],
+                yield (pixel, triangle, edge.reshape(3, -1)[:, hit] / area[k],
                        [a[:, triangle] for a in carried])
 
 
