@@ -188,7 +188,8 @@ def _render(scene: Scene, rasterize, interpolation: str, clip_moment: str) -> Re
     row = row_of.take(triangle)
     color = face_colours.take(row, axis=0).reshape(height, width, 3)
     normals = face_normals.take(row, axis=0).reshape(height, width, 3)
-    per_pixel_at = np.flatnonzero(per_pixel.take(face_of).take(triangle))
+    per_pixel_at = (np.flatnonzero(per_pixel.take(face_of).take(triangle)) if per_pixel.any()
+                    else np.zeros(0, np.int64))        # (all flat: no pass over the pixels)
     for at in range(0, len(per_pixel_at), PIXELS_PER_CHUNK):
         pixels = per_pixel_at[at:at + PIXELS_PER_CHUNK]
         shaded = triangle[pixels]
