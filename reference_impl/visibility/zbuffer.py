@@ -325,10 +325,10 @@ def fragment_chunks(screen, width: int, height: int, mask=None):
 
 
 def _fragment_rows(screen, width: int, height: int, mask=None, carried=(), bounds=None,
-                   triangles=None):
+                   among=None):
     """Fragments in drawing order, in chunks: (pixel, triangle, lam, [carried]) where lam (3, N)
     holds the screen barycentrics and ``carried`` the (T, 3) per-corner arrays of their
-    triangles, as (3, N) too; of the triangles ``triangles`` (increasing), by default all.
+    triangles, as (3, N) too; of the triangles that ``among`` (T,) bool marks, by default all.
 
     Triangle after triangle, row after row of its bounding box, a triangle's covered centres on
     a row form one span (it is convex), found exactly by :func:`_row_spans`; the fragments are
@@ -341,9 +341,8 @@ def _fragment_rows(screen, width: int, height: int, mask=None, carried=(), bound
     if bounds is None:
         bounds = pixel_bounds(screen, width, height)
     c0, c1, r0, r1 = bounds
-    boxed = np.flatnonzero((c1 > c0) & (r1 > r0))     # only triangles whose box holds a centre
-    if triangles is not None:
-        boxed = np.intersect1d(boxed, triangles, assume_unique=True)
+    boxed = (c1 > c0) & (r1 > r0)              # only triangles whose box holds a centre
+    boxed = np.flatnonzero(boxed if among is None else boxed & among)
     # In blocks of triangles, in drawing order: the per-triangle and per-span tables of a fine
     # mesh (twenty rows of hundreds of thousands) would otherwise cost a page fault every 4 kB.
     for at in range(0, len(boxed), TRIANGLES_PER_BLOCK):
@@ -363,8 +362,7 @@ def _fragments_by_size(screen, width: int, height: int, mask, carried, bounds):
         bounds = pixel_bounds(screen, width, height)
     c0, c1, r0, r1 = bounds
     small = (c1 - c0 <= SMALL_BOX) & (r1 - r0 <= SMALL_BOX)
-    yield from _fragment_rows(screen, width, height, mask, carried, bounds,
-                              triangles=np.flatnonzero(~small))
+    yield from _fragment_rows(screen, width, height, mask, carried, bounds, among=~small)
     yield from _box_fragments(screen, np.flatnonzero(small & (c1 > c0) & (r1 > r0)), bounds,
                               width, mask, carried)
 

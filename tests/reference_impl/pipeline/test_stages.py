@@ -12,7 +12,12 @@ from reference_impl.errors import InvalidInputError
 from reference_impl.geometry.transforms import to_homogeneous
 from reference_impl.pipeline import check_scene, render
 from reference_impl.pipeline.screen import _bound_of_all, _inside, _vertex_error, check_fragments
-from reference_impl.pipeline.world import stacked_product
+from reference_impl.pipeline.world import (
+    WorldTriangles,
+    cross_of_columns,
+    stacked_product,
+    unit_normals,
+)
 from reference_impl.scene.examples import one_triangle
 from reference_impl.scene.model import Light, Material
 from reference_impl.shading.lighting import illumination_terms
@@ -130,3 +135,32 @@ def test_render_refuses_a_bad_mesh_built_in_code(change, named):
     mesh = dataclasses.replace(scene.meshes["triangle"], **change)
     with pytest.raises(InvalidInputError, match=f"one_triangle: render: {named}"):
         render(dataclasses.replace(scene, meshes={"triangle": mesh}))
+
+
+def test_cross_of_columns_equals_np_cross_and_norm_bit_for_bit():
+    # The face normals of flat shading, by column: np.cross's products, and np.linalg.norm's
+    # length of the scaled cross product, over many magnitudes.
+    corners = RNG.normal(size=(5000, 3, 3)) * 10.0 ** RNG.integers(-6, 7, size=(5000, 1, 1))
+    cross, length = cross_of_columns(*([corners[:, k, axis] for axis in range(3)]
+                                       for k in range(3)))
+    expected = np.cross(corners[:, 1] - corners[:, 0], corners[:, 2] - corners[:, 0])
+    largest = np.abs(expected).max(axis=1, keepdims=True)
+    expected = expected / largest
+    np.testing.assert_array_equal(np.stack(cross, axis=1), expected)
+    np.testing.assert_array_equal(length, np.linalg.norm(expected, axis=1))
+    np.testing.assert_array_equal(unit_normals(corners), expected / length[:, None])
+
+
+def test_corner_columns_are_the_corners_and_their_mean_the_centres():
+    vertices = np.asfortranarray(RNG.normal(size=(50, 3)) * 1e3)
+    faces = RNG.integers(0, 50, size=(40, 3))
+    world = WorldTriangles(vertices, faces, np.zeros(40, np.int64), np.zeros(40, np.int64),
+                           np.ones(40), None)
+    seen = np.array([3, 0, 17, 39])
+    columns = world.corner_columns(seen)
+    corners = world.corners_of(seen)
+    np.testing.assert_array_equal(np.stack([np.stack(c, axis=1) for c in columns], axis=1),
+                                  corners)
+    centres = np.stack([(columns[0][a] + columns[1][a] + columns[2][a]) / 3 for a in range(3)],
+                       axis=1)
+    np.testing.assert_array_equal(centres, corners.mean(axis=1))      # FaceShading's centres
