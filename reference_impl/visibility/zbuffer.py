@@ -25,8 +25,9 @@ TRIANGLES_PER_BLOCK = 1 << 15     # triangles set up at once, for the same reaso
 UNDRAWN = np.iinfo(np.int64).max  # above every triangle index, for the scatter-minimum of ties
 # Pixel boxes of at most this many centres a side are tested whole, centre by centre, not by
 # spans. Measured (the Z-buffer alone, icosphere at 512 px): 80k faces 48 -> 28 ms, 330k 110 ->
-# 50 ms, 1.3M 195 -> 118 ms; 20k faces (boxes of about 7 px) and 2048 px unchanged; sides of
-# 4 to 12 within 10% of each other.
+# 50 ms, 1.3M 195 -> 118 ms; 20k faces (boxes of about 7 px) and 2048 px unchanged. Sides of
+# 5 to 12 measured within 10% of each other; 3 and 4 left 80k faces' 3-4 px boxes to the spans
+# (50 and 36 ms).
 SMALL_BOX = 5
 
 
