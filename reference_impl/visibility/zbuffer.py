@@ -332,7 +332,7 @@ def _fragment_rows(screen, width: int, height: int, mask=None, carried=(), bound
     triangles, as (3, N) too; of the triangles that ``among`` (T,) bool marks, by default all.
 
     Triangle after triangle, row after row of its bounding box, a triangle's covered centres on
-    a row form one span (it is convex), found exactly by :func:`_row_spans`; the fragments are
+    a row form one span (it is convex), found exactly by :func:`_searched_spans`; the fragments are
     the spans' pixels. Their edge functions are the very products of :meth:`Edges.covers`, the
     row's part ``dx (py - y)`` computed once per span. Per-span values reach the fragments by
     ``np.repeat`` on contiguous rows (several times faster than gathers by triangle index).
@@ -431,7 +431,8 @@ def _block_fragments(screen, boxed, bounds, width: int, mask, carried):
     row = np.repeat(r0[source], rows) + _ragged_arange(rows)
     first, end = np.repeat(c0[source], rows), np.repeat(c1[source], rows)
     spans[12:15] = spans[0:3] * ((row + 0.5) - spans[12:15])   # y_k becomes R_k = dx_k (py - y_k)
-    start, end = _row_spans(spans[12:15], spans[6:9], spans[9:12], spans[3:6] != 0, first, end)
+    start, end = _searched_spans(spans[12:15], spans[6:9], spans[9:12], spans[3:6] != 0, first,
+                                 end)
     length = np.maximum(end - start, 0)
     # Rows repeated to fragments: dy_k, x_k, R_k, area, the carried values.
     table = spans[6:]
@@ -458,28 +459,6 @@ def _block_fragments(screen, boxed, bounds, width: int, mask, carried):
         edge = values[6:9] - values[0:3] * (px - values[3:6])
         yield pixel, fragment_triangle, edge / values[9], [values[10 + 3 * j:13 + 3 * j]
                                                            for j in range(len(carried))]
-
-
-def _row_spans(row_part, dy, x, top_left, first, end):
-    """:func:`_searched_spans`, with the spans of one candidate column (most of a fine mesh's:
-    triangles under a pixel) decided by the edge functions at that column alone, where they are
-    more than an eighth of the spans (both give the same covered columns)."""
-    single = np.flatnonzero(end - first == 1)
-    if 8 * len(single) < len(first):      # few: separating them would cost more than it saves
-        return _searched_spans(row_part, dy, x, top_left, first, end)
-    start, stop = first.copy(), end.copy()
-    column = first[single]
-    inside = np.ones(len(single), bool)
-    for part, slope, at, rule in zip(row_part[:, single], dy[:, single], x[:, single],
-                                     top_left[:, single]):
-        inside &= _edge_covers(part, slope, at, rule, column)
-    stop[single] = column + inside
-    others = np.flatnonzero(end - first != 1)
-    if len(others):
-        start[others], stop[others] = _searched_spans(
-            row_part[:, others], dy[:, others], x[:, others], top_left[:, others],
-            first[others], end[others])
-    return start, stop
 
 
 def _searched_spans(row_part, dy, x, top_left, first, end):
