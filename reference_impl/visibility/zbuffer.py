@@ -121,6 +121,12 @@ class Edges:
         return cls(np.where(swap, x2, x1).T, np.where(swap, y2, y1).T, dx.T, dy.T, top_left.T,
                    np.abs(signed))
 
+    def select(self, kept) -> "Edges":
+        """The edges of the triangles ``kept`` (a mask or indices), in the same layout."""
+        x, y, dx, dy, top_left = (np.ascontiguousarray(a.T[:, kept]).T for a in
+                                  (self.x, self.y, self.dx, self.dy, self.top_left))
+        return Edges(x, y, dx, dy, top_left, self.area[kept])
+
     def covers(self, triangle, px, py):
         """Screen barycentrics (N, 3) and coverage of points (px, py) by triangles ``triangle``."""
         edge = (self.dx[triangle] * (py[:, None] - self.y[triangle])
@@ -389,10 +395,12 @@ def _box_fragments(screen, small, bounds, width: int, mask, carried):
             triangles = group[at:at + step]
             edges = Edges.of(screen[triangles])
             live = edges.area > 0
-            triangles, area = triangles[live], edges.area[live]
+            if not live.all():          # (nearly always all: the pipeline culls faces without area)
+                triangles, edges = triangles[live], edges.select(live)
             if not len(triangles):
                 continue
-            dx, dy, x, y, rule = (a.T[:, None, None, live] for a in
+            area = edges.area
+            dx, dy, x, y, rule = (a.T[:, None, None, :] for a in
                                   (edges.dx, edges.dy, edges.x, edges.y, edges.top_left))
             top, left = r0[triangles], c0[triangles]
             centre_y = (np.arange(rows)[:, None] + top) + 0.5

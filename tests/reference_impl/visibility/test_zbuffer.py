@@ -300,3 +300,13 @@ def test_zbuffer_tie_between_small_and_large_triangle_goes_to_the_first_drawn(la
     triangle = zbuffer(screen, ones, ones, 6, 6).triangle
     assert triangle[0, 0] == 0 and triangle[0, 1] == 0 and triangle[1, 0] == 0
     assert (triangle == 0).sum() == (15 if large_first else 3)
+
+
+def test_zbuffer_degenerate_small_triangle_among_live_ones_equals_simple():
+    # A zero-area triangle in a group of small boxes is dropped from its chunk, the others kept.
+    screen = np.array([[[0.2, 0.2], [2.8, 0.4], [0.4, 2.7]], [[1, 1], [2, 2], [3, 3]],
+                       [[1.1, 0.3], [3.9, 0.2], [3.7, 2.9]]], float)
+    ones = np.ones((3, 3))
+    a, b = zbuffer(screen, ones, ones * 2, 5, 4), zbuffer_simple(screen, ones, ones * 2, 5, 4)
+    np.testing.assert_array_equal(a.triangle, b.triangle)
+    assert 0 in a.triangle and 2 in a.triangle and 1 not in a.triangle
