@@ -216,9 +216,8 @@ def _render(scene: Scene, rasterize, interpolation: str, clip_moment: str) -> Re
         layer_colours = fragment.shade(triangle, weights / weights.sum(axis=1, keepdims=True))[0]
         color.reshape(-1, 3)[:] = composite(color.reshape(-1, 3), pixel, depth, layer_colours,
                                             world.alpha[visible[triangle]])
-    edges = screen.take([0, 1, 1, 2, 2, 0], axis=1).reshape(-1, 2, 2)    # corner k to k + 1
     return RenderResult(color, buffers.depth.astype(np.float32), ids.reshape(height, width),
-                        normals, edges, screen)
+                        normals, triangles=screen)        # (the edges made from them if read)
 
 
 def _without_region(scene: Scene) -> Scene:

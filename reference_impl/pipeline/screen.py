@@ -19,7 +19,8 @@ def screen_triangles(world, visible, camera_from_world, ndc_from_world, planes, 
     """Projection, clipping in homogeneous space and viewport of the faces seen.
 
     Returns the triangles to rasterise: screen corners (T, 3, 2), 1/w and eye depth / w (T, 3),
-    corner attributes (T, 3, K) and the face each comes from (T,).
+    corner attributes (T, 3, K), eye depth first (None where no face has corner values: every
+    face shows one colour), and the face each comes from (T,).
 
     Each vertex is projected once (about six faces share it); a triangle inside every plane,
     most of a scene's, takes its vertices' values, and only the others are clipped, corner by
@@ -47,7 +48,12 @@ def screen_triangles(world, visible, camera_from_world, ndc_from_world, planes, 
     corner_of = (np.cumsum(used) - 1).take(corner_of)
     homogeneous = to_homogeneous(vertices, check_input=False)
     clip = stacked_product(homogeneous, ndc_from_world)
-    eye_depth = -stacked_product(homogeneous, camera_from_world)[:, 2:3]
+    if np.array_equal(ndc_from_world[3], -camera_from_world[2]):
+        # A perspective projection's w is the eye depth: the same products negated, whose sums
+        # are the negated sums (bit for bit, tested).
+        eye_depth = clip[:, 3:4]
+    else:
+        eye_depth = -stacked_product(homogeneous, camera_from_world)[:, 2:3]
     inside = _inside(clip, planes).take(corner_of)
     inside = inside[:, 0] & inside[:, 1] & inside[:, 2]
     with np.errstate(divide="ignore", invalid="ignore"):    # w <= 0 only outside the volume
@@ -57,11 +63,10 @@ def screen_triangles(world, visible, camera_from_world, ndc_from_world, planes, 
     # Everything interpolated across a triangle rides through clipping as a corner attribute
     # (linear in clip space): eye depth, and where some face needs them colour, shading normal,
     # world position, the colour added after a texel, texture coordinates.
-    attributes = eye_depth.take(corner_of, axis=0)
-    if world.corner_values is not None:
-        values = world.corner_values[visible]
-        attributes = np.concatenate([attributes, values[..., 0:6], world.corners_of(visible),
-                                     values[..., 6:11]], axis=2)
+    # (A 1-D take: eight times faster than one along the first axis of a (V, 1) array.)
+    attributes = None if world.corner_values is None else np.concatenate(
+        [eye_depth[:, 0].take(corner_of)[..., None], world.corner_values[visible][..., 0:6],
+         world.corners_of(visible), world.corner_values[visible][..., 6:11]], axis=2)
     if inside.all():
         # One bound for every vertex first: when it passes (nearly always) so does each.
         if len(clip) and not (_pixels_off(_bound_of_all(world.vertices, ndc_from_world),
@@ -72,8 +77,11 @@ def screen_triangles(world, visible, camera_from_world, ndc_from_world, planes, 
         return screen, inv_w, depth_over_w, attributes, visible
     corner_error = _vertex_error(homogeneous, ndc_from_world).take(corner_of)
     keep, cut = np.flatnonzero(inside), np.flatnonzero(~inside)
+    # The pieces' eye depth is interpolated along with the other corner values, if any.
+    values = (eye_depth[:, 0].take(corner_of[cut])[..., None] if attributes is None
+              else attributes[cut])
     pieces, piece_attributes, piece_of, piece_error = clip_with_rounding(
-        clip.take(corner_of[cut], axis=0), attributes[cut], corner_error[cut], planes)
+        clip.take(corner_of[cut], axis=0), values, corner_error[cut], planes)
     piece_screen, piece_inv_w, piece_depth = _viewport(pieces, piece_attributes[..., 0], width,
                                                        height)
     _check(np.concatenate([corner_error[keep], np.repeat(piece_error[:, None], 3, axis=1)]),
@@ -81,10 +89,12 @@ def screen_triangles(world, visible, camera_from_world, ndc_from_world, planes, 
     # In drawing order, the pieces of a triangle where it was (as clip_to_view_volume does).
     source = np.concatenate([keep, cut[piece_of]])
     order = np.argsort(source, kind="stable")
+    if attributes is not None:
+        attributes = np.concatenate([attributes[keep], piece_attributes])[order]
     return (np.concatenate([screen[keep], piece_screen])[order],
             np.concatenate([inv_w[keep], piece_inv_w])[order],
-            np.concatenate([depth_over_w[keep], piece_depth])[order],
-            np.concatenate([attributes[keep], piece_attributes])[order], visible[source[order]])
+            np.concatenate([depth_over_w[keep], piece_depth])[order], attributes,
+            visible[source[order]])
 
 
 def check_precision(error_clip: np.ndarray, w_min: np.ndarray, width: int, height: int):

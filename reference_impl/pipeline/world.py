@@ -128,6 +128,12 @@ def _transformed(points, target_from_source):
     coordinate contiguous, as front_facing_mesh reads them.
     """
     out = np.empty((len(points), 3), order="F")
+    if np.array_equal(target_from_source[:, :3], np.eye(4)[:, :3]):
+        # A translation (or none, a node's most common transform): each coordinate's product
+        # terms are exact, x and zeros, so the sum x + t is rounded once whatever the order of
+        # the sum (bit for bit, a zero's sign aside).
+        out[:] = points + target_from_source[:3, 3]
+        return out
     # An affine transform (the scene graph's) leaves w = 1 exactly: no division needed.
     affine = np.array_equal(target_from_source[3], [0, 0, 0, 1])
     for at in range(0, len(points), VERTICES_PER_BLOCK):

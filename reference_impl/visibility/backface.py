@@ -81,17 +81,21 @@ def front_facing_mesh(vertices, faces, centre_of_projection, check_input: bool =
         faces = check_faces(faces, len(vertices))
     eye = finite_array(centre_of_projection, "centre_of_projection", shape=(4,))
     x, y, z = (np.ascontiguousarray(vertices[:, k]) for k in range(3))
+    ex, ey, ez, ew = (float(e) for e in eye)
+    corners = np.ascontiguousarray(faces).reshape(-1)       # corner after corner, face by face
     seen = np.empty(len(faces), bool)
     # In blocks: their temporaries stay in the cache and are reused, where those of a whole
-    # fine mesh (tens of MB each) cost a page fault every 4 kB.
+    # fine mesh (tens of MB each) cost a page fault every 4 kB. Each coordinate is gathered for
+    # a block's corners in one take, then read as three (B,) rows (a strided view): a third
+    # faster than three takes through columns of ``faces`` copied first.
     for start in range(0, len(faces), FACES_PER_BLOCK):
-        block = faces[start:start + FACES_PER_BLOCK]
-        first, second, third = (np.ascontiguousarray(block[:, k]) for k in range(3))
-        x0, y0, z0 = x.take(first), y.take(first), z.take(first)
-        ax, ay, az = x.take(second) - x0, y.take(second) - y0, z.take(second) - z0
-        bx, by, bz = x.take(third) - x0, y.take(third) - y0, z.take(third) - z0
+        block = corners[3 * start:3 * (start + FACES_PER_BLOCK)]
+        (x0, x1, x2), (y0, y1, y2), (z0, z1, z2) = (c.take(block).reshape(-1, 3).T
+                                                    for c in (x, y, z))
+        ax, ay, az = x1 - x0, y1 - y0, z1 - z0
+        bx, by, bz = x2 - x0, y2 - y0, z2 - z0
         # front_facing's products and sum, term by term, in its order
         normal_x, normal_y, normal_z = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
-        np.greater((eye[0] - eye[3] * x0) * normal_x + (eye[1] - eye[3] * y0) * normal_y
-                   + (eye[2] - eye[3] * z0) * normal_z, 0, out=seen[start:start + len(block)])
+        np.greater((ex - ew * x0) * normal_x + (ey - ew * y0) * normal_y
+                   + (ez - ew * z0) * normal_z, 0, out=seen[start:start + len(x0)])
     return seen

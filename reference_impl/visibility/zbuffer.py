@@ -386,7 +386,6 @@ def _box_fragments(screen, small, bounds, width: int, mask, carried):
     """
     c0, c1, r0, r1 = bounds
     shape = (r1[small] - r0[small]) * (SMALL_BOX + 1) + (c1[small] - c0[small])
-    carried = [np.ascontiguousarray(a.T) for a in carried]      # (3, T): corner rows
     for key in np.unique(shape):
         rows, cols = divmod(int(key), SMALL_BOX + 1)
         group = small[shape == key]
@@ -417,7 +416,7 @@ def _box_fragments(screen, small, bounds, width: int, mask, carried):
             if len(pixel):
                 triangle = triangles[k]
                 yield (pixel, triangle, edge.reshape(3, -1)[:, hit] / area[k],
-                       [a[:, triangle] for a in carried])
+                       [a.take(triangle, axis=0).T for a in carried])
 
 
 def _block_fragments(screen, boxed, bounds, width: int, mask, carried):

@@ -10,16 +10,17 @@ import pytest
 from reference_impl import limits
 from reference_impl.errors import InvalidInputError
 from reference_impl.geometry.transforms import to_homogeneous
-from reference_impl.pipeline import check_scene, render
+from reference_impl.pipeline import camera_matrices, check_scene, render
 from reference_impl.pipeline.screen import _bound_of_all, _inside, _vertex_error, check_fragments
 from reference_impl.pipeline.world import (
     WorldTriangles,
+    _transformed,
     cross_of_columns,
     stacked_product,
     unit_normals,
 )
 from reference_impl.scene.examples import one_triangle
-from reference_impl.scene.model import Light, Material
+from reference_impl.scene.model import Camera, Light, Material
 from reference_impl.shading.lighting import illumination_terms
 from reference_impl.shading.smooth import vertex_normals
 from reference_impl.visibility.backface import front_facing_mesh
@@ -37,6 +38,30 @@ def test_stacked_product_row_independent_of_its_neighbours(count):
     assert np.array_equal(product, np.vstack([stacked_product(rows[i:i + 1], matrix)
                                               for i in range(count)]))
     np.testing.assert_allclose(product, rows @ matrix.T, rtol=1e-12, atol=1e-300)
+
+
+@pytest.mark.parametrize("exponent", [-3, 0, 5])
+def test_stacked_product_perspective_w_is_the_negated_eye_depth_bit_for_bit(exponent):
+    # screen_triangles reads a perspective camera's eye depth off clip w: the same products
+    # negated, summed in the same order, whatever the camera.
+    points = RNG.normal(size=(3001, 3)) * 10.0 ** exponent
+    for position in RNG.normal(size=(5, 3)) * 10.0 ** exponent:
+        camera = Camera("perspective", tuple(position), tuple(RNG.normal(size=3)), yfov_deg=37.0)
+        camera_from_world, ndc_from_camera = camera_matrices(camera, 64, 48)
+        ndc_from_world = ndc_from_camera @ camera_from_world
+        assert np.array_equal(ndc_from_world[3], -camera_from_world[2])
+        homogeneous = to_homogeneous(points)
+        assert np.array_equal(stacked_product(homogeneous, ndc_from_world)[:, 3],
+                              -stacked_product(homogeneous, camera_from_world)[:, 2])
+
+
+@pytest.mark.parametrize("translation", [(0.0, 0, 0), (1.5, -2e3, 7e-3), (1e30, 0, -1e-30)])
+def test_transformed_translation_equals_the_product_bit_for_bit(translation):
+    points = RNG.normal(size=(1001, 3)) * 10.0 ** RNG.integers(-5, 6, size=(1001, 1))
+    world_from_object = np.eye(4)
+    world_from_object[:3, 3] = translation
+    expected = stacked_product(to_homogeneous(points), world_from_object)[:, :3]
+    assert np.array_equal(_transformed(points, world_from_object), expected)
 
 
 @pytest.mark.parametrize("exponent", [-3, 0, 30, 90])
