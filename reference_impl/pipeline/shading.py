@@ -94,8 +94,8 @@ class FaceShading:
         else:      # the model once per facet, at its centre (SHADE-01), as mean(axis=1) sums
             centres = np.stack([(corners[0][axis] + corners[1][axis] + corners[2][axis]) / 3
                                 for axis in range(3)], axis=1)
-            colors, added = lit(centres, normals, towards_viewer(self.eye, centres), material,
-                                 self.scene.lights)
+            to_viewer = towards_viewer(self.eye, centres) if material.specular > 0 else None
+            colors, added = lit(centres, normals, to_viewer, material, self.scene.lights)
         return colors, added, normals
 
 

@@ -87,9 +87,14 @@ def light_vectors(light: Light, points: np.ndarray, check_input: bool = True):
         direction = direction / np.max(np.abs(direction))
         direction = direction / np.linalg.norm(direction)
     if light.type == "directional":
-        to_light = -np.broadcast_to(direction, points.shape)
-    else:
-        to_light = np.asarray(light.position, np.float64) - points
+        # One direction for every point: normalised once, as each row would be (the same
+        # reduction over its three components), and shared.
+        to_light = -direction[None]
+        length = np.linalg.norm(to_light, axis=-1, keepdims=True)
+        to_light = to_light / length if length[0, 0] > 0 else np.zeros_like(to_light)
+        return (np.broadcast_to(to_light, points.shape),
+                np.full(len(points), float(length[0, 0] > 0)))
+    to_light = np.asarray(light.position, np.float64) - points
     length = np.linalg.norm(to_light, axis=-1, keepdims=True)
     # A point at the light's own position receives no defined direction: it gets no light.
     to_light = np.divide(to_light, length, out=np.zeros_like(to_light), where=length > 0)
@@ -165,14 +170,16 @@ def illumination_terms(points, normals, to_viewer, material: Material, lights: l
     >>> reflected.round(6).tolist(), added.round(6).tolist()   # 0.5*0.2*C + 0.5*C; E + 0.25
     ([[0.6, 0.3, 0.0]], [[0.35, 0.25, 0.25]])
 
-    ``check_input=False`` skips the checks of the arrays (finite, matching shapes, no zero
+    ``to_viewer`` (N, 3) may be None for a material without a specular term, which does not
+    use it. ``check_input=False`` skips the checks of the arrays (finite, matching shapes, no zero
     normal) and of the lights (:func:`check_light`), for a caller that has made them: the
     pipeline checks the scene's lights once and derives the arrays from checked geometry.
     """
     if check_input:
         points = finite_array(points, "points", shape=(None, 3))
         normals = finite_array(normals, "normals", shape=(len(points), 3))
-        to_viewer = finite_array(to_viewer, "to_viewer", shape=(len(points), 3))
+        if to_viewer is not None or material.specular > 0:
+            to_viewer = finite_array(to_viewer, "to_viewer", shape=(len(points), 3))
         if np.any(np.all(normals == 0, axis=1)):
             raise InvalidInputError("normals: a zero normal has no direction to light")
         for light in lights:

@@ -81,7 +81,6 @@ def front_facing_mesh(vertices, faces, centre_of_projection, check_input: bool =
         faces = check_faces(faces, len(vertices))
     eye = finite_array(centre_of_projection, "centre_of_projection", shape=(4,))
     x, y, z = (np.ascontiguousarray(vertices[:, k]) for k in range(3))
-    ex, ey, ez, ew = (float(e) for e in eye)
     corners = np.ascontiguousarray(faces).reshape(-1)       # corner after corner, face by face
     seen = np.empty(len(faces), bool)
     # In blocks: their temporaries stay in the cache and are reused, where those of a whole
@@ -96,6 +95,6 @@ def front_facing_mesh(vertices, faces, centre_of_projection, check_input: bool =
         bx, by, bz = x2 - x0, y2 - y0, z2 - z0
         # front_facing's products and sum, term by term, in its order
         normal_x, normal_y, normal_z = ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
-        np.greater((ex - ew * x0) * normal_x + (ey - ew * y0) * normal_y
-                   + (ez - ew * z0) * normal_z, 0, out=seen[start:start + len(x0)])
+        np.greater((eye[0] - eye[3] * x0) * normal_x + (eye[1] - eye[3] * y0) * normal_y
+                   + (eye[2] - eye[3] * z0) * normal_z, 0, out=seen[start:start + len(x0)])
     return seen
