@@ -132,7 +132,8 @@ def _transformed(points, target_from_source):
         # A translation (or none, a node's most common transform): each coordinate's product
         # terms are exact, x and zeros, so the sum x + t is rounded once whatever the order of
         # the sum (bit for bit, a zero's sign aside).
-        out[:] = points + target_from_source[:3, 3]
+        for axis in range(3):        # (into each contiguous column: three times faster)
+            np.add(points[:, axis], target_from_source[axis, 3], out=out[:, axis])
         return out
     # An affine transform (the scene graph's) leaves w = 1 exactly: no division needed.
     affine = np.array_equal(target_from_source[3], [0, 0, 0, 1])
