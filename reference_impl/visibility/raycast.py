@@ -5,13 +5,24 @@ centre, intersect it with every object and keep the nearest intersection. Each r
 is Moller and Trumbore's (1997): solve ``o + t d = a + u (b - a) + v (c - a)`` by Cramer's rule,
 
     p = d x e2,  det = e1 . p,  u = (s . p) / det,  q = s x e1,  v = (d . q) / det,
-    t = (e2 . q) / det,   with e1 = b - a, e2 = c - a, s = o - a,
+    t = (u e1_k + v e2_k - s_k) / d_k,   with e1 = b - a, e2 = c - a, s = o - a,
 
-a hit when ``u >= 0, v >= 0, u + v <= 1`` and ``t_min <= t <= t_max``. ``det = -d . (e1 x e2)``
-is positive when the ray meets the counter-clockwise (front) side: back faces are culled by
-``det > 0`` (``cull='back'``), exit hits kept by ``det < 0`` (``cull='front'``). ``u, v`` are
-the hit's barycentric weights of corners b and c in the triangle's own plane, so they need no
-perspective correction.
+a hit when ``u >= 0, v >= 0, u + v <= 1`` and ``t_min <= t <= t_max``. t is not the course's
+third ratio ``(e2 . q) / det`` (the same number in exact arithmetic) but is read off the hit point
+``a + u e1 + v e2`` on the axis k along which the ray moves fastest (the largest ``|d_k|``, never
+0). Near grazing incidence (the ray almost in the triangle's plane, det tiny against
+``|e1| |e2| |d|``) ``e2 . q`` cancels to below the rounding errors of its terms and the ratio lands
+anywhere on the ray: for corners (5e-163, 0, 2), (0, 0, 1), (1, 1, 3) and the ray from
+(0.5, 0.5, -1) along +z, det = 5e-163, ``e2 . q = -0.5 + 0.5 + 2.5e-163`` and t came out 0.5, or
+0.0 summed in another order, where the triangle spans t = 2 to 4. The computed (u, v) (here 0 and
+0.5, a's x lost in ``s = o - a``) still name a point of the triangle within rounding of the ray,
+so the t read off it is a hit on the triangle (3.5), the one that the screen-space ray casting's
+depth, interpolated from the same weights, gives.
+
+``det = -d . (e1 x e2)`` is positive when the ray meets the counter-clockwise (front) side: back
+faces are culled by ``det > 0`` (``cull='back'``), exit hits kept by ``det < 0``
+(``cull='front'``). ``u, v`` are the hit's barycentric weights of corners b and c in the
+triangle's own plane, so they need no perspective correction.
 
 Two versions: :func:`nearest_hits_simple` follows the course (ray after ray, triangle after
 triangle); :func:`nearest_hits` tests many rays at once, against a bounding volume hierarchy
@@ -82,6 +93,26 @@ class BVH:
 def moller_trumbore(origin, direction, a, b, c, t_min=0.0, t_max=np.inf, cull="back"):
     """One ray against one triangle: ``(t, u, v)`` of the hit, or None.
 
+    The course's test, transcribed (its vectorised form, for many pairs at once, is
+    ``_moller_trumbore_many``: the same numbers, bit for bit). t is read off the hit point
+    ``a + u e1 + v e2`` on the ray's main axis (the module docstring says why).
+
+    Parameters
+    ----------
+    origin, direction : (3,) array_like
+        The ray ``o + t d``.
+    a, b, c : (3,) array_like
+        The corners, counter-clockwise on the front side.
+    t_min, t_max : float
+        The accepted range of t, bounds included.
+    cull : {'back', 'front', 'none'}
+        Which side's hits are refused.
+
+    Returns
+    -------
+    tuple of float or None
+        ``(t, u, v)``: the ray parameter and the barycentric weights of corners b and c.
+
     Examples
     --------
     >>> moller_trumbore([0.25, 0.25, 5], [0, 0, -1], [0, 0, 0], [1, 0, 0], [0, 1, 0])
@@ -92,18 +123,21 @@ def moller_trumbore(origin, direction, a, b, c, t_min=0.0, t_max=np.inf, cull="b
     o, d, a, b, c = (np.asarray(x, np.float64) for x in (origin, direction, a, b, c))
     e1, e2 = b - a, c - a
     p = np.cross(d, e2)
-    det = float(e1 @ p)
+    det = float(_dot(e1, p))
     if (cull == "back" and det <= 0) or (cull == "front" and det >= 0) or det == 0:
         return None                     # culled, or the ray is parallel to the plane
     s = o - a
-    u = float(s @ p) / det
+    u = float(_dot(s, p)) / det
     if u < 0 or u > 1:
         return None
     q = np.cross(s, e1)
-    v = float(d @ q) / det
+    v = float(_dot(d, q)) / det
     if v < 0 or u + v > 1:
         return None
-    t = float(e2 @ q) / det
+    # Not (e2 . q) / det, which cancels to noise near grazing incidence: where the hit point
+    # a + u e1 + v e2 is along the axis the ray moves fastest on.
+    k = int(np.argmax(np.abs(d)))
+    t = (u * float(e1[k]) + v * float(e2[k]) - float(s[k])) / float(d[k])
     if t < t_min or t > t_max:
         return None
     return t, u, v
@@ -228,21 +262,39 @@ def _chunk_hits(bvh: BVH, triangles, origins, directions, t_min, t_max, cull):
 
 
 def _moller_trumbore_many(o, d, corners, t_min, t_max, cull):
-    """Moller-Trumbore for N (ray, triangle) pairs at once: t, u, v and which are hits."""
+    """Moller-Trumbore for N (ray, triangle) pairs at once: t, u, v and which are hits.
+
+    :func:`moller_trumbore`'s operations in its order, so the same numbers bit for bit (t, u, v
+    are meaningless where ``ok`` is False).
+    """
     a = corners[:, 0]
     e1, e2 = corners[:, 1] - a, corners[:, 2] - a
     p = np.cross(d, e2)
-    det = np.einsum("ij,ij->i", e1, p)
+    det = _dot(e1, p)
     ok = det > 0 if cull == "back" else det < 0 if cull == "front" else det != 0
-    with np.errstate(divide="ignore", invalid="ignore"):
-        inv = np.where(ok, 1.0 / np.where(ok, det, 1.0), 0.0)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         s = o - a
-        u = np.einsum("ij,ij->i", s, p) * inv
+        u = _dot(s, p) / det
         q = np.cross(s, e1)
-        v = np.einsum("ij,ij->i", d, q) * inv
-        t = np.einsum("ij,ij->i", e2, q) * inv
-    ok &= (u >= 0) & (v >= 0) & (u + v <= 1) & (t >= t_min) & (t <= t_max)
+        v = _dot(d, q) / det
+        # t read off the hit point a + u e1 + v e2 on the ray's main axis (see moller_trumbore):
+        # the first largest |d_k|, as moller_trumbore's np.argmax. Two comparisons and np.where:
+        # measured at 2**18 pairs, 8 ms where argmax over the axis of 3 and a gather take 14.
+        ax, ay, az = np.abs(d[:, 0]), np.abs(d[:, 1]), np.abs(d[:, 2])
+        on_x, on_y = (ax >= ay) & (ax >= az), ay >= az
+        e1_k, e2_k, s_k, d_k = (np.where(on_x, x[:, 0], np.where(on_y, x[:, 1], x[:, 2]))
+                                for x in (e1, e2, s, d))
+        t = (u * e1_k + v * e2_k - s_k) / d_k
+        # Inside: where det is 0 or tiny (no hit), u + v may be inf - inf.
+        ok &= (u >= 0) & (v >= 0) & (u + v <= 1) & (t >= t_min) & (t <= t_max)
     return t, u, v, ok
+
+
+def _dot(x, y):
+    """``x . y`` over the last axis, its three products summed left to right: the same rounding
+    for one vector as for (N, 3) rows (``@`` and ``einsum`` sum in orders of their own, which
+    made the two forms of Moller-Trumbore differ)."""
+    return x[..., 0] * y[..., 0] + x[..., 1] * y[..., 1] + x[..., 2] * y[..., 2]
 
 
 def _morton(points: np.ndarray) -> np.ndarray:

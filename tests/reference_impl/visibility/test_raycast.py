@@ -44,6 +44,56 @@ def test_moller_trumbore_edges_inclusive_parallel_and_range():
     assert moller_trumbore([0.2, 0.2, 1], [0, 0, -1], *UNIT, t_max=0.5) is None
 
 
+# A sliver seen edge-on: a and b differ by 5e-163 across the ray x = y = 0.5 (and by 1 along it),
+# so the ray runs within 2.5e-163 of the triangle from t = 3 (0.5 b + 0.5 c) to t = 3.5
+# (0.5 a + 0.5 c), and det = 5e-163. s = o - a rounds a's x away: u = 0, v = 0.5, whose point
+# 0.5 a + 0.5 c gives t = 3.5. The course's t = (e2 . q) / det was a cancellation to noise: 0.5
+# with one order of the sum, 0.0 with another (the vectorised form), below the triangle, whose
+# corners lie at t = 3, 2 and 4.
+SLIVER = [[5e-163, 0.0, 2.0], [0.0, 0.0, 1.0], [1.0, 1.0, 3.0]]
+
+
+def test_moller_trumbore_grazing_sliver_hits_on_the_triangle():
+    assert moller_trumbore([0.5, 0.5, -1], [0, 0, 1], *SLIVER, cull="none") == (3.5, 0.0, 0.5)
+    for function in (nearest_hits, nearest_hits_simple):
+        hits = function([[0.5, 0.5, -1]], [[0, 0, 1]], [SLIVER], cull="none")
+        assert hits.t.tolist() == [3.5] and hits.uv.tolist() == [[0.0, 0.5]]
+
+
+def test_raycast_grazing_sliver_depth_is_the_bvh_t():
+    # The failing example of the grid/BVH property below, with round numbers: the same sliver
+    # in screen space (w = 1, depth q + 1), its pixel ray from q = -1 is the ray above.
+    sliver = np.array([SLIVER])
+    buffers = raycast(sliver[..., :2], np.ones((1, 3)), sliver[..., 2] + 1.0, 1, 1)
+    assert buffers.triangle.tolist() == [[0]] and buffers.depth.tolist() == [[3.5]]
+    np.testing.assert_array_equal(buffers.weights[0, 0], [0.5, 0.0, 0.5])
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(0, 2 ** 31), st.integers(0, 200))
+def test_moller_trumbore_grazing_rays_hit_on_the_triangle(seed, exponent):
+    """Rays almost in the triangle's plane (d's normal part 2**-exponent of the normal) through a
+    point of it: a hit's t lies between the corners' own (read on the same axis, as a point of
+    the triangle does), and the vectorised form gives the same numbers bit for bit."""
+    import reference_impl.visibility.raycast as module
+    rng = np.random.default_rng(seed)
+    corners = rng.uniform(-2, 2, (3, 3))
+    e1, e2 = corners[1] - corners[0], corners[2] - corners[0]
+    d = rng.normal(size=2) @ np.array([e1, e2]) + rng.choice([-1.0, 1.0]) * 2.0 ** -exponent \
+        * np.cross(e1, e2)
+    o = rng.dirichlet(np.ones(3)) @ corners - rng.uniform(0.5, 3.0) * d
+    hit = moller_trumbore(o, d, *corners, cull="none")
+    t, u, v, ok = module._moller_trumbore_many(o[None], d[None], corners[None], np.zeros(1),
+                                               np.full(1, np.inf), "none")
+    assert ok.tolist() == [hit is not None]
+    if hit is not None:
+        assert hit == (t[0], u[0], v[0])
+        k = np.argmax(np.abs(d))
+        corner_t = (corners[:, k] - o[k]) / d[k]
+        slack = 1e-12 * (1 + np.abs(corner_t).max())
+        assert corner_t.min() - slack <= hit[0] <= corner_t.max() + slack
+
+
 def test_nearest_hits_simple_literal():
     # Two triangles one behind the other; the second is larger: ray 1 only meets it.
     tri = np.array([UNIT, [[0, 0, -1], [2, 0, -1], [0, 2, -1]]], float)
@@ -90,9 +140,10 @@ def test_nearest_hits_vectorised_equals_simple(case):
     directions[np.all(directions == 0, axis=1)] = [0, 0, 1]
     a = nearest_hits_simple(origins, directions, tri, 0.0, 10.0, cull)
     b = nearest_hits(origins, directions, tri, 0.0, 10.0, cull, bvh=build_bvh(tri, 2))
+    # Bit for bit: the two forms do the same operations in the same order.
     np.testing.assert_array_equal(a.triangle, b.triangle)
-    np.testing.assert_allclose(a.t, b.t, rtol=1e-12)
-    np.testing.assert_allclose(a.uv, b.uv, atol=1e-12)
+    np.testing.assert_array_equal(a.t, b.t)
+    np.testing.assert_array_equal(a.uv, b.uv)
 
 
 def test_nearest_hits_chunks_give_the_same_result(monkeypatch):
