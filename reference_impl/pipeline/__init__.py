@@ -185,7 +185,11 @@ def _render(scene: Scene, rasterize, interpolation: str, clip_moment: str) -> Re
     per_pixel = np.append(fragment.per_pixel_faces(), False)
     face_colours, face_normals, row_of = fragment.faces.tables(face_of, triangle, per_pixel,
                                                                scene.background)
-    row = row_of.take(triangle)
+    if len(row_of) < len(triangle):     # fewer triangles than pixels: tables by triangle,
+        face_colours, face_normals = (t.take(row_of, axis=0) for t in (face_colours, face_normals))
+        row = triangle                  # (one gather a pixel less)
+    else:
+        row = row_of.take(triangle)
     color = face_colours.take(row, axis=0).reshape(height, width, 3)
     normals = face_normals.take(row, axis=0).reshape(height, width, 3)
     per_pixel_at = (np.flatnonzero(per_pixel.take(face_of).take(triangle)) if per_pixel.any()

@@ -415,7 +415,7 @@ def _box_fragments(screen, small, bounds, width: int, mask, carried):
                 hit, k, pixel = hit[kept], k[kept], pixel[kept]
             if len(pixel):
                 triangle = triangles[k]
-                yield (pixel, triangle, edge.reshape(3, -1)[:, hit] / area[k],
+                yield (pixel, triangle, edge.reshape(3, -1).take(hit, axis=1) / area[k],
                        [a.take(triangle, axis=0).T for a in carried])
 
 
