@@ -22,6 +22,7 @@ import numpy as np
 
 FRAGMENTS_PER_CHUNK = 1 << 14     # fragments processed at once: their arrays stay in the cache
 TRIANGLES_PER_BLOCK = 1 << 15     # triangles set up at once, for the same reason
+SPANS_PER_BLOCK = 1 << 14         # and their spans (rows of their boxes): see _fragment_rows
 UNDRAWN = np.iinfo(np.int64).max  # above every triangle index, for the scatter-minimum of ties
 # Pixel boxes of at most this many centres a side are tested whole, centre by centre, not by
 # spans. Measured (the Z-buffer alone, icosphere at 512 px): 80k faces 48 -> 28 ms, 330k 110 ->
@@ -350,11 +351,19 @@ def _fragment_rows(screen, width: int, height: int, mask=None, carried=(), bound
     c0, c1, r0, r1 = bounds
     boxed = (c1 > c0) & (r1 > r0)              # only triangles whose box holds a centre
     boxed = np.flatnonzero(boxed if among is None else boxed & among)
-    # In blocks of triangles, in drawing order: the per-triangle and per-span tables of a fine
-    # mesh (twenty rows of hundreds of thousands) would otherwise cost a page fault every 4 kB.
-    for at in range(0, len(boxed), TRIANGLES_PER_BLOCK):
-        yield from _block_fragments(screen, boxed[at:at + TRIANGLES_PER_BLOCK], bounds, width,
-                                    mask, carried)
+    # In blocks of triangles, in drawing order, of at most TRIANGLES_PER_BLOCK triangles and
+    # SPANS_PER_BLOCK spans: the per-triangle and per-span tables of a fine mesh or of large
+    # triangles (twenty rows of hundreds of thousands) would otherwise miss the cache and cost
+    # a page fault every 4 kB. Measured, the fragments of 7k triangles of 20 rows at 2048 px:
+    # 103 ms in one block, 91, 84, 76 and 83 ms in blocks of 2^12, 2^13, 2^14 and 2^15 spans.
+    spans = np.cumsum(r1[boxed] - r0[boxed])
+    cuts = np.searchsorted(spans, np.arange(SPANS_PER_BLOCK, spans[-1] if len(spans) else 0,
+                                            SPANS_PER_BLOCK), side="right")
+    for lo, hi in zip(np.r_[0, cuts], np.r_[cuts, len(boxed)]):
+        for at in range(lo, hi, TRIANGLES_PER_BLOCK):
+            block = boxed[at:min(at + TRIANGLES_PER_BLOCK, hi)]
+            if len(block):
+                yield from _block_fragments(screen, block, bounds, width, mask, carried)
 
 
 def _fragments_by_size(screen, width: int, height: int, mask, carried, bounds):

@@ -219,6 +219,30 @@ def test_zbuffer_chunks_give_the_same_result(monkeypatch):
     np.testing.assert_array_equal(whole.depth, chunked.depth)
 
 
+@pytest.mark.parametrize("spans", [1, 5, 64])
+def test_zbuffer_blocks_of_spans_give_the_same_result(monkeypatch, spans):
+    # Large triangles (boxes of up to 30 rows) cut into blocks of a few spans: the same
+    # buffers, and the fragments still in drawing order.
+    import reference_impl.visibility.zbuffer as module
+    rng = np.random.default_rng(11)
+    screen = rng.uniform(-2, 34, (40, 3, 2))
+    inv_w = rng.uniform(0.5, 1.5, (40, 3))
+    simple = zbuffer_simple(screen, inv_w, inv_w * 2, 32, 32)
+    monkeypatch.setattr(module, "SPANS_PER_BLOCK", spans)
+    blocked = module.zbuffer(screen, inv_w, inv_w * 2, 32, 32)
+    np.testing.assert_array_equal(simple.triangle, blocked.triangle)
+    np.testing.assert_array_equal(simple.depth, blocked.depth)
+    # every centre each triangle covers, triangle after triangle
+    rows, cols = (grid.ravel() for grid in np.mgrid[0:32, 0:32])
+    edges = Edges.of(screen)
+    covered = [np.flatnonzero(edges.covers(np.full(len(rows), t), cols + 0.5, rows + 0.5)[1])
+               for t in range(len(screen))]
+    pixel, triangle, _ = module.fragments(screen, 32, 32)
+    np.testing.assert_array_equal(triangle, np.repeat(np.arange(len(screen)),
+                                                      [len(c) for c in covered]))
+    np.testing.assert_array_equal(pixel, np.concatenate(covered))
+
+
 @pytest.mark.parametrize("function", [zbuffer, zbuffer_simple])
 def test_zbuffer_empty_input(function):
     buffers = function(np.zeros((0, 3, 2)), np.zeros((0, 3)), np.zeros((0, 3)), 3, 2)
