@@ -5,6 +5,7 @@ See docs/conventions.md, "The framebuffer".
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import overload
 
 import numpy as np
 
@@ -17,6 +18,12 @@ class _EdgesOfTriangles:
     def __set_name__(self, owner, name):
         self.slot = "_" + name
 
+    @overload
+    def __get__(self, result: None, owner: type) -> None: ...
+
+    @overload
+    def __get__(self, result: "RenderResult", owner: type) -> np.ndarray | None: ...
+
     def __get__(self, result, owner=None):
         if result is None:
             return None                         # the field's default
@@ -25,7 +32,7 @@ class _EdgesOfTriangles:
             edges = result.__dict__[self.slot] = triangle_edges(result.triangles)
         return edges
 
-    def __set__(self, result, edges):
+    def __set__(self, result: "RenderResult", edges: np.ndarray | None) -> None:
         result.__dict__[self.slot] = edges
 
 
@@ -61,7 +68,7 @@ class RenderResult:
     depth: np.ndarray
     ids: np.ndarray
     normals: np.ndarray | None = None
-    edges: np.ndarray | None = _EdgesOfTriangles()
+    edges: _EdgesOfTriangles = _EdgesOfTriangles()      # an array or None, see the docstring
     triangles: np.ndarray | None = None
 
     @property
