@@ -4,16 +4,30 @@ See docs/conventions.md, "The framebuffer".
 """
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import overload
 
 import numpy as np
 
 
-class _EdgesOfTriangles:
-    """The ``edges`` field of a RenderResult: as given, or else, when ``triangles`` are known,
-    made from them when first read (a fine mesh's edges are tens of MB that a render for its
-    colours alone, a benchmark's, never reads)."""
+@dataclass(frozen=True)
+class Later:
+    """A RenderResult field given as what makes it: ``function(*args)``, called when the field
+    is first read, its result kept. A fine mesh's edges or a large image's normals are tens of
+    MB that a render read for its colours alone (a benchmark's) never needs.
+
+    >>> result = RenderResult(np.zeros((1, 1, 3)), np.ones((1, 1)), np.zeros((1, 1), np.int32),
+    ...                       normals=Later(np.full, ((1, 1, 3), 0.5)))
+    >>> result.normals.tolist()
+    [[[0.5, 0.5, 0.5]]]
+    """
+    function: Callable[..., np.ndarray]
+    args: tuple = ()
+
+
+class _MadeWhenRead:
+    """A RenderResult field that may be given as a :class:`Later`."""
 
     def __set_name__(self, owner, name):
         self.slot = "_" + name
@@ -27,26 +41,13 @@ class _EdgesOfTriangles:
     def __get__(self, result, owner=None):
         if result is None:
             return None                         # the field's default
-        edges = result.__dict__.get(self.slot)
-        if edges is None and result.triangles is not None:
-            edges = result.__dict__[self.slot] = triangle_edges(result.triangles)
-        return edges
+        value = result.__dict__.get(self.slot)
+        if isinstance(value, Later):
+            value = result.__dict__[self.slot] = value.function(*value.args)
+        return value
 
-    def __set__(self, result: "RenderResult", edges: np.ndarray | None) -> None:
-        result.__dict__[self.slot] = edges
-
-
-def triangle_edges(triangles) -> np.ndarray:
-    """The (3T, 2, 2) edges of (T, 3, 2) triangles, corner k to corner k + 1.
-
-    >>> triangle_edges(np.array([[[0., 0], [1, 0], [0, 1]]]))[:, :, 0].tolist()   # the x's
-    [[0.0, 1.0], [1.0, 0.0], [0.0, 0.0]]
-    """
-    triangles = np.asarray(triangles, np.float64)
-    edges = np.empty((len(triangles), 3, 2, 2))
-    edges[:, :, 0] = triangles
-    edges[:, :2, 1], edges[:, 2, 1] = triangles[:, 1:], triangles[:, 0]
-    return edges.reshape(-1, 2, 2)
+    def __set__(self, result: "RenderResult", value: np.ndarray | Later | None) -> None:
+        result.__dict__[self.slot] = value
 
 
 @dataclass
@@ -58,17 +59,18 @@ class RenderResult:
     ids     : (H, W) int32 index of the visible object instance, -1 for background
     normals : (H, W, 3) float32 world-space unit normals of the visible surface, or None
     edges   : (E, 2, 2) float64 screen-space end points (x, y) of the projected triangle edges,
-              or None; metrics use them to tell pixels on an edge from the others. Left out,
-              they are those of ``triangles`` (made when first read)
+              or None; metrics use them to tell pixels on an edge from the others
     triangles : (T, 3, 2) float64 screen-space corners (x, y) of the triangles rasterised (after
               culling and clipping), or None; the harness decides from them which side of an
               edge a pixel centre lies on where the geometry decides it exactly
+
+    ``normals`` and ``edges`` may be given as a :class:`Later`, made when first read.
     """
     color: np.ndarray
     depth: np.ndarray
     ids: np.ndarray
-    normals: np.ndarray | None = None
-    edges: _EdgesOfTriangles = _EdgesOfTriangles()      # an array or None, see the docstring
+    normals: _MadeWhenRead = _MadeWhenRead()        # (these two: an array, None or a Later)
+    edges: _MadeWhenRead = _MadeWhenRead()
     triangles: np.ndarray | None = None
 
     @property

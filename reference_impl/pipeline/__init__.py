@@ -32,9 +32,9 @@ from reference_impl.camera import projection, viewing
 from reference_impl.clip.homogeneous import VIEW_VOLUME_PLANES
 from reference_impl.clip.moments import CLIP_MOMENTS, copy_window, region_mask, region_planes
 from reference_impl.errors import InvalidInputError, check_faces
-from reference_impl.framebuffer import RenderResult
+from reference_impl.framebuffer import Later, RenderResult
 from reference_impl.pipeline.illumination import lighting_viewer
-from reference_impl.pipeline.screen import check_fragments, screen_triangles
+from reference_impl.pipeline.screen import check_fragments, screen_triangles, triangle_edges
 from reference_impl.pipeline.shading import Fragments
 from reference_impl.pipeline.world import world_triangles
 from reference_impl.scene.graph import instances
@@ -191,16 +191,16 @@ def _render(scene: Scene, rasterize, interpolation: str, clip_moment: str) -> Re
     else:
         row = row_of.take(triangle)
     color = face_colours.take(row, axis=0).reshape(height, width, 3)
-    normals = face_normals.take(row, axis=0).reshape(height, width, 3)
     per_pixel_at = (np.flatnonzero(per_pixel.take(face_of).take(triangle)) if per_pixel.any()
                     else np.zeros(0, np.int64))        # (all flat: no pass over the pixels)
+    shading_normals = []      # (pixels, their normals), over the faces' in the normal image
     for at in range(0, len(per_pixel_at), PIXELS_PER_CHUNK):
         pixels = per_pixel_at[at:at + PIXELS_PER_CHUNK]
         shaded = triangle[pixels]
         weights = buffers.weights_at(pixels) if fragment.needs_weights(shaded) else None
-        colours, shading_normals = fragment.shade(shaded, weights)
+        colours, normals = fragment.shade(shaded, weights)
         color.reshape(-1, 3)[pixels] = colours
-        normals.reshape(-1, 3)[pixels] = shading_normals
+        shading_normals.append((pixels, normals.astype(np.float32)))
     clear = world.alpha[visible] < 1
     if clear.any():     # LIGHT-08: the opaque surfaces first, then the transparent ones over them
         for channel, value in enumerate(scene.background):
@@ -221,7 +221,17 @@ def _render(scene: Scene, rasterize, interpolation: str, clip_moment: str) -> Re
         color.reshape(-1, 3)[:] = composite(color.reshape(-1, 3), pixel, depth, layer_colours,
                                             world.alpha[visible[triangle]])
     return RenderResult(color, buffers.depth.astype(np.float32), ids.reshape(height, width),
-                        normals, triangles=screen)        # (the edges made from them if read)
+                        Later(_normal_image, (face_normals, row, shading_normals, height, width)),
+                        Later(triangle_edges, (screen,)), screen)
+
+
+def _normal_image(face_normals, row, shading_normals, height: int, width: int) -> np.ndarray:
+    """The (H, W, 3) normals: each pixel's row of the faces' table, then the normals of the
+    pixels shaded one by one, (pixels, normals) pairs."""
+    normals = face_normals.take(row, axis=0)
+    for pixels, values in shading_normals:
+        normals[pixels] = values
+    return normals.reshape(height, width, 3)
 
 
 def _without_region(scene: Scene) -> Scene:

@@ -191,6 +191,19 @@ def check_fragments(screen, width: int, height: int):
     return bounds
 
 
+def triangle_edges(triangles) -> np.ndarray:
+    """The (3T, 2, 2) edges of (T, 3, 2) triangles, corner k to corner k + 1.
+
+    >>> triangle_edges(np.array([[[0., 0], [1, 0], [0, 1]]]))[:, :, 0].tolist()   # the x's
+    [[0.0, 1.0], [1.0, 0.0], [0.0, 0.0]]
+    """
+    triangles = np.asarray(triangles, np.float64)
+    edges = np.empty((len(triangles), 3, 2, 2))
+    edges[:, :, 0] = triangles
+    edges[:, :2, 1], edges[:, 2, 1] = triangles[:, 1:], triangles[:, 0]
+    return edges.reshape(-1, 2, 2)
+
+
 def _viewport(clip, eye_depth, width, height):
     """Screen positions (..., 2), 1/w and eye depth / w of clip-space points (..., 4): the
     divide by w, then the viewport (VIEW-06)."""

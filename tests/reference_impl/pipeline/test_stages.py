@@ -189,3 +189,28 @@ def test_corner_columns_are_the_corners_and_their_mean_the_centres():
     centres = np.stack([(columns[0][a] + columns[1][a] + columns[2][a]) / 3 for a in range(3)],
                        axis=1)
     np.testing.assert_array_equal(centres, corners.mean(axis=1))      # FaceShading's centres
+
+
+@pytest.mark.parametrize("shading", ["gouraud", "phong"])
+def test_render_normals_flat_faces_from_the_table_smooth_ones_per_pixel(shading):
+    # A flat square facing the camera beside a smooth one turned 60 degrees about its left edge:
+    # the normal image (made when read) takes the flat face's normal from the faces' table and
+    # the smooth face's, pixel by pixel, from its interpolated corner normals.
+    from reference_impl.scene.loader import parse_scene
+    square = {"primitive": "triangles", "vertices": [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]],
+              "faces": [[0, 1, 2], [0, 2, 3]]}
+    scene = parse_scene({
+        "image": {"width": 8, "height": 4},
+        "camera": {"type": "orthographic", "position": [1, 0.5, 5], "target": [1, 0.5, 0],
+                   "ymag": 0.5},
+        "lights": [{"type": "directional", "direction": [0, 0, -1]}],
+        "meshes": {"square": square},
+        "nodes": [{"name": "flat", "mesh": "square", "shading": "flat"},
+                  {"name": "smooth", "mesh": "square", "shading": shading,
+                   "transform": [{"translate": [1, 0, 0]}, {"rotate_y": 60.0}]}]})
+    result = render(scene)
+    assert result.ids.tolist() == [[0] * 4 + [1] * 2 + [-1] * 2] * 4   # x from 1 to 1.5
+    turned = [np.sin(np.radians(60)), 0, 0.5]                           # (0, 0, 1) turned
+    np.testing.assert_array_equal(result.normals[:, :4], np.tile([0, 0, 1], (4, 4, 1)))
+    np.testing.assert_allclose(result.normals[:, 4:6], np.tile(turned, (4, 2, 1)), atol=1e-6)
+    np.testing.assert_array_equal(result.normals[:, 6:], 0)
