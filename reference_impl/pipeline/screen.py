@@ -45,7 +45,9 @@ def screen_triangles(world, visible, camera_from_world, ndc_from_world, planes, 
     used = np.zeros(len(world.vertices), bool)
     used[corner_of] = True
     vertices = world.vertices[used]
-    corner_of = (np.cumsum(used) - 1).take(corner_of)
+    new_index = np.cumsum(used)
+    new_index -= 1                  # (in place: no second array of every vertex)
+    corner_of = new_index.take(corner_of)
     homogeneous = to_homogeneous(vertices, check_input=False)
     clip = stacked_product(homogeneous, ndc_from_world)
     if np.array_equal(ndc_from_world[3], -camera_from_world[2]):

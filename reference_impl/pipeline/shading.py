@@ -41,7 +41,7 @@ class FaceShading:
         unless asked for; only a texel needs it), each face lit once however often it shows."""
         seen = np.zeros(len(self.world.ids), bool)
         seen[faces] = True
-        at = (np.cumsum(seen) - 1).take(faces)
+        at = np.cumsum(seen).take(faces) - 1
         colours, extra, normals = self.values(np.flatnonzero(seen))
         return (colours.take(at, axis=0), extra.take(at, axis=0) if added else None,
                 normals.take(at, axis=0))
@@ -62,7 +62,7 @@ class FaceShading:
         seen[face_of[shown]] = True
         seen &= ~per_pixel
         seen[-1] = True
-        row = (np.cumsum(seen) - 1).take(face_of)
+        row = np.cumsum(seen).take(face_of) - 1       # (- 1 on the triangles, not every face)
         colours, _, normals = self.values(np.flatnonzero(seen[:-1]))
         colour_table, normal_table = (np.zeros((len(colours) + 1, 3), np.float32)
                                       for _ in range(2))

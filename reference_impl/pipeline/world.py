@@ -164,8 +164,9 @@ def world_triangles(scene: Scene, eye: np.ndarray) -> WorldTriangles:
         vertices = _transformed(mesh.vertices, instance.world_from_object)
         faces = mesh.faces
         # Every vertex within bounds, or else every corner (a vertex no face uses may lie
-        # beyond). A NaN is not <= anything, so it is refused too.
-        if not (np.abs(vertices).max(initial=0) <= MAX_COORDINATE
+        # beyond). A NaN is not <= anything, so it is refused too. (Largest and smallest, not
+        # abs: no temporary array of every coordinate.)
+        if not (np.maximum(vertices.max(initial=0), -vertices.min(initial=0)) <= MAX_COORDINATE
                 or np.all(np.abs(vertices.take(faces, axis=0)) <= MAX_COORDINATE)):
             raise InvalidInputError(f"node {'/'.join(instance.path)}: mesh {instance.mesh!r} has "
                                     f"world coordinates beyond {MAX_COORDINATE:g} (or not finite)")
