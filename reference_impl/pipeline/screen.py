@@ -158,7 +158,9 @@ def _bound_of_all(points, ndc_from_world) -> float:
     so do the sums and their largest (rounding is monotonic); the factor 1 + 2**-40 covers a
     product summed in another order or with fused multiply-adds (a few units in the last
     place). Taken over all of a scene's vertices, it bounds those of the faces seen too."""
-    largest = np.array([max(points[:, k].max(), -points[:, k].min()) for k in range(3)] + [1.0])
+    # (np.maximum, not max: a NaN of an unused vertex makes the bound NaN, so each vertex is
+    # checked instead, whichever of the two it shows up in)
+    largest = np.append(np.maximum(points.max(axis=0), -points.min(axis=0)), 1.0)
     terms = np.abs(ndc_from_world) @ largest
     return float(limits.TRANSFORM_ULPS * limits.EPSILON * terms.max() * (1 + 2.0 ** -40))
 

@@ -157,6 +157,23 @@ def test_render_unused_far_vertex_changes_nothing():
     np.testing.assert_array_equal(a.depth, b.depth)
 
 
+def test_render_unused_nan_vertex_built_in_code_changes_nothing():
+    # The loader refuses a NaN; a scene built in code may hold one in a vertex no face uses:
+    # the projection's one rounding bound for every vertex is NaN then, so each corner is
+    # checked instead, and the framebuffer is the square's.
+    import dataclasses
+
+    from reference_impl.scene.model import Mesh
+    scene = _scene([{"name": "s", "mesh": "s"}], {"s": SQUARE}, width=8, height=8)
+    mesh = scene.meshes["s"]
+    vertices = np.vstack([mesh.vertices, [[np.nan, 0.0, 0.0]]])
+    nan = dataclasses.replace(scene, meshes={"s": Mesh("s", vertices, mesh.faces)})
+    a, b = render(scene), render(nan)
+    assert (a.ids == 0).any()
+    np.testing.assert_array_equal(a.ids, b.ids)
+    np.testing.assert_array_equal(a.depth, b.depth)
+
+
 @pytest.mark.parametrize("shading", ["flat", "gouraud"])
 def test_render_shared_vertices_equal_separate_corners(shading):
     # Vertices are projected once and shared by their faces; corners of unshared faces are
