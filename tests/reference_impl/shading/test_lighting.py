@@ -141,6 +141,21 @@ def test_light_vectors_directional_is_parallel():
     np.testing.assert_array_equal(strength, [1, 1, 1])
 
 
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.floats(-1e3, 1e3, allow_nan=False).filter(lambda v: abs(v) > 1e-200),
+                min_size=3, max_size=3))
+def test_light_vectors_directional_normalised_once_equals_each_row(direction):
+    # The direction is normalised once and shared: the numbers each point's own normalisation
+    # of the scaled direction gives, bit for bit.
+    light = Light("directional", direction=tuple(direction))
+    points = np.random.default_rng(0).normal(size=(7, 3))
+    to_light, strength = light_vectors(light, points)
+    unit = np.asarray(direction) / np.max(np.abs(direction))
+    unit = -np.broadcast_to(unit / np.linalg.norm(unit), points.shape)
+    np.testing.assert_array_equal(to_light, unit / np.linalg.norm(unit, axis=-1, keepdims=True))
+    np.testing.assert_array_equal(strength, np.ones(7))
+
+
 def test_light_vectors_point_light_radiates_from_its_position():
     light = Light("point", position=(0.0, 0.0, 1.0))
     to_light, strength = light_vectors(light, np.array([[0.0, 0, 0], [1, 0, 0]]))
