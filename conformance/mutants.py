@@ -27,6 +27,7 @@ import tomllib
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass, fields
 from pathlib import Path
+from typing import Any
 
 ROOT = Path(__file__).resolve().parent.parent
 CATALOGUE = Path(__file__).resolve().parent / "mutant_catalogue"
@@ -107,8 +108,8 @@ def run_mutant(mutant: Mutant, timeout: float = 120.0, root: Path = ROOT) -> dic
     """Apply ``mutant`` in a copy, run its algorithm's cases then the rest of its family's,
     and return the outcome: ``killed``, the killing case and its reason, the cases run."""
     started = time.perf_counter()
-    record = {**asdict(mutant), "status": "survived", "killed_by": None, "reason": "",
-              "cases_run": 0}
+    record: dict[str, Any] = {**asdict(mutant), "status": "survived", "killed_by": None,
+                              "reason": "", "cases_run": 0}
     try:
         copy = apply(mutant, root)
     except ValueError as exc:
