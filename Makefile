@@ -1,5 +1,5 @@
 # The two commands of the README. Each sets everything up first (system packages, .venv).
-.PHONY: conformance test setup lock test-latest clean
+.PHONY: conformance test bench setup lock test-latest clean
 
 setup:
 	./scripts/bootstrap.sh
@@ -8,9 +8,19 @@ setup:
 conformance: setup
 	MESA_SHADER_CACHE_DISABLE=true .venv/bin/conformance run --workers 2 --out reports
 
-# The tests: unit, property, doctests, conformance cases through pytest, and benchmarks.
+# The tests: unit, property, doctests, conformance cases through pytest, and the benchmarks run
+# once each without timing (pytest-benchmark does not time under pytest-xdist: `make bench`
+# does). Two workers, one per core; the tests that share an expensive fixture, and the cases of
+# one oracle and one scene, stay in one worker (xdist_group marks, --dist loadgroup).
+TEST_WORKERS ?= 2
+PARALLEL = -n $(TEST_WORKERS) --dist loadgroup --benchmark-disable
 test: setup
-	MESA_SHADER_CACHE_DISABLE=true .venv/bin/python -m pytest -m "not mutation" --junitxml=reports/junit.xml
+	MESA_SHADER_CACHE_DISABLE=true .venv/bin/python -m pytest -m "not mutation" $(PARALLEL) --junitxml=reports/junit.xml
+
+# The benchmarks, timed, one at a time (reference against oracle, saved in reports/benchmarks/ and
+# imported by the next `conformance run`); BENCHMARK_LARGE=1 adds the large points.
+bench: setup
+	MESA_SHADER_CACHE_DISABLE=true .venv/bin/python -m pytest -m benchmark_suite -p no:xdist
 
 # Refresh requirements/lock.txt to the newest releases the extras allow (commit it once `make test`
 # passes on it).
@@ -20,7 +30,7 @@ lock:
 # The suite on the newest release of everything, in a throw-away environment (.cache/latest): a
 # warning of what the next `make lock` will meet. Not part of CI.
 test-latest:
-	./scripts/test_latest.sh
+	./scripts/test_latest.sh $(PARALLEL)
 
 clean:
 	rm -rf .venv reports/index.html reports/cases reports/images reports/results.json

@@ -50,6 +50,7 @@ import subprocess
 import tempfile
 import time
 import traceback
+from collections.abc import Collection
 from datetime import datetime, timezone
 from multiprocessing.process import BaseProcess
 from pathlib import Path
@@ -89,12 +90,15 @@ class FolderBusy(RuntimeError):
     """Another run holds the output folder's lock."""
 
 
-def execute(case: Case, oracle, images_dir: Path | None) -> dict:
+def execute(case: Case, oracle, images_dir: Path | None,
+            images_of: Collection[str] | None = None) -> dict:
     """Measure one case in this process, judge it, and return its JSON record.
 
     The measurement returns numbers; the verdict comes from the case's declared criterion
     (``conformance.verdict``). An oracle that refuses the input makes it ``not-supported``; any
     other exception, or a measurement that is not a :class:`Measurement`, is a ``crash``.
+    The measurement's images are written under ``images_dir`` (if given) for every status, or
+    only for the statuses in ``images_of`` (the tests keep a failure's images alone).
     """
     from oracles.base import NotSupported
     started = time.perf_counter()
@@ -114,7 +118,8 @@ def execute(case: Case, oracle, images_dir: Path | None) -> dict:
         if not isinstance(measurement, Measurement):
             measurement = None
     record = case_record(case, verdict, measurement, time.perf_counter() - started)
-    if images_dir is not None and measurement is not None and measurement.images:
+    if images_dir is not None and measurement is not None and measurement.images and (
+            images_of is None or verdict.status in images_of):
         record["images"] = write_images(measurement.images, images_dir / case.key,
                                         images_dir.name + "/" + case.key)
     return record

@@ -34,14 +34,16 @@ def locked(lock: Path = LOCK) -> dict[str, str]:
 
 
 def installed() -> dict[str, str]:
-    """The running interpreter's distributions, ``{normalised name: version}``, the project left out."""
+    """The running interpreter's distributions, ``{normalised name: version}``, without the
+    project itself."""
     found = {normalise(d.metadata["Name"]): d.version for d in metadata.distributions()}
     found.pop(PROJECT, None)
     return found
 
 
 def differences(pins: dict[str, str], present: dict[str, str]) -> list[str]:
-    """One line per package whose installed version is not the locked one, or that is on one side only."""
+    """One line per package whose installed version is not the locked one, or that is on one
+    side only."""
     lines = []
     for name in sorted(pins.keys() | present.keys()):
         want, have = pins.get(name), present.get(name)
@@ -56,7 +58,8 @@ def main(argv: list[str]) -> int:
         print(" ".join(sorted(present.keys() - pins.keys())))
         return 0
     lines = differences(pins, present)
-    print("\n".join(lines) if lines else f"the environment equals {LOCK.name} ({len(pins)} packages)")
+    print("\n".join(lines) if lines
+          else f"the environment equals {LOCK.name} ({len(pins)} packages)")
     return 1 if lines else 0
 
 

@@ -6,7 +6,9 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from hypothesis import settings
+# Importing it loads the property tests' profile (dev, ci where CI is set, or thorough) before any
+# test module is imported.
+from tests.properties import PROFILE
 
 ROOT = Path(__file__).resolve().parent.parent
 FAILURES_DIR = ROOT / "tests" / "_failures"
@@ -18,13 +20,11 @@ os.environ.setdefault("XDG_CACHE_HOME", str(ROOT / ".cache"))
 # Dr.Jit (Mitsuba) keeps its compiled kernels in $DRJIT_CACHE_DIR, else $HOME/.drjit.
 os.environ.setdefault("DRJIT_CACHE_DIR", str(ROOT / ".cache" / "drjit"))
 
-# Property tests explore new examples on every local run; in CI (CI=true) they replay a fixed
-# sequence, so that a submission's verdict does not depend on the draw. The examples database
-# stays inside the work tree (.hypothesis/).
-settings.register_profile("ci", derandomize=True, database=None)
-if os.environ.get("CI"):
-    settings.load_profile("ci")
 
 # The oracle fixtures (``<name>_oracle``, session-wide, skipping with the reason where the
 # backend is missing) are the pytest plugin's, the same that other projects' tests use.
 pytest_plugins = ("conformance.pytest_plugin",)
+
+
+def pytest_report_header() -> str:
+    return f"hypothesis profile: {PROFILE} (tests/properties.py)"

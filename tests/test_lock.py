@@ -25,7 +25,8 @@ OVERRIDES = ROOT / "requirements" / "overrides.txt"
 
 
 def requirements_of_extras() -> list[tuple[str, Requirement]]:
-    """Every ``(extra, requirement)`` of pyproject.toml, the project's own dependencies as ``""``."""
+    """Every ``(extra, requirement)`` of pyproject.toml; the project's own dependencies have the
+    extra ``""``."""
     project = PYPROJECT["project"]
     pairs = [("", Requirement(text)) for text in project["dependencies"]]
     for extra, texts in project["optional-dependencies"].items():

@@ -63,11 +63,14 @@ class _Scene:
         return (np.array([c0, c1 - 1, c0, c1 - 1]) + 0.5, np.array([r0, r0, r1 - 1, r1 - 1]) + 0.5)
 
     def covers(self, triangles, px, py):
-        """(len(triangles), len(px)) coverage of points by triangles, and the edge values."""
-        n, m = len(triangles), len(px)
-        edge, inside = self.edges.covers(np.repeat(triangles, m), np.tile(px, n),
-                                         np.tile(py, n))
-        return inside.reshape(n, m), edge.reshape(n, m, 3)
+        """(len(triangles), len(px)) coverage of points by triangles, and the (.., .., 3) edge
+        values: the Z-buffer's rule (``Edges.covers``), broadcast over triangles x points."""
+        e = self.edges
+        x, y, dx, dy = (a[triangles][:, None, :] for a in (e.x, e.y, e.dx, e.dy))
+        edge = dx * (py[None, :, None] - y) - dy * (px[None, :, None] - x)
+        inside = np.all((edge > 0) | ((edge == 0) & e.top_left[triangles][:, None, :]), axis=2)
+        inside &= (e.area[triangles] > 0)[:, None]
+        return inside, edge
 
     def potentially_visible(self, triangles, px, py):
         """The triangles that may cover a centre of the rectangle with corners (px, py)."""
@@ -96,16 +99,51 @@ def _surrounding_in_front(scene: _Scene, triangles, px, py):
     return None
 
 
-def _draw(scene: _Scene, buffers: DepthBuffers, triangle: int, r0, r1, c0, c1, only_covered):
-    """Write triangle ``triangle`` into the block (its covered pixels, or all of them)."""
-    rows, cols = (g.ravel() for g in np.mgrid[r0:r1, c0:c1])
-    lam, inside = centre_weights(scene.edges, triangle, rows, cols)
-    if only_covered:
-        rows, cols, lam = rows[inside], cols[inside], lam[inside]
-    show(buffers, rows, cols, triangle, lam, scene.inv_w, scene.depth_over_w)
+class _Quadrants:
+    """The drawn quadrants, kept until the recursion ends and then written in one pass.
+
+    The quadrants drawn are leaves of the quadtree, hence disjoint: each pixel is written by one
+    of them, so the order of the writes does not matter, and one vectorised pass over all their
+    pixels computes the same numbers as a pass per quadrant (the same operations, element by
+    element) without numpy's overhead on the few pixels of each.
+    """
+
+    def __init__(self, width: int, height: int):
+        self.buffers = empty_buffers(width, height)
+        self.blocks: list[tuple[int, int, int, int, int, bool]] = []
+
+    def write(self, scene: _Scene) -> DepthBuffers:
+        """Every drawn quadrant's pixels into the buffers; returns them."""
+        if self.blocks:
+            r0, r1, c0, c1, triangle, only_covered = (np.array(a) for a in zip(*self.blocks))
+            rows, cols, block = _block_pixels(r0, r1, c0, c1)
+            lam, inside = centre_weights(scene.edges, triangle[block], rows, cols)
+            keep = inside | ~only_covered[block]
+            show(self.buffers, rows[keep], cols[keep], triangle[block][keep], lam[keep],
+                 scene.inv_w, scene.depth_over_w)
+        return self.buffers
 
 
-def _pixel(scene: _Scene, buffers: DepthBuffers, triangles, r: int, c: int):
+def _block_pixels(r0, r1, c0, c1):
+    """Every pixel of the blocks rows [r0, r1) x columns [c0, c1), row by row, and its block.
+
+    >>> [a.tolist() for a in _block_pixels(np.array([0, 5]), np.array([1, 7]), np.array([0, 3]),
+    ...                                    np.array([2, 4]))]
+    [[0, 0, 5, 6], [0, 1, 3, 3], [0, 0, 1, 1]]
+    """
+    width = c1 - c0
+    count = (r1 - r0) * width
+    block = np.repeat(np.arange(len(count)), count)
+    within = np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count)
+    return r0[block] + within // width[block], c0[block] + within % width[block], block
+
+
+def _draw(scene: _Scene, buffers: _Quadrants, triangle: int, r0, r1, c0, c1, only_covered):
+    """Draw triangle ``triangle`` in the block (its covered pixels, or all of them)."""
+    buffers.blocks.append((r0, r1, c0, c1, triangle, only_covered))
+
+
+def _pixel(scene: _Scene, quadrants: _Quadrants, triangles, r: int, c: int):
     """A one-pixel quadrant: the nearest polygon at its centre, as the Z-buffer decides."""
     lam, inside = centre_weights(scene.edges, triangles, r, c)
     if not inside.any():
@@ -114,7 +152,7 @@ def _pixel(scene: _Scene, buffers: DepthBuffers, triangles, r: int, c: int):
     depth = interpolate_depth(lam, scene.inv_w[t], scene.depth_over_w[t])
     best = np.flatnonzero(depth == depth.min())
     k = best[np.argmin(t[best])]                   # a tie: the first triangle drawn wins
-    show(buffers, r, c, t[k], lam[k], scene.inv_w, scene.depth_over_w, depth[k])
+    show(quadrants.buffers, r, c, t[k], lam[k], scene.inv_w, scene.depth_over_w, depth[k])
 
 
 def warnock(screen, inv_w, depth_over_w, width: int, height: int) -> WarnockBuffers:
@@ -139,7 +177,7 @@ def warnock(screen, inv_w, depth_over_w, width: int, height: int) -> WarnockBuff
     (True, 3)
     """
     scene = _Scene(*stage_inputs(screen, inv_w, depth_over_w))
-    buffers = empty_buffers(width, height)
+    buffers = _Quadrants(width, height)
     statistics: dict[str, Any] = {name: 0 for name in CASES}
     statistics.update(levels=[], depth=0)
     stack = [(0, height, 0, width, np.flatnonzero(scene.edges.area > 0), 0)]
@@ -169,4 +207,5 @@ def warnock(screen, inv_w, depth_over_w, width: int, height: int) -> WarnockBuff
                 for cols in ((c0, cm), (cm, c1)):
                     if rows[1] > rows[0] and cols[1] > cols[0]:
                         stack.append((*rows, *cols, triangles, level + 1))
-    return WarnockBuffers(buffers.depth, buffers.triangle, buffers.weights, statistics)
+    drawn = buffers.write(scene)
+    return WarnockBuffers(drawn.depth, drawn.triangle, drawn.weights, statistics)

@@ -186,13 +186,24 @@ def correct_weights(screen_weights, inv_w):
     >>> correct_weights(np.array([0.5, 0.5, 0.0]), np.array([1.0, 1 / 3, 1.0])).tolist()
     [0.75, 0.25, 0.0]
     """
-    return np.moveaxis(_weights(*_corners_first(screen_weights, inv_w)), 0, -1)
+    weights = _weights(*_corners_first(screen_weights, inv_w))
+    return weights.transpose((*range(1, weights.ndim), 0))
 
 
 def _corners_first(*arrays):
-    """Views with the corner axis first: (3, ...) arrays whose rows numpy runs through fast."""
-    return [np.moveaxis(a, -1, 0) for a in
-            np.broadcast_arrays(*(np.asarray(a, np.float64) for a in arrays))]
+    """Views with the corner axis first: (3, ...) arrays whose rows numpy runs through fast.
+
+    The arrays broadcast together first. Written with ``transpose`` rather than
+    ``np.moveaxis`` and ``np.broadcast_arrays``, whose argument checks cost more than the
+    arithmetic on the few pixels of one Warnock quadrant or one span.
+    """
+    arrays = [np.asarray(a, np.float64) for a in arrays]
+    shape = arrays[0].shape
+    if any(a.shape != shape for a in arrays):
+        shape = np.broadcast_shapes(*(a.shape for a in arrays))
+        arrays = [a if a.shape == shape else np.broadcast_to(a, shape) for a in arrays]
+    corner_axis_first = (len(shape) - 1, *range(len(shape) - 1))
+    return [a.transpose(corner_axis_first) for a in arrays]
 
 
 def _depth(lam, i, d):

@@ -32,7 +32,8 @@ from conformance import hsr_costs
 from reference_impl.visibility.algorithms import compare_buffers
 from reference_impl.visibility.zbuffer import zbuffer
 
-pytestmark = pytest.mark.benchmark_suite
+# One worker gathers the module's measurements (save_costs) under pytest-xdist.
+pytestmark = [pytest.mark.benchmark_suite, pytest.mark.xdist_group(__name__)]
 POINTS = [(name, n) for n in hsr_costs.SIZES for name in hsr_costs.ALGORITHMS]
 _measured: list[dict] = []
 _skipped: list[dict] = []

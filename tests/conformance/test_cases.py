@@ -22,17 +22,21 @@ CASES = all_cases()
 CASES_DIR = Path(__file__).resolve().parents[2] / "conformance" / "cases"
 
 
-@pytest.mark.parametrize("case", CASES, ids=[c.key for c in CASES])
+# Under pytest-xdist (``make test``) the cases of one oracle and one scene run in one worker, one
+# after the other, as ``conformance run`` schedules them: they share that worker's renders of the
+# scene (``conformance.scenes``' caches), so each render is made once per test run.
+@pytest.mark.parametrize("case", [
+    pytest.param(c, id=c.key, marks=pytest.mark.xdist_group(f"case:{c.oracle}:{c.scene}"))
+    for c in CASES])
 def test_case(case):
     oracle = available_oracle(case.oracle)
     folder = FAILURES_DIR / "images"
     shutil.rmtree(folder / case.key, ignore_errors=True)
-    record = execute(case, oracle, folder)
+    record = execute(case, oracle, folder, images_of=FAILING)
     summary = (f"{case.algorithm} {case.scene} vs {case.oracle}: {record['status']} "
                f"{case.metric}={record['value']} ({case.criterion.text()}) {record['reason']}")
     if record["status"] in FAILING:
         pytest.fail(summary + f"; images in {folder / case.key}")
-    shutil.rmtree(folder / case.key, ignore_errors=True)
     if record["status"] in NEEDS_REASON:
         assert record["reason"], f"status {record['status']} needs a reason: {summary}"
     assert record["criterion"] == case.criterion.to_json()

@@ -19,6 +19,10 @@ from conformance.mutants import ROOT, Mutant, apply, catalogue, score
 from conformance.pytest_plugin import available_oracle
 from conformance.registry import all_cases
 
+# Under pytest-xdist the module's tests share one worker, so that its fixture
+# (the mutants' runs) is made once per test run.
+pytestmark = pytest.mark.xdist_group(__name__)
+
 MUTANTS = {m.id: m for m in catalogue()}
 
 

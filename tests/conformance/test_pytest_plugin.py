@@ -13,6 +13,10 @@ from conformance.pytest_plugin import assert_conforms
 
 ROOT = Path(__file__).resolve().parents[2]
 
+# Under pytest-xdist the module's tests share one worker, so that its fixture
+# (the plugin user's pytest run) is made once per test run.
+pytestmark = pytest.mark.xdist_group(__name__)
+
 # Another project's tests, as the README shows them. PyOpenGL is pointed at a platform that does
 # not exist, so the OpenGL oracle is really missing in that run; VTK renders through EGL.
 EXAMPLE = '''

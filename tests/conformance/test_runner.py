@@ -21,6 +21,10 @@ from conformance.report import write_report
 from conformance.runner import CIRCUIT_BREAKER_AFTER, folder_lock, run_all, write_results
 from tests.conftest import ROOT
 
+# Under pytest-xdist the module's tests share one worker, so that its fixture
+# (the runner's run) is made once per test run.
+pytestmark = pytest.mark.xdist_group(__name__)
+
 MODULE = "tests.conformance.misbehaving_cases"
 CASES = "tests.conformance.runner_cases"
 SLOW_START = "tests.conformance.slow_start_cases"

@@ -14,6 +14,10 @@ from conformance.registry import all_cases
 from conformance.runner import run_all
 from conformance.scheduling import case_order, merge_results, parse_shard, run_queues, shard_cases
 
+# Under pytest-xdist the module's tests share one worker, so that its fixture
+# (the serial and the sharded runs) is made once per test run.
+pytestmark = pytest.mark.xdist_group(__name__)
+
 # Two families of cheap cases with two oracles (trimesh for MATH, skimage for LINE): enough for
 # each shard to hold both oracles, and for two queues to run at once.
 SUBSET = ["MATH", "LINE"]

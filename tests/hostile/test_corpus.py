@@ -17,6 +17,10 @@ import pytest
 from tests.conftest import ROOT
 from tests.hostile.corpus import Error, Render, corpus, materialise
 
+# Under pytest-xdist the module's tests share one worker, so that its fixture
+# (the corpus's driver processes) is made once per test run.
+pytestmark = pytest.mark.xdist_group(__name__)
+
 CASES = corpus()
 GROUPS = 2
 

@@ -14,6 +14,7 @@ from reference_impl.camera.projection import (
 from reference_impl.camera.viewing import look_at
 from reference_impl.errors import InvalidInputError
 from reference_impl.geometry.transforms import transform_points
+from tests.properties import examples
 
 CABINET_DEG = np.degrees(np.arctan(2.0))      # 63.43 degrees: 1 / tan = 1/2 exactly
 
@@ -80,7 +81,7 @@ def test_perspective_focal_length_zooms():
     assert narrow / wide == pytest.approx(np.tan(np.radians(45)) / np.tan(np.radians(30)))
 
 
-@settings(max_examples=50, deadline=None)
+@settings(max_examples=examples(50), deadline=None)
 @given(st.floats(1, 170), st.floats(0.2, 5), st.floats(0.01, 10), st.floats(1.01, 1000),
        st.floats(0, 1))
 def test_perspective_depth_is_monotonic_in_range(yfov, aspect, near, ratio, s):
@@ -187,7 +188,7 @@ def test_centre_of_projection_oblique_is_the_projector_direction():
     np.testing.assert_allclose(image[0, :2], image[1, :2], atol=1e-12)
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=examples(40), deadline=None)
 @given(st.lists(st.floats(-20, 20), min_size=3, max_size=3), st.floats(10, 120),
        st.floats(-3, 3))
 def test_centre_of_projection_points_on_a_ray_share_an_image(eye, yfov, s):

@@ -8,6 +8,7 @@ from reference_impl.camera.viewing import look_at, world_from_camera
 from reference_impl.errors import InvalidInputError
 from reference_impl.geometry.classes import classify
 from reference_impl.geometry.transforms import transform_points, transform_vectors
+from tests.properties import examples
 
 coordinate = st.floats(-50, 50, allow_nan=False, allow_infinity=False)
 vector3 = st.lists(coordinate, min_size=3, max_size=3).map(np.array)
@@ -43,7 +44,7 @@ def test_world_from_camera_is_the_inverse():
     assert pose[3].tolist() == [0, 0, 0, 1]
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(vector3, vector3, vector3)
 def test_look_at_maps_position_to_origin_and_target_onto_minus_z(position, target, up):
     forward = target - position

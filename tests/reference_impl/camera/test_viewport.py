@@ -6,6 +6,7 @@ from hypothesis import strategies as st
 
 from reference_impl.camera.viewport import screen_from_ndc
 from reference_impl.errors import InvalidInputError
+from tests.properties import examples
 
 
 def to_screen(width, height, x_ndc, y_ndc, z_ndc=0.0):
@@ -39,7 +40,7 @@ def test_screen_from_ndc_keeps_depth_and_w():
     np.testing.assert_array_equal(to_screen(10, 10, 0.2, 0.4, -0.7)[2:], [-0.7, 1.0])
 
 
-@settings(max_examples=50, deadline=None)
+@settings(max_examples=examples(50), deadline=None)
 @given(st.integers(1, 4096), st.integers(1, 4096), st.floats(-1, 1), st.floats(-1, 1))
 def test_screen_from_ndc_inside_ndc_is_inside_the_image(width, height, x_ndc, y_ndc):
     x, y = to_screen(width, height, x_ndc, y_ndc)[:2]

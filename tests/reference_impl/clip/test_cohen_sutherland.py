@@ -15,6 +15,7 @@ from reference_impl.clip import (
 )
 from reference_impl.clip.cohen_sutherland import ABOVE, BELOW, LEFT, RIGHT, Z_ABOVE, Z_BELOW
 from reference_impl.errors import InvalidInputError
+from tests.properties import examples
 from tests.reference_impl.clip.segment_checks import WINDOW, as_lists, coordinate, point
 
 
@@ -90,7 +91,7 @@ def test_cohen_sutherland_simple_huge_coordinates():
 
 
 # ------------------------------------------------------------------------------ properties
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=examples(300), deadline=None)
 @given(point, point)
 def test_cohen_sutherland_simple_equals_liang_barsky_simple(p0, p1):
     cs, lb = cohen_sutherland_simple(p0, p1, WINDOW), liang_barsky_simple(p0, p1, WINDOW)
@@ -102,7 +103,7 @@ def test_cohen_sutherland_simple_equals_liang_barsky_simple(p0, p1):
         np.testing.assert_allclose(np.array(cs), np.array(lb), rtol=0, atol=1e-9)
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=examples(200), deadline=None)
 @given(point, point)
 def test_cohen_sutherland_simple_is_idempotent(p0, p1):
     first = cohen_sutherland_simple(p0, p1, WINDOW)
@@ -148,7 +149,7 @@ def test_cohen_sutherland_3d_bad_input(p0, p1, box, name):
         cohen_sutherland_3d(p0, p1, box)
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=examples(200), deadline=None)
 @given(point, point, st.floats(0, 1), st.floats(0, 1))
 def test_cohen_sutherland_3d_reduces_to_2d(p0, p1, z0, z1):
     # With both z inside the box no z bit is ever set: the same cuts as in 2D, bit for bit.
@@ -159,7 +160,7 @@ def test_cohen_sutherland_3d_reduces_to_2d(p0, p1, z0, z1):
         np.testing.assert_array_equal(np.array(result)[:, :2], np.array(flat))
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=examples(200), deadline=None)
 @given(st.tuples(coordinate, coordinate, coordinate), st.tuples(coordinate, coordinate, coordinate))
 def test_cohen_sutherland_3d_inside_box(p0, p1):
     result = cohen_sutherland_3d(p0, p1, BOX)

@@ -8,6 +8,7 @@ from hypothesis import strategies as st
 from reference_impl.camera.projection import perspective
 from reference_impl.clip.homogeneous import FAR_PLANE, NEAR_PLANE, clip_triangles
 from reference_impl.errors import InvalidInputError
+from tests.properties import examples
 
 X_AT_LEAST_ONE = np.array([1.0, 0.0, 0.0, -1.0])     # x - w >= 0: x >= 1 where w = 1
 X_AT_MOST_ONE = np.array([-1.0, 0.0, 0.0, 1.0])      # w - x >= 0: x <= 1 where w = 1
@@ -139,7 +140,7 @@ planes = st.tuples(corner_value, corner_value, corner_value).filter(
     lambda p: abs(p[0]) + abs(p[1]) > 0.1).map(lambda p: np.array([p[0], p[1], 0.0, p[2]]))
 
 
-@settings(max_examples=80, deadline=None)
+@settings(max_examples=examples(80), deadline=None)
 @given(triangles_2d, planes)
 def test_clip_triangles_keeps_winding_area_and_half_space(corners, plane):
     triangle = flat(*corners)
@@ -157,7 +158,7 @@ def test_clip_triangles_keeps_winding_area_and_half_space(corners, plane):
     assert total == pytest.approx(area, abs=1e-9)
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(st.lists(st.lists(corner_value, min_size=4, max_size=4), min_size=3, max_size=3),
        st.lists(corner_value, min_size=4, max_size=4),
        st.lists(corner_value, min_size=8, max_size=8))
@@ -173,7 +174,7 @@ def test_clip_triangles_interpolates_attributes_linearly(corners, plane, linear)
     assert np.all(source == 0)
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(st.lists(st.lists(st.floats(-10, 10), min_size=3, max_size=3), min_size=3, max_size=3))
 def test_clip_triangles_near_clip_makes_every_w_positive(eye_corners):
     near = 0.1

@@ -8,6 +8,7 @@ from reference_impl.clip import outcode, point_in_window
 from reference_impl.clip.point import as_window
 from reference_impl.errors import InvalidInputError
 from reference_impl.limits import MAX_CLIP_COORDINATE
+from tests.properties import examples
 
 WINDOW = (0, 0, 2, 2)
 
@@ -68,7 +69,7 @@ def test_as_window_names_the_argument():
         as_window((3, 0, 1, 1), "box")
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=examples(200), deadline=None)
 @given(st.lists(st.tuples(st.floats(-5, 5), st.floats(-5, 5)), min_size=1, max_size=20))
 def test_point_in_window_is_outcode_zero(points):
     np.testing.assert_array_equal(point_in_window(points, WINDOW), outcode(points, WINDOW) == 0)

@@ -15,6 +15,7 @@ from reference_impl.clip import (
     point_in_window,
 )
 from reference_impl.errors import InvalidInputError
+from tests.properties import examples
 from tests.reference_impl.clip.segment_checks import WINDOW, as_lists, point
 
 CLIPPERS = [pytest.param(cohen_sutherland, cohen_sutherland_simple, id="cohen_sutherland"),
@@ -45,7 +46,7 @@ def test_segment_clipper_batch_equals_simple(batch, simple):
 
 
 @pytest.mark.parametrize("batch, simple", CLIPPERS)
-@settings(max_examples=100, deadline=None)
+@settings(max_examples=examples(100), deadline=None)
 @given(segments=st.lists(st.tuples(point, point), min_size=1, max_size=30))
 def test_segment_clipper_batch_equals_simple_random(batch, simple, segments):
     p0 = np.array([s[0] for s in segments])
@@ -84,7 +85,7 @@ def test_segment_clipper_simple_bad_input(batch, simple, p0, p1, window, name):
 
 
 @pytest.mark.parametrize("batch, simple", CLIPPERS)
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=examples(300), deadline=None)
 @given(p0=point, p1=point)
 def test_segment_clipper_simple_inside_and_on_the_segment(batch, simple, p0, p1):
     result = simple(p0, p1, WINDOW)
@@ -100,7 +101,7 @@ def test_segment_clipper_simple_inside_and_on_the_segment(batch, simple, p0, p1)
 
 
 @pytest.mark.parametrize("batch, simple", CLIPPERS)
-@settings(max_examples=100, deadline=None)
+@settings(max_examples=examples(100), deadline=None)
 @given(p0=point_in_the_window, p1=point_in_the_window)
 def test_segment_clipper_simple_inside_unchanged(batch, simple, p0, p1):
     assert as_lists(simple(p0, p1, WINDOW)) == [list(p0), list(p1)]

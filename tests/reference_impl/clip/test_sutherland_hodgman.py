@@ -8,6 +8,7 @@ from hypothesis import strategies as st
 from reference_impl.clip import boundary_bridges, point_in_window, sutherland_hodgman
 from reference_impl.errors import InvalidInputError
 from reference_impl.geometry.polygon import polygon_area_simple
+from tests.properties import examples
 
 WINDOW = (0, 0, 2, 2)
 
@@ -152,7 +153,7 @@ polygon_args = (st.tuples(st.floats(-3, 5), st.floats(-3, 5)), st.floats(0.05, 3
                 st.integers(3, 12), st.floats(0, 6.3))
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(150), deadline=None)
 @given(st.tuples(st.floats(0.5, 1.5), st.floats(0.5, 1.5)), st.floats(0.01, 0.49),
        st.integers(3, 12), st.floats(0, 6.3))
 def test_sutherland_hodgman_fully_inside_unchanged(centre, radius, count, phase):
@@ -160,7 +161,7 @@ def test_sutherland_hodgman_fully_inside_unchanged(centre, radius, count, phase)
     np.testing.assert_array_equal(sutherland_hodgman(subject, WINDOW), subject)
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=examples(200), deadline=None)
 @given(*polygon_args)
 def test_sutherland_hodgman_convex_result(centre, radius, count, phase):
     subject = convex_polygon(centre, radius, count, phase)

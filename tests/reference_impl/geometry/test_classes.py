@@ -18,6 +18,7 @@ from reference_impl.geometry.transforms import (
     transform_points,
     translation,
 )
+from tests.properties import examples
 from tests.reference_impl.geometry.strategies import vectors3
 
 vector3 = vectors3(10)
@@ -150,7 +151,7 @@ def test_classify_bad_input(matrix):
 
 
 # -------------------------------------------------------------------------------- rigid
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=examples(40), deadline=None)
 @given(rigid(), points)
 def test_classify_rigid_preserves_distances_and_angles(matrix, p):
     q = transform_points(matrix, p)
@@ -161,7 +162,7 @@ def test_classify_rigid_preserves_distances_and_angles(matrix, p):
 
 
 # -------------------------------------------------------------------------------- similarity
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=examples(40), deadline=None)
 @given(similarity(), points)
 def test_classify_similarity_preserves_angles_and_distance_ratios(matrix, p):
     q = transform_points(matrix, p)
@@ -173,7 +174,7 @@ def test_classify_similarity_preserves_angles_and_distance_ratios(matrix, p):
 
 
 # -------------------------------------------------------------------------------- affine
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=examples(40), deadline=None)
 @given(affine(), points, st.floats(-3, 3))
 def test_classify_affine_preserves_parallelism(matrix, p, k):
     # the line p2 p3 is parallel to p0 p1 by construction
@@ -184,7 +185,7 @@ def test_classify_affine_preserves_parallelism(matrix, p, k):
     assert np.linalg.norm(np.cross(u, v)) <= 1e-9 * max(1.0, np.linalg.norm(u) * np.linalg.norm(v))
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=examples(40), deadline=None)
 @given(affine(), points, st.floats(-2, 2))
 def test_classify_affine_preserves_ratios_along_a_line(matrix, p, t):
     on_line = p[0] + t * (p[1] - p[0])
@@ -192,7 +193,7 @@ def test_classify_affine_preserves_ratios_along_a_line(matrix, p, t):
     np.testing.assert_allclose(q[2], q[0] + t * (q[1] - q[0]), rtol=0, atol=1e-9)
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=examples(40), deadline=None)
 @given(affine(), points, st.lists(st.floats(0.01, 1), min_size=4, max_size=4))
 def test_classify_affine_preserves_barycentres(matrix, p, weights):
     weights = np.array(weights) / np.sum(weights)
@@ -201,7 +202,7 @@ def test_classify_affine_preserves_barycentres(matrix, p, weights):
     np.testing.assert_allclose(q[4], weights @ q[:4], rtol=0, atol=1e-9)
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=examples(40), deadline=None)
 @given(affine(), vector3, vector3, vector3,
        st.lists(st.lists(st.floats(-5, 5), min_size=2, max_size=2), min_size=6, max_size=6))
 def test_classify_affine_preserves_area_ratios_in_a_plane(matrix, origin, u, v, uv):
@@ -218,7 +219,7 @@ def test_classify_affine_preserves_area_ratios_in_a_plane(matrix, origin, u, v, 
     assert classify(matrix) == "affine"
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=examples(40), deadline=None)
 @given(affine(), points)
 def test_classify_affine_scales_volumes_by_the_determinant(matrix, p):
     def volume(t):
@@ -230,7 +231,7 @@ def test_classify_affine_scales_volumes_by_the_determinant(matrix, p):
 
 
 # -------------------------------------------------------------------------------- projective
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=examples(40), deadline=None)
 @given(projective(), vector3, vector3, st.floats(-3, 0),
        st.lists(st.floats(0.3, 2), min_size=3, max_size=3))
 def test_classify_projective_preserves_collinearity_and_cross_ratio(matrix, start, direction,
@@ -250,7 +251,7 @@ def test_classify_projective_preserves_collinearity_and_cross_ratio(matrix, star
     assert classify(matrix) == "projective"
 
 
-@settings(max_examples=30, deadline=None)
+@settings(max_examples=examples(30), deadline=None)
 @given(projective(), st.lists(vector3, min_size=4, max_size=4).map(np.array))
 def test_classify_projective_does_not_keep_ratios_in_general(matrix, p):
     # the midpoint of a segment is generally not the midpoint of its image (affine only)

@@ -7,6 +7,7 @@ from hypothesis import strategies as st
 from reference_impl.errors import InvalidInputError
 from reference_impl.geometry.frames import change_of_frame, frame_matrix
 from reference_impl.geometry.transforms import rotation_about_axis, transform_points
+from tests.properties import examples
 
 coordinate = st.floats(-10, 10, allow_nan=False, allow_infinity=False)
 vector3 = st.lists(coordinate, min_size=3, max_size=3).map(np.array)
@@ -38,7 +39,7 @@ def test_frame_matrix_non_orthonormal_axes():
     np.testing.assert_array_equal(matrix @ [1, 1, 1, 1], [3, 1, 3, 1])
 
 
-@settings(max_examples=50, deadline=None)
+@settings(max_examples=examples(50), deadline=None)
 @given(vector3, st.floats(-360, 360), vector3, st.lists(vector3, min_size=1, max_size=5))
 def test_change_of_frame_round_trip_orthonormal(axis, degrees, origin, points):
     assume(np.linalg.norm(axis) > 1e-2)
@@ -52,7 +53,7 @@ def test_change_of_frame_round_trip_orthonormal(axis, degrees, origin, points):
                                np.linalg.norm(np.asarray(points), axis=1), atol=1e-9)
 
 
-@settings(max_examples=50, deadline=None)
+@settings(max_examples=examples(50), deadline=None)
 @given(vector3, vector3, vector3, vector3, st.lists(vector3, min_size=1, max_size=5))
 def test_change_of_frame_round_trip_affine(origin, x, y, z, points):
     axes = np.stack([x, y, z], axis=1)

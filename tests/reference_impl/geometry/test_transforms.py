@@ -21,6 +21,7 @@ from reference_impl.geometry.transforms import (
     transform_vectors,
     translation,
 )
+from tests.properties import examples
 
 UNIT_SQUARE = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], float)
 entry = st.floats(-3, 3, allow_nan=False, allow_infinity=False)
@@ -203,14 +204,14 @@ def test_inverse_literals():
     np.testing.assert_allclose(inverse(scaling([2, 4, 0.5])), scaling([0.5, 0.25, 2]))
 
 
-@settings(max_examples=50, deadline=None)
+@settings(max_examples=examples(50), deadline=None)
 @given(invertible_matrices())
 def test_inverse_times_matrix_is_identity(matrix):
     np.testing.assert_allclose(inverse(matrix) @ matrix, np.eye(4), rtol=0, atol=1e-9)
     np.testing.assert_allclose(matrix @ inverse(matrix), np.eye(4), rtol=0, atol=1e-9)
 
 
-@settings(max_examples=50, deadline=None)
+@settings(max_examples=examples(50), deadline=None)
 @given(st.sampled_from("xyz"), st.floats(-720, 720))
 def test_rotation_is_orthonormal_with_det_one(axis, degrees):
     linear = rotation(axis, degrees)[:3, :3]
@@ -218,7 +219,7 @@ def test_rotation_is_orthonormal_with_det_one(axis, degrees):
     assert np.linalg.det(linear) == pytest.approx(1.0)
 
 
-@settings(max_examples=50, deadline=None)
+@settings(max_examples=examples(50), deadline=None)
 @given(st.lists(entry, min_size=3, max_size=3), st.floats(-360, 360),
        st.lists(entry, min_size=3, max_size=3))
 def test_about_point_fixes_the_point(axis, degrees, point):

@@ -13,6 +13,7 @@ from reference_impl.geometry.vectors import (
     plane_normal,
     project_onto,
 )
+from tests.properties import examples
 from tests.reference_impl.geometry.strategies import vectors3
 
 vector3 = vectors3(100)
@@ -81,7 +82,7 @@ def test_plane_normal_orientation():
 
 
 # -------------------------------------------------------------------------------- properties
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(vector3, vector3)
 def test_dot_is_norms_times_cosine(u, v):
     if norm(u) < 1e-3 or norm(v) < 1e-3:
@@ -90,7 +91,7 @@ def test_dot_is_norms_times_cosine(u, v):
     assert dot(u, v) == pytest.approx(expected, abs=1e-9 * norm(u) * norm(v))
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(vector3, vector3)
 def test_cross_is_orthogonal_to_both(u, v):
     w = cross(u, v)
@@ -99,7 +100,7 @@ def test_cross_is_orthogonal_to_both(u, v):
     assert abs(dot(w, v)) <= 1e-9 * scale * max(1.0, norm(v))
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(vector3)
 def test_normalize_has_unit_length(u):
     if norm(u) < 1e-6:
@@ -107,7 +108,7 @@ def test_normalize_has_unit_length(u):
     assert norm(normalize(u)) == pytest.approx(1.0, abs=1e-12)
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(vector3, vector3)
 def test_project_onto_leaves_an_orthogonal_residual(u, axis):
     if norm(axis) < 1e-3:

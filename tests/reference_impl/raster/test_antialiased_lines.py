@@ -19,6 +19,7 @@ from reference_impl.raster.gupta_sproull import (
     line_gupta_sproull,
     line_gupta_sproull_simple,
 )
+from tests.properties import examples
 
 coordinate = st.floats(-20, 20, allow_nan=False).map(lambda v: round(v, 3))
 integer = st.integers(-15, 15)
@@ -104,7 +105,7 @@ def test_line_aa_area_far_from_the_origin_keeps_its_precision():
     assert set(shifted) == set(near) and shifted == pytest.approx(near, abs=1e-14)
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(r0=coordinate, c0=coordinate, r1=coordinate, c1=coordinate,
        width=st.sampled_from([1.0, 0.5, 2.3]))
 def test_line_aa_area_conserves_the_band_area(r0, c0, r1, c1, width):
@@ -115,7 +116,7 @@ def test_line_aa_area_conserves_the_band_area(r0, c0, r1, c1, width):
     assert len(set(zip(rr.tolist(), cc.tolist()))) == len(rr)          # each pixel once
 
 
-@settings(max_examples=30, deadline=None)
+@settings(max_examples=examples(30), deadline=None)
 @given(r0=coordinate, c0=coordinate, r1=coordinate, c1=coordinate)
 def test_line_aa_area_matches_simple_and_reversed(r0, c0, r1, c1):
     fast = as_dict(*line_aa_area(r0, c0, r1, c1))
@@ -149,7 +150,7 @@ def test_line_aa_weighted_zero_length_is_empty():
     assert len(line_aa_weighted(1.2, 1.2, 1.2, 1.2)[0]) == 0
 
 
-@settings(max_examples=8, deadline=None)
+@settings(max_examples=examples(8), deadline=None)
 @given(r0=st.floats(-1.5, 1.5), c0=st.floats(-1.5, 1.5), r1=st.floats(-1.5, 1.5),
        c1=st.floats(-1.5, 1.5))
 def test_line_aa_weighted_matches_dense_grid_integral(r0, c0, r1, c1):
@@ -225,7 +226,7 @@ def test_line_gupta_sproull_bad_input():
         line_gupta_sproull(0, 0, 0, MAX_PIXELS)
 
 
-@settings(max_examples=80, deadline=None)
+@settings(max_examples=examples(80), deadline=None)
 @given(r0=integer, c0=integer, r1=integer, c1=integer, filter=st.sampled_from(["gaussian", "cone"]))
 def test_line_gupta_sproull_matches_the_course_loop(r0, c0, r1, c1, filter):
     fast = line_gupta_sproull(r0, c0, r1, c1, filter)
@@ -234,7 +235,7 @@ def test_line_gupta_sproull_matches_the_course_loop(r0, c0, r1, c1, filter):
         np.testing.assert_allclose(a, b, atol=1e-15)
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(r0=integer, c0=integer, r1=integer, c1=integer)
 def test_line_gupta_sproull_distances_and_path(r0, c0, r1, c1):
     rr, cc, val = line_gupta_sproull(r0, c0, r1, c1)
@@ -254,7 +255,7 @@ def test_line_gupta_sproull_distances_and_path(r0, c0, r1, c1):
     assert np.all(distance[centre] <= np.sqrt(0.5) + 1e-12)
 
 
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=examples(25), deadline=None)
 @given(r0=coordinate, c0=coordinate, r1=coordinate, c1=coordinate,
        width=st.sampled_from([1.0, 0.3, 2.5]))
 def test_line_aa_weighted_finds_every_pixel_of_a_brute_force_scan(r0, c0, r1, c1, width):

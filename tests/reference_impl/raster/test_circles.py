@@ -14,6 +14,7 @@ from reference_impl.raster.circles import (
     circle_perimeter,
     eight_way_symmetry,
 )
+from tests.properties import examples
 from tests.reference_impl.raster.pixels import pixel_set
 
 
@@ -86,7 +87,7 @@ def test_circle_perimeter_radius_1():
     assert pixel_set(*circle_perimeter(0, 0, 1)) == {(1, 0), (-1, 0), (0, 1), (0, -1)}
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(st.integers(-50, 50), st.integers(-50, 50), st.integers(0, 120))
 def test_circle_perimeter_properties(r, c, radius):
     rr, cc = circle_perimeter(r, c, radius)

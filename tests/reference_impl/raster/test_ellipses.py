@@ -14,6 +14,7 @@ from reference_impl.raster.ellipses import (
     ellipse_quadrant,
     ellipse_quadrant_direct,
 )
+from tests.properties import examples
 from tests.reference_impl.raster.pixels import pixel_set
 
 
@@ -52,14 +53,14 @@ def test_ellipse_quadrant_incremental_equals_direct():
                 np.testing.assert_array_equal(got, expected)
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=examples(40), deadline=None)
 @given(st.integers(0, 3000), st.integers(0, 3000))
 def test_ellipse_quadrant_incremental_equals_direct_large(a, b):
     for got, expected in zip(ellipse_quadrant(a, b), ellipse_quadrant_direct(a, b)):
         np.testing.assert_array_equal(got, expected)
 
 
-@settings(max_examples=100, deadline=None)
+@settings(max_examples=examples(100), deadline=None)
 @given(st.integers(0, 80), st.integers(0, 80))
 def test_ellipse_quadrant_is_a_monotone_8_path(a, b):
     x, y = ellipse_quadrant(a, b)
@@ -69,7 +70,7 @@ def test_ellipse_quadrant_is_a_monotone_8_path(a, b):
     assert np.all(step_x - step_y >= 1)                  # every step moves, 8-adjacent
 
 
-@settings(max_examples=100, deadline=None)
+@settings(max_examples=examples(100), deadline=None)
 @given(st.integers(1, 60), st.integers(1, 60))
 def test_ellipse_quadrant_near_the_ellipse(a, b):
     # every pixel within one pixel of the ideal ellipse (measured at most 0.94 for radii 1..40)
@@ -101,7 +102,7 @@ def test_ellipse_perimeter_zero_radii():
     assert pixel_set(*ellipse_perimeter(0, 0, 2, 0)) == {(-2, 0), (-1, 0), (0, 0), (1, 0), (2, 0)}
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(st.integers(-30, 30), st.integers(-30, 30), st.integers(0, 60), st.integers(0, 60))
 def test_ellipse_perimeter_symmetric_unique(r, c, r_radius, c_radius):
     rr, cc = ellipse_perimeter(r, c, r_radius, c_radius)

@@ -28,6 +28,7 @@ from reference_impl.raster.lines import (
     line,
     line_simple,
 )
+from tests.properties import examples
 
 EXACT_FORMS = BRESENHAM_FORMS[1:]                    # every form but the float one
 coordinate = st.integers(-60, 60)
@@ -102,7 +103,7 @@ def test_line_equation_rounding_rejected():
         line_equation(0, 0, 3, 1, rounding="floor")
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(150), deadline=None)
 @given(segment)
 def test_line_equation_nearest_meets_requirements(s):
     x1, y1, x2, y2 = s
@@ -112,7 +113,7 @@ def test_line_equation_nearest_meets_requirements(s):
         "connected": True, "minimal": True, "within_half_pixel": True}
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(150), deadline=None)
 @given(segment)
 def test_line_equation_truncate_connected_minimal_with_end_points(s):
     x1, y1, x2, y2 = s
@@ -121,7 +122,7 @@ def test_line_equation_truncate_connected_minimal_with_end_points(s):
     assert is_connected(yy, xx) and is_minimal(yy, xx, y1, x1, y2, x2)
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(150), deadline=None)
 @given(first_octant())
 def test_line_equation_nearest_is_bresenham_but_at_ties(s):
     x1, y1, x2, y2 = s
@@ -165,7 +166,7 @@ def test_bresenham_forms_reject_other_octants(form, end):
         form(0, 0, *end)
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=examples(200), deadline=None)
 @given(first_octant())
 def test_bresenham_exact_forms_same_pixels(s):
     expected = bresenham_integer(*s)
@@ -175,7 +176,7 @@ def test_bresenham_exact_forms_same_pixels(s):
         np.testing.assert_array_equal(got[1], expected[1])
 
 
-@settings(max_examples=100, deadline=None)
+@settings(max_examples=examples(100), deadline=None)
 @given(st.integers(0, 7), st.data())
 def test_bresenham_float_same_pixels_when_dy_over_dx_is_exact(log_dx, data):
     # dx a power of two: dy/dx and every sum of it are exact binary fractions
@@ -185,7 +186,7 @@ def test_bresenham_float_same_pixels_when_dy_over_dx_is_exact(log_dx, data):
                                   bresenham_integer(0, 0, dx, dy)[1])
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=examples(200), deadline=None)
 @given(first_octant())
 def test_bresenham_float_differs_only_at_ties(s):
     x1, y1, x2, y2 = s
@@ -238,7 +239,7 @@ def test_line_simple_tie_not_symmetric():
     assert pixels(*line_simple(1, 4, 0, 0)) == [(1, 4), (1, 3), (1, 2), (0, 1), (0, 0)]
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=examples(200), deadline=None)
 @given(first_octant())
 def test_line_simple_first_octant_is_bresenham_integer(s):
     x1, y1, x2, y2 = s
@@ -248,7 +249,7 @@ def test_line_simple_first_octant_is_bresenham_integer(s):
     np.testing.assert_array_equal(rr, yy)
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=examples(200), deadline=None)
 @given(segment)
 def test_line_simple_octant_symmetry(s):
     r0, c0, r1, c1 = s
@@ -262,13 +263,13 @@ def test_line_simple_octant_symmetry(s):
     np.testing.assert_array_equal(swapped[1], rr)
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=examples(200), deadline=None)
 @given(segment)
 def test_line_simple_meets_requirements(s):
     assert all(meets_segment_requirements(*line_simple(*s), *s).values())
 
 
-@settings(max_examples=100, deadline=None)
+@settings(max_examples=examples(100), deadline=None)
 @given(st.lists(segment, min_size=1, max_size=30))
 def test_line_equals_line_simple(segments):
     rr, cc, index = line(segments)

@@ -20,6 +20,7 @@ from reference_impl.raster.polygon_shape import (
     reentrant_vertices,
     vertex_turns,
 )
+from tests.properties import examples
 
 # The course's figures ("Identification d'un polygone"), vertices read back from its vectors:
 # S4S1 = [0 -3], S1S2 = [2 1], S2S3 = [0 2], S3S4 = [-2 0] from S1 = (0, 0).
@@ -101,7 +102,7 @@ def test_polygon_orientation_spike_at_extreme_vertex_uses_area():
     assert polygon_orientation([[0, 1], [2, 1], [2, 0], [4, 0], [4, 2], [2, 2], [2, 1]]) == 1
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(st.integers(3, 12), st.integers(0, 2 ** 31), st.booleans())
 def test_polygon_orientation_matches_signed_area_for_star_polygons(n, seed, reverse):
     rng = np.random.default_rng(seed)
@@ -219,7 +220,7 @@ def test_point_tests_single_point(test):
 # ---------------------------------------------------------------------------------------------
 # Properties: the three tests agree off the boundary; crossing = winding parity
 # ---------------------------------------------------------------------------------------------
-@settings(max_examples=50, deadline=None)
+@settings(max_examples=examples(50), deadline=None)
 @given(st.integers(3, 12), st.integers(0, 2 ** 31), st.booleans())
 def test_point_tests_agree_on_random_convex_polygons(n, seed, integer):
     rng = np.random.default_rng(seed)
@@ -237,7 +238,7 @@ def test_point_tests_agree_on_random_convex_polygons(n, seed, integer):
     assert np.array_equal(convex[off], point_in_polygon_crossings(points, v)[off])
 
 
-@settings(max_examples=50, deadline=None)
+@settings(max_examples=examples(50), deadline=None)
 @given(st.integers(3, 10), st.integers(0, 2 ** 31))
 def test_crossing_parity_equals_winding_parity_self_intersecting(n, seed):
     rng = np.random.default_rng(seed)
@@ -248,7 +249,7 @@ def test_crossing_parity_equals_winding_parity_self_intersecting(n, seed):
                                   point_in_polygon_winding(points, v, "evenodd")[off])
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=examples(40), deadline=None)
 @given(st.integers(3, 10), st.integers(0, 2 ** 31))
 def test_crossing_half_open_partition_of_fan(n, seed):
     # Triangles of a fan share edges: the half-open rule gives every point to exactly one.

@@ -14,6 +14,7 @@ from reference_impl.raster.scanline_fill import (
     polygon,
     polygon_simple,
 )
+from tests.properties import examples
 from tests.reference_impl.raster.pixels import pixel_mask, same_pixels
 
 FILLS = (polygon, polygon_simple)
@@ -207,7 +208,7 @@ def test_polygon_bad_input(fill):
 # ---------------------------------------------------------------------------------------------
 # Properties
 # ---------------------------------------------------------------------------------------------
-@settings(max_examples=80, deadline=None)
+@settings(max_examples=examples(80), deadline=None)
 @given(st.integers(3, 14), st.integers(0, 2 ** 31), st.booleans(), st.booleans())
 def test_polygon_simple_and_vectorised_identical(n, seed, integer, clip):
     rng = np.random.default_rng(seed)
@@ -216,7 +217,7 @@ def test_polygon_simple_and_vectorised_identical(n, seed, integer, clip):
     assert same_pixels(polygon(v[:, 0], v[:, 1], shape), polygon_simple(v[:, 0], v[:, 1], shape))
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(st.integers(3, 14), st.integers(0, 2 ** 31), st.booleans())
 def test_polygon_equals_crossing_test_on_pixel_centres(n, seed, integer):
     rng = np.random.default_rng(seed)
@@ -227,7 +228,7 @@ def test_polygon_equals_crossing_test_on_pixel_centres(n, seed, integer):
     np.testing.assert_array_equal(filled.ravel(), inside.astype(int))
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=examples(40), deadline=None)
 @given(st.integers(4, 12), st.integers(0, 2 ** 31), st.booleans())
 def test_polygon_shared_edges_partition(n, seed, integer):
     # A fan of triangles around an interior point: no pixel twice, none lost.
@@ -248,7 +249,7 @@ def test_polygon_shared_edges_partition(n, seed, integer):
     np.testing.assert_array_equal(counts, whole)
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=examples(40), deadline=None)
 @given(st.integers(3, 10), st.integers(0, 2 ** 31), st.integers(0, 20), st.integers(0, 20))
 def test_polygon_integer_translation(n, seed, dr, dc):
     rng = np.random.default_rng(seed)
@@ -258,7 +259,7 @@ def test_polygon_integer_translation(n, seed, dr, dc):
     assert same_pixels((rr + dr, cc + dc), moved)
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=examples(40), deadline=None)
 @given(st.integers(3, 10), st.integers(0, 2 ** 31))
 def test_polygon_vertex_order_and_start_irrelevant(n, seed):
     rng = np.random.default_rng(seed)
@@ -300,7 +301,7 @@ def test_skimage_polygon_fills_the_closed_polygon():
     assert polygon([1, 1, 4, 4], [1, 4, 4, 1])[0].size == 9
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(st.integers(3, 10), st.integers(0, 2 ** 31))
 def test_polygon_boundary_rule_is_inside_test_just_below_right(n, seed):
     # The documented rule: (r, c) is filled when (r + e, c + e') is inside, 0 < e << e'.

@@ -6,6 +6,7 @@ from hypothesis import strategies as st
 
 from reference_impl.errors import InvalidInputError
 from reference_impl.raster.seed_fill import flood_fill, seed_fill_scanline, seed_fill_stack
+from tests.properties import examples
 from tests.reference_impl.raster.pixels import pixel_mask, same_pixels
 
 FILLS = (seed_fill_stack, seed_fill_scanline)
@@ -130,7 +131,7 @@ def test_seed_fill_scanline_2000_by_2000_serpentine_8_connected():
 # ---------------------------------------------------------------------------------------------
 # Properties
 # ---------------------------------------------------------------------------------------------
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(st.integers(1, 30), st.integers(1, 30), st.floats(0.2, 0.8), st.integers(0, 2 ** 31),
        st.sampled_from([4, 8]))
 def test_seed_fill_stack_equals_scanline(height, width, density, seed, connectivity):
@@ -143,7 +144,7 @@ def test_seed_fill_stack_equals_scanline(height, width, density, seed, connectiv
                                       boundary_value=1 - int(image[start])))
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=examples(40), deadline=None)
 @given(st.integers(2, 25), st.integers(2, 25), st.integers(0, 2 ** 31))
 def test_seed_fill_region_is_closed_and_connected(height, width, seed):
     rng = np.random.default_rng(seed)
@@ -157,7 +158,7 @@ def test_seed_fill_region_is_closed_and_connected(height, width, seed):
     assert not np.any(neighbours & ~region & (image == image[start]))
 
 
-@settings(max_examples=30, deadline=None)
+@settings(max_examples=examples(30), deadline=None)
 @given(st.integers(2, 25), st.integers(2, 25), st.integers(0, 2 ** 31), st.sampled_from([4, 8]))
 def test_seed_fill_matches_skimage_flood(height, width, seed, connectivity):
     segmentation = pytest.importorskip("skimage.segmentation")

@@ -31,6 +31,7 @@ from reference_impl.raster.antialias import (
     uniform_pattern,
     voronoi_weights,
 )
+from tests.properties import examples
 
 SQUARE = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]
 TRIANGLE = polygon_scene([(0, 0), (2.1, 0), (0, 2.1)])
@@ -147,7 +148,7 @@ def test_downsample_bad_input():
         downsample(np.zeros((6, 6)), 3, np.ones((2, 2)))
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=examples(40), deadline=None)
 @given(k=st.integers(1, 4), extra=st.integers(-1, 2),
        name=st.sampled_from(["box", "cone", "gaussian"]), seed=st.integers(0, 2**16))
 def test_downsample_matches_simple_loop(k, extra, name, seed):
@@ -158,7 +159,7 @@ def test_downsample_matches_simple_loop(k, extra, name, seed):
                                atol=1e-14)
 
 
-@settings(max_examples=20, deadline=None)
+@settings(max_examples=examples(20), deadline=None)
 @given(k=st.integers(1, 5), name=st.sampled_from(["box", "cone", "gaussian"]),
        value=st.floats(0, 1))
 def test_downsample_keeps_a_uniform_image(k, name, value):
@@ -179,7 +180,7 @@ def test_regular_pattern_literal():
     np.testing.assert_array_equal(s.weight, 0.25)
 
 
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=examples(25), deadline=None)
 @given(rows=st.integers(1, 5), cols=st.integers(1, 5), m=st.integers(1, 4),
        seed=st.integers(0, 2**31), pattern=st.sampled_from(["regular", "uniform", "jittered"]))
 def test_fixed_count_patterns_counts_and_bounds(rows, cols, m, seed, pattern):
@@ -204,7 +205,7 @@ def test_jittered_pattern_one_sample_per_stratum():
     np.testing.assert_array_equal(strata.reshape(6, 9), np.tile(np.arange(9), (6, 1)))
 
 
-@settings(max_examples=10, deadline=None)
+@settings(max_examples=examples(10), deadline=None)
 @given(radius=st.floats(0.15, 1.0), seed=st.integers(0, 2**31))
 def test_poisson_disk_pattern_min_distance_respected(radius, seed):
     s = poisson_disk_pattern((4, 5), radius, seed, attempts=15)
@@ -325,7 +326,7 @@ def test_voronoi_weights_hand_computed():
     np.testing.assert_allclose(voronoi_weights(s), [0.5, 0.5, 0.4, 0.6])
 
 
-@settings(max_examples=15, deadline=None)
+@settings(max_examples=examples(15), deadline=None)
 @given(n=st.integers(1, 12), seed=st.integers(0, 2**31))
 def test_voronoi_weights_tile_the_pixel_and_match_nearest_sample(n, seed):
     s = uniform_pattern((2, 2), n, seed)
@@ -357,7 +358,7 @@ def test_clip_convex_polygon_simple_literal():
     assert len(clip_convex_polygon_simple(SQUARE, (1.0, 0.0), -1.0)) == 0
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=examples(40), deadline=None)
 @given(seed=st.integers(0, 2**31))
 def test_clip_convex_polygon_matches_simple(seed):
     rng = np.random.default_rng(seed)

@@ -8,6 +8,7 @@ from hypothesis import strategies as st
 from reference_impl.errors import InvalidInputError
 from reference_impl.scene.model import Light, Material
 from reference_impl.shading.lighting import illuminate, light_vectors
+from tests.properties import examples
 
 ORIGIN = np.zeros((1, 3))
 UP = np.array([[0.0, 0.0, 1.0]])
@@ -141,7 +142,7 @@ def test_light_vectors_directional_is_parallel():
     np.testing.assert_array_equal(strength, [1, 1, 1])
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(st.lists(st.floats(-1e3, 1e3, allow_nan=False).filter(lambda v: abs(v) > 1e-200),
                 min_size=3, max_size=3))
 def test_light_vectors_directional_normalised_once_equals_each_row(direction):
@@ -206,7 +207,7 @@ def test_illuminate_several_lights_sum():
     np.testing.assert_allclose(both, 2 * one)
 
 
-@settings(max_examples=50, deadline=None)
+@settings(max_examples=examples(50), deadline=None)
 @given(st.floats(0, 89), st.floats(0, 1), st.floats(0, 1))
 def test_illuminate_lambert_matches_cosine(degrees, diffuse, ambient):
     material = matte(ambient=ambient, diffuse=diffuse)

@@ -12,6 +12,7 @@ from reference_impl.shading.lighting import (
     illumination_terms,
     specular_cosine,
 )
+from tests.properties import examples
 
 ORIGIN = np.zeros((1, 3))
 UP = np.array([[0.0, 0.0, 1.0]])
@@ -57,7 +58,7 @@ def test_illuminate_blinn_phong_power():
                                [[0.5625] * 3])
 
 
-@settings(max_examples=50)
+@settings(max_examples=examples(50))
 @given(st.floats(0, 80), st.floats(0, 80), st.floats(1, 64))
 def test_specular_cosine_blinn_never_below_phong(light_deg, view_deg, shininess):
     # N.H >= R.V when both lie in the plane of incidence on opposite sides: (N.H)^n >= (R.V)^n
@@ -98,7 +99,7 @@ def test_illuminate_attenuation_weights_diffuse_and_specular_not_ambient():
                                [[0.1 + (0.6 + 0.2) / 4] * 3])
 
 
-@settings(max_examples=50)
+@settings(max_examples=examples(50))
 @given(st.floats(0.1, 10), st.floats(0.1, 10), st.floats(0, 2), st.floats(0, 2))
 def test_attenuation_decreases_with_distance(near, farther, k1, k2):
     lamp = Light("point", position=(0.0, 0.0, 0.0), attenuation=(1.0, k1, k2))

@@ -15,6 +15,7 @@ from reference_impl.shading.texture import (
     screen_weights,
     wrap_index,
 )
+from tests.properties import examples
 
 RAMP = np.array([[[0.0] * 3, [1.0] * 3, [2.0] * 3, [3.0] * 3]]) / 3      # 1 x 4, grey ramp
 
@@ -68,7 +69,7 @@ def test_sample_bilinear_repeat_blends_across_the_seam():
                                [0.0])
 
 
-@settings(max_examples=50)
+@settings(max_examples=examples(50))
 @given(st.integers(0, 3), st.integers(-3, 3))
 def test_sample_bilinear_at_a_texel_centre_is_nearest(column, tile):
     uv = np.array([[(column + 0.5) / 4 + tile, 0.5]])

@@ -4,6 +4,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from reference_impl.shading.transparency import composite, composite_simple, over
+from tests.properties import examples
 
 
 def test_over_literal():
@@ -28,7 +29,7 @@ def test_composite_pixels_without_fragments_keep_their_colour():
     np.testing.assert_allclose(out, [[0.1, 0.2, 0.3], [0.7, 0.75, 0.8]])
 
 
-@settings(max_examples=40)
+@settings(max_examples=examples(40))
 @given(st.lists(st.tuples(st.integers(0, 3), st.floats(0.5, 10), st.floats(0, 1),
                           st.floats(0, 1)), max_size=12))
 def test_composite_equals_composite_simple(fragments):

@@ -14,6 +14,7 @@ from reference_impl.visibility.bsp import bsp, bsp_simple
 from reference_impl.visibility.painter import painter, painter_simple
 from reference_impl.visibility.warnock import warnock
 from reference_impl.visibility.watkins import watkins
+from tests.properties import examples
 from tests.reference_impl.visibility.hsr_cases import (
     TWO,
     TWO_FRONT_0,
@@ -46,28 +47,17 @@ def test_visibility_two_triangles_literal(stage, depth, expected):
 
 
 @pytest.mark.parametrize("stage", LIKE_ZBUFFER.values(), ids=LIKE_ZBUFFER.keys())
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=examples(40), deadline=None)
 @given(triangle_sets())
 def test_visibility_like_zbuffer(stage, case):
     assert_like_zbuffer(stage(*case), *case)
 
 
 @pytest.mark.parametrize("stage", TIES.values(), ids=TIES.keys())
-@settings(max_examples=30, deadline=None)
+@settings(max_examples=examples(30), deadline=None)
 @given(tied_triangle_sets())
 def test_visibility_ties_classified(stage, case):
     assert_like_zbuffer(stage(*case), *case)
-
-
-@pytest.mark.parametrize("name", ["interpenetrating", "cyclic_overlap", "ortho_cubes",
-                                  "warnock_deep", "scene_graph"])
-def test_against_zbuffer_suite_scenes(name):
-    rows = against_zbuffer(scene(name), COMPLETE)
-    reference = render(scene(name))
-    for algorithm in COMPLETE:
-        assert rows[algorithm]["mismatch"] == 0, (algorithm, rows[algorithm])
-        np.testing.assert_array_equal(rows[algorithm]["result"].ids, reference.ids)
-        np.testing.assert_array_equal(rows[algorithm]["result"].depth, reference.depth)
 
 
 def test_against_zbuffer_incomplete_variants_fail_where_the_course_says():

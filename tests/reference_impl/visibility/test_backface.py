@@ -15,6 +15,7 @@ from reference_impl.camera.viewing import look_at
 from reference_impl.errors import InvalidInputError
 from reference_impl.scene.primitives import cube
 from reference_impl.visibility.backface import front_facing, front_facing_mesh
+from tests.properties import examples
 
 # counter-clockwise seen from +z: its front normal is +z
 FLOOR = np.array([[[0.0, 0, 0], [1, 0, 0], [0, 1, 0]]])
@@ -104,7 +105,7 @@ def test_front_facing_empty():
     assert front_facing(np.zeros((0, 3, 3)), [0, 0, 1, 1]).shape == (0,)
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(st.lists(st.lists(st.floats(-10, 10), min_size=3, max_size=3), min_size=3, max_size=3),
        st.lists(st.floats(-20, 20), min_size=3, max_size=3))
 def test_front_facing_flips_with_the_winding(corners, eye):
@@ -138,7 +139,7 @@ def test_front_facing_mesh_cube_from_a_corner():
     assert front_facing_mesh(vertices, faces, [5, 5, 5, 1]).sum() == 6
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(st.integers(0, 2**32 - 1), st.floats(-8, 8), st.sampled_from([0.0, 1.0]))
 def test_front_facing_mesh_equals_front_facing(seed, scale, w):
     # bit for bit, including faces seen almost edge-on: the eye on a face's plane, nudged

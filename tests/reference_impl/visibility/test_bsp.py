@@ -7,6 +7,7 @@ from hypothesis import given, settings
 
 from reference_impl.visibility.bsp import EYE, bsp, bsp_simple, build, eye_in_front, traverse
 from reference_impl.visibility.polygons import triangle_pieces
+from tests.properties import examples
 from tests.reference_impl.visibility.hsr_cases import (
     CROSS,
     CROSS_DEPTH,
@@ -60,7 +61,7 @@ def test_bsp_partition_prefers_a_plane_cutting_nothing():
     assert statistics["splits"] == 1
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=examples(40), deadline=None)
 @given(triangle_sets())
 def test_bsp_like_zbuffer(case):
     back_to_front = bsp(*case)
@@ -68,7 +69,7 @@ def test_bsp_like_zbuffer(case):
     np.testing.assert_array_equal(bsp(*case, front_to_back=True).triangle, back_to_front.triangle)
 
 
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=examples(25), deadline=None)
 @given(triangle_sets(max_triangles=4, size=8))
 def test_bsp_vectorised_equals_simple(case):
     for front_to_back in (False, True):

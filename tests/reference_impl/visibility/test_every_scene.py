@@ -12,9 +12,10 @@ A scene with a clip region (CLIP-06: gl_clip_*) is compared without it: the regi
 the Z-buffer checks per fragment (``rasterize(..., mask=)``), not a visibility question, and the
 other algorithms take no mask.
 
-About 3 minutes in all on the 2-core machine (2 min 47 s measured, the icosphere 67 s of it); run
-it alone:
-``python -m pytest tests/reference_impl/visibility/test_every_scene.py -q -p no:cacheprovider``.
+On the scenes of EXACT, made to exercise the algorithms' hard cases (interpenetrating and
+cyclically overlapping faces, a deep quadtree, a scene graph, orthographic cubes), there is not
+even a tie: every algorithm's ids and depths are the Z-buffer's to the bit at every pixel. Run it
+alone: ``python -m pytest tests/reference_impl/visibility/test_every_scene.py -q``.
 """
 from __future__ import annotations
 
@@ -28,6 +29,7 @@ from conformance.scenes import suite
 from reference_impl.visibility.algorithms import against_zbuffer
 
 COMPLETE = ("painter", "bsp", "bsp_front_to_back", "warnock", "watkins", "scanline_zbuffer")
+EXACT = ("interpenetrating", "cyclic_overlap", "ortho_cubes", "warnock_deep", "scene_graph")
 
 
 @pytest.mark.timeout(300)
@@ -39,8 +41,8 @@ def test_against_zbuffer_every_suite_scene(name):
     for algorithm in COMPLETE:
         row = rows[algorithm]
         assert row["coverage"] == 0 and row["unexplained"] == 0, (algorithm, row)
-        if algorithm == "scanline_zbuffer":
-            assert row["mismatch"] == 0, row
+        if algorithm == "scanline_zbuffer" or name in EXACT:
+            assert row["mismatch"] == 0, (algorithm, row)
         if row["mismatch"] == 0:
             np.testing.assert_array_equal(row["result"].ids, reference.ids, err_msg=algorithm)
             np.testing.assert_array_equal(row["result"].depth, reference.depth,

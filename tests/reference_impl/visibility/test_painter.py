@@ -16,6 +16,7 @@ from reference_impl.visibility.painter import (
 )
 from reference_impl.visibility.polygons import triangle_pieces
 from reference_impl.visibility.zbuffer import zbuffer
+from tests.properties import examples
 from tests.reference_impl.visibility.hsr_cases import (
     CROSS,
     CROSS_DEPTH,
@@ -81,7 +82,7 @@ def test_painter_cyclic_overlap_scene():
     assert whole.statistics["unresolved"] >= 1
 
 
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=examples(25), deadline=None)
 @given(triangle_sets(max_triangles=4, size=8))
 def test_painter_vectorised_equals_simple(case):
     a, b = painter_simple(*case), painter(*case)

@@ -17,6 +17,7 @@ from reference_impl.visibility.raycast import (
     raycast,
 )
 from reference_impl.visibility.zbuffer import zbuffer
+from tests.properties import examples
 
 UNIT = [[0, 0, 0], [1, 0, 0], [0, 1, 0]]      # counter-clockwise seen from +z
 
@@ -69,7 +70,7 @@ def test_raycast_grazing_sliver_depth_is_the_bvh_t():
     np.testing.assert_array_equal(buffers.weights[0, 0], [0.5, 0.0, 0.5])
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(st.integers(0, 2 ** 31), st.integers(0, 200))
 def test_moller_trumbore_grazing_rays_hit_on_the_triangle(seed, exponent):
     """Rays almost in the triangle's plane (d's normal part 2**-exponent of the normal) through a
@@ -128,7 +129,7 @@ rays_and_triangles = st.tuples(st.integers(1, 40), st.integers(1, 25), st.intege
                                st.sampled_from(["back", "front", "none"]))
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=examples(40), deadline=None)
 @given(rays_and_triangles)
 def test_nearest_hits_vectorised_equals_simple(case):
     n_tri, n_rays, seed, cull = case
@@ -199,7 +200,7 @@ def _on_an_edge(screen, width, height, tolerance=1e-9):
     return near.reshape(height, width)
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=examples(40), deadline=None)
 @given(st.lists(st.tuples(*[st.floats(-4, 20, allow_nan=False)] * 6), min_size=1, max_size=12),
        st.integers(0, 2 ** 31), st.booleans())
 def test_raycast_equals_zbuffer_away_from_edges(corners, seed, perspective):
@@ -219,7 +220,7 @@ def test_raycast_equals_zbuffer_away_from_edges(corners, seed, perspective):
     np.testing.assert_allclose(a.weights[same], b.weights[same], atol=1e-9)
 
 
-@settings(max_examples=30, deadline=None)
+@settings(max_examples=examples(30), deadline=None)
 @given(st.lists(st.tuples(*[st.floats(-4, 20, allow_nan=False)] * 6), min_size=1, max_size=12),
        st.integers(0, 2 ** 31), st.integers(1, 40))
 def test_raycast_grid_equals_the_bvh_whatever_the_batches(corners, seed, batch):

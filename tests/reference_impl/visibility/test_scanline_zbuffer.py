@@ -6,6 +6,7 @@ from hypothesis import given, settings
 
 from reference_impl.visibility.scanline_zbuffer import row_spans, scanline_zbuffer
 from reference_impl.visibility.zbuffer import Edges, zbuffer
+from tests.properties import examples
 from tests.reference_impl.visibility.hsr_cases import (
     TWO,
     TWO_FRONT_0,
@@ -38,7 +39,7 @@ def test_scanline_zbuffer_literal():
         scanline_zbuffer(TWO, *orthographic([[1.0] * 3, [2.0] * 3]), 6, 6).triangle, TWO_FRONT_0)
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(triangle_sets())
 def test_scanline_zbuffer_equals_zbuffer(case):
     a, b = scanline_zbuffer(*case), zbuffer(*case)
@@ -47,7 +48,7 @@ def test_scanline_zbuffer_equals_zbuffer(case):
     np.testing.assert_array_equal(a.weights, b.weights)
 
 
-@settings(max_examples=30, deadline=None)
+@settings(max_examples=examples(30), deadline=None)
 @given(tied_triangle_sets())
 def test_scanline_zbuffer_ties_like_zbuffer(case):
     # a tie goes to the first triangle drawn, as in the Z-buffer

@@ -14,6 +14,7 @@ from reference_impl.visibility.zbuffer import (
     zbuffer,
     zbuffer_simple,
 )
+from tests.properties import examples
 
 
 def _coverage(triangles, width, height):
@@ -110,7 +111,7 @@ def _in_closed(triangle, p) -> bool:
                for s, t in zip(triangle, np.roll(triangle, -1, axis=0)))
 
 
-@settings(max_examples=80, deadline=None)
+@settings(max_examples=examples(80), deadline=None)
 @given(st.integers(2, 13), st.integers(2, 13),
        st.tuples(st.integers(-3, 3), st.integers(-3, 3)).filter(lambda d: d != (0, 0)),
        st.floats(-4, -0.05), st.floats(0.05, 4),
@@ -190,7 +191,7 @@ triangles = st.lists(st.tuples(*[st.floats(-4, 20, allow_nan=False)] * 6), min_s
                      max_size=12)
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=examples(60), deadline=None)
 @given(triangles, st.integers(0, 2 ** 31))
 def test_zbuffer_vectorised_equals_simple(corners, seed):
     screen = np.array(corners, float).reshape(-1, 3, 2)
@@ -264,7 +265,7 @@ def test_interpolate_depth_and_correct_weights_equal_the_sums_bit_for_bit():
     assert interpolate_depth(lam[0], inv_w[0], dw[0]) == interpolate_depth(lam, inv_w, dw)[0]
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=examples(40), deadline=None)
 @given(st.integers(0, 2 ** 31), st.integers(1, 300))
 def test_zbuffer_ties_across_chunks_equal_simple(seed, chunk):
     # Coincident copies of triangles at equal depths, cut into chunks of any size: the first
@@ -295,7 +296,7 @@ def _tiny_and_large(rng, count):
     return np.where(rng.random(screen.shape) < 0.4, np.round(screen * 2) / 2, screen)
 
 
-@settings(max_examples=40, deadline=None)
+@settings(max_examples=examples(40), deadline=None)
 @given(st.integers(0, 2 ** 31), st.booleans())
 def test_zbuffer_small_and_large_triangles_equal_simple(seed, masked):
     # Small triangles are rasterised apart from large ones (their boxes tested whole), so their
