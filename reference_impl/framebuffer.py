@@ -63,8 +63,18 @@ class RenderResult:
     triangles : (T, 3, 2) float64 screen-space corners (x, y) of the triangles rasterised (after
               culling and clipping), or None; the harness decides from them which side of an
               edge a pixel centre lies on where the geometry decides it exactly
+    triangle_ids : (H, W) int32 index of the visible triangle in its mesh's ``faces`` (with
+              ``ids``, the instance, it names the primitive seen), -1 for background, or None
+              where the renderer cannot say which triangle it drew
+    triangle_keys : (T, 2) int64 (instance id, index in the mesh's faces) of each row of
+              ``triangles`` (a triangle cut by clipping gives several rows), or None; the harness
+              finds from it the screen edges of any triangle an oracle shows
+    triangle_planes : (T, 3, 2) float64 (1/w, eye depth / w) at each corner of ``triangles``,
+              or None: the eye depth at any screen point (x, y) of a row, with the corners'
+              barycentric weights l, is sum(l depth/w) / sum(l 1/w), the Z-buffer's own
 
-    ``normals`` and ``edges`` may be given as a :class:`Later`, made when first read.
+    ``normals``, ``edges``, ``triangle_ids``, ``triangle_keys`` and ``triangle_planes`` may be
+    given as a :class:`Later`, made when first read.
     """
     color: np.ndarray
     depth: np.ndarray
@@ -72,6 +82,9 @@ class RenderResult:
     normals: _MadeWhenRead = _MadeWhenRead()        # (these two: an array, None or a Later)
     edges: _MadeWhenRead = _MadeWhenRead()
     triangles: np.ndarray | None = None
+    triangle_ids: _MadeWhenRead = _MadeWhenRead()
+    triangle_keys: _MadeWhenRead = _MadeWhenRead()
+    triangle_planes: _MadeWhenRead = _MadeWhenRead()
 
     @property
     def coverage(self) -> np.ndarray:

@@ -92,4 +92,6 @@ def copy_window(full: RenderResult, mask: np.ndarray, background) -> RenderResul
     depth = np.where(mask, full.depth, np.inf).astype(full.depth.dtype)
     ids = np.where(mask, full.ids, -1).astype(full.ids.dtype)
     normals = None if full.normals is None else np.where(mask[..., None], full.normals, 0)
-    return RenderResult(color, depth, ids, normals, full.edges)
+    triangle_ids = (None if full.triangle_ids is None
+                    else np.where(mask, full.triangle_ids, -1).astype(full.triangle_ids.dtype))
+    return RenderResult(color, depth, ids, normals, full.edges, triangle_ids=triangle_ids)

@@ -53,7 +53,8 @@ INTERPOLATIONS = ("perspective", "affine")
 
 def render(scene: Scene, rasterize=zbuffer, interpolation: str = "perspective",
            clip_moment: str = "during") -> RenderResult:
-    """Render a scene: colour, depth (positive eye z, inf background), instance ids, normals.
+    """Render a scene: colour, depth (positive eye z, inf background), instance ids, normals,
+    and the index of each pixel's triangle in its mesh (``triangle_ids``).
 
     Depth, ids and normals are those of the nearest surface, transparent or not; the colour of a
     transparent surface is combined with the colours behind it (LIGHT-08). Outside the scene's
@@ -68,6 +69,8 @@ def render(scene: Scene, rasterize=zbuffer, interpolation: str = "perspective",
     [[-1, -1, -1, -1], [-1, -1, 0, -1], [-1, -1, -1, -1], [-1, -1, -1, -1]]
     >>> result.color[1, 2].tolist(), float(result.depth[1, 2])
     ([0.5, 0.25, 0.0], 5.0)
+    >>> int(result.triangle_ids[1, 2]), result.triangle_keys.tolist()  # (instance, face) rows
+    (0, [[0, 0]])
     """
     try:
         return _render(scene, rasterize, interpolation, clip_moment)
@@ -220,9 +223,26 @@ def _render(scene: Scene, rasterize, interpolation: str, clip_moment: str) -> Re
         layer_colours = fragment.shade(triangle, weights / weights.sum(axis=1, keepdims=True))[0]
         color.reshape(-1, 3)[:] = composite(color.reshape(-1, 3), pixel, depth, layer_colours,
                                             world.alpha[visible[triangle]])
+    faces_seen = (world.faces if world.faces is not None
+                  else np.full(len(world.ids), -1, np.int64))
     return RenderResult(color, buffers.depth.astype(np.float32), ids.reshape(height, width),
                         Later(_normal_image, (face_normals, row, shading_normals, height, width)),
-                        Later(triangle_edges, (screen,)), screen)
+                        Later(triangle_edges, (screen,)), screen,
+                        Later(_triangle_image, (faces_seen, face_of, buffers.triangle)),
+                        Later(_triangle_keys, (world.ids, faces_seen, visible)),
+                        Later(np.stack, ((inv_w, depth_over_w), 2)))
+
+
+def _triangle_image(faces: np.ndarray, face_of: np.ndarray, triangle: np.ndarray) -> np.ndarray:
+    """(H, W) int32: the index in its mesh of the world face each pixel's triangle came from
+    (``face_of``: the world face of each rasterised triangle, the background last), -1 for
+    the background."""
+    return np.append(faces, -1).astype(np.int32).take(face_of).take(triangle)
+
+
+def _triangle_keys(ids: np.ndarray, faces: np.ndarray, visible: np.ndarray) -> np.ndarray:
+    """(T, 2) int64: (instance id, index in the mesh's faces) of each rasterised triangle."""
+    return np.stack([ids.take(visible), faces.take(visible)], axis=1).astype(np.int64)
 
 
 def _normal_image(face_normals, row, shading_normals, height: int, width: int) -> np.ndarray:

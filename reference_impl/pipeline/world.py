@@ -44,6 +44,8 @@ class WorldTriangles:
                                  # linear RGB (for a textured material only the part the texel
                                  # multiplies), shading normal, emission + specular added after
                                  # the texel, texture coordinates; None if no face needs them
+    faces: np.ndarray | None = None    # (T,) each triangle's index in its mesh's faces (None:
+                                 # not known, for triangles made in code by a test)
 
     def corners_of(self, faces) -> np.ndarray:
         """(N, 3, 3) world corners of ``faces``."""
@@ -170,7 +172,7 @@ def world_triangles(scene: Scene, eye: np.ndarray) -> WorldTriangles:
                 or np.all(np.abs(vertices.take(faces, axis=0)) <= MAX_COORDINATE)):
             raise InvalidInputError(f"node {'/'.join(instance.path)}: mesh {instance.mesh!r} has "
                                     f"world coordinates beyond {MAX_COORDINATE:g} (or not finite)")
-        values = None
+        values, face_index = None, None
         if instance.shading in ("gouraud", "phong") or material.texture is not None:
             # Degenerate faces are dropped here (they would count in the vertex normals);
             # elsewhere they are culled with the back faces (front_facing_mesh: no normal).
@@ -178,17 +180,19 @@ def world_triangles(scene: Scene, eye: np.ndarray) -> WorldTriangles:
             cross, length = _cross(corners)
             keep = length > 0
             faces, corners = faces[keep], corners[keep]
+            face_index = np.flatnonzero(keep)
             values = corner_values_of(scene, instance, corners, cross[keep] / length[keep, None],
                                     faces, eye)
         count = len(faces)      # (per-face constants as read-only views: nothing to write)
         parts.append((vertices, faces + offset if offset else faces, values,
                       np.broadcast_to(np.int64(instance.id), (count,)),
                       np.broadcast_to(np.int64(SHADING_MODES.index(instance.shading)), (count,)),
-                      np.broadcast_to(1.0 - material.transparency, (count,))))
+                      np.broadcast_to(1.0 - material.transparency, (count,)),
+                      np.arange(count) if face_index is None else face_index))
         offset += len(vertices)
     if not parts:
         return WorldTriangles(np.zeros((0, 3)), np.zeros((0, 3), np.int64), np.zeros(0, np.int64),
-                              np.zeros(0, np.int64), np.zeros(0), None)
+                              np.zeros(0, np.int64), np.zeros(0), None, np.zeros(0, np.int64))
     columns = list(zip(*parts))
 
     def joined(i):
@@ -199,4 +203,5 @@ def world_triangles(scene: Scene, eye: np.ndarray) -> WorldTriangles:
         corner_values = np.concatenate([np.zeros((len(faces), 3, 11)) if values is None
                                         else values for faces, values in zip(columns[1],
                                                                              columns[2])])
-    return WorldTriangles(joined(0), joined(1), joined(3), joined(4), joined(5), corner_values)
+    return WorldTriangles(joined(0), joined(1), joined(3), joined(4), joined(5), corner_values,
+                          joined(6))

@@ -214,3 +214,26 @@ def test_render_normals_flat_faces_from_the_table_smooth_ones_per_pixel(shading)
     np.testing.assert_array_equal(result.normals[:, :4], np.tile([0, 0, 1], (4, 4, 1)))
     np.testing.assert_allclose(result.normals[:, 4:6], np.tile(turned, (4, 2, 1)), atol=1e-6)
     np.testing.assert_array_equal(result.normals[:, 6:], 0)
+
+
+def test_render_triangle_ids_are_mesh_face_indices():
+    """Each pixel's triangle id is the index of its face in the mesh's own faces, also where a
+    degenerate face (dropped by the smooth shading's corner values) comes first, and each row of
+    the rasterised triangles carries its (instance, face)."""
+    from reference_impl.pipeline import render
+    from reference_impl.scene.model import Camera, Material, Mesh, Node, Scene
+    vertices = np.array([[-1.0, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]])
+    faces = np.array([[0, 0, 1], [0, 1, 2], [0, 2, 3]])       # face 0 has no area
+    for shading in ("flat", "gouraud"):
+        scene = Scene(8, 8, Camera("orthographic", (0.0, 0.0, 5.0), (0.0, 0.0, 0.0), ymag=1.0),
+                      Node("<root>", children=[Node("a", mesh="quad", shading=shading),
+                                               Node("b", mesh="quad", shading=shading,
+                                                    parent_from_node=np.diag([1, 1, 1, 1.0]))]),
+                      {"quad": Mesh("quad", vertices, faces)}, {"default": Material()})
+        result = render(scene)
+        assert set(np.unique(result.triangle_ids).tolist()) == {1, 2}, shading
+        assert result.triangle_ids[6, 6] == 1 and result.triangle_ids[1, 1] == 2   # either side
+        np.testing.assert_array_equal(result.triangle_ids >= 0, result.ids >= 0)
+        assert sorted(map(tuple, result.triangle_keys.tolist())) == [(0, 1), (0, 2), (1, 1),
+                                                                     (1, 2)]
+        assert result.triangle_planes.shape == (4, 3, 2)
