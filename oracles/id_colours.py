@@ -1,5 +1,5 @@
-"""Triangle ids as flat colours: how the GL-based adapters (pyrender, VTK, fixed-function GL)
-read which triangle covers each pixel.
+"""Ids as flat colours: how the GL-based adapters (pyrender, VTK, fixed-function GL) read which
+instance, and which triangle of its mesh, covers each pixel.
 
 Each triangle is drawn unlit in the colour that encodes ``id + 1`` in the 24 bits of RGB (red
 the low byte), on a black background; reading the framebuffer back and decoding gives the ids,
@@ -29,6 +29,27 @@ def id_to_rgb(index: int) -> tuple[int, int, int]:
     """
     code = index + 1
     return code & 0xFF, (code >> 8) & 0xFF, (code >> 16) & 0xFF
+
+
+def ids_to_rgb(indices) -> np.ndarray:
+    """:func:`id_to_rgb` of many ids at once: an (N, 3) uint8 array.
+
+    Parameters
+    ----------
+    indices : (N,) array_like of int
+        Ids, 0 to 2**24 - 2 each.
+
+    Returns
+    -------
+    (N, 3) uint8 array, red the low byte of ``index + 1``.
+
+    Examples
+    --------
+    >>> ids_to_rgb([0, 255, 70000]).tolist()
+    [[1, 0, 0], [0, 1, 0], [113, 17, 1]]
+    """
+    code = np.asarray(indices, np.int64).reshape(-1, 1) + 1
+    return ((code >> np.array([0, 8, 16])) & 0xFF).astype(np.uint8)
 
 
 def rgb_to_id(rgb: np.ndarray) -> np.ndarray:

@@ -55,6 +55,8 @@ one pinned in ``tests/oracles/test_mitsuba_oracle.py``):
   against 0.08 s), and the geometry cases need nothing more.
 - Ids: the instance hit (``pi.instance``; in ``llvm`` an array of registry ids, in ``scalar`` the
   Python object) mapped back to the node's index in the depth-first order; -1 for a miss.
+  Triangle ids: ``pi.prim_index``, the index of the triangle hit in its ``mi.Mesh``, whose faces
+  are the scene mesh's in order (one mesh a shape group), -1 for a miss.
 - Normals: the world-space normal ``cross(p1 - p0, p2 - p0)`` of the triangle Mitsuba hit, its
   corners moved by the instance's Mitsuba transform (no vertex normals: the reference's flat
   shading). It equals Mitsuba's geometric ``si.n`` (pinned) except under a mirroring transform,
@@ -169,6 +171,7 @@ class Hits:
     points: np.ndarray      # (N, 3) world hit position
     t: np.ndarray           # (N,) distance along the ray from the eye (not the near plane)
     directions: np.ndarray  # (N, 3) unit ray directions
+    triangles: np.ndarray | None = None  # (N,) index of the triangle hit in its mesh, -1: miss
 
 
 @dataclass(frozen=True)
@@ -381,8 +384,10 @@ class MitsubaOracle:
             for index, material in textured.items():
                 colour[ids == index] = (np.asarray(material.color, np.float32)
                                         * texels[ids == index])
+        assert hits.triangles is not None, "trace gives the triangles hit"
         return RenderResult(colour, hits.depth.reshape(height, width).astype(np.float32), ids,
-                            hits.normals.reshape(height, width, 3).astype(np.float32))
+                            hits.normals.reshape(height, width, 3).astype(np.float32),
+                            triangle_ids=hits.triangles.reshape(height, width).astype(np.int32))
 
     def texture_colour(self, scene: Scene) -> np.ndarray:
         """(H, W, 3) texel at each pixel centre: Mitsuba's ``aov`` integrator (``albedo``) with a
@@ -412,7 +417,7 @@ class MitsubaOracle:
         eye, forward = _sensor_frame(mi_scene.sensors()[0])
         far = (origins - eye) @ forward + maxt * (directions @ forward)    # eye z of the end
         rays = _Rays(origins, directions, far, eye, forward)
-        depth, ids, normals, points, crossed = _front_hits(mi, mi_scene, to_id, rays)
+        depth, ids, normals, points, crossed, prims = _front_hits(mi, mi_scene, to_id, rays)
         crossed = np.flatnonzero(crossed)
         if len(crossed):
             # A culled back face may be coplanar with another object's front face (a box on a
@@ -423,17 +428,18 @@ class MitsubaOracle:
             subset = rays.subset(crossed)
             best = np.full(len(crossed), np.inf)
             found = [np.full(len(crossed), -1, np.int64), np.zeros((len(crossed), 3)),
-                     np.zeros((len(crossed), 3))]
+                     np.zeros((len(crossed), 3)), np.full(len(crossed), -1, np.int64)]
             for instance in drawn_instances(mi, scene):
                 one, one_to_id = self.load(scene, only=instance.id)
-                z, i, n, p, _ = _front_hits(mi, one, one_to_id, subset)
+                z, i, n, p, _, f = _front_hits(mi, one, one_to_id, subset)
                 better = z < best
                 best[better] = z[better]
-                for column, value in zip(found, (i, n, p)):
+                for column, value in zip(found, (i, n, p, f)):
                     column[better] = value[better]
-            depth[crossed], ids[crossed], normals[crossed], points[crossed] = best, *found
+            (depth[crossed], ids[crossed], normals[crossed], points[crossed],
+             prims[crossed]) = best, *found
         t_eye = np.where(np.isfinite(depth), np.linalg.norm(points - eye, axis=1), np.inf)
-        return Hits(depth, ids, normals, points, t_eye, directions)
+        return Hits(depth, ids, normals, points, t_eye, directions, prims)
 
     def thickness(self, scene: Scene, positions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Entry and exit distances (along each ray, from the eye) through the first closed
@@ -453,8 +459,8 @@ class MitsubaOracle:
         for _ in range(MAX_BACKFACE_CROSSINGS):
             if not len(todo):
                 break
-            t, _, normal = _intersect(mi, mi_scene, to_id, origins, d,
-                                      np.full(len(todo), np.inf))
+            t, _, normal, _ = _intersect(mi, mi_scene, to_id, origins, d,
+                                         np.full(len(todo), np.inf))
             hit = np.isfinite(t)
             back = hit & (np.einsum("ij,ij->i", normal, d) >= 0)
             exit_t[todo[back]] = travelled[back] + t[back]
@@ -648,25 +654,26 @@ class _Rays:
 
 
 def _front_hits(mi, mi_scene, to_id, rays: _Rays):
-    """Nearest front-face hit of each ray: depth, id, normal, point, and whether it crossed a
-    back face on the way (see BACKFACE_STEP)."""
+    """Nearest front-face hit of each ray: depth, id, normal, point, whether it crossed a
+    back face on the way (see BACKFACE_STEP), and the triangle's index in its mesh (-1: none)."""
     n = len(rays.origins)
-    depth, ids = np.full(n, np.inf), np.full(n, -1, np.int64)
+    depth, ids, prims = np.full(n, np.inf), np.full(n, -1, np.int64), np.full(n, -1, np.int64)
     normals, points, crossed = np.zeros((n, 3)), np.zeros((n, 3)), np.zeros(n, bool)
     origins, cos_theta = rays.origins.copy(), rays.directions @ rays.forward
     todo = np.arange(n)
     for _ in range(MAX_BACKFACE_CROSSINGS):
         if not len(todo):
-            return depth, ids, normals, points, crossed
+            return depth, ids, normals, points, crossed, prims
         o, d = origins[todo], rays.directions[todo]
         start = (o - rays.eye) @ rays.forward
         limit = (rays.far[todo] - start) / cos_theta[todo]
-        t, instance_ids, normal = _intersect(mi, mi_scene, to_id, o, d, np.maximum(limit, 0.0))
+        t, instance_ids, normal, prim = _intersect(mi, mi_scene, to_id, o, d,
+                                                   np.maximum(limit, 0.0))
         hit = np.isfinite(t) & (limit > 0)
         front = hit & (np.einsum("ij,ij->i", normal, d) < 0)
         done = todo[front]
         depth[done] = start[front] + t[front] * cos_theta[done]
-        ids[done], normals[done] = instance_ids[front], normal[front]
+        ids[done], normals[done], prims[done] = instance_ids[front], normal[front], prim[front]
         points[done] = o[front] + t[front, None] * d[front]
         back = hit & ~front
         crossed[todo[back]] = True
@@ -714,7 +721,8 @@ def _sensor_rays(mi, sensor, uv: np.ndarray):
 
 
 def _intersect(mi, mi_scene, lookup: "_Lookup", origins, directions, maxt):
-    """t (inf for a miss), ids and world facet normals (0 for a miss) of rays (numpy).
+    """t (inf for a miss), ids, world facet normals (0 for a miss) and the index of the
+    triangle hit in its mesh (``pi.prim_index``; -1 for a miss) of rays (numpy).
 
     Mitsuba's preliminary intersection (``ray_intersect_preliminary``: t, the instance and the
     triangle's index in its mesh) is all the adapter asks for: the full surface interaction is
@@ -750,7 +758,7 @@ def _intersect(mi, mi_scene, lookup: "_Lookup", origins, directions, maxt):
         instance, prim = np.array(outputs[2], np.int64), np.array(outputs[3], np.int64)
     hit = np.isfinite(t)
     ids = np.where(hit, lookup(instance), -1)
-    return t, ids, lookup.normals(ids, prim)
+    return t, ids, lookup.normals(ids, prim), np.where(ids >= 0, prim, -1)
 
 
 def world_face_normals(drawn: list[DrawnInstance], scene: Scene) -> dict[int, np.ndarray]:

@@ -90,6 +90,11 @@ Conventions and conversions (docs/oracles.md; each pinned in
 - Ids: a second pass of every node unlit, ``GL_FLAT``, no blending, no texture, ``glColor3ub``
   encoding id + 1 in 24 bits, on black: 0 decodes to -1. Depth and ids are those of the
   nearest surface, transparent or not (the reference's contract).
+- Triangle ids (``RenderResult.triangle_ids``): a third pass, the id pass again with a colour
+  array (``glColorPointer``, ``GL_UNSIGNED_BYTE``) giving each face's three corners the code of
+  its index in the mesh (faces without area, which the adapter does not draw, keep their
+  indices out of it), ``GL_FLAT``, lighting, texturing, blending and dithering off, into the
+  RGBA8 target: each pixel holds one face's code exactly.
 """
 from __future__ import annotations
 
@@ -100,13 +105,15 @@ import os
 import numpy as np
 
 from oracles.base import NotSupported
-from oracles.id_colours import id_to_rgb, rgb_to_id
+from oracles.id_colours import id_to_rgb, ids_to_rgb, rgb_to_id
 from reference_impl.framebuffer import RenderResult
 from reference_impl.scene.model import Node, Scene
 
 MAX_SHININESS = 128.0        # GL_SHININESS must lie in [0, 128] (GL 2.1, table 2.11)
 MAX_SPOT_EXPONENT = 128.0    # GL_SPOT_EXPONENT likewise
 PLATFORMS = ("osmesa", "egl")
+# Faces one node may code in the triangle pass: 24 bits of colour hold the index + 1.
+MAX_CODED_FACES = (1 << 24) - 1
 
 _WRAPS = {"repeat": "GL_REPEAT", "clamp": "GL_CLAMP_TO_EDGE", "mirror": "GL_MIRRORED_REPEAT"}
 _FILTERS = {"nearest": "GL_NEAREST", "bilinear": "GL_LINEAR"}
@@ -170,12 +177,17 @@ class OpenGLFixedOracle:
             self._id_pass(GL, drawn)
             ids = rgb_to_id(target.read_rgb())
             depth = _linear_depth(target.read_depth(), scene.camera)
+            triangle_ids = None
+            if all(len(arrays.faces) <= MAX_CODED_FACES for _, _, arrays in drawn):
+                _clear(GL, (0.0, 0.0, 0.0))
+                self._triangle_pass(GL, drawn)
+                triangle_ids = rgb_to_id(target.read_rgb())
         finally:
             for texture in getattr(self, "_textures", {}).values():
                 GL.glDeleteTextures([texture])
             self._textures: dict[int, int] = {}     # id(texture) -> its GL texture name
             target.delete()
-        return RenderResult(color, depth.astype(np.float32), ids)
+        return RenderResult(color, depth.astype(np.float32), ids, triangle_ids=triangle_ids)
 
     def _check(self, scene: Scene):
         direct = [light for light in scene.lights if light.type != "ambient"]
@@ -288,6 +300,16 @@ class OpenGLFixedOracle:
             GL.glLoadMatrixd(modelview.T)
             GL.glColor3ub(*id_to_rgb(index))
             arrays.draw(GL, "unlit", arrays.all_faces)
+
+    def _triangle_pass(self, GL, drawn):
+        """Every node again as the id pass, each face in the colour coding its index in the
+        mesh (a colour array, the same code at its three corners)."""
+        GL.glDisable(GL.GL_LIGHTING)
+        GL.glDisable(GL.GL_TEXTURE_2D)
+        GL.glDisable(GL.GL_BLEND)
+        for _, modelview, arrays in drawn:
+            GL.glLoadMatrixd(modelview.T)
+            arrays.draw(GL, "unlit", arrays.all_faces, codes=ids_to_rgb(arrays.face_index))
 
     def _material(self, GL, scene: Scene, node: Node, material):
         colour = np.asarray(material.color, float)
@@ -435,6 +457,7 @@ class _NodeArrays:
         length = np.linalg.norm(cross, axis=1, keepdims=True)
         keep = length[:, 0] > 0                 # zero-area faces cover nothing, light nothing
         self.faces = mesh.faces[keep]
+        self.face_index = np.flatnonzero(keep)        # each drawn face's index in the mesh
         self.corners = corners[keep]
         face_normals = cross[keep] / length[keep]                     # eye space, unit
         self.centroid_depth = eye[keep].mean(axis=1)[:, 2]           # eye z: farther = smaller
@@ -454,7 +477,9 @@ class _NodeArrays:
         self.normals = corner_normals @ camera_from_object[:3, :3]
         self.uv = None if mesh.uv is None else mesh.uv[self.faces]
 
-    def draw(self, GL, shading: str, faces: np.ndarray):
+    def draw(self, GL, shading: str, faces: np.ndarray, codes: np.ndarray | None = None):
+        """Draw ``faces``; ``codes`` (F, 3) uint8, one colour a face, as a colour array (the
+        triangle pass: unlit, flat)."""
         corners, normals = self.corners[faces], self.normals[faces]
         uv = None if self.uv is None else self.uv[faces]
         if shading == "flat":       # a fan around each centroid, centroid first (provoking)
@@ -474,7 +499,12 @@ class _NodeArrays:
             GL.glTexCoordPointer(2, GL.GL_DOUBLE, 0, uv_array)
         else:
             GL.glDisableClientState(GL.GL_TEXTURE_COORD_ARRAY)
+        if codes is not None:
+            colour_array = np.ascontiguousarray(np.repeat(codes[faces], 3, axis=0), np.uint8)
+            GL.glEnableClientState(GL.GL_COLOR_ARRAY)
+            GL.glColorPointer(3, GL.GL_UNSIGNED_BYTE, 0, colour_array)
         GL.glDrawArrays(GL.GL_TRIANGLES, 0, len(positions))
+        GL.glDisableClientState(GL.GL_COLOR_ARRAY)
         GL.glDisableClientState(GL.GL_TEXTURE_COORD_ARRAY)
         GL.glDisableClientState(GL.GL_NORMAL_ARRAY)
         GL.glDisableClientState(GL.GL_VERTEX_ARRAY)

@@ -41,6 +41,17 @@ Conventions of pyrender and the conversions this adapter makes (docs/oracles.md)
   matrix's depth row (affine in eye z: ``oracles.projections.affine_depth``).
 - Ids: ``RenderFlags.SEG`` with ``seg_node_map`` paints each node a flat colour; the adapter
   encodes id + 1 in the 24 bits of RGB and decodes it, background (black) becomes -1.
+- Triangle ids (``RenderResult.triangle_ids``): a third pass over the same node tree, each mesh
+  drawn once more with its vertices unshared (three a face, the face's corners in float32 as
+  in the colour pass) and ``color_0`` the 8-bit colour encoding the face's index + 1
+  (``oracles.id_colours``) at its three corners, under ``RenderFlags.FLAT``: ``flat.frag``
+  writes ``baseColorFactor * color_0`` (factor white), unlit and without gamma, and a value
+  interpolated between three equal colours rounds back to the same 8-bit step. pyrender blends
+  with ``GL_ONE, GL_ZERO`` (a copy) for an opaque material, and OSMesa has no multisampling, so
+  every pixel holds one face's colour exactly. On EGL pyrender's FLAT pass is 4-sample MSAA
+  (SEG alone turns it off), whose resolve would average two faces' codes at every edge: there
+  the adapter gives no triangle ids (None), and the harness judges by instance. A mesh of more
+  than 2^24 - 1 faces has no code for each: no triangle ids either.
 - Colour: ``RenderFlags.FLAT`` writes the material's base colour unlit and without gamma, in
   8 bits (so colour is quantised to 1/255). pyrender's lit shading is PBR metallic-roughness with
   a 1/2.2 gamma, not the course's Phong model: lit colour is not supported.
@@ -70,7 +81,7 @@ from typing import Any
 import numpy as np
 
 from oracles.base import NotSupported
-from oracles.id_colours import id_to_rgb, rgb_to_id
+from oracles.id_colours import id_to_rgb, ids_to_rgb, rgb_to_id
 from oracles.projections import affine_depth, oblique_projection
 from oracles.traversal import walk
 from reference_impl.framebuffer import RenderResult
@@ -81,6 +92,8 @@ from reference_impl.scene.model import Node, Scene
 # [scale [2, 1, 1], rotate_z 30], the rotation acting first). 1e-9, relative to the matrix's
 # size, tells them apart.
 TRS_TOLERANCE = 1e-9
+# Faces a mesh may have for the triangle pass: 24 bits of colour code index + 1, 0 is none.
+MAX_CODED_FACES = (1 << 24) - 1
 
 
 class PyrenderOracle:
@@ -128,20 +141,45 @@ class PyrenderOracle:
         seg_map = {node: np.array(id_to_rgb(index), np.uint8) for index, node in nodes}
         seg, _ = renderer.render(gl_scene, flags=pyrender.RenderFlags.SEG, seg_node_map=seg_map)
         ids = rgb_to_id(seg)
+        triangle_ids = self._triangle_pass(pyrender, scene, renderer)
         if scene.camera.type != "perspective":
             depth = _affine_from_perspective_depth(
                 depth, scene.camera.near, scene.camera.far,
                 camera.get_projection_matrix(scene.width, scene.height))
         depth = np.where(depth > 0, depth, np.inf).astype(np.float32)
-        return RenderResult(color[..., :3].astype(np.float32) / 255.0, depth, ids)
+        return RenderResult(color[..., :3].astype(np.float32) / 255.0, depth, ids,
+                            triangle_ids=triangle_ids)
 
-    def _build(self, pyrender, scene: Scene):
-        gl_scene = pyrender.Scene(bg_color=[*scene.background, 1.0], ambient_light=[0, 0, 0])
+    def _triangle_pass(self, pyrender, scene: Scene, renderer) -> np.ndarray | None:
+        """Each pixel's face index from the per-face colours (module docstring), or None where
+        they cannot be exact (EGL's multisampling, more faces than 24 bits hold)."""
+        if os.environ["PYOPENGL_PLATFORM"] != "osmesa":
+            return None
+        if any(len(mesh.faces) > MAX_CODED_FACES for mesh in scene.meshes.values()):
+            return None
+        coded: dict[str, Any] = {}
+
+        def mesh_of(node: Node):
+            assert node.mesh is not None, "called for the nodes that draw a mesh"
+            if node.mesh not in coded:
+                coded[node.mesh] = _face_coded_mesh(pyrender, scene.meshes[node.mesh])
+            return coded[node.mesh]
+        gl_scene, _, _ = self._build(pyrender, scene, mesh_of, background=(0.0, 0.0, 0.0))
+        faces, _ = renderer.render(gl_scene, flags=pyrender.RenderFlags.FLAT)
+        return rgb_to_id(faces)
+
+    def _build(self, pyrender, scene: Scene, mesh_of=None, background=None):
+        """The pyrender scene, its (id, node) pairs and camera; ``mesh_of(node)`` gives the
+        pyrender mesh of a node (default: its mesh in its material's base colour)."""
+        background = scene.background if background is None else background
+        gl_scene = pyrender.Scene(bg_color=[*background, 1.0], ambient_light=[0, 0, 0])
         meshes = {}
 
         def enter(node: Node, parent):
             mesh = None
-            if node.mesh is not None:
+            if node.mesh is not None and mesh_of is not None:
+                mesh = mesh_of(node)
+            elif node.mesh is not None:
                 key = (node.mesh, node.material)
                 if key not in meshes:   # one pyrender mesh per (mesh, material): real instancing
                     meshes[key] = _mesh(pyrender, scene.meshes[node.mesh],
@@ -187,6 +225,20 @@ def _mesh(pyrender, mesh, material):
     primitive = pyrender.Primitive(positions=mesh.vertices.astype(np.float32),
                                    indices=mesh.faces.astype(np.uint32), texcoord_0=uv,
                                    material=gl_material)
+    return pyrender.Mesh([primitive])
+
+
+def _face_coded_mesh(pyrender, mesh):
+    """The mesh with unshared vertices, each face's three corners coloured with the 8-bit code
+    of its index (``oracles.id_colours``), opaque, for the FLAT triangle pass."""
+    corners = np.asarray(mesh.vertices, np.float32)[np.asarray(mesh.faces, np.int64)]
+    codes = ids_to_rgb(np.arange(len(mesh.faces)))
+    colours = np.repeat(np.c_[codes, np.full(len(codes), 255, np.uint8)], 3, axis=0)
+    material = pyrender.MetallicRoughnessMaterial(baseColorFactor=[1.0, 1.0, 1.0, 1.0],
+                                                  doubleSided=False)
+    primitive = pyrender.Primitive(positions=corners.reshape(-1, 3),
+                                   indices=np.arange(3 * len(corners), dtype=np.uint32).reshape(
+                                       -1, 3), color_0=colours, material=material)
     return pyrender.Mesh([primitive])
 
 

@@ -40,6 +40,12 @@ pinned in ``tests/oracles/test_vtk_oracle.py``):
 - Ids: a second pass over the same actors with lighting off, ambient 0, diffuse 1 and the
   diffuse colour encoding id + 1 in 24 bits; background black decodes to -1. VTK's unlit output
   is ``ambient * ambient_colour + diffuse * diffuse_colour``, written exactly in 8 bits.
+- Triangle ids (``RenderResult.triangle_ids``): a third pass over the same actors, each cell
+  coloured by a ``triangle_codes`` cell array (uint8 RGB encoding the cell's index + 1) that
+  the mapper shows as direct scalars with cell-data scalar mode (no lookup table, no
+  interpolation), lighting off, ambient 0, diffuse 1; VTK's cells are the mesh's faces in
+  order (``vtkPolyDataNormals`` keeps them, checked by their count), so the code is the face's
+  index. Without MSAA or FXAA each pixel holds one cell's code exactly.
 - Colour: read as 8-bit RGB and divided by 255 (a float read, ``GetRGBAPixelData``, gives
   values on the same 1/255 grid, within 8e-6: the framebuffer is 8 bits a channel). VTK writes
   linear values (no gamma, no tone mapping), rounded to the nearest step.
@@ -97,7 +103,7 @@ from pathlib import Path
 import numpy as np
 
 from oracles.base import NotSupported
-from oracles.id_colours import id_to_rgb, rgb_to_id
+from oracles.id_colours import id_to_rgb, ids_to_rgb, rgb_to_id
 from oracles.projections import affine_depth, oblique_projection
 from oracles.traversal import mesh_key, walk
 from reference_impl.framebuffer import RenderResult
@@ -167,9 +173,15 @@ class VtkOracle:
             plotter.renderer.SetBackground(0.0, 0.0, 0.0)
             plotter.render_window.Render()
             ids = rgb_to_id(_read_rgb(plotter.render_window, width, height))
+            triangle_ids = None
+            faces = [len(scene.meshes[mesh_key(node)].faces) for node in _drawn_nodes(scene)]
+            if all(_face_codes(actor, count) for (_, actor), count in zip(actors, faces)):
+                # third pass: each face's code
+                plotter.render_window.Render()
+                triangle_ids = rgb_to_id(_read_rgb(plotter.render_window, width, height))
         finally:
             plotter.close()
-        return RenderResult(color, depth.astype(np.float32), ids)
+        return RenderResult(color, depth.astype(np.float32), ids, triangle_ids=triangle_ids)
 
     def _plotter(self, pv, width: int, height: int, background):
         plotter = pv.Plotter(off_screen=True, lighting="none", window_size=(width, height))
@@ -352,6 +364,38 @@ def _smooth_polydata(pv, mesh, world):
     normals.SetComputeCellNormals(False)
     normals.Update()
     return pv.wrap(normals.GetOutput())
+
+
+def _drawn_nodes(scene: Scene) -> list[Node]:
+    """The nodes of the drawn occurrences, in the order of ``_actors``."""
+    return [node for _, node, _ in walk(scene.root, lambda node, parent: None)]
+
+
+# Faces one actor may code: 24 bits of colour hold the index + 1, 0 is the background.
+MAX_CODED_FACES = (1 << 24) - 1
+
+
+def _face_codes(actor, faces: int) -> bool:
+    """Make the actor draw each cell in the 8-bit colour coding its index (``oracles.id_colours``),
+    unlit: a ``triangle_codes`` cell array shown as direct scalars (no lookup table), the cell's
+    colour taken as the diffuse colour of an unlit property (ambient 0, diffuse 1), so each
+    fragment is the code exactly. False where the actor's cells are not the mesh's faces one to
+    one (a filter that changed their number) or too many to code: no triangle ids then."""
+    from vtkmodules.util.numpy_support import numpy_to_vtk
+    mapper = actor.GetMapper()
+    data = mapper.GetInput()
+    if data.GetNumberOfCells() != faces or faces > MAX_CODED_FACES:
+        return False
+    codes = numpy_to_vtk(ids_to_rgb(np.arange(faces)), deep=True)
+    codes.SetName("triangle_codes")
+    data.GetCellData().AddArray(codes)
+    mapper.SetScalarVisibility(True)
+    mapper.SetScalarModeToUseCellFieldData()
+    mapper.SelectColorArray("triangle_codes")
+    mapper.SetColorModeToDirectScalars()
+    mapper.Modified()
+    _unlit(actor.GetProperty(), (1.0, 1.0, 1.0))
+    return True
 
 
 def _lit(prop, material, ambient, has_direct_light: bool):

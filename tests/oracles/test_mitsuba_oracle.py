@@ -377,7 +377,7 @@ def test_mitsuba_facet_normals_are_its_geometric_normals(mitsuba):
     mi_scene, lookup = mitsuba.load(scene)
     o, d, maxt = _sensor_rays(mi, mi_scene.sensors()[0], pixel_centres(WIDTH, HEIGHT) /
                               [WIDTH, HEIGHT])
-    t, ids, normals = _intersect(mi, mi_scene, lookup, o, d, maxt)
+    t, ids, normals, _ = _intersect(mi, mi_scene, lookup, o, d, maxt)
     hit = ids == 0
     assert hit.sum() > 50
     ray = mi.Ray3f(mi.Point3f(*(mi.Float(c.astype(np.float32)) for c in o.T)),
