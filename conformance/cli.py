@@ -236,7 +236,12 @@ def _load_and_render(name: str, lit_and_unlit: bool):
 
 def _compare(args) -> int:
     from conformance import jsonsafe
-    from conformance.compare import compare_renders, comparison_failures, render_in_worker
+    from conformance.compare import (
+        compare_renders,
+        comparison_failures,
+        render_in_worker,
+        visibility_level,
+    )
     from conformance.statuses import FAIL, PASS
     from oracles import ORACLES, get_oracle
     if args.oracle not in ORACLES:
@@ -267,15 +272,17 @@ def _compare(args) -> int:
                       f"({type(exc).__name__}: {exc})", code=5)
     failed = bool(comparison_failures(measured))
     result = {"scene": scene.name, "oracle": args.oracle, "status": FAIL if failed else PASS,
-              "color_reference": "lit" if lit else "unlit"}
+              "color_reference": "lit" if lit else "unlit",
+              "visibility_level": visibility_level(reference, value)}
     for name, value in measured.items():
         group, field = name.split(".", 1)
         result.setdefault(group, {})[field] = value
     if args.json:
         print(jsonsafe.dumps(result, indent=1))
     else:
-        for group in ("silhouette", "ids", "depth", "color"):
+        for group in ("silhouette", "ids", "depth", "color", "pixels"):
             print(f"{group:<11}" + "  ".join(f"{k}={v:.4g}" for k, v in result[group].items()))
+        print(f"visibility {result['visibility_level']}")
         print(f"status     {result['status']}")
     return 1 if failed else 0
 

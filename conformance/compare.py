@@ -7,7 +7,7 @@ from typing import Any, cast
 
 import numpy as np
 
-from conformance import metrics
+from conformance import metrics, pixel_classes
 from conformance.criteria import AtLeast, AtMost, Criterion
 from conformance.images import depth_to_rgb, difference_to_rgb, flip_to_rgb, signed_to_rgb
 from reference_impl.framebuffer import RenderResult
@@ -18,9 +18,14 @@ from reference_impl.scene.model import Node, Scene
 # justified: no coverage or id mismatch that an edge or a depth tie does not explain, depth
 # within 1e-4 relative) and the colour one of VIEW-01 (conformance/cases/pipeline_pyrender.py:
 # SSIM >= 0.99 over the pixels both see alike; measured above 0.999 on every suite scene).
+# At the triangle level the edge band is bounded by depth: where another triangle wins a pixel
+# of the band, the oracle's depth is that triangle's own at the pixel centre (the reference's
+# geometry), within the depth bound: measured at most 8.7e-6 on pyvista's airplane against
+# pyrender, VTK and OpenGL (tests/conformance/test_pixel_classes.py).
 COMPARE_CRITERIA: dict[str, Criterion] = {"silhouette.mismatch_outside_edge": AtMost(0),
                     "ids.mismatch_unexplained": AtMost(0),
                     "depth.max_rel": AtMost(1e-4),
+                    "depth.edge_band_max_rel": AtMost(1e-4),
                     "color.ssim": AtLeast(0.99)}
 
 
@@ -30,15 +35,20 @@ def comparison_failures(measured: dict,
 
     ``criteria`` maps metric keys to :mod:`conformance.criteria` objects (default
     :data:`COMPARE_CRITERIA`). Depth is not judged where no pixel shows the same surface in both
-    renders (``depth.pixels`` = 0): coverage and ids already judge those pixels.
+    renders (``depth.pixels`` = 0): coverage and ids already judge those pixels; nor is the edge
+    band's depth at the instance level (``pixels.triangle_level`` = 0: the weaker judgement,
+    with no triangle to measure the oracle's depth against).
 
     >>> comparison_failures({"silhouette.mismatch_outside_edge": 0, "ids.mismatch_unexplained": 2,
-    ...                      "depth.max_rel": 2e-5, "depth.pixels": 9, "color.ssim": 0.999})
+    ...                      "depth.max_rel": 2e-5, "depth.pixels": 9, "color.ssim": 0.999,
+    ...                      "depth.edge_band_max_rel": 0.0, "pixels.triangle_level": 1})
     ['ids.mismatch_unexplained = 2 (criterion <= 0): value 2 > 0']
     """
     failures = []
     for key, criterion in (COMPARE_CRITERIA if criteria is None else criteria).items():
         if key == "depth.max_rel" and measured.get("depth.pixels") == 0:
+            continue
+        if key == "depth.edge_band_max_rel" and measured.get("pixels.triangle_level") == 0:
             continue
         if key not in measured:
             failures.append(f"{key}: not measured (known: {', '.join(sorted(measured))})")
@@ -163,26 +173,53 @@ def render_in_worker(name: str, scene: Scene, timeout: float) -> tuple[str, Any]
 
 def compare_renders(reference: RenderResult, oracle: RenderResult,
                     unlit_reference: RenderResult | None = None) -> dict[str, float]:
-    """Silhouette, ids, depth and (unlit) colour metrics of an oracle render against the reference.
+    """Silhouette, ids, depth and (unlit) colour metrics of an oracle render against the
+    reference, all over one classification of the pixels (:mod:`conformance.pixel_classes`).
 
-    Depth is compared where both renderers see the same object: where they see different ones
-    the ids metric explains the pixel (an edge or a depth tie), and a depth difference there
-    measures nothing about depth.
+    Each pixel where the two renders see something different (coverage, instance or triangle)
+    is in the edge band of either primitive shown, a depth tie, or unexplained; the counts are
+    ``pixels.*``, and each metric reads them: ``silhouette.*`` the pixels covered by one render
+    only, ``ids.*`` those both cover (``ids.mismatch`` counts another instance,
+    ``ids.triangle_mismatch`` another triangle of the same instance, ``ids.mismatch_on_edge``,
+    ``_depth_tie`` and ``_unexplained`` both kinds). Depth is compared where both renders see the
+    same primitive: where they see different ones the classification explains the pixel (or
+    fails it), and a depth difference there measures nothing about depth. At the triangle level
+    (both renders give triangle ids; ``pixels.triangle_level`` = 1) that is the same triangle,
+    else the same instance.
+
+    >>> from reference_impl.pipeline import render
+    >>> from reference_impl.scene.examples import one_triangle
+    >>> mine = render(one_triangle())
+    >>> measured = compare_renders(mine, mine)
+    >>> measured["pixels.unexplained"], measured["pixels.triangle_level"], measured["depth.pixels"]
+    (0, 1, 1)
     """
+    classes = pixel_classes.classify(reference, oracle)
     ref_cover, ora_cover = reference.coverage, oracle.coverage
-    result = metrics.silhouette(ref_cover, ora_cover, reference.edges)
+    result = metrics.silhouette(ref_cover, ora_cover)
+    on_edge = int((classes.coverage_differs & classes.edge_band).sum())
+    result.update({"silhouette.mismatch_on_edge": on_edge,
+                   "silhouette.mismatch_outside_edge": result["silhouette.mismatch"] - on_edge})
     result.update(metrics.band_against_geometry(ref_cover, ora_cover, reference.edges,
-                                                reference.triangles))
-    result.update(metrics.ids(reference.ids, oracle.ids, reference.depth, oracle.depth,
-                              reference.edges))
-    result.update(metrics.depth(reference.depth, oracle.depth, reference.ids == oracle.ids))
+                                                reference.triangles,
+                                                band=classes.coverage_differs
+                                                & classes.edge_band))
+    both = ref_cover & ora_cover & ~classes.same
+    result.update({"ids.mismatch": int(classes.instance_differs.sum()),
+                   "ids.triangle_mismatch": int((both & ~classes.instance_differs).sum()),
+                   "ids.mismatch_on_edge": int((both & classes.edge_band).sum()),
+                   "ids.mismatch_depth_tie": int((both & classes.depth_tie).sum()),
+                   "ids.mismatch_unexplained": int((both & classes.unexplained).sum())})
+    result.update(classes.counts())
+    result.update(metrics.depth(reference.depth, oracle.depth, classes.same))
+    result.update(pixel_classes.edge_band_depth(reference, oracle, classes))
     # Colour is judged where both renders see the same thing. At the pixels whose coverage or
-    # id differs for an explained reason (an edge through the pixel centre, a depth tie), which
-    # surface wins is not a colour question and the metrics above already count them: there the
-    # oracle's colour is replaced by the reference's. color.ssim_raw keeps the unmasked value.
+    # primitive differs for an explained reason (an edge through the pixel centre, a depth
+    # tie), which surface wins is not a colour question and the counts above already judge
+    # them: there the oracle's colour is replaced by the reference's. color.ssim_raw keeps the
+    # unmasked value.
     mine = (unlit_reference or reference).color
-    explained = metrics.explained_pixels(reference.ids, oracle.ids, reference.depth,
-                                         oracle.depth, reference.edges)
+    explained = classes.edge_band | classes.depth_tie
     theirs = np.where(explained[..., None], mine, oracle.color)
     result.update(metrics.color(mine, theirs))
     flip = metrics.flip(mine, theirs)        # judged by no criterion: shown beside SSIM
@@ -191,6 +228,22 @@ def compare_renders(reference: RenderResult, oracle: RenderResult,
     result["color.ssim_raw"] = metrics.ssim(mine, oracle.color)
     result["color.explained_pixels"] = int(explained.sum())
     return result
+
+
+def visibility_level(reference: RenderResult, oracle: RenderResult) -> str:
+    """The level at which :func:`compare_renders` judged visibility, in words: ``triangle`` or
+    ``instance`` (the weaker judgement) with what was missing.
+
+    >>> from reference_impl.pipeline import render
+    >>> from reference_impl.scene.examples import one_triangle
+    >>> mine = render(one_triangle())
+    >>> visibility_level(mine, mine)
+    'triangle'
+    >>> visibility_level(mine, RenderResult(mine.color, mine.depth, mine.ids))
+    "instance (instance ids: the oracle's render has no triangle ids)"
+    """
+    at_triangles, reason = pixel_classes.triangle_level(reference, oracle)
+    return "triangle" if at_triangles else f"instance ({reason})"
 
 
 def comparison_images(reference: RenderResult, oracle: RenderResult,
@@ -220,8 +273,8 @@ def comparison_images(reference: RenderResult, oracle: RenderResult,
               "depth_oracle": depth_to_rgb(oracle.depth, near, far),
               "depth_error_vs_threshold": signed_to_rgb(relative, 1e-4)}
     # FLIP's error map of the images color.flip_mean compares (explained pixels masked).
-    explained = metrics.explained_pixels(reference.ids, oracle.ids, reference.depth,
-                                         oracle.depth, reference.edges)
+    classes = pixel_classes.classify(reference, oracle)
+    explained = classes.edge_band | classes.depth_tie
     flip = metrics.flip(mine, np.where(explained[..., None], mine, oracle.color))
     if flip is not None:
         images["flip"] = flip_to_rgb(flip[1])

@@ -304,7 +304,8 @@ def coverage_by_geometry(points: np.ndarray, triangles: np.ndarray):
 
 
 def band_against_geometry(reference_coverage: np.ndarray, oracle_coverage: np.ndarray,
-                          edges, triangles, epsilon: float = EDGE_EPSILON_PX) -> dict[str, int]:
+                          edges, triangles, epsilon: float = EDGE_EPSILON_PX,
+                          band: np.ndarray | None = None) -> dict[str, int]:
     """The pixels the edge band excuses, checked against the reference's own geometry.
 
     A coverage mismatch within ``epsilon`` of an edge is excused for the oracle (its fixed-point
@@ -312,9 +313,14 @@ def band_against_geometry(reference_coverage: np.ndarray, oracle_coverage: np.nd
     pixel whose centre the float64 geometry decides, the reference's coverage must be what the
     exact point-in-triangle test with the top-left rule gives. Breaking the tie rule, the pixel
     centre or the edge test in the reference shows here even where the band would hide it.
+    ``band`` (H, W), where given, is the mask of the excused pixels (a classification's,
+    ``conformance.pixel_classes``) instead of those within ``epsilon`` of any edge.
     """
-    on_edge, rows, cols = near_edges(reference_coverage != oracle_coverage, edges, epsilon)
-    rows, cols = rows[on_edge], cols[on_edge]
+    if band is None:
+        on_edge, rows, cols = near_edges(reference_coverage != oracle_coverage, edges, epsilon)
+        rows, cols = rows[on_edge], cols[on_edge]
+    else:
+        rows, cols = np.nonzero(band)
     if triangles is None:
         return {"silhouette.band_checked": 0, "silhouette.band_against_geometry": 0,
                 "silhouette.band_undecided": int(len(rows))}

@@ -75,3 +75,10 @@ def comparison(oracle, name: str, unlit_colour: bool) -> tuple[dict, dict]:
         _comparisons[key] = (compare_renders(reference, theirs, colour),
                              comparison_images(reference, theirs, colour))
     return _comparisons[key]
+
+
+def visibility_level(oracle, name: str) -> str:
+    """The level at which :func:`comparison` judged the oracle's render of a scene: "triangle",
+    or "instance (why)" where a render has no triangle ids."""
+    from conformance.compare import visibility_level as level
+    return level(reference_render(name), oracle_render(oracle, name))

@@ -76,12 +76,16 @@ def measure_scene(oracle, scene: str, unlit_colour: bool) -> Measurement:
     rules = {"coverage: centre within 1/256 px of an edge": measured["silhouette.mismatch_on_edge"],
              "ids: centre within 1/256 px of an edge": measured["ids.mismatch_on_edge"],
              "ids: surfaces tie in depth within 1e-4": measured["ids.mismatch_depth_tie"]}
+    level = scenes.visibility_level(oracle, scene)
     notes = (f"{measured['silhouette.mismatch']} coverage mismatches "
              f"({measured['silhouette.mismatch_on_edge']} on an edge, "
              f"{measured['silhouette.band_checked']} of them checked against the geometry), "
-             f"{measured['ids.mismatch']} id mismatches, depth max_rel "
-             f"{measured['depth.max_rel']:.3g} over {measured['depth.pixels']} pixels")
-    return Measurement(dict(measured), rules=rules, images=images, notes=notes)
+             f"{measured['ids.mismatch']} id mismatches, "
+             f"{measured['ids.triangle_mismatch']} pixels of another triangle of the same "
+             f"instance, depth max_rel {measured['depth.max_rel']:.3g} over "
+             f"{measured['depth.pixels']} pixels; visibility judged at the {level} level")
+    return Measurement(dict(measured), rules=rules, images=images, notes=notes,
+                       details={"visibility_level": level})
 
 
 _along_normal: dict[tuple[str, str], float] = {}

@@ -27,6 +27,9 @@ def test_compare_json_has_the_promised_fields(pyrender_oracle, capsys):
                          ("depth", "rmse"), ("color", "ssim")]:
         assert isinstance(result[group][field], (int, float)), (group, field)
     assert result["silhouette"]["mismatch_outside_edge"] == 0
+    assert result["visibility_level"] == "triangle"
+    assert result["pixels"]["unexplained"] == 0 and result["pixels"]["triangle_level"] == 1
+    assert isinstance(result["depth"]["edge_band_max_rel"], (int, float))
 
 
 BAD_SCENES = {
