@@ -203,3 +203,25 @@ def test_compare_renders_airplane_one_triangle_deeper_by_one_percent_fails(airpl
     assert measured["depth.edge_band_max_rel"] == pytest.approx(0.01, rel=1e-2)
     assert any(line.startswith("depth.edge_band_max_rel") for line in
                comparison_failures(measured))
+
+
+def test_disagreements_airplane_the_three_mesa_renderers_against_the_reference_and_mitsuba(
+        airplane, vtk_oracle, opengl_oracle, mitsuba_oracle):
+    from conformance import triangulation
+    reference, _, theirs = airplane
+    scene = airplane_scene()
+    renders = {"reference": reference, "mitsuba": mitsuba_oracle.render(scene),
+               "pyrender": theirs, "vtk": vtk_oracle.render(scene),
+               "opengl": opengl_oracle.render(scene)}
+    assert triangulation.camps(renders, *AIRPLANE_PIXEL) == [("reference", "mitsuba"),
+                                                            ("pyrender", "vtk", "opengl")]
+    split = triangulation.disagreements(renders)
+    mesa = (("reference", "mitsuba"), ("pyrender", "vtk", "opengl"))
+    assert split[mesa] >= 1 and split[mesa] == sum(split.values())   # measured: 7 pixels
+    assert triangulation.describe(mesa, split[mesa]).startswith(
+        "pyrender, vtk and opengl against reference and mitsuba")
+    names, counts = triangulation.agreement_matrix(renders)
+    mesa_rows = [names.index(n) for n in ("pyrender", "vtk", "opengl")]
+    assert counts[names.index("reference"), names.index("mitsuba")] == 0
+    assert all(counts[i, j] == 0 for i in mesa_rows for j in mesa_rows)
+    assert all(counts[names.index("reference"), i] == split[mesa] for i in mesa_rows)
