@@ -59,6 +59,14 @@ DEPTH_MAX_REL = {"pyrender": 1e-4, "vtk": 1e-4, "opengl": 1e-4, "mitsuba": 1e-5}
 # Mitsuba's float32 geometry, seen along the surface normal (module docstring): 2.6e-7 measured.
 DEPTH_ALONG_NORMAL = "depth.max_rel_along_normal"
 DEPTH_EXTRA: dict[str, dict[str, Criterion]] = {"mitsuba": {DEPTH_ALONG_NORMAL: AtMost(1e-6)}}
+# The edge band bounded (conformance.pixel_classes.edge_band_depth): where the oracle shows
+# another triangle at a pixel of the band, its depth is that triangle's own at the pixel centre
+# as the reference's geometry gives it, within the oracle's depth bound. Measured on the suite:
+# at most 2.4e-5 for pyrender, VTK and OpenGL (near_plane, 238, 202 and 220 band
+# pixels over the suite), 9.4e-8 for Mitsuba (lit_spot, 77 pixels); 0 where no pixel is in the
+# band. A renderer without triangle ids has nothing measured here (NaN fails): the cases
+# assume pyrender on OSMesa, whose FLAT pass is not multisampled (oracles.pyrender_oracle).
+EDGE_BAND_DEPTH = "depth.edge_band_max_rel"
 BAND_EXACT: dict[str, Criterion] = {"silhouette.band_against_geometry": Exact(0)}
 
 
@@ -116,7 +124,9 @@ def _check(algorithm: str, oracle: str, scene: str, check: str, description: str
     checks: dict[str, tuple[str, Criterion, dict[str, Criterion]]] = {
         "coverage": (COVERAGE, Exact(0), BAND_EXACT),
         "ids": (IDS, Exact(0), {}),
-        "depth": (DEPTH, AtMost(DEPTH_MAX_REL[oracle]), DEPTH_EXTRA.get(oracle, {})),
+        "depth": (DEPTH, AtMost(DEPTH_MAX_REL[oracle]),
+                  {**DEPTH_EXTRA.get(oracle, {}),
+                   EDGE_BAND_DEPTH: AtMost(DEPTH_MAX_REL[oracle])}),
     }
     metric, criterion, extra = checks[check]
     case(algorithm, scene=scene, oracle=oracle, metric=metric, criterion=criterion,
@@ -277,7 +287,8 @@ for _oracle in GEOMETRY_ORACLES:
         case("VIEW-04", scene="oblique_cube", oracle=_oracle, metric=_metric,
              criterion=_criterion,
              expect={**(BAND_EXACT if _check_name == "coverage" else
-                        DEPTH_EXTRA.get(_oracle, {})),
+                        {**DEPTH_EXTRA.get(_oracle, {}),
+                         EDGE_BAND_DEPTH: AtMost(DEPTH_MAX_REL[_oracle])}),
                      "oblique.receding_x_error": AtMost(0.03),
                      "oblique.receding_y_error": AtMost(0.03)},
              name=f"oblique_{_check_name}_oblique_cube",
