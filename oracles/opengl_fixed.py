@@ -94,7 +94,8 @@ Conventions and conversions (docs/oracles.md; each pinned in
   array (``glColorPointer``, ``GL_UNSIGNED_BYTE``) giving each face's three corners the code of
   its index in the mesh (faces without area, which the adapter does not draw, keep their
   indices out of it), ``GL_FLAT``, lighting, texturing, blending and dithering off, into the
-  RGBA8 target: each pixel holds one face's code exactly.
+  RGBA8 target: each pixel holds one face's code exactly. ``OpenGLFixedOracle(
+  triangle_ids=False)`` leaves the pass out (for the speed benchmarks).
 """
 from __future__ import annotations
 
@@ -126,8 +127,9 @@ class OpenGLFixedOracle:
                               "point", "spot", "attenuation", "blinn-phong", "emission",
                               "texture", "transparency", "clip-region"})
 
-    def __init__(self, platform: str | None = None):
+    def __init__(self, platform: str | None = None, triangle_ids: bool = True):
         self.platform = platform or os.environ.get("PYOPENGL_PLATFORM") or "osmesa"
+        self.triangle_pass = triangle_ids     # False: no triangle pass (a timing of the rest)
         self._context = None
 
     # ------------------------------------------------------------------ context
@@ -178,7 +180,8 @@ class OpenGLFixedOracle:
             ids = rgb_to_id(target.read_rgb())
             depth = _linear_depth(target.read_depth(), scene.camera)
             triangle_ids = None
-            if all(len(arrays.faces) <= MAX_CODED_FACES for _, _, arrays in drawn):
+            if self.triangle_pass and all(len(arrays.faces) <= MAX_CODED_FACES
+                                          for _, _, arrays in drawn):
                 _clear(GL, (0.0, 0.0, 0.0))
                 self._triangle_pass(GL, drawn)
                 triangle_ids = rgb_to_id(target.read_rgb())

@@ -51,7 +51,9 @@ Conventions of pyrender and the conversions this adapter makes (docs/oracles.md)
   every pixel holds one face's colour exactly. On EGL pyrender's FLAT pass is 4-sample MSAA
   (SEG alone turns it off), whose resolve would average two faces' codes at every edge: there
   the adapter gives no triangle ids (None), and the harness judges by instance. A mesh of more
-  than 2^24 - 1 faces has no code for each: no triangle ids either.
+  than 2^24 - 1 faces has no code for each: no triangle ids either. ``PyrenderOracle(
+  triangle_ids=False)`` leaves the pass out (the speed benchmarks time the render without it,
+  as the reference's, which makes its triangle ids only when they are read).
 - Colour: ``RenderFlags.FLAT`` writes the material's base colour unlit and without gamma, in
   8 bits (so colour is quantised to 1/255). pyrender's lit shading is PBR metallic-roughness with
   a 1/2.2 gamma, not the course's Phong model: lit colour is not supported.
@@ -101,8 +103,9 @@ class PyrenderOracle:
     capabilities = frozenset({"depth", "ids", "unlit-color", "perspective", "orthographic",
                               "oblique", "texture"})
 
-    def __init__(self, platform: str | None = None):
+    def __init__(self, platform: str | None = None, triangle_ids: bool = True):
         self.platform = platform or os.environ.get("PYOPENGL_PLATFORM") or default_platform()
+        self.triangle_pass = triangle_ids     # False: no triangle pass (a timing of the rest)
         self._renderers: dict[tuple[int, int], Any] = {}     # pyrender.OffscreenRenderer
 
     def _import(self):
@@ -141,7 +144,8 @@ class PyrenderOracle:
         seg_map = {node: np.array(id_to_rgb(index), np.uint8) for index, node in nodes}
         seg, _ = renderer.render(gl_scene, flags=pyrender.RenderFlags.SEG, seg_node_map=seg_map)
         ids = rgb_to_id(seg)
-        triangle_ids = self._triangle_pass(pyrender, scene, renderer)
+        triangle_ids = (self._triangle_pass(pyrender, scene, renderer) if self.triangle_pass
+                        else None)
         if scene.camera.type != "perspective":
             depth = _affine_from_perspective_depth(
                 depth, scene.camera.near, scene.camera.far,

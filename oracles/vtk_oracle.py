@@ -45,7 +45,8 @@ pinned in ``tests/oracles/test_vtk_oracle.py``):
   the mapper shows as direct scalars with cell-data scalar mode (no lookup table, no
   interpolation), lighting off, ambient 0, diffuse 1; VTK's cells are the mesh's faces in
   order (``vtkPolyDataNormals`` keeps them, checked by their count), so the code is the face's
-  index. Without MSAA or FXAA each pixel holds one cell's code exactly.
+  index. Without MSAA or FXAA each pixel holds one cell's code exactly. ``VtkOracle(
+  triangle_ids=False)`` leaves the pass out (for the speed benchmarks).
 - Colour: read as 8-bit RGB and divided by 255 (a float read, ``GetRGBAPixelData``, gives
   values on the same 1/255 grid, within 8e-6: the framebuffer is 8 bits a channel). VTK writes
   linear values (no gamma, no tone mapping), rounded to the nearest step.
@@ -121,8 +122,9 @@ class VtkOracle:
     capabilities = frozenset({"depth", "ids", "unlit-color", "lit-color", "flat", "perspective",
                               "orthographic", "oblique", "ambient", "directional", "point", "spot"})
 
-    def __init__(self, window: str | None = None):
+    def __init__(self, window: str | None = None, triangle_ids: bool = True):
         self.window = window or os.environ.get("VTK_DEFAULT_OPENGL_WINDOW") or "vtkEGLRenderWindow"
+        self.triangle_pass = triangle_ids     # False: no triangle pass (a timing of the rest)
 
     def _import(self):
         os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", self.window)
@@ -175,7 +177,8 @@ class VtkOracle:
             ids = rgb_to_id(_read_rgb(plotter.render_window, width, height))
             triangle_ids = None
             faces = [len(scene.meshes[mesh_key(node)].faces) for node in _drawn_nodes(scene)]
-            if all(_face_codes(actor, count) for (_, actor), count in zip(actors, faces)):
+            if self.triangle_pass and all(_face_codes(actor, count)
+                                          for (_, actor), count in zip(actors, faces)):
                 # third pass: each face's code
                 plotter.render_window.Render()
                 triangle_ids = rgb_to_id(_read_rgb(plotter.render_window, width, height))

@@ -1,5 +1,6 @@
 """HSR-07 speed: the reference Z-buffer (depth + ids + flat shading) of the icosphere scene at
-512x512, next to pyrender rendering the same scene (colour + depth + ids), in the same run."""
+512x512, next to pyrender rendering the same scene (colour + depth + ids, no triangle ids), in
+the same run."""
 from __future__ import annotations
 
 import pytest
@@ -22,6 +23,9 @@ def test_bench_reference_zbuffer_icosphere(benchmark):
 def test_bench_pyrender_icosphere(benchmark, pyrender_oracle):
     icosphere = scene("icosphere")
     benchmark.group, benchmark.extra_info["side"] = GROUP, "oracle:pyrender"
-    result = benchmark.pedantic(pyrender_oracle.render, args=(icosphere,), rounds=15,
+    # Colour, depth and ids, as the reference's render: no triangle pass (the reference makes
+    # its triangle ids only when they are read).
+    oracle = type(pyrender_oracle)(triangle_ids=False)
+    result = benchmark.pedantic(oracle.render, args=(icosphere,), rounds=15,
                                 iterations=1, warmup_rounds=2)
-    assert (result.ids == 0).sum() > 100_000
+    assert (result.ids == 0).sum() > 100_000 and result.triangle_ids is None

@@ -62,7 +62,9 @@ def _renderer(side: str):
     if side == "reference":
         return render
     from conformance.pytest_plugin import available_oracle
-    return available_oracle(side.split(":", 1)[1]).render
+    # Colour, depth and ids, as the reference's render: no triangle pass (the reference makes
+    # its triangle ids only when they are read; the pass costs pyrender 1.9 times its render).
+    return type(available_oracle(side.split(":", 1)[1]))(triangle_ids=False).render
 
 
 @pytest.mark.parametrize("side", SIDES)

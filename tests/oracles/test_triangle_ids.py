@@ -64,3 +64,14 @@ def test_render_triangle_ids_opengl(opengl_oracle, name):
 @pytest.mark.parametrize("name", SCENES)
 def test_render_triangle_ids_mitsuba(mitsuba_oracle, name):
     _check(mitsuba_oracle, name)
+
+
+@pytest.mark.parametrize("name", ["pyrender", "vtk", "opengl"])
+def test_render_triangle_ids_left_out_on_request(name):
+    from conformance.pytest_plugin import available_oracle
+    adapter = type(available_oracle(name))(triangle_ids=False)
+    result = adapter.render(scenes.scene("triangle"))
+    full = scenes.oracle_render(available_oracle(name), "triangle")
+    assert result.triangle_ids is None and full.triangle_ids is not None
+    np.testing.assert_array_equal(result.ids, full.ids)
+    np.testing.assert_array_equal(result.depth, full.depth)
