@@ -180,7 +180,8 @@ def compare_renders(reference: RenderResult, oracle: RenderResult,
     is in the edge band of either primitive shown, a depth tie, or unexplained; the counts are
     ``pixels.*``, and each metric reads them: ``silhouette.*`` the pixels covered by one render
     only, ``ids.*`` those both cover (``ids.mismatch`` counts another instance,
-    ``ids.triangle_mismatch`` another triangle of the same instance, ``ids.mismatch_on_edge``,
+    ``ids.triangle_mismatch`` another triangle of the same instance (``_on_edge``: of them, those
+    in the edge band), ``ids.mismatch_on_edge``,
     ``_depth_tie`` and ``_unexplained`` both kinds). Depth is compared where both renders see the
     same primitive: where they see different ones the classification explains the pixel (or
     fails it), and a depth difference there measures nothing about depth. At the triangle level
@@ -207,6 +208,8 @@ def compare_renders(reference: RenderResult, oracle: RenderResult,
     both = ref_cover & ora_cover & ~classes.same
     result.update({"ids.mismatch": int(classes.instance_differs.sum()),
                    "ids.triangle_mismatch": int((both & ~classes.instance_differs).sum()),
+                   "ids.triangle_mismatch_on_edge": int((both & ~classes.instance_differs
+                                                         & classes.edge_band).sum()),
                    "ids.mismatch_on_edge": int((both & classes.edge_band).sum()),
                    "ids.mismatch_depth_tie": int((both & classes.depth_tie).sum()),
                    "ids.mismatch_unexplained": int((both & classes.unexplained).sum())})

@@ -83,7 +83,9 @@ def measure_scene(oracle, scene: str, unlit_colour: bool) -> Measurement:
         measured[DEPTH_ALONG_NORMAL] = _along_normal[key]
     rules = {"coverage: centre within 1/256 px of an edge": measured["silhouette.mismatch_on_edge"],
              "ids: centre within 1/256 px of an edge": measured["ids.mismatch_on_edge"],
-             "ids: surfaces tie in depth within 1e-4": measured["ids.mismatch_depth_tie"]}
+             "ids: surfaces tie in depth within 1e-4": measured["ids.mismatch_depth_tie"],
+             "ids: another triangle of the instance, centre within 1/256 px of an edge of either":
+                 measured["ids.triangle_mismatch_on_edge"]}
     level = scenes.visibility_level(oracle, scene)
     notes = (f"{measured['silhouette.mismatch']} coverage mismatches "
              f"({measured['silhouette.mismatch_on_edge']} on an edge, "
