@@ -223,13 +223,14 @@ def _render(scene: Scene, rasterize, interpolation: str, clip_moment: str) -> Re
         layer_colours = fragment.shade(triangle, weights / weights.sum(axis=1, keepdims=True))[0]
         color.reshape(-1, 3)[:] = composite(color.reshape(-1, 3), pixel, depth, layer_colours,
                                             world.alpha[visible[triangle]])
-    faces_seen = (world.faces if world.faces is not None
-                  else np.full(len(world.ids), -1, np.int64))
+    faces = world.faces          # (None only for triangles a test builds without their faces)
     return RenderResult(color, buffers.depth.astype(np.float32), ids.reshape(height, width),
                         Later(_normal_image, (face_normals, row, shading_normals, height, width)),
                         Later(triangle_edges, (screen,)), screen,
-                        Later(_triangle_image, (faces_seen, face_of, buffers.triangle)),
-                        Later(_triangle_keys, (world.ids, faces_seen, visible)),
+                        None if faces is None else Later(_triangle_image,
+                                                         (faces, face_of, buffers.triangle)),
+                        None if faces is None else Later(_triangle_keys,
+                                                         (world.ids, faces, visible)),
                         Later(np.stack, ((inv_w, depth_over_w), 2)))
 
 
