@@ -21,7 +21,8 @@ from reference_impl.scene.model import Node, Scene
 # At the triangle level the edge band is bounded by depth: where another triangle wins a pixel
 # of the band, the oracle's depth is that triangle's own at the pixel centre (the reference's
 # geometry), within the depth bound: measured at most 8.7e-6 on pyvista's airplane against
-# pyrender, VTK and OpenGL (tests/conformance/test_pixel_classes.py).
+# pyrender, VTK and OpenGL (tests/conformance/test_pixel_classes.py), 2.4e-5 on the suite
+# (near_plane; conformance/cases/geometry_3d.py); a band pixel 1 % off fails (the same test).
 COMPARE_CRITERIA: dict[str, Criterion] = {"silhouette.mismatch_outside_edge": AtMost(0),
                     "ids.mismatch_unexplained": AtMost(0),
                     "depth.max_rel": AtMost(1e-4),

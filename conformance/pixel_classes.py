@@ -35,7 +35,11 @@ from reference_impl.framebuffer import RenderResult
 from reference_impl.pipeline.screen import triangle_edges
 
 # Relative depth under which two different surfaces seen at one pixel are a tie: the ids
-# metric's (``conformance.metrics.ids``), the depth bound of the depth-buffer oracles.
+# metric's (``conformance.metrics.ids``), the depth bound of the depth-buffer oracles (their
+# depth at a pixel is off by up to 2.4e-5 on the suite, so a tie they break may read that far
+# apart). Measured: the ties of scenes/ties/coplanar_decals.toml are exact (depth 10 on every
+# side: Mitsuba's 29, VTK's 58); a surface 1 % deeper is no tie (tests/conformance/
+# test_pixel_classes.py).
 DEPTH_TIE_REL = 1e-4
 
 CLASSES = ("same", "edge band", "depth tie", "unexplained")
