@@ -14,6 +14,7 @@ ORACLES = {
     "trimesh": "oracles.trimesh_transforms:TrimeshTransformsOracle",
     "vtk": "oracles.vtk_oracle:VtkOracle",
     "mitsuba": "oracles.mitsuba_oracle:MitsubaOracle",
+    "exact": "oracles.exact_arithmetic:ExactArithmeticOracle",
 }
 
 

@@ -1,0 +1,267 @@
+"""Oracle: exact arithmetic, for the reference's own algorithm where every renderer computes
+another.
+
+Where the only production oracle of an ID computes a different algorithm (skimage's Zingl
+ellipse against the midpoint ellipse, CIRC-02; skimage's ``line_aa`` against Gupta-Sproull,
+AA-06), its case is a known divergence with a band, and a change of the reference inside that
+band would pass. This adapter gives the answer of the reference's algorithm itself, from the
+textbook's definition and with none of the reference's code: exact integers and rationals
+(:class:`fractions.Fraction`) for every decision and distance, and for a filter its formula or
+its integral by quadrature (``scipy.integrate.quad``).
+
+- :func:`midpoint_ellipse`: Foley, van Dam, Feiner and Hughes' "MidpointEllipse" (section 3.4)
+  as the textbook writes it, real-valued (``d1 = b^2 - a^2 b + a^2 / 4``): each decision is the
+  sign of ``f(x, y) = b^2 x^2 + a^2 y^2 - a^2 b^2`` at the midpoint, evaluated afresh and
+  exactly (not incremented), with the choices ``reference_impl.raster.ellipses`` documents
+  (region 1 while ``a^2 (y - 1/2) > b^2 (x + 1)``, the tip of a flat ellipse finished along
+  ``y = 0``).
+- :func:`region1_nearest`: a property of region 1 that needs no walk: the row chosen at each
+  column is the one nearest the curve.
+- :func:`gupta_sproull`: the course's Gupta-Sproull ("à chaque itération de l'algorithme de
+  Bresenham on active le pixel en cours ainsi que le voisinage", intensity a filter of
+  ``D = |a x + b y + c| / sqrt(a^2 + b^2)``): Bresenham's pixel of each major step from its
+  closed definition (the pixel nearest the ideal line, a tie kept on the start's side, as the
+  course's ``e > 0``), ``D^2`` as a rational, and the filter :func:`gaussian_of_squared_distance`
+  or :func:`cone_band_integral` (quadrature of the cone over the band of width 1).
+"""
+from __future__ import annotations
+
+import functools
+import math
+from fractions import Fraction
+
+import numpy as np
+
+HALF = Fraction(1, 2)
+# The course's Gaussian: unit peak and unit integral across the line, 1 / sqrt(2 pi).
+GAUSSIAN_SIGMA = 1 / math.sqrt(2 * math.pi)
+
+
+def midpoint_ellipse(a: int, b: int) -> list[tuple[int, int]]:
+    """The quadrant ``(0, b)`` to ``(a, 0)`` of the midpoint ellipse, in exact arithmetic.
+
+    Parameters
+    ----------
+    a, b : int
+        Half-axes along x (columns) and y (rows), ``>= 0``.
+
+    Returns
+    -------
+    list of (x, y)
+        The pixels in the order the walk visits them.
+
+    Notes
+    -----
+    Every decision evaluates ``f`` afresh at its midpoint, whose coordinates are integers or
+    halves: ``4 f`` there is an integer, so Python's integers give it exactly (the same signs
+    as :class:`~fractions.Fraction`, a hundred times faster, which lets the walk reach radii of
+    10^5).
+
+    Examples
+    --------
+    >>> midpoint_ellipse(4, 2)
+    [(0, 2), (1, 2), (2, 2), (3, 1), (4, 0)]
+    >>> midpoint_ellipse(3, 0)
+    [(0, 0), (1, 0), (2, 0), (3, 0)]
+    """
+    aa, bb = a * a, b * b
+
+    def four_f(twice_x, twice_y):                       # 4 f(x, y) from 2x and 2y
+        return bb * twice_x * twice_x + aa * twice_y * twice_y - 4 * aa * bb
+    x, y = 0, b
+    pixels = [(x, y)]
+    while aa * (2 * y - 1) > 2 * bb * (x + 1):          # region 1: a^2 (y - 1/2) > b^2 (x + 1)
+        if four_f(2 * x + 2, 2 * y - 1) >= 0:           # (x + 1, y - 1/2) not inside: SE
+            y -= 1
+        x += 1
+        pixels.append((x, y))
+    while y > 0:                                        # region 2
+        if four_f(2 * x + 1, 2 * y - 2) < 0:            # (x + 1/2, y - 1) inside: SE
+            x += 1
+        y -= 1
+        pixels.append((x, y))
+    pixels.extend((t, 0) for t in range(x + 1, a + 1))  # the tip of a flat ellipse
+    return pixels
+
+
+def ellipse_pixels(a: int, b: int) -> set[tuple[int, int]]:
+    """The whole midpoint ellipse as (row offset, column offset) pairs, four-way symmetric.
+
+    >>> sorted(ellipse_pixels(1, 1))
+    [(-1, 0), (0, -1), (0, 1), (1, 0)]
+    """
+    return {(sy * y, sx * x) for x, y in midpoint_ellipse(a, b) for sx in (1, -1)
+            for sy in (1, -1)}
+
+
+def region1_nearest(a: int, b: int, pixels) -> int:
+    """How many region-1 pixels of ``pixels`` (a quadrant in walk order, as
+    :func:`midpoint_ellipse` returns it) break the definition of region 1.
+
+    A pixel ``(x, y)`` is region 1's when it follows ``(x - 1, y')`` with the gradient test
+    ``a^2 (y' - 1/2) > b^2 x`` true there: x steps every time, and the pixel of column x is the
+    row y with the curve's height ``Y(x)`` in ``(y - 1/2, y + 1/2]``, that is
+    ``f(x, y - 1/2) < 0 <= f(x, y + 1/2)`` (f grows with y >= 0; ``y = 0`` needs only the
+    second test), wherever the curve is within one step, ``Y(x) > y' - 3/2``. (Near the tip of
+    a thin ellipse the curve can fall further in one column, e.g. ``a = 7, b = 3`` from
+    ``(6, 2)`` to ``Y(7) = 0``; region 1 steps one row at most, so those pixels are skipped.)
+
+    >>> region1_nearest(10, 4, midpoint_ellipse(10, 4))
+    0
+    >>> region1_nearest(10, 4, [(0, 4), (1, 3)])
+    1
+    """
+    aa, bb = Fraction(a * a), Fraction(b * b)
+
+    def f(x, y):
+        return bb * x * x + aa * y * y - aa * bb
+    broken = 0
+    for (px, py), (x, y) in zip(pixels, pixels[1:]):
+        reach = py < 2 or f(x, py - 3 * HALF) < 0       # Y(x) > y' - 3/2 (Y >= 0 always)
+        if x != px + 1 or not aa * (py - HALF) > bb * x or not reach:
+            continue
+        below = y == 0 or f(x, y - HALF) < 0
+        broken += not (below and f(x, y + HALF) >= 0)
+    return broken
+
+
+def bresenham_minor(k: int, major: int, minor: int) -> int:
+    """The minor offset of Bresenham's pixel at major step ``k``: the integer nearest to
+    ``k minor / major``, a tie kept on the start's side (the course's ``e > 0`` steps only past
+    the midpoint).
+
+    >>> [bresenham_minor(k, 4, 2) for k in range(5)]
+    [0, 0, 1, 1, 2]
+    """
+    ideal = Fraction(k * minor, major)
+    return math.ceil(ideal - HALF)
+
+
+def gaussian_of_squared_distance(d2: Fraction, sigma: float) -> float:
+    """``exp(-D^2 / (2 sigma^2))`` from the exact ``D^2``.
+
+    >>> gaussian_of_squared_distance(Fraction(0), 0.5)
+    1.0
+    """
+    return math.exp(-float(d2) / (2.0 * sigma * sigma))
+
+
+@functools.lru_cache(maxsize=1 << 16)
+def cone_band_integral(distance: float) -> float:
+    """The cone filter of radius 1 (``1 - rho``, normalised by its volume pi / 3) integrated
+    over a band of width 1 whose axis is ``distance`` from the centre, by quadrature: along the
+    band's axis the cone's integral over the disk's chord is closed-form, across it scipy's
+    ``quad`` integrates that over the band's part of the disk.
+
+    >>> round(cone_band_integral(0.0), 4), round(cone_band_integral(0.5), 4)
+    (0.7799, 0.5)
+    >>> cone_band_integral(1.5)
+    0.0
+    """
+    from scipy.integrate import quad
+
+    def chord(t):                    # integral of 1 - sqrt(s^2 + t^2) for |s| <= sqrt(1 - t^2)
+        w = math.sqrt(max(1.0 - t * t, 0.0))
+        if w == 0.0:
+            return 0.0
+        return w - t * t * math.log((1 + w) / abs(t)) if t else w
+    lo, hi = max(distance - 0.5, -1.0), min(distance + 0.5, 1.0)
+    if lo >= hi:
+        return 0.0
+    value, _ = quad(chord, lo, hi, epsabs=1e-14, epsrel=1e-13, points=[0.0] if lo < 0 < hi
+                    else None)
+    return value / (math.pi / 3)
+
+
+def gupta_sproull(r0: int, c0: int, r1: int, c1: int, filter: str = "gaussian",
+                  sigma: float = GAUSSIAN_SIGMA) -> dict[tuple[int, int], float]:
+    """Gupta-Sproull's lit pixels and intensities, from the definition: ``{(row, col): value}``.
+
+    Each major step k lights Bresenham's pixel (:func:`bresenham_minor`) and its two neighbours
+    across the minor axis with ``filter(D)``; a pixel of intensity 0 is not lit.
+
+    Examples
+    --------
+    >>> lit = gupta_sproull(0, 0, 0, 2)
+    >>> sorted(lit)[:3], round(lit[(0, 1)], 4), round(lit[(1, 1)], 4)
+    ([(-1, 0), (-1, 1), (-1, 2)], 1.0, 0.0432)
+    """
+    dr, dc = r1 - r0, c1 - c0
+    steep = abs(dr) > abs(dc)
+    major, minor = (abs(dr), abs(dc)) if steep else (abs(dc), abs(dr))
+    s_major = -1 if (dr if steep else dc) < 0 else 1
+    s_minor = -1 if (dc if steep else dr) < 0 else 1
+    if major == 0:
+        return {(r0, c0): _filter(Fraction(0), filter, sigma)}
+    norm2 = major * major + minor * minor
+    lit = {}
+    for k in range(major + 1):
+        j = bresenham_minor(k, major, minor)
+        for offset in (-1, 0, 1):
+            # the centre (k, j + offset) against the line through (0, 0) and (major, minor)
+            d2 = Fraction((k * minor - (j + offset) * major) ** 2, norm2)
+            value = _filter(d2, filter, sigma)
+            if value > 0:
+                along, across = s_major * k, s_minor * (j + offset)
+                pixel = (r0 + along, c0 + across) if steep else (r0 + across, c0 + along)
+                lit[pixel] = value
+    return lit
+
+
+def _filter(d2: Fraction, filter: str, sigma: float) -> float:
+    if filter == "gaussian":
+        return gaussian_of_squared_distance(d2, sigma)
+    return cone_band_integral(math.sqrt(d2))     # memoised: lines repeat their distances
+
+
+def as_arrays(lit: dict[tuple[int, int], float]):
+    """``(rr, cc, val)`` arrays of a ``{(row, col): value}`` mapping, sorted by pixel.
+
+    >>> [a.tolist() for a in as_arrays({(1, 2): 0.5, (0, 3): 1.0})]
+    [[0, 1], [3, 2], [1.0, 0.5]]
+    """
+    keys = sorted(lit)
+    return (np.array([k[0] for k in keys], np.int64), np.array([k[1] for k in keys], np.int64),
+            np.array([lit[k] for k in keys], float))
+
+
+class ExactArithmeticOracle:
+    """The definitions above behind the oracle protocol (``name``, ``capabilities``,
+    ``available``).
+
+    >>> ExactArithmeticOracle().ellipse_quadrant(2, 1)
+    [(0, 1), (1, 1), (2, 0)]
+    """
+    name = "exact"
+    capabilities = frozenset({"ellipse_quadrant", "ellipse_region1_violations",
+                              "gupta_sproull", "distance_filter"})
+
+    def available(self) -> tuple[bool, str]:
+        try:
+            import scipy
+        except ImportError as exc:
+            return False, f"scipy is not installed ({exc}); its quadrature is needed"
+        return True, f"Python fractions, scipy {scipy.__version__} (integrate.quad)"
+
+    def ellipse_quadrant(self, a: int, b: int) -> list[tuple[int, int]]:
+        """:func:`midpoint_ellipse`."""
+        return midpoint_ellipse(a, b)
+
+    def ellipse_region1_violations(self, a: int, b: int, pixels) -> int:
+        """:func:`region1_nearest`."""
+        return region1_nearest(a, b, pixels)
+
+    def gupta_sproull(self, r0: int, c0: int, r1: int, c1: int, filter: str = "gaussian",
+                      sigma: float = GAUSSIAN_SIGMA) -> dict[tuple[int, int], float]:
+        """:func:`gupta_sproull`."""
+        return gupta_sproull(r0, c0, r1, c1, filter, sigma)
+
+    def distance_filter(self, distances, filter: str = "gaussian",
+                        sigma: float = GAUSSIAN_SIGMA) -> np.ndarray:
+        """AA-06's filter at each of ``distances`` (floats, taken exactly as rationals).
+
+        >>> ExactArithmeticOracle().distance_filter([0.0, 0.5], "cone").round(4).tolist()
+        [0.7799, 0.5]
+        """
+        squares = [Fraction(float(d)) ** 2 for d in np.ravel(distances)]
+        return np.array([_filter(d2, filter, sigma) for d2 in squares], float)
