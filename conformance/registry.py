@@ -10,7 +10,10 @@ A case is a declaration and a pure measurement. The declaration says what is jud
   known divergence with its reason and measured band);
 - ``expect``: further conditions on other metrics or on rule counts (``"rules.<name>"``), each a
   criterion: a divergence rule's count is part of the expectation, so a reference that stops
-  differing where its convention says it must is seen too.
+  differing where its convention says it must is seen too;
+- ``covers``: the regions of the algorithm's input domain the case's inputs reach, by the short
+  names of ``docs/input-domains.md`` (a test checks that every region listed there is covered
+  by a case of its ID, and that every name a case gives is listed).
 
 The measurement is a function ``measure(oracle, **params) -> Measurement`` that returns numbers,
 rule counts, details and images, and never a status: the harness alone judges
@@ -36,7 +39,7 @@ from __future__ import annotations
 import importlib
 import pkgutil
 import re
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any, Callable
 
@@ -57,6 +60,7 @@ class Case:
     params: tuple[tuple[str, Any], ...] = ()
     expect: tuple[tuple[str, Criterion], ...] = ()
     description: str = ""
+    covers: tuple[str, ...] = ()
 
     @property
     def key(self) -> str:
@@ -82,12 +86,17 @@ _CASES: dict[str, Case] = {}
 
 def case(algorithm: str, *, scene: str, oracle: str, metric: str, criterion: Criterion,
          expect: Mapping[str, Criterion] | None = None, name: str | None = None,
-         params: dict[str, Any] | None = None, description: str | None = None):
+         params: dict[str, Any] | None = None, description: str | None = None,
+         covers: Iterable[str] = ()):
     """Declare a case measured by the decorated function; the function is returned unchanged.
 
     ``name`` defaults to the function's name, ``description`` to its docstring; ``params`` are
-    passed to the function as keyword arguments after the oracle.
+    passed to the function as keyword arguments after the oracle; ``covers`` names the input
+    domain's regions the case reaches (``docs/input-domains.md``).
     """
+    if isinstance(covers, str):
+        raise TypeError(f"covers of {algorithm} {name}: expected names of regions, got the "
+                        f"string {covers!r}")
     if algorithm not in ALGORITHMS and algorithm not in BEYOND_COURSE:
         raise ValueError(f"{algorithm!r} is not an algorithm ID of the catalogue")
     if not hasattr(criterion, "judge"):
@@ -98,7 +107,8 @@ def case(algorithm: str, *, scene: str, oracle: str, metric: str, criterion: Cri
         declared = Case(algorithm, scene, oracle, metric, criterion, function,
                         name or function.__name__, tuple(sorted((params or {}).items())),
                         tuple((expect or {}).items()),
-                        (description or function.__doc__ or "").strip())
+                        (description or function.__doc__ or "").strip(),
+                        tuple(sorted(set(covers))))
         if declared.key in _CASES:
             raise ValueError(f"case {declared.key} registered twice")
         _CASES[declared.key] = declared
