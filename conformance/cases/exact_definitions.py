@@ -1,0 +1,167 @@
+"""The reference's own algorithm judged exactly where its renderers compute another (CIRC-02,
+AA-06), against the exact-arithmetic oracle (``oracles/exact_arithmetic.py``).
+
+skimage's ellipse is Zingl's and its antialiased line is Zingl's ``plotLineAA``: their cases
+(``lines_circles.py``, ``antialiasing.py``) are known divergences whose bands are measured
+around today's value, so a change of the midpoint ellipse or of Gupta-Sproull that stays
+inside a band would pass them. These cases judge the definitions themselves, over the input
+domain of ``docs/input-domains.md``: every pair of radii up to a bound and seeded draws far
+beyond it, segments in every octant, of every kind (axis-aligned, diagonal, zero length, exact
+midpoint ties, far from the origin, long), both filters and several sigmas.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from conformance.criteria import AtMost, Exact
+from conformance.inputs import line_drawings, radii_pairs
+from conformance.measurement import Measurement
+from conformance.registry import case
+from reference_impl.raster.ellipses import (
+    MAX_RADIUS,
+    ellipse_perimeter,
+    ellipse_quadrant,
+    ellipse_quadrant_direct,
+)
+from reference_impl.raster.gupta_sproull import distance_filter, line_gupta_sproull
+
+ELLIPSE_SEED, SEGMENT_SEED = 29, 31
+# Every pair of radii 0..ALL_RADII (961 ellipses: zero, equal, thin, flat tips), then seeded
+# pairs up to FAR_RADIUS, and large ones up to MAX_RADIUS (10^6), where 4 f reaches 2^83 and a
+# decision kept in floating point would round: about 4 s in all, most of it the largest.
+ALL_RADII = 30
+N_FAR, FAR_RADIUS = 24, 1000
+LARGE_RADII = ((100_000, 3), (3, 100_000), (150_000, 200_000), (MAX_RADIUS, MAX_RADIUS - 1))
+# Circles and ellipses are drawn about a centre whose row and column differ and are not 0.
+CENTRE = (23, -17)
+
+
+def _ellipse_radii():
+    pairs = [(r, c) for r in range(ALL_RADII + 1) for c in range(ALL_RADII + 1)]
+    pairs += [tuple(p) for p in radii_pairs(ELLIPSE_SEED, N_FAR, FAR_RADIUS).tolist()]
+    return pairs + list(LARGE_RADII)
+
+
+@case("CIRC-02", scene=f"every pair of radii 0..{ALL_RADII}, {N_FAR} seeded pairs to "
+      f"{FAR_RADIUS} (seed {ELLIPSE_SEED}), radii to {MAX_RADIUS:,}", oracle="exact",
+      metric="differing_pixels", criterion=Exact(0),
+      expect={"quadrant_order_differences": Exact(0), "region1_not_nearest": Exact(0)},
+      covers=("radius-zero", "radii-equal", "radius-thin", "flat-tip", "radii-large",
+              "radius-max", "radii-random", "region-switch", "centre-offset", "direct-form"))
+def midpoint_ellipse_against_exact_walk(oracle) -> Measurement:
+    """The midpoint ellipse against Foley et al.'s MidpointEllipse walked in exact arithmetic.
+
+    ``differing_pixels``: pixels of ``ellipse_perimeter`` about an off-origin centre not in the
+    four-fold exact quadrant, or the other way round (radii up to 2 FAR_RADIUS: the drawn
+    perimeter is the quadrant mirrored); ``quadrant_order_differences``: quadrants of
+    ``ellipse_quadrant`` and ``ellipse_quadrant_direct`` that are not the exact walk pixel for
+    pixel, in order;
+    ``region1_not_nearest``: pixels of the reference's region 1 that are not the row nearest
+    the curve in their column (radii up to FAR_RADIUS, in rationals).
+    """
+    pairs = _ellipse_radii()
+    differing, order, not_nearest, worst = 0, 0, 0, []
+    for r_radius, c_radius in pairs:
+        walk = oracle.ellipse_quadrant(c_radius, r_radius)
+        forms = (ellipse_quadrant, ellipse_quadrant_direct)
+        quadrants = [list(zip(x.tolist(), y.tolist()))
+                     for x, y in (form(c_radius, r_radius) for form in forms)]
+        order += sum(quadrant != walk for quadrant in quadrants)
+        if max(r_radius, c_radius) > 2 * FAR_RADIUS:
+            continue
+        not_nearest += oracle.ellipse_region1_violations(c_radius, r_radius, quadrants[0])
+        rr, cc = ellipse_perimeter(*CENTRE, r_radius, c_radius)
+        ours = set(zip((rr - CENTRE[0]).tolist(), (cc - CENTRE[1]).tolist()))
+        exact = {(sy * py, sx * px) for px, py in walk for sx in (1, -1) for sy in (1, -1)}
+        if ours != exact:
+            differing += len(ours ^ exact)
+            worst.append((r_radius, c_radius))
+    return Measurement({"differing_pixels": float(differing),
+                        "quadrant_order_differences": float(order),
+                        "region1_not_nearest": float(not_nearest),
+                        "ellipses": float(len(pairs))}, {},
+                       {"seed": ELLIPSE_SEED, "radii_differing": worst[:20]}, {},
+                       f"{differing} differing pixels over {len(pairs)} ellipses (radii up to "
+                       f"{MAX_RADIUS:,}); {order} quadrants in another order; {not_nearest} "
+                       f"region-1 pixels not the nearest row")
+
+
+# Segments: the seeded drawings of the AA cases, one of each of the eight octants and of the
+# axes and diagonals, a zero-length one, exact midpoint ties (even major, odd minor extent),
+# a long one and one 2^40 pixels from the origin (int64 pixel arithmetic, float distances).
+FAR = 2 ** 40
+KIND_SEGMENTS = [(0, 0, dr, dc) for dr, dc in
+                 ((5, 17), (17, 5), (-5, 17), (-17, 5), (5, -17), (17, -5), (-5, -17), (-17, -5),
+                  (0, 9), (0, -9), (9, 0), (-9, 0), (7, 7), (-7, 7), (7, -7), (-7, -7),
+                  (0, 0), (30, 7), (-7, -30), (4, 1), (-1, -4))]
+KIND_SEGMENTS += [(3, -2, 3 + 1201, -2 + 4000), (FAR, -FAR, FAR + 13, -FAR + 40)]
+N_RANDOM_SEGMENTS = 200
+# The cone filter costs a quadrature a distinct distance (about 0.2 ms): the kind segments but
+# the long and the far one, and 12 drawings.
+N_CONE_DRAWINGS = 12
+# Sigmas of distance_filter besides the default 1 / sqrt(2 pi): narrower and wider than a pixel.
+SIGMAS = (0.15, 0.5, 1.0, 3.0)
+# |reference - definition| over every lit pixel: measured 2.2e-16 with the Gaussian and 5.6e-16
+# with the cone (the reference integrates the cone in closed form, the oracle by quadrature to
+# an absolute 1e-14 before the division by pi / 3: 2.2e-14 measured on the 4,000-step segment,
+# left out of the cone's set for time). 1e-13 is 4.5 times that quadrature noise;
+# a sigma off by 1 %, a distance along the minor axis or a tie stepped the other way moves a
+# value by 1e-3 or more.
+VALUE_BOUND = 1e-13
+
+
+def _segments():
+    rng = np.random.default_rng(SEGMENT_SEED)
+    drawn = rng.integers(-300, 301, (N_RANDOM_SEGMENTS, 4)).tolist()
+    return line_drawings(11) + KIND_SEGMENTS + [tuple(s) for s in drawn]
+
+
+def _compare(ours, exact):
+    """(pixels in one set only, largest |value difference| over the pixels both light)."""
+    both = ours.keys() & exact.keys()
+    largest = max((abs(ours[p] - exact[p]) for p in both), default=0.0)
+    return len(ours.keys() ^ exact.keys()), largest
+
+
+@case("AA-06", scene=f"{len(line_drawings(11)) + len(KIND_SEGMENTS)} segments of every kind and "
+      f"{N_RANDOM_SEGMENTS} seeded in [-300, 300]^2 (seed {SEGMENT_SEED}), both filters, "
+      f"{len(SIGMAS)} sigmas", oracle="exact", metric="value.max_abs_error",
+      criterion=AtMost(VALUE_BOUND),
+      expect={"differing_pixels": Exact(0), "sigma.max_abs_error": AtMost(VALUE_BOUND)},
+      covers=("octant-all", "axis-aligned", "diagonal", "zero-length", "midpoint-tie",
+              "far-from-origin", "long-segment", "filter-gaussian", "filter-cone",
+              "cone-support-edge", "sigma-range", "random-segments"))
+def gupta_sproull_against_definition(oracle) -> Measurement:
+    """Gupta-Sproull against its definition: Bresenham's pixels from rationals, ``D^2`` exact.
+
+    ``value.max_abs_error`` is the largest |reference - definition| over every pixel both
+    light, with either filter; ``differing_pixels`` counts pixels lit by one side only;
+    ``sigma.max_abs_error`` is distance_filter's against the definition on distances 0..2: the
+    Gaussian at other sigmas, the cone past its support.
+    """
+    segments = _segments()
+    differing, largest, cone_pixels = 0, 0.0, 0
+    kinds = len(segments) - N_RANDOM_SEGMENTS
+    cone_segments = set(range(kinds - 2)) | set(range(N_CONE_DRAWINGS))
+    for index, segment in enumerate(segments):
+        for filter in ("gaussian", "cone") if index in cone_segments else ("gaussian",):
+            rr, cc, val = line_gupta_sproull(*segment, filter=filter)
+            ours = {(int(r), int(c)): float(v) for r, c, v in zip(rr, cc, val)}
+            exact = oracle.gupta_sproull(*segment, filter=filter)
+            count, worst = _compare(ours, exact)
+            differing, largest = differing + count, max(largest, worst)
+            cone_pixels += len(exact) if filter == "cone" else 0
+    # distance_filter on its own: every sigma, and the cone up to and past its support (1.5)
+    distances = np.linspace(0.0, 2.0, 81)
+    sigma_error = max(float(np.max(np.abs(distance_filter(distances, "gaussian", sigma)
+                                          - oracle.distance_filter(distances, "gaussian",
+                                                                   sigma))))
+                      for sigma in SIGMAS)
+    sigma_error = max(sigma_error, float(np.max(np.abs(
+        distance_filter(distances, "cone") - oracle.distance_filter(distances, "cone")))))
+    return Measurement({"value.max_abs_error": largest, "differing_pixels": float(differing),
+                        "sigma.max_abs_error": sigma_error, "segments": float(len(segments)),
+                        "cone_pixels": float(cone_pixels)}, {},
+                       {"seed": SEGMENT_SEED, "sigmas": list(SIGMAS)}, {},
+                       f"max |reference - definition| {largest:.3g} over {len(segments)} "
+                       f"segments; {differing} pixels lit by one side only")
