@@ -548,12 +548,17 @@ def _per_line_error(draw, exact_of, segments, shape):
 
 
 # Weighted and unweighted area differ by definition (a pixel centred on the line: 0.780 vs 1;
-# its neighbour at distance 1: 0.110 vs 0). Measured mean |difference| 0.0493 per line; a
-# bound 20 % above it catches a broken weight while accepting the structural gap. The gap must
-# not vanish either: a weighted sampling that returned the plain area would measure 0, so
-# below 0.04 (20 % under the measured gap) the case fails too.
-WEIGHTED_VS_AREA_BOUND = 0.06
-WEIGHTED_VS_AREA_LOWER = 0.04
+# its neighbour at distance 1: 0.110 vs 0). Measured mean |difference| 0.0492943213 per line.
+# The gap must not vanish (a weighted sampling that returned the plain area measures 0) nor
+# move: the value is deterministic (seeded lines, closed-form cone integrals and GEOS areas;
+# the same to the last digit on every run), its rounding about 1e-16 (a mean of ~2,000 terms
+# of size 1e-1), so the band is the measured value +-1e-9 (DIVERGENCE_MARGIN), which leaves
+# other machines' libm and SIMD rounding 10^6 times their size. AA-05's exact case is
+# ``weighted_sampling_against_quadrature``.
+DIVERGENCE_MARGIN = 1e-9
+WEIGHTED_VS_AREA_MEASURED = 0.049294321300348
+WEIGHTED_VS_AREA_LOWER = WEIGHTED_VS_AREA_MEASURED - DIVERGENCE_MARGIN
+WEIGHTED_VS_AREA_BOUND = WEIGHTED_VS_AREA_MEASURED + DIVERGENCE_MARGIN
 
 
 WEIGHTED_REASON = ("weighted area sampling (cone over a radius-1 disk) is a different quantity "
@@ -590,18 +595,20 @@ def weighted_sampling_against_exact_area(oracle) -> Measurement:
 # AA-06 Gupta-Sproull
 # ----------------------------------------------------------------------------------------------
 # SSIM (skimage's parameters of docs/conventions.md) of 24 lines drawn by Gupta-Sproull
-# (Gaussian of the distance) against skimage.draw.line_aa: measured 0.9919 (cone filter:
-# 0.9752). Broken variants measured: vertical instead of perpendicular distance 0.9755, centre
-# pixel only 0.882, Gaussian sigma 0.5 instead of 0.399 0.968. 0.985 separates them from the
-# algorithm.
-GUPTA_SPROULL_SSIM_BOUND = 0.985
-# The divergence must not vanish either: the two filters light 3 and 2 pixels a step, so SSIM 1
-# (identical drawings) means the reference no longer follows Gupta-Sproull. 0.996 halves the
-# measured distance to 1 (0.0081).
-GUPTA_SPROULL_SSIM_UPPER = 0.996
+# (Gaussian of the distance) against skimage.draw.line_aa: measured 0.99191558240 (cone
+# filter: 0.9752). Broken variants measured: vertical instead of perpendicular distance 0.9755,
+# centre pixel only 0.882, Gaussian sigma 0.5 instead of 0.399 0.968; the two filters light 3
+# and 2 pixels a step, so SSIM 1 (identical drawings) means the reference no longer follows
+# Gupta-Sproull. The value is deterministic (seeded lines, the same to the last digit on every
+# run): the band is the measured value +-DIVERGENCE_MARGIN (see AA-05's above). The algorithm
+# itself is judged exactly by conformance/cases/exact_definitions.py.
+GUPTA_SPROULL_SSIM_MEASURED = 0.99191558240294
+GUPTA_SPROULL_SSIM_BOUND = GUPTA_SPROULL_SSIM_MEASURED - DIVERGENCE_MARGIN
+GUPTA_SPROULL_SSIM_UPPER = GUPTA_SPROULL_SSIM_MEASURED + DIVERGENCE_MARGIN
 # The size of the difference itself: mean |Gupta-Sproull - line_aa| over the pixels either side
-# lights, measured 0.0466; the band is the measured value +- 20 %, as for the area gaps below.
-GUPTA_SPROULL_LINE_AA_DIFFERENCE = (0.037, 0.056)
+# lights, measured 0.0466028624103, +-DIVERGENCE_MARGIN.
+GUPTA_SPROULL_LINE_AA_DIFFERENCE = (0.046602862410255 - DIVERGENCE_MARGIN,
+                                    0.046602862410255 + DIVERGENCE_MARGIN)
 GUPTA_SPROULL_REASON = ("Gupta-Sproull lights 3 pixels a step with exp(-D^2 / (2 sigma^2)), "
                         "sigma = 1/sqrt(2 pi); line_aa (Zingl) lights 2 with 1 - D")
 
@@ -661,11 +668,12 @@ def gupta_sproull_against_line_aa(oracle) -> Measurement:
                        f"either side lights")
 
 
-# Mean |Gupta-Sproull - exact area| per line, measured 0.0513 (Gaussian) and 0.0677 (cone);
-# skimage's line_aa gives 0.0389 on the same lines. 0.06 = measured + 17 %. Below 0.04 (22 %
-# under the measured gap, near line_aa's own) the filter no longer behaves as Gupta-Sproull's.
-GUPTA_SPROULL_AREA_BOUND = 0.06
-GUPTA_SPROULL_AREA_LOWER = 0.04
+# Mean |Gupta-Sproull - exact area| per line, measured 0.0513474137 (Gaussian) and 0.0677
+# (cone); skimage's line_aa gives 0.0389 on the same lines. Deterministic as the others: the
+# measured value +-DIVERGENCE_MARGIN.
+GUPTA_SPROULL_AREA_MEASURED = 0.051347413665733
+GUPTA_SPROULL_AREA_BOUND = GUPTA_SPROULL_AREA_MEASURED + DIVERGENCE_MARGIN
+GUPTA_SPROULL_AREA_LOWER = GUPTA_SPROULL_AREA_MEASURED - DIVERGENCE_MARGIN
 
 
 @case("AA-06", scene=f"24 random integer segments in 64x64 (seed {LINES_SEED})",

@@ -606,13 +606,17 @@ ANDRES_REASON = ("Andres' arithmetic circle (pixels with r - 1/2 <= d < r + 1/2)
 
 # The main value (pixels farther than 1 px from the other set + radii outside the count band)
 # must be 0; the divergence's size is bounded by its measured values: the mean Andres/midpoint
-# pixel count ratio over radii 20..200, measured 1.1222 (an annulus of width 1 has ~2 pi r
+# pixel count ratio over radii 20..200, measured 1.12222739 (an annulus of width 1 has ~2 pi r
 # pixels, the midpoint circle 4 sqrt(2) r: pi / (2 sqrt(2)) = 1.1107 as r grows), and the radii
-# where the two sets differ, measured 200 of 201 (all but radius 0).
+# where the two sets differ, measured 200 of 201 (all but radius 0). The ratio is a mean of
+# ratios of integer counts, the same on every run: one pixel more or less on the largest
+# circle (1,132 midpoint pixels) moves it by 1 / (1,132 x 181) = 4.9e-6, so the band is
+# +-2e-6 around the measured value, under half of that.
+ANDRES_MEAN_RATIO = (1.1222254, 1.1222294)
 @case("CIRC-01", scene=f"every radius 0..{MAX_CIRCLE_RADIUS}, Andres circles", oracle="skimage",
       metric="far_pixels_and_count_violations",
       criterion=KnownDivergence(0, 0, ANDRES_REASON),
-      expect={"count_ratio.mean_radius_ge_20": Within(1.11, 1.13),
+      expect={"count_ratio.mean_radius_ge_20": Within(*ANDRES_MEAN_RATIO),
               "rules.andres-algorithm": Exact(200)})
 def midpoint_circle_against_skimage_andres(oracle) -> Measurement:
     """Midpoint circle against circle_perimeter(method="andres"): a different algorithm, so a
@@ -646,15 +650,22 @@ ZINGL_REASON = ("different algorithms: the midpoint ellipse (regions 1 and 2 of 
 
 
 # The main value as for Andres circles must be 0; the divergence's measured size: the total
-# pixel count ratio midpoint/Zingl, measured 1.0050 (124,394 against 123,774 pixels; the
+# pixel count ratio midpoint/Zingl, measured 1.0050091 (124,394 against 123,774 pixels; the
 # midpoint ellipse has more pixels on 83 ellipses, fewer on 5), the largest relative count
-# difference, measured 0.1429 (radii (4, 1)), and the ellipses that differ, measured 168 of 500.
+# difference, measured 1/7 (one pixel of 7 at radii (4, 1)), and the ellipses that differ,
+# measured 168 of 500. Both values are ratios of integer counts, the same on every run: one
+# pixel more or less on either side moves the total ratio by 1 / 123,774 = 8.1e-6, so its band
+# is +-4e-6 (half a pixel); any other ratio of counts below 1,000 is 1.4e-4 or more from 1/7,
+# so +-1e-6 keeps exactly that one. The midpoint ellipse itself is judged exactly by
+# conformance/cases/exact_definitions.py.
+ZINGL_TOTAL_RATIO = (1.0050051, 1.0050131)
+ZINGL_LARGEST_RELATIVE = (1 / 7 - 1e-6, 1 / 7 + 1e-6)
 @case("CIRC-02", scene=f"{N_ELLIPSES} random radii pairs 0..{MAX_ELLIPSE_RADIUS} (seed "
       f"{ELLIPSE_SEED}): uniform, thin, equal, small", oracle="skimage",
       metric="far_pixels_and_count_violations",
       criterion=KnownDivergence(0, 0, ZINGL_REASON),
-      expect={"count_ratio.total": Within(1.003, 1.007),
-              "count_relative_difference.max": Within(0.13, 0.15),
+      expect={"count_ratio.total": Within(*ZINGL_TOTAL_RATIO),
+              "count_relative_difference.max": Within(*ZINGL_LARGEST_RELATIVE),
               "rules.zingl-algorithm": Exact(168)})
 def midpoint_ellipse_against_skimage(oracle) -> Measurement:
     """Midpoint ellipse against ellipse_perimeter (Zingl's algorithm): dEQP-style check."""
