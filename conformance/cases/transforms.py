@@ -171,3 +171,57 @@ def _class_from_decomposition(oracle, matrix) -> str:
     if np.max(np.abs(shear)) > 1e-9 or np.ptp(np.abs(scale)) > 1e-9:
         return "affine"
     return "rigid" if np.allclose(scale, 1, atol=1e-9) else "similarity"
+
+
+# Frames that are not orthonormal: axes scaled by 0.1..10 each, sheared (each axis mixed with
+# the others by up to +-1), a third left-handed, so that an inverse taken as the transpose
+# (right for rotations only) or an axis normalised on the way fails. Their condition numbers
+# reach 130. The largest entry error relative to the largest entry, measured 8.3e-15 (frame
+# 4.8e-15, inverse 8.3e-15); 1e-12 leaves 120 times that for the registration's rounding,
+# while a transposed inverse is off by order 1.
+AFFINE_FRAME_TOLERANCE = 1e-12
+FRAME_KINDS = ("scaled", "sheared", "left-handed", "scaled-sheared")
+
+
+def _affine_frame(rng, kind: str) -> np.ndarray:
+    """Axes (columns) of a frame of ``kind``: a rotation (QR) times a scale and/or shear."""
+    rotation, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+    rotation[:, 2] *= np.sign(np.linalg.det(rotation))
+    scale = np.diag(10.0 ** rng.uniform(-1, 1, 3)) if "scaled" in kind else np.eye(3)
+    shear = np.eye(3) + (np.triu(rng.uniform(-1, 1, (3, 3)), 1) if "sheared" in kind else 0)
+    axes = rotation @ shear @ scale
+    if kind == "left-handed":
+        axes[:, 0] *= -1
+    return axes
+
+
+@case("MATH-06", scene=f"{COUNT} random scaled, sheared and left-handed frames (seed {SEED})",
+      oracle="trimesh", metric="max_rel", criterion=AtMost(AFFINE_FRAME_TOLERANCE),
+      covers=("frame-scaled", "frame-sheared", "frame-left-handed", "origin-random"))
+def change_of_frame_affine_against_trimesh(oracle) -> Measurement:
+    """The matrix of a non-orthonormal frame R2 in R1, and its inverse, against trimesh's
+    ``affine_matrix_from_points`` (Hartley and Zisserman's affine registration, shear and
+    scale allowed) from R2's origin, axis tips and 4 more points mapped into R1, and
+    ``inverse_matrix``. ``max_rel``: the largest entry error over the largest entry."""
+    import trimesh.transformations as t
+    rng = np.random.default_rng(SEED + 6)
+    errors = {"frame": 0.0, "inverse": 0.0}
+    conditions = []
+    in_r2 = np.column_stack([[[0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1.0]],
+                             rng.uniform(-2, 2, (3, 4))])
+    for index in range(COUNT):
+        axes = _affine_frame(rng, FRAME_KINDS[index % len(FRAME_KINDS)])
+        origin = rng.uniform(-10, 10, 3)
+        in_r1 = origin[:, None] + axes @ in_r2
+        expected = t.affine_matrix_from_points(in_r2, in_r1, shear=True, scale=True)
+        r1_from_r2 = frames.frame_matrix(origin, *axes.T)
+        conditions.append(float(np.linalg.cond(axes)))
+        for key, ours, theirs in (("frame", r1_from_r2, expected),
+                                  ("inverse", frames.change_of_frame(r1_from_r2),
+                                   t.inverse_matrix(expected))):
+            relative = float(np.max(np.abs(ours - theirs)) / np.max(np.abs(theirs)))
+            errors[key] = max(errors[key], relative)
+    return Measurement({"max_rel": max(errors.values()),
+                        **{f"max_rel.{k}": v for k, v in errors.items()},
+                        "condition.max": max(conditions)},
+                       details={"seed": SEED + 6, "count": COUNT, "kinds": list(FRAME_KINDS)})
