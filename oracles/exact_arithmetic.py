@@ -23,6 +23,9 @@ its integral by quadrature (``scipy.integrate.quad``).
   closed definition (the pixel nearest the ideal line, a tie kept on the start's side, as the
   course's ``e > 0``), ``D^2`` as a rational, and the filter :func:`gaussian_of_squared_distance`
   or :func:`cone_band_integral` (quadrature of the cone over the band of width 1).
+- :func:`texture_lookup`: SHADE-04's nearest and bilinear lookups with OpenGL 4.5's wrap modes
+  (section 8.14.2 and table 8.20: ``repeat``, ``clamp`` to edge, ``mirror``ed repeat), the
+  texel coordinates and blending weights in rationals.
 """
 from __future__ import annotations
 
@@ -225,6 +228,61 @@ def as_arrays(lit: dict[tuple[int, int], float]):
             np.array([lit[k] for k in keys], float))
 
 
+def wrapped(index: int, size: int, mode: str) -> int:
+    """A texel index wrapped into ``0..size - 1`` as OpenGL 4.5's table 8.20 defines it.
+
+    ``repeat``: ``index mod size``; ``clamp`` (CLAMP_TO_EDGE): the nearest of 0 and
+    ``size - 1``; ``mirror`` (MIRRORED_REPEAT): tiles alternate, every odd tile read backwards.
+
+    >>> [wrapped(i, 3, "mirror") for i in range(-4, 7)]
+    [2, 2, 1, 0, 0, 1, 2, 2, 1, 0, 0]
+    """
+    if mode == "repeat":
+        return index % size
+    if mode == "clamp":
+        return min(max(index, 0), size - 1)
+    tile, offset = divmod(index, size)
+    return offset if tile % 2 == 0 else size - 1 - offset
+
+
+def texture_lookup(image, uv, filter: str, wrap: str) -> np.ndarray:
+    """The colour at each ``(u, v)`` of ``image`` ((H, W, 3), row 0 at the top, v = 0 at the
+    bottom), by ``filter`` ("nearest" or "bilinear") and ``wrap``, in exact rationals.
+
+    Nearest reads the texel ``(floor(u W), floor(v H))``; bilinear blends the texels at
+    ``floor(x)`` and ``floor(x) + 1`` of ``x = u W - 1/2`` with weights ``1 - a`` and ``a``,
+    ``a = x - floor(x)`` (and the same along v), each index wrapped by :func:`wrapped`.
+
+    >>> image = np.array([[[1.0] * 3, [0.0] * 3]])                # white, black
+    >>> texture_lookup(image, [[0.5, 0.5], [0.625, 0.5], [1.0, 0.5]], "bilinear",
+    ...                "clamp")[:, 0].tolist()
+    [0.5, 0.25, 0.0]
+    """
+    image = np.asarray(image, float)
+    height, width = image.shape[:2]
+
+    def texel(column, row_from_bottom):
+        return [Fraction(c) for c in image[height - 1 - row_from_bottom, column]]
+    colours = []
+    for u, v in np.asarray(uv, float).tolist():
+        fu, fv = Fraction(u), Fraction(v)
+        if filter == "nearest":
+            column = wrapped(math.floor(fu * width), width, wrap)
+            row = wrapped(math.floor(fv * height), height, wrap)
+            colours.append([float(c) for c in texel(column, row)])
+            continue
+        x, y = fu * width - HALF, fv * height - HALF
+        x0, y0 = math.floor(x), math.floor(y)
+        a, b = x - x0, y - y0
+        total = [Fraction(0)] * 3
+        for dx, wx in ((0, 1 - a), (1, a)):
+            for dy, wy in ((0, 1 - b), (1, b)):
+                values = texel(wrapped(x0 + dx, width, wrap), wrapped(y0 + dy, height, wrap))
+                total = [t + wx * wy * c for t, c in zip(total, values)]
+        colours.append([float(t) for t in total])
+    return np.array(colours, float).reshape(-1, 3)
+
+
 class ExactArithmeticOracle:
     """The definitions above behind the oracle protocol (``name``, ``capabilities``,
     ``available``).
@@ -234,7 +292,7 @@ class ExactArithmeticOracle:
     """
     name = "exact"
     capabilities = frozenset({"ellipse_quadrant", "ellipse_region1_violations",
-                              "gupta_sproull", "distance_filter"})
+                              "gupta_sproull", "distance_filter", "texture_lookup"})
 
     def available(self) -> tuple[bool, str]:
         try:
@@ -265,3 +323,7 @@ class ExactArithmeticOracle:
         """
         squares = [Fraction(float(d)) ** 2 for d in np.ravel(distances)]
         return np.array([_filter(d2, filter, sigma) for d2 in squares], float)
+
+    def texture_lookup(self, image, uv, filter: str, wrap: str) -> np.ndarray:
+        """:func:`texture_lookup`."""
+        return texture_lookup(image, uv, filter, wrap)

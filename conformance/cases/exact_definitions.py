@@ -1,5 +1,7 @@
 """The reference's own algorithm judged exactly where its renderers compute another (CIRC-02,
-AA-06), against the exact-arithmetic oracle (``oracles/exact_arithmetic.py``).
+AA-06) or reach only part of the input domain (SHADE-04's lookups: the scenes wrap by repeat
+and mirror only, inside a few tiles), against the exact-arithmetic oracle
+(``oracles/exact_arithmetic.py``).
 
 skimage's ellipse is Zingl's and its antialiased line is Zingl's ``plotLineAA``: their cases
 (``lines_circles.py``, ``antialiasing.py``) are known divergences whose bands are measured
@@ -24,6 +26,7 @@ from reference_impl.raster.ellipses import (
     ellipse_quadrant_direct,
 )
 from reference_impl.raster.gupta_sproull import distance_filter, line_gupta_sproull
+from reference_impl.shading.texture import sample_bilinear, sample_nearest
 
 ELLIPSE_SEED, SEGMENT_SEED = 29, 31
 # Every pair of radii 0..ALL_RADII (961 ellipses: zero, equal, thin, flat tips), then seeded
@@ -165,3 +168,65 @@ def gupta_sproull_against_definition(oracle) -> Measurement:
                        {"seed": SEGMENT_SEED, "sigmas": list(SIGMAS)}, {},
                        f"max |reference - definition| {largest:.3g} over {len(segments)} "
                        f"segments; {differing} pixels lit by one side only")
+
+
+# Texture lookups at the borders: image sizes from one texel to non-square and not powers of
+# two, (u, v) drawn over [-3, 4]^2 (three tiles either side), on every texel edge k / W of the
+# power-of-two sizes (where nearest changes texel and bilinear's weight is 0 or 1/2), on 0 and 1
+# and one ulp either side of them (where the wrap modes part).
+TEXTURE_SEED = 37
+TEXTURE_SIZES = ((1, 1), (1, 5), (4, 4), (3, 7), (8, 2), (16, 16))
+N_TEXTURE_POINTS = 300
+WRAPS, FILTERS = ("repeat", "clamp", "mirror"), ("nearest", "bilinear")
+# |reference - definition| over every lookup: measured 1.7e-15 (the reference blends in floats
+# with weights taken from u W - 1/2 up to 64 texels from the origin); 1e-14 is 6 times that,
+# while a texel off by one or a wrong wrap reads another random texel (order 0.1).
+TEXTURE_BOUND = 1e-14
+
+
+def _texture_points(rng, height: int, width: int) -> np.ndarray:
+    """Seeded (u, v) over [-3, 4]^2, then the borders: 0, 1, one ulp either side, other tiles'
+    edges, and where the size is a power of two (so that ``k / W`` and ``u W`` are exact in
+    floating point) every texel edge. (For other sizes ``fl(k / W) W`` rounds onto ``k`` where
+    the exact product lies an ulp below it: the float lookup and the rational one then read
+    neighbouring texels, a difference of the input's rounding, not of the lookup.)"""
+    special = [0.0, 1.0, -0.0, np.nextafter(0.0, -1.0), np.nextafter(0.0, 1.0),
+               np.nextafter(1.0, 0.0), np.nextafter(1.0, 2.0), -1.0, 2.0, 3.5, -2.5]
+
+    def edges(size):
+        exact = size & (size - 1) == 0
+        return [k / size for k in range(-size, 2 * size + 1)] if exact else []
+    along_u, along_v = np.array(special + edges(width)), np.array(special + edges(height))
+    drawn = rng.uniform(-3, 4, (N_TEXTURE_POINTS, 2))
+    on_u = np.column_stack([along_u, rng.uniform(-3, 4, len(along_u))])
+    on_v = np.column_stack([rng.uniform(-3, 4, len(along_v)), along_v])
+    corners = np.array([(a, b) for a in special for b in special])
+    return np.vstack([drawn, on_u, on_v, corners])
+
+
+@case("SHADE-04", scene=f"{len(TEXTURE_SIZES)} texture sizes (1x1 to 16x16, non-square) x "
+      f"{N_TEXTURE_POINTS} seeded (u, v) in [-3, 4]^2 (seed {TEXTURE_SEED}) and every texel "
+      f"edge, 0, 1 and their neighbours; 3 wraps x 2 filters", oracle="exact",
+      metric="max_abs_error", criterion=AtMost(TEXTURE_BOUND),
+      covers=("wrap-repeat", "wrap-clamp", "wrap-mirror", "filter-nearest", "filter-bilinear",
+              "uv-outside-unit", "texel-edge", "texture-border", "texture-one-texel",
+              "texture-non-square"))
+def texture_lookup_against_definition(oracle) -> Measurement:
+    """sample_nearest and sample_bilinear against OpenGL 4.5's lookups and wrap modes (section
+    8.14.2, table 8.20) in rationals, over random textures and (u, v) at the borders."""
+    rng = np.random.default_rng(TEXTURE_SEED)
+    largest, lookups, worst = 0.0, 0, None
+    for height, width in TEXTURE_SIZES:
+        image = rng.uniform(0, 1, (height, width, 3))
+        uv = _texture_points(rng, height, width)
+        for wrap in WRAPS:
+            for filter, sample in (("nearest", sample_nearest), ("bilinear", sample_bilinear)):
+                error = np.abs(sample(image, uv, wrap)
+                               - oracle.texture_lookup(image, uv, filter, wrap)).max(axis=1)
+                lookups += len(uv)
+                if error.max() > largest:
+                    largest = float(error.max())
+                    worst = [height, width, wrap, filter, uv[int(error.argmax())].tolist()]
+    return Measurement({"max_abs_error": largest, "lookups": float(lookups)}, {},
+                       {"seed": TEXTURE_SEED, "worst": worst}, {},
+                       f"max |reference - definition| {largest:.3g} over {lookups} lookups")

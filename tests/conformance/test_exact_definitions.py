@@ -23,9 +23,17 @@ from conformance.statuses import FAILING
 
 MUTANTS = {m.id: m for m in catalogue()}
 # (mutant, the exact case that must kill it): bugs that every known divergence lets through.
-PLANTED = [("CIRC-02-direct-region2-midpoint", "circ-02-exact-midpoint-ellipse-against-exact-walk"),
+PLANTED = [("CIRC-02-direct-region2-midpoint",
+            "circ-02-exact-midpoint-ellipse-against-exact-walk"),
            ("AA-06-cone-support-short", "aa-06-exact-gupta-sproull-against-definition"),
            ("AA-06-sigma-ignored", "aa-06-exact-gupta-sproull-against-definition")]
+# (mutant, the case of a region that no case reached before, the case it survives): bugs in
+# the part of an input domain that the older cases leave out.
+DOMAIN_PLANTED = [("MATH-06-rigid-inverse",
+                   "math-06-trimesh-change-of-frame-affine-against-trimesh",
+                   "math-06-trimesh-change-of-frame-against-trimesh"),
+                  ("SHADE-04-clamp-to-size", "shade-04-exact-texture-lookup-against-definition",
+                   None)]
 
 
 def mutated(mutant) -> tuple[types.ModuleType, types.ModuleType]:
@@ -42,12 +50,14 @@ def mutated(mutant) -> tuple[types.ModuleType, types.ModuleType]:
 
 
 def run_with(mutant, case, monkeypatch, tmp_path) -> dict:
-    """``case``'s record with ``mutant`` planted: every name the case's module took from the
-    mutated module is bound to the mutated one's."""
+    """``case``'s record with ``mutant`` planted: the mutated module itself, and every name the
+    case's module took from it, are bound to the mutated module's."""
     original, module = mutated(mutant)
     case_module = importlib.import_module(case.module)
     for attribute, value in vars(case_module).items():
-        if getattr(original, attribute, None) is value and hasattr(module, attribute):
+        if value is original:
+            monkeypatch.setattr(case_module, attribute, module)
+        elif getattr(original, attribute, None) is value and hasattr(module, attribute):
             monkeypatch.setattr(case_module, attribute, getattr(module, attribute))
     return execute(case, available_oracle(case.oracle), tmp_path)
 
@@ -70,6 +80,18 @@ def test_known_divergence_cases_miss_planted_bug(mutant_id, key, monkeypatch, tm
     for declared in divergences:
         record = run_with(mutant, declared, monkeypatch, tmp_path / declared.key)
         assert record["status"] == "known-divergence", (declared.key, record["reason"])
+
+
+@pytest.mark.parametrize("mutant_id, key, survived", DOMAIN_PLANTED,
+                         ids=[m for m, _, _ in DOMAIN_PLANTED])
+def test_domain_case_kills_planted_bug(mutant_id, key, survived, monkeypatch, tmp_path):
+    cases = {c.key: c for c in all_cases()}
+    mutant = MUTANTS[mutant_id]
+    record = run_with(mutant, cases[key], monkeypatch, tmp_path / "new")
+    assert record["status"] in FAILING, (mutant_id, record["status"], record["reason"])
+    if survived:
+        record = run_with(mutant, cases[survived], monkeypatch, tmp_path / "old")
+        assert record["status"] == "pass", (survived, record["reason"])
 
 
 def test_divergence_only_lists_no_id():
