@@ -2,7 +2,9 @@
 
 The document has a section ``## ID title`` for each ID of the catalogue, and in it a table whose
 rows begin with a region's short name in backquotes (``| `octant-all` | ... |``): the parameter
-ranges and the degenerate inputs the course or the textbooks name. A case declares the regions
+ranges and the degenerate inputs the course or the textbooks name; a row marked :data:`GAP`
+names a region no case reaches yet. Its last section, :data:`FEATURES`, is the vocabulary of
+the suite scenes' features (``conformance.scenes.features``). A case declares the regions
 its inputs reach with ``covers=`` (``conformance.registry.case``); :func:`uncovered` lists the
 regions no case of their ID names, and :func:`unknown` the names a case gives that its ID's
 section does not list. :func:`divergence_only` lists the IDs judged by known divergences alone
@@ -16,15 +18,21 @@ from pathlib import Path
 from conformance.criteria import KnownDivergence
 
 DOCUMENT = Path(__file__).resolve().parent.parent / "docs" / "input-domains.md"
-_SECTION = re.compile(r"^## ([A-Z]+-\d{2})\b")
+FEATURES = "Scene features"
+_SECTION = re.compile(r"^## ([A-Z]+-\d{2}\b|Scene features$)")
 _REGION = re.compile(r"^\|\s*`([a-z0-9][a-z0-9-]*)`\s*\|")
+GAP = "**gap**"
 
 
-def read_regions(text: str) -> dict[str, list[str]]:
-    """ID -> its regions' names, in the order of the document.
+def read_regions(text: str, gaps: bool = False) -> dict[str, list[str]]:
+    """ID (or :data:`FEATURES`) -> its regions' names, in the order of the document; with
+    ``gaps``, only the regions marked :data:`GAP` (no case reaches them yet).
 
-    >>> read_regions("## LINE-02 Bresenham\\n| `octant-all` | x |\\n| `tie` | y |\\n## AA-01 S\\n")
+    >>> text = "## LINE-02 Bresenham\\n| `octant-all` | x |\\n| `tie` | y **gap** |\\n## AA-01 S\\n"
+    >>> read_regions(text)
     {'LINE-02': ['octant-all', 'tie'], 'AA-01': []}
+    >>> read_regions(text, gaps=True)
+    {'LINE-02': ['tie'], 'AA-01': []}
     """
     regions: dict[str, list[str]] = {}
     current = None
@@ -35,7 +43,7 @@ def read_regions(text: str) -> dict[str, list[str]]:
             regions.setdefault(current, [])
             continue
         region = _REGION.match(line)
-        if region and current is not None:
+        if region and current is not None and (GAP in line or not gaps):
             regions[current].append(region.group(1))
     return regions
 
@@ -56,7 +64,8 @@ def covered(cases) -> dict[str, set[str]]:
 
 
 def uncovered(regions: dict[str, list[str]], cases) -> dict[str, list[str]]:
-    """ID -> its regions that no case of the ID names (IDs with none left out).
+    """ID -> its regions that no case of the ID names (IDs with none left out; the scene
+    features are a vocabulary, not an ID's domain).
 
     >>> from types import SimpleNamespace as Case
     >>> uncovered({"A-01": ["x", "y"]}, [Case(algorithm="A-01", covers=("x",))])
@@ -64,19 +73,20 @@ def uncovered(regions: dict[str, list[str]], cases) -> dict[str, list[str]]:
     """
     names = covered(cases)
     missing = {algorithm: [r for r in listed if r not in names.get(algorithm, set())]
-               for algorithm, listed in regions.items()}
+               for algorithm, listed in regions.items() if algorithm != FEATURES}
     return {algorithm: left for algorithm, left in missing.items() if left}
 
 
 def unknown(regions: dict[str, list[str]], cases) -> dict[str, list[str]]:
-    """ID -> the names its cases give that its section does not list.
+    """ID -> the names its cases give that neither its section nor :data:`FEATURES` lists.
 
     >>> from types import SimpleNamespace as Case
-    >>> unknown({"A-01": ["x"]}, [Case(algorithm="A-01", covers=("x", "z"))])
+    >>> unknown({"A-01": ["x"], FEATURES: ["y"]}, [Case(algorithm="A-01", covers=("x", "y", "z"))])
     {'A-01': ['z']}
     """
     names = covered(cases)
-    extra = {algorithm: sorted(given - set(regions.get(algorithm, [])))
+    features = set(regions.get(FEATURES, []))
+    extra = {algorithm: sorted(given - set(regions.get(algorithm, [])) - features)
              for algorithm, given in names.items()}
     return {algorithm: left for algorithm, left in extra.items() if left}
 

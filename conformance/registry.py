@@ -13,7 +13,8 @@ A case is a declaration and a pure measurement. The declaration says what is jud
   differing where its convention says it must is seen too;
 - ``covers``: the regions of the algorithm's input domain the case's inputs reach, by the short
   names of ``docs/input-domains.md`` (a test checks that every region listed there is covered
-  by a case of its ID, and that every name a case gives is listed).
+  by a case of its ID, and that every name a case gives is listed). A case whose scene is a
+  file of the suite covers that scene's features as well (``conformance.scenes.features``).
 
 The measurement is a function ``measure(oracle, **params) -> Measurement`` that returns numbers,
 rule counts, details and images, and never a status: the harness alone judges
@@ -103,17 +104,29 @@ def case(algorithm: str, *, scene: str, oracle: str, metric: str, criterion: Cri
         raise TypeError(f"criterion of {algorithm} {name}: expected a conformance.criteria "
                         f"object, got {criterion!r}")
 
+    regions = set(covers) | set(_scene_features(scene))
+
     def register(function: Callable[..., Measurement]):
         declared = Case(algorithm, scene, oracle, metric, criterion, function,
                         name or function.__name__, tuple(sorted((params or {}).items())),
                         tuple((expect or {}).items()),
                         (description or function.__doc__ or "").strip(),
-                        tuple(sorted(set(covers))))
+                        tuple(sorted(regions)))
         if declared.key in _CASES:
             raise ValueError(f"case {declared.key} registered twice")
         _CASES[declared.key] = declared
         return function
     return register
+
+
+def _scene_features(scene: str) -> tuple[str, ...]:
+    """The features of ``scene`` when it names a file of the suite, else none."""
+    from conformance import scenes
+    try:
+        exists = scenes.scene_path(scene).is_file()
+    except (OSError, ValueError):
+        exists = False
+    return scenes.features(scene) if exists else ()
 
 
 def all_cases() -> list[Case]:

@@ -107,7 +107,8 @@ def _coverage_measurement(estimate, exact, metrics=None, details=None) -> Measur
 # AA-01 / AA-03 box and Gaussian against scikit-image: same definition, equal up to rounding
 # ----------------------------------------------------------------------------------------------
 @case("AA-01", scene="7-point star on 32x32, supersampled x3, x5, x7, box filter",
-      oracle="skimage", metric="max_abs", criterion=AtMost(1e-12))
+      oracle="skimage", metric="max_abs", criterion=AtMost(1e-12),
+      covers=("factor-3-5-7", "filter-box"))
 def box_supersampling_against_downscale_local_mean(oracle) -> Measurement:
     """Box filter of the k x k samples of each pixel vs skimage.transform.downscale_local_mean.
 
@@ -132,7 +133,8 @@ GAUSSIAN_CASES = ((3, 3), (5, 5), (7, 7), (3, 5), (3, 7), (5, 7), (5, 3), (7, 3)
 
 
 @case("AA-03", scene="7-point star on 32x32, supersampled x3/x5/x7, Gaussian 3x3, 5x5, 7x7",
-      oracle="skimage", metric="max_abs", criterion=AtMost(1e-12))
+      oracle="skimage", metric="max_abs", criterion=AtMost(1e-12),
+      covers=("kernel-sizes", "filter-gaussian"))
 def gaussian_filter_against_skimage_gaussian(oracle) -> Measurement:
     """Gaussian kernel (size s, sigma in samples) vs skimage.filters.gaussian + decimation.
 
@@ -209,7 +211,8 @@ def _cone_of_samples(oracle, samples) -> np.ndarray:
 @case("AA-03", scene="7-point star on 32x32, cells of 1/k px (k = 3, 5, 7) with shapely's "
                      "exact areas, cone filter 3x3 to 7x7; 16 uniform samples a pixel "
                      f"(seed {PATTERN_SEED}), cone weights",
-      oracle="shapely", metric="max_abs", criterion=AtMost(1e-12))
+      oracle="shapely", metric="max_abs", criterion=AtMost(1e-12),
+      covers=("kernel-sizes", "filter-cone"))
 def cone_filter_against_geometry(oracle) -> Measurement:
     """The cone filter of ``filter_kernel`` (samples on the k x k grid, footprint size/k
     pixels) and of ``sample_weights`` (scattered samples, radius the pixel's half-diagonal)
@@ -257,7 +260,8 @@ REGULAR_X7_BOUND = 0.0105
 @case("AA-01", scene="7-point star on 32x32, regular supersampling x3, x5, x7 + box filter",
       oracle="shapely", metric="error.edge_mean", criterion=AtMost(REGULAR_X7_BOUND),
       expect={**OFF_EDGE, "error_ratio.x5_over_x3": AtMost(3 / 5),
-              "error_ratio.x7_over_x5": AtMost(5 / 7)})
+              "error_ratio.x7_over_x5": AtMost(5 / 7)},
+      covers=("factor-3-5-7", "filter-box"))
 def supersampling_against_exact_coverage(oracle) -> Measurement:
     """Supersampled coverage vs the exact area of the star in each pixel; error must fall with k.
 
@@ -311,7 +315,8 @@ def _theory(exact, n):
 
 @case("AA-02", scene="7-point star on 32x32, regular 4x4 samples a pixel, box",
       oracle="shapely", metric="error.edge_mean", criterion=AtMost(REGULAR_BOUND),
-      expect=OFF_EDGE)
+      expect=OFF_EDGE,
+      covers=("pattern-regular",))
 def regular_pattern_against_exact_coverage(oracle) -> Measurement:
     """Regular 4x4 grid (centres of the sub-squares) vs exact coverage."""
     exact = _exact_coverage(oracle, STAR)
@@ -321,7 +326,8 @@ def regular_pattern_against_exact_coverage(oracle) -> Measurement:
 
 @case("AA-02", scene=f"7-point star on 32x32, 16 uniform random samples a pixel (seed "
       f"{PATTERN_SEED})", oracle="shapely", metric="error.edge_mean",
-      criterion=AtMost(UNIFORM_BOUND), expect=OFF_EDGE)
+      criterion=AtMost(UNIFORM_BOUND), expect=OFF_EDGE,
+      covers=("pattern-uniform",))
 def uniform_pattern_against_exact_coverage(oracle) -> Measurement:
     """Uniform random samples vs exact coverage; bound sqrt(a(1-a)/n) from the binomial."""
     exact = _exact_coverage(oracle, STAR)
@@ -341,7 +347,8 @@ JITTER_CORRELATION_BOUND = 0.05
       f"{PATTERN_SEED})", oracle="shapely", metric="error.edge_mean",
       criterion=AtMost(JITTERED_BOUND),
       expect={**OFF_EDGE, "strata_violations": Exact(0),
-              "jitter_correlation": AtMost(JITTER_CORRELATION_BOUND)})
+              "jitter_correlation": AtMost(JITTER_CORRELATION_BOUND)},
+      covers=("pattern-jittered",))
 def jittered_pattern_against_exact_coverage(oracle) -> Measurement:
     """Jittered (stratified) samples vs exact coverage; n^(1/4) better than uniform."""
     exact = _exact_coverage(oracle, STAR)
@@ -358,7 +365,8 @@ def jittered_pattern_against_exact_coverage(oracle) -> Measurement:
 # 0.2000014 at the closest pair, across or within pixels).
 @case("AA-02", scene=f"7-point star on 32x32, Poisson disk r=0.2 (seed {PATTERN_SEED})",
       oracle="shapely", metric="error.edge_mean", criterion=AtMost(POISSON_BOUND),
-      expect={**OFF_EDGE, "min_sample_distance": AtLeast(0.2)})
+      expect={**OFF_EDGE, "min_sample_distance": AtLeast(0.2)},
+      covers=("pattern-poisson",))
 def poisson_pattern_against_exact_coverage(oracle) -> Measurement:
     """Poisson disk (dart throwing, min distance 0.2 px across pixels) vs exact coverage."""
     exact = _exact_coverage(oracle, STAR)
@@ -379,7 +387,8 @@ ADAPTIVE_SAMPLES_BOUND = 17.0
 
 @case("AA-02", scene="7-point star on 32x32, adaptive: 3x3 a pixel, refined once to 9x9",
       oracle="shapely", metric="error.edge_mean", criterion=AtMost(ADAPTIVE_BOUND),
-      expect={**OFF_EDGE, "samples_per_pixel": AtMost(ADAPTIVE_SAMPLES_BOUND)})
+      expect={**OFF_EDGE, "samples_per_pixel": AtMost(ADAPTIVE_SAMPLES_BOUND)},
+      covers=("pattern-adaptive",))
 def adaptive_pattern_against_exact_coverage(oracle) -> Measurement:
     """Adaptive sampling (refine where the coarse samples disagree) vs exact coverage."""
     exact = _exact_coverage(oracle, STAR)
@@ -398,7 +407,8 @@ def adaptive_pattern_against_exact_coverage(oracle) -> Measurement:
       "weighted by their Voronoi cell areas", oracle="shapely", metric="error.edge_mean",
       criterion=AtMost(VORONOI_BOUND),
       expect={**OFF_EDGE, "cell_area_sum.max_dev": AtMost(1e-9),
-              "weighted_over_unweighted": AtMost(1.0)})
+              "weighted_over_unweighted": AtMost(1.0)},
+      covers=("filter-voronoi",))
 def voronoi_weighting_against_exact_coverage(oracle) -> Measurement:
     """Weighted Monte Carlo (exact Voronoi cell areas) vs exact coverage; beats equal weights."""
     exact = _exact_coverage(oracle, STAR)
@@ -449,7 +459,8 @@ def _last_worst(values) -> int:
 
 @case("AA-04", scene=f"200 random float segments in 48x48 (seed {SEGMENT_SEED}), width 1; "
       "every 10th horizontal, vertical or 45 degrees", oracle="shapely",
-      metric="error.max", criterion=AtMost(1e-9))
+      metric="error.max", criterion=AtMost(1e-9),
+      covers=("random-segments", "axis-aligned", "diagonal"))
 def area_sampling_against_shapely(oracle) -> Measurement:
     """Exact pixel coverage of a width-1 band (flat caps) vs shapely's intersection areas.
 
@@ -491,7 +502,8 @@ WEIGHTED_BOUND = 1e-3
 
 @case("AA-05", scene=f"8 random float segments in 16x16 (seed {WEIGHTED_SEED}), cone filter "
       "of radius 1", oracle="shapely", metric="error.max", criterion=AtMost(WEIGHTED_BOUND),
-      expect={"missing_pixels.max": AtMost(WEIGHTED_BOUND)})
+      expect={"missing_pixels.max": AtMost(WEIGHTED_BOUND)},
+      covers=("random-segments",))
 def weighted_sampling_against_quadrature(oracle) -> Measurement:
     """AA-05's closed form against its definition integrated numerically over shapely's areas.
 
@@ -567,7 +579,8 @@ WEIGHTED_REASON = ("weighted area sampling (cone over a radius-1 disk) is a diff
 
 @case("AA-05", scene=f"24 random integer segments in 64x64 (seed {LINES_SEED})",
       oracle="shapely", metric="mean_abs_difference",
-      criterion=KnownDivergence(WEIGHTED_VS_AREA_LOWER, WEIGHTED_VS_AREA_BOUND, WEIGHTED_REASON))
+      criterion=KnownDivergence(WEIGHTED_VS_AREA_LOWER, WEIGHTED_VS_AREA_BOUND, WEIGHTED_REASON),
+      covers=("random-segments",))
 def weighted_sampling_against_exact_area(oracle) -> Measurement:
     """Cone-weighted coverage vs shapely's unweighted area: different quantities, measured gap.
 
@@ -626,7 +639,8 @@ TIE_SEGMENTS = [(32, 32, 32 + dr, 32 + dc) for dr, dc in
       criterion=KnownDivergence(GUPTA_SPROULL_SSIM_BOUND, GUPTA_SPROULL_SSIM_UPPER,
                                 GUPTA_SPROULL_REASON),
       expect={"mean_abs_difference": Within(*GUPTA_SPROULL_LINE_AA_DIFFERENCE),
-              "tie_steps_against_convention": Exact(0)})
+              "tie_steps_against_convention": Exact(0)},
+      covers=("random-segments", "midpoint-tie", "filter-gaussian"))
 def gupta_sproull_against_line_aa(oracle) -> Measurement:
     """Gupta-Sproull vs skimage's line_aa (Zingl): distance filters that differ by design.
 
@@ -680,7 +694,8 @@ GUPTA_SPROULL_AREA_LOWER = GUPTA_SPROULL_AREA_MEASURED - DIVERGENCE_MARGIN
       oracle="shapely", metric="error.gaussian",
       criterion=KnownDivergence(GUPTA_SPROULL_AREA_LOWER, GUPTA_SPROULL_AREA_BOUND,
                                 "intensity from the distance to the axis, not from the covered "
-                                "area"))
+                                "area"),
+      covers=("random-segments", "filter-gaussian"))
 def gupta_sproull_against_exact_area(oracle) -> Measurement:
     """Gupta-Sproull (a distance filter) vs shapely's exact area: a measured, bounded gap.
 

@@ -199,7 +199,9 @@ def _segment_expectations(other_name: str) -> dict:
 @case("CLIP-02", scene=f"10,000 random segments (seed {SEGMENT_SEED}) against window {WINDOW}: "
       "generic, inside, outside, through corners, touching or along a boundary, zero-length, "
       "vertical, horizontal", oracle="shapely", metric="max_endpoint_error",
-      criterion=AtMost(ENDPOINT_TOLERANCE), expect=_segment_expectations("liang_barsky"))
+      criterion=AtMost(ENDPOINT_TOLERANCE), expect=_segment_expectations("liang_barsky"),
+      covers=("segments-random", "inside-outside", "through-corner", "on-boundary",
+              "zero-length", "far-end-points"))
 def cohen_sutherland_against_shapely(oracle) -> Measurement:
     """Cohen-Sutherland (scalar, and its vectorised form) against shapely's LineString & box.
 
@@ -214,7 +216,8 @@ def cohen_sutherland_against_shapely(oracle) -> Measurement:
 @case("CLIP-04", scene=f"10,000 random segments (seed {SEGMENT_SEED}) against window {WINDOW}: "
       "generic, inside, outside, through corners, touching or along a boundary, zero-length, "
       "vertical, horizontal", oracle="shapely", metric="max_endpoint_error",
-      criterion=AtMost(ENDPOINT_TOLERANCE), expect=_segment_expectations("cohen_sutherland"))
+      criterion=AtMost(ENDPOINT_TOLERANCE), expect=_segment_expectations("cohen_sutherland"),
+      covers=("segments-random", "through-corner", "on-boundary", "zero-length", "far-end-points"))
 def liang_barsky_against_shapely(oracle) -> Measurement:
     """Liang-Barsky (scalar, and its vectorised form) against shapely's LineString & box.
 
@@ -263,7 +266,8 @@ def shapely_clip_3d(oracle, p0, p1, box=BOX):
       "zero-length, axis-parallel", oracle="shapely", metric="max_endpoint_error",
       criterion=AtMost(ENDPOINT_TOLERANCE),
       expect={"accept_reject_disagreements": Exact(0), "exact.point_lost": Exact(0),
-              "exact.excused_piece": Exact(0), "kept_outside_box": Exact(0)})
+              "exact.excused_piece": Exact(0), "kept_outside_box": Exact(0)},
+      covers=("segments-random", "through-corner", "on-boundary", "zero-length"))
 def cohen_sutherland_3d_against_shapely(oracle) -> Measurement:
     """Cohen-Sutherland with 6-bit outcodes against shapely's clips of two projections.
 
@@ -311,7 +315,8 @@ def cohen_sutherland_3d_against_shapely(oracle) -> Measurement:
 
 @case("CLIP-01", scene=f"20,000 points (seed {POINT_SEED}) around window {WINDOW}, a quarter "
       "exactly on its edges or corners, some one ulp off an edge", oracle="shapely",
-      metric="differing_points", criterion=Exact(0))
+      metric="differing_points", criterion=Exact(0),
+      covers=("points-random", "on-edge", "ulp-off-edge"))
 def point_in_window_against_shapely(oracle) -> Measurement:
     """The closed point/window test against shapely's covers (contains or touches) of the box."""
     points = window_points(POINT_SEED, WINDOW)
@@ -433,7 +438,11 @@ POLYGON_CASES = (
       "rules.bridge_edges_along_window_boundary": Exact(158)},
      "Subjects with vertices on the window's boundary lines: areas, bridges, no vertex twice."),
 )
+# The input-domain region each set of subjects reaches (docs/input-domains.md).
+SUBJECT_REGIONS = {"convex": ("convex-subject",), "concave": ("concave-subject",),
+                   "on_boundary": ("vertices-on-boundary",)}
 for _subjects, _name, _scene, _expect, _description in POLYGON_CASES:
     case("CLIP-05", scene=f"{_scene}, window {WINDOW}", oracle="shapely",
          metric="max_relative_area_error", criterion=AtMost(AREA_TOLERANCE), expect=_expect,
-         name=_name, params={"subjects": _subjects}, description=_description)(measure_polygons)
+         name=_name, params={"subjects": _subjects}, description=_description,
+         covers=SUBJECT_REGIONS[_subjects])(measure_polygons)

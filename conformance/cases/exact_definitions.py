@@ -208,7 +208,8 @@ def _texture_points(rng, height: int, width: int) -> np.ndarray:
       f"{N_TEXTURE_POINTS} seeded (u, v) in [-3, 4]^2 (seed {TEXTURE_SEED}) and every texel "
       f"edge, 0, 1 and their neighbours; 3 wraps x 2 filters", oracle="exact",
       metric="max_abs_error", criterion=AtMost(TEXTURE_BOUND),
-      covers=("wrap-repeat", "wrap-clamp", "wrap-mirror", "filter-nearest", "filter-bilinear",
+      covers=("texture-wrap-repeat", "texture-wrap-clamp", "texture-wrap-mirror",
+              "texture-filter-nearest", "texture-filter-bilinear",
               "uv-outside-unit", "texel-edge", "texture-border", "texture-one-texel",
               "texture-non-square"))
 def texture_lookup_against_definition(oracle) -> Measurement:

@@ -171,7 +171,8 @@ _POINT_EXPECT = {"boundary.against_convention": Exact(0)}
 @case("FILL-01", scene=f"50 random convex polygons (seed {POLYGON_SEED}, half with integer "
       f"vertices) x ~700 points each (seed {POINT_SEED}): random, grid, vertices, edge midpoints",
       oracle="skimage", metric="unclassified", criterion=Exact(0),
-      expect=_POINT_EXPECT)
+      expect=_POINT_EXPECT,
+      covers=("points-random", "on-vertex", "on-edge", "orientation-both"))
 def convex_test_against_skimage(oracle) -> Measurement:
     """Half-plane test (outward normals) against skimage.measure.points_in_poly (closed)."""
     return _points_case(oracle, point_in_convex_polygon, ("convex",), "strict", False,
@@ -180,7 +181,8 @@ def convex_test_against_skimage(oracle) -> Measurement:
 
 @case("FILL-01", scene=f"50 random convex polygons (seed {POLYGON_SEED}) x ~700 points each "
       f"(seed {POINT_SEED})", oracle="shapely", metric="unclassified", criterion=Exact(0),
-      expect=_POINT_EXPECT)
+      expect=_POINT_EXPECT,
+      covers=("points-random", "on-vertex", "on-edge", "orientation-both"))
 def convex_test_against_shapely(oracle) -> Measurement:
     """Half-plane test against shapely contains (strict interior: boundary points agree too)."""
     return _points_case(oracle, point_in_convex_polygon, ("convex",), "strict", True, ())
@@ -193,7 +195,8 @@ def _even_odd_winding(points, vertices):
 @case("FILL-02", scene=f"150 random convex, star-shaped and self-intersecting polygons (seed "
       f"{POLYGON_SEED}) x ~700 points (seed {POINT_SEED}); even-odd winding",
       oracle="skimage", metric="unclassified", criterion=Exact(0),
-      expect=_POINT_EXPECT)
+      expect=_POINT_EXPECT,
+      covers=("points-random", "on-vertex", "on-edge", "self-intersecting"))
 def winding_test_against_skimage(oracle) -> Measurement:
     """Angle (winding) test, even-odd (skimage's parity), against points_in_poly."""
     return _points_case(oracle, _even_odd_winding, KINDS, "strict", False, _CLOSED_ORACLE)
@@ -202,7 +205,8 @@ def winding_test_against_skimage(oracle) -> Measurement:
 @case("FILL-02", scene=f"simple polygons among 150 random ones (seed {POLYGON_SEED}; shapely "
       f"is_valid) x ~700 points (seed {POINT_SEED}); non-zero winding",
       oracle="shapely", metric="unclassified", criterion=Exact(0),
-      expect=_POINT_EXPECT)
+      expect=_POINT_EXPECT,
+      covers=("points-random", "on-vertex", "on-edge"))
 def winding_test_against_shapely(oracle) -> Measurement:
     """Angle (winding) test, non-zero rule, against shapely contains on valid polygons."""
     return _points_case(oracle, point_in_polygon_winding, KINDS, "strict", True, ())
@@ -210,7 +214,8 @@ def winding_test_against_shapely(oracle) -> Measurement:
 
 @case("FILL-03", scene=f"150 random convex, star-shaped and self-intersecting polygons (seed "
       f"{POLYGON_SEED}) x ~700 points (seed {POINT_SEED})", oracle="skimage",
-      metric="unclassified", criterion=Exact(0), expect=_POINT_EXPECT)
+      metric="unclassified", criterion=Exact(0), expect=_POINT_EXPECT,
+      covers=("points-random", "vertex-on-ray", "on-edge", "self-intersecting"))
 def crossing_test_against_skimage(oracle) -> Measurement:
     """Crossing count (half-open rule) against points_in_poly (closed, even-odd)."""
     return _points_case(oracle, point_in_polygon_crossings, KINDS, "half-open", False,
@@ -219,7 +224,8 @@ def crossing_test_against_skimage(oracle) -> Measurement:
 
 @case("FILL-03", scene=f"simple polygons among 150 random ones (seed {POLYGON_SEED}) x ~700 "
       f"points (seed {POINT_SEED})", oracle="shapely", metric="unclassified", criterion=Exact(0),
-      expect=_POINT_EXPECT)
+      expect=_POINT_EXPECT,
+      covers=("points-random", "vertex-on-ray", "on-edge"))
 def crossing_test_against_shapely(oracle) -> Measurement:
     """Crossing count (half-open rule) against shapely contains (strict interior)."""
     return _points_case(oracle, point_in_polygon_crossings, KINDS, "half-open", True,
@@ -238,7 +244,8 @@ def _with_collinear_midpoints(vertices: np.ndarray) -> np.ndarray:
 @case("FILL-04", scene=f"300 random polygons (seed {ORIENTATION_SEED}): convex, star-shaped, "
       "self-intersecting, integer or not, cw or ccw, some with collinear vertices",
       oracle="shapely", metric="disagreements", criterion=Exact(0),
-      expect={"rules.near_collinear_vertex": AtMost(NEAR_COLLINEAR_MEASURED)})
+      expect={"rules.near_collinear_vertex": AtMost(NEAR_COLLINEAR_MEASURED)},
+      covers=("orientation-both", "collinear-vertices", "self-intersecting"))
 def orientation_and_convexity_against_shapely(oracle) -> Measurement:
     """polygon_orientation vs exterior.is_ccw, is_convex vs 'equals its convex hull'."""
     polygons = fill_polygons(ORIENTATION_SEED, 300, GRID)
@@ -296,7 +303,8 @@ def _mask(shape, rr, cc) -> np.ndarray:
       "reaching beyond it: convex, star-shaped, self-intersecting; half with integer vertices",
       oracle="skimage", metric="unclassified", criterion=Exact(0),
       expect={"simple_vs_vectorised_mismatches": Exact(0),
-              "boundary.against_convention": Exact(0)})
+              "boundary.against_convention": Exact(0)},
+      covers=("vertex-on-scan-line", "horizontal-edge", "beyond-image", "self-intersecting"))
 def scanline_fill_against_skimage(oracle) -> Measurement:
     """Scan-line fill (SI/LCA, parity, half-open boundary) against skimage.draw.polygon."""
     rules: dict[str, float] = {"boundary_oracle_inside": 0, "boundary_reference_inside": 0,
@@ -400,7 +408,8 @@ def _flood_case(oracle, connectivity: int) -> Measurement:
 
 @case("FILL-06", scene=f"9 images {FLOOD_SIZE}x{FLOOD_SIZE} (seed {FLOOD_SEED}: noise, 3-level "
       "blocks, mazes, nested rings) x 3 random seeds, 4-connected", oracle="skimage",
-      metric="differing_pixels", criterion=Exact(0))
+      metric="differing_pixels", criterion=Exact(0),
+      covers=("connectivity-4", "deep-recursion"))
 def seed_fill_4_against_skimage(oracle) -> Measurement:
     """Scan-line and stack seed fills, 4-connected, against skimage flood_fill (connectivity=1)."""
     return _flood_case(oracle, 4)
@@ -408,7 +417,8 @@ def seed_fill_4_against_skimage(oracle) -> Measurement:
 
 @case("FILL-06", scene=f"9 images {FLOOD_SIZE}x{FLOOD_SIZE} (seed {FLOOD_SEED}: noise, 3-level "
       "blocks, mazes, nested rings) x 3 random seeds, 8-connected", oracle="skimage",
-      metric="differing_pixels", criterion=Exact(0))
+      metric="differing_pixels", criterion=Exact(0),
+      covers=("connectivity-8", "deep-recursion"))
 def seed_fill_8_against_skimage(oracle) -> Measurement:
     """Scan-line and stack seed fills, 8-connected, against skimage flood_fill (connectivity=2)."""
     return _flood_case(oracle, 8)

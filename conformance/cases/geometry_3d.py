@@ -213,6 +213,13 @@ SCENE_CHECKS = (
     ("VIEW-06", "triangle", "coverage",
      "Viewport transform and pixel centres at +0.5: one triangle's pixels.",
      "silhouette_mismatch_outside_edge"),
+    ("VIEW-06", "pixel_ties", "coverage",
+     "Viewport transform with every vertex on a pixel centre: which centres on an edge are "
+     "covered is decided by the transform's exact +0.5 and the top-left rule.",
+     "silhouette_mismatch_outside_edge"),
+    ("VIEW-05", "near_plane", "depth",
+     "Perspective projection of vertices behind the eye (w < 0): depth after clipping in "
+     "homogeneous space and the divide.", "depth_max_rel"),
     ("CLIP-07", "near_plane", "depth",
      "Clipping in homogeneous space: boxes cut by the near plane keep the right depth.",
      "depth_max_rel"),

@@ -258,7 +258,9 @@ def course_form_mismatches(segments) -> int:
       f"[-{SPAN}, {SPAN}]^2: uniform, shallow, steep, diagonal, zero-length, axis-aligned, "
       f"forced ties", oracle="skimage", metric="unclassified", criterion=Exact(0),
       expect={"tie_pixels.missing": Exact(0), "scalar_vs_batch_mismatches": Exact(0),
-              "course_forms_vs_batch_mismatches": Exact(0)})
+              "course_forms_vs_batch_mismatches": Exact(0)},
+      covers=("octant-all", "axis-aligned", "diagonal", "zero-length", "midpoint-tie",
+              "course-forms"))
 def bresenham_against_skimage_line(oracle) -> Measurement:
     """Eight-octant Bresenham (batch form) against skimage.draw.line, pixel sets per segment.
 
@@ -291,7 +293,8 @@ GRID_SIDE = 9
 
 @case("LINE-02", scene=f"every segment between two points of a {GRID_SIDE} x {GRID_SIDE} grid",
       oracle="skimage", metric="unclassified", criterion=Exact(0),
-      expect={"tie_pixels.missing": Exact(0)})
+      expect={"tie_pixels.missing": Exact(0)},
+      covers=("grid-exhaustive",))
 def bresenham_grid_against_skimage_line(oracle) -> Measurement:
     """Eight-octant Bresenham (batch form) against skimage.draw.line on every segment of a
     grid: pixel sets per segment, differing at exactly the midpoint ties."""
@@ -323,7 +326,8 @@ TRUNCATE_DIFFERING_PIXELS = 873_550
 @case("LINE-01", scene=f"{N_SEGMENTS:,} random segments (seed {SEGMENT_SEED}), the second "
       f"(x or y stepping) version rounded to nearest", oracle="skimage", metric="unclassified",
       criterion=Exact(0), expect={"tie_pixels.missing": Exact(0),
-                                  "truncate.differing_pixels": Exact(TRUNCATE_DIFFERING_PIXELS)})
+                                  "truncate.differing_pixels": Exact(TRUNCATE_DIFFERING_PIXELS)},
+      covers=("octant-all", "rounding-nearest", "rounding-truncate"))
 def equation_against_skimage_line(oracle) -> Measurement:
     """y = a x + b (x = (y - b) / a when steep), exact, rounded half up, against draw.line.
 
@@ -414,7 +418,8 @@ def requirement_control_misses(segments, rr, cc, index) -> dict[str, int]:
 
 @case("LINE-03", scene=f"the {N_SEGMENTS:,} LINE-02 random segments (seed {SEGMENT_SEED})",
       oracle="skimage", metric="failures", criterion=Exact(0),
-      expect={"control_misses": Exact(0)})
+      expect={"control_misses": Exact(0)},
+      covers=("broken-lines", "octant-all"))
 def segment_requirements(oracle) -> Measurement:
     """The course's three requirements on the reference's lines and on skimage's.
 
@@ -522,7 +527,8 @@ def geometric_control_misses(oracle, segments, rr, cc, index) -> dict[str, int]:
 @case("LINE-03", scene=f"the first {GEOMETRY_SEGMENTS:,} LINE-02 random segments "
                         f"(seed {SEGMENT_SEED})",
       oracle="shapely", metric="failures", criterion=Exact(0),
-      expect={"control_misses": Exact(0)})
+      expect={"control_misses": Exact(0)},
+      covers=("broken-lines", "octant-all"))
 def segment_requirements_geometry(oracle) -> Measurement:
     """The course's three requirements on the reference's lines, judged by shapely's geometry
     (pixel squares met by the ideal segment, squares touching, the least pixel count) rather
@@ -562,7 +568,8 @@ def _unique_pixels(rr_cc):
 
 
 @case("CIRC-01", scene=f"every radius 0..{MAX_CIRCLE_RADIUS}", oracle="skimage",
-      metric="differing_pixels", criterion=Exact(0))
+      metric="differing_pixels", criterion=Exact(0),
+      covers=("radius-zero", "radius-small", "radius-large", "centre-offset"))
 def midpoint_circle_against_skimage_bresenham(oracle) -> Measurement:
     """Midpoint circle (integer form) against circle_perimeter(method="bresenham").
 
@@ -617,7 +624,8 @@ ANDRES_MEAN_RATIO = (1.1222254, 1.1222294)
       metric="far_pixels_and_count_violations",
       criterion=KnownDivergence(0, 0, ANDRES_REASON),
       expect={"count_ratio.mean_radius_ge_20": Within(*ANDRES_MEAN_RATIO),
-              "rules.andres-algorithm": Exact(200)})
+              "rules.andres-algorithm": Exact(200)},
+      covers=("radius-zero", "radius-small", "radius-large", "centre-offset"))
 def midpoint_circle_against_skimage_andres(oracle) -> Measurement:
     """Midpoint circle against circle_perimeter(method="andres"): a different algorithm, so a
     dEQP-style check (one-pixel tolerance, pixel-count ratio within ANDRES_COUNT_RATIO)."""
@@ -666,7 +674,8 @@ ZINGL_LARGEST_RELATIVE = (1 / 7 - 1e-6, 1 / 7 + 1e-6)
       criterion=KnownDivergence(0, 0, ZINGL_REASON),
       expect={"count_ratio.total": Within(*ZINGL_TOTAL_RATIO),
               "count_relative_difference.max": Within(*ZINGL_LARGEST_RELATIVE),
-              "rules.zingl-algorithm": Exact(168)})
+              "rules.zingl-algorithm": Exact(168)},
+      covers=("radius-zero", "radii-equal", "radius-thin", "radii-random", "centre-offset"))
 def midpoint_ellipse_against_skimage(oracle) -> Measurement:
     """Midpoint ellipse against ellipse_perimeter (Zingl's algorithm): dEQP-style check."""
     pairs = radii_pairs(ELLIPSE_SEED, N_ELLIPSES, MAX_ELLIPSE_RADIUS)

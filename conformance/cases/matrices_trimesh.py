@@ -47,7 +47,8 @@ def _measurement(errors: dict[str, float], details=None) -> Measurement:
 
 
 @case("MATH-01", scene=f"{COUNT} random vector pairs and triangles (seed {SEED})",
-      oracle="trimesh", metric="max_rel", criterion=AtMost(PRODUCT_TOLERANCE))
+      oracle="trimesh", metric="max_rel", criterion=AtMost(PRODUCT_TOLERANCE),
+      covers=("vectors-random",))
 def products_against_trimesh(oracle) -> Measurement:
     """The dot product against |u| |v| cos(angle) from trimesh's ``vector_norm`` and
     ``angle_between_vectors``; the cross product against ``vector_product``; a plane's unit
@@ -75,7 +76,8 @@ def _random_affine(rng) -> np.ndarray:
 @case("MATH-02", scene=f"{COUNT} random 4x4 matrices and affine transforms (seed {SEED})",
       oracle="trimesh", metric="max_rel", criterion=AtMost(PRODUCT_TOLERANCE),
       expect={"max_rel.inverse": AtMost(INVERSE_TOLERANCE),
-              "max_rel.normals": AtMost(INVERSE_TOLERANCE)})
+              "max_rel.normals": AtMost(INVERSE_TOLERANCE)},
+      covers=("matrices-random",))
 def matrices_against_trimesh(oracle) -> Measurement:
     """Matrix-matrix products (``concatenate_matrices``), matrix-vector products of points and
     directions (``transform_points`` with and without the translation), the inverse
@@ -112,7 +114,8 @@ def matrices_against_trimesh(oracle) -> Measurement:
 @case("MATH-03", scene=f"{COUNT} random perspective projections onto planes, and view frusta "
                        f"(seed {SEED})", oracle="trimesh", metric="max_rel",
       criterion=AtMost(PROJECTION_TOLERANCE),
-      expect={"max_rel.frustum_corners": AtMost(PRODUCT_TOLERANCE)})
+      expect={"max_rel.frustum_corners": AtMost(PRODUCT_TOLERANCE)},
+      covers=("perspective-divide",))
 def homogeneous_against_trimesh(oracle) -> Measurement:
     """Points (x, y, z, 1) through trimesh's perspective matrices, divided by w: onto a plane
     (``projection_matrix`` with a perspective point, whose last row is not (0, 0, 0, 1)) they

@@ -33,7 +33,8 @@ def _max_error(pairs) -> float:
 
 
 @case("MATH-01", scene=f"{COUNT} random vector pairs (seed {SEED})", oracle="trimesh",
-      metric="max_abs", criterion=AtMost(TOLERANCE))
+      metric="max_abs", criterion=AtMost(TOLERANCE),
+      covers=("vectors-random",))
 def vectors_against_trimesh(oracle) -> Measurement:
     """Norm, normalisation and the angle between two vectors."""
     import trimesh.transformations as t
@@ -47,7 +48,8 @@ def vectors_against_trimesh(oracle) -> Measurement:
 
 
 @case("MATH-04", scene=f"{COUNT} random elementary transforms (seed {SEED})", oracle="trimesh",
-      metric="max_abs", criterion=AtMost(TOLERANCE))
+      metric="max_abs", criterion=AtMost(TOLERANCE),
+      covers=("transforms-random", "shear-base-line"))
 def elementary_transforms_against_trimesh(oracle) -> Measurement:
     """Rotations about x, y, z (the course's sign rule), translations, isotropic scaling and
     scaling along one axis, reflections, and shear parallel to x about y = y_ref."""
@@ -74,7 +76,8 @@ def elementary_transforms_against_trimesh(oracle) -> Measurement:
 
 
 @case("MATH-05", scene=f"{COUNT} random compositions (seed {SEED})", oracle="trimesh",
-      metric="max_abs", criterion=AtMost(TOLERANCE))
+      metric="max_abs", criterion=AtMost(TOLERANCE),
+      covers=("composition-random", "course-example"))
 def composition_against_trimesh(oracle) -> Measurement:
     """T(p) R T(-p) against trimesh's rotation about an axis through p, and chains of three
     transforms against ``concatenate_matrices`` (same right-to-left order)."""
@@ -96,7 +99,8 @@ def composition_against_trimesh(oracle) -> Measurement:
 
 
 @case("MATH-06", scene=f"{COUNT} random orthonormal frames (seed {SEED})", oracle="trimesh",
-      metric="max_abs", criterion=AtMost(1e-9))
+      metric="max_abs", criterion=AtMost(1e-9),
+      covers=("frame-orthonormal", "origin-random"))
 def change_of_frame_against_trimesh(oracle) -> Measurement:
     """The matrix of frame R2 in R1, and its inverse, against trimesh: ``superimposition_matrix``
     finds (by SVD) the rigid motion taking R2's origin and axis tips, (0, 0, 0), (1, 0, 0),
@@ -126,7 +130,8 @@ def change_of_frame_against_trimesh(oracle) -> Measurement:
 
 
 @case("MATH-07", scene=f"{COUNT} random transforms of each class (seed {SEED})",
-      oracle="trimesh", metric="disagreements", criterion=Exact(0))
+      oracle="trimesh", metric="disagreements", criterion=Exact(0),
+      covers=("class-each",))
 def transform_classes_against_trimesh(oracle) -> Measurement:
     """The narrowest class of a matrix (rigid, similarity, affine, projective) against the one
     read off trimesh's ``decompose_matrix`` (scales, shears, perspective partition)."""
