@@ -15,7 +15,7 @@ class ShapelyOracle:
     capabilities = frozenset({"clip_segment", "clip_polygon_area", "clip_polygon_parts",
                               "line_coverage", "point_in_polygon", "is_valid", "is_ccw",
                               "is_convex", "pixels_crossed", "pixels_adjacent", "segments_meet",
-                              "cell_areas", "distances"})
+                              "cell_areas", "distances", "boundary_meets_boxes"})
 
     def available(self) -> tuple[bool, str]:
         try:
@@ -141,6 +141,19 @@ class ShapelyOracle:
                             (ii.ravel() + 1) / k)
         polygon = shapely.Polygon(vertices)
         return shapely.area(shapely.intersection(cells, polygon)).reshape(ii.shape)
+
+    def boundary_meets_boxes(self, vertices, boxes) -> np.ndarray:
+        """Whether the polygon's boundary meets each box ``(xmin, ymin, xmax, ymax)`` (closed
+        boxes: touching counts).
+
+        >>> ShapelyOracle().boundary_meets_boxes([(0, 0), (1, 0), (0, 1)],
+        ...                                      [(0.2, 0.2, 0.3, 0.3), (0.4, 0.4, 0.6, 0.6)])
+        array([False,  True])
+        """
+        import shapely
+        boxes = np.asarray(boxes, float).reshape(-1, 4)
+        cells = shapely.box(boxes[:, 0], boxes[:, 1], boxes[:, 2], boxes[:, 3])
+        return shapely.intersects(shapely.Polygon(vertices).boundary, cells)
 
     def distances(self, points_a, points_b) -> np.ndarray:
         """Euclidean distance between ``points_a[i]`` and ``points_b[i]`` ((x, y) points).

@@ -33,7 +33,11 @@ DOMAIN_PLANTED = [("MATH-06-rigid-inverse",
                    "math-06-trimesh-change-of-frame-affine-against-trimesh",
                    "math-06-trimesh-change-of-frame-against-trimesh"),
                   ("SHADE-04-clamp-to-size", "shade-04-exact-texture-lookup-against-definition",
-                   None)]
+                   None),
+                  *((mutant, "aa-02-shapely-adaptive-options-against-geometry",
+                     "aa-02-shapely-adaptive-pattern-against-exact-coverage")
+                    for mutant in ("AA-02-adaptive-tolerance-ignored",
+                                   "AA-02-adaptive-child-from-pixel"))]
 
 
 def mutated(mutant) -> tuple[types.ModuleType, types.ModuleType]:
