@@ -1,4 +1,5 @@
-"""AA-02's adaptive sampler over its options, judged by its definition against shapely.
+"""AA-02's adaptive sampler over its options, judged by its definition against shapely, and
+AA-04's area sampling at widths other than 1.
 
 The adaptive case of ``antialiasing.py`` runs one setting (3 x 3 a cell, refined once, tolerance
 0), so a bug in another depth, grid or tolerance passes it. This case runs the sampler over its
@@ -16,11 +17,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from conformance.criteria import Exact
-from conformance.inputs import star_polygon
+from conformance.criteria import AtMost, Exact
+from conformance.inputs import float_segments, star_polygon
 from conformance.measurement import Measurement
 from conformance.registry import case
 from reference_impl.raster.antialias import adaptive_pattern, estimate_coverage, polygon_scene
+from reference_impl.raster.antialiased_lines import line_aa_area
 
 SHAPE = (32, 32)
 STAR = star_polygon()
@@ -110,3 +112,36 @@ def adaptive_options_against_geometry(oracle) -> Measurement:
     metrics["definition_violations"] = float(total)
     return Measurement(metrics, {}, {"seed": None, "options": [list(o) for o in OPTIONS]}, {},
                        f"{total} violations of the definition over {len(OPTIONS)} settings")
+
+
+# AA-04 at other widths: thin (0.1, 0.5) and thick (2, 3.7) bands, whose corners reach two and
+# three pixels away from the axis (a width-1 band meets at most the pixels next to its axis).
+WIDTHS = (0.1, 0.5, 2.0, 3.7)
+WIDTH_SEED, N_WIDTH_SEGMENTS = 41, 60
+# Both sides compute the same areas in double precision (the width-1 case measures 8e-15); 1e-9
+# is the precision the shapely adapter claims, as for that case.
+WIDTH_BOUND = 1e-9
+
+
+@case("AA-04", scene=f"{N_WIDTH_SEGMENTS} random float segments in 48x48 (seed {WIDTH_SEED}) "
+      f"at widths {', '.join(map(str, WIDTHS))}", oracle="shapely", metric="error.max",
+      criterion=AtMost(WIDTH_BOUND), covers=("width-other", "random-segments"))
+def area_sampling_widths_against_shapely(oracle) -> Measurement:
+    """Unweighted area sampling of bands of other widths vs shapely's exact areas (flat caps):
+    ``error.max`` is the largest |coverage - exact area| over every pixel and width."""
+    shape = (48, 48)
+    worst = {width: 0.0 for width in WIDTHS}
+    for segment in float_segments(WIDTH_SEED, N_WIDTH_SEGMENTS, 5.0, 42.0):
+        r0, c0, r1, c1 = segment
+        for width in WIDTHS:
+            rr, cc, val = line_aa_area(*segment, width=width)
+            ours = np.zeros(shape)
+            keep = (rr >= 0) & (rr < shape[0]) & (cc >= 0) & (cc < shape[1])
+            np.add.at(ours, (rr[keep], cc[keep]), val[keep])
+            exact = oracle.line_coverage((c0 + 0.5, r0 + 0.5), (c1 + 0.5, r1 + 0.5), shape, width)
+            worst[width] = max(worst[width], float(np.abs(ours - exact).max()))
+    return Measurement({"error.max": max(worst.values()),
+                        **{f"error.max_width_{w:g}": v for w, v in worst.items()}}, {},
+                       {"seed": WIDTH_SEED, "widths": list(WIDTHS)}, {},
+                       f"max |coverage - exact area| {max(worst.values()):.3g} over "
+                       f"{len(WIDTHS)} widths")

@@ -37,7 +37,10 @@ DOMAIN_PLANTED = [("MATH-06-rigid-inverse",
                   *((mutant, "aa-02-shapely-adaptive-options-against-geometry",
                      "aa-02-shapely-adaptive-pattern-against-exact-coverage")
                     for mutant in ("AA-02-adaptive-tolerance-ignored",
-                                   "AA-02-adaptive-child-from-pixel"))]
+                                   "AA-02-adaptive-child-from-pixel")),
+                  ("AA-04-candidates-width-one",
+                   "aa-04-shapely-area-sampling-widths-against-shapely",
+                   "aa-04-shapely-area-sampling-against-shapely")]
 
 
 def mutated(mutant) -> tuple[types.ModuleType, types.ModuleType]:
