@@ -230,3 +230,41 @@ def change_of_frame_affine_against_trimesh(oracle) -> Measurement:
                         **{f"max_rel.{k}": v for k, v in errors.items()},
                         "condition.max": max(conditions)},
                        details={"seed": SEED + 6, "count": COUNT, "kinds": list(FRAME_KINDS)})
+
+
+# Parallel and antiparallel pairs: v = k u with k in +-[0.1, 10], and u itself. There the cosine
+# is 1 or -1 up to rounding and may leave [-1, 1] (arccos would give NaN without a clip), and
+# arccos turns an ulp of the cosine into sqrt(2 ulp) = 2.1e-8 of angle: measured 2.6e-8 against
+# the exact 0 or pi and against trimesh. 1e-7 is four times that; an angle off by a sign or a
+# missing clip gives pi or NaN. The cross product's norm over |u| |v| is measured 1.0e-16 (it
+# is 0 exactly); 1e-14 leaves 100 times that.
+PARALLEL_ANGLE_TOLERANCE = 1e-7
+PARALLEL_CROSS_TOLERANCE = 1e-14
+
+
+@case("MATH-01", scene=f"{COUNT} random parallel and antiparallel pairs v = k u (seed {SEED})",
+      oracle="trimesh", metric="max_abs", criterion=AtMost(PARALLEL_ANGLE_TOLERANCE),
+      expect={"cross.max_relative": AtMost(PARALLEL_CROSS_TOLERANCE)},
+      covers=("vectors-parallel",))
+def parallel_vectors_against_trimesh(oracle) -> Measurement:
+    """Angle between parallel and antiparallel vectors against trimesh's
+    ``angle_between_vectors`` and the exact 0 or pi; the cross product against
+    ``vector_product`` and 0 (relative to |u| |v|)."""
+    import trimesh.transformations as t
+    rng = np.random.default_rng(SEED + 1)
+    u = rng.uniform(-10, 10, (COUNT, 3))
+    k = rng.uniform(0.1, 10, COUNT) * np.where(np.arange(COUNT) % 2 == 0, 1, -1)
+    k[::10] = 1.0                                       # u against itself
+    v = u * k[:, None]
+    exact = np.where(k > 0, 0.0, np.pi)
+    ours = vectors.angle_between(u, v)
+    cross = vectors.cross(u, v)
+    scale = np.linalg.norm(u, axis=1) * np.linalg.norm(v, axis=1)
+    errors = {"angle_exact": float(np.max(np.abs(ours - exact))),
+              "angle_trimesh": float(np.max(np.abs(ours - t.angle_between_vectors(u, v, axis=1))))}
+    return Measurement({"max_abs": max(errors.values()),
+                        **{f"max_abs.{key}": value for key, value in errors.items()},
+                        "cross.max_relative": float(np.max(np.linalg.norm(cross, axis=1) / scale)),
+                        "cross.max_abs_trimesh": float(np.max(np.abs(
+                            cross - t.vector_product(u, v, axis=1))))},
+                       details={"seed": SEED + 1, "count": COUNT})

@@ -38,6 +38,8 @@ DOMAIN_PLANTED = [("MATH-06-rigid-inverse",
                      "aa-02-shapely-adaptive-pattern-against-exact-coverage")
                     for mutant in ("AA-02-adaptive-tolerance-ignored",
                                    "AA-02-adaptive-child-from-pixel")),
+                  ("MATH-01-angle-unclipped", "math-01-trimesh-parallel-vectors-against-trimesh",
+                   "math-01-trimesh-vectors-against-trimesh"),
                   ("AA-04-candidates-width-one",
                    "aa-04-shapely-area-sampling-widths-against-shapely",
                    "aa-04-shapely-area-sampling-against-shapely")]
