@@ -147,8 +147,9 @@ def gupta_sproull_against_definition(oracle) -> Measurement:
     kinds = len(segments) - N_RANDOM_SEGMENTS
     cone_segments = set(range(kinds - 2)) | set(range(N_CONE_DRAWINGS))
     for index, segment in enumerate(segments):
+        r0, c0, r1, c1 = segment
         for filter in ("gaussian", "cone") if index in cone_segments else ("gaussian",):
-            rr, cc, val = line_gupta_sproull(*segment, filter=filter)
+            rr, cc, val = line_gupta_sproull(r0, c0, r1, c1, filter=filter)
             ours = {(int(r), int(c)): float(v) for r, c, v in zip(rr, cc, val)}
             exact = oracle.gupta_sproull(*segment, filter=filter)
             count, worst = _compare(ours, exact)

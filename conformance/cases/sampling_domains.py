@@ -134,7 +134,7 @@ def area_sampling_widths_against_shapely(oracle) -> Measurement:
     for segment in float_segments(WIDTH_SEED, N_WIDTH_SEGMENTS, 5.0, 42.0):
         r0, c0, r1, c1 = segment
         for width in WIDTHS:
-            rr, cc, val = line_aa_area(*segment, width=width)
+            rr, cc, val = line_aa_area(r0, c0, r1, c1, width=width)
             ours = np.zeros(shape)
             keep = (rr >= 0) & (rr < shape[0]) & (cc >= 0) & (cc < shape[1])
             np.add.at(ours, (rr[keep], cc[keep]), val[keep])

@@ -212,8 +212,8 @@ def change_of_frame_affine_against_trimesh(oracle) -> Measurement:
     rng = np.random.default_rng(SEED + 6)
     errors = {"frame": 0.0, "inverse": 0.0}
     conditions = []
-    in_r2 = np.column_stack([[[0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1.0]],
-                             rng.uniform(-2, 2, (3, 4))])
+    tips = np.array([[0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1.0]])   # origin and axis tips
+    in_r2 = np.hstack([tips, rng.uniform(-2, 2, (3, 4))])
     for index in range(COUNT):
         axes = _affine_frame(rng, FRAME_KINDS[index % len(FRAME_KINDS)])
         origin = rng.uniform(-10, 10, 3)
