@@ -21,9 +21,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from conformance.criteria import AtMost
+from conformance.criteria import AtMost, Exact
 from conformance.measurement import Measurement
 from conformance.registry import case
+from reference_impl.errors import InvalidInputError
 from reference_impl.geometry import transforms as tf
 from reference_impl.geometry import vectors
 
@@ -149,3 +150,59 @@ def homogeneous_against_trimesh(oracle) -> Measurement:
         errors["frustum_corners"] = max(errors["frustum_corners"], _relative(
             tf.transform_points(clip, np.array(corners)), np.array(cube), 1.0))
     return _measurement(errors)
+
+
+# Singular and nearly singular matrices: trimesh's projections onto planes (orthographic and
+# perspective, rank 3) and flattening scales (factor 0 along a direction) have no inverse, and
+# nor, to 16 digits, do matrices of condition number 1e13 to 1e15 (past MAX_CONDITION, 1e12):
+# the reference must refuse them all. Below it (1e6 to 1e11) it must invert, and its inverse
+# equals trimesh's inverse_matrix (both LU): measured 0 difference, judged by
+# INVERSE_TOLERANCE as for the random matrices.
+NEAR_SINGULAR_EXPONENTS = (6, 8, 10, 11)
+PAST_LIMIT_EXPONENTS = (13, 14, 15)
+
+
+def _conditioned(rng, exponent: int) -> np.ndarray:
+    """A 4x4 matrix of singular values 1, 2, 0.5 and 10^-exponent, between random rotations."""
+    u, _ = np.linalg.qr(rng.normal(size=(4, 4)))
+    v, _ = np.linalg.qr(rng.normal(size=(4, 4)))
+    return u @ np.diag([1.0, 2.0, 0.5, 10.0 ** -exponent]) @ v.T
+
+
+@case("MATH-02", scene=f"trimesh's projections and flattening scales, and matrices of condition "
+      f"1e6 to 1e15 (seed {SEED})", oracle="trimesh", metric="wrong_refusals",
+      criterion=Exact(0), expect={"max_rel.inverse": AtMost(INVERSE_TOLERANCE)},
+      covers=("matrices-singular",))
+def singular_matrices_against_trimesh(oracle) -> Measurement:
+    """The inverse at its limits: ``wrong_refusals`` counts singular or past-limit matrices the
+    reference inverted and invertible ones it refused; ``max_rel.inverse`` compares the
+    accepted inverses with trimesh's ``inverse_matrix``."""
+    import trimesh.transformations as t
+    rng = np.random.default_rng(SEED + 2)
+    singular = []
+    for _ in range(COUNT // 10):
+        point, normal = rng.uniform(-10, 10, 3), rng.normal(size=3)
+        singular.append(t.projection_matrix(point, normal))
+        singular.append(t.projection_matrix(point, normal, perspective=rng.uniform(-10, 10, 3)))
+        singular.append(t.scale_matrix(0.0, point, normal))
+        singular.extend(_conditioned(rng, e) for e in PAST_LIMIT_EXPONENTS)
+    invertible = [_conditioned(rng, e) for _ in range(COUNT // 10)
+                  for e in NEAR_SINGULAR_EXPONENTS]
+    wrong, worst = 0, 0.0
+    for matrix in singular:
+        try:
+            tf.inverse(matrix)
+            wrong += 1
+        except InvalidInputError:
+            pass
+    for matrix in invertible:
+        try:
+            ours = tf.inverse(matrix)
+        except InvalidInputError:
+            wrong += 1
+            continue
+        theirs = t.inverse_matrix(matrix)
+        worst = max(worst, _relative(ours, theirs, np.max(np.abs(theirs))))
+    return Measurement({"wrong_refusals": float(wrong), "max_rel.inverse": worst,
+                        "singular": float(len(singular)), "invertible": float(len(invertible))},
+                       details={"seed": SEED + 2, "count": COUNT})
