@@ -23,12 +23,15 @@ its integral by quadrature (``scipy.integrate.quad``).
   closed definition (the pixel nearest the ideal line, a tie kept on the start's side, as the
   course's ``e > 0``), ``D^2`` as a rational, and the filter :func:`gaussian_of_squared_distance`
   or :func:`cone_band_integral` (quadrature of the cone over the band of width 1).
+- :func:`look_at_pose`: the look-at camera pose (right = up x backward, normalised; true up =
+  backward x right) in 60-digit decimals, for up vectors nearly parallel to the view.
 - :func:`texture_lookup`: SHADE-04's nearest and bilinear lookups with OpenGL 4.5's wrap modes
   (section 8.14.2 and table 8.20: ``repeat``, ``clamp`` to edge, ``mirror``ed repeat), the
   texel coordinates and blending weights in rationals.
 """
 from __future__ import annotations
 
+import decimal
 import functools
 import math
 from fractions import Fraction
@@ -283,6 +286,41 @@ def texture_lookup(image, uv, filter: str, wrap: str) -> np.ndarray:
     return np.array(colours, float).reshape(-1, 3)
 
 
+def look_at_pose(position, target, up) -> np.ndarray | None:
+    """``world_from_camera`` of a camera at ``position`` looking at ``target``, computed in
+    60-digit decimals from the float inputs (taken exactly) and rounded once: columns right,
+    true up, backward (unit vectors) and the position. ``None`` where ``up`` is exactly parallel
+    to the view direction (no pose exists).
+
+    >>> look_at_pose([0, 0, 5], [0, 0, 0], [0, 1, 0])[:3, :3].tolist()
+    [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
+    >>> look_at_pose([0, 0, 5], [0, 0, 0], [0, 0, 2]) is None
+    True
+    """
+    with decimal.localcontext() as context:
+        context.prec = 60
+        p = [decimal.Decimal(float(v)) for v in position]
+        u = [decimal.Decimal(float(v)) for v in up]
+        forward = [decimal.Decimal(float(t)) - q for t, q in zip(target, p)]
+
+        def cross(a, b):
+            return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                    a[0] * b[1] - a[1] * b[0]]
+
+        def unit(a):
+            length = sum(x * x for x in a).sqrt()
+            return [x / length for x in a]
+        backward = unit([-x for x in forward])
+        right = cross(u, backward)
+        if all(x == 0 for x in cross(u, forward)):
+            return None
+        right = unit(right)
+        pose = np.eye(4)
+        for column, axis in enumerate((right, cross(backward, right), backward, p)):
+            pose[:3, column] = [float(x) for x in axis]
+        return pose
+
+
 class ExactArithmeticOracle:
     """The definitions above behind the oracle protocol (``name``, ``capabilities``,
     ``available``).
@@ -292,7 +330,8 @@ class ExactArithmeticOracle:
     """
     name = "exact"
     capabilities = frozenset({"ellipse_quadrant", "ellipse_region1_violations",
-                              "gupta_sproull", "distance_filter", "texture_lookup"})
+                              "gupta_sproull", "distance_filter", "texture_lookup",
+                              "look_at_pose"})
 
     def available(self) -> tuple[bool, str]:
         try:
@@ -327,3 +366,7 @@ class ExactArithmeticOracle:
     def texture_lookup(self, image, uv, filter: str, wrap: str) -> np.ndarray:
         """:func:`texture_lookup`."""
         return texture_lookup(image, uv, filter, wrap)
+
+    def look_at_pose(self, position, target, up) -> np.ndarray | None:
+        """:func:`look_at_pose`."""
+        return look_at_pose(position, target, up)

@@ -1,6 +1,7 @@
 """The reference's own algorithm judged exactly where its renderers compute another (CIRC-02,
 AA-06) or reach only part of the input domain (SHADE-04's lookups: the scenes wrap by repeat
-and mirror only, inside a few tiles), against the exact-arithmetic oracle
+and mirror only, inside a few tiles; VIEW-02's look-at: every scene's up is far from the view
+direction), against the exact-arithmetic oracle
 (``oracles/exact_arithmetic.py``).
 
 skimage's ellipse is Zingl's and its antialiased line is Zingl's ``plotLineAA``: their cases
@@ -19,6 +20,8 @@ from conformance.criteria import AtMost, Exact
 from conformance.inputs import line_drawings, radii_pairs
 from conformance.measurement import Measurement
 from conformance.registry import case
+from reference_impl.camera.viewing import world_from_camera
+from reference_impl.errors import InvalidInputError
 from reference_impl.raster.ellipses import (
     MAX_RADIUS,
     ellipse_perimeter,
@@ -232,3 +235,59 @@ def texture_lookup_against_definition(oracle) -> Measurement:
     return Measurement({"max_abs_error": largest, "lookups": float(lookups)}, {},
                        {"seed": TEXTURE_SEED, "worst": worst}, {},
                        f"max |reference - definition| {largest:.3g} over {lookups} lookups")
+
+
+# Look-at with an up vector nearly parallel to the view: angles of 1e-2 to 1e-11 rad between
+# them (and generic ones, 0.1 to pi/2), up scaled by 10^-6 to 10^6, and up exactly parallel.
+# right = up x backward has length |up| sin(angle), so normalising it multiplies its rounding
+# by 1 / sin(angle): the pose's error is C eps / sin(angle). Measured C <= 0.49 at the small
+# angles and 1.0 at the generic ones (an ulp or two of a unit axis); 4 leaves four times that,
+# while a wrong axis or order is off by order 1 (C ~ 1e15 at the generic angles). Below 1e-12
+# |up| the reference refuses (its documented limit), so angles of 1e-11 and more must be
+# accepted and exact parallels refused.
+LOOK_AT_SEED = 43
+LOOK_AT_ANGLES = (1e-2, 1e-4, 1e-6, 1e-8, 1e-10, 1e-11)
+N_LOOK_AT = 60
+LOOK_AT_CONSTANT = 4.0
+EPS = float(np.finfo(float).eps)
+
+
+@case("VIEW-02", scene=f"look-at with up at 1e-2 to 1e-11 rad from the view direction, scaled "
+      f"1e-6 to 1e6, generic and exactly parallel ({N_LOOK_AT} each, seed {LOOK_AT_SEED})",
+      oracle="exact", metric="error_constant", criterion=AtMost(LOOK_AT_CONSTANT),
+      expect={"wrong_refusals": Exact(0)},
+      covers=("up-near-view-direction", "up-scaled"))
+def look_at_near_parallel_against_decimals(oracle) -> Measurement:
+    """world_from_camera against the pose in 60-digit decimals: ``error_constant`` is the
+    largest |reference - exact| of the axes times sin(angle) / eps; ``wrong_refusals`` counts
+    poses refused where one exists and parallel ups accepted."""
+    rng = np.random.default_rng(LOOK_AT_SEED)
+    worst, wrong = 0.0, 0
+    for angle in (*LOOK_AT_ANGLES, None, 0.0):
+        for _ in range(N_LOOK_AT):
+            position, target = rng.uniform(-10, 10, (2, 3))
+            if angle == 0.0:                        # exactly parallel: integer coordinates
+                position, target = np.rint(position), np.rint(target) + [0, 0, 1]
+            forward = (target - position) / np.linalg.norm(target - position)
+            other = rng.normal(size=3)
+            other -= other.dot(forward) * forward
+            other /= np.linalg.norm(other)
+            theta = rng.uniform(0.1, np.pi / 2) if angle is None else angle
+            up = (np.cos(theta) * forward + np.sin(theta) * other) * 10 ** rng.uniform(-6, 6)
+            if angle == 0.0:
+                up = (target - position) * rng.integers(1, 5)
+            exact = oracle.look_at_pose(position, target, up)
+            try:
+                ours = world_from_camera(position, target, up)
+            except InvalidInputError:
+                wrong += exact is not None
+                continue
+            if exact is None:
+                wrong += 1
+                continue
+            error = float(np.max(np.abs(ours - exact)[:3, :3]))
+            worst = max(worst, float(error * np.sin(theta) / EPS))
+    return Measurement({"error_constant": worst, "wrong_refusals": float(wrong)}, {},
+                       {"seed": LOOK_AT_SEED, "angles": list(LOOK_AT_ANGLES)}, {},
+                       f"pose error at most {worst:.3g} eps / sin(angle); {wrong} wrong "
+                       f"refusals")
