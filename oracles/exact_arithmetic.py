@@ -23,6 +23,9 @@ its integral by quadrature (``scipy.integrate.quad``).
   closed definition (the pixel nearest the ideal line, a tie kept on the start's side, as the
   course's ``e > 0``), ``D^2`` as a rational, and the filter :func:`gaussian_of_squared_distance`
   or :func:`cone_band_integral` (quadrature of the cone over the band of width 1).
+- :func:`midpoint_circle_octant`: the midpoint circle's second octant from its closed
+  definition (each column's row the one whose midpoint test puts the circle between
+  ``y - 1/2`` and ``y + 1/2``), with Python's exact integer square root.
 - :func:`look_at_pose`: the look-at camera pose (right = up x backward, normalised; true up =
   backward x right) in 60-digit decimals, for up vectors nearly parallel to the view.
 - :func:`texture_lookup`: SHADE-04's nearest and bilinear lookups with OpenGL 4.5's wrap modes
@@ -286,6 +289,36 @@ def texture_lookup(image, uv, filter: str, wrap: str) -> np.ndarray:
     return np.array(colours, float).reshape(-1, 3)
 
 
+def midpoint_circle_octant(radius: int) -> list[tuple[int, int]]:
+    """The second octant of the midpoint circle, from ``(0, r)`` to the first point with
+    ``y <= x``, by its closed definition.
+
+    Where the slope is at most 1 the midpoint algorithm keeps, at each column x, the row y
+    nearest the circle by the midpoint test: the largest y with ``x^2 + (y - 1/2)^2 < r^2``,
+    that is ``(2y - 1)^2 < D = 4 (r^2 - x^2)``, so ``2y - 1`` is the largest odd number not
+    above ``isqrt(D - 1)`` (at ``x = r``, ``D = 0``: row 0, where the circle is). A step
+    moves one row at most (E or SE): past the diagonal, where the slope exceeds 1, the last
+    point is the row below the previous one when the nearest row is further down.
+
+    >>> midpoint_circle_octant(5)
+    [(0, 5), (1, 5), (2, 5), (3, 4), (4, 3)]
+    >>> midpoint_circle_octant(0)
+    [(0, 0)]
+    """
+    if radius == 0:
+        return [(0, 0)]
+    points: list[tuple[int, int]] = []
+    x = 0
+    while True:
+        d = 4 * (radius * radius - x * x)
+        nearest = (math.isqrt(d - 1) + 1) // 2 if d > 0 else 0    # x = r: row 0
+        y = nearest if not points else max(nearest, points[-1][1] - 1)
+        points.append((x, y))
+        if y <= x:
+            return points
+        x += 1
+
+
 def look_at_pose(position, target, up) -> np.ndarray | None:
     """``world_from_camera`` of a camera at ``position`` looking at ``target``, computed in
     60-digit decimals from the float inputs (taken exactly) and rounded once: columns right,
@@ -331,7 +364,7 @@ class ExactArithmeticOracle:
     name = "exact"
     capabilities = frozenset({"ellipse_quadrant", "ellipse_region1_violations",
                               "gupta_sproull", "distance_filter", "texture_lookup",
-                              "look_at_pose"})
+                              "look_at_pose", "midpoint_circle_octant"})
 
     def available(self) -> tuple[bool, str]:
         try:
@@ -370,3 +403,7 @@ class ExactArithmeticOracle:
     def look_at_pose(self, position, target, up) -> np.ndarray | None:
         """:func:`look_at_pose`."""
         return look_at_pose(position, target, up)
+
+    def midpoint_circle_octant(self, radius: int) -> list[tuple[int, int]]:
+        """:func:`midpoint_circle_octant`."""
+        return midpoint_circle_octant(radius)

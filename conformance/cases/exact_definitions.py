@@ -22,6 +22,7 @@ from conformance.measurement import Measurement
 from conformance.registry import case
 from reference_impl.camera.viewing import world_from_camera
 from reference_impl.errors import InvalidInputError
+from reference_impl.raster.circles import circle_octant
 from reference_impl.raster.ellipses import (
     MAX_RADIUS,
     ellipse_perimeter,
@@ -291,3 +292,29 @@ def look_at_near_parallel_against_decimals(oracle) -> Measurement:
                        {"seed": LOOK_AT_SEED, "angles": list(LOOK_AT_ANGLES)}, {},
                        f"pose error at most {worst:.3g} eps / sin(angle); {wrong} wrong "
                        f"refusals")
+
+
+# The midpoint circle at the largest radius it takes (MAX_RADIUS = 10^6) and the one below it:
+# a million steps of the decision variable (|h| up to 4e6), against the octant's closed
+# definition with Python's exact integer square root (skimage's whole perimeter at that radius
+# costs tens of seconds on a loaded machine; the octant, 707,108 points, about 2 s a radius).
+LARGEST_RADII = (MAX_RADIUS, MAX_RADIUS - 1)
+
+
+@case("CIRC-01", scene=f"the second octant at radii {MAX_RADIUS:,} (MAX_RADIUS) and "
+      f"{MAX_RADIUS - 1:,}", oracle="exact", metric="differing_points",
+      criterion=Exact(0), covers=("radius-max",))
+def midpoint_circle_octant_against_definition(oracle) -> Measurement:
+    """circle_octant at the largest radii against the octant's closed definition: each
+    column's row the nearest by the midpoint test, one row a step at most. ``differing_points``
+    counts the points of either list not in the other's place."""
+    differing = 0
+    for radius in LARGEST_RADII:
+        x, y = circle_octant(radius)
+        ours = list(zip(x.tolist(), y.tolist()))
+        exact = oracle.midpoint_circle_octant(radius)
+        differing += sum(a != b for a, b in zip(ours, exact)) + abs(len(ours) - len(exact))
+    return Measurement({"differing_points": float(differing)}, {},
+                       {"seed": None, "radii": list(LARGEST_RADII)}, {},
+                       f"{differing} differing points of the octants at radii "
+                       f"{', '.join(f'{r:,}' for r in LARGEST_RADII)}")
