@@ -33,7 +33,8 @@ def _max_error(pairs) -> float:
 
 
 @case("MATH-01", scene=f"{COUNT} random vector pairs (seed {SEED})", oracle="trimesh",
-      metric="max_abs", criterion=AtMost(TOLERANCE))
+      metric="max_abs", criterion=AtMost(TOLERANCE),
+      covers=("vectors-random",))
 def vectors_against_trimesh(oracle) -> Measurement:
     """Norm, normalisation and the angle between two vectors."""
     import trimesh.transformations as t
@@ -47,7 +48,8 @@ def vectors_against_trimesh(oracle) -> Measurement:
 
 
 @case("MATH-04", scene=f"{COUNT} random elementary transforms (seed {SEED})", oracle="trimesh",
-      metric="max_abs", criterion=AtMost(TOLERANCE))
+      metric="max_abs", criterion=AtMost(TOLERANCE),
+      covers=("transforms-random", "shear-base-line"))
 def elementary_transforms_against_trimesh(oracle) -> Measurement:
     """Rotations about x, y, z (the course's sign rule), translations, isotropic scaling and
     scaling along one axis, reflections, and shear parallel to x about y = y_ref."""
@@ -74,7 +76,8 @@ def elementary_transforms_against_trimesh(oracle) -> Measurement:
 
 
 @case("MATH-05", scene=f"{COUNT} random compositions (seed {SEED})", oracle="trimesh",
-      metric="max_abs", criterion=AtMost(TOLERANCE))
+      metric="max_abs", criterion=AtMost(TOLERANCE),
+      covers=("composition-random", "course-example"))
 def composition_against_trimesh(oracle) -> Measurement:
     """T(p) R T(-p) against trimesh's rotation about an axis through p, and chains of three
     transforms against ``concatenate_matrices`` (same right-to-left order)."""
@@ -96,7 +99,8 @@ def composition_against_trimesh(oracle) -> Measurement:
 
 
 @case("MATH-06", scene=f"{COUNT} random orthonormal frames (seed {SEED})", oracle="trimesh",
-      metric="max_abs", criterion=AtMost(1e-9))
+      metric="max_abs", criterion=AtMost(1e-9),
+      covers=("frame-orthonormal", "origin-random"))
 def change_of_frame_against_trimesh(oracle) -> Measurement:
     """The matrix of frame R2 in R1, and its inverse, against trimesh: ``superimposition_matrix``
     finds (by SVD) the rigid motion taking R2's origin and axis tips, (0, 0, 0), (1, 0, 0),
@@ -126,7 +130,8 @@ def change_of_frame_against_trimesh(oracle) -> Measurement:
 
 
 @case("MATH-07", scene=f"{COUNT} random transforms of each class (seed {SEED})",
-      oracle="trimesh", metric="disagreements", criterion=Exact(0))
+      oracle="trimesh", metric="disagreements", criterion=Exact(0),
+      covers=("class-each",))
 def transform_classes_against_trimesh(oracle) -> Measurement:
     """The narrowest class of a matrix (rigid, similarity, affine, projective) against the one
     read off trimesh's ``decompose_matrix`` (scales, shears, perspective partition)."""
@@ -171,3 +176,95 @@ def _class_from_decomposition(oracle, matrix) -> str:
     if np.max(np.abs(shear)) > 1e-9 or np.ptp(np.abs(scale)) > 1e-9:
         return "affine"
     return "rigid" if np.allclose(scale, 1, atol=1e-9) else "similarity"
+
+
+# Frames that are not orthonormal: axes scaled by 0.1..10 each, sheared (each axis mixed with
+# the others by up to +-1), a third left-handed, so that an inverse taken as the transpose
+# (right for rotations only) or an axis normalised on the way fails. Their condition numbers
+# reach 130. The largest entry error relative to the largest entry, measured 8.3e-15 (frame
+# 4.8e-15, inverse 8.3e-15); 1e-12 leaves 120 times that for the registration's rounding,
+# while a transposed inverse is off by order 1.
+AFFINE_FRAME_TOLERANCE = 1e-12
+FRAME_KINDS = ("scaled", "sheared", "left-handed", "scaled-sheared")
+
+
+def _affine_frame(rng, kind: str) -> np.ndarray:
+    """Axes (columns) of a frame of ``kind``: a rotation (QR) times a scale and/or shear."""
+    rotation, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+    rotation[:, 2] *= np.sign(np.linalg.det(rotation))
+    scale = np.diag(10.0 ** rng.uniform(-1, 1, 3)) if "scaled" in kind else np.eye(3)
+    shear = np.eye(3) + (np.triu(rng.uniform(-1, 1, (3, 3)), 1) if "sheared" in kind else 0)
+    axes = rotation @ shear @ scale
+    if kind == "left-handed":
+        axes[:, 0] *= -1
+    return axes
+
+
+@case("MATH-06", scene=f"{COUNT} random scaled, sheared and left-handed frames (seed {SEED})",
+      oracle="trimesh", metric="max_rel", criterion=AtMost(AFFINE_FRAME_TOLERANCE),
+      covers=("frame-scaled", "frame-sheared", "frame-left-handed", "origin-random"))
+def change_of_frame_affine_against_trimesh(oracle) -> Measurement:
+    """The matrix of a non-orthonormal frame R2 in R1, and its inverse, against trimesh's
+    ``affine_matrix_from_points`` (Hartley and Zisserman's affine registration, shear and
+    scale allowed) from R2's origin, axis tips and 4 more points mapped into R1, and
+    ``inverse_matrix``. ``max_rel``: the largest entry error over the largest entry."""
+    import trimesh.transformations as t
+    rng = np.random.default_rng(SEED + 6)
+    errors = {"frame": 0.0, "inverse": 0.0}
+    conditions = []
+    tips = np.array([[0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1.0]])   # origin and axis tips
+    in_r2 = np.hstack([tips, rng.uniform(-2, 2, (3, 4))])
+    for index in range(COUNT):
+        axes = _affine_frame(rng, FRAME_KINDS[index % len(FRAME_KINDS)])
+        origin = rng.uniform(-10, 10, 3)
+        in_r1 = origin[:, None] + axes @ in_r2
+        expected = t.affine_matrix_from_points(in_r2, in_r1, shear=True, scale=True)
+        r1_from_r2 = frames.frame_matrix(origin, *axes.T)
+        conditions.append(float(np.linalg.cond(axes)))
+        for key, ours, theirs in (("frame", r1_from_r2, expected),
+                                  ("inverse", frames.change_of_frame(r1_from_r2),
+                                   t.inverse_matrix(expected))):
+            relative = float(np.max(np.abs(ours - theirs)) / np.max(np.abs(theirs)))
+            errors[key] = max(errors[key], relative)
+    return Measurement({"max_rel": max(errors.values()),
+                        **{f"max_rel.{k}": v for k, v in errors.items()},
+                        "condition.max": max(conditions)},
+                       details={"seed": SEED + 6, "count": COUNT, "kinds": list(FRAME_KINDS)})
+
+
+# Parallel and antiparallel pairs: v = k u with k in +-[0.1, 10], and u itself. There the cosine
+# is 1 or -1 up to rounding and may leave [-1, 1] (arccos would give NaN without a clip), and
+# arccos turns an ulp of the cosine into sqrt(2 ulp) = 2.1e-8 of angle: measured 2.6e-8 against
+# the exact 0 or pi and against trimesh. 1e-7 is four times that; an angle off by a sign or a
+# missing clip gives pi or NaN. The cross product's norm over |u| |v| is measured 1.0e-16 (it
+# is 0 exactly); 1e-14 leaves 100 times that.
+PARALLEL_ANGLE_TOLERANCE = 1e-7
+PARALLEL_CROSS_TOLERANCE = 1e-14
+
+
+@case("MATH-01", scene=f"{COUNT} random parallel and antiparallel pairs v = k u (seed {SEED})",
+      oracle="trimesh", metric="max_abs", criterion=AtMost(PARALLEL_ANGLE_TOLERANCE),
+      expect={"cross.max_relative": AtMost(PARALLEL_CROSS_TOLERANCE)},
+      covers=("vectors-parallel",))
+def parallel_vectors_against_trimesh(oracle) -> Measurement:
+    """Angle between parallel and antiparallel vectors against trimesh's
+    ``angle_between_vectors`` and the exact 0 or pi; the cross product against
+    ``vector_product`` and 0 (relative to |u| |v|)."""
+    import trimesh.transformations as t
+    rng = np.random.default_rng(SEED + 1)
+    u = rng.uniform(-10, 10, (COUNT, 3))
+    k = rng.uniform(0.1, 10, COUNT) * np.where(np.arange(COUNT) % 2 == 0, 1, -1)
+    k[::10] = 1.0                                       # u against itself
+    v = u * k[:, None]
+    exact = np.where(k > 0, 0.0, np.pi)
+    ours = vectors.angle_between(u, v)
+    cross = vectors.cross(u, v)
+    scale = np.linalg.norm(u, axis=1) * np.linalg.norm(v, axis=1)
+    errors = {"angle_exact": float(np.max(np.abs(ours - exact))),
+              "angle_trimesh": float(np.max(np.abs(ours - t.angle_between_vectors(u, v, axis=1))))}
+    return Measurement({"max_abs": max(errors.values()),
+                        **{f"max_abs.{key}": value for key, value in errors.items()},
+                        "cross.max_relative": float(np.max(np.linalg.norm(cross, axis=1) / scale)),
+                        "cross.max_abs_trimesh": float(np.max(np.abs(
+                            cross - t.vector_product(u, v, axis=1))))},
+                       details={"seed": SEED + 1, "count": COUNT})

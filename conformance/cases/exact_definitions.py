@@ -1,0 +1,320 @@
+"""The reference's own algorithm judged exactly where its renderers compute another (CIRC-02,
+AA-06) or reach only part of the input domain (SHADE-04's lookups: the scenes wrap by repeat
+and mirror only, inside a few tiles; VIEW-02's look-at: every scene's up is far from the view
+direction), against the exact-arithmetic oracle
+(``oracles/exact_arithmetic.py``).
+
+skimage's ellipse is Zingl's and its antialiased line is Zingl's ``plotLineAA``: their cases
+(``lines_circles.py``, ``antialiasing.py``) are known divergences whose bands are measured
+around today's value, so a change of the midpoint ellipse or of Gupta-Sproull that stays
+inside a band would pass them. These cases judge the definitions themselves, over the input
+domain of ``docs/input-domains.md``: every pair of radii up to a bound and seeded draws far
+beyond it, segments in every octant, of every kind (axis-aligned, diagonal, zero length, exact
+midpoint ties, far from the origin, long), both filters and several sigmas.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from conformance.criteria import AtMost, Exact
+from conformance.inputs import line_drawings, radii_pairs
+from conformance.measurement import Measurement
+from conformance.registry import case
+from reference_impl.camera.viewing import world_from_camera
+from reference_impl.errors import InvalidInputError
+from reference_impl.raster.circles import circle_octant
+from reference_impl.raster.ellipses import (
+    MAX_RADIUS,
+    ellipse_perimeter,
+    ellipse_quadrant,
+    ellipse_quadrant_direct,
+)
+from reference_impl.raster.gupta_sproull import distance_filter, line_gupta_sproull
+from reference_impl.shading.texture import sample_bilinear, sample_nearest
+
+ELLIPSE_SEED, SEGMENT_SEED = 29, 31
+# Every pair of radii 0..ALL_RADII (961 ellipses: zero, equal, thin, flat tips), then seeded
+# pairs up to FAR_RADIUS, and large ones up to MAX_RADIUS (10^6), where 4 f reaches 2^83 and a
+# decision kept in floating point would round: about 4 s in all, most of it the largest.
+ALL_RADII = 30
+N_FAR, FAR_RADIUS = 24, 1000
+LARGE_RADII = ((100_000, 3), (3, 100_000), (150_000, 200_000), (MAX_RADIUS, MAX_RADIUS - 1))
+# Circles and ellipses are drawn about a centre whose row and column differ and are not 0.
+CENTRE = (23, -17)
+
+
+def _ellipse_radii():
+    pairs = [(r, c) for r in range(ALL_RADII + 1) for c in range(ALL_RADII + 1)]
+    pairs += [tuple(p) for p in radii_pairs(ELLIPSE_SEED, N_FAR, FAR_RADIUS).tolist()]
+    return pairs + list(LARGE_RADII)
+
+
+@case("CIRC-02", scene=f"every pair of radii 0..{ALL_RADII}, {N_FAR} seeded pairs to "
+      f"{FAR_RADIUS} (seed {ELLIPSE_SEED}), radii to {MAX_RADIUS:,}", oracle="exact",
+      metric="differing_pixels", criterion=Exact(0),
+      expect={"quadrant_order_differences": Exact(0), "region1_not_nearest": Exact(0)},
+      covers=("radius-zero", "radii-equal", "radius-thin", "flat-tip", "radii-large",
+              "radius-max", "radii-random", "region-switch", "centre-offset", "direct-form"))
+def midpoint_ellipse_against_exact_walk(oracle) -> Measurement:
+    """The midpoint ellipse against Foley et al.'s MidpointEllipse walked in exact arithmetic.
+
+    ``differing_pixels``: pixels of ``ellipse_perimeter`` about an off-origin centre not in the
+    four-fold exact quadrant, or the other way round (radii up to 2 FAR_RADIUS: the drawn
+    perimeter is the quadrant mirrored); ``quadrant_order_differences``: quadrants of
+    ``ellipse_quadrant`` and ``ellipse_quadrant_direct`` that are not the exact walk pixel for
+    pixel, in order;
+    ``region1_not_nearest``: pixels of the reference's region 1 that are not the row nearest
+    the curve in their column (radii up to FAR_RADIUS, in rationals).
+    """
+    pairs = _ellipse_radii()
+    differing, order, not_nearest, worst = 0, 0, 0, []
+    for r_radius, c_radius in pairs:
+        walk = oracle.ellipse_quadrant(c_radius, r_radius)
+        forms = (ellipse_quadrant, ellipse_quadrant_direct)
+        quadrants = [list(zip(x.tolist(), y.tolist()))
+                     for x, y in (form(c_radius, r_radius) for form in forms)]
+        order += sum(quadrant != walk for quadrant in quadrants)
+        if max(r_radius, c_radius) > 2 * FAR_RADIUS:
+            continue
+        not_nearest += oracle.ellipse_region1_violations(c_radius, r_radius, quadrants[0])
+        rr, cc = ellipse_perimeter(*CENTRE, r_radius, c_radius)
+        ours = set(zip((rr - CENTRE[0]).tolist(), (cc - CENTRE[1]).tolist()))
+        exact = {(sy * py, sx * px) for px, py in walk for sx in (1, -1) for sy in (1, -1)}
+        if ours != exact:
+            differing += len(ours ^ exact)
+            worst.append((r_radius, c_radius))
+    return Measurement({"differing_pixels": float(differing),
+                        "quadrant_order_differences": float(order),
+                        "region1_not_nearest": float(not_nearest),
+                        "ellipses": float(len(pairs))}, {},
+                       {"seed": ELLIPSE_SEED, "radii_differing": worst[:20]}, {},
+                       f"{differing} differing pixels over {len(pairs)} ellipses (radii up to "
+                       f"{MAX_RADIUS:,}); {order} quadrants in another order; {not_nearest} "
+                       f"region-1 pixels not the nearest row")
+
+
+# Segments: the seeded drawings of the AA cases, one of each of the eight octants and of the
+# axes and diagonals, a zero-length one, exact midpoint ties (even major, odd minor extent),
+# a long one and one 2^40 pixels from the origin (int64 pixel arithmetic, float distances).
+FAR = 2 ** 40
+KIND_SEGMENTS = [(0, 0, dr, dc) for dr, dc in
+                 ((5, 17), (17, 5), (-5, 17), (-17, 5), (5, -17), (17, -5), (-5, -17), (-17, -5),
+                  (0, 9), (0, -9), (9, 0), (-9, 0), (7, 7), (-7, 7), (7, -7), (-7, -7),
+                  (0, 0), (30, 7), (-7, -30), (4, 1), (-1, -4))]
+KIND_SEGMENTS += [(3, -2, 3 + 1201, -2 + 4000), (FAR, -FAR, FAR + 13, -FAR + 40)]
+N_RANDOM_SEGMENTS = 200
+# The cone filter costs a quadrature a distinct distance (about 0.2 ms): the kind segments but
+# the long and the far one, and 12 drawings.
+N_CONE_DRAWINGS = 12
+# Sigmas of distance_filter besides the default 1 / sqrt(2 pi): narrower and wider than a pixel.
+SIGMAS = (0.15, 0.5, 1.0, 3.0)
+# |reference - definition| over every lit pixel: measured 2.2e-16 with the Gaussian and 5.6e-16
+# with the cone (the reference integrates the cone in closed form, the oracle by quadrature to
+# an absolute 1e-14 before the division by pi / 3: 2.2e-14 measured on the 4,000-step segment,
+# left out of the cone's set for time). 1e-13 is 4.5 times that quadrature noise;
+# a sigma off by 1 %, a distance along the minor axis or a tie stepped the other way moves a
+# value by 1e-3 or more.
+VALUE_BOUND = 1e-13
+
+
+def _segments():
+    rng = np.random.default_rng(SEGMENT_SEED)
+    drawn = rng.integers(-300, 301, (N_RANDOM_SEGMENTS, 4)).tolist()
+    return line_drawings(11) + KIND_SEGMENTS + [tuple(s) for s in drawn]
+
+
+def _compare(ours, exact):
+    """(pixels in one set only, largest |value difference| over the pixels both light)."""
+    both = ours.keys() & exact.keys()
+    largest = max((abs(ours[p] - exact[p]) for p in both), default=0.0)
+    return len(ours.keys() ^ exact.keys()), largest
+
+
+@case("AA-06", scene=f"{len(line_drawings(11)) + len(KIND_SEGMENTS)} segments of every kind and "
+      f"{N_RANDOM_SEGMENTS} seeded in [-300, 300]^2 (seed {SEGMENT_SEED}), both filters, "
+      f"{len(SIGMAS)} sigmas", oracle="exact", metric="value.max_abs_error",
+      criterion=AtMost(VALUE_BOUND),
+      expect={"differing_pixels": Exact(0), "sigma.max_abs_error": AtMost(VALUE_BOUND)},
+      covers=("octant-all", "axis-aligned", "diagonal", "zero-length", "midpoint-tie",
+              "far-from-origin", "long-segment", "filter-gaussian", "filter-cone",
+              "cone-support-edge", "sigma-range", "random-segments"))
+def gupta_sproull_against_definition(oracle) -> Measurement:
+    """Gupta-Sproull against its definition: Bresenham's pixels from rationals, ``D^2`` exact.
+
+    ``value.max_abs_error`` is the largest |reference - definition| over every pixel both
+    light, with either filter; ``differing_pixels`` counts pixels lit by one side only;
+    ``sigma.max_abs_error`` is distance_filter's against the definition on distances 0..2: the
+    Gaussian at other sigmas, the cone past its support.
+    """
+    segments = _segments()
+    differing, largest, cone_pixels = 0, 0.0, 0
+    kinds = len(segments) - N_RANDOM_SEGMENTS
+    cone_segments = set(range(kinds - 2)) | set(range(N_CONE_DRAWINGS))
+    for index, segment in enumerate(segments):
+        r0, c0, r1, c1 = segment
+        for filter in ("gaussian", "cone") if index in cone_segments else ("gaussian",):
+            rr, cc, val = line_gupta_sproull(r0, c0, r1, c1, filter=filter)
+            ours = {(int(r), int(c)): float(v) for r, c, v in zip(rr, cc, val)}
+            exact = oracle.gupta_sproull(*segment, filter=filter)
+            count, worst = _compare(ours, exact)
+            differing, largest = differing + count, max(largest, worst)
+            cone_pixels += len(exact) if filter == "cone" else 0
+    # distance_filter on its own: every sigma, and the cone up to and past its support (1.5)
+    distances = np.linspace(0.0, 2.0, 81)
+    sigma_error = max(float(np.max(np.abs(distance_filter(distances, "gaussian", sigma)
+                                          - oracle.distance_filter(distances, "gaussian",
+                                                                   sigma))))
+                      for sigma in SIGMAS)
+    sigma_error = max(sigma_error, float(np.max(np.abs(
+        distance_filter(distances, "cone") - oracle.distance_filter(distances, "cone")))))
+    return Measurement({"value.max_abs_error": largest, "differing_pixels": float(differing),
+                        "sigma.max_abs_error": sigma_error, "segments": float(len(segments)),
+                        "cone_pixels": float(cone_pixels)}, {},
+                       {"seed": SEGMENT_SEED, "sigmas": list(SIGMAS)}, {},
+                       f"max |reference - definition| {largest:.3g} over {len(segments)} "
+                       f"segments; {differing} pixels lit by one side only")
+
+
+# Texture lookups at the borders: image sizes from one texel to non-square and not powers of
+# two, (u, v) drawn over [-3, 4]^2 (three tiles either side), on every texel edge k / W of the
+# power-of-two sizes (where nearest changes texel and bilinear's weight is 0 or 1/2), on 0 and 1
+# and one ulp either side of them (where the wrap modes part).
+TEXTURE_SEED = 37
+TEXTURE_SIZES = ((1, 1), (1, 5), (4, 4), (3, 7), (8, 2), (16, 16))
+N_TEXTURE_POINTS = 300
+WRAPS, FILTERS = ("repeat", "clamp", "mirror"), ("nearest", "bilinear")
+# |reference - definition| over every lookup: measured 1.7e-15 (the reference blends in floats
+# with weights taken from u W - 1/2 up to 64 texels from the origin); 1e-14 is 6 times that,
+# while a texel off by one or a wrong wrap reads another random texel (order 0.1).
+TEXTURE_BOUND = 1e-14
+
+
+def _texture_points(rng, height: int, width: int) -> np.ndarray:
+    """Seeded (u, v) over [-3, 4]^2, then the borders: 0, 1, one ulp either side, other tiles'
+    edges, and where the size is a power of two (so that ``k / W`` and ``u W`` are exact in
+    floating point) every texel edge. (For other sizes ``fl(k / W) W`` rounds onto ``k`` where
+    the exact product lies an ulp below it: the float lookup and the rational one then read
+    neighbouring texels, a difference of the input's rounding, not of the lookup.)"""
+    special = [0.0, 1.0, -0.0, np.nextafter(0.0, -1.0), np.nextafter(0.0, 1.0),
+               np.nextafter(1.0, 0.0), np.nextafter(1.0, 2.0), -1.0, 2.0, 3.5, -2.5]
+
+    def edges(size):
+        exact = size & (size - 1) == 0
+        return [k / size for k in range(-size, 2 * size + 1)] if exact else []
+    along_u, along_v = np.array(special + edges(width)), np.array(special + edges(height))
+    drawn = rng.uniform(-3, 4, (N_TEXTURE_POINTS, 2))
+    on_u = np.column_stack([along_u, rng.uniform(-3, 4, len(along_u))])
+    on_v = np.column_stack([rng.uniform(-3, 4, len(along_v)), along_v])
+    corners = np.array([(a, b) for a in special for b in special])
+    return np.vstack([drawn, on_u, on_v, corners])
+
+
+@case("SHADE-04", scene=f"{len(TEXTURE_SIZES)} texture sizes (1x1 to 16x16, non-square) x "
+      f"{N_TEXTURE_POINTS} seeded (u, v) in [-3, 4]^2 (seed {TEXTURE_SEED}) and every texel "
+      f"edge, 0, 1 and their neighbours; 3 wraps x 2 filters", oracle="exact",
+      metric="max_abs_error", criterion=AtMost(TEXTURE_BOUND),
+      covers=("texture-wrap-repeat", "texture-wrap-clamp", "texture-wrap-mirror",
+              "texture-filter-nearest", "texture-filter-bilinear",
+              "uv-outside-unit", "texel-edge", "texture-border", "texture-one-texel",
+              "texture-non-square"))
+def texture_lookup_against_definition(oracle) -> Measurement:
+    """sample_nearest and sample_bilinear against OpenGL 4.5's lookups and wrap modes (section
+    8.14.2, table 8.20) in rationals, over random textures and (u, v) at the borders."""
+    rng = np.random.default_rng(TEXTURE_SEED)
+    largest, lookups, worst = 0.0, 0, None
+    for height, width in TEXTURE_SIZES:
+        image = rng.uniform(0, 1, (height, width, 3))
+        uv = _texture_points(rng, height, width)
+        for wrap in WRAPS:
+            for filter, sample in (("nearest", sample_nearest), ("bilinear", sample_bilinear)):
+                error = np.abs(sample(image, uv, wrap)
+                               - oracle.texture_lookup(image, uv, filter, wrap)).max(axis=1)
+                lookups += len(uv)
+                if error.max() > largest:
+                    largest = float(error.max())
+                    worst = [height, width, wrap, filter, uv[int(error.argmax())].tolist()]
+    return Measurement({"max_abs_error": largest, "lookups": float(lookups)}, {},
+                       {"seed": TEXTURE_SEED, "worst": worst}, {},
+                       f"max |reference - definition| {largest:.3g} over {lookups} lookups")
+
+
+# Look-at with an up vector nearly parallel to the view: angles of 1e-2 to 1e-11 rad between
+# them (and generic ones, 0.1 to pi/2), up scaled by 10^-6 to 10^6, and up exactly parallel.
+# right = up x backward has length |up| sin(angle), so normalising it multiplies its rounding
+# by 1 / sin(angle): the pose's error is C eps / sin(angle). Measured C <= 0.49 at the small
+# angles and 1.0 at the generic ones (an ulp or two of a unit axis); 4 leaves four times that,
+# while a wrong axis or order is off by order 1 (C ~ 1e15 at the generic angles). Below 1e-12
+# |up| the reference refuses (its documented limit), so angles of 1e-11 and more must be
+# accepted and exact parallels refused.
+LOOK_AT_SEED = 43
+LOOK_AT_ANGLES = (1e-2, 1e-4, 1e-6, 1e-8, 1e-10, 1e-11)
+N_LOOK_AT = 60
+LOOK_AT_CONSTANT = 4.0
+EPS = float(np.finfo(float).eps)
+
+
+@case("VIEW-02", scene=f"look-at with up at 1e-2 to 1e-11 rad from the view direction, scaled "
+      f"1e-6 to 1e6, generic and exactly parallel ({N_LOOK_AT} each, seed {LOOK_AT_SEED})",
+      oracle="exact", metric="error_constant", criterion=AtMost(LOOK_AT_CONSTANT),
+      expect={"wrong_refusals": Exact(0)},
+      covers=("up-near-view-direction", "up-scaled"))
+def look_at_near_parallel_against_decimals(oracle) -> Measurement:
+    """world_from_camera against the pose in 60-digit decimals: ``error_constant`` is the
+    largest |reference - exact| of the axes times sin(angle) / eps; ``wrong_refusals`` counts
+    poses refused where one exists and parallel ups accepted."""
+    rng = np.random.default_rng(LOOK_AT_SEED)
+    worst, wrong = 0.0, 0
+    for angle in (*LOOK_AT_ANGLES, None, 0.0):
+        for _ in range(N_LOOK_AT):
+            position, target = rng.uniform(-10, 10, (2, 3))
+            if angle == 0.0:                        # exactly parallel: integer coordinates
+                position, target = np.rint(position), np.rint(target) + [0, 0, 1]
+            forward = (target - position) / np.linalg.norm(target - position)
+            other = rng.normal(size=3)
+            other -= other.dot(forward) * forward
+            other /= np.linalg.norm(other)
+            theta = rng.uniform(0.1, np.pi / 2) if angle is None else angle
+            up = (np.cos(theta) * forward + np.sin(theta) * other) * 10 ** rng.uniform(-6, 6)
+            if angle == 0.0:
+                up = (target - position) * rng.integers(1, 5)
+            exact = oracle.look_at_pose(position, target, up)
+            try:
+                ours = world_from_camera(position, target, up)
+            except InvalidInputError:
+                wrong += exact is not None
+                continue
+            if exact is None:
+                wrong += 1
+                continue
+            error = float(np.max(np.abs(ours - exact)[:3, :3]))
+            worst = max(worst, float(error * np.sin(theta) / EPS))
+    return Measurement({"error_constant": worst, "wrong_refusals": float(wrong)}, {},
+                       {"seed": LOOK_AT_SEED, "angles": list(LOOK_AT_ANGLES)}, {},
+                       f"pose error at most {worst:.3g} eps / sin(angle); {wrong} wrong "
+                       f"refusals")
+
+
+# The midpoint circle at the largest radius it takes (MAX_RADIUS = 10^6) and the one below it:
+# a million steps of the decision variable (|h| up to 4e6), against the octant's closed
+# definition with Python's exact integer square root (skimage's whole perimeter at that radius
+# costs tens of seconds on a loaded machine; the octant, 707,108 points, about 2 s a radius).
+LARGEST_RADII = (MAX_RADIUS, MAX_RADIUS - 1)
+
+
+@case("CIRC-01", scene=f"the second octant at radii {MAX_RADIUS:,} (MAX_RADIUS) and "
+      f"{MAX_RADIUS - 1:,}", oracle="exact", metric="differing_points",
+      criterion=Exact(0), covers=("radius-max",))
+def midpoint_circle_octant_against_definition(oracle) -> Measurement:
+    """circle_octant at the largest radii against the octant's closed definition: each
+    column's row the nearest by the midpoint test, one row a step at most. ``differing_points``
+    counts the points of either list not in the other's place."""
+    differing = 0
+    for radius in LARGEST_RADII:
+        x, y = circle_octant(radius)
+        ours = list(zip(x.tolist(), y.tolist()))
+        exact = oracle.midpoint_circle_octant(radius)
+        differing += sum(a != b for a, b in zip(ours, exact)) + abs(len(ours) - len(exact))
+    return Measurement({"differing_points": float(differing)}, {},
+                       {"seed": None, "radii": list(LARGEST_RADII)}, {},
+                       f"{differing} differing points of the octants at radii "
+                       f"{', '.join(f'{r:,}' for r in LARGEST_RADII)}")
