@@ -14,7 +14,6 @@
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import os
 import sys
@@ -23,8 +22,28 @@ from pathlib import Path
 from conformance.statuses import FAILING, STATUSES
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with its errors in one line (no usage block): what is wrong and where to look.
+
+    Subcommands' parsers are of the same class (``add_subparsers`` makes them so).
+    """
+
+    def error(self, message):
+        from reference_impl.errors import one_line
+        self.exit(2, f"conformance: error: {one_line(f'{self.prog}: {message}')} (see "
+                     f"`{self.prog} --help`)\n")
+
+
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="conformance", description=__doc__.split("\n")[0])
+    """The command line: parse ``argv`` (``sys.argv[1:]`` by default), run the command, and
+    return its exit status; every failure is one line on stderr.
+
+    >>> main(["run", "--shard", "0/2"])
+    Traceback (most recent call last):
+    ...
+    SystemExit: 2
+    """
+    parser = _Parser(prog="conformance", description=__doc__.split("\n")[0])
     commands = parser.add_subparsers(dest="command", required=True)
     run = commands.add_parser("run", help="run every case, write DIR/index.html, results.json "
                                           "and conformance-junit.xml")
@@ -81,6 +100,10 @@ def main(argv=None) -> int:
     _merge_parser(commands)
     args = parser.parse_args(argv)
     _die_with_launcher()
+    from conformance.healing import FolderNotWritable
+    from conformance.records import ResultsError
+    from conformance.registry import CaseModuleError
+    from conformance.store import StoreError
     command = {"run": _run, "compare": _compare, "check": _check, "doctor": _doctor,
                "report": _report, "mutants": _mutants, "render": _render,
                "history": _history, "hsr-costs": _hsr_costs, "merge": _merge}[args.command]
@@ -90,6 +113,12 @@ def main(argv=None) -> int:
         return _error("interrupted", code=130)
     except MemoryError:
         return _error("out of memory")
+    except (FolderNotWritable, StoreError, CaseModuleError, ResultsError) as exc:  # named
+        return _error(str(exc))
+    except OSError as exc:       # a file of the tool's own state: name it, and what failed
+        where = f"{exc.filename}: " if exc.filename else ""
+        return _error(f"{args.command}: {where}{exc.strerror or type(exc).__name__}; check that "
+                      f"path (its folder, its rights, the space left)")
     except Exception as exc:   # the last guard: one line, never a traceback, for any input
         return _error(f"internal error in {args.command}: {type(exc).__name__}: {exc}")
 
@@ -138,6 +167,7 @@ def _locked(out: Path, work, *arguments) -> int:
 def _run_locked(args) -> int:
     from conformance.history import append_history, read_history
     from conformance.progress import Progress
+    from conformance.registry import CaseModuleError
     from conformance.runner import run_all
     try:
         with Progress("cases", quiet=args.quiet) as progress:
@@ -146,8 +176,8 @@ def _run_locked(args) -> int:
                               case_modules=args.case_module, resume=args.resume,
                               history=not args.no_report, parallel_oracles=args.workers,
                               shard=args.shard)
-    except ModuleNotFoundError as exc:
-        return _error(f"--case-module: {exc}")
+    except CaseModuleError as exc:
+        return _error(str(exc))
     counts = _tally(results)
     if args.no_report:
         print(_summary(counts))
@@ -162,9 +192,10 @@ def _run_locked(args) -> int:
     _record(args, results)           # the run itself is in the store already, case by case
     if len(before) == len(history):
         append_history(results, args.out / "history.jsonl")
+    from reference_impl.errors import one_line
     for change in results["run"]["changes"]:
-        print(f"{'REGRESSION' if change['regression'] else 'changed'}: {change['key']} "
-              f"{change['before']} -> {change['after']}")
+        print(one_line(f"{'REGRESSION' if change['regression'] else 'changed'}: "
+                       f"{change['key']} {change['before']} -> {change['after']}"))
     return _verdict(args, counts, index, _summary(counts))
 
 
@@ -326,7 +357,6 @@ def _mutants(args) -> int:
 
 
 def _mutants_locked(args, mutants) -> int:
-    import json
 
     from conformance.mutants import run_mutants
     from conformance.progress import Progress
@@ -342,7 +372,7 @@ def _mutants_locked(args, mutants) -> int:
           f"{result['duration_s']:g} s")
     results_path = args.out / "results.json"
     if results_path.exists():
-        print(f"report: {write_report(json.loads(results_path.read_text()), args.out)}")
+        print(f"report: {write_report(_results_or_error(results_path), args.out)}")
     stale = [r["id"] for r in result["mutants"] if r["status"] == "stale"]
     if stale:
         return _error(f"stale mutants (their text no longer occurs once): {', '.join(stale)}")
@@ -359,13 +389,23 @@ def _doctor(args) -> int:
 
 
 def _report(args) -> int:
+    from conformance.healing import check_writable
+    from conformance.records import ResultsError, read_results
     from conformance.report import write_report
     try:
-        results = json.loads((args.out / "results.json").read_text())
-    except (OSError, json.JSONDecodeError) as exc:
-        return _error(f"{args.out / 'results.json'}: cannot read the results ({exc})")
+        results = read_results(args.out / "results.json")
+    except ResultsError as exc:
+        return _error(str(exc))
+    check_writable(args.out)
     print(f"report: {write_report(results, args.out)}")
     return 0
+
+
+def _results_or_error(path: Path) -> dict:
+    """``path``'s results, checked; a :class:`conformance.records.ResultsError` (one line,
+    naming the file and the field) otherwise, which :func:`main` prints."""
+    from conformance.records import read_results
+    return read_results(path)
 
 
 def _render_parser(commands):
@@ -389,6 +429,9 @@ def _render(args) -> int:
     from reference_impl.scene.loader import SceneError, load_scene
     if args.out.suffix not in (".png", ".npz"):
         return _error(f"{args.out}: the output must end in .png or .npz")
+    refused = output_file_problem(args.out)
+    if refused:
+        return _error(refused)
     if args.oracle != "reference" and args.oracle not in ORACLES:
         return _error(f"unknown oracle {args.oracle!r}; known: reference, {', '.join(ORACLES)}")
     try:
@@ -407,13 +450,48 @@ def _render(args) -> int:
         return _error(str(exc))
     except NotSupported as exc:
         return _error(f"not supported by {args.oracle}: {exc}", code=4)
-    args.out.parent.mkdir(parents=True, exist_ok=True)
+    import io
+
+    from conformance.healing import write_bytes_atomically
     if args.out.suffix == ".png":
-        args.out.write_bytes(encode_png(to_rgb8(result.color)))
+        data = encode_png(to_rgb8(result.color))
     else:
-        np.savez_compressed(args.out, color=result.color, depth=result.depth, ids=result.ids)
+        buffer = io.BytesIO()
+        np.savez_compressed(buffer, color=result.color, depth=result.depth, ids=result.ids)
+        data = buffer.getvalue()
+    try:
+        write_bytes_atomically(data, args.out)
+    except OSError as exc:
+        return _error(f"{args.out}: cannot write the file ({exc.strerror or exc}); choose "
+                      f"another --out")
     print(f"{args.out}: {result.color.shape[1]}x{result.color.shape[0]} from {args.oracle}")
     return 0
+
+
+def output_file_problem(out: Path) -> str | None:
+    """Why ``render`` may not write ``out``, or None: it writes a new or a regular file, in a
+    folder that exists already (a typo must not make a tree of folders, nor write onto a
+    device or replace a directory).
+
+    >>> output_file_problem(Path("out.png")) is None
+    True
+    >>> output_file_problem(Path("no/such/folder/out.png"))
+    'no/such/folder/out.png: the folder no/such/folder does not exist (from no on); make it first'
+    >>> output_file_problem(Path("/dev/null"))
+    '/dev/null: not a regular file (a device, a folder or a pipe); choose a file name'
+    """
+    if out.exists() and not out.is_file():
+        return f"{out}: not a regular file (a device, a folder or a pipe); choose a file name"
+    parent = out.parent
+    if not parent.is_dir():
+        if os.path.lexists(parent):
+            return f"{out}: {parent} is not a folder; choose another --out"
+        missing = parent
+        while not os.path.lexists(missing.parent) and missing.parent != missing:
+            missing = missing.parent
+        since = f" (from {missing} on)" if missing != parent else ""
+        return f"{out}: the folder {parent} does not exist{since}; make it first"
+    return None
 
 
 def _tracking_options(run):
@@ -451,8 +529,8 @@ def _history_parser(commands):
 def _record(args, results):
     """The store after a run: the run and its cases were recorded as they ended (run_all's
     ``history``); the saved benchmarks not imported yet are added now."""
-    from conformance.store import STORE_NAME, import_benchmarks, open_store
-    connection = open_store(args.out / STORE_NAME)
+    from conformance.store import import_benchmarks, open_folder_store
+    connection = open_folder_store(args.out)
     try:
         import_benchmarks(connection, args.benchmarks or args.out / "benchmarks")
     finally:
@@ -461,9 +539,9 @@ def _record(args, results):
 
 def _regressions(args) -> bool:
     """Print the regressions of the run just recorded; true when it must fail for them."""
-    from conformance.store import STORE_NAME, open_store
+    from conformance.store import open_folder_store
     from conformance.trends import accuracy_regressions, speed_regressions
-    connection = open_store(args.out / STORE_NAME)
+    connection = open_folder_store(args.out)
     try:
         accuracy = accuracy_regressions(connection)
         speed = speed_regressions(connection, min_effect=args.min_effect)
@@ -479,13 +557,13 @@ def _regressions(args) -> bool:
 
 
 def _history(args) -> int:
-    from conformance.store import STORE_NAME, import_benchmarks, open_store
+    from conformance.store import STORE_NAME, import_benchmarks, open_folder_store
     from conformance.trends import format_history
     path = args.out / STORE_NAME
-    if not path.exists():
+    if not os.path.lexists(path):
         return _error(f"{path}: no history recorded yet (run `conformance run --out "
                       f"{args.out}` first)")
-    connection = open_store(path)
+    connection = open_folder_store(args.out)
     try:
         import_benchmarks(connection, args.benchmarks or args.out / "benchmarks")
         print(format_history(connection, args.case, args.since, args.machine, args.min_effect))
@@ -515,7 +593,7 @@ def _hsr_costs(args) -> int:
         return _error(f"the HSR-09 benchmark failed (pytest exit code {code})", code)
     results_path = out / "results.json"
     if results_path.exists():
-        print(f"report: {write_report(json.loads(results_path.read_text()), out)}")
+        print(f"report: {write_report(_results_or_error(results_path), out)}")
     return 0
 
 

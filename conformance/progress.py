@@ -108,7 +108,9 @@ class Progress:
 
     def __call__(self, line: str) -> None:
         """One item done, with its line ``"[i/n] ..."`` (the oldest in hand, when it is not
-        said which); any other line is a note (a resume, a circuit opened), printed as it is."""
+        said which); any other line is a note (a resume, a circuit opened), printed as it is,
+        control characters escaped (:func:`_safe`)."""
+        line = _safe(line)
         if line.startswith("["):
             self.finished(None, line)
         elif not self.quiet:
@@ -118,9 +120,10 @@ class Progress:
                 self.bar.console.print(line, markup=False, highlight=False)
 
     def finished(self, item, line: str) -> None:
-        """``item`` done, with its line."""
+        """``item`` done, with its line (control characters escaped, :func:`_safe`)."""
         if self.quiet:
             return
+        line = _safe(line)
         if self.bar is None:
             print(line, file=self.stream, flush=True)
             return
@@ -143,6 +146,17 @@ class Progress:
 
 def _name(item) -> str:
     return getattr(item, "key", None) or getattr(item, "id", None) or str(item)
+
+
+def _safe(line: str) -> str:
+    r"""``line`` with every control character escaped, as the report and the errors escape
+    them: an exception's ESC or NUL never reaches the terminal raw.
+
+    >>> _safe("[1/2] crash  OSError: \x1b[2J\x00")
+    '[1/2] crash  OSError: \\x1b[2J\\x00'
+    """
+    from reference_impl.errors import one_line
+    return one_line(line, limit=2000)
 
 
 def finished_callback(progress):

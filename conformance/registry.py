@@ -100,10 +100,55 @@ def case(algorithm: str, *, scene: str, oracle: str, metric: str, criterion: Cri
                         tuple((expect or {}).items()),
                         (description or function.__doc__ or "").strip())
         if declared.key in _CASES:
-            raise ValueError(f"case {declared.key} registered twice")
+            first = _CASES[declared.key]
+            same = "" if first.name == declared.name else (
+                f" (the names {first.name!r} and {declared.name!r} give the same key)")
+            raise ValueError(f"case {declared.key} registered twice{same}; give one of them "
+                             f"another name")
         _CASES[declared.key] = declared
         return function
     return register
+
+
+class CaseModuleError(RuntimeError):
+    """A ``--case-module`` could not be imported; the message names it, what it did and what
+    to do."""
+
+
+def import_case_modules(names) -> None:
+    """Import each module of ``names`` (``--case-module``), which registers its cases.
+
+    Whatever a module does while being imported (raises, calls ``sys.exit``, is missing)
+    becomes one :class:`CaseModuleError` naming the module and where it failed.
+
+    >>> import_case_modules(["conformance.no_such_module"])
+    Traceback (most recent call last):
+    ...
+    conformance.registry.CaseModuleError: --case-module conformance.no_such_module: no module \
+named 'conformance.no_such_module'; check the name and PYTHONPATH
+    """
+    for name in names:
+        try:
+            importlib.import_module(name)
+        except ModuleNotFoundError as exc:
+            missing = exc.name or name
+            raise CaseModuleError(f"--case-module {name}: no module named {missing!r}; check "
+                                  f"the name and PYTHONPATH") from None
+        except SystemExit as exc:
+            raise CaseModuleError(f"--case-module {name}: the module called sys.exit"
+                                  f"({exc.code!r}) while being imported; a case module must "
+                                  f"only declare cases") from None
+        except Exception as exc:
+            raise CaseModuleError(f"--case-module {name}: importing it raised "
+                                  f"{type(exc).__name__}: {exc}{_where(exc)}; fix the module "
+                                  f"or leave it out") from None
+
+
+def _where(exc: BaseException) -> str:
+    """`` at file.py:line``, the innermost frame of ``exc``'s traceback."""
+    import traceback
+    frames = traceback.extract_tb(exc.__traceback__)
+    return f" at {frames[-1].filename.rsplit('/', 1)[-1]}:{frames[-1].lineno}" if frames else ""
 
 
 def all_cases() -> list[Case]:

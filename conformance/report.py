@@ -13,6 +13,7 @@ exception messages and oracle versions, which may contain anything.
 """
 from __future__ import annotations
 
+import hashlib
 import html
 import json
 import math
@@ -89,6 +90,8 @@ td.cell a, .badge { display: inline-block; padding: .1em .5em; border-radius: .3
   font-weight: 700; color: #fff; }
 .verdict.passed { background: #2e7d32; } .verdict.failed { background: #c62828; }
 .zero { color: #aaa; }
+.edited { color: #b71c1c; font-weight: 700; } p.edited { border-left: 4px solid #b71c1c;
+  padding-left: .5em; }
 pre { background: #f6f6f6; padding: .6em; overflow-x: auto; }
 p.description { white-space: pre-wrap; }
 .images { display: flex; flex-wrap: wrap; gap: 1em; }
@@ -197,8 +200,22 @@ def _slug(text: str) -> str:
     return re.sub(r"[^A-Za-z0-9._-]+", "-", str(text)).strip("-") or "case"
 
 
+def case_slug(key) -> str:
+    """The file and anchor name of a case key, unique for distinct keys: a key that slugging
+    changes gets the start of its SHA-256 appended, so ``a b`` and ``a-b`` get two pages.
+
+    >>> case_slug("a-b"), case_slug("a b")
+    ('a-b', 'a-b-c8687a08')
+    """
+    text = str(key)
+    slug = _slug(text)
+    if slug == text:
+        return slug
+    return f"{slug}-{hashlib.sha256(text.encode('utf-8', 'surrogatepass')).hexdigest()[:8]}"
+
+
 def _page_name(entry: dict) -> str:
-    return f"{_slug(entry.get('key', 'case'))}.html"
+    return f"{case_slug(entry.get('key', 'case'))}.html"
 
 
 def _rank(status: str) -> int:
@@ -485,7 +502,7 @@ def _cases_table(cases: list[dict]) -> str:
     head = ("<tr><th>ID</th><th>Case</th><th>Scene</th><th>Oracle</th><th>Metric</th>"
             "<th>Value</th><th>Threshold</th><th>Status</th><th>Reason</th><th>s</th></tr>")
     rows = "".join(
-        f'<tr id="case-{_esc(_slug(entry.get("key", "")))}" '
+        f'<tr id="case-{_esc(case_slug(entry.get("key", "")))}" '
         f'data-case="{_esc(entry.get("key", ""))}" '
         f'data-id="{_esc(entry.get("algorithm", ""))}" '
         f'data-status="{_esc(entry.get("status", ""))}" '
@@ -494,11 +511,28 @@ def _cases_table(cases: list[dict]) -> str:
         f"</td><td>{_case_link(entry)}</td><td>{_esc(entry.get('scene', ''))}</td>"
         f"<td>{_esc(entry.get('oracle', ''))}</td><td>{_esc(entry.get('metric', ''))}</td>"
         f'<td class="num">{_number(entry.get("value"))}</td>'
-        f'<td class="num">{_comparison(entry)}</td><td>{_badge(entry.get("status", ""))}</td>'
+        f'<td class="num">{_comparison(entry)}</td><td>{_badge(entry.get("status", ""))}'
+        f'{_seal_mark(entry)}</td>'
         f"<td>{_esc(entry.get('reason', ''))}</td>"
         f'<td class="num">{_number(entry.get("seconds"))}</td></tr>'
         for entry in cases)
     return f"<table>{head}{rows}</table>" if cases else "<p>No case ran.</p>"
+
+
+def _seal_mark(entry: dict) -> str:
+    """A mark beside the status of a record whose checksum does not hold
+    (:func:`conformance.records.seal_problem`): its numbers may not be what was measured."""
+    from conformance.records import seal_problem
+    problem = seal_problem(entry)
+    return f' <span class="edited" title="{_esc(problem)}">edited</span>' if problem else ""
+
+
+def _seal_note(entry: dict) -> str:
+    from conformance.records import seal_problem
+    problem = seal_problem(entry)
+    return (f'<p class="edited"><strong>Not as measured?</strong> This record is not as the '
+            f"runner wrote it: {_esc(problem)}. Run the case again to trust it.</p>"
+            if problem else "")
 
 
 # ----------------------------------------------------------------------------- case page
@@ -508,11 +542,12 @@ def _case_page(entry: dict, out_dir: pathlib.Path, sparkline: str = "") -> str:
     heading = " — ".join([f"{algorithm} {title(algorithm)}".strip(),
                                 str(entry.get("oracle", "")), str(entry.get("scene", ""))])
     reason = entry.get("reason") or ""
-    back = f"../index.html#case-{_slug(entry.get('key', ''))}"
+    back = f"../index.html#case-{case_slug(entry.get('key', ''))}"
     body = [
         f'<p><a href="{_esc(quote(back, safe="/.#"))}">&larr; back to the report</a></p>',
         f"<h1>{_esc(heading)}</h1>",
         f"<p>{_badge(entry.get('status', ''))} <code>{_esc(entry.get('key', ''))}</code></p>",
+        _seal_note(entry),
         f"<p><strong>Reason:</strong> {_esc(reason)}</p>" if reason else "",
         f'<p class="description">{_esc(entry.get("description", ""))}</p>',
         f"<p><strong>Measured:</strong> {_esc(entry['notes'])}</p>" if entry.get("notes") else "",

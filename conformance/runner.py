@@ -47,7 +47,6 @@ import platform
 import signal
 import socket
 import subprocess
-import tempfile
 import time
 import traceback
 from datetime import datetime, timezone
@@ -58,9 +57,11 @@ from types import ModuleType
 from conformance import jsonsafe
 from conformance.images import encode_png, magnify, to_rgb8
 from conformance.measurement import Measurement
-from conformance.registry import Case, all_cases, find_case
+from conformance.records import seal
+from conformance.registry import Case, all_cases, find_case, import_case_modules
 from conformance.statuses import CRASH, FAILING, NOT_SUPPORTED, SKIPPED, TIMEOUT
 from conformance.verdict import Verdict, judge_case
+from reference_impl.errors import one_line
 
 fcntl: ModuleType | None
 try:
@@ -195,12 +196,9 @@ def _worker(connection, oracle_name: str, images_dir: str | None, case_modules=(
     die_with_parent(parent_pid)
     with contextlib.suppress(OSError):
         os.setpgid(0, 0)            # a group of its own: killed whole, out of the terminal's Ctrl-C
-    import importlib
-
     from oracles import get_oracle
     try:
-        for module in case_modules:
-            importlib.import_module(module)
+        import_case_modules(case_modules)
         all_cases()                 # every case module imported now, not in the first case
         oracle = get_oracle(oracle_name)
         ok, why = oracle.available()
@@ -347,15 +345,23 @@ def folder_lock(folder: Path):
     """Hold the output folder's advisory lock, or raise :class:`FolderBusy` at once.
 
     Re-entrant within a process (the command line holds it around the run and its report,
-    :func:`run_all` takes it again). The lock file holds the holder's pid and start date.
+    :func:`run_all` takes it again). The lock file holds the holder's pid and start date. A
+    folder that cannot be written is refused first
+    (:class:`conformance.healing.FolderNotWritable`, naming it and what to do).
     """
+    from conformance.healing import check_writable, not_writable
     folder = Path(folder)
-    folder.mkdir(parents=True, exist_ok=True)
-    key = str(folder.resolve())
-    if key in _HELD or fcntl is None:
+    check_writable(folder)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        key = str(folder.resolve())
+        fd = None if key in _HELD or fcntl is None else \
+            os.open(folder / LOCK_NAME, os.O_RDWR | os.O_CREAT, 0o644)
+    except OSError as exc:
+        raise not_writable(folder, exc) from None
+    if fd is None or fcntl is None:
         yield
         return
-    fd = os.open(folder / LOCK_NAME, os.O_RDWR | os.O_CREAT, 0o644)
     try:
         fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
     except BlockingIOError:
@@ -447,14 +453,11 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float = DEFAULT_TIMEOUT_S
     the i-th of n parts of the selection; ``parallel_oracles`` runs up to that many oracles'
     queues at once, each in its own worker (``conformance.scheduling``).
     """
-    import importlib
-
     from conformance.progress import call_if_any, finished_callback
     from conformance.scheduling import insert_record, run_queues, shard_cases
     timeout = check_timeout(timeout)
     started = time.perf_counter()
-    for module in case_modules:
-        importlib.import_module(module)
+    import_case_modules(case_modules)
     cases = sorted((c for c in all_cases() if (not oracle_names or c.oracle in oracle_names)
                     and (case_keys is None or c.key in case_keys)
                     and (not algorithms or c.algorithm in algorithms
@@ -490,6 +493,8 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float = DEFAULT_TIMEOUT_S
 
         def record_case(case, outcome):  # one at a time, whichever queue finished it
             record, own = outcome
+            if case.key not in kept:
+                seal(record)            # its checksum: an edit of results.json is seen
             run["oracles"].update(own)
             opened = breaker.observe(record)
             if opened:
@@ -552,35 +557,106 @@ def _resume(path: Path, run: dict, cases: list[Case], progress) -> dict[str, dic
     """The records of ``path`` worth keeping, by key; ``run`` takes over its date and oracles.
 
     Kept: a case of this selection, measured at this commit, whose metric, criterion and
-    expectations are those declared now, and which was not skipped.
+    expectations are those declared now, which was not skipped, and whose record holds
+    (:func:`_doubt`): its checksum matches, its key appears once, and judged again from its
+    own values by the case's current criterion it gets the status and value it says. Every
+    other record is run again, and each doubt is said in one line.
     """
-    try:
-        previous = json.loads(path.read_text())
-        before = previous["run"]
-        records = previous["cases"]
-    except FileNotFoundError:
+    from conformance.records import ResultsError, read_results
+    if not os.path.lexists(path):
         progress(f"resume: no {path} yet; running every case")
         return {}
-    except (OSError, ValueError, KeyError, TypeError) as exc:
-        progress(f"resume: {path} cannot be read ({type(exc).__name__}); running every case")
+    try:
+        previous = read_results(path, unique_keys=False)
+    except ResultsError as exc:
+        progress(f"resume: {exc}; running every case")
         return {}
+    before, records = previous["run"], previous["cases"]
     if run["commit"] == "unknown" or before.get("commit") != run["commit"]:
         progress(f"resume: {path} is from commit {before.get('commit')}, not {run['commit']}; "
                  f"running every case")
         return {}
     declared = {c.key: c for c in cases}
-    kept = {r["key"]: r for r in records if isinstance(r, dict) and r.get("key") in declared
-            and r.get("status") != SKIPPED and _same_declaration(declared[r["key"]], r)}
+    counts: dict[str, int] = {}
+    for record in records:
+        counts[record["key"]] = counts.get(record["key"], 0) + 1
+    kept = {}
+    for record in records:
+        key = record["key"]
+        if key not in declared or record.get("status") == SKIPPED \
+                or not _same_declaration(declared[key], record):
+            continue
+        doubt = "its key appears twice" if counts[key] > 1 else _doubt(declared[key], record)
+        if doubt:
+            progress(f"resume: {key}: {doubt}; running it again")
+        else:
+            kept[key] = record
     run["date"] = before.get("date", run["date"])
     run["earlier_s"] = float(before.get("duration_s") or 0)
     # The circuits are opened again by the kept records themselves, replayed in order.
     run["oracles"] = {name: {k: v for k, v in info.items() if k != "circuit"}
-                      for name, info in (before.get("oracles") or {}).items()
-                      if isinstance(info, dict)}
+                      for name, info in (before.get("oracles") or {}).items()}
     run["resumed"] = [*(before.get("resumed") or []), {"date": _now(), "kept": len(kept)}]
     progress(f"resume: keeping {len(kept)} of {len(cases)} cases measured at {run['commit']} "
              f"since {run['date']}")
     return kept
+
+
+def _doubt(case: Case, record: dict) -> str | None:
+    """Why ``record`` cannot be kept on a resume, or None: its seal is broken, or the case's
+    criterion, judging the values it holds, gives another status or value."""
+    from conformance.records import seal_problem
+    from conformance.statuses import JUDGED
+    problem = seal_problem(record)
+    if problem:
+        return problem
+    if record["status"] not in JUDGED:     # a crash, a refusal: no value to judge again
+        return None
+    measurement = Measurement(_restored(record.get("metrics") or {}),
+                              rules=_restored(record.get("rules") or {}))
+    try:
+        verdict = judge_case(case, measurement)
+    except (KeyError, TypeError, ValueError) as exc:
+        return f"its values cannot be judged again ({type(exc).__name__}: {exc})"
+    if verdict.status != record["status"]:
+        return (f"judged again from its values it is {verdict.status}, not "
+                f"{record['status']}")
+    written = _restored({"v": record.get("value"), "v_note": record.get("value_note")})["v"]
+    if not _same_number(verdict.value, written):
+        return (f"its value {record.get('value')!r} is not that of its metric "
+                f"{case.metric} ({verdict.value!r})")
+    return None
+
+
+def _same_number(a, b) -> bool:
+    """Equal as JSON writes them, NaN equal to NaN (an unmeasured value is the same twice).
+
+    >>> _same_number(float("nan"), float("nan")), _same_number(12.0, 12), _same_number(1, 2)
+    (True, True, False)
+    """
+    a, b = _json_number(a), _json_number(b)
+    if isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b):
+        return True
+    return a == b
+
+
+def _restored(values: dict) -> dict:
+    """``values`` as measured: a ``null`` whose ``<name>_note`` spells a non-finite number
+    (``"+inf: ..."``) is that number again, and the notes are dropped.
+
+    >>> _restored({"psnr": None, "psnr_note": "+inf: identical", "ssim": 1})
+    {'psnr': inf, 'ssim': 1}
+    """
+    spelled = {"nan": math.nan, "+inf": math.inf, "-inf": -math.inf}
+    out = {}
+    for name, value in values.items():
+        if name.endswith("_note") and name[:-len("_note")] in values:
+            continue
+        note = values.get(f"{name}_note")
+        if value is None and isinstance(note, str):
+            value = spelled.get(note.split(":", 1)[0], None)
+        out[name] = value
+    return out
 
 
 def _same_declaration(case: Case, record: dict) -> bool:
@@ -597,8 +673,8 @@ class _Store:
     """The run in the SQLite history store, written as each case ends."""
 
     def __init__(self, out_dir: Path, run: dict, resumed: bool):
-        from conformance.store import STORE_NAME, begin_run, import_history_jsonl, open_store
-        self.connection = open_store(out_dir / STORE_NAME)
+        from conformance.store import begin_run, import_history_jsonl, open_folder_store
+        self.connection = open_folder_store(out_dir)
         # history.jsonl first, once, before this run appends its own line to it.
         import_history_jsonl(self.connection, out_dir / "history.jsonl")
         # A resumed run goes on in the store's record of the run it resumes (the same commit
@@ -634,9 +710,10 @@ def progress_line(done: int, total: int, record: dict) -> str:
     else:
         shown = f"{record['metric']} = {value}"
     bound = f" ({record['criterion']['text']})" if shown else ""
-    reason = f"  [{record['reason'][:90]}]" if record["reason"] else ""
+    # Control characters escaped first, so that the cut never splits an escape's meaning.
+    reason = f"  [{one_line(record['reason'], 90)}]" if record["reason"] else ""
     return (f"[{done:>{len(str(total))}}/{total}] {record['status']:<16} {record['algorithm']:<8} "
-            f"{record['oracle']:<9} {record['scene'][:28]:<28} {shown}{bound} "
+            f"{record['oracle']:<9} {one_line(record['scene'], 28):<28} {shown}{bound} "
             f"{record['seconds']:.2f}s{reason}")
 
 
@@ -646,24 +723,12 @@ RESULTS_WRITE_INTERVAL_S = 1.0
 
 
 def write_results(results: dict, path: Path):
-    """Write ``results`` as strict JSON to ``path`` atomically, through a temporary file of its
-    own in the same folder: concurrent writers never share one, readers see a whole file.
-
-    No fsync: what this guards against is a killed or concurrent process, for which
-    :func:`os.replace` is atomic; a power cut may lose the latest case, which a resume reruns.
+    """Write ``results`` as strict JSON to ``path`` atomically
+    (:func:`conformance.healing.write_atomically`); :func:`run_all` has sealed each record
+    with its checksum (:func:`conformance.records.seal`) as it came.
     """
-    path = Path(path)
-    text = jsonsafe.dumps(results, indent=1)
-    fd, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        os.fchmod(fd, 0o644)            # mkstemp's 0600 would hide the results from others
-        with os.fdopen(fd, "w", encoding="utf-8") as stream:
-            stream.write(text)
-        os.replace(temporary, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(temporary)
-        raise
+    from conformance.healing import write_atomically
+    write_atomically(jsonsafe.dumps(results, indent=1), Path(path))
 
 
 def _remove_temporaries(folder: Path):

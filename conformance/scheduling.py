@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import argparse
 import bisect
-import json
 import shutil
 import threading
 from pathlib import Path
@@ -197,12 +196,9 @@ def merge_results(folders, out: Path) -> dict:
     cases: list[dict] = []
     seen: dict[str, Path] = {}
     for folder in map(Path, folders):
-        path = folder / "results.json"
-        try:
-            results = json.loads(path.read_text())
-            run, shard_cases_ = results["run"], results["cases"]
-        except (OSError, ValueError, KeyError, TypeError) as exc:
-            raise ValueError(f"{path}: not a run's results ({type(exc).__name__}: {exc})") from None
+        from conformance.records import read_results
+        results = read_results(folder / "results.json")    # a ValueError naming the field
+        shard_cases_ = results["cases"]
         for record in shard_cases_:
             if record["key"] in seen:
                 raise ValueError(f"case {record['key']} is in two shards: {seen[record['key']]} "

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import html
 import math
+import os
 import pathlib
 
 STATUS_DOT = {"pass": "#2e7d32", "known-divergence": "#1565c0", "quality-warning": "#f9a825",
@@ -125,10 +126,10 @@ def case_trends(out_dir: pathlib.Path) -> dict[str, str]:
     """Per case key, the sparkline of its value over the complete runs in the store (only
     for cases with two runs or more); {} when there is no store."""
     path = pathlib.Path(out_dir) / "history.sqlite"
-    if not path.exists():
+    if not os.path.lexists(path):
         return {}
-    from conformance.store import open_store
-    connection = open_store(path)
+    from conformance.store import open_folder_store
+    connection = open_folder_store(out_dir)
     try:
         rows = connection.execute(
             "SELECT c.key, r.commit_id, r.date, c.status, c.value FROM case_results c "
@@ -148,11 +149,11 @@ def benchmark_charts(out_dir: pathlib.Path, benchmarks_dir: pathlib.Path | None 
     """The HTML of the benchmark section: per group and oracle, a chart of the reference's and
     the oracle's median time and one of the ratio, across commits, steps marked."""
     path = pathlib.Path(out_dir) / "history.sqlite"
-    if not path.exists():
+    if not os.path.lexists(path):
         return ""
-    from conformance.store import open_store
+    from conformance.store import open_folder_store
     from conformance.trends import benchmark_series, detect_steps
-    connection = open_store(path)
+    connection = open_folder_store(out_dir)
     try:
         all_series = benchmark_series(connection)
     finally:

@@ -14,3 +14,5 @@ STATUSES = (PASS, FAIL, QUALITY_WARNING, KNOWN_DIVERGENCE, NOT_SUPPORTED, SKIPPE
 FAILING = frozenset({FAIL, CRASH, TIMEOUT})
 NEEDS_REASON = frozenset({QUALITY_WARNING, KNOWN_DIVERGENCE, NOT_SUPPORTED, SKIPPED, CRASH,
                           TIMEOUT, FAIL})
+# The statuses a criterion gives (conformance.verdict); the others say why nothing was judged.
+JUDGED = frozenset({PASS, FAIL, QUALITY_WARNING, KNOWN_DIVERGENCE})

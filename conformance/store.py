@@ -15,6 +15,14 @@ The JSON-lines history (``history.jsonl``, one line a run: status, value, second
 is imported once: the ``imports`` table remembers each file imported and its digest, and a
 benchmark file is imported once too.
 
+A store that cannot be read heals (:func:`open_store`): on open SQLite's own ``PRAGMA
+integrity_check`` must answer ``ok``; a file that is not a database, is malformed, fails the
+check or cannot be read at all (a link to ``/dev/zero``) is moved aside with the time
+(:func:`conformance.healing.move_aside`, one line on stderr), and a fresh store is started,
+rebuilt by :func:`open_folder_store` from the folder's ``results.json`` and ``history.jsonl``
+as far as they can be read. A folder that cannot be written is refused before the store is
+opened (:class:`conformance.healing.FolderNotWritable`).
+
 >>> connection = open_store(":memory:")
 >>> schema_version(connection) == SCHEMA_VERSION
 True
@@ -30,6 +38,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import os
 import sqlite3
 from pathlib import Path
 
@@ -94,8 +103,17 @@ MIGRATIONS = {
 SCHEMA_VERSION = max(MIGRATIONS)
 
 
-def open_store(path, upto: int = SCHEMA_VERSION) -> sqlite3.Connection:
+class StoreError(RuntimeError):
+    """The store cannot be used for a reason other than damage (a read-only file, a schema
+    newer than this program's); the message names the file and what to do."""
+
+
+def open_store(path, upto: int = SCHEMA_VERSION, report=None, rebuild=None
+               ) -> sqlite3.Connection:
     """Open (creating if needed) the store at ``path`` and migrate it to schema ``upto``.
+
+    A damaged store is moved aside and a fresh one started (``report`` is told in one line;
+    :func:`conformance.healing.warn` by default), then handed to ``rebuild``, when given.
 
     Parameters
     ----------
@@ -103,6 +121,10 @@ def open_store(path, upto: int = SCHEMA_VERSION) -> sqlite3.Connection:
         The SQLite file (``":memory:"`` for a throwaway store).
     upto : int
         The schema version to migrate to (tests migrate an old store step by step).
+    report : callable, optional
+        Told, in one line, that a damaged store was moved aside.
+    rebuild : callable, optional
+        Called with the fresh connection after a damaged store was moved aside.
 
     Returns
     -------
@@ -111,21 +133,105 @@ def open_store(path, upto: int = SCHEMA_VERSION) -> sqlite3.Connection:
     >>> schema_version(open_store(":memory:", upto=1))
     1
     """
-    if str(path) != ":memory:":
-        Path(path).parent.mkdir(parents=True, exist_ok=True)
+    if str(path) == ":memory:":
+        connection = sqlite3.connect(":memory:")
+        connection.execute("PRAGMA foreign_keys = ON")
+        migrate(connection, upto)
+        return connection
+    from conformance.healing import check_writable, move_aside, warn
+    path = Path(path)
+    check_writable(path.parent)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        return _open_checked(path, upto)
+    except _Damaged as exc:
+        _CHECKED.discard(str(path.resolve()))
+        move_aside(path, f"damaged history store ({exc})", report or warn,
+                   siblings=("-wal", "-shm"))
+    connection = _open_checked(path, upto)
+    if rebuild is not None:
+        rebuild(connection)
+    return connection
+
+
+class _Damaged(Exception):
+    """What SQLite said of a store it cannot read."""
+
+
+_CHECKED: set[str] = set()      # the stores this process has checked, by resolved path
+
+
+def _open_checked(path: Path, upto: int) -> sqlite3.Connection:
+    """The connection to a store that passed ``PRAGMA integrity_check``, migrated; raises
+    :class:`_Damaged` for a damaged one, :class:`StoreError` for one that cannot be used."""
+    if os.path.lexists(path) and not path.is_file():
+        raise _Damaged("not a regular file")
     # A second process (a shard, the other engineer's per-case writes) may hold the write lock
     # for the length of one transaction: wait for it rather than fail.
     connection = sqlite3.connect(str(path), timeout=30)
-    connection.execute("PRAGMA foreign_keys = ON")
-    if str(path) != ":memory:":
+    try:
+        # The check reads every page and index: measured here, 2.1 s on a store of 100 runs
+        # of 800 cases with 15 metrics each (117 MB; quick_check, which skips the indexes'
+        # content, 0.4 s). A command opens its store up to five times (the run, the report's
+        # charts, the regressions), so each store is checked once a process: after that the
+        # process has itself been reading and writing it through SQLite.
+        key = str(path.resolve())
+        if key not in _CHECKED:
+            verdict = [row[0] for row in connection.execute("PRAGMA integrity_check(5)")]
+            if verdict != ["ok"]:
+                raise _Damaged("integrity check: " + "; ".join(map(str, verdict)))
+            _CHECKED.add(key)
+        connection.execute("PRAGMA foreign_keys = ON")
         # A write-ahead log keeps a killed writer's store readable (its transaction is simply
         # not there), and NORMAL sync skips the fsync per transaction that a case-by-case
         # record would otherwise pay (measured: ~10 ms a case here); a crash of the machine
         # itself may lose the last cases, which --resume runs again.
         connection.execute("PRAGMA journal_mode = WAL")
         connection.execute("PRAGMA synchronous = NORMAL")
-    migrate(connection, upto)
+        migrate(connection, upto)
+    except sqlite3.OperationalError as exc:
+        connection.close()
+        if str(exc) == "disk I/O error":        # e.g. a link to /dev/zero: nothing to read
+            raise _Damaged(str(exc)) from None
+        raise StoreError(f"{path}: cannot use the history store ({exc}); make it writable or "
+                         f"move it away") from None
+    except sqlite3.DatabaseError as exc:        # not a database, malformed
+        connection.close()
+        raise _Damaged(str(exc)) from None
+    except BaseException:
+        connection.close()
+        raise
     return connection
+
+
+def open_folder_store(out_dir: Path, report=None) -> sqlite3.Connection:
+    """The store of the output folder ``out_dir``; a damaged one is replaced by a fresh store
+    rebuilt from the folder's ``results.json`` (when it is a run's results) and
+    ``history.jsonl`` (the lines that can be read)."""
+    out_dir = Path(out_dir)
+    return open_store(out_dir / STORE_NAME, report=report,
+                      rebuild=lambda connection: _rebuild(connection, out_dir, report))
+
+
+def _rebuild(connection: sqlite3.Connection, out_dir: Path, report=None):
+    results = _readable_results(out_dir / "results.json")
+    if results is not None:
+        record_results(connection, results)
+    import_history_jsonl(connection, out_dir / "history.jsonl", report)
+
+
+def _readable_results(path: Path) -> dict | None:
+    """``path``'s content when it is a run's results whose cases can be recorded, else None."""
+    try:
+        results = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    if not (isinstance(results, dict) and isinstance(results.get("run"), dict)
+            and isinstance(results.get("cases"), list)):
+        return None
+    cases = [c for c in results["cases"] if isinstance(c, dict) and isinstance(c.get("key"), str)
+             and isinstance(c.get("status"), str)]
+    return {**results, "cases": cases}
 
 
 def schema_version(connection: sqlite3.Connection) -> int:
@@ -146,8 +252,8 @@ def migrate(connection: sqlite3.Connection, upto: int = SCHEMA_VERSION):
     """
     current = schema_version(connection)
     if current > SCHEMA_VERSION:
-        raise RuntimeError(f"history store schema {current} is newer than this program's "
-                           f"{SCHEMA_VERSION}; upgrade the project to read it")
+        raise StoreError(f"history store schema {current} is newer than this program's "
+                         f"{SCHEMA_VERSION}; upgrade the project to read it")
     for version in range(current + 1, upto + 1):
         # executescript commits first, so the script runs in an explicit transaction of its own
         # with the version bump: a migration is applied whole or not at all.
@@ -261,14 +367,17 @@ def _imported(connection: sqlite3.Connection, source: str) -> bool:
                               (source,)).fetchone() is not None
 
 
-def import_history_jsonl(connection: sqlite3.Connection, path: Path) -> int:
+def import_history_jsonl(connection: sqlite3.Connection, path: Path, report=None) -> int:
     """Import ``history.jsonl`` once (its runs become complete runs of kind ``history.jsonl``).
 
     Returns the number of runs imported (0 when the file is missing or already imported).
     Lines the runs appended after the import are not imported again: those runs are in the
     store already, recorded by the run itself. A file missing at the first import counts as
     imported (empty): every line written after it comes from a run that recorded itself, and
-    importing it later would count those runs twice.
+    importing it later would count those runs twice. A line whose run is in the store already
+    (a conformance run of the same commit and date: the store was rebuilt from its
+    results.json) is not imported again. A damaged file is healed first
+    (:func:`conformance.history.read_history`).
     """
     path = Path(path)
     source = f"history.jsonl:{path.resolve()}"
@@ -279,11 +388,16 @@ def import_history_jsonl(connection: sqlite3.Connection, path: Path) -> int:
             connection.execute("INSERT INTO imports (source, digest, run_ids) VALUES (?, ?, ?)",
                                (source, _digest(b""), "[]"))
         return 0
-    data = path.read_bytes()
-    entries = [json.loads(line) for line in data.decode("utf-8").splitlines() if line.strip()]
+    from conformance.history import read_history
+    entries = read_history(path, report)
+    data = path.read_bytes() if path.is_file() else b""
+    recorded = set(connection.execute(
+        "SELECT commit_id, date FROM runs WHERE kind = 'conformance'").fetchall())
     run_ids = []
     with connection:   # one transaction: a killed import imports nothing and is retried
         for entry in entries:
+            if (entry.get("commit") or "unknown", entry.get("date") or "") in recorded:
+                continue
             cursor = connection.execute(
                 "INSERT INTO runs (kind, commit_id, date, duration_s, complete) "
                 "VALUES ('history.jsonl', ?, ?, ?, 1)",
@@ -383,7 +497,7 @@ def record_run(out_dir: Path, results: dict, benchmarks_dir: Path | None = None)
     ``history.jsonl`` (once, before this run appends its line to it), this run, and every saved
     benchmark file not imported yet. Returns this run's id."""
     out_dir = Path(out_dir)
-    connection = open_store(out_dir / STORE_NAME)
+    connection = open_folder_store(out_dir)
     try:
         import_history_jsonl(connection, out_dir / "history.jsonl")
         run_id = record_results(connection, results)

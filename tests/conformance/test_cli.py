@@ -108,7 +108,8 @@ def test_run_unknown_case_module_one_line_error(tmp_path):
     completed = _cli("run", "--case-module", "tests.no_such_cases", "--out", str(tmp_path))
     assert completed.returncode == 2
     assert completed.stderr.splitlines() == [
-        "conformance: error: --case-module: No module named 'tests.no_such_cases'"]
+        "conformance: error: --case-module tests.no_such_cases: no module named "
+        "'tests.no_such_cases'; check the name and PYTHONPATH"]
 
 
 def test_compare_lit_oracle_uses_the_lit_reference(capsys):

@@ -237,7 +237,9 @@ def _comparable(results: dict) -> dict:
     run["oracles"] = {name: {k: v for k, v in info.items() if k != "startup_s"}
                       for name, info in run["oracles"].items()}
     return {"schema": results["schema"], "run": run,
-            "cases": [{k: v for k, v in c.items() if k != "seconds"} for c in results["cases"]]}
+            # the checksum is a digest of the record, its seconds included
+            "cases": [{k: v for k, v in c.items() if k not in ("seconds", "checksum")}
+                      for c in results["cases"]]}
 
 
 def test_run_killed_then_resumed_matches_an_uninterrupted_run(tmp_path):

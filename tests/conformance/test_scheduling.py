@@ -135,6 +135,7 @@ def _without_timings(results):
         oracle.pop("startup_s", None)       # the worker's start-up time
     for record in results["cases"]:
         del record["seconds"]
+        del record["checksum"]              # a digest of the record, its seconds included
     return results
 
 
