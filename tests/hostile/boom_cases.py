@@ -1,0 +1,2 @@
+"""A case module that raises while being imported (tests/hostile/state_corpus.py)."""
+raise RuntimeError("boom")
