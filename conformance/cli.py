@@ -49,7 +49,10 @@ def main(argv=None) -> int:
                                           "and conformance-junit.xml")
     run.add_argument("--oracle", action="append", help="only this oracle's cases (repeatable)")
     run.add_argument("--out", type=Path, default=Path("reports"), help="output folder (reports/)")
-    run.add_argument("--timeout", type=seconds, default=300.0, help="seconds allowed per case")
+    run.add_argument("--timeout", type=seconds, default=None,
+                     help="seconds allowed for a case's oracle calls, and apart for its "
+                          "measurement (default: each oracle's own, measured: "
+                          "conformance.runner.DEFAULT_TIMEOUTS, 300 for the measurement)")
     run.add_argument("--algorithm", action="append",
                      help="only the cases of this algorithm ID or family (repeatable)")
     run.add_argument("--stop-on-failure", action="store_true",
@@ -82,8 +85,9 @@ def main(argv=None) -> int:
     compare.add_argument("scene", help="a scene file, or the name of one in scenes/")
     compare.add_argument("--oracle", required=True)
     compare.add_argument("--json", action="store_true", help="print one JSON object")
-    compare.add_argument("--timeout", type=seconds, default=300.0,
-                         help="seconds allowed for the oracle's render (300)")
+    compare.add_argument("--timeout", type=seconds, default=None,
+                         help="seconds allowed for the oracle's render (default: the oracle's "
+                              "own, conformance.runner.DEFAULT_TIMEOUTS)")
     check = commands.add_parser("check", help="load and render one scene with the reference only")
     check.add_argument("scene", help="a scene file, or the name of one in scenes/")
     check.add_argument("--json", action="store_true", help="print one JSON object")
@@ -281,7 +285,9 @@ def _compare(args) -> int:
     scene, reference, unlit_reference = loaded
     # The oracle renders in a worker process, stopped after --timeout seconds: a hanging or
     # crashing renderer costs one line, never the command.
-    kind, value = render_in_worker(args.oracle, scene, args.timeout)
+    from conformance.runner import default_timeout
+    kind, value = render_in_worker(args.oracle, scene,
+                                   args.timeout or default_timeout(args.oracle))
     if kind == "unavailable":
         return _error(f"oracle {args.oracle} is not available: {value}", code=3)
     if kind == "not-supported":

@@ -57,6 +57,7 @@ from types import ModuleType
 from conformance import jsonsafe
 from conformance.images import encode_png, magnify, to_rgb8
 from conformance.measurement import Measurement
+from conformance.oracle_clock import OracleClock
 from conformance.records import seal
 from conformance.registry import Case, all_cases, find_case, import_case_modules
 from conformance.statuses import CRASH, FAILING, NOT_SUPPORTED, SKIPPED, TIMEOUT
@@ -69,6 +70,21 @@ try:
 except ImportError:                     # not POSIX: runs are not locked
     fcntl = None
 
+# Each oracle's default limit on the time inside its calls in one case (--timeout overrides it
+# for every oracle): ten times its slowest render of a suite scene (3D) or its slowest case (2D),
+# rounded up to 10 s and at least 60 s. Measured by scripts/oracle_times.py on this shared
+# 2-core machine at load average 7 (docs/oracles.md has the table): pyrender 15.7 s (many_small:
+# 2,500 nodes), VTK 0.60 s, GL 0.27 s, Mitsuba 0.84 s, skimage 0.62 s, shapely 2.3 s, trimesh
+# 0.28 s. Ten times leaves room for a case that renders its scene several times (lit and unlit,
+# a sweep) and for the load, which moved single renders by x3 here; the floor, for an oracle
+# whose slowest render is under a second, keeps a loaded machine's first-use set-up (a JIT
+# compile, a context) from being taken for a hang.
+DEFAULT_TIMEOUTS = {"pyrender": 160.0, "vtk": 60.0, "opengl": 60.0, "mitsuba": 60.0,
+                    "skimage": 60.0, "shapely": 60.0, "trimesh": 60.0}
+# An oracle without a measured default, and the limit on a case's own measurement (the
+# reference's render, the comparison: the harness's work, not the oracle's), which has no
+# per-oracle measure: the former limit on the whole case, which no case of the suite's full
+# runs ever reached.
 DEFAULT_TIMEOUT_S = 300.0
 # How long a worker may take to import its oracle and the case modules and check availability.
 # Measured here (2 cores, load average 7.5): 0.7-3.7 s an oracle, pyrender and VTK the
@@ -82,6 +98,9 @@ STARTUP_TIMEOUT_S = 120.0
 # case; two bounds what a dead oracle costs at two timeouts (10 minutes at the default) instead
 # of one timeout a case (hours); three would cost half as much again with nothing gained.
 CIRCUIT_BREAKER_AFTER = 2
+# How often the parent reads a running case's clocks: a timeout is seen this much late at most,
+# an answer at once (poll returns as it comes).
+_POLL_S = 0.25
 LOCK_NAME = ".conformance.lock"
 RESULTS_NAME = "results.json"
 
@@ -187,11 +206,13 @@ def die_with_parent(parent_pid: int | None = None):
 
 
 def _worker(connection, oracle_name: str, images_dir: str | None, case_modules=(),
-            parent_pid: int | None = None):
+            parent_pid: int | None = None, clock_cells=None):
     """Worker process: load the oracle and the cases, report ready, run the cases it is sent.
 
     The first message is ``("ready", available, reason)``; then one record a case key, until
-    ``None``. An unavailable oracle's worker ends after its ready message.
+    ``None``. An unavailable oracle's worker ends after its ready message. The cases see the
+    oracle through :class:`conformance.oracle_clock.TimedOracle`, which keeps the time of its
+    calls in ``clock_cells`` (shared with the parent).
     """
     die_with_parent(parent_pid)
     with contextlib.suppress(OSError):
@@ -207,6 +228,9 @@ def _worker(connection, oracle_name: str, images_dir: str | None, case_modules=(
     connection.send(("ready", bool(ok), str(why)))
     if not ok:
         return
+    if clock_cells is not None:
+        from conformance.oracle_clock import OracleClock, TimedOracle
+        oracle = TimedOracle(oracle, OracleClock(clock_cells))
     while True:
         key = connection.recv()
         if key is None:
@@ -222,6 +246,7 @@ class _Worker:
         self.case_modules = tuple(case_modules)
         self.process: BaseProcess | None = None
         self.startup_s: float | None = None     # seconds the latest start took, until ready
+        self.clock: OracleClock | None = None   # the oracle's time in the worker, shared
 
     @property
     def alive(self) -> bool:
@@ -233,10 +258,11 @@ class _Worker:
         started = time.perf_counter()
         context = multiprocessing.get_context("spawn")
         self.connection, child = context.Pipe()
+        self.clock = OracleClock.shared(context)
         self.process = process = context.Process(
             target=_worker, args=(child, self.oracle_name,
                                   str(self.images_dir) if self.images_dir else None,
-                                  self.case_modules, os.getpid()),
+                                  self.case_modules, os.getpid(), self.clock.cells),
             daemon=True)
         process.start()
         child.close()               # the worker's end: its death must read as end of file here
@@ -255,23 +281,47 @@ class _Worker:
             self.stop()
         return ok, why
 
-    def run(self, case: Case, timeout: float) -> dict:
-        """Run ``case`` in the started worker; a timeout or a death is a record with a ``fault``."""
-        started = time.perf_counter()
+    def run(self, case: Case, timeout: float, measurement_timeout: float | None = None) -> dict:
+        """Run ``case`` in the started worker; a timeout or a death is a record with a ``fault``.
+
+        ``timeout`` bounds the time inside the oracle's calls, ``measurement_timeout`` (by
+        default the same) the rest of the case, the harness's own measurement: each part is
+        timed apart (:mod:`conformance.oracle_clock`), so a slow measurement is never charged
+        to the oracle. A measurement out of time is a timeout whose ``fault`` is
+        ``"measurement"``, which the circuit breaker does not count against the oracle.
+        """
+        started = time.monotonic()
+        limit = timeout if measurement_timeout is None else measurement_timeout
+        assert self.clock is not None, "a case runs in a started worker"
+        self.clock.reset()
         self.connection.send(case.key)
+        fault = TIMEOUT
         try:
-            if self.connection.poll(timeout):
+            while not self.connection.poll(_POLL_S):
+                inside = self.clock.oracle_seconds()
+                if inside > timeout:
+                    reason = (f"the oracle's calls took over {timeout:g} s; the worker was "
+                              f"killed")
+                    break
+                if time.monotonic() - started - inside > limit:
+                    reason = (f"the measurement (the case's own work, outside the oracle's "
+                              f"{inside:.3g} s) took over {limit:g} s; not charged to the "
+                              f"oracle; the worker was killed")
+                    fault = "measurement"
+                    break
+            else:
                 return self.connection.recv()
-            status, reason = TIMEOUT, f"no answer within {timeout:g} s; the worker was killed"
+            status = TIMEOUT
         except (EOFError, ConnectionError):
             assert self.process is not None, "a case runs in a started worker"
             self.process.join(5)
             status, reason = CRASH, (f"the {self.oracle_name} worker died (exit code "
                                      f"{self.process.exitcode}) while running this case")
-        seconds = time.perf_counter() - started
+            fault = CRASH
+        seconds = time.monotonic() - started
         self.stop(politely=False)       # a stuck worker would not read the request to end
         record = case_record(case, Verdict(status, None, reason), None, seconds)
-        record["fault"] = status
+        record["fault"] = fault
         return record
 
     def stop(self, politely: bool = True):
@@ -325,7 +375,7 @@ class CircuitBreaker:
     def observe(self, record: dict) -> str | None:
         """Count one case's record; return the reason when it opens its oracle's circuit."""
         oracle, fault = record["oracle"], record.get("fault")
-        if oracle in self.open:
+        if oracle in self.open or fault == "measurement":    # the harness's fault, not its
             return None
         if not fault:
             self._streak.pop(oracle, None)
@@ -437,7 +487,16 @@ def check_timeout(timeout) -> float:
     return float(timeout)
 
 
-def run_all(out_dir: Path, oracle_names=None, timeout: float = DEFAULT_TIMEOUT_S,
+def default_timeout(oracle: str) -> float:
+    """The default limit on ``oracle``'s own time in one case (:data:`DEFAULT_TIMEOUTS`).
+
+    >>> default_timeout("pyrender"), default_timeout("an oracle added later")
+    (160.0, 300.0)
+    """
+    return DEFAULT_TIMEOUTS.get(oracle, DEFAULT_TIMEOUT_S)
+
+
+def run_all(out_dir: Path, oracle_names=None, timeout: float | None = None,
             progress=print, case_keys=None, case_modules=(), algorithms=None,
             stop_on_failure: bool = False, resume: bool = False, history: bool = False,
             parallel_oracles: int = 1, shard=None) -> dict:
@@ -451,11 +510,14 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float = DEFAULT_TIMEOUT_S
     ``history`` records each case in ``out_dir/history.sqlite`` as it ends. The folder is
     locked for the run (:class:`FolderBusy` if another run holds it). ``shard`` = (i, n) runs
     the i-th of n parts of the selection; ``parallel_oracles`` runs up to that many oracles'
-    queues at once, each in its own worker (``conformance.scheduling``).
+    queues at once, each in its own worker (``conformance.scheduling``). ``timeout`` (seconds)
+    bounds each case's time inside its oracle's calls and, apart, the rest of the case (its
+    measurement); None gives each oracle its default (:func:`default_timeout`) and the
+    measurement :data:`DEFAULT_TIMEOUT_S`.
     """
     from conformance.progress import call_if_any, finished_callback
     from conformance.scheduling import insert_record, run_queues, shard_cases
-    timeout = check_timeout(timeout)
+    timeout = None if timeout is None else check_timeout(timeout)
     started = time.perf_counter()
     import_case_modules(case_modules)
     cases = sorted((c for c in all_cases() if (not oracle_names or c.oracle in oracle_names)
@@ -487,7 +549,9 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float = DEFAULT_TIMEOUT_S
             if case.key in kept:
                 return kept[case.key], {}
             own = {k: dict(v) for k, v in run["oracles"].items() if k == case.oracle}
-            return _run_case(case, workers[case.oracle], breaker, own, checked, timeout), own
+            return _run_case(case, workers[case.oracle], breaker, own, checked,
+                             timeout or default_timeout(case.oracle),
+                             timeout or DEFAULT_TIMEOUT_S), own
 
         written = [time.perf_counter()]      # when results.json was last rewritten
 
@@ -530,7 +594,7 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float = DEFAULT_TIMEOUT_S
 
 
 def _run_case(case: Case, worker: _Worker, breaker: CircuitBreaker, oracles: dict,
-              checked: set, timeout: float) -> dict:
+              checked: set, timeout: float, measurement_timeout: float) -> dict:
     """One case's record: skipped (circuit open, oracle unavailable) or run in its worker.
 
     The worker is started (or restarted after a fault) before the case's clock starts; the
@@ -550,7 +614,7 @@ def _run_case(case: Case, worker: _Worker, breaker: CircuitBreaker, oracles: dic
             oracles[name].update(available=False, reason=f"restart after a fault: {why}")
         if not ok:
             return case_record(case, Verdict(SKIPPED, None, oracles[name]["reason"]))
-    return worker.run(case, timeout)
+    return worker.run(case, timeout, measurement_timeout)
 
 
 def _resume(path: Path, run: dict, cases: list[Case], progress) -> dict[str, dict]:

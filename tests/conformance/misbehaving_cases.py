@@ -7,7 +7,6 @@ run going on after a crash and a timeout."""
 from __future__ import annotations
 
 import os
-import time
 
 import numpy as np
 
@@ -28,8 +27,9 @@ def dies_like_a_segfault(oracle):
 @case("MATH-01", scene=SCENE, oracle="skimage", metric="value", criterion=AtMost(1),
       name="3_hangs_forever")
 def hangs_forever(oracle):
-    """Never returns: the runner must time it out and kill the worker."""
-    time.sleep(3600)
+    """Never returns, inside the oracle: the runner must time it out and kill the worker."""
+    from tests.conformance.runner_cases import stall_in_oracle
+    stall_in_oracle(oracle, 3600)
 
 
 @case("MATH-01", scene=SCENE, oracle="skimage", metric="value", criterion=AtMost(1),

@@ -19,6 +19,8 @@ STEADY_CASES = 8
 STEP_S = 0.3                       # long enough to kill a run between two cases
 HANGING = "oracle that hangs"      # MATH-03: every skimage case hangs, the shapely ones pass
 HANGING_CASES = 6
+SPLIT = "oracle time apart"        # MATH-06: the oracle's time and the measurement's, each timed
+SPLIT_S = 1.2                      # each part: 0.6 of the 2 s timeout the test gives
 
 
 def steady(oracle, i: int):
@@ -39,9 +41,18 @@ for _i in range(STEADY_CASES):
          expect={"color.psnr": AtLeast(40)}, name=f"steady_{_i}", params={"i": _i})(steady)
 
 
+def stall_in_oracle(oracle, seconds: float):
+    """Sleep inside a call into ``oracle``, as a renderer whose driver is stuck: the adapter
+    gets a ``stall`` method, called through the worker's timed view of the oracle
+    (conformance.oracle_clock.TimedOracle), so the time is the oracle's."""
+    adapter = getattr(oracle, "_oracle", oracle)
+    adapter.stall = time.sleep
+    oracle.stall(seconds)
+
+
 def hangs(oracle, i: int):
     """Never returns, as an oracle whose driver is stuck."""
-    time.sleep(3600)
+    stall_in_oracle(oracle, 3600)
 
 
 def answers(oracle, i: int):
@@ -55,3 +66,27 @@ for _i in range(HANGING_CASES):
 for _i in range(2):
     case("MATH-03", scene=HANGING, oracle="shapely", metric="value", criterion=AtMost(1),
          name=f"answers_{_i}", params={"i": _i})(answers)
+
+
+def slow_on_both_sides(oracle):
+    """0.6 of the timeout in the oracle and 0.6 in the measurement: more than the timeout in
+    all, within it on each side, so it passes."""
+    stall_in_oracle(oracle, SPLIT_S)
+    time.sleep(SPLIT_S)
+    return Measurement({"value": 0})
+
+
+def slow_measurement(oracle):
+    """A quick oracle and a measurement that never ends: the harness's timeout, not the
+    oracle's."""
+    stall_in_oracle(oracle, 0.01)
+    time.sleep(3600)
+
+
+case("MATH-06", scene=SPLIT, oracle="skimage", metric="value", criterion=AtMost(1),
+     name="a_slow_on_both_sides")(slow_on_both_sides)
+for _i in range(3):
+    case("MATH-06", scene=SPLIT, oracle="skimage", metric="value", criterion=AtMost(1),
+         name=f"b_slow_measurement_{_i}")(slow_measurement)
+case("MATH-06", scene=SPLIT, oracle="skimage", metric="value", criterion=AtMost(1),
+     name="c_after_the_slow_measurements")(slow_on_both_sides)

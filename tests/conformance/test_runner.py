@@ -358,6 +358,21 @@ def test_run_all_worker_start_up_is_not_charged_to_the_first_case(tmp_path):
     assert results["run"]["oracles"]["skimage"]["available"] is True
 
 
+def test_run_all_measurement_time_is_not_charged_to_the_oracle(tmp_path):
+    """Each side of a case has the whole timeout: a case 0.6 of it in the oracle and 0.6 in
+    its measurement passes; a measurement that never ends is a timeout that says it is not
+    the oracle's, and three of them in a row leave the oracle's circuit closed."""
+    from tests.conformance.runner_cases import SPLIT
+    results = run_all(tmp_path, ["skimage"], timeout=2, progress=lambda line: None,
+                      case_keys=_keys(SPLIT), case_modules=[CASES])
+    statuses = [c["status"] for c in sorted(results["cases"], key=lambda c: c["key"])]
+    assert statuses == ["pass", "timeout", "timeout", "timeout", "pass"], statuses
+    slow = [c for c in results["cases"] if "b-slow-measurement" in c["key"]]
+    assert all("not charged to the oracle" in c["reason"] and c["fault"] == "measurement"
+               for c in slow), [c["reason"] for c in slow]
+    assert "circuit" not in results["run"]["oracles"]["skimage"]
+
+
 @pytest.mark.parametrize("timeout", [math.nan, math.inf, 0, -1, "5"])
 def test_run_all_rejects_a_bad_timeout(tmp_path, timeout):
     with pytest.raises(ValueError, match="timeout: expected a finite number of seconds > 0"):
