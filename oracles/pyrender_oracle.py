@@ -27,6 +27,10 @@ Conventions of pyrender and the conversions this adapter makes (docs/oracles.md)
   another transform. The adapter re-reads the node's matrix and raises NotSupported, naming the
   node, where it differs (``TRS_TOLERANCE``). A shear built along a path (a rotated child of a
   non-uniformly scaled parent) is fine: pyrender multiplies full 4x4 matrices along the path.
+  A ``rotate`` axis is divided by its largest component before trimesh normalises it (an axis
+  of 1e-200 would square to 0); a local matrix with a non-zero entry outside float32's normal
+  range (a uniform scale of 1e-300) is refused with the entry, and the decomposition runs with
+  numpy's floating-point errors raised, so that no RuntimeWarning reaches the console.
 - Camera: pyrender takes the camera pose ``world_from_camera`` and has no look-at; the adapter
   writes its own (``_camera_pose``): the camera's +Z axis points from the target to the position,
   +X is ``up x Z`` normalised, +Y is ``Z x X``, the origin is the position (OpenGL: the camera
@@ -81,6 +85,8 @@ from reference_impl.scene.model import Node, Scene
 # [scale [2, 1, 1], rotate_z 30], the rotation acting first). 1e-9, relative to the matrix's
 # size, tells them apart.
 TRS_TOLERANCE = 1e-9
+# pyrender's node matrices reach its shaders as float32 uniforms.
+FLOAT32 = np.finfo(np.float32)
 
 
 class PyrenderOracle:
@@ -227,7 +233,11 @@ def local_matrix(steps) -> np.ndarray:
             step = tt.rotation_matrix(np.radians(value), axes[kind])
         elif kind == "rotate":
             axis, degrees = value
-            step = tt.rotation_matrix(np.radians(degrees), axis)   # trimesh normalises the axis
+            # trimesh normalises the axis by its norm, whose square underflows to 0 for an axis
+            # as short as 1e-200 (or overflows): divided by its largest component first, any
+            # non-zero axis has a norm in [1, sqrt(3)], and the direction is the same.
+            axis = np.asarray(axis, dtype=np.float64)
+            step = tt.rotation_matrix(np.radians(degrees), axis / np.max(np.abs(axis)))
         elif kind == "matrix":
             step = np.array(value, dtype=np.float64)
         else:
@@ -236,14 +246,48 @@ def local_matrix(steps) -> np.ndarray:
     return matrix
 
 
+def float32_range_problem(matrix: np.ndarray) -> str | None:
+    """Why pyrender's float32 node matrices cannot hold ``matrix``, or None: an entry that is
+    not zero must be a normal float32 (magnitude in [1.2e-38, 3.4e38]); a uniform scale of
+    1e-300 becomes 0 there, and its decomposition divides by a norm that underflows.
+
+    >>> float32_range_problem(np.diag([1e-300, 1e-300, 1e-300, 1.0]))
+    "an entry of 1e-300, outside float32's normal range [1.18e-38, 3.4e+38]"
+    >>> float32_range_problem(np.diag([1e-30, 1e-30, 1e-30, 1.0])) is None
+    True
+    """
+    magnitudes = np.abs(matrix[matrix != 0])
+    if magnitudes.size == 0:
+        return None
+    worst = next((m for m in (magnitudes.min(), magnitudes.max())
+                  if not FLOAT32.tiny <= m <= FLOAT32.max), None)
+    if worst is None:
+        return None
+    return (f"an entry of {worst:.3g}, outside float32's normal range "
+            f"[{FLOAT32.tiny:.3g}, {FLOAT32.max:.3g}]")
+
+
 def _trs_node(pyrender, node: Node, mesh):
-    """A pyrender node for ``node``, or NotSupported where pyrender's TRS cannot hold its matrix."""
+    """A pyrender node for ``node``, or NotSupported where pyrender's TRS cannot hold its matrix.
+
+    pyrender keeps node matrices in float32 (its shaders' uniforms): a local matrix past
+    float32's range is refused with the entry (:func:`float32_range_problem`). The TRS
+    decomposition runs with numpy's floating-point errors raised, so that nothing leaks to
+    the console as a RuntimeWarning: an error there is this node's NotSupported.
+    """
     local = local_matrix(node.steps)
     why = f"pyrender nodes hold translation, rotation and scale only: node {node.name!r}"
+    outside = float32_range_problem(local)
+    if outside:
+        raise NotSupported(f"pyrender holds node matrices in float32: node {node.name!r}: "
+                           f"its local matrix has {outside}")
     try:
-        gl_node = pyrender.Node(name=node.name, matrix=local, mesh=mesh)
+        with np.errstate(divide="raise", invalid="raise", over="raise", under="ignore"):
+            gl_node = pyrender.Node(name=node.name, matrix=local, mesh=mesh)
     except ValueError as exc:        # the decomposed quaternion is not unit: not a rotation
         raise NotSupported(f"{why} has a sheared or projective local matrix ({exc})") from None
+    except FloatingPointError as exc:
+        raise NotSupported(f"{why}: its TRS decomposition fails in float64 ({exc})") from None
     error = np.max(np.abs(gl_node.matrix - local))
     if not error <= TRS_TOLERANCE * max(1.0, np.max(np.abs(local))):
         raise NotSupported(f"{why} has a local matrix with shear or a mirror (pyrender would "

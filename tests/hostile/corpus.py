@@ -313,6 +313,12 @@ def degenerate_cases() -> list[Hostile]:
                   Render(SQUARE_PIXELS, oracle=True)),
         json_case("duplicate_triangles", "degenerate", doubled,
                   Render(SQUARE_PIXELS, oracle=True)),
+        # A full turn about an axis 1e-200 long: the reference and pyrender draw the square as
+        # unturned (pyrender once refused it as sheared, after seven RuntimeWarnings).
+        json_case("rotation_axis_1e-200", "degenerate",
+                  with_("nodes.0.transform", [{"rotate": {"axis": [1e-200, 0, 0],
+                                                          "degrees": 360}}]),
+                  Render(SQUARE_PIXELS, oracle=True)),
         json_case("clockwise_backface", "degenerate",
                   with_("meshes.sq", {**square(), "faces": [[0, 2, 1], [0, 3, 2]]}), Render(0)),
         json_case("edge_on", "degenerate", tri([[-0.5, 0, -1], [0.5, 0, -1], [0, 0, 1]]),

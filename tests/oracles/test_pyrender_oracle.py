@@ -114,6 +114,32 @@ def test_local_matrix_steps_in_written_order_literal():
     np.testing.assert_allclose(rows @ [0, 0, 0, 1], [7, 0, 0, 1])   # row-major, column vectors
 
 
+def test_local_matrix_rotation_axis_of_any_length_without_warnings():
+    import warnings
+
+    from oracles.pyrender_oracle import local_matrix
+    unit = local_matrix([("rotate", ((1.0, 0.0, 0.0), 30.0))])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")              # a RuntimeWarning fails the test
+        for length in (1e-200, 1e-100, 3.0, 1e100):
+            turned = local_matrix([("rotate", ((length, 0.0, 0.0), 30.0))])
+            np.testing.assert_array_equal(turned, unit)     # bit for bit: the same axis
+
+
+def test_pyrender_scale_outside_float32_not_supported_without_warnings(pyrender_oracle):
+    import warnings
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        tiny = _scene_with_nodes([{"name": "speck", "mesh": "box",
+                                   "transform": [{"scale": 1e-300}]}])
+        with pytest.raises(NotSupported, match=r"node 'speck': its local matrix has an entry "
+                                               r"of 1e-300, outside float32's normal range"):
+            pyrender_oracle.render(tiny)
+        small = _scene_with_nodes([{"name": "speck", "mesh": "box",
+                                    "transform": [{"scale": 1e-30}]}])
+        assert (pyrender_oracle.render(small).ids == -1).all()    # float32 holds it: drawn
+
+
 def _scene_with_nodes(nodes):
     document = {"image": {"width": 32, "height": 24},
                 "camera": {"type": "perspective", "position": [0, 0, 8], "target": [0, 0, 0]},
