@@ -31,6 +31,9 @@ Conventions of pyrender and the conversions this adapter makes (docs/oracles.md)
   of 1e-200 would square to 0); a local matrix with a non-zero entry outside float32's normal
   range (a uniform scale of 1e-300) is refused with the entry, and the decomposition runs with
   numpy's floating-point errors raised, so that no RuntimeWarning reaches the console.
+- float32: pyrender's vertex shader transforms in float32; a scene whose projected corners
+  float32 may misplace by more than 1/256 px (the harness's edge band) is refused with the
+  bound (``oracles.float32_reach``: its form is the reference's own, with float32's epsilon).
 - Camera: pyrender takes the camera pose ``world_from_camera`` and has no look-at; the adapter
   writes its own (``_camera_pose``): the camera's +Z axis points from the target to the position,
   +X is ``up x Z`` normalised, +Y is ``Z x X``, the origin is the position (OpenGL: the camera
@@ -129,6 +132,7 @@ class PyrenderOracle:
                 raise NotSupported(f"material {material.name!r}: transparency is not mapped to "
                                    "pyrender")
         gl_scene, nodes, camera = self._build(pyrender, scene)
+        _check_float32_reach(gl_scene, nodes, camera, scene)
         renderer = self._renderer(pyrender, scene.width, scene.height)
         color, depth = renderer.render(gl_scene, flags=pyrender.RenderFlags.FLAT)
         seg_map = {node: np.array(id_to_rgb(index), np.uint8) for index, node in nodes}
@@ -293,6 +297,33 @@ def _trs_node(pyrender, node: Node, mesh):
         raise NotSupported(f"{why} has a local matrix with shear or a mirror (pyrender would "
                            f"draw it off by {error:.3g})")
     return gl_node
+
+
+def _check_float32_reach(gl_scene, nodes, camera, scene: Scene):
+    """NotSupported, with the bound, where pyrender's float32 transforms may place a projected
+    corner farther than ``oracles.float32_reach.TOLERANCE_PX`` from its exact position (the
+    matrices and positions are pyrender's own: its poses, its camera, its primitives)."""
+    from oracles.float32_reach import TOLERANCE_PX, worst_error_px
+    view = np.linalg.inv(gl_scene.get_pose(gl_scene.main_camera_node))
+    drawn = [(gl_node, primitive) for _, gl_node in nodes for primitive in gl_node.mesh.primitives]
+    instances = ((gl_scene.get_pose(gl_node), p.positions, _faces(p)) for gl_node, p in drawn)
+    error, where = worst_error_px(instances, view,
+                                  camera.get_projection_matrix(scene.width, scene.height),
+                                  scene.camera.near if scene.camera.type == "perspective" else 1.0,
+                                  scene.width, scene.height)
+    if not error <= TOLERANCE_PX:
+        raise NotSupported(f"pyrender transforms in float32: a projected corner of node "
+                           f"{drawn[where][0].name!r} may be off by {error:.3g} px, over "
+                           f"{TOLERANCE_PX:g} px (the harness's edge band); bring the geometry "
+                           f"nearer the view")
+
+
+def _faces(primitive) -> np.ndarray:
+    """A pyrender primitive's triangles as (F, 3) vertex indices (consecutive vertices when it
+    has no index buffer)."""
+    if primitive.indices is None:
+        return np.arange(len(primitive.positions)).reshape(-1, 3)
+    return np.asarray(primitive.indices).astype(np.int64).reshape(-1, 3)
 
 
 def _camera_pose(position, target, up) -> np.ndarray:

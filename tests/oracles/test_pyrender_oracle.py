@@ -295,3 +295,39 @@ def test_pyrender_refuses_a_clip_region(pyrender_oracle):
     from conformance.scenes import scene
     with pytest.raises(NotSupported, match="clip"):
         pyrender_oracle.render(scene("gl_clip_convex"))
+
+
+def test_worst_error_px_literal():
+    from oracles.float32_reach import EPSILON, worst_error_px
+    reach = 2.0 ** 20
+    vertices = np.array([[-reach, -reach, 0], [reach, -reach, 0], [0, reach, 0]])
+    eye = np.eye(4)
+    error, where = worst_error_px([(eye, vertices, np.array([[0, 1, 2]]))], eye, eye, 1.0, 64, 48)
+    assert (error, where) == (8 * EPSILON * reach * 32, 0)         # 8 eps T / w * 64 / 2
+    beside = np.array([[5.0, 5.0, 0.0], [6.0, 5.0, 0.0], [5.0, 6.0, 0.0]])   # outside x <= w
+    assert worst_error_px([(eye, beside, np.array([[0, 1, 2]]))], eye, eye, 1.0, 64, 48) \
+        == (0.0, -1)
+
+
+def _reaching(reach):
+    """A 64 x 48 orthographic view (half-height 1) inside a triangle reaching ``reach``."""
+    return parse_scene({
+        "image": {"width": 64, "height": 48},
+        "camera": {"type": "orthographic", "position": [0, 0, 3], "target": [0, 0, 0],
+                   "ymag": 1.0, "near": 0.5, "far": 10.0},
+        "meshes": {"big": {"primitive": "triangles", "faces": [[0, 1, 2]],
+                           "vertices": [[-reach, -reach, 0], [reach, -reach, 0],
+                                        [0, reach, 0]]}},
+        "nodes": [{"name": "big", "mesh": "big", "shading": "unlit"}]})
+
+
+def test_pyrender_float32_reach_not_supported(pyrender_oracle, monkeypatch):
+    """The issue's triangle: past float32's reach pyrender is refused with its bound, and the
+    refusal is needed: let through, pyrender draws 1,152 of the view's 3,072 pixels."""
+    import oracles.float32_reach as reach
+    with pytest.raises(NotSupported, match=r"node 'big' may be off by 1\.53e\+03 px, over "
+                                           r"0\.00390625 px"):
+        pyrender_oracle.render(_reaching(1e8))
+    assert (pyrender_oracle.render(_reaching(100.0)).ids == 0).all()      # within reach
+    monkeypatch.setattr(reach, "TOLERANCE_PX", np.inf)                   # the check removed
+    assert (pyrender_oracle.render(_reaching(1e8)).ids == 0).sum() == 1152
