@@ -24,7 +24,10 @@ Conventions and conversions (docs/oracles.md; each pinned in
   direction ``oblique_direction_deg``. Modelview: ``gluLookAt`` (or, where GLU is missing, the
   same matrix built and loaded with ``glMultTransposeMatrixd``).
 - Precision: Mesa keeps its matrix stacks and lighting in float32 (a product read back with
-  ``glGetDoublev`` differs from double precision by about 1e-7).
+  ``glGetDoublev`` differs from double precision by about 1e-7). A scene whose projected
+  corners float32 may misplace by more than 1/256 px (the harness's edge band) is refused with
+  the bound (``oracles.float32_reach``, from GL's own matrices read back): past it Mesa drew a
+  triangle reaching 1e8 around a 64 x 48 view with 1,152 of the view's 3,072 pixels.
 - Hierarchy: the adapter walks ``scene.root`` itself, depth first in file order, with GL's
   matrix stack: ``glPushMatrix``, then the node's transform steps (``node.steps``, the scene
   file's data) in the order written, each one GL call: ``glTranslated``, ``glScaled``,
@@ -161,6 +164,7 @@ class OpenGLFixedOracle:
         target = _Framebuffer(GL, width, height)
         try:
             self._begin(GL, scene)
+            _check_float32_reach(GL, scene)
             _clear(GL, scene.background)
             self._clip_region(GL, scene)
             _lights(GL, scene)
@@ -333,6 +337,26 @@ class OpenGLFixedOracle:
         GL.glBindTexture(GL.GL_TEXTURE_2D, self._textures[key])
         GL.glTexEnvi(GL.GL_TEXTURE_ENV, GL.GL_TEXTURE_ENV_MODE, GL.GL_MODULATE)
         GL.glEnable(GL.GL_TEXTURE_2D)
+
+
+def _check_float32_reach(GL, scene: Scene):
+    """NotSupported, with the bound, where Mesa's float32 transforms may place a projected
+    corner farther than ``oracles.float32_reach.TOLERANCE_PX`` from its exact position. The
+    matrices are GL's own, read back (the projection, each node's modelview, from a walk of
+    the matrix stack that draws nothing); the modelview stack is as it was after."""
+    from oracles.float32_reach import TOLERANCE_PX, worst_error_px
+    projection = np.array(GL.glGetDoublev(GL.GL_PROJECTION_MATRIX), np.float64).reshape(4, 4).T
+    found = [(node, modelview) for node, modelview, _ in _traverse(GL, scene.root)]
+    error, where = worst_error_px(
+        ((modelview, scene.meshes[node.mesh].vertices, scene.meshes[node.mesh].faces)
+         for node, modelview in found), np.eye(4), projection,
+        scene.camera.near if scene.camera.type == "perspective" else 1.0,
+        scene.width, scene.height)
+    if not error <= TOLERANCE_PX:
+        raise NotSupported(f"GL transforms in float32 (Mesa): a projected corner of node "
+                           f"{found[where][0].name!r} may be off by {error:.3g} px, over "
+                           f"{TOLERANCE_PX:g} px (the harness's edge band); bring the geometry "
+                           f"nearer the view")
 
 
 def _clear(GL, colour):

@@ -480,3 +480,16 @@ def test_opengl_egl_platform_draws_the_same_pixels(gl_oracle, tmp_path):
     from reference_impl.scene.loader import load_scene
     osmesa = gl_oracle.render(load_scene(root / "scenes" / "gl_spot.toml")).color
     np.testing.assert_array_equal(np.load(tmp_path / "egl.npy"), osmesa)
+
+
+def test_opengl_float32_reach_not_supported(gl_oracle, monkeypatch):
+    """A triangle reaching 1e8 around the view: refused with its bound; within reach, drawn;
+    and the refusal is needed: let through, Mesa draws 1,152 of the view's 3,072 pixels."""
+    import oracles.float32_reach as reach
+    from tests.oracles.test_pyrender_oracle import _reaching
+    with pytest.raises(NotSupported, match=r"GL transforms in float32 \(Mesa\): a projected "
+                                           r"corner of node 'big' may be off by 1\.53e\+03 px"):
+        gl_oracle.render(_reaching(1e8))
+    assert (gl_oracle.render(_reaching(100.0)).ids == 0).all()
+    monkeypatch.setattr(reach, "TOLERANCE_PX", np.inf)
+    assert (gl_oracle.render(_reaching(1e8)).ids == 0).sum() == 1152
