@@ -11,6 +11,11 @@ pinned in ``tests/oracles/test_vtk_oracle.py``):
   ``pyvista.Plotter(off_screen=True, lighting='none')`` per render, closed afterwards.
 - Sampling: VTK's default 8x MSAA shifts depth and blends edges, so ``disable_anti_aliasing()``
   (and FXAA off): coverage is sampled at pixel centres, as in the reference.
+- float32: VTK's OpenGL mappers draw from float32 vertex buffers on llvmpipe; a scene whose
+  projected corners float32 may misplace by more than 1/256 px (the harness's edge band) is
+  refused with the bound (``oracles.float32_reach``, from VTK's own actor and camera matrices
+  and its mappers' points): past it VTK drew a triangle reaching 1e8 around a 64 x 48 view
+  with 1,152 of the view's 3,072 pixels.
 - Camera: VTK's own look-at from the scene camera's position (``SetPosition``), target
   (``SetFocalPoint``) and up (``SetViewUp``); ``view_angle`` is the vertical field of view in
   degrees; ``clipping_range`` is (near, far). Orthographic cameras use ``parallel_projection``
@@ -158,6 +163,7 @@ class VtkOracle:
                 plotter.renderer.AddLight(_vtk_light(pv, light))
             actors = self._actors(pv, plotter, scene, has_direct_light=bool(direct))
             self._camera(plotter, camera, width / height)
+            _check_float32_reach(pv, plotter, actors, scene)
             plotter.render_window.Render()
             color = _read_rgb(plotter.render_window, width, height).astype(np.float32) / 255.0
             depth = _linear_depth(_read_z(plotter.render_window, width, height), camera,
@@ -234,6 +240,33 @@ class VtkOracle:
             matrix.DeepCopy(oblique_projection(camera, aspect).ravel().tolist())
             vtk_camera.SetExplicitProjectionTransformMatrix(matrix)
             vtk_camera.SetUseExplicitProjectionTransformMatrix(True)
+
+
+def _check_float32_reach(pv, plotter, actors, scene: Scene):
+    """NotSupported, with the bound, where VTK's float32 vertex buffers and transforms may place
+    a projected corner farther than ``oracles.float32_reach.TOLERANCE_PX`` from its exact
+    position; VTK's own matrices (each actor's, the camera's view and projection) and its
+    mappers' points and triangles."""
+    from oracles.float32_reach import TOLERANCE_PX, worst_error_px
+    vtk_camera = plotter.renderer.GetActiveCamera()
+
+    def array(matrix) -> np.ndarray:
+        return np.array([[matrix.GetElement(r, c) for c in range(4)] for r in range(4)])
+
+    def instance(actor):
+        data = pv.wrap(actor.GetMapper().GetInput())
+        return (array(actor.GetMatrix()), np.asarray(data.points, np.float64),
+                np.asarray(data.faces).reshape(-1, 4)[:, 1:])
+    error, where = worst_error_px(
+        (instance(actor) for _, actor in actors), array(vtk_camera.GetViewTransformMatrix()),
+        array(vtk_camera.GetProjectionTransformMatrix(scene.width / scene.height, -1, 1)),
+        scene.camera.near if scene.camera.type == "perspective" else 1.0,
+        scene.width, scene.height)
+    if not error <= TOLERANCE_PX:
+        name = [node.name for _, node, _ in walk(scene.root, lambda node, parent: None)][where]
+        raise NotSupported(f"VTK draws in float32: a projected corner of node {name!r} may be "
+                           f"off by {error:.3g} px, over {TOLERANCE_PX:g} px (the harness's "
+                           f"edge band); bring the geometry nearer the view")
 
 
 def node_transform(steps, parent=None):

@@ -11,6 +11,7 @@ import dataclasses
 import numpy as np
 import pytest
 
+from oracles.base import NotSupported
 from reference_impl.scene.loader import parse_scene
 from reference_impl.shading.lighting import illuminate
 
@@ -379,3 +380,16 @@ def test_vtk_spot_of_90_degrees_is_still_a_spot(vtk_oracle):
     assert result.ids[12, 10] == 0 and result.ids[12, 22] == 0
     assert result.color[12, 10].max() == 0.0              # behind the spot (x < 0): dark
     assert result.color[12, 22].min() > 0.1               # in front of it: lit
+
+
+def test_vtk_float32_reach_not_supported(vtk_oracle, monkeypatch):
+    """A triangle reaching 1e8 around the view: refused with its bound; within reach, drawn;
+    and the refusal is needed: let through, VTK draws 1,152 of the view's 3,072 pixels."""
+    import oracles.float32_reach as reach
+    from tests.oracles.test_pyrender_oracle import _reaching
+    with pytest.raises(NotSupported, match=r"VTK draws in float32: a projected corner of node "
+                                           r"'big' may be off by 1\.53e\+03 px"):
+        vtk_oracle.render(_reaching(1e8))
+    assert (vtk_oracle.render(_reaching(100.0)).ids == 0).all()
+    monkeypatch.setattr(reach, "TOLERANCE_PX", np.inf)
+    assert (vtk_oracle.render(_reaching(1e8)).ids == 0).sum() == 1152
