@@ -27,7 +27,9 @@ Conventions and conversions (docs/oracles.md; each pinned in
   ``glGetDoublev`` differs from double precision by about 1e-7). A scene whose projected
   corners float32 may misplace by more than 1/256 px (the harness's edge band) is refused with
   the bound (``oracles.float32_reach``, from GL's own matrices read back): past it Mesa drew a
-  triangle reaching 1e8 around a 64 x 48 view with 1,152 of the view's 3,072 pixels.
+  triangle reaching 1e8 around a 64 x 48 view with 1,152 of the view's 3,072 pixels. Depth is
+  kept in 24 bits: a scene whose drawn depths the buffer steps by more than 1e-4 of the depth
+  (``DEPTH_STEP_TOLERANCE``, the harness's depth bound) is refused with the step.
 - Hierarchy: the adapter walks ``scene.root`` itself, depth first in file order, with GL's
   matrix stack: ``glPushMatrix``, then the node's transform steps (``node.steps``, the scene
   file's data) in the order written, each one GL call: ``glTranslated``, ``glScaled``,
@@ -352,11 +354,56 @@ def _check_float32_reach(GL, scene: Scene):
          for node, modelview in found), np.eye(4), projection,
         scene.camera.near if scene.camera.type == "perspective" else 1.0,
         scene.width, scene.height)
+    _check_depth_steps(GL, scene, found)
     if not error <= TOLERANCE_PX:
         raise NotSupported(f"GL transforms in float32 (Mesa): a projected corner of node "
                            f"{found[where][0].name!r} may be off by {error:.3g} px, over "
                            f"{TOLERANCE_PX:g} px (the harness's edge band); bring the geometry "
                            f"nearer the view")
+
+
+# The adapter's framebuffer keeps depth in 24 bits (see _Framebuffer).
+DEPTH_BITS = 24
+# The largest relative depth step the adapter lets through: the harness's depth bound
+# (conformance.compare's depth.max_rel, at most 1e-4), which a depth read back through a
+# coarser step cannot meet wherever it falls. Measured with a square 3 units away (far 10):
+# near 1e-3 predicts 1.8e-4 and GL read back 1.9e-4 (refused); near 1e-2 predicts 1.8e-5
+# (drawn; read back 4e-7). The suite's largest step is 1.3e-6 (gl_gouraud_perspective).
+DEPTH_STEP_TOLERANCE = 1e-4
+
+
+def depth_step(near: float, far: float, depth: float, perspective: bool) -> float:
+    """The relative step, at eye depth ``depth``, of a DEPTH_BITS window depth read back as eye
+    z: ``2^-24 (f - n) z / (f n)`` for a perspective camera (window z is affine in 1 / z),
+    ``2^-24 (f - n) / z`` for an affine one.
+
+    >>> round(depth_step(1e-3, 10.0, 3.0, True), 6)
+    0.000179
+    """
+    unit = 2.0 ** -DEPTH_BITS
+    if perspective:
+        return unit * (far - near) * depth / (far * near)
+    return unit * (far - near) / depth
+
+
+def _check_depth_steps(GL, scene: Scene, found):
+    """NotSupported, with the step, where GL's 24-bit depth cannot hold the drawn geometry's
+    depth within DEPTH_STEP_TOLERANCE: the worst place is the farthest drawn depth (a
+    perspective camera) or the nearest (an affine one), inside [near, far]."""
+    camera = scene.camera
+    depths = [-(np.c_[scene.meshes[node.mesh].vertices,
+                      np.ones(len(scene.meshes[node.mesh].vertices))] @ modelview.T)[:, 2]
+              for node, modelview in found if len(scene.meshes[node.mesh].vertices)]
+    if not depths:
+        return
+    every = np.clip(np.concatenate(depths), camera.near, camera.far)
+    perspective = camera.type == "perspective"
+    worst = float(every.max() if perspective else every.min())
+    step = depth_step(camera.near, camera.far, worst, perspective)
+    if not step <= DEPTH_STEP_TOLERANCE:
+        raise NotSupported(f"GL's {DEPTH_BITS}-bit depth buffer steps by {step:.3g} of the depth "
+                           f"at {worst:.3g} (near {camera.near:g}, far {camera.far:g}), over "
+                           f"{DEPTH_STEP_TOLERANCE:g}; bring near and far closer together")
 
 
 def _clear(GL, colour):

@@ -493,3 +493,27 @@ def test_opengl_float32_reach_not_supported(gl_oracle, monkeypatch):
     assert (gl_oracle.render(_reaching(100.0)).ids == 0).all()
     monkeypatch.setattr(reach, "TOLERANCE_PX", np.inf)
     assert (gl_oracle.render(_reaching(1e8)).ids == 0).sum() == 1152
+
+
+def test_opengl_depth_step_past_24_bits_not_supported(gl_oracle, monkeypatch):
+    """A near plane 1e-3 from the eye, far 10, a square 3 away: the 24-bit buffer steps by
+    1.8e-4 of the depth there, past the 1e-4 the harness allows: refused, and let through GL
+    reads it back off by more than 1e-4; near 1e-2 steps by 1.8e-5 and is drawn, its depth
+    within 1e-4."""
+    import oracles.opengl_fixed as gl
+    def square_at(near):
+        return parse_scene({
+            "image": {"width": 16, "height": 16},
+            "camera": {"type": "perspective", "position": [0, 0, 3], "target": [0, 0, 0],
+                       "near": near, "far": 10.0},
+            "meshes": {"sq": {"primitive": "triangles", "faces": [[0, 1, 2], [0, 2, 3]],
+                              "vertices": [[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]]}},
+            "nodes": [{"name": "sq", "mesh": "sq", "shading": "unlit"}]})
+    with pytest.raises(NotSupported, match=r"24-bit depth buffer steps by 0\.000179 of the "
+                                           r"depth at 3 \(near 0\.001, far 10\), over 0\.0001"):
+        gl_oracle.render(square_at(1e-3))
+    depth = gl_oracle.render(square_at(1e-2)).depth
+    assert np.all(np.abs(depth[np.isfinite(depth)] / 3.0 - 1) <= 1e-4)
+    monkeypatch.setattr(gl, "DEPTH_STEP_TOLERANCE", np.inf)          # the check removed
+    depth = gl_oracle.render(square_at(1e-3)).depth
+    assert np.max(np.abs(depth[np.isfinite(depth)] / 3.0 - 1)) > 1e-4
