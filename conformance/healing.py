@@ -125,7 +125,16 @@ another --out'
 
 
 def write_atomically(text: str, path: Path) -> None:
-    """Write ``text`` (UTF-8) to ``path`` atomically (:func:`write_bytes_atomically`)."""
+    """Write ``text`` (UTF-8) to ``path`` atomically (:func:`write_bytes_atomically`).
+
+    >>> import tempfile
+    >>> scratch = Path(__file__).resolve().parent.parent / ".cache"   # inside the work tree
+    >>> scratch.mkdir(exist_ok=True)
+    >>> with tempfile.TemporaryDirectory(dir=scratch) as folder:
+    ...     write_atomically("é", Path(folder) / "a.txt")
+    ...     (Path(folder) / "a.txt").read_bytes(), sorted(p.name for p in Path(folder).iterdir())
+    (b'\\xc3\\xa9', ['a.txt'])
+    """
     write_bytes_atomically(text.encode("utf-8"), path)
 
 
@@ -135,6 +144,11 @@ def write_bytes_atomically(data: bytes, path: Path) -> None:
 
     No fsync: what this guards against is a killed or concurrent process, for which
     :func:`os.replace` is atomic; a power cut may lose the latest write.
+
+    >>> write_bytes_atomically(b"x", Path("/proc/no-such-file"))  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    FileNotFoundError: [Errno 2] No such file or directory: '/proc/.no-such-file...tmp'
     """
     path = Path(path)
     fd, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)

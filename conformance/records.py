@@ -39,7 +39,11 @@ def checksum(record: dict) -> str:
 
 
 def seal(record: dict) -> dict:
-    """``record`` with its ``checksum`` set (in place; returned for convenience)."""
+    """``record`` with its ``checksum`` set (in place; returned for convenience).
+
+    >>> seal({"key": "k"})["checksum"] == checksum({"key": "k"})
+    True
+    """
     record[CHECKSUM] = checksum(record)
     return record
 

@@ -207,7 +207,14 @@ def _open_checked(path: Path, upto: int) -> sqlite3.Connection:
 def open_folder_store(out_dir: Path, report=None) -> sqlite3.Connection:
     """The store of the output folder ``out_dir``; a damaged one is replaced by a fresh store
     rebuilt from the folder's ``results.json`` (when it is a run's results) and
-    ``history.jsonl`` (the lines that can be read)."""
+    ``history.jsonl`` (the lines that can be read).
+
+    >>> open_folder_store(Path(__file__) / "out")   # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    conformance.healing.FolderNotWritable: .../store.py/out: .../store.py is not a folder; \
+choose another --out
+    """
     out_dir = Path(out_dir)
     return open_store(out_dir / STORE_NAME, report=report,
                       rebuild=lambda connection: _rebuild(connection, out_dir, report))

@@ -51,6 +51,16 @@ def worst_error_px(instances, camera_from_world: np.ndarray, ndc_from_camera: np
         one), where a triangle crossing it is cut.
     width, height : int
         The image size.
+
+    Returns
+    -------
+    tuple of (float, int)
+
+    >>> far = np.array([[-1e7, -1e7, 0], [1e7, -1e7, 0], [0, 1e7, 0]])
+    >>> error, where = worst_error_px([(np.eye(4), far, np.array([[0, 1, 2]]))], np.eye(4),
+    ...                               np.eye(4), 1.0, 64, 48)
+    >>> round(error, 1), where
+    (152.6, 0)
     """
     worst, where = 0.0, -1
     clip_from_world = ndc_from_camera @ camera_from_world
