@@ -22,6 +22,10 @@ one pinned in ``tests/oracles/test_mitsuba_oracle.py``):
   ``shapegroup``; every node that draws it is an ``instance`` of that group with
   ``to_world = world_from_node``, so instancing is Mitsuba's own. A mesh without faces draws
   nothing but still takes its id.
+- float32: Mitsuba's positions, transforms, rays and hit distances are float32; a scene whose
+  hits may land more than 1/256 px (the harness's edge band) from their exact place is refused
+  with the bound (:func:`float32_geometry_error_px`): moved 3.9e4 from the origin, Mitsuba
+  covered 16 pixel centres an edge passes 1/64 px from, which the reference leaves out.
 - Camera: the sensor's ``to_world`` is Mitsuba's ``look_at(origin=position, target, up)``, whose
   local frame looks along +Z with +X to the image's left (the OpenGL pose times diag(-1, 1, -1));
   the image is not mirrored: film u grows to the right, v downwards, as the framebuffer's rows.
@@ -188,6 +192,56 @@ def drawn_instances(mi, scene: Scene) -> list[DrawnInstance]:
         return node_transform(mi, node.steps, world_from_parent)
     return [DrawnInstance(index, node, world_from_node)
             for index, node, world_from_node in walk(scene.root, enter)]
+
+
+def float32_geometry_error_px(scene: Scene, world_vertices) -> float:
+    """A bound, in pixels, on where Mitsuba's float32 geometry and rays may put a hit: its
+    positions, instance transforms, ray origins and hit distances are float32, each rounded to
+    a few units of ``eps = 2^-24`` of the largest coordinate involved (the camera's, a world
+    vertex's); ``8 eps M`` bounds their sum in world units, divided by the world size of a pixel
+    at the nearest drawn depth (the nearest point of a triangle along the view axis is one of
+    its corners; no nearer than the near plane). ``world_vertices``: each drawn instance's
+    (N, 3) world-space vertices.
+
+    >>> from types import SimpleNamespace
+    >>> camera = SimpleNamespace(type="orthographic", position=(4e4, 0, 3), target=(4e4, 0, 0),
+    ...                          ymag=1.0, near=0.5, far=10.0)
+    >>> scene = SimpleNamespace(camera=camera, width=32, height=32)
+    >>> round(float32_geometry_error_px(scene, [np.array([[4e4, 0.0, 0.0]])]), 3)
+    0.305
+    """
+    camera = scene.camera
+    eye = np.asarray(camera.position, np.float64)
+    forward = np.asarray(camera.target, np.float64) - eye
+    forward /= np.linalg.norm(forward)
+    magnitude, nearest = float(np.max(np.abs(eye))), np.inf
+    for vertices in world_vertices:
+        if len(vertices):
+            magnitude = max(magnitude, float(np.max(np.abs(vertices))))
+            nearest = min(nearest, float(np.min((vertices - eye) @ forward)))
+    if camera.type == "perspective":
+        depth = max(min(nearest, camera.far), camera.near)
+        pixel = 2 * depth * np.tan(np.radians(camera.yfov_deg) / 2) / scene.height
+    else:
+        pixel = 2 * camera.ymag / scene.height
+    return 8 * 2.0 ** -24 * magnitude / pixel
+
+
+def _check_float32_geometry(mi, scene: Scene):
+    """NotSupported, with the bound, where Mitsuba's float32 geometry may put a hit farther
+    than ``oracles.float32_reach.TOLERANCE_PX`` from its exact place (world vertices from
+    Mitsuba's own instance transforms)."""
+    from oracles.float32_reach import TOLERANCE_PX
+    world = []
+    for instance in drawn_instances(mi, scene):
+        vertices = scene.meshes[mesh_key(instance.node)].vertices
+        matrix = np.array(instance.world_from_node.matrix, np.float64)
+        world.append(vertices @ matrix[:3, :3].T + matrix[:3, 3])
+    error = float32_geometry_error_px(scene, world)
+    if not error <= TOLERANCE_PX:
+        raise NotSupported(f"Mitsuba's geometry and rays are float32: a hit may be off by "
+                           f"{error:.3g} px, over {TOLERANCE_PX:g} px (the harness's edge band); "
+                           f"bring the scene nearer the origin")
 
 
 def node_transform(mi, steps, parent=None):
@@ -365,6 +419,7 @@ class MitsubaOracle:
             raise NotSupported("Mitsuba's film has no clip window or polygon (CLIP-06): it would "
                                "draw the whole image")
         width, height = scene.width, scene.height
+        _check_float32_geometry(_mitsuba(), scene)
         hits = self.trace(scene, pixel_centres(width, height))
         ids = hits.ids.reshape(height, width).astype(np.int32)
         colour = np.empty((height, width, 3), np.float32)

@@ -445,3 +445,33 @@ def test_mitsuba_texture_bilinear_texel_centres(mitsuba):
 def test_mitsuba_uv_flips_v():
     from oracles.mitsuba_oracle import mitsuba_uv
     assert mitsuba_uv([[0.25, 1.0], [0.5, -0.5]]).tolist() == [[0.25, 0.0], [0.5, 1.5]]
+
+
+def _edge_near_a_centre(offset):
+    """A square whose left edge lies 1/64 px right of a column of pixel centres, the scene
+    moved by ``offset`` along x (camera too): the reference covers none of those centres."""
+    x0 = -0.46875 + 0.0009765625                 # 16 px a unit: 1/64 px past the centre
+    vertices = [[x + offset, y, 0.0] for x, y in ((x0, -0.5), (0.5, -0.5), (0.5, 0.5),
+                                                  (x0, 0.5))]
+    return parse_scene({
+        "image": {"width": 32, "height": 32},
+        "camera": {"type": "orthographic", "position": [offset, 0, 3],
+                   "target": [offset, 0, 0], "ymag": 1.0, "near": 0.5, "far": 10.0},
+        "meshes": {"sq": {"primitive": "triangles", "vertices": vertices,
+                          "faces": [[0, 1, 2], [0, 2, 3]]}},
+        "nodes": [{"name": "sq", "mesh": "sq", "shading": "unlit"}]})
+
+
+def test_mitsuba_float32_geometry_not_supported(mitsuba, monkeypatch):
+    """Moved 1.2345678e4.5 along x, the scene is refused with its bound; at 123 it is drawn
+    as the reference draws it; and the refusal is needed: let through, Mitsuba covers the
+    16 centres the edge passes 1/64 px from."""
+    import oracles.float32_reach as reach
+    far = 1.2345678 * 10 ** 4.5
+    with pytest.raises(NotSupported, match=r"float32: a hit may be off by 0\.298 px, over "
+                                           r"0\.00390625 px"):
+        mitsuba.render(_edge_near_a_centre(far))
+    near = mitsuba.render(_edge_near_a_centre(123.45678))
+    assert (near.ids[:, 8] == -1).all() and (near.ids[8:24, 9] == 0).all()
+    monkeypatch.setattr(reach, "TOLERANCE_PX", np.inf)
+    assert (mitsuba.render(_edge_near_a_centre(far)).ids[:, 8] == 0).sum() == 16
