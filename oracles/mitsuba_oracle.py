@@ -419,7 +419,7 @@ class MitsubaOracle:
             raise NotSupported("Mitsuba's film has no clip window or polygon (CLIP-06): it would "
                                "draw the whole image")
         width, height = scene.width, scene.height
-        _check_float32_geometry(_mitsuba(), scene)
+        _check_float32_geometry(self._import(), scene)
         hits = self.trace(scene, pixel_centres(width, height))
         ids = hits.ids.reshape(height, width).astype(np.int32)
         colour = np.empty((height, width, 3), np.float32)
