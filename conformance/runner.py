@@ -47,7 +47,6 @@ import platform
 import signal
 import socket
 import subprocess
-import tempfile
 import time
 import traceback
 from collections.abc import Collection
@@ -59,9 +58,12 @@ from types import ModuleType
 from conformance import jsonsafe
 from conformance.images import encode_png, magnify, to_rgb8
 from conformance.measurement import Measurement
-from conformance.registry import Case, all_cases, find_case
+from conformance.oracle_clock import OracleClock
+from conformance.records import seal
+from conformance.registry import Case, all_cases, find_case, import_case_modules
 from conformance.statuses import CRASH, FAILING, NOT_SUPPORTED, SKIPPED, TIMEOUT
 from conformance.verdict import Verdict, judge_case
+from reference_impl.errors import one_line
 
 fcntl: ModuleType | None
 try:
@@ -69,6 +71,21 @@ try:
 except ImportError:                     # not POSIX: runs are not locked
     fcntl = None
 
+# Each oracle's default limit on the time inside its calls in one case (--timeout overrides it
+# for every oracle): ten times its slowest render of a suite scene (3D) or its slowest case (2D),
+# rounded up to 10 s and at least 60 s. Measured by scripts/oracle_times.py on this shared
+# 2-core machine at load average 7 (docs/oracles.md has the table): pyrender 15.7 s (many_small:
+# 2,500 nodes), VTK 0.60 s, GL 0.27 s, Mitsuba 0.84 s, skimage 0.62 s, shapely 2.3 s, trimesh
+# 0.28 s. Ten times leaves room for a case that renders its scene several times (lit and unlit,
+# a sweep) and for the load, which moved single renders by x3 here; the floor, for an oracle
+# whose slowest render is under a second, keeps a loaded machine's first-use set-up (a JIT
+# compile, a context) from being taken for a hang.
+DEFAULT_TIMEOUTS = {"pyrender": 160.0, "vtk": 60.0, "opengl": 60.0, "mitsuba": 60.0,
+                    "skimage": 60.0, "shapely": 60.0, "trimesh": 60.0}
+# An oracle without a measured default, and the limit on a case's own measurement (the
+# reference's render, the comparison: the harness's work, not the oracle's), which has no
+# per-oracle measure: the former limit on the whole case, which no case of the suite's full
+# runs ever reached.
 DEFAULT_TIMEOUT_S = 300.0
 # How long a worker may take to import its oracle and the case modules and check availability.
 # Measured here (2 cores, load average 7.5): 0.7-3.7 s an oracle, pyrender and VTK the
@@ -82,6 +99,9 @@ STARTUP_TIMEOUT_S = 120.0
 # case; two bounds what a dead oracle costs at two timeouts (10 minutes at the default) instead
 # of one timeout a case (hours); three would cost half as much again with nothing gained.
 CIRCUIT_BREAKER_AFTER = 2
+# How often the parent reads a running case's clocks: a timeout is seen this much late at most,
+# an answer at once (poll returns as it comes).
+_POLL_S = 0.25
 LOCK_NAME = ".conformance.lock"
 RESULTS_NAME = "results.json"
 
@@ -191,21 +211,20 @@ def die_with_parent(parent_pid: int | None = None):
 
 
 def _worker(connection, oracle_name: str, images_dir: str | None, case_modules=(),
-            parent_pid: int | None = None):
+            parent_pid: int | None = None, clock_cells=None):
     """Worker process: load the oracle and the cases, report ready, run the cases it is sent.
 
     The first message is ``("ready", available, reason)``; then one record a case key, until
-    ``None``. An unavailable oracle's worker ends after its ready message.
+    ``None``. An unavailable oracle's worker ends after its ready message. The cases see the
+    oracle through :class:`conformance.oracle_clock.TimedOracle`, which keeps the time of its
+    calls in ``clock_cells`` (shared with the parent).
     """
     die_with_parent(parent_pid)
     with contextlib.suppress(OSError):
         os.setpgid(0, 0)            # a group of its own: killed whole, out of the terminal's Ctrl-C
-    import importlib
-
     from oracles import get_oracle
     try:
-        for module in case_modules:
-            importlib.import_module(module)
+        import_case_modules(case_modules)
         all_cases()                 # every case module imported now, not in the first case
         oracle = get_oracle(oracle_name)
         ok, why = oracle.available()
@@ -214,6 +233,9 @@ def _worker(connection, oracle_name: str, images_dir: str | None, case_modules=(
     connection.send(("ready", bool(ok), str(why)))
     if not ok:
         return
+    if clock_cells is not None:
+        from conformance.oracle_clock import OracleClock, TimedOracle
+        oracle = TimedOracle(oracle, OracleClock(clock_cells))
     while True:
         key = connection.recv()
         if key is None:
@@ -229,6 +251,7 @@ class _Worker:
         self.case_modules = tuple(case_modules)
         self.process: BaseProcess | None = None
         self.startup_s: float | None = None     # seconds the latest start took, until ready
+        self.clock: OracleClock | None = None   # the oracle's time in the worker, shared
 
     @property
     def alive(self) -> bool:
@@ -240,10 +263,11 @@ class _Worker:
         started = time.perf_counter()
         context = multiprocessing.get_context("spawn")
         self.connection, child = context.Pipe()
+        self.clock = OracleClock.shared(context)
         self.process = process = context.Process(
             target=_worker, args=(child, self.oracle_name,
                                   str(self.images_dir) if self.images_dir else None,
-                                  self.case_modules, os.getpid()),
+                                  self.case_modules, os.getpid(), self.clock.cells),
             daemon=True)
         process.start()
         child.close()               # the worker's end: its death must read as end of file here
@@ -262,23 +286,47 @@ class _Worker:
             self.stop()
         return ok, why
 
-    def run(self, case: Case, timeout: float) -> dict:
-        """Run ``case`` in the started worker; a timeout or a death is a record with a ``fault``."""
-        started = time.perf_counter()
+    def run(self, case: Case, timeout: float, measurement_timeout: float | None = None) -> dict:
+        """Run ``case`` in the started worker; a timeout or a death is a record with a ``fault``.
+
+        ``timeout`` bounds the time inside the oracle's calls, ``measurement_timeout`` (by
+        default the same) the rest of the case, the harness's own measurement: each part is
+        timed apart (:mod:`conformance.oracle_clock`), so a slow measurement is never charged
+        to the oracle. A measurement out of time is a timeout whose ``fault`` is
+        ``"measurement"``, which the circuit breaker does not count against the oracle.
+        """
+        started = time.monotonic()
+        limit = timeout if measurement_timeout is None else measurement_timeout
+        assert self.clock is not None, "a case runs in a started worker"
+        self.clock.reset()
         self.connection.send(case.key)
+        fault = TIMEOUT
         try:
-            if self.connection.poll(timeout):
+            while not self.connection.poll(_POLL_S):
+                inside = self.clock.oracle_seconds()
+                if inside > timeout:
+                    reason = (f"the oracle's calls took over {timeout:g} s; the worker was "
+                              f"killed")
+                    break
+                if time.monotonic() - started - inside > limit:
+                    reason = (f"the measurement (the case's own work, outside the oracle's "
+                              f"{inside:.3g} s) took over {limit:g} s; not charged to the "
+                              f"oracle; the worker was killed")
+                    fault = "measurement"
+                    break
+            else:
                 return self.connection.recv()
-            status, reason = TIMEOUT, f"no answer within {timeout:g} s; the worker was killed"
+            status = TIMEOUT
         except (EOFError, ConnectionError):
             assert self.process is not None, "a case runs in a started worker"
             self.process.join(5)
             status, reason = CRASH, (f"the {self.oracle_name} worker died (exit code "
                                      f"{self.process.exitcode}) while running this case")
-        seconds = time.perf_counter() - started
+            fault = CRASH
+        seconds = time.monotonic() - started
         self.stop(politely=False)       # a stuck worker would not read the request to end
         record = case_record(case, Verdict(status, None, reason), None, seconds)
-        record["fault"] = status
+        record["fault"] = fault
         return record
 
     def stop(self, politely: bool = True):
@@ -332,7 +380,7 @@ class CircuitBreaker:
     def observe(self, record: dict) -> str | None:
         """Count one case's record; return the reason when it opens its oracle's circuit."""
         oracle, fault = record["oracle"], record.get("fault")
-        if oracle in self.open:
+        if oracle in self.open or fault == "measurement":    # the harness's fault, not its
             return None
         if not fault:
             self._streak.pop(oracle, None)
@@ -352,15 +400,23 @@ def folder_lock(folder: Path):
     """Hold the output folder's advisory lock, or raise :class:`FolderBusy` at once.
 
     Re-entrant within a process (the command line holds it around the run and its report,
-    :func:`run_all` takes it again). The lock file holds the holder's pid and start date.
+    :func:`run_all` takes it again). The lock file holds the holder's pid and start date. A
+    folder that cannot be written is refused first
+    (:class:`conformance.healing.FolderNotWritable`, naming it and what to do).
     """
+    from conformance.healing import check_writable, not_writable
     folder = Path(folder)
-    folder.mkdir(parents=True, exist_ok=True)
-    key = str(folder.resolve())
-    if key in _HELD or fcntl is None:
+    check_writable(folder)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        key = str(folder.resolve())
+        fd = None if key in _HELD or fcntl is None else \
+            os.open(folder / LOCK_NAME, os.O_RDWR | os.O_CREAT, 0o644)
+    except OSError as exc:
+        raise not_writable(folder, exc) from None
+    if fd is None or fcntl is None:
         yield
         return
-    fd = os.open(folder / LOCK_NAME, os.O_RDWR | os.O_CREAT, 0o644)
     try:
         fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
     except BlockingIOError:
@@ -436,7 +492,16 @@ def check_timeout(timeout) -> float:
     return float(timeout)
 
 
-def run_all(out_dir: Path, oracle_names=None, timeout: float = DEFAULT_TIMEOUT_S,
+def default_timeout(oracle: str) -> float:
+    """The default limit on ``oracle``'s own time in one case (:data:`DEFAULT_TIMEOUTS`).
+
+    >>> default_timeout("pyrender"), default_timeout("an oracle added later")
+    (160.0, 300.0)
+    """
+    return DEFAULT_TIMEOUTS.get(oracle, DEFAULT_TIMEOUT_S)
+
+
+def run_all(out_dir: Path, oracle_names=None, timeout: float | None = None,
             progress=print, case_keys=None, case_modules=(), algorithms=None,
             stop_on_failure: bool = False, resume: bool = False, history: bool = False,
             parallel_oracles: int = 1, shard=None) -> dict:
@@ -450,16 +515,16 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float = DEFAULT_TIMEOUT_S
     ``history`` records each case in ``out_dir/history.sqlite`` as it ends. The folder is
     locked for the run (:class:`FolderBusy` if another run holds it). ``shard`` = (i, n) runs
     the i-th of n parts of the selection; ``parallel_oracles`` runs up to that many oracles'
-    queues at once, each in its own worker (``conformance.scheduling``).
+    queues at once, each in its own worker (``conformance.scheduling``). ``timeout`` (seconds)
+    bounds each case's time inside its oracle's calls and, apart, the rest of the case (its
+    measurement); None gives each oracle its default (:func:`default_timeout`) and the
+    measurement :data:`DEFAULT_TIMEOUT_S`.
     """
-    import importlib
-
     from conformance.progress import call_if_any, finished_callback
     from conformance.scheduling import insert_record, run_queues, shard_cases
-    timeout = check_timeout(timeout)
+    timeout = None if timeout is None else check_timeout(timeout)
     started = time.perf_counter()
-    for module in case_modules:
-        importlib.import_module(module)
+    import_case_modules(case_modules)
     cases = sorted((c for c in all_cases() if (not oracle_names or c.oracle in oracle_names)
                     and (case_keys is None or c.key in case_keys)
                     and (not algorithms or c.algorithm in algorithms
@@ -489,12 +554,16 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float = DEFAULT_TIMEOUT_S
             if case.key in kept:
                 return kept[case.key], {}
             own = {k: dict(v) for k, v in run["oracles"].items() if k == case.oracle}
-            return _run_case(case, workers[case.oracle], breaker, own, checked, timeout), own
+            return _run_case(case, workers[case.oracle], breaker, own, checked,
+                             timeout or default_timeout(case.oracle),
+                             timeout or DEFAULT_TIMEOUT_S), own
 
         written = [time.perf_counter()]      # when results.json was last rewritten
 
         def record_case(case, outcome):  # one at a time, whichever queue finished it
             record, own = outcome
+            if case.key not in kept:
+                seal(record)            # its checksum: an edit of results.json is seen
             run["oracles"].update(own)
             opened = breaker.observe(record)
             if opened:
@@ -530,7 +599,7 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float = DEFAULT_TIMEOUT_S
 
 
 def _run_case(case: Case, worker: _Worker, breaker: CircuitBreaker, oracles: dict,
-              checked: set, timeout: float) -> dict:
+              checked: set, timeout: float, measurement_timeout: float) -> dict:
     """One case's record: skipped (circuit open, oracle unavailable) or run in its worker.
 
     The worker is started (or restarted after a fault) before the case's clock starts; the
@@ -550,42 +619,113 @@ def _run_case(case: Case, worker: _Worker, breaker: CircuitBreaker, oracles: dic
             oracles[name].update(available=False, reason=f"restart after a fault: {why}")
         if not ok:
             return case_record(case, Verdict(SKIPPED, None, oracles[name]["reason"]))
-    return worker.run(case, timeout)
+    return worker.run(case, timeout, measurement_timeout)
 
 
 def _resume(path: Path, run: dict, cases: list[Case], progress) -> dict[str, dict]:
     """The records of ``path`` worth keeping, by key; ``run`` takes over its date and oracles.
 
     Kept: a case of this selection, measured at this commit, whose metric, criterion and
-    expectations are those declared now, and which was not skipped.
+    expectations are those declared now, which was not skipped, and whose record holds
+    (:func:`_doubt`): its checksum matches, its key appears once, and judged again from its
+    own values by the case's current criterion it gets the status and value it says. Every
+    other record is run again, and each doubt is said in one line.
     """
-    try:
-        previous = json.loads(path.read_text())
-        before = previous["run"]
-        records = previous["cases"]
-    except FileNotFoundError:
+    from conformance.records import ResultsError, read_results
+    if not os.path.lexists(path):
         progress(f"resume: no {path} yet; running every case")
         return {}
-    except (OSError, ValueError, KeyError, TypeError) as exc:
-        progress(f"resume: {path} cannot be read ({type(exc).__name__}); running every case")
+    try:
+        previous = read_results(path, unique_keys=False)
+    except ResultsError as exc:
+        progress(f"resume: {exc}; running every case")
         return {}
+    before, records = previous["run"], previous["cases"]
     if run["commit"] == "unknown" or before.get("commit") != run["commit"]:
         progress(f"resume: {path} is from commit {before.get('commit')}, not {run['commit']}; "
                  f"running every case")
         return {}
     declared = {c.key: c for c in cases}
-    kept = {r["key"]: r for r in records if isinstance(r, dict) and r.get("key") in declared
-            and r.get("status") != SKIPPED and _same_declaration(declared[r["key"]], r)}
+    counts: dict[str, int] = {}
+    for record in records:
+        counts[record["key"]] = counts.get(record["key"], 0) + 1
+    kept = {}
+    for record in records:
+        key = record["key"]
+        if key not in declared or record.get("status") == SKIPPED \
+                or not _same_declaration(declared[key], record):
+            continue
+        doubt = "its key appears twice" if counts[key] > 1 else _doubt(declared[key], record)
+        if doubt:
+            progress(f"resume: {key}: {doubt}; running it again")
+        else:
+            kept[key] = record
     run["date"] = before.get("date", run["date"])
     run["earlier_s"] = float(before.get("duration_s") or 0)
     # The circuits are opened again by the kept records themselves, replayed in order.
     run["oracles"] = {name: {k: v for k, v in info.items() if k != "circuit"}
-                      for name, info in (before.get("oracles") or {}).items()
-                      if isinstance(info, dict)}
+                      for name, info in (before.get("oracles") or {}).items()}
     run["resumed"] = [*(before.get("resumed") or []), {"date": _now(), "kept": len(kept)}]
     progress(f"resume: keeping {len(kept)} of {len(cases)} cases measured at {run['commit']} "
              f"since {run['date']}")
     return kept
+
+
+def _doubt(case: Case, record: dict) -> str | None:
+    """Why ``record`` cannot be kept on a resume, or None: its seal is broken, or the case's
+    criterion, judging the values it holds, gives another status or value."""
+    from conformance.records import seal_problem
+    from conformance.statuses import JUDGED
+    problem = seal_problem(record)
+    if problem:
+        return problem
+    if record["status"] not in JUDGED:     # a crash, a refusal: no value to judge again
+        return None
+    measurement = Measurement(_restored(record.get("metrics") or {}),
+                              rules=_restored(record.get("rules") or {}))
+    try:
+        verdict = judge_case(case, measurement)
+    except (KeyError, TypeError, ValueError) as exc:
+        return f"its values cannot be judged again ({type(exc).__name__}: {exc})"
+    if verdict.status != record["status"]:
+        return (f"judged again from its values it is {verdict.status}, not "
+                f"{record['status']}")
+    written = _restored({"v": record.get("value"), "v_note": record.get("value_note")})["v"]
+    if not _same_number(verdict.value, written):
+        return (f"its value {record.get('value')!r} is not that of its metric "
+                f"{case.metric} ({verdict.value!r})")
+    return None
+
+
+def _same_number(a, b) -> bool:
+    """Equal as JSON writes them, NaN equal to NaN (an unmeasured value is the same twice).
+
+    >>> _same_number(float("nan"), float("nan")), _same_number(12.0, 12), _same_number(1, 2)
+    (True, True, False)
+    """
+    a, b = _json_number(a), _json_number(b)
+    if isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b):
+        return True
+    return a == b
+
+
+def _restored(values: dict) -> dict:
+    """``values`` as measured: a ``null`` whose ``<name>_note`` spells a non-finite number
+    (``"+inf: ..."``) is that number again, and the notes are dropped.
+
+    >>> _restored({"psnr": None, "psnr_note": "+inf: identical", "ssim": 1})
+    {'psnr': inf, 'ssim': 1}
+    """
+    spelled = {"nan": math.nan, "+inf": math.inf, "-inf": -math.inf}
+    out = {}
+    for name, value in values.items():
+        if name.endswith("_note") and name[:-len("_note")] in values:
+            continue
+        note = values.get(f"{name}_note")
+        if value is None and isinstance(note, str):
+            value = spelled.get(note.split(":", 1)[0], None)
+        out[name] = value
+    return out
 
 
 def _same_declaration(case: Case, record: dict) -> bool:
@@ -602,8 +742,8 @@ class _Store:
     """The run in the SQLite history store, written as each case ends."""
 
     def __init__(self, out_dir: Path, run: dict, resumed: bool):
-        from conformance.store import STORE_NAME, begin_run, import_history_jsonl, open_store
-        self.connection = open_store(out_dir / STORE_NAME)
+        from conformance.store import begin_run, import_history_jsonl, open_folder_store
+        self.connection = open_folder_store(out_dir)
         # history.jsonl first, once, before this run appends its own line to it.
         import_history_jsonl(self.connection, out_dir / "history.jsonl")
         # A resumed run goes on in the store's record of the run it resumes (the same commit
@@ -639,9 +779,10 @@ def progress_line(done: int, total: int, record: dict) -> str:
     else:
         shown = f"{record['metric']} = {value}"
     bound = f" ({record['criterion']['text']})" if shown else ""
-    reason = f"  [{record['reason'][:90]}]" if record["reason"] else ""
+    # Control characters escaped first, so that the cut never splits an escape's meaning.
+    reason = f"  [{one_line(record['reason'], 90)}]" if record["reason"] else ""
     return (f"[{done:>{len(str(total))}}/{total}] {record['status']:<16} {record['algorithm']:<8} "
-            f"{record['oracle']:<9} {record['scene'][:28]:<28} {shown}{bound} "
+            f"{record['oracle']:<9} {one_line(record['scene'], 28):<28} {shown}{bound} "
             f"{record['seconds']:.2f}s{reason}")
 
 
@@ -651,24 +792,12 @@ RESULTS_WRITE_INTERVAL_S = 1.0
 
 
 def write_results(results: dict, path: Path):
-    """Write ``results`` as strict JSON to ``path`` atomically, through a temporary file of its
-    own in the same folder: concurrent writers never share one, readers see a whole file.
-
-    No fsync: what this guards against is a killed or concurrent process, for which
-    :func:`os.replace` is atomic; a power cut may lose the latest case, which a resume reruns.
+    """Write ``results`` as strict JSON to ``path`` atomically
+    (:func:`conformance.healing.write_atomically`); :func:`run_all` has sealed each record
+    with its checksum (:func:`conformance.records.seal`) as it came.
     """
-    path = Path(path)
-    text = jsonsafe.dumps(results, indent=1)
-    fd, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        os.fchmod(fd, 0o644)            # mkstemp's 0600 would hide the results from others
-        with os.fdopen(fd, "w", encoding="utf-8") as stream:
-            stream.write(text)
-        os.replace(temporary, path)
-    except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(temporary)
-        raise
+    from conformance.healing import write_atomically
+    write_atomically(jsonsafe.dumps(results, indent=1), Path(path))
 
 
 def _remove_temporaries(folder: Path):

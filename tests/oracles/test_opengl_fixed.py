@@ -480,3 +480,40 @@ def test_opengl_egl_platform_draws_the_same_pixels(gl_oracle, tmp_path):
     from reference_impl.scene.loader import load_scene
     osmesa = gl_oracle.render(load_scene(root / "scenes" / "gl_spot.toml")).color
     np.testing.assert_array_equal(np.load(tmp_path / "egl.npy"), osmesa)
+
+
+def test_opengl_float32_reach_not_supported(gl_oracle, monkeypatch):
+    """A triangle reaching 1e8 around the view: refused with its bound; within reach, drawn;
+    and the refusal is needed: let through, Mesa draws 1,152 of the view's 3,072 pixels."""
+    import oracles.float32_reach as reach
+    from tests.oracles.test_pyrender_oracle import _reaching
+    with pytest.raises(NotSupported, match=r"GL transforms in float32 \(Mesa\): a projected "
+                                           r"corner of node 'big' may be off by 1\.53e\+03 px"):
+        gl_oracle.render(_reaching(1e8))
+    assert (gl_oracle.render(_reaching(100.0)).ids == 0).all()
+    monkeypatch.setattr(reach, "TOLERANCE_PX", np.inf)
+    assert (gl_oracle.render(_reaching(1e8)).ids == 0).sum() == 1152
+
+
+def test_opengl_depth_step_past_24_bits_not_supported(gl_oracle, monkeypatch):
+    """A near plane 1e-3 from the eye, far 10, a square 3 away: the 24-bit buffer steps by
+    1.8e-4 of the depth there, past the 1e-4 the harness allows: refused, and let through GL
+    reads it back off by more than 1e-4; near 1e-2 steps by 1.8e-5 and is drawn, its depth
+    within 1e-4."""
+    import oracles.opengl_fixed as gl
+    def square_at(near):
+        return parse_scene({
+            "image": {"width": 16, "height": 16},
+            "camera": {"type": "perspective", "position": [0, 0, 3], "target": [0, 0, 0],
+                       "near": near, "far": 10.0},
+            "meshes": {"sq": {"primitive": "triangles", "faces": [[0, 1, 2], [0, 2, 3]],
+                              "vertices": [[-1, -1, 0], [1, -1, 0], [1, 1, 0], [-1, 1, 0]]}},
+            "nodes": [{"name": "sq", "mesh": "sq", "shading": "unlit"}]})
+    with pytest.raises(NotSupported, match=r"24-bit depth buffer steps by 0\.000179 of the "
+                                           r"depth at 3 \(near 0\.001, far 10\), over 0\.0001"):
+        gl_oracle.render(square_at(1e-3))
+    depth = gl_oracle.render(square_at(1e-2)).depth
+    assert np.all(np.abs(depth[np.isfinite(depth)] / 3.0 - 1) <= 1e-4)
+    monkeypatch.setattr(gl, "DEPTH_STEP_TOLERANCE", np.inf)          # the check removed
+    depth = gl_oracle.render(square_at(1e-3)).depth
+    assert np.max(np.abs(depth[np.isfinite(depth)] / 3.0 - 1)) > 1e-4
