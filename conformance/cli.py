@@ -4,6 +4,7 @@
     conformance compare SCENE --oracle NAME [--json] [--timeout S]
     conformance check SCENE [--json]      (the reference alone: load and render)
     conformance mutants [--only ID]... [--out DIR] [--jobs N] [--timeout S]
+    conformance mutants --sample N [--seed S] [--module PATH]   (generated operator mutants)
     conformance doctor
     conformance report [--out DIR]        (rebuild the HTML from DIR/results.json)
     conformance history [--case KEY] [--since REV] [--out DIR]   (trends from DIR/history.sqlite)
@@ -53,12 +54,24 @@ def main(argv=None) -> int:
     mutants.add_argument("--out", type=Path, default=Path("reports"),
                          help="output folder: mutants.json, and the report's mutation pages")
     mutants.add_argument("--jobs", type=int, default=2, help="mutants run at once")
-    mutants.add_argument("--timeout", type=seconds, default=120.0, help="seconds allowed per case")
+    mutants.add_argument("--timeout", type=seconds, default=None,
+                         help="seconds allowed per case (120; 60 with --sample)")
     mutants.add_argument("--list", action="store_true", help="list the catalogue and stop")
     mutants.add_argument("--quiet", action="store_true", help="print only the summary")
     mutants.add_argument("--new", action="store_true",
                          help="only the mutants that DIR/mutants.json has no record of, or whose "
                               "definition changed since (an incremental run)")
+    mutants.add_argument("--sample", type=count, metavar="N",
+                         help="operator mutants instead of the catalogue: N drawn at random "
+                              "from every operator mutant of reference_impl/")
+    mutants.add_argument("--seed", type=int, default=1,
+                         help="the seed of the --sample draw (the same seed, the same draw)")
+    mutants.add_argument("--module", metavar="PATH",
+                         help="with --sample: draw from this file or folder of reference_impl "
+                              "only (a path or a dotted module name)")
+    mutants.add_argument("--mutant", action="append", metavar="MUTANT_ID",
+                         help="with --sample: only this operator mutant (its id; repeatable), "
+                              "e.g. to run a survivor again")
     compare = commands.add_parser("compare", help="one scene against one oracle")
     compare.add_argument("scene", help="a scene file, or the name of one in scenes/")
     compare.add_argument("--oracle", required=True)
@@ -306,8 +319,30 @@ def _check(args) -> int:
     return 0
 
 
+def count(text: str) -> int:
+    """An argparse type: a whole number > 0.
+
+    >>> count("30")
+    30
+    >>> count("0")
+    Traceback (most recent call last):
+    ...
+    argparse.ArgumentTypeError: expected a whole number > 0, got '0'
+    """
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"expected a whole number > 0, got {text[:40]!r}")
+    return value
+
+
 def _mutants(args) -> int:
+    if args.sample is not None or args.module or args.mutant:
+        return _operator_mutants(args)
     from conformance.mutants import catalogue
+    args.timeout = args.timeout or 120.0
     mutants = [m for m in catalogue()
                if not args.only or m.algorithm in args.only or m.family in args.only]
     if args.new:
@@ -346,6 +381,65 @@ def _mutants_locked(args, mutants) -> int:
     stale = [r["id"] for r in result["mutants"] if r["status"] == "stale"]
     if stale:
         return _error(f"stale mutants (their text no longer occurs once): {', '.join(stale)}")
+    return 0
+
+
+def _operator_mutants(args) -> int:
+    """``mutants --sample N``: a seeded draw of the generated operator mutants."""
+    from conformance.operator_mutants import draw, generate
+    from conformance.operator_run import CASE_TIMEOUT_S
+    args.timeout = args.timeout or CASE_TIMEOUT_S
+    if args.sample is None:
+        return _error("--module and --mutant need --sample N (operator mutants are drawn)")
+    try:
+        population = [m for m in generate(module=args.module)
+                      if (not args.only or set(args.only) & {*m.algorithms, *m.families})
+                      and (not args.mutant or m.id in args.mutant)]
+    except ValueError as exc:
+        return _error(str(exc))
+    if not population:
+        return _error("no operator mutant matches --module, --mutant and --only")
+    drawn = draw(population, args.sample, args.seed)
+    if args.list:
+        for mutant in drawn:
+            print(f"{mutant.id}  {','.join(mutant.algorithms):<18} {mutant.describe()}")
+        return 0
+    return _locked(args.out, _operator_mutants_locked, args, drawn, len(population))
+
+
+def _operator_mutants_locked(args, drawn, population: int) -> int:
+    import json
+
+    from conformance.operator_run import run_sample
+    from conformance.progress import Progress
+    from conformance.report import write_report
+    with Progress("mutants", quiet=args.quiet) as progress:
+        result = run_sample(drawn, args.out, sample=args.sample, seed=args.seed,
+                            population=population, timeout=args.timeout, jobs=args.jobs,
+                            progress=progress, module=args.module)
+    for algorithm, tally in result["summary"]["algorithms"].items():
+        if tally["total"]:
+            low, high = tally["interval"]
+            print(f"{algorithm:<9} {tally['killed']}/{tally['total']} killed "
+                  f"(95% {low:.0%}-{high:.0%})")
+    for record in result["mutants"]:
+        if record["status"] not in ("killed", "equivalent"):
+            print(f"{record['status']}: {record['id']} {','.join(record['algorithms'])} "
+                  f"{record['where']} {record['before']!r} -> {record['after']!r} in "
+                  f"`{record['source']}` {record['reason']}"[:240])
+    total = result["summary"]["all"]
+    interval = total["interval"] or [0.0, 0.0]
+    print(f"operator mutants: {total['killed']}/{total['total']} killed "
+          f"(95% {interval[0]:.0%}-{interval[1]:.0%}; {total['equivalent']} equivalent) of "
+          f"{len(drawn)} drawn from {population}, seed {args.seed}, in "
+          f"{result['duration_s']:g} s ({result['seconds_per_judged']} s a mutant)")
+    results_path = args.out / "results.json"
+    if results_path.exists():
+        print(f"report: {write_report(json.loads(results_path.read_text()), args.out)}")
+    stale = [r["id"] for r in result["mutants"] if r["status"] == "stale"]
+    if stale:
+        return _error(f"stale operator mutants (their text no longer matches): "
+                      f"{', '.join(stale)}")
     return 0
 
 

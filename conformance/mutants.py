@@ -83,10 +83,7 @@ def apply(mutant: Mutant, root: Path = ROOT, into: Path | None = None) -> Path:
     Raises ``ValueError`` when the mutant's text does not occur exactly once (the code moved on
     and the mutant must be rewritten).
     """
-    into = Path(into or tempfile.mkdtemp(prefix=f"mutant-{mutant.id}-", dir=_scratch(root)))
-    for name in COPIED:
-        shutil.copytree(root / name, into / name,
-                        ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
+    into = copy_project(root, into, prefix=f"mutant-{mutant.id}-")
     target = into / mutant.file
     text = target.read_text() if target.is_file() else ""
     count = text.count(mutant.find)
@@ -95,6 +92,16 @@ def apply(mutant: Mutant, root: Path = ROOT, into: Path | None = None) -> Path:
         raise ValueError(f"mutant {mutant.id}: its text occurs {count} times in {mutant.file} "
                          f"(expected exactly once)")
     target.write_text(text.replace(mutant.find, mutant.replace))
+    return into
+
+
+def copy_project(root: Path = ROOT, into: Path | None = None, prefix: str = "mutant-") -> Path:
+    """A copy of the project's packages and scenes (``COPIED``) under ``into``, by default a new
+    temporary folder named ``prefix...`` under ``root/.cache/mutants``; returns its path."""
+    into = Path(into or tempfile.mkdtemp(prefix=prefix, dir=_scratch(root)))
+    for name in COPIED:
+        shutil.copytree(root / name, into / name,
+                        ignore=shutil.ignore_patterns("__pycache__", "*.pyc"))
     return into
 
 
@@ -116,7 +123,7 @@ def run_mutant(mutant: Mutant, timeout: float = 120.0, root: Path = ROOT) -> dic
         return {**record, "status": "stale", "reason": str(exc), "seconds": 0.0}
     try:
         for selection in (mutant.algorithm, mutant.family):
-            results = _run_cases(copy, selection, timeout)
+            results = run_cases(copy, [selection], timeout)
             record["cases_run"] += len(results)
             failing = [c for c in results if c["status"] in ("fail", "crash", "timeout")]
             if failing:
@@ -129,20 +136,27 @@ def run_mutant(mutant: Mutant, timeout: float = 120.0, root: Path = ROOT) -> dic
     return record
 
 
-def _run_cases(copy: Path, selection: str, timeout: float) -> list[dict]:
-    """The mutant's cases, run by ``conformance run`` in the copy, into the copy's own folder
-    (its lock is the copy's, never the main report folder's). The run dies with this process
+def run_cases(copy: Path, selections: list[str], timeout: float,
+              limit: float | None = None) -> list[dict]:
+    """The cases of ``selections`` (IDs or families), run by ``conformance run`` in the copy,
+    stopping at the first failure, into the copy's own folder (its lock is the copy's, never
+    the main report folder's); the records of ``results.json``. The run dies with this process
     (``CONFORMANCE_LAUNCHER_PID``: a killed ``conformance mutants`` leaves no run behind, and
-    the run's workers die with the run)."""
+    the run's workers die with the run), and after ``limit`` seconds (by default four cases'
+    ``timeout`` and two minutes of start-up), when it counts as a timeout."""
+    selection = selections[0] if len(selections) == 1 else \
+        f"{selections[0]}+{len(selections) - 1}"
+    limit = timeout * 4 + 120 if limit is None else limit
     out = copy / "out" / selection
     environment = {**os.environ, "PYTHONPATH": str(copy), "MESA_SHADER_CACHE_DISABLE": "true",
                    "CONFORMANCE_LAUNCHER_PID": str(os.getpid())}
-    command = [sys.executable, "-m", "conformance.cli", "run", "--algorithm", selection,
+    command = [sys.executable, "-m", "conformance.cli", "run",
+               *(part for name in selections for part in ("--algorithm", name)),
                "--out", str(out), "--timeout", str(timeout), "--stop-on-failure", "--quiet",
                "--no-report"]
     try:
         subprocess.run(command, cwd=copy, env=environment, capture_output=True,
-                       timeout=timeout * 4 + 120)
+                       timeout=limit)
     except subprocess.TimeoutExpired:
         return [{"key": f"(the whole {selection} run)", "status": "timeout",
                  "reason": "the mutant's run did not finish"}]

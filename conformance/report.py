@@ -20,6 +20,7 @@ import pathlib
 import re
 from urllib.parse import quote
 
+from conformance import operator_report
 from conformance.catalogue import FAMILIES, NO_ORACLE, by_family, title
 from conformance.statuses import (
     CRASH,
@@ -133,9 +134,13 @@ def write_report(results: dict, out_dir: pathlib.Path) -> pathlib.Path:
     mutation = _read_mutants(out_dir)
     if mutation:
         (out_dir / "mutants.html").write_text(_mutants_page(mutation), encoding="utf-8")
+    operators = operator_report.read(out_dir)
+    if operators:
+        (out_dir / "operator_mutants.html").write_text(
+            _page("Operator mutants", operator_report.body(operators)), encoding="utf-8")
     index = out_dir / "index.html"
-    index.write_text(_with_hsr_costs(_index_page(results.get("run", {}), cases, mutation),
-                                     out_dir), encoding="utf-8")
+    index.write_text(_with_hsr_costs(_index_page(results.get("run", {}), cases, mutation,
+                                                 operators), out_dir), encoding="utf-8")
     return index
 
 
@@ -234,15 +239,17 @@ def _page(heading: str, body: str) -> str:
 
 # ----------------------------------------------------------------------------- index page
 
-def _index_page(run: dict, cases: list[dict], mutation: dict | None = None) -> str:
+def _index_page(run: dict, cases: list[dict], mutation: dict | None = None,
+                operators: dict | None = None) -> str:
     oracles = _oracle_columns(run, cases)
     scores = (mutation or {}).get("summary", {}).get("algorithms") if mutation else None
+    operator_scores = operators["summary"]["algorithms"] if operators else None
     body = "\n".join([
         _header(run, cases), _changes(run), _legend(), _oracle_table(run),
         '<p><a href="trends.html">Trends: benchmarks across commits</a></p>',
         _filters(cases, oracles),
         "<h2>Matrix: algorithms &times; oracles</h2>", _mutation_summary(mutation),
-        _matrix(cases, oracles, scores),
+        _matrix(cases, oracles, scores, operator_scores),
         _cell_lists(cases), "<h2>All cases</h2>", _cases_table(cases), FILTER_SCRIPT])
     return _page("Conformance report", body)
 
@@ -404,23 +411,27 @@ def _cells(cases: list[dict]) -> dict[tuple[str, str], list[dict]]:
     return cells
 
 
-def _matrix(cases: list[dict], oracles: list[str], scores: dict | None = None) -> str:
+def _matrix(cases: list[dict], oracles: list[str], scores: dict | None = None,
+            operator_scores: dict | None = None) -> str:
     cells = _cells(cases)
     covered = {algorithm for algorithm, _ in cells}
     heads = "".join(f'<th data-col="{_esc(oracle)}">{_esc(oracle)}</th>' for oracle in oracles)
     if scores is not None:
         heads += MUTATION_HEAD
+    if operator_scores is not None:
+        heads += operator_report.HEAD
     rows = []
+    span = len(oracles) + 2 + (scores is not None) + (operator_scores is not None)
     groups = by_family(covered)
     for prefix, algorithms in groups.items():
         if not algorithms:
             continue
         name = FAMILIES.get(prefix, "Other")
         rows.append(f'<tr class="family" data-family="{_esc(prefix)}">'
-                    f'<th colspan="{len(oracles) + 3}">'
+                    f'<th colspan="{span}">'
                     f"{_esc(prefix)} &mdash; {_esc(name)}</th></tr>")
-        rows += [_matrix_row(algorithm, oracles, cells, algorithm in covered, scores)
-                 for algorithm in algorithms]
+        rows += [_matrix_row(algorithm, oracles, cells, algorithm in covered, scores,
+                             operator_scores) for algorithm in algorithms]
     total = sum(len(ids) for ids in groups.values())
     coverage = f"<p>{len(covered)} of {total} algorithms have at least one case.</p>"
     return (f"{coverage}\n<table><tr><th>ID</th><th>Algorithm</th>{heads}</tr>\n"
@@ -428,7 +439,7 @@ def _matrix(cases: list[dict], oracles: list[str], scores: dict | None = None) -
 
 
 def _matrix_row(algorithm: str, oracles: list[str], cells: dict, covered: bool,
-                scores: dict | None = None) -> str:
+                scores: dict | None = None, operator_scores: dict | None = None) -> str:
     label = _esc(title(algorithm) or "(not in the catalogue)")
     if not covered:
         label += " &mdash; " + _esc(f"no oracle: {NO_ORACLE[algorithm]}"
@@ -438,6 +449,8 @@ def _matrix_row(algorithm: str, oracles: list[str], cells: dict, covered: bool,
                   for oracle in oracles)
     if scores is not None:
         tds += _mutation_cell(algorithm, scores.get(algorithm))
+    if operator_scores is not None:
+        tds += operator_report.matrix_cell(algorithm, operator_scores.get(algorithm))
     return (f'<tr id="{_esc(_slug(algorithm))}"{row_class} data-algorithm="{_esc(algorithm)}" '
             f'data-family="{_esc(_family(algorithm))}"><td>{_esc(algorithm)}</td>'
             f"<td>{label}</td>{tds}</tr>")

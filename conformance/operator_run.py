@@ -1,0 +1,167 @@
+"""Running a sample of operator mutants (``conformance mutants --sample N --seed S``).
+
+Each drawn mutant (:mod:`conformance.operator_mutants`) is made in a temporary copy of the
+project (as the catalogue's are, :func:`conformance.mutants.copy_project`), and the conformance
+cases of its IDs run there, then the cases of the other IDs of their families, stopping at the
+first failing case: *killed* when a case fails, crashes or times out, *survived* otherwise. A
+mutant the equivalents file marks is not run (*equivalent*, with its reason); one whose text no
+longer matches the source is *stale*.
+
+The score is killed / judged (equivalent and stale mutants apart), overall and per ID (a mutant
+counts for each of its IDs), each with its 95 % Wilson interval (``scipy.stats.binomtest``): a
+sample of n mutants estimates the share of the whole population, and the interval says how far
+that estimate can be from it.
+"""
+from __future__ import annotations
+
+import json
+import shutil
+import time
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import asdict
+from pathlib import Path
+from typing import Any
+
+from conformance.mutants import ROOT, copy_project, run_cases
+from conformance.operator_mutants import OperatorMutant, mutated_source
+
+RESULTS = "operator_mutants.json"
+CONFIDENCE = 0.95
+# A whole run of a mutant's cases stops after two minutes of start-up (the oracles' worker
+# processes), four cases' timeouts and 3 s a case: a full HSR-07 run, the largest ID (458 cases),
+# took 101 s on this shared 2-core machine, 0.22 s a case, so 3 s a case is a margin of x13.
+STARTUP_S, PER_CASE_S = 120.0, 3.0
+# A case's timeout: the slowest case of that HSR-07 run took 13.7 s (hsr-07-pyrender-coverage-
+# many-small), so 60 s is a margin of x4; a mutant that loops for ever costs 60 s, not 120.
+CASE_TIMEOUT_S = 60.0
+
+
+def stages(mutant: OperatorMutant, cases_by_id: dict[str, int]) -> list[list[str]]:
+    """The selections run one after the other: the mutant's IDs that have cases, then the other
+    IDs with cases of the same families (``cases_by_id``: ID -> number of cases).
+
+    >>> m = OperatorMutant("x", "f.py", "g", 1, 0, 1, 1, "arithmetic", "+", "-", "a + b",
+    ...                    ("LINE-02", "HSR-09"))
+    >>> stages(m, {"LINE-01": 3, "LINE-02": 2, "HSR-07": 400})
+    [['LINE-02'], ['LINE-01']]
+    """
+    own = [a for a in mutant.algorithms if cases_by_id.get(a)]
+    families = set(mutant.families)
+    others = sorted(a for a in cases_by_id
+                    if a.split("-")[0] in families and a not in own and cases_by_id[a])
+    return [stage for stage in (own, others) if stage]
+
+
+def run_operator_mutant(mutant: OperatorMutant, cases_by_id: dict[str, int],
+                        timeout: float = CASE_TIMEOUT_S, root: Path = ROOT) -> dict:
+    """Make ``mutant`` in a copy of the project, run its stages, return the outcome record."""
+    record: dict[str, Any] = {**asdict(mutant), "where": mutant.where, "status": "survived",
+                              "killed_by": None, "reason": "", "cases_run": 0, "seconds": 0.0}
+    if mutant.equivalent:
+        return {**record, "status": "equivalent", "reason": mutant.equivalent}
+    started = time.perf_counter()
+    try:
+        changed = mutated_source(mutant, (root / mutant.file).read_text())
+    except ValueError as exc:
+        return {**record, "status": "stale", "reason": str(exc)}
+    copy = copy_project(root, prefix=f"operator-{mutant.id}-")
+    try:
+        (copy / mutant.file).write_text(changed)
+        for selection in stages(mutant, cases_by_id):
+            limit = STARTUP_S + 4 * timeout + PER_CASE_S * sum(cases_by_id[a] for a in selection)
+            results = run_cases(copy, selection, timeout, limit)
+            record["cases_run"] += len(results)
+            failing = [c for c in results if c["status"] in ("fail", "crash", "timeout")]
+            if failing:
+                record.update(status="killed", killed_by=failing[0]["key"],
+                              reason=f"{failing[0]['status']}: {failing[0]['reason']}"[:300])
+                break
+        else:
+            if not record["cases_run"]:
+                record.update(status="no-case", reason="no ID of this mutant has a case")
+    finally:
+        shutil.rmtree(copy, ignore_errors=True)
+    record["seconds"] = round(time.perf_counter() - started, 2)
+    return record
+
+
+def wilson(killed: int, total: int, confidence: float = CONFIDENCE) -> tuple[float, float] | None:
+    """The Wilson score interval of a killed share (``None`` with nothing judged).
+
+    >>> [round(x, 3) for x in wilson(27, 30)]
+    [0.744, 0.965]
+    >>> wilson(0, 0) is None
+    True
+    """
+    if total == 0:
+        return None
+    from scipy.stats import binomtest
+    interval = binomtest(killed, total).proportion_ci(confidence, method="wilson")
+    return float(interval.low), float(interval.high)
+
+
+def score(records: list[dict]) -> dict:
+    """Killed / judged with the Wilson interval, overall and per algorithm ID (a mutant counts
+    for each of its IDs); equivalent, stale and no-case mutants are counted apart.
+
+    >>> tally = score([{"algorithms": ["A-01"], "status": "killed"},
+    ...                {"algorithms": ["A-01", "A-02"], "status": "survived"},
+    ...                {"algorithms": ["A-02"], "status": "equivalent"}])
+    >>> tally["all"]["killed"], tally["all"]["total"], tally["algorithms"]["A-02"]["total"]
+    (1, 2, 1)
+    """
+    def tally(group: list[dict]) -> dict:
+        judged = [r for r in group if r["status"] in ("killed", "survived")]
+        killed = sum(r["status"] == "killed" for r in judged)
+        interval = wilson(killed, len(judged))
+        return {"killed": killed, "total": len(judged),
+                "equivalent": sum(r["status"] == "equivalent" for r in group),
+                "other": sum(r["status"] not in ("killed", "survived", "equivalent")
+                             for r in group),
+                "score": killed / len(judged) if judged else None,
+                "interval": list(interval) if interval else None}
+    algorithms: dict[str, list[dict]] = {}
+    for record in records:
+        for algorithm in record["algorithms"]:
+            algorithms.setdefault(algorithm, []).append(record)
+    return {"all": tally(records), "confidence": CONFIDENCE,
+            "algorithms": {k: tally(v) for k, v in sorted(algorithms.items())}}
+
+
+def run_sample(mutants: list[OperatorMutant], out_dir: Path, *, sample: int, seed: int,
+               population: int, timeout: float = CASE_TIMEOUT_S, jobs: int = 1, progress=print,
+               module: str | None = None, root: Path = ROOT) -> dict:
+    """Run the drawn ``mutants`` (``jobs`` at a time) and write ``out_dir/operator_mutants.json``
+    (how they were drawn, each record, the score); return what it wrote."""
+    from conformance.progress import call_if_any, finished_callback
+    from conformance.registry import all_cases
+    cases_by_id: dict[str, int] = {}
+    for declared in all_cases():
+        cases_by_id[declared.algorithm] = cases_by_id.get(declared.algorithm, 0) + 1
+    out_dir.mkdir(parents=True, exist_ok=True)
+    started = time.perf_counter()
+    call_if_any(progress, "begin", len(mutants))
+    finished = finished_callback(progress)
+
+    def run_one(mutant):
+        call_if_any(progress, "started", mutant)
+        return run_operator_mutant(mutant, cases_by_id, timeout, root)
+    records = []
+    with ThreadPoolExecutor(max(1, jobs)) as pool:
+        futures = [pool.submit(run_one, mutant) for mutant in mutants]
+        width = len(str(len(mutants)))
+        for index, (mutant, future) in enumerate(zip(mutants, futures)):
+            record = future.result()
+            records.append(record)
+            finished(mutant, f"[{index + 1:>{width}}/{len(mutants)}] {record['status']:<10} "
+                     f"{','.join(mutant.algorithms):<18} {mutant.where} "
+                     f"{mutant.before!r}->{mutant.after!r} "
+                     f"{record['killed_by'] or record['reason']}"[:200])
+    judged = [r for r in records if r["status"] in ("killed", "survived")]
+    result = {"schema": 1, "sample": sample, "seed": seed, "module": module,
+              "population": population, "duration_s": round(time.perf_counter() - started, 1),
+              "seconds_per_judged": round(sum(r["seconds"] for r in judged) / len(judged), 1)
+              if judged else None,
+              "summary": score(records), "mutants": records}
+    (out_dir / RESULTS).write_text(json.dumps(result, indent=1, allow_nan=False))
+    return result
