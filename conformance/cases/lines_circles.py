@@ -52,7 +52,11 @@ from conformance.rules.lines import (
     predicted_tie_pixels,
     tie_step_rule,
 )
-from reference_impl.raster.circles import circle_perimeter
+from reference_impl.raster.circles import (
+    circle_octant_float,
+    circle_perimeter,
+    eight_way_symmetry,
+)
 from reference_impl.raster.ellipses import ellipse_perimeter
 from reference_impl.raster.line_equation import line_equation
 from reference_impl.raster.line_requirements import is_connected, is_minimal, is_within_half_pixel
@@ -569,9 +573,41 @@ def midpoint_circle_against_skimage_bresenham(oracle) -> Measurement:
     skimage's ``d = 3 - 2r`` is ``2h + 1`` of the course's ``h``: same decisions, so identical
     pixel sets are expected, with no rule.
     """
+    return _against_bresenham(oracle, circle_perimeter)
+
+
+def float_form_perimeter(r, c, radius):
+    """The course's first form of the midpoint circle (``circle_octant_float``, the decision
+    ``e`` in floats from ``5/4 - r``) mirrored eight ways, as ``circle_perimeter`` mirrors the
+    integer form: the reference's own two steps, composed.
+
+    >>> sorted(zip(*(a.tolist() for a in float_form_perimeter(0, 0, 1))))
+    [(-1, 0), (0, -1), (0, 1), (1, 0)]
+    """
+    x8, y8 = eight_way_symmetry(*circle_octant_float(radius))
+    return r + y8, c + x8
+
+
+@case("CIRC-01", scene=f"every radius 0..{MAX_CIRCLE_RADIUS}, the float form", oracle="skimage",
+      metric="differing_pixels", criterion=Exact(0))
+def midpoint_circle_float_form_against_skimage_bresenham(oracle) -> Measurement:
+    """Midpoint circle, the course's float form (``e0 = 5/4 - r``, E ``e += 2x + 3``, SE
+    ``e += 2x - 2y + 5``) against circle_perimeter(method="bresenham").
+
+    ``e = h + 1/4`` of the integer ``h`` (every value a multiple of 1/4, exact in floats) has
+    the sign of skimage's ``d = 2h + 1``: the same decisions, so identical pixel sets are
+    expected, with no rule. The pipeline draws with the integer form; this case judges the
+    course's first form, which no other case runs.
+    """
+    return _against_bresenham(oracle, float_form_perimeter)
+
+
+def _against_bresenham(oracle, perimeter) -> Measurement:
+    """The pixel sets of ``perimeter(r, c, radius)`` against skimage's Bresenham circle, for
+    every radius 0..MAX_CIRCLE_RADIUS about CENTRE."""
     differing, radii_differing = 0, []
     for radius in range(MAX_CIRCLE_RADIUS + 1):
-        ref = set(zip(*(a.tolist() for a in _unique_pixels(circle_perimeter(*CENTRE, radius)))))
+        ref = set(zip(*(a.tolist() for a in _unique_pixels(perimeter(*CENTRE, radius)))))
         ora = set(zip(*(a.tolist() for a in _unique_pixels(
             oracle.circle_perimeter(*CENTRE, radius, method="bresenham")))))
         if ref != ora:
@@ -582,7 +618,7 @@ def midpoint_circle_against_skimage_bresenham(oracle) -> Measurement:
                        {"seed": None, "radii": [0, MAX_CIRCLE_RADIUS],
                         "radii_differing": radii_differing[:50]},
                        {_IMAGE_KEY: rings_picture(
-                           circle_perimeter, lambda r, c, s: oracle.circle_perimeter(r, c, s))},
+                           perimeter, lambda r, c, s: oracle.circle_perimeter(r, c, s))},
                        f"{differing} differing pixels over radii 0..{MAX_CIRCLE_RADIUS}, at "
                        f"radii {radii_differing[:20]}")
 
