@@ -24,7 +24,8 @@ Each mutant maps to the algorithm IDs of its function, read off the catalogue: a
 holding a catalogue mutant's text belongs to that mutant's ID, a function holding none to the
 IDs of its file's catalogue mutants, and a file the catalogue never touches to the IDs named for
 it in ``operator_mutants.toml`` (``[modules]``). A mutant of a file mapped to no ID is outside
-the population (counted apart by :func:`unmapped`).
+the population (counted apart by :func:`unmapped`), and so is one of a function that only the
+harness calls (``[unmapped_functions]``, ``file:function``, with the reason).
 
 A mutant's ``id`` is stable while the code around it moves: a hash of its file, its function,
 its family, the text before and after, and its rank among the same changes of that function.
@@ -296,7 +297,8 @@ def _stable_id(file: str, site: _Site) -> str:
 
 def load_data(path: Path = DATA) -> dict:
     """``operator_mutants.toml``: ``modules`` (file -> IDs), ``unmapped`` (file -> why no case
-    judges it) and ``equivalent`` (mutant id -> its entry)."""
+    judges it), ``unmapped_functions`` (``file:function`` -> why) and ``equivalent`` (mutant id
+    -> its entry)."""
     data = tomllib.loads(path.read_text()) if path.is_file() else {}
     equivalents = {}
     for entry in data.get("equivalent", []):
@@ -305,7 +307,9 @@ def load_data(path: Path = DATA) -> dict:
                              f"{entry}")
         equivalents[entry["id"]] = entry
     return {"modules": {k: tuple(v) for k, v in data.get("modules", {}).items()},
-            "unmapped": dict(data.get("unmapped", {})), "equivalent": equivalents}
+            "unmapped": dict(data.get("unmapped", {})),
+            "unmapped_functions": dict(data.get("unmapped_functions", {})),
+            "equivalent": equivalents}
 
 
 def function_ids(root: Path = ROOT) -> tuple[dict[tuple[str, str], set[str]],
@@ -368,7 +372,7 @@ def generate(root: Path = ROOT, module: str | None = None, data: dict | None = N
     >>> mutants = generate(module="reference_impl.camera.viewport")
     >>> mutants == generate(module="reference_impl/camera/viewport.py")
     True
-    >>> sorted({m.operator for m in mutants}) <= list(FAMILIES) and mutants[0].algorithms
+    >>> {m.operator for m in mutants} <= set(FAMILIES) and mutants[0].algorithms
     ('VIEW-06',)
     """
     data = load_data() if data is None else data
@@ -379,6 +383,8 @@ def generate(root: Path = ROOT, module: str | None = None, data: dict | None = N
         text = path.read_text()
         lines = text.splitlines()
         for site in sites(text):
+            if f"{file}:{site.function.split('.')[0]}" in data["unmapped_functions"]:
+                continue
             algorithms = _ids_of(file, site.function, by_function, by_file, data["modules"])
             if mapped_only and not algorithms:
                 continue

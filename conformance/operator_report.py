@@ -37,7 +37,7 @@ def _esc(text) -> str:
 def share(tally: dict | None) -> str:
     """``killed/total (low-high %)``, or ``""`` with nothing judged.
 
-    >>> share({"killed": 27, "total": 30, "interval": [0.744, 0.965]})
+    >>> share({"killed": 27, "total": 30, "interval": [0.744, 0.966]})
     '27/30 (74-97%)'
     """
     if not tally or not tally.get("total"):

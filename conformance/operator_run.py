@@ -38,12 +38,13 @@ CASE_TIMEOUT_S = 60.0
 
 def stages(mutant: OperatorMutant, cases_by_id: dict[str, int]) -> list[list[str]]:
     """The selections run one after the other: the mutant's IDs that have cases, then the other
-    IDs with cases of the same families (``cases_by_id``: ID -> number of cases).
+    IDs with cases of the same families (``cases_by_id``: ID -> number of cases; an ID with no
+    case, HSR-09 here, is skipped but its family still runs).
 
     >>> m = OperatorMutant("x", "f.py", "g", 1, 0, 1, 1, "arithmetic", "+", "-", "a + b",
     ...                    ("LINE-02", "HSR-09"))
     >>> stages(m, {"LINE-01": 3, "LINE-02": 2, "HSR-07": 400})
-    [['LINE-02'], ['LINE-01']]
+    [['LINE-02'], ['HSR-07', 'LINE-01']]
     """
     own = [a for a in mutant.algorithms if cases_by_id.get(a)]
     families = set(mutant.families)

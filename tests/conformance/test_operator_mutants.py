@@ -218,3 +218,14 @@ def test_write_report_operator_column_and_page(tmp_path):
     page = (tmp_path / "operator_mutants.html").read_text()
     survivors = page.split("<h2>Survivors</h2>")[1].split("<h2>Equivalent</h2>")[0]
     assert "if a &lt; b:" in survivors and "n = 1" not in survivors
+
+
+def test_generate_leaves_out_harness_functions():
+    data = load_data()
+    left_out = {key.split(":")[1] for key in data["unmapped_functions"]}
+    functions = {m.function.split(".")[0]
+                 for m in generate(module="reference_impl/geometry/polygon.py")}
+    assert left_out and not left_out & functions and "polygon_area" in functions
+    for key in data["unmapped_functions"]:
+        file, function = key.split(":")
+        assert f"def {function}(" in (ROOT / file).read_text(), key
