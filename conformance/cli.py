@@ -398,7 +398,12 @@ def _operator_mutants(args) -> int:
     except ValueError as exc:
         return _error(str(exc))
     if not population:
-        return _error("no operator mutant matches --module, --mutant and --only")
+        from conformance.operator_mutants import load_data
+        name = str(args.module or "")
+        why = load_data()["unmapped"].get(name if name.endswith(".py") else
+                                          name.replace(".", "/") + ".py")
+        return _error("no operator mutant matches --module, --mutant and --only"
+                      + (f" ({args.module} maps to no ID: {why})" if why else ""))
     drawn = draw(population, args.sample, args.seed)
     if args.list:
         for mutant in drawn:

@@ -229,3 +229,9 @@ def test_generate_leaves_out_harness_functions():
     for key in data["unmapped_functions"]:
         file, function = key.split(":")
         assert f"def {function}(" in (ROOT / file).read_text(), key
+
+
+def test_mutants_sample_unmapped_module_says_why(capsys):
+    from conformance.cli import main
+    assert main(["mutants", "--sample", "2", "--module", "reference_impl.errors"]) == 2
+    assert "maps to no ID: input checks" in capsys.readouterr().err
