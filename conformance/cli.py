@@ -392,7 +392,8 @@ def _operator_mutants(args) -> int:
     if args.sample is None:
         return _error("--module and --mutant need --sample N (operator mutants are drawn)")
     try:
-        population = [m for m in generate(module=args.module)
+        everything = generate(module=args.module)
+        population = [m for m in everything
                       if (not args.only or set(args.only) & {*m.algorithms, *m.families})
                       and (not args.mutant or m.id in args.mutant)]
     except ValueError as exc:
@@ -409,19 +410,24 @@ def _operator_mutants(args) -> int:
         for mutant in drawn:
             print(f"{mutant.id}  {','.join(mutant.algorithms):<18} {mutant.describe()}")
         return 0
-    return _locked(args.out, _operator_mutants_locked, args, drawn, len(population))
+    return _locked(args.out, _operator_mutants_locked, args, drawn, len(population),
+                   {m.id for m in everything})
 
 
-def _operator_mutants_locked(args, drawn, population: int) -> int:
+def _operator_mutants_locked(args, drawn, population: int, current: set[str]) -> int:
     import json
 
-    from conformance.operator_run import run_sample
+    from conformance.operator_mutants import load_data
+    from conformance.operator_run import run_sample, with_known_equivalents
     from conformance.progress import Progress
     from conformance.report import write_report
     with Progress("mutants", quiet=args.quiet) as progress:
         result = run_sample(drawn, args.out, sample=args.sample, seed=args.seed,
                             population=population, timeout=args.timeout, jobs=args.jobs,
-                            progress=progress, module=args.module)
+                            progress=progress, module=args.module,
+                            update=bool(args.mutant), current=current)
+    # As the report shows it: survivors listed as equivalent since the run counted so.
+    result = with_known_equivalents(result, load_data()["equivalent"])
     for algorithm, tally in result["summary"]["algorithms"].items():
         if tally["total"]:
             low, high = tally["interval"]
@@ -436,7 +442,7 @@ def _operator_mutants_locked(args, drawn, population: int) -> int:
     interval = total["interval"] or [0.0, 0.0]
     print(f"operator mutants: {total['killed']}/{total['total']} killed "
           f"(95% {interval[0]:.0%}-{interval[1]:.0%}; {total['equivalent']} equivalent) of "
-          f"{len(drawn)} drawn from {population}, seed {args.seed}, in "
+          f"{len(result['mutants'])} drawn from {result['population']}, seed {result['seed']}, in "
           f"{result['duration_s']:g} s ({result['seconds_per_judged']} s a mutant)")
     results_path = args.out / "results.json"
     if results_path.exists():

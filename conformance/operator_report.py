@@ -11,7 +11,8 @@ import html
 import json
 import pathlib
 
-from conformance.operator_run import RESULTS
+from conformance.operator_mutants import load_data
+from conformance.operator_run import RESULTS, with_known_equivalents
 
 HEAD = ('<th title="operator mutants (generated, drawn at random) killed by the conformance '
         'cases / judged, with the 95% Wilson interval"><a href="operator_mutants.html">'
@@ -19,15 +20,17 @@ HEAD = ('<th title="operator mutants (generated, drawn at random) killed by the 
 
 
 def read(out_dir: pathlib.Path) -> dict | None:
-    """``operator_mutants.json`` of a sample run in ``out_dir``, if there is one.
+    """``operator_mutants.json`` of a sample run in ``out_dir``, if there is one, with the
+    survivors that ``operator_mutants.toml`` lists as equivalent since shown as such.
 
     >>> read(pathlib.Path("/nonexistent")) is None
     True
     """
     try:
-        return json.loads((pathlib.Path(out_dir) / RESULTS).read_text(encoding="utf-8"))
+        data = json.loads((pathlib.Path(out_dir) / RESULTS).read_text(encoding="utf-8"))
     except (OSError, ValueError):
         return None
+    return with_known_equivalents(data, load_data()["equivalent"])
 
 
 def _esc(text) -> str:
@@ -94,6 +97,11 @@ def body(data: dict) -> str:
         return f"<table>{HEADS}{''.join(_row(m) for m in rows)}</table>" if rows else \
             "<p>None.</p>"
     where = f" of {_esc(data['module'])}" if data.get("module") else ""
+    marked = (f" {len(data['marked'])} survivors of the run are listed as equivalent since "
+              "(conformance/operator_mutants.toml) and counted so." if data.get("marked") else "")
+    if data.get("updated"):
+        marked += (f" Run again since the draw: {len(data['updated'])} (--mutant); dropped as no "
+                   f"longer in the population: {len(data.get('dropped', []))}.")
     return (
         '<p><a href="index.html">&larr; back to the report</a></p><h1>Operator mutants</h1>'
         f"<p>{len(mutants)} mutants drawn at random (seed {_esc(data['seed'])}) from the "
@@ -101,7 +109,8 @@ def body(data: dict) -> str:
         f"<strong>{_esc(share(summary['all']) or '0/0')}</strong> killed by the conformance "
         f"cases (95% Wilson interval), in {_esc(data.get('duration_s', ''))} s. Each is one "
         "operator, number, loop keyword or slice bound changed (the families of mutmut and "
-        "cosmic-ray), run against the cases of its function's IDs, then of their families.</p>"
+        "cosmic-ray), run against the cases of its function's IDs, then of their families."
+        f"{marked}</p>"
         "<h2>By ID</h2><table><tr><th>ID</th><th>Killed (95%)</th><th>Equivalent</th></tr>"
         f"{ids}</table><h2>Survivors</h2>{table(survivors)}"
         f"<h2>Equivalent</h2>{table(equivalent)}<h2>Every drawn mutant</h2>{table(mutants)}")

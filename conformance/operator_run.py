@@ -131,9 +131,15 @@ def score(records: list[dict]) -> dict:
 
 def run_sample(mutants: list[OperatorMutant], out_dir: Path, *, sample: int, seed: int,
                population: int, timeout: float = CASE_TIMEOUT_S, jobs: int = 1, progress=print,
-               module: str | None = None, root: Path = ROOT) -> dict:
+               module: str | None = None, root: Path = ROOT, update: bool = False,
+               current: set[str] | None = None) -> dict:
     """Run the drawn ``mutants`` (``jobs`` at a time) and write ``out_dir/operator_mutants.json``
-    (how they were drawn, each record, the score); return what it wrote."""
+    (how they were drawn, each record, the score); return what it wrote.
+
+    With ``update`` (a survivor run again, ``--mutant``), the previous file's draw is kept: its
+    records of these mutants are replaced, the others kept (only those whose id is in
+    ``current``, the population now, when it is given), and its description of the draw
+    (sample, seed, module, population) stays."""
     from conformance.progress import call_if_any, finished_callback
     from conformance.registry import all_cases
     cases_by_id: dict[str, int] = {}
@@ -158,11 +164,51 @@ def run_sample(mutants: list[OperatorMutant], out_dir: Path, *, sample: int, see
                      f"{','.join(mutant.algorithms):<18} {mutant.where} "
                      f"{mutant.before!r}->{mutant.after!r} "
                      f"{record['killed_by'] or record['reason']}"[:200])
+    head = {"sample": sample, "seed": seed, "module": module, "population": population,
+            "duration_s": round(time.perf_counter() - started, 1)}
+    previous = _previous(out_dir / RESULTS) if update else None
+    if previous:
+        ran = {r["id"] for r in records}
+        kept = [r for r in previous["mutants"] if r["id"] not in ran
+                and (current is None or r["id"] in current)]
+        records = sorted(records + kept, key=lambda r: r["id"])
+        head = {**{k: previous[k] for k in ("sample", "seed", "module", "population")},
+                "duration_s": round(previous.get("duration_s", 0.0) + head["duration_s"], 1),
+                "updated": sorted(ran),
+                "dropped": sorted(r["id"] for r in previous["mutants"]
+                                  if r["id"] not in ran and current is not None
+                                  and r["id"] not in current)}
     judged = [r for r in records if r["status"] in ("killed", "survived")]
-    result = {"schema": 1, "sample": sample, "seed": seed, "module": module,
-              "population": population, "duration_s": round(time.perf_counter() - started, 1),
+    result = {"schema": 1, **head,
               "seconds_per_judged": round(sum(r["seconds"] for r in judged) / len(judged), 1)
               if judged else None,
               "summary": score(records), "mutants": records}
     (out_dir / RESULTS).write_text(json.dumps(result, indent=1, allow_nan=False))
     return result
+
+
+def _previous(path: Path) -> dict | None:
+    try:
+        previous = json.loads(path.read_text())
+        return previous if previous.get("schema") == 1 and "mutants" in previous else None
+    except (OSError, ValueError):
+        return None
+
+
+def with_known_equivalents(result: dict, equivalents: dict[str, dict]) -> dict:
+    """``result`` (an ``operator_mutants.json``) with the survivors that ``equivalents`` (the
+    data file's, by id) now lists shown as equivalent, with their reason, and the score
+    counted again; the records as run are otherwise kept.
+
+    >>> run = {"mutants": [{"id": "a", "algorithms": ["X-01"], "status": "survived"}]}
+    >>> shown = with_known_equivalents(run, {"a": {"reason": "a block size"}})
+    >>> shown["mutants"][0]["status"], shown["summary"]["all"]["equivalent"], shown["marked"]
+    ('equivalent', 1, ['a'])
+    """
+    marked = [r["id"] for r in result["mutants"]
+              if r["status"] == "survived" and r["id"] in equivalents]
+    if not marked:
+        return result
+    records = [{**r, "status": "equivalent", "reason": equivalents[r["id"]]["reason"]}
+               if r["id"] in marked else r for r in result["mutants"]]
+    return {**result, "mutants": records, "summary": score(records), "marked": marked}

@@ -235,3 +235,18 @@ def test_mutants_sample_unmapped_module_says_why(capsys):
     from conformance.cli import main
     assert main(["mutants", "--sample", "2", "--module", "reference_impl.errors"]) == 2
     assert "maps to no ID: input checks" in capsys.readouterr().err
+
+
+def test_run_sample_update_keeps_the_draw_and_drops_the_gone(tmp_path):
+    from conformance.operator_run import run_sample
+    old = [{"id": i, "algorithms": ["MATH-06"], "status": "survived", "seconds": 1.0}
+           for i in ("kept", "gone")]
+    (tmp_path / RESULTS).write_text(json.dumps(
+        {"schema": 1, "sample": 30, "seed": 1, "module": None, "population": 100,
+         "duration_s": 50.0, "mutants": old}))
+    result = run_sample([], tmp_path, sample=1, seed=9, population=1, update=True,
+                        current={"kept"}, progress=lambda line: None)
+    assert [r["id"] for r in result["mutants"]] == ["kept"] and result["dropped"] == ["gone"]
+    assert (result["seed"], result["population"], result["duration_s"]) == (1, 100, 50.0)
+    shown = operator_report.read(tmp_path)
+    assert shown is not None and shown["summary"]["all"]["total"] == 1
