@@ -24,7 +24,9 @@ compare every suite scene instead):
 - warnock_deep: a fan of interpenetrating slivers where Warnock subdivides to single pixels;
 - ortho_cubes: a parallel projection (w = 1: the pseudo-depth is affine in eye depth there);
 - scene_graph: a hierarchy of several objects overlapping in depth (object-order algorithms);
-- near_plane: boxes cut by the near plane (clipped polygons, for the scan-line Z-buffer).
+- near_plane: boxes cut by the near plane (clipped polygons, for the scan-line Z-buffer);
+- ties/coplanar_decals (Warnock against OpenGL): coplanar triangles at one exact depth, where
+  only single pixels decide, with the Z-buffer's tie rule.
 
 VTK judges the two cheapest scenes only: the oracles agree with each other on the suite
 (``geometry_3d``), and each algorithm's render is computed once per oracle worker.
@@ -224,3 +226,19 @@ _step_left_out("HSR-05", "watkins_no_crossings", "interpenetrating", 4276,
                "point to the scan line)", "the same intervals, seen by the oracle",
                "Watkins' scan line without the crossing points, on two triangles passing through "
                "each other: the course's case for them.")
+
+# Warnock at exact ties (HSR-04): every fragment of ties/coplanar_decals is at depth 10 exactly
+# (geometry_3d says why), so no polygon is ever strictly in front of a quadrant, and wherever
+# the stamps, the wall and the decals overlap the subdivision goes down to single pixels of any
+# row and column; there the course's last case takes the nearest polygon at the pixel's centre
+# with the Z-buffer's rule, the first drawn winning a tie. OpenGL's GL_LESS gives a tie to the
+# first drawn too (geometry_3d's tie case, 0 of 3,072 pixels apart), so every id, every pixel
+# of coverage and every triangle of the Z-buffer's buffer must agree: exact.
+TIES = "ties/coplanar_decals"
+case("HSR-04", scene=TIES, oracle="opengl", metric=IDS, criterion=Exact(0),
+     expect={COVERAGE: Exact(0), "silhouette.band_against_geometry": Exact(0),
+             DEPTH: AtMost(DEPTH_MAX_REL), **ZBUFFER_EXACT, "zbuffer.mismatch": Exact(0)},
+     name="warnock_tie_rule_coplanar_decals", params={"algorithm": "warnock", "scene": TIES},
+     description="HSR-04 Warnock's area subdivision on coplanar triangles at one exact depth: "
+                 "no quadrant has a polygon strictly in front, so single pixels decide, the "
+                 "first drawn winning each tie as in the Z-buffer and OpenGL.")(measure_algorithm)
