@@ -283,8 +283,15 @@ for _oracle in GEOMETRY_ORACLES:
                          "edges' factor (1/2) measured on the reference image.")(measure_oblique)
 
 # Culling alone, against VTK's lit colour (pyrender's unlit colour cannot tell two faces of one
-# object apart). One step of 1/255, as for every lit case (pipeline_vtk: rounding is 0.5).
-for _scene in ("icosphere",):
+# object apart). One step of 1/255, as for every lit case (pipeline_vtk: rounding is 0.5). The
+# fine icosphere has more faces than one block of the culling (FACES_PER_BLOCK), so its faces
+# are culled in three blocks, the last one partial; its depth against pyrender's is judged too
+# (a front face culled shows the far side's inside, deeper).
+FINE_ICOSPHERE = "large/fine_icosphere"
+_check("HSR-01", "pyrender", FINE_ICOSPHERE, "depth",
+       "Backface culling of a mesh of 81,920 faces, culled in three blocks: the visible surface "
+       "keeps the oracle's depth.", label="culling_blocks_depth")
+for _scene in ("icosphere", FINE_ICOSPHERE):
     case("HSR-01", scene=_scene, oracle="vtk", metric="culled.max_abs_255",
          criterion=AtMost(1.0), name=f"culling_alone_{_scene}",
          params={"scene": _scene})(measure_culling_alone)
