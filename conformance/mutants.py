@@ -97,7 +97,13 @@ def apply(mutant: Mutant, root: Path = ROOT, into: Path | None = None) -> Path:
 
 def copy_project(root: Path = ROOT, into: Path | None = None, prefix: str = "mutant-") -> Path:
     """A copy of the project's packages and scenes (``COPIED``) under ``into``, by default a new
-    temporary folder named ``prefix...`` under ``root/.cache/mutants``; returns its path."""
+    temporary folder named ``prefix...`` under ``root/.cache/mutants``; returns its path.
+
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     copy = copy_project(into=Path(folder) / "copy")
+    ...     sorted(p.name for p in copy.iterdir()) == sorted(COPIED)
+    True
+    """
     into = Path(into or tempfile.mkdtemp(prefix=prefix, dir=_scratch(root)))
     for name in COPIED:
         shutil.copytree(root / name, into / name,

@@ -93,7 +93,12 @@ class OperatorMutant:
         return tuple(dict.fromkeys(a.split("-")[0] for a in self.algorithms))
 
     def describe(self) -> str:
-        """One line: where, what changes, and the line it changes."""
+        """One line: where, what changes, and the line it changes.
+
+        >>> OperatorMutant("x", "f.py", "g", 3, 6, 3, 7, "arithmetic", "+", "-",
+        ...                "return a + b").describe()
+        "f.py:3:7 g: arithmetic '+' -> '-' in `return a + b`"
+        """
         return (f"{self.where} {self.function}: {self.operator} {self.before!r} -> "
                 f"{self.after!r} in `{self.source}`")
 
@@ -298,7 +303,14 @@ def _stable_id(file: str, site: _Site) -> str:
 def load_data(path: Path = DATA) -> dict:
     """``operator_mutants.toml``: ``modules`` (file -> IDs), ``unmapped`` (file -> why no case
     judges it), ``unmapped_functions`` (``file:function`` -> why) and ``equivalent`` (mutant id
-    -> its entry)."""
+    -> its entry).
+
+    >>> data = load_data()
+    >>> data["modules"]["reference_impl/raster/antialias/samples.py"]
+    ('AA-02',)
+    >>> all(entry["reason"] for entry in data["equivalent"].values())
+    True
+    """
     data = tomllib.loads(path.read_text()) if path.is_file() else {}
     equivalents = {}
     for entry in data.get("equivalent", []):
@@ -315,7 +327,12 @@ def load_data(path: Path = DATA) -> dict:
 def function_ids(root: Path = ROOT) -> tuple[dict[tuple[str, str], set[str]],
                                               dict[str, set[str]]]:
     """The catalogue's IDs by (file, function) and by file: where each catalogue mutant's text
-    lies (its innermost function, or ``<module>``)."""
+    lies (its innermost function, or ``<module>``).
+
+    >>> by_function, by_file = function_ids()
+    >>> by_function["reference_impl/geometry/frames.py", "frame_matrix"]
+    {'MATH-06'}
+    """
     from conformance.mutants import CATALOGUE, catalogue
     by_function: dict[tuple[str, str], set[str]] = {}
     by_file: dict[str, set[str]] = {}
@@ -398,7 +415,11 @@ def generate(root: Path = ROOT, module: str | None = None, data: dict | None = N
 
 
 def unmapped(root: Path = ROOT) -> dict[str, int]:
-    """File -> how many mutants it would have, for the files of the reference mapped to no ID."""
+    """File -> how many mutants it would have, for the files of the reference mapped to no ID.
+
+    >>> "reference_impl/errors.py" in unmapped()
+    True
+    """
     counts: dict[str, int] = {}
     for mutant in generate(root, mapped_only=False):
         if not mutant.algorithms:

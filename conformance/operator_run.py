@@ -55,7 +55,15 @@ def stages(mutant: OperatorMutant, cases_by_id: dict[str, int]) -> list[list[str
 
 def run_operator_mutant(mutant: OperatorMutant, cases_by_id: dict[str, int],
                         timeout: float = CASE_TIMEOUT_S, root: Path = ROOT) -> dict:
-    """Make ``mutant`` in a copy of the project, run its stages, return the outcome record."""
+    """Make ``mutant`` in a copy of the project, run its stages, return the outcome record
+    (``status``: killed, survived, equivalent, stale or no-case; ``killed_by``, ``reason``,
+    ``cases_run``, ``seconds``). An equivalent mutant is not run.
+
+    >>> m = OperatorMutant("x", "f.py", "g", 1, 0, 1, 1, "number", "1", "2", "n = 1",
+    ...                    ("MATH-06",), equivalent="a block size")
+    >>> run_operator_mutant(m, {"MATH-06": 1})["status"]
+    'equivalent'
+    """
     record: dict[str, Any] = {**asdict(mutant), "where": mutant.where, "status": "survived",
                               "killed_by": None, "reason": "", "cases_run": 0, "seconds": 0.0}
     if mutant.equivalent:
@@ -139,7 +147,15 @@ def run_sample(mutants: list[OperatorMutant], out_dir: Path, *, sample: int, see
     With ``update`` (a survivor run again, ``--mutant``), the previous file's draw is kept: its
     records of these mutants are replaced, the others kept (only those whose id is in
     ``current``, the population now, when it is given), and its description of the draw
-    (sample, seed, module, population) stays."""
+    (sample, seed, module, population) stays.
+
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     result = run_sample([], Path(folder), sample=0, seed=1, population=0,
+    ...                         progress=lambda line: None)
+    ...     (Path(folder) / RESULTS).is_file(), result["summary"]["all"]["total"]
+    (True, 0)
+    """
     from conformance.progress import call_if_any, finished_callback
     from conformance.registry import all_cases
     cases_by_id: dict[str, int] = {}
