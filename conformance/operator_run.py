@@ -180,8 +180,9 @@ def run_sample(mutants: list[OperatorMutant], out_dir: Path, *, sample: int, see
                      f"{','.join(mutant.algorithms):<18} {mutant.where} "
                      f"{mutant.before!r}->{mutant.after!r} "
                      f"{record['killed_by'] or record['reason']}"[:200])
-    head = {"sample": sample, "seed": seed, "module": module, "population": population,
-            "duration_s": round(time.perf_counter() - started, 1)}
+    head: dict[str, Any] = {"sample": sample, "seed": seed, "module": module,
+                            "population": population,
+                            "duration_s": round(time.perf_counter() - started, 1)}
     previous = _previous(out_dir / RESULTS) if update else None
     if previous:
         ran = {r["id"] for r in records}
