@@ -64,13 +64,15 @@ def world_geometry(scene: Scene):
     return corners[keep], normals[keep] / length[keep], np.concatenate(ids)[keep]
 
 
-def reference_hits(scene: Scene, positions: np.ndarray) -> ReferenceHits:
-    """The reference's ray casting (HSR-08) through film positions (N, 2), back faces culled."""
+def reference_hits(scene: Scene, positions: np.ndarray, hits_of=nearest_hits) -> ReferenceHits:
+    """The reference's ray casting (HSR-08) through film positions (N, 2), back faces culled;
+    ``hits_of`` is the reference's search for the nearest hits, the BVH's by default
+    (``nearest_hits_simple``, every ray against every triangle, is the course's form)."""
     camera_from_world, ndc_from_camera = camera_matrices(scene.camera, scene.width, scene.height)
     origins, directions, far = camera_rays(camera_from_world, ndc_from_camera, positions,
                                            scene.width, scene.height)
     corners, normals, ids = world_geometry(scene)
-    hits = nearest_hits(origins, directions, corners, 0.0, far, "back")
+    hits = hits_of(origins, directions, corners, 0.0, far, "back")
     hit = hits.triangle >= 0
     tri = np.where(hit, hits.triangle, 0)
     points = origins + np.where(hit, hits.t, 0.0)[:, None] * directions

@@ -33,7 +33,10 @@ Thresholds (measured 2026-12-16, Mitsuba 3.9.1 llvm_ad_rgb, pyrender 0.1.45 on O
   lit_specular, its 24-bit depth buffer).
 - world-space rays against Mitsuba: the same ids rule and coverage band; depth (eye z of the
   float64 hit) <= 1e-5, Mitsuba's bound above (measured worst 5.0e-7 on the three scenes,
-  which have no grazing incidence).
+  which have no grazing incidence). The course's form of the search (``nearest_hits_simple``,
+  every ray against every triangle with the one-ray Moller-Trumbore test) is judged the same
+  way on two small scenes (measured: 0 mismatches, depth 1.2e-6 on cube, 1.8e-7 on
+  interpenetrating).
 """
 from __future__ import annotations
 
@@ -49,7 +52,7 @@ from conformance.registry import case
 from reference_impl.framebuffer import RenderResult
 from reference_impl.geometry.polygon import distance_to_segments
 from reference_impl.pipeline import camera_matrices, render
-from reference_impl.visibility.raycast import raycast
+from reference_impl.visibility.raycast import nearest_hits, nearest_hits_simple, raycast
 
 RAYCAST_ORACLES = ("mitsuba", "pyrender")
 # pyrender judges the scenes Mitsuba cannot express (the oblique cameras) and a few where the
@@ -65,6 +68,12 @@ IDS, COVERAGE, BAND, DEPTH = ("ids.mismatch_unexplained", "silhouette.mismatch_o
 WORLD_SCENES = ("scene_dag", "open_box", "ortho_cubes")
 WORLD_STRIDE = 2
 WORLD_DEPTH_MAX_REL = 1e-5      # Mitsuba's float32 hits (measured 5.0e-7 on WORLD_SCENES)
+# The course's form of the search (nearest_hits_simple: every ray against every triangle, one
+# Moller-Trumbore test at a time, in Python) on two small scenes, a ray at every fourth pixel
+# centre of every fourth row: 4,800 and 4,096 rays, a few seconds each.
+HIT_SEARCHES = {"bvh": nearest_hits, "course": nearest_hits_simple}
+COURSE_FORM_SCENES = ("cube", "interpenetrating")
+COURSE_FORM_STRIDE = 4
 
 
 @functools.lru_cache(maxsize=4)
@@ -145,16 +154,18 @@ def measure_raycast(oracle, scene: str) -> Measurement:
                                "ids_differ": differ})
 
 
-def measure_world_rays(oracle, scene: str) -> Measurement:
-    """World-space ray casting (``camera_rays`` + the BVH's ``nearest_hits``, back faces culled)
-    against the oracle's rays through the same film positions (every WORLD_STRIDE-th pixel
-    centre of every WORLD_STRIDE-th row): coverage and ids (explained on an edge of the
-    reference's projected edges, or by a depth tie) and eye depth."""
+def measure_world_rays(oracle, scene: str, search: str = "bvh",
+                       stride: int = WORLD_STRIDE) -> Measurement:
+    """World-space ray casting (``camera_rays`` + the nearest hits, back faces culled, found by
+    the BVH's ``nearest_hits`` or, ``search="course"``, by ``nearest_hits_simple``) against the
+    oracle's rays through the same film positions (every ``stride``-th pixel centre of every
+    ``stride``-th row): coverage and ids (explained on an edge of the reference's projected
+    edges, or by a depth tie) and eye depth."""
     from conformance.mitsuba_checks import reference_hits
     world = scenes.scene(scene)
-    rows, cols = np.mgrid[0:world.height:WORLD_STRIDE, 0:world.width:WORLD_STRIDE]
+    rows, cols = np.mgrid[0:world.height:stride, 0:world.width:stride]
     positions = np.stack([cols.ravel() + 0.5, rows.ravel() + 0.5], axis=1).astype(np.float64)
-    ours = reference_hits(world, positions)
+    ours = reference_hits(world, positions, HIT_SEARCHES[search])
     theirs = oracle.trace(world, positions)
     camera_from_world, _ = camera_matrices(world.camera, world.width, world.height)
     depth = np.full(len(positions), np.inf)
@@ -184,7 +195,7 @@ def measure_world_rays(oracle, scene: str) -> Measurement:
         "coverage: centre within 1/256 px of an edge": int((cover_differ & near).sum()),
         "ids: centre within 1/256 px of an edge or a depth tie":
             int((ids_differ & (near | tie)).sum())}
-    return Measurement(measured, rules=rules, details={"stride": WORLD_STRIDE},
+    return Measurement(measured, rules=rules, details={"stride": stride, "search": search},
                        notes=f"{len(positions)} rays, {measured['silhouette.mismatch']} coverage "
                              f"and {measured['ids.mismatch']} id mismatches, depth max_rel "
                              f"{measured['depth.max_rel']:.3g}")
@@ -207,3 +218,12 @@ for _scene in WORLD_SCENES:
          description="World-space rays from the eye through film positions, nearest front "
                      "face through the BVH, against Mitsuba's rays through the same "
                      "positions.")(measure_world_rays)
+
+for _scene in COURSE_FORM_SCENES:
+    case("HSR-08", scene=_scene, oracle="mitsuba", metric=IDS, criterion=Exact(0),
+         expect={COVERAGE: Exact(0), DEPTH: AtMost(WORLD_DEPTH_MAX_REL)},
+         name=f"world_rays_course_form_{_scene}",
+         params={"scene": _scene, "search": "course", "stride": COURSE_FORM_STRIDE},
+         description="The course's ray casting (every ray against every triangle, "
+                     "Moller-Trumbore one test at a time) from the eye through film positions, "
+                     "against Mitsuba's rays through the same positions.")(measure_world_rays)
