@@ -141,8 +141,9 @@ def _healed_log(folder: Path, stdout: str) -> None:
 def log_cases() -> list[Damage]:
     moved = MOVED.replace("{name}", "history.jsonl")
     return [Damage("log_truncated_last_line", "log", _truncate_last_line, RUN, 0,
-                   [moved.replace("{why}", r"line 2 is not JSON \(Unterminated string "
-                                           r"starting at\)")], _healed_log),
+                   # json's own words name the problem; which one depends on where the line
+                   # was cut (inside a string, after a value...), so any is accepted.
+                   [moved.replace("{why}", r"line 2 is not JSON \([A-Z][^()]+\)")], _healed_log),
             Damage("log_not_utf8", "log", _not_utf8, RUN, 0,
                    [moved.replace("{why}", r"not UTF-8 text \(byte 0\)")], _healed_log)]
 
