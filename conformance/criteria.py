@@ -12,7 +12,9 @@ not measured, which is always a failure: a case that measured nothing cannot pas
 - :class:`KnownDivergence`: two algorithms that differ by design. It carries its reason and the
   band it was measured in: a divergence that grows past the band fails, and so does one that
   shrinks below it, since the course says the two must differ by that much (a reference that
-  stops differing has changed too).
+  stops differing has changed too);
+- :class:`PredictedDivergence`: a known divergence on a scene where it was never measured, its
+  band predicted from another measured value (the reference's own side of the difference).
 
 >>> AtMost(0).judge(0)
 ('pass', '')
@@ -215,4 +217,58 @@ class KnownDivergence(_Band):
         return KNOWN_DIVERGENCE, f"{self.reason} (measured {_fmt(value)}, bound {band})"
 
 
-Criterion = AtMost | AtLeast | Within | Exact | KnownDivergence
+@dataclass(frozen=True)
+class PredictedDivergence:
+    """A known divergence whose band is predicted from the measurement, not measured once.
+
+    Where a renderer's convention differs from the course's on a scene nobody measured (a user's
+    scene), the size of the difference can still be predicted from the reference alone: the
+    course's render against the course's model evaluated as the renderer evaluates it. When the
+    renderer agrees with that model within ``slack`` at every pixel (a condition the check must
+    expect too), the triangle inequality puts the divergence within ``slack`` of the prediction.
+    :meth:`bind` reads the prediction (metric ``prediction``) and returns the
+    :class:`KnownDivergence` that judges; ``conformance.verdict`` binds it before judging.
+
+    >>> from conformance.measurement import Measurement
+    >>> rule = PredictedDivergence("predicted", 1.0, "VTK lights each fragment")
+    >>> rule.bind(Measurement({"predicted": 40.0})).judge(40.6)
+    ('known-divergence', 'VTK lights each fragment (measured 40.6, bound [39, 41], predicted)')
+    """
+    prediction: str
+    slack: float
+    reason: str
+
+    def bind(self, measurement) -> KnownDivergence:
+        """The known divergence of band ``prediction +- slack`` (not below 0), read off
+        ``measurement``; an unmeasured prediction gives a band that nothing meets."""
+        predicted = measurement.value(self.prediction)
+        if _unmeasured(predicted):
+            return KnownDivergence(math.inf, math.inf, f"{self.reason} (no prediction measured)")
+        return _Predicted(max(0.0, predicted - self.slack), predicted + self.slack, self.reason)
+
+    def text(self) -> str:
+        return f"known divergence predicted by {self.prediction} +- {_fmt(self.slack)}"
+
+    @property
+    def threshold(self):
+        return self.slack
+
+    def to_json(self) -> dict:
+        return {"kind": "predicted_divergence", "prediction": self.prediction,
+                "slack": self.slack, "reason": self.reason, "text": self.text()}
+
+
+@dataclass(frozen=True)
+class _Predicted(KnownDivergence):
+    """A :class:`KnownDivergence` whose band was predicted: its reason says so."""
+
+    def judge(self, value) -> tuple[str, str]:
+        status, reason = super().judge(value)
+        if status == KNOWN_DIVERGENCE:
+            reason = reason[:-1] + ", predicted)"
+        return status, reason
+
+
+# A criterion that judges a value alone, and any criterion (one may read the measurement).
+ValueCriterion = AtMost | AtLeast | Within | Exact | KnownDivergence
+Criterion = ValueCriterion | PredictedDivergence

@@ -90,7 +90,7 @@ def case(algorithm: str, *, scene: str, oracle: str, metric: str, criterion: Cri
     """
     if algorithm not in ALGORITHMS and algorithm not in BEYOND_COURSE:
         raise ValueError(f"{algorithm!r} is not an algorithm ID of the catalogue")
-    if not hasattr(criterion, "judge"):
+    if not (hasattr(criterion, "judge") or hasattr(criterion, "bind")):
         raise TypeError(f"criterion of {algorithm} {name}: expected a conformance.criteria "
                         f"object, got {criterion!r}")
 

@@ -327,12 +327,13 @@ def speed_regressions(connection: sqlite3.Connection, machine: str | None = None
 # ----------------------------------------------------------------------------- accuracy
 
 def _rejudge(criterion_json: str | None, value) -> str | None:
-    """The status today's criterion gives to ``value`` (None when it cannot be rebuilt)."""
+    """The status today's criterion gives to ``value`` (None when it cannot be rebuilt, as a
+    predicted divergence, whose band the measurement gave)."""
     from conformance import criteria
     if not criterion_json or value is None:
         return None
     data = json.loads(criterion_json)
-    kinds: dict[str, Callable[[dict], criteria.Criterion]] = {
+    kinds: dict[str, Callable[[dict], criteria.ValueCriterion]] = {
         "at_most": lambda d: criteria.AtMost(d["bound"], d.get("loose")),
         "at_least": lambda d: criteria.AtLeast(d["bound"], d.get("loose")),
         "within": lambda d: criteria.Within(d["low"], d["high"]),

@@ -49,7 +49,7 @@ def test_registry_keys_are_unique_and_ids_known():
 
 def test_every_case_declares_a_criterion_object():
     kinds = (criteria.AtMost, criteria.AtLeast, criteria.Within, criteria.Exact,
-             criteria.KnownDivergence)
+             criteria.KnownDivergence, criteria.PredictedDivergence)
     for declared in CASES:
         assert isinstance(declared.criterion, kinds), declared.key
         for key, condition in declared.expect:
@@ -81,3 +81,9 @@ def test_known_divergences_carry_reason_and_band():
         for criterion in [declared.criterion, *(c for _, c in declared.expect)]:
             if isinstance(criterion, criteria.KnownDivergence):
                 assert criterion.reason and criterion.low <= criterion.high, declared.key
+            if isinstance(criterion, criteria.PredictedDivergence):
+                # A predicted band holds only while the renderer agrees with the model that
+                # predicts it: the case must expect that agreement too.
+                assert criterion.reason and criterion.slack > 0, declared.key
+                assert any(key.startswith("per_pixel.") for key, _ in declared.expect), \
+                    declared.key
