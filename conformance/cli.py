@@ -235,9 +235,10 @@ def _load_and_render(name: str, lit_and_unlit: bool):
 
 
 def _compare(args) -> int:
+    """One scene against one oracle, judged as the run judges its cases."""
     from conformance import jsonsafe
-    from conformance.compare import compare_renders, comparison_failures, render_in_worker
-    from conformance.statuses import FAIL, PASS
+    from conformance.compare import judge, measure, render_in_worker
+    from conformance.statuses import FAILING
     from oracles import ORACLES, get_oracle
     if args.oracle not in ORACLES:
         return _error(f"unknown oracle {args.oracle!r}; known: {', '.join(ORACLES)}")
@@ -261,23 +262,28 @@ def _compare(args) -> int:
     # only draws base colours (pyrender's FLAT) with the unlit one.
     lit = "lit-color" in oracle.capabilities
     try:
-        measured = compare_renders(reference, value, None if lit else unlit_reference)
+        measured = measure(scene, args.oracle, reference, value, None if lit else unlit_reference)
     except Exception as exc:       # a render of the wrong shape or type from the oracle
         return _error(f"{scene.source}: compare: the {args.oracle} render cannot be compared "
                       f"({type(exc).__name__}: {exc})", code=5)
-    failed = bool(comparison_failures(measured))
-    result = {"scene": scene.name, "oracle": args.oracle, "status": FAIL if failed else PASS,
-              "color_reference": "lit" if lit else "unlit"}
-    for name, value in measured.items():
+    judged = judge(scene, args.oracle, measured)
+    result: dict = {"scene": scene.name, "oracle": args.oracle, "status": judged.status,
+                    "color_reference": "lit" if lit else "unlit", "checks": judged.to_json()}
+    for name, number in measured.metrics.items():
         group, field = name.split(".", 1)
-        result.setdefault(group, {})[field] = value
+        result.setdefault(group, {})[field] = number
     if args.json:
         print(jsonsafe.dumps(result, indent=1))
     else:
         for group in ("silhouette", "ids", "depth", "color"):
             print(f"{group:<11}" + "  ".join(f"{k}={v:.4g}" for k, v in result[group].items()))
-        print(f"status     {result['status']}")
-    return 1 if failed else 0
+        for check, verdict in judged.verdicts:
+            value = verdict.value if isinstance(verdict.value, (int, float)) else math.nan
+            print(f"{check.name:<15}{verdict.status:<17}{check.metric} = "
+                  f"{value:.6g} ({check.criterion.text()})"
+                  + (f": {verdict.reason}" if verdict.reason else ""))
+        print(f"status     {judged.status}")
+    return 1 if judged.status in FAILING else 0
 
 
 def _check(args) -> int:

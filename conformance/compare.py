@@ -1,53 +1,79 @@
-"""One scene, two renders: every metric and the pictures that explain them."""
+"""One scene, two renders: every metric, the verdict and the pictures that explain them.
+
+:func:`measure` gives the numbers and :func:`judge` the verdict, with the checks the suite
+holds the scene's content to (``conformance.scene_checks``) and the judge of the run
+(``conformance.verdict``): ``conformance compare``, ``assert_conforms`` and the run's cases
+agree on every scene.
+"""
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Mapping
 from typing import Any, cast
 
 import numpy as np
 
 from conformance import metrics
-from conformance.criteria import AtLeast, AtMost, Criterion
 from conformance.images import depth_to_rgb, difference_to_rgb, flip_to_rgb, signed_to_rgb
+from conformance.lit_colour import lit_errors, per_fragment_errors
+from conformance.measurement import Measurement
+from conformance.scene_checks import DEPTH_ALONG_NORMAL, Check, checks_for
+from conformance.verdict import Judgement, judge_checks
 from reference_impl.framebuffer import RenderResult
+from reference_impl.pipeline import camera_matrices
 from reference_impl.scene.model import Node, Scene
-
-# What `conformance compare` and the pytest plugin's `assert_conforms` hold a render to: the
-# geometry criteria of the 3D cases (conformance/cases/geometry_3d.py, where each is measured and
-# justified: no coverage or id mismatch that an edge or a depth tie does not explain, depth
-# within 1e-4 relative) and the colour one of VIEW-01 (conformance/cases/pipeline_pyrender.py:
-# SSIM >= 0.99 over the pixels both see alike; measured above 0.999 on every suite scene).
-COMPARE_CRITERIA: dict[str, Criterion] = {"silhouette.mismatch_outside_edge": AtMost(0),
-                    "ids.mismatch_unexplained": AtMost(0),
-                    "depth.max_rel": AtMost(1e-4),
-                    "color.ssim": AtLeast(0.99)}
+from reference_impl.visibility.raycast import camera_rays
 
 
-def comparison_failures(measured: dict,
-                        criteria: Mapping[str, Criterion] | None = None) -> list[str]:
-    """The criteria that ``measured`` (from :func:`compare_renders`) misses, one line each.
+def measure(scene: Scene, oracle: str | None, reference: RenderResult, theirs: RenderResult,
+            unlit_reference: RenderResult | None = None) -> Measurement:
+    """Every metric the checks of ``conformance.scene_checks`` judge for ``oracle``'s render of
+    ``scene``: :func:`compare_renders`, and the oracle's own colour and depth measures (VTK's
+    lit colour per fragment, OpenGL's lit colour, Mitsuba's depth along the normal).
 
-    ``criteria`` maps metric keys to :mod:`conformance.criteria` objects (default
-    :data:`COMPARE_CRITERIA`). Depth is not judged where no pixel shows the same surface in both
-    renders (``depth.pixels`` = 0): coverage and ids already judge those pixels.
+    ``unlit_reference`` is the reference's unlit render, compared with an oracle that draws base
+    colours; None compares the lit colour.
 
-    >>> comparison_failures({"silhouette.mismatch_outside_edge": 0, "ids.mismatch_unexplained": 2,
-    ...                      "depth.max_rel": 2e-5, "depth.pixels": 9, "color.ssim": 0.999})
-    ['ids.mismatch_unexplained = 2 (criterion <= 0): value 2 > 0']
+    >>> from reference_impl.pipeline import render
+    >>> from reference_impl.scene.examples import one_triangle
+    >>> image = render(one_triangle())
+    >>> measure(one_triangle(), None, image, image).value("depth.max_rel")
+    0.0
     """
-    failures = []
-    for key, criterion in (COMPARE_CRITERIA if criteria is None else criteria).items():
-        if key == "depth.max_rel" and measured.get("depth.pixels") == 0:
-            continue
-        if key not in measured:
-            failures.append(f"{key}: not measured (known: {', '.join(sorted(measured))})")
-            continue
-        status, reason = criterion.judge(measured[key])
-        if status != "pass":
-            failures.append(f"{key} = {measured[key]:.6g} (criterion {criterion.text()}): "
-                            f"{reason}")
-    return failures
+    measured: dict[str, float] = dict(compare_renders(reference, theirs, unlit_reference))
+    if oracle == "vtk":
+        measured.update(per_fragment_errors(scene, reference, theirs)[0])
+    elif oracle == "opengl":
+        measured.update(lit_errors(reference.color, reference, theirs)[0])
+    elif oracle == "mitsuba":
+        measured[DEPTH_ALONG_NORMAL] = depth_along_normal(scene, reference, theirs)
+    return Measurement(measured, notes=f"{scene.name} against {oracle or 'the renderer'}")
+
+
+def judge(scene: Scene, oracle: str | None, measurement: Measurement,
+          checks: tuple[Check, ...] | None = None) -> Judgement:
+    """The verdict on ``measurement`` (from :func:`measure`): the suite's checks for ``scene``'s
+    content and ``oracle`` (``conformance.scene_checks.checks_for``), or the ``checks`` given,
+    judged by ``conformance.verdict``, as the run judges its cases."""
+    return judge_checks(checks_for(scene, oracle) if checks is None else checks, measurement)
+
+
+def depth_along_normal(scene: Scene, reference: RenderResult, theirs: RenderResult) -> float:
+    """Max over the pixels where both see the same object of the relative depth error times
+    ``|cos|`` of the angle between the pixel's ray and the oracle's surface normal: the error of
+    the hit point along the normal, relative to depth (what float32 positions displace); NaN
+    where nothing is compared or the oracle gives no normals."""
+    same = (reference.ids == theirs.ids) & np.isfinite(reference.depth) & \
+        np.isfinite(theirs.depth)
+    if theirs.normals is None or not same.any():
+        return float("nan")
+    camera_from_world, ndc_from_camera = camera_matrices(scene.camera, scene.width, scene.height)
+    rows, cols = np.nonzero(same)
+    _, directions, _ = camera_rays(camera_from_world, ndc_from_camera,
+                                   np.stack([cols + 0.5, rows + 0.5], axis=1).astype(float),
+                                   scene.width, scene.height)
+    cosine = np.abs(np.einsum("ij,ij->i", directions, theirs.normals[same].astype(np.float64)))
+    ref = reference.depth[same].astype(np.float64)
+    return float((np.abs(theirs.depth[same] - ref) / ref * cosine).max())
 
 
 def unlit(scene: Scene) -> Scene:

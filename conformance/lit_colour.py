@@ -2,6 +2,8 @@
 model evaluated at each pixel's own surface point (what a per-fragment renderer computes)."""
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from conformance import metrics
@@ -75,3 +77,35 @@ def lit_errors(expected: np.ndarray, reference: RenderResult, oracle: RenderResu
             f"{prefix}.mean_abs_255": float(error[judged].mean()) if judged.any() else float("nan"),
             f"{prefix}.facet_edge_pixels": int(on_edge.sum()),
             f"{prefix}.over_one_step": int((error[judged] > 1.0).sum())}, signed
+
+
+def vtk_viewer(scene: Scene) -> np.ndarray:
+    """Where VTK's specular term puts the viewer (homogeneous): the camera position, for a
+    parallel projection too.
+
+    >>> from reference_impl.scene.examples import one_triangle
+    >>> vtk_viewer(one_triangle()).tolist()
+    [0.0, 0.0, 5.0, 1.0]
+    """
+    return np.array([*scene.camera.position, 1.0])
+
+
+def per_fragment_errors(scene: Scene, reference: RenderResult, oracle: RenderResult
+                        ) -> tuple[dict[str, float], np.ndarray, np.ndarray]:
+    """A per-fragment renderer's lit colour (VTK's) against the course: ``flat.*`` against the
+    reference's render, ``per_pixel.*`` against the course's model at each pixel's own point with
+    VTK's viewer, and ``per_pixel.predicted_divergence_255``, the largest difference of the two
+    expected images (the reference alone) over the same pixels: where the oracle is within one
+    step of the model everywhere, ``flat.max_abs_255`` is within one step of it.
+
+    Returns the metrics and the two signed error maps (flat, per pixel).
+    """
+    expected = per_pixel_lighting(scene, reference, vtk_viewer(scene))
+    flat, flat_map = lit_errors(reference.color, reference, oracle, "flat")
+    pixel, pixel_map = lit_errors(expected, reference, oracle, "per_pixel")
+    # The reference's render in the oracle's place: the same pixels (ids) and edge rule.
+    predicted, _ = lit_errors(expected, reference,
+                              dataclasses.replace(oracle, color=reference.color), "predicted")
+    return ({**flat, **pixel,
+             "per_pixel.predicted_divergence_255": predicted["predicted.max_abs_255"]},
+            flat_map, pixel_map)

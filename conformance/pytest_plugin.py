@@ -6,8 +6,10 @@ Installed with the package (entry point ``pytest11`` named ``conformance``), it 
   ``vtk_oracle``, ``mitsuba_oracle``...): the oracle's adapter, built and checked once a
   session, or a skip that says why the renderer is not available here;
 - :func:`assert_conforms`, which renders a scene with the reference pipeline and with an oracle
-  and asserts what ``conformance compare`` asserts (``conformance.compare.COMPARE_CRITERIA``),
-  or the criteria you give it.
+  and judges it as ``conformance compare`` and the run do (``conformance.verdict``, with the
+  suite's checks for the scene's content and the oracle, ``conformance.scene_checks``), or with
+  the criteria you give it. A known divergence (VTK's per-fragment lighting of a Gouraud scene)
+  passes, as it does in the run; the returned metrics say by how much.
 
 Example (a test file of another project)::
 
@@ -82,10 +84,11 @@ def assert_conforms(scene, oracle, metrics=None, lit: bool | None = None) -> dic
         An oracle's name (skipped, with the reason, when it is not available here), an oracle
         fixture's adapter, or any object with ``render(scene) -> RenderResult`` (your renderer).
     metrics : list of str or dict, optional
-        Which of ``conformance compare``'s criteria to assert (metric keys, e.g.
-        ``["depth.max_rel"]``), or a dict of metric key -> criterion
-        (``conformance.criteria``) over any key of ``conformance.compare.compare_renders``.
-        Default: all of ``COMPARE_CRITERIA``.
+        Which of the suite's checks to assert, by their metric keys (e.g. ``["depth.max_rel"]``),
+        or a dict of metric key -> criterion (``conformance.criteria``) over any key of
+        ``conformance.compare.measure``. Default: every check of
+        ``conformance.scene_checks.checks_for`` (the suite's criteria for the scene's content and
+        the oracle; a renderer of yours is held to a depth buffer's geometry and colour SSIM).
     lit : bool, optional
         Compare the oracle's colour with the lit reference (default: when the oracle's
         ``capabilities`` hold ``"lit-color"``) or with the unlit base colours.
@@ -104,26 +107,33 @@ def assert_conforms(scene, oracle, metrics=None, lit: bool | None = None) -> dic
     >>> assert_conforms("triangle", Mine())["depth.max_rel"]
     0.0
     """
-    from conformance.compare import COMPARE_CRITERIA, compare_renders, comparison_failures, unlit
+    from conformance.compare import judge, measure, unlit
+    from conformance.criteria import Criterion
+    from conformance.scene_checks import Check, checks_for
     from oracles.base import NotSupported
     from reference_impl.pipeline import render
+    name = oracle if isinstance(oracle, str) else getattr(oracle, "name", type(oracle).__name__)
+    known = name if name in ORACLES else None       # a renderer of yours: the generic checks
+    scene = _scene(scene)
+    defaults = checks_for(scene, known)
+    checks: tuple[Check, ...]
     if metrics is None:
-        criteria = COMPARE_CRITERIA
+        checks = defaults
     elif isinstance(metrics, dict):
-        criteria = metrics
+        given: dict[str, Criterion] = metrics
+        checks = tuple(Check(key, key, criterion) for key, criterion in given.items())
     else:
-        unknown = [m for m in metrics if m not in COMPARE_CRITERIA]
+        offered = [check.metric for check in defaults]
+        unknown = [m for m in metrics if m not in offered]
         if unknown:
             raise ValueError(f"no criterion of `conformance compare` for {', '.join(unknown)} "
-                             f"(known: {', '.join(COMPARE_CRITERIA)}); give a dict of "
-                             f"criteria for other metrics")
-        criteria = {m: COMPARE_CRITERIA[m] for m in metrics}
-    name = oracle if isinstance(oracle, str) else getattr(oracle, "name", type(oracle).__name__)
+                             f"(known: {', '.join(offered)}); give a dict of criteria for "
+                             f"other metrics")
+        checks = tuple(check for check in defaults if check.metric in metrics)
     if isinstance(oracle, str):
         oracle = available_oracle(oracle)
     if not callable(getattr(oracle, "render", None)):
         pytest.skip(f"the {name} oracle has no render(scene): it renders no scenes")
-    scene = _scene(scene)
     if lit is None:
         lit = "lit-color" in getattr(oracle, "capabilities", ())
     try:
@@ -131,13 +141,13 @@ def assert_conforms(scene, oracle, metrics=None, lit: bool | None = None) -> dic
     except NotSupported as exc:
         pytest.skip(f"{scene.name}: not supported by {name}: {exc}")
     reference = render(scene)
-    measured = compare_renders(reference, theirs, None if lit else render(unlit(scene)))
-    failures = comparison_failures(measured, criteria)
+    measured = measure(scene, known, reference, theirs, None if lit else render(unlit(scene)))
+    failures = judge(scene, known, measured, checks).failures()
     if failures:
         pytest.fail(f"{scene.name} rendered by {name} does not conform to the reference "
                     f"({'lit' if lit else 'unlit'} colour):\n  " + "\n  ".join(failures),
                     pytrace=False)
-    return measured
+    return dict(measured.metrics)
 
 
 def _scene(scene):

@@ -40,26 +40,27 @@ from __future__ import annotations
 import numpy as np
 
 from conformance import scenes
-from conformance.criteria import AtMost, Criterion, Exact, KnownDivergence
+from conformance.compare import depth_along_normal
+from conformance.criteria import AtMost, Exact, KnownDivergence
 from conformance.images import signed_to_rgb
 from conformance.lit_colour import lit_errors
 from conformance.measurement import Measurement
 from conformance.registry import case
-from reference_impl.pipeline import camera_matrices, render
-from reference_impl.visibility.raycast import camera_rays
+from conformance.scene_checks import (
+    BAND_EXACT,
+    COVERAGE,
+    DEPTH,
+    DEPTH_ALONG_NORMAL,
+    DEPTH_EXTRA,
+    DEPTH_MAX_REL,
+    geometry_checks,
+)
+from reference_impl.pipeline import render
 from reference_impl.visibility.zbuffer import zbuffer
 
 # Oracle -> whether its colour is the unlit base colour (pyrender's FLAT, Mitsuba's adapter)
 # rather than lit.
 GEOMETRY_ORACLES = {"pyrender": True, "vtk": False, "opengl": False, "mitsuba": True}
-COVERAGE, IDS, DEPTH = ("silhouette.mismatch_outside_edge", "ids.mismatch_unexplained",
-                        "depth.max_rel")
-# Depth bounds per oracle (module docstring): depth buffers (pyrender, VTK) and ray hits (Mitsuba).
-DEPTH_MAX_REL = {"pyrender": 1e-4, "vtk": 1e-4, "opengl": 1e-4, "mitsuba": 1e-5}
-# Mitsuba's float32 geometry, seen along the surface normal (module docstring): 2.6e-7 measured.
-DEPTH_ALONG_NORMAL = "depth.max_rel_along_normal"
-DEPTH_EXTRA: dict[str, dict[str, Criterion]] = {"mitsuba": {DEPTH_ALONG_NORMAL: AtMost(1e-6)}}
-BAND_EXACT: dict[str, Criterion] = {"silhouette.band_against_geometry": Exact(0)}
 
 
 def measure_scene(oracle, scene: str, unlit_colour: bool) -> Measurement:
@@ -70,9 +71,15 @@ def measure_scene(oracle, scene: str, unlit_colour: bool) -> Measurement:
     if oracle.name in DEPTH_EXTRA:
         key = (oracle.name, scene)
         if key not in _along_normal:    # the scene's three checks share it, as the comparison
-            _along_normal[key] = depth_along_normal(scene, scenes.reference_render(scene),
+            _along_normal[key] = depth_along_normal(scenes.scene(scene),
+                                                    scenes.reference_render(scene),
                                                     scenes.oracle_render(oracle, scene))
         measured[DEPTH_ALONG_NORMAL] = _along_normal[key]
+    return geometry_measurement(measured, images)
+
+
+def geometry_measurement(measured: dict, images: dict) -> Measurement:
+    """The Measurement of a comparison's metrics, with the counts of each divergence rule."""
     rules = {"coverage: centre within 1/256 px of an edge": measured["silhouette.mismatch_on_edge"],
              "ids: centre within 1/256 px of an edge": measured["ids.mismatch_on_edge"],
              "ids: surfaces tie in depth within 1e-4": measured["ids.mismatch_depth_tie"]}
@@ -87,36 +94,12 @@ def measure_scene(oracle, scene: str, unlit_colour: bool) -> Measurement:
 _along_normal: dict[tuple[str, str], float] = {}
 
 
-def depth_along_normal(name: str, reference, theirs) -> float:
-    """Max over the pixels where both see the same object of the relative depth error times
-    ``|cos|`` of the angle between the pixel's ray and the oracle's surface normal: the error of
-    the hit point along the normal, relative to depth (what float32 positions displace); NaN
-    where nothing is compared or the oracle gives no normals."""
-    same = (reference.ids == theirs.ids) & np.isfinite(reference.depth) & \
-        np.isfinite(theirs.depth)
-    if theirs.normals is None or not same.any():
-        return float("nan")
-    scene = scenes.scene(name)
-    camera_from_world, ndc_from_camera = camera_matrices(scene.camera, scene.width, scene.height)
-    rows, cols = np.nonzero(same)
-    _, directions, _ = camera_rays(camera_from_world, ndc_from_camera,
-                                   np.stack([cols + 0.5, rows + 0.5], axis=1).astype(float),
-                                   scene.width, scene.height)
-    cosine = np.abs(np.einsum("ij,ij->i", directions, theirs.normals[same].astype(np.float64)))
-    ref = reference.depth[same].astype(np.float64)
-    return float((np.abs(theirs.depth[same] - ref) / ref * cosine).max())
-
-
 def _check(algorithm: str, oracle: str, scene: str, check: str, description: str,
            label: str | None = None, expect=None):
-    checks: dict[str, tuple[str, Criterion, dict[str, Criterion]]] = {
-        "coverage": (COVERAGE, Exact(0), BAND_EXACT),
-        "ids": (IDS, Exact(0), {}),
-        "depth": (DEPTH, AtMost(DEPTH_MAX_REL[oracle]), DEPTH_EXTRA.get(oracle, {})),
-    }
-    metric, criterion, extra = checks[check]
-    case(algorithm, scene=scene, oracle=oracle, metric=metric, criterion=criterion,
-         expect={**extra, **(expect or {})}, name=f"{label or check}_{scene}",
+    declared = {c.name: c for c in geometry_checks(oracle)}[check]
+    case(algorithm, scene=scene, oracle=oracle, metric=declared.metric,
+         criterion=declared.criterion, expect={**dict(declared.expect), **(expect or {})},
+         name=f"{label or check}_{scene}",
          params={"scene": scene, "unlit_colour": GEOMETRY_ORACLES[oracle]},
          description=description)(measure_scene)
 

@@ -35,21 +35,13 @@ Thresholds:
 """
 from __future__ import annotations
 
-import numpy as np
-
 from conformance import metrics, scenes
-from conformance.criteria import AtMost, KnownDivergence
+from conformance.criteria import AtMost
 from conformance.images import signed_to_rgb
-from conformance.lit_colour import LIT_THRESHOLD_STEPS, lit_errors, per_pixel_lighting
+from conformance.lit_colour import LIT_THRESHOLD_STEPS, lit_errors, per_fragment_errors
 from conformance.measurement import Measurement
 from conformance.registry import case
-from reference_impl.scene.model import Scene
-
-
-def _vtk_viewer(scene: Scene):
-    """Where VTK's specular term puts the viewer: the camera position, for parallel projection
-    too."""
-    return np.array([*scene.camera.position, 1.0])
+from conformance.scene_checks import VTK_MEASURED, vtk_colour_checks
 
 
 def measure_lighting(oracle, scene: str, per_pixel: bool = False) -> Measurement:
@@ -57,17 +49,17 @@ def measure_lighting(oracle, scene: str, per_pixel: bool = False) -> Measurement
     course's model evaluated at each pixel's own surface point with VTK's viewer."""
     model, reference = scenes.scene(scene), scenes.reference_render(scene)
     theirs = scenes.oracle_render(oracle, scene)
-    flat, flat_map = lit_errors(reference.color, reference, theirs, "flat")
-    measured = dict(flat)
+    if per_pixel:
+        measured, flat_map, pixel_map = per_fragment_errors(model, reference, theirs)
+    else:
+        flat, flat_map = lit_errors(reference.color, reference, theirs, "flat")
+        measured = dict(flat)
     rules = {"facet edge (centre within EDGE_EPSILON_PX of a projected edge), flat":
-             flat["flat.facet_edge_pixels"]}
+             measured["flat.facet_edge_pixels"]}
     images = {"reference_flat": reference.color, "oracle": theirs.color,
               "flat_error_vs_threshold": signed_to_rgb(flat_map, LIT_THRESHOLD_STEPS / 255)}
     if per_pixel:
-        expected = per_pixel_lighting(model, reference, _vtk_viewer(model))
-        pixel, pixel_map = lit_errors(expected, reference, theirs, "per_pixel")
-        measured.update(pixel)
-        rules["facet edge, per pixel"] = pixel["per_pixel.facet_edge_pixels"]
+        rules["facet edge, per pixel"] = measured["per_pixel.facet_edge_pixels"]
         images["per_pixel_error_vs_threshold"] = signed_to_rgb(pixel_map,
                                                                LIT_THRESHOLD_STEPS / 255)
     measured["color.ssim_flat"] = metrics.ssim(reference.color, theirs.color)
@@ -84,36 +76,19 @@ def _lit_case(algorithm: str, scene: str, label: str, doc: str, per_pixel: bool 
          params={"scene": scene, "per_pixel": per_pixel}, description=doc)(measure_lighting)
 
 
-def _divergence_case(algorithm: str, scene: str, label: str, doc: str, reason: str,
-                     measured_max: float, measured_mean: float):
+def _divergence_case(algorithm: str, scene: str, label: str, doc: str):
     """A known divergence: the model per pixel is judged (within one step), and the flat
-    render's distance from VTK is held to the band it was measured in.
+    render's distance from VTK is held to the band it was measured in
+    (``conformance.scene_checks.VTK_MEASURED``), for the reasons the scene's content gives
+    (``vtk_divergences``): the check ``conformance compare`` gives a scene of that content.
 
-    VTK writes 8-bit colour rounded to the nearest step, so the largest difference can move by
-    one step with the GPU's float32 arithmetic (the band on the maximum), and the mean over
-    thousands of pixels by far less (a quarter of a step, the band on the mean): the size of a
-    divergence is part of its expectation, so a reference that changes its flat, Gouraud or
-    specular term shows even where the divergence hides it from a plain threshold.
+    The size of a divergence is part of its expectation, so a reference that changes its flat,
+    Gouraud or specular term shows even where the divergence hides it from a plain threshold.
     """
-    case(algorithm, scene=scene, oracle="vtk", metric="flat.max_abs_255",
-         criterion=KnownDivergence(measured_max - 1.0, measured_max + 1.0, reason),
-         expect={"per_pixel.max_abs_255": AtMost(LIT_THRESHOLD_STEPS),
-                 "flat.mean_abs_255": KnownDivergence(measured_mean - 0.25, measured_mean + 0.25,
-                                                      reason)},
-         name=f"{label}_{scene}", params={"scene": scene, "per_pixel": True},
-         description=doc)(measure_lighting)
-
-
-_PER_FRAGMENT = ("VTK lights each fragment (the course's model at each pixel's point is judged "
-                 "within one step); the course's flat shading lights each facet once, at its "
-                 "centre, so the two differ inside faces under a point light")
-_GOURAUD = ("VTK lights every fragment for 'gouraud' too, with interpolated vertex normals (the "
-            "course's Phong shading, judged within one step); the course's Gouraud lights the "
-            "vertices and interpolates the colours, which loses the highlight inside facets")
-_FINITE_VIEWER = ("VTK's parallel projection keeps a viewer at the camera position for the "
-                  "specular term (V = normalize(-vertexVC), per fragment; the model with that "
-                  "viewer is judged within one step); the course's orthographic viewer is at "
-                  "infinity")
+    check, = vtk_colour_checks(scenes.scene(scene), VTK_MEASURED[scene])
+    case(algorithm, scene=scene, oracle="vtk", metric=check.metric, criterion=check.criterion,
+         expect=dict(check.expect), name=f"{label}_{scene}",
+         params={"scene": scene, "per_pixel": True}, description=doc)(measure_lighting)
 
 
 # The lit cases judged within one step against the reference's flat render:
@@ -155,24 +130,19 @@ for _per_pixel, _rows in ((False, FLAT_CASES), (True, PER_PIXEL_CASES)):
     for _algorithm, _scene, _label, _description in _rows:
         _lit_case(_algorithm, _scene, _label, _description, per_pixel=_per_pixel)
 
-# Known divergences (_divergence_case): (algorithm, scene, label, description, reason, measured
-# max, measured mean), measured 2026-12-16 (VTK 9.7.2, Mesa 22.3.6).
+# Known divergences (_divergence_case): (algorithm, scene, label, description); the reasons
+# come from each scene's content and the measured bands from conformance.scene_checks.
 DIVERGENCES = (
-    # max 20.436, mean 1.208 steps
     ("LIGHT-05", "lit_specular", "phong_specular_orthographic",
      "Phong specular ps Il cos(theta')^n under an orthographic camera and a directional light, "
      "where the course's flat shading is exact per facet; VTK keeps a finite viewer (a known "
-     "divergence, measured; the model with VTK's viewer is judged).", _FINITE_VIEWER,
-     20.436, 1.208),
-    # max 80.655, mean 23.828 steps
+     "divergence, measured; the model with VTK's viewer is judged)."),
     ("SHADE-01", "lit_point", "flat_point_light",
      "Flat shading under a point light: the course's one value per facet against VTK's "
-     "per-fragment light vector (a known divergence, measured).", _PER_FRAGMENT, 80.655, 23.828),
-    # max 116.831, mean 4.151 steps (vertex colours halved: 180.4)
+     "per-fragment light vector (a known divergence, measured)."),
     ("SHADE-02", "lit_gouraud", "gouraud",
      "Gouraud shading: the model at the vertices, colours interpolated; VTK has no per-vertex "
-     "lighting (a known divergence, measured; Phong at each pixel is judged).", _GOURAUD,
-     116.831, 4.151),
+     "lighting (a known divergence, measured; Phong at each pixel is judged)."),
 )
 for _row in DIVERGENCES:
     _divergence_case(*_row)

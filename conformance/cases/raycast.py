@@ -42,10 +42,11 @@ import functools
 import numpy as np
 
 from conformance import metrics, scenes
-from conformance.cases.geometry_3d import DEPTH_EXTRA, DEPTH_MAX_REL, depth_along_normal
+from conformance.compare import depth_along_normal
 from conformance.criteria import AtMost, Exact
 from conformance.measurement import Measurement
 from conformance.registry import case
+from conformance.scene_checks import DEPTH_EXTRA, DEPTH_MAX_REL
 from reference_impl.framebuffer import RenderResult
 from reference_impl.geometry.polygon import distance_to_segments
 from reference_impl.pipeline import camera_matrices, render
@@ -123,7 +124,8 @@ def measure_raycast(oracle, scene: str) -> Measurement:
     measured.update(metrics.ids(ours.ids, theirs.ids, ours.depth, theirs.depth, ours.edges))
     measured.update(metrics.depth(ours.depth, theirs.depth, ours.ids == theirs.ids))
     if oracle.name in DEPTH_EXTRA:
-        measured["depth.max_rel_along_normal"] = depth_along_normal(scene, ours, theirs)
+        measured["depth.max_rel_along_normal"] = depth_along_normal(scenes.scene(scene), ours,
+                                                                    theirs)
     zbuffer = scenes.reference_render(scene)
     versus = metrics.silhouette(ours.coverage, zbuffer.coverage, ours.edges)
     versus.update(metrics.ids(ours.ids, zbuffer.ids, ours.depth, zbuffer.depth, ours.edges))

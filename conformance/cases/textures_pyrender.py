@@ -26,17 +26,14 @@ from conformance.images import signed_to_rgb
 from conformance.lit_colour import lit_errors
 from conformance.measurement import Measurement
 from conformance.registry import case
-
-NEAREST_STEPS = 1.0
-BILINEAR_STEPS = 2.0
+from conformance.scene_checks import BILINEAR_STEPS, NEAREST_STEPS, unlit_colour_steps
 
 
 def unlit_colour_bound(scene: str) -> float:
-    """The largest 8-bit difference pyrender's FLAT colour may show on ``scene``, in 1/255
-    steps: one step, or BILINEAR_STEPS where a material has a bilinear texture."""
-    materials = scenes.scene(scene).materials.values()
-    bilinear = any(m.texture is not None and m.texture.filter == "bilinear" for m in materials)
-    return BILINEAR_STEPS if bilinear else NEAREST_STEPS
+    """The largest 8-bit difference pyrender's FLAT colour may show on the suite's ``scene``, in
+    1/255 steps: NEAREST_STEPS, or BILINEAR_STEPS where a material has a bilinear texture
+    (``conformance.scene_checks.unlit_colour_steps``, which ``conformance compare`` uses too)."""
+    return unlit_colour_steps(scenes.scene(scene))
 
 
 def measure_texture(oracle, scene: str) -> Measurement:

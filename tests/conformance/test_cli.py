@@ -117,3 +117,17 @@ def test_compare_lit_oracle_uses_the_lit_reference(capsys):
     assert main(["compare", "lit_directional", "--oracle", "vtk", "--json"]) == 0
     result = json.loads(capsys.readouterr().out)
     assert result["color_reference"] == "lit" and result["color"]["ssim"] > 0.99
+
+
+def test_compare_lit_gouraud_vtk_is_known_divergence_with_the_run_s_band(capsys):
+    available_oracle("vtk")
+    from conformance.registry import all_cases
+    run, = [c for c in all_cases() if c.algorithm == "SHADE-02" and c.oracle == "vtk"
+            and c.scene == "lit_gouraud"]
+    assert main(["compare", "scenes/lit_gouraud.toml", "--oracle", "vtk", "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["status"] == "known-divergence"
+    colour = {check["check"]: check for check in result["checks"]}["colour"]
+    assert colour["status"] == "known-divergence"
+    assert colour["metric"] == run.metric and colour["criterion"] == run.criterion.to_json()
+    assert "[115.831, 117.831]" in colour["reason"]

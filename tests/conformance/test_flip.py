@@ -7,10 +7,11 @@ import numpy as np
 import pytest
 
 from conformance import metrics
-from conformance.compare import COMPARE_CRITERIA, compare_renders, comparison_images
+from conformance.compare import compare_renders, comparison_images
 from conformance.images import BAR_ROWS
 from conformance.report import write_report
 from conformance.runner import write_images
+from conformance.scene_checks import checks_for
 from conformance.scenes import scene_path
 from reference_impl.pipeline import render
 from reference_impl.scene.loader import load_scene
@@ -50,7 +51,11 @@ def test_compare_renders_flip_mean_seen_and_no_criterion_uses_it(triangle):
     reference, darker = triangle
     measured = compare_renders(reference, darker)
     assert measured["color.flip_mean"] > 0.01
-    assert "color.flip_mean" not in COMPARE_CRITERIA
+    scene = load_scene(scene_path("triangle"))
+    for oracle in (None, "pyrender", "vtk", "opengl", "mitsuba"):
+        judged = {check.metric for check in checks_for(scene, oracle)}
+        judged |= {key for check in checks_for(scene, oracle) for key, _ in check.expect}
+        assert "color.flip_mean" not in judged
 
 
 def test_comparison_images_flip_map_has_its_bar(triangle, tmp_path):

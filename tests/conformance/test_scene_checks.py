@@ -1,0 +1,105 @@
+"""One judge: the checks of a scene from its content, shared by the run, compare and the plugin."""
+from __future__ import annotations
+
+import dataclasses
+import shutil
+
+import pytest
+
+from conformance import scenes
+from conformance.cases.pipeline_vtk import FLAT_CASES
+from conformance.compare import judge, measure
+from conformance.criteria import AtMost, KnownDivergence, PredictedDivergence
+from conformance.measurement import Measurement
+from conformance.registry import all_cases
+from conformance.scene_checks import (
+    FINITE_VIEWER,
+    GOURAUD,
+    PER_FRAGMENT,
+    checks_for,
+    measured_divergence,
+    scene_digest,
+    vtk_divergences,
+)
+from conformance.verdict import judge_checks
+from reference_impl.pipeline import render
+from reference_impl.scene.loader import load_scene
+
+
+def _run_case(algorithm: str, scene: str):
+    found, = [c for c in all_cases()
+              if c.algorithm == algorithm and c.oracle == "vtk" and c.scene == scene
+              and isinstance(c.criterion, KnownDivergence)]
+    return found
+
+
+def test_checks_for_lit_gouraud_vtk_is_the_run_shade_02_case():
+    colour = checks_for(scenes.scene("lit_gouraud"), "vtk")[-1]
+    run = _run_case("SHADE-02", "lit_gouraud")
+    assert (colour.metric, colour.criterion, colour.expect) == \
+        (run.metric, run.criterion, run.expect)
+    assert colour.criterion.low == pytest.approx(115.831) and colour.criterion.reason == GOURAUD
+
+
+@pytest.mark.parametrize("algorithm, scene, reason", [("SHADE-01", "lit_point", PER_FRAGMENT),
+                                                      ("LIGHT-05", "lit_specular",
+                                                       FINITE_VIEWER)])
+def test_checks_for_every_vtk_divergence_is_its_run_case(algorithm, scene, reason):
+    colour = checks_for(scenes.scene(scene), "vtk")[-1]
+    assert colour.criterion == _run_case(algorithm, scene).criterion
+    assert vtk_divergences(scenes.scene(scene)) == (reason,)
+
+
+@pytest.mark.parametrize("scene", sorted({row[1] for row in FLAT_CASES}))
+def test_vtk_divergences_none_where_the_run_judges_one_step(scene):
+    # The run judges these scenes' flat render within one step of VTK: compare must too.
+    assert vtk_divergences(scenes.scene(scene)) == ()
+    assert checks_for(scenes.scene(scene), "vtk")[-1].criterion == AtMost(1.0)
+
+
+def test_measured_divergence_by_content_not_by_file_name(tmp_path):
+    copy = tmp_path / "my_ball.toml"
+    shutil.copy(scenes.scene_path("lit_gouraud"), copy)
+    assert measured_divergence(load_scene(copy)) == (116.831, 4.151)
+    changed = tmp_path / "my_brighter_ball.toml"
+    changed.write_text(copy.read_text().replace("intensity = 1.0\n\n[[lights]]",
+                                                "intensity = 0.9\n\n[[lights]]", 1))
+    scene = load_scene(changed)
+    assert scene_digest(scene) != scene_digest(load_scene(copy))
+    assert measured_divergence(scene) is None
+    colour = checks_for(scene, "vtk")[-1]
+    assert isinstance(colour.criterion, PredictedDivergence)
+    assert dict(colour.expect) == {"per_pixel.max_abs_255": AtMost(1.0)}
+
+
+def test_checks_for_pyrender_textured_scene_allows_two_steps():
+    bound = {c.name: c.criterion for c in checks_for(scenes.scene("gl_texture_bilinear"),
+                                                     "pyrender")}["colour_max_abs"]
+    assert bound == AtMost(2.0 / 255)
+
+
+def test_judge_checks_predicted_band_fails_a_renderer_off_the_model():
+    # The band follows the prediction; the renderer must still agree with the model per pixel.
+    checks = checks_for(load_scene(scenes.scene_path("cube")), "vtk")
+    base = {"silhouette.mismatch_outside_edge": 0, "silhouette.band_against_geometry": 0,
+            "ids.mismatch_unexplained": 0, "depth.max_rel": 1e-6,
+            "per_pixel.predicted_divergence_255": 16.2, "flat.max_abs_255": 16.5}
+    agreeing = judge_checks(checks, Measurement({**base, "per_pixel.max_abs_255": 0.5}))
+    assert agreeing.status == "known-divergence"
+    assert "bound [15.2, 17.2], predicted" in agreeing.verdicts[-1][1].reason
+    off = judge_checks(checks, Measurement({**base, "per_pixel.max_abs_255": 3.0}))
+    assert off.status == "fail" and off.failures()[0].startswith("colour: flat.max_abs_255")
+    outside = judge_checks(checks, Measurement({**base, "per_pixel.max_abs_255": 0.5,
+                                                "flat.max_abs_255": 19.0}))
+    assert outside.status == "fail"
+
+
+def test_judge_a_planted_depth_error_fails_and_the_same_render_passes():
+    scene = scenes.scene("icosphere")
+    reference = render(scene)
+    same = judge(scene, "pyrender", measure(scene, "pyrender", reference, reference, reference))
+    assert same.status == "pass"
+    far = dataclasses.replace(reference, depth=reference.depth * 1.01)
+    planted = judge(scene, "pyrender", measure(scene, "pyrender", reference, far, reference))
+    assert planted.status == "fail"
+    assert [line.split(":")[0] for line in planted.failures()] == ["depth"]
