@@ -1,7 +1,7 @@
 """The ``conformance`` command: run the suite, compare one scene, check the oracles.
 
     conformance run [--oracle NAME]... [--algorithm ID]... [--out DIR] [--timeout S] [--resume]
-    conformance compare SCENE --oracle NAME [--json] [--timeout S]
+    conformance compare SCENE|MESH_FILE --oracle NAME [--json] [--timeout S] [--print-scene]
     conformance check SCENE [--json]      (the reference alone: load and render)
     conformance mutants [--only ID]... [--out DIR] [--jobs N] [--timeout S]
     conformance doctor
@@ -60,13 +60,17 @@ def main(argv=None) -> int:
                          help="only the mutants that DIR/mutants.json has no record of, or whose "
                               "definition changed since (an incremental run)")
     compare = commands.add_parser("compare", help="one scene against one oracle")
-    compare.add_argument("scene", help="a scene file, or the name of one in scenes/")
+    compare.add_argument("scene", help="a scene file, the name of one in scenes/, or a mesh "
+                                       "file (.ply, .obj, .stl, .off, .glb), framed "
+                                       "automatically")
     compare.add_argument("--oracle", required=True)
     compare.add_argument("--json", action="store_true", help="print one JSON object")
     compare.add_argument("--timeout", type=seconds, default=300.0,
                          help="seconds allowed for the oracle's render (300)")
+    compare.add_argument("--print-scene", action="store_true",
+                         help="a mesh file: print the TOML of the scene it is framed in first")
     check = commands.add_parser("check", help="load and render one scene with the reference only")
-    check.add_argument("scene", help="a scene file, or the name of one in scenes/")
+    check.add_argument("scene", help="a scene file, the name of one in scenes/, or a mesh file")
     check.add_argument("--json", action="store_true", help="print one JSON object")
     commands.add_parser("doctor", help="say which oracles are available here, and why not")
     report = commands.add_parser("report", help="rebuild the HTML report from results.json")
@@ -212,22 +216,28 @@ LAUNCHER_PID = "CONFORMANCE_LAUNCHER_PID"
 
 
 def _load_and_render(name: str, lit_and_unlit: bool):
-    """(scene, reference, unlit reference or None), or a one-line error message."""
+    """(scene, reference, unlit reference or None, the TOML of a mesh file's scene or None), or
+    a one-line error message."""
     from conformance.compare import unlit
+    from conformance.mesh_scene import is_mesh_file, mesh_scene
     from conformance.scenes import scene_path
     from reference_impl.errors import InvalidInputError, one_line
     from reference_impl.pipeline import render
     from reference_impl.scene.loader import SceneError, load_scene
-    path = scene_path(name)
+    text = None
+    path = Path(name) if is_mesh_file(name) else scene_path(name)
     try:
-        scene = load_scene(path)
+        if is_mesh_file(name):
+            scene, text = mesh_scene(path)
+        else:
+            scene = load_scene(path)
     except SceneError as exc:
         return str(exc)
     except (RecursionError, MemoryError) as exc:
         return f"{one_line(os.fspath(path), 200)}: {type(exc).__name__} while loading"
     try:
         reference = render(scene)
-        return scene, reference, render(unlit(scene)) if lit_and_unlit else None
+        return scene, reference, render(unlit(scene)) if lit_and_unlit else None, text
     except (SceneError, InvalidInputError) as exc:
         return str(exc)
     except MemoryError:
@@ -235,7 +245,7 @@ def _load_and_render(name: str, lit_and_unlit: bool):
 
 
 def _compare(args) -> int:
-    """One scene against one oracle, judged as the run judges its cases."""
+    """One scene (or mesh file) against one oracle, judged as the run judges its cases."""
     from conformance import jsonsafe
     from conformance.compare import judge, measure, render_in_worker
     from conformance.statuses import FAILING
@@ -248,7 +258,9 @@ def _compare(args) -> int:
     loaded = _load_and_render(args.scene, lit_and_unlit=True)
     if isinstance(loaded, str):
         return _error(loaded)
-    scene, reference, unlit_reference = loaded
+    scene, reference, unlit_reference, scene_text = loaded
+    if args.print_scene and scene_text is not None and not args.json:
+        print(scene_text)
     # The oracle renders in a worker process, stopped after --timeout seconds: a hanging or
     # crashing renderer costs one line, never the command.
     kind, value = render_in_worker(args.oracle, scene, args.timeout)
@@ -272,6 +284,8 @@ def _compare(args) -> int:
     for name, number in measured.metrics.items():
         group, field = name.split(".", 1)
         result.setdefault(group, {})[field] = number
+    if scene_text is not None:
+        result["scene_toml"] = scene_text
     if args.json:
         print(jsonsafe.dumps(result, indent=1))
     else:
@@ -295,7 +309,7 @@ def _check(args) -> int:
     loaded = _load_and_render(args.scene, lit_and_unlit=False)
     if isinstance(loaded, str):
         return _error(loaded)
-    scene, reference, _ = loaded
+    scene, reference, _, _ = loaded
     found = instances(scene)
     hit = np.isfinite(reference.depth)
     result = {"scene": scene.name, "width": scene.width, "height": scene.height,

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import json
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -131,3 +132,31 @@ def test_compare_lit_gouraud_vtk_is_known_divergence_with_the_run_s_band(capsys)
     assert colour["status"] == "known-divergence"
     assert colour["metric"] == run.metric and colour["criterion"] == run.criterion.to_json()
     assert "[115.831, 117.831]" in colour["reason"]
+
+
+def test_compare_mesh_file_prints_the_scene_that_reproduces_it(tmp_path, capsys):
+    available_oracle("pyrender")
+    from conformance.mesh_scene import shipped_meshes
+    mesh = shipped_meshes()["sphere"]
+    assert main(["compare", str(mesh), "--oracle", "pyrender", "--json"]) == 0
+    direct = json.loads(capsys.readouterr().out)
+    assert direct["status"] == "pass" and direct["scene"] == "sphere"
+    assert main(["compare", str(mesh), "--oracle", "pyrender", "--print-scene"]) == 0
+    printed = capsys.readouterr().out
+    assert printed.startswith("# sphere.ply framed by conformance")
+    assert printed.rstrip().endswith("status     pass")
+    shutil.copy(mesh, tmp_path / "sphere.ply")
+    (tmp_path / "sphere.toml").write_text(direct["scene_toml"])
+    assert main(["compare", str(tmp_path / "sphere.toml"), "--oracle", "pyrender", "--json"]) == 0
+    again = json.loads(capsys.readouterr().out)
+    for group in ("silhouette", "ids", "depth", "color"):
+        assert again[group] == direct[group], group
+
+
+def test_compare_bad_mesh_file_one_line_error(tmp_path):
+    path = tmp_path / "broken.stl"
+    path.write_bytes(b"solid nothing\nendsolid\n")
+    completed = _cli("compare", str(path), "--oracle", "pyrender")
+    assert completed.returncode == 2 and completed.stdout == ""
+    lines = completed.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"conformance: error: {path}: expected a mesh")
