@@ -1,0 +1,177 @@
+"""Cases: real meshes, the ones installed packages ship, framed automatically, against every 3D
+oracle.
+
+Each mesh of ``conformance.mesh_scene.shipped_meshes`` (pyvista's example PLYs: airplane, ant,
+nut, sphere, 840 to 2,452 triangles) is framed as ``conformance compare MESH_FILE`` frames it
+(``conformance.mesh_scene``) from VIEWPOINTS directions: the first is the issue's
+(0.6, 0.9, 1.4), the others drawn uniformly on the sphere from VIEWPOINT_SEED; viewpoint i is
+shaded with ``SHADINGS[i % 4]`` (flat, Gouraud, Phong, unlit), so each model is seen from two
+viewpoints of every mesh. Every scene is judged against every 3D oracle by the checks
+``conformance compare`` gives it (``conformance.scene_checks.checks_for``): one case a check,
+with the criteria, measured and justified there, of the suite's own scenes. A scene a renderer
+cannot express (Phong under fixed-function GL) is refused by its adapter: ``not-supported``.
+
+Some checks fail today at single pixels that are not errors: where two triangles of one mesh
+meet, a pixel centre within the rasterisers' 1/256 px snapping band of the shared edge is
+covered by a different triangle in each renderer, and the instance ids cannot tell that another
+triangle of the same mesh won, so the depth of a neighbouring facet is compared. Those cases are
+listed in AWAITING_TRIANGLE_IDS with what was measured; they are declared only once
+TRIANGLE_IDS_CLASSIFY is set, when the framebuffer's triangle-level ids and the classification
+of differing pixels by triangle (issue 20, items 1 and 2) are in: the thresholds stay as they
+are, and these cases are not declared to pass meanwhile. One more waits for another reason
+(AWAITING_GRAZING_DEPTH: Mitsuba's float32 depth on a face seen edge-on).
+
+Cost (the 534 cases through pytest's runner of cases, images written, on a shared 2-core
+machine): 136 s in all; per case 0.51 s against VTK (its per-pixel lighting model), 0.21 s
+against pyrender, 0.16 s against Mitsuba, 0.12 s against OpenGL; per scene and oracle, all its
+checks together, 2.0, 1.0, 0.64 and 0.43 s. A scene is measured twice per oracle: once for its
+geometry checks (HSR-07) and once for its colour check, which the run reaches later (cases run
+in the order oracle, algorithm, key).
+"""
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+
+from conformance.cases.geometry_3d import geometry_measurement
+from conformance.compare import comparison_images, measure, unlit
+from conformance.measurement import Measurement
+from conformance.mesh_scene import DIRECTION, SHADINGS, mesh_scene, shipped_meshes
+from conformance.registry import case
+from conformance.scene_checks import checks_for
+from reference_impl.framebuffer import RenderResult
+from reference_impl.pipeline import render
+from reference_impl.scene.model import Scene
+
+ORACLES = ("pyrender", "vtk", "opengl", "mitsuba")
+VIEWPOINTS = 8
+VIEWPOINT_SEED = 20
+# The algorithm a check judges: the Z-buffer's geometry, and the colour of the shading model
+# (an unlit-colour oracle, pyrender or Mitsuba, shows the base colour whatever the model).
+COLOUR_ALGORITHM = {"flat": "SHADE-01", "gouraud": "SHADE-02", "phong": "SHADE-03",
+                    "unlit": "VIEW-01"}
+UNLIT_ORACLES = ("pyrender", "mitsuba")
+
+# The cases that wait for the triangle-level classification (module docstring): (case name,
+# oracle) -> what was measured (pyrender 0.1.45, VTK 9.7.2, Mesa 22.3.6 llvmpipe). Every one has
+# ids.mismatch_unexplained = 0 and fails depth.max_rel at pixels whose centre lies inside the
+# 1/256 px band of a triangle edge. Declared once TRIANGLE_IDS_CLASSIFY is True.
+TRIANGLE_IDS_CLASSIFY = False
+_ONE_PIXEL = "1 pixel, depth off by {rel} relative, centre {px} px from an edge"
+AWAITING_TRIANGLE_IDS: dict[tuple[str, str], str] = {
+    **{("real_airplane_view2_phong_depth", oracle):
+       _ONE_PIXEL.format(rel="1.25e-2", px="0.0005") + " (row 53, column 93)"
+       for oracle in ("pyrender", "vtk")},
+    **{("real_ant_view3_unlit_depth", oracle):
+       _ONE_PIXEL.format(rel="3.86e-2", px="0.00006") + " (row 101, column 113)"
+       for oracle in ("pyrender", "vtk", "opengl")},
+    **{("real_ant_view5_gouraud_depth", oracle):
+       _ONE_PIXEL.format(rel="1.09e-1", px="0.0003") + " (row 83, column 101)"
+       for oracle in ("pyrender", "vtk", "opengl")},
+    ("real_nut_view7_unlit_depth", "pyrender"):
+        "5 pixels of row 132 (columns 95 to 99), depth off by 1.022e-4 relative (bound 1e-4), "
+        "centres 0.0001 to 0.0017 px from the edge of a face seen edge-on (|cos| 0.0012)",
+}
+# Mitsuba's depth at grazing incidence: on the nut from viewpoint 7, 11 pixels of row 132 lie on
+# a face seen edge-on (|cos| = 0.0012 between the ray and the normal), where float32 geometry
+# moves the hit along the ray by its error along the normal / |cos|: depth.max_rel 1.64e-5 over
+# the bound 1e-5, while the error along the normal, 1.75e-7, is well within its bound 1e-6
+# (conformance.cases.geometry_3d). Not a triangle choice, so triangle ids will not explain it;
+# declared once GRAZING_DEPTH_JUDGED is True, when depth at grazing incidence is judged along
+# the normal.
+GRAZING_DEPTH_JUDGED = False
+AWAITING_GRAZING_DEPTH: dict[tuple[str, str], str] = {
+    ("real_nut_view7_unlit_depth", "mitsuba"):
+        "11 pixels, depth.max_rel 1.64e-5 (bound 1e-5) at |cos| 0.0012; along the normal "
+        "1.75e-7 (bound 1e-6)",
+}
+
+
+def viewpoints(count: int = VIEWPOINTS, seed: int = VIEWPOINT_SEED) -> list[tuple[float, ...]]:
+    """The camera directions: the issue's first, then ``count - 1`` uniform on the sphere.
+
+    >>> [round(v, 3) for v in viewpoints()[1]]
+    [-0.191, 0.641, 0.744]
+    """
+    rng = np.random.default_rng(seed)
+    drawn = rng.normal(size=(count - 1, 3))
+    drawn /= np.linalg.norm(drawn, axis=1, keepdims=True)
+    return [DIRECTION, *(tuple(float(x) for x in row) for row in drawn)]
+
+
+def scene_label(mesh: str, view: int) -> str:
+    """The name of mesh ``mesh`` seen from viewpoint ``view``: ``airplane_view0_flat``."""
+    return f"{mesh}_view{view}_{SHADINGS[view % len(SHADINGS)]}"
+
+
+@functools.lru_cache(maxsize=None)
+def real_scene(mesh: str, view: int) -> Scene:
+    """The scene of ``mesh`` (a name of ``shipped_meshes``) from viewpoint ``view``."""
+    scene, _ = mesh_scene(shipped_meshes()[mesh], direction=viewpoints()[view],
+                          shading=SHADINGS[view % len(SHADINGS)])
+    return scene
+
+
+@functools.lru_cache(maxsize=4)
+def _references(mesh: str, view: int) -> tuple[RenderResult, RenderResult]:
+    scene = real_scene(mesh, view)
+    return render(scene), render(unlit(scene))
+
+
+_measured: dict[tuple[str, str, int], Measurement] = {}
+
+
+def measure_real(oracle, mesh: str, view: int) -> Measurement:
+    """Every metric of the oracle's render of the real scene against the reference's, computed
+    once a process for the scene's checks."""
+    key = (oracle.name, mesh, view)
+    if key not in _measured:
+        # A scene's checks of one algorithm run one after the other (their keys, in the run's
+        # order: oracle, algorithm, key, share the scene's label), so one measurement is kept.
+        _measured.clear()
+        scene = real_scene(mesh, view)
+        reference, unlit_reference = _references(mesh, view)
+        theirs = oracle.render(scene)
+        colour = unlit_reference if oracle.name in UNLIT_ORACLES else None
+        measured = measure(scene, oracle.name, reference, theirs, colour)
+        result = geometry_measurement(measured.metrics,
+                                      comparison_images(reference, theirs, colour))
+        result.details.update({"mesh": mesh, "viewpoint": list(viewpoints()[view]),
+                               "seed": VIEWPOINT_SEED,
+                               "triangles": int(len(scene.meshes["mesh"].faces))})
+        _measured[key] = result
+    return _measured[key]
+
+
+def _declared(name: str, oracle: str) -> bool:
+    """Whether the case is declared now (not waiting in one of the lists above)."""
+    return not ((name, oracle) in AWAITING_TRIANGLE_IDS and not TRIANGLE_IDS_CLASSIFY
+                or (name, oracle) in AWAITING_GRAZING_DEPTH and not GRAZING_DEPTH_JUDGED)
+
+
+def _declare() -> None:
+    meshes = shipped_meshes()
+    for mesh in sorted(meshes):
+        for view in range(VIEWPOINTS):
+            label = scene_label(mesh, view)
+            scene = real_scene(mesh, view)
+            shading = SHADINGS[view % len(SHADINGS)]
+            for oracle in ORACLES:
+                for check in checks_for(scene, oracle):
+                    name = f"real_{label}_{check.name}"
+                    if not _declared(name, oracle):
+                        continue
+                    colour = "VIEW-01" if oracle in UNLIT_ORACLES else COLOUR_ALGORITHM[shading]
+                    case("HSR-07" if check.name in ("coverage", "ids", "depth") else colour,
+                         scene=f"{meshes[mesh].name} (pyvista), viewpoint {view}, {shading}",
+                         oracle=oracle, metric=check.metric, criterion=check.criterion,
+                         expect=dict(check.expect), name=name,
+                         params={"mesh": mesh, "view": view},
+                         description=f"A real mesh ({meshes[mesh].name}, framed automatically "
+                                     f"from viewpoint {view} of seed {VIEWPOINT_SEED}, "
+                                     f"{shading} shading): the {check.name} check of "
+                                     f"`conformance compare`.")(measure_real)
+
+
+_declare()

@@ -1,0 +1,79 @@
+"""The real-scene cases: every shipped mesh from every viewpoint against every 3D oracle, judged
+by the checks of `conformance compare`; the lists of cases that wait, and a planted error."""
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from conformance.cases import real_meshes
+from conformance.compare import judge, measure, unlit
+from conformance.mesh_scene import SHADINGS, shipped_meshes
+from conformance.registry import all_cases
+from conformance.scene_checks import checks_for
+from reference_impl.pipeline import render
+
+pytestmark = pytest.mark.skipif(not shipped_meshes(), reason="pyvista's meshes are not installed")
+REAL = [c for c in all_cases() if c.measure is real_meshes.measure_real]
+
+
+def test_real_meshes_every_mesh_viewpoint_and_oracle_has_its_checks():
+    waiting = set(real_meshes.AWAITING_TRIANGLE_IDS) | set(real_meshes.AWAITING_GRAZING_DEPTH)
+    declared = {(c.name, c.oracle) for c in REAL}
+    assert len(shipped_meshes()) >= 4 and real_meshes.VIEWPOINTS >= 8
+    for mesh in shipped_meshes():
+        for view in range(real_meshes.VIEWPOINTS):
+            scene = real_meshes.real_scene(mesh, view)
+            for oracle in real_meshes.ORACLES:
+                for check in checks_for(scene, oracle):
+                    key = (f"real_{real_meshes.scene_label(mesh, view)}_{check.name}", oracle)
+                    assert (key in declared) != (key in waiting), key
+    assert waiting and not waiting & declared
+
+
+def test_real_meshes_viewpoints_are_seeded_and_cycle_the_shading_models():
+    assert real_meshes.viewpoints() == real_meshes.viewpoints()
+    assert real_meshes.viewpoints()[0] == (0.6, 0.9, 1.4)
+    shadings = [real_meshes.real_scene("sphere", view).root.children[0].shading
+                for view in range(real_meshes.VIEWPOINTS)]
+    assert shadings == [SHADINGS[view % 4] for view in range(real_meshes.VIEWPOINTS)]
+
+
+def test_real_meshes_gouraud_against_vtk_is_a_predicted_divergence():
+    declared, = [c for c in REAL if c.oracle == "vtk" and c.name == "real_nut_view1_gouraud_colour"]
+    assert declared.algorithm == "SHADE-02"
+    assert type(declared.criterion).__name__ == "PredictedDivergence"
+    assert dict(declared.expect)["per_pixel.max_abs_255"].bound == 1.0
+
+
+@pytest.mark.parametrize("oracle", real_meshes.ORACLES)
+def test_real_meshes_judge_fails_one_pixel_planted_one_percent_deeper(oracle):
+    # The reference's own render in the oracle's place (its unlit one for an oracle that
+    # draws base colours) passes every check; one pixel of the airplane moved 1 % deeper (its
+    # id unchanged, so its depth is compared) fails depth, and only depth.
+    scene = real_meshes.real_scene("airplane", 0)
+    reference, unlit_reference = render(scene), render(unlit(scene))
+    colour = unlit_reference if oracle in real_meshes.UNLIT_ORACLES else None
+    theirs = colour or reference
+    assert judge(scene, oracle, measure(scene, oracle, reference, theirs, colour)).status \
+        == "pass"
+    rows, cols = np.nonzero(reference.coverage)
+    depth = theirs.depth.copy()
+    depth[rows[len(rows) // 2], cols[len(cols) // 2]] *= 1.01
+    planted = dataclasses.replace(theirs, depth=depth)
+    judged = judge(scene, oracle, measure(scene, oracle, reference, planted, colour))
+    assert judged.status == "fail"
+    assert [line.split(":")[0] for line in judged.failures()] == ["depth"]
+
+
+@pytest.mark.parametrize("mesh", sorted(shipped_meshes()))
+def test_real_scene_frames_the_whole_mesh_from_every_viewpoint(mesh):
+    # The field of view frames the bounding sphere: the mesh never reaches the image's border,
+    # and it fills a good part of the frame.
+    for view in range(real_meshes.VIEWPOINTS):
+        covered = render(real_meshes.real_scene(mesh, view)).coverage
+        border = np.concatenate([covered[0], covered[-1], covered[:, 0], covered[:, -1]])
+        assert covered.any() and not border.any(), (mesh, view)
+        rows, cols = np.nonzero(covered)
+        assert max(np.ptp(rows), np.ptp(cols)) > covered.shape[0] / 4, (mesh, view)
