@@ -20,18 +20,22 @@ from __future__ import annotations
 
 from conformance import scenes
 from conformance.cases.geometry_3d import measure_scene
-from conformance.cases.textures_pyrender import unlit_colour_bound
-from conformance.criteria import AtLeast, AtMost
 from conformance.registry import case
+from conformance.scene_checks import checks_for
 
+# The two colour checks of `conformance compare` against pyrender (conformance.scene_checks):
+# the check's name -> (this case's name, description).
+_COLOUR_CASES = {
+    "colour": ("unlit_color", "The whole pipeline's unlit image against pyrender's FLAT render "
+                              "(SSIM)."),
+    "colour_max_abs": ("unlit_color_max_abs", "The unlit image pixel by pixel: pyrender's 8-bit "
+                                              "FLAT colour within one step."),
+}
 for _scene in scenes.suite():
-    case("VIEW-01", scene=_scene, oracle="pyrender", metric="color.ssim",
-         criterion=AtLeast(0.99), name=f"unlit_color_{_scene}",
-         params={"scene": _scene, "unlit_colour": True},
-         description="The whole pipeline's unlit image against pyrender's FLAT render (SSIM).")(
-        measure_scene)
-    case("VIEW-01", scene=_scene, oracle="pyrender", metric="color.max_abs",
-         criterion=AtMost(unlit_colour_bound(_scene) / 255), name=f"unlit_color_max_abs_{_scene}",
-         params={"scene": _scene, "unlit_colour": True},
-         description="The unlit image pixel by pixel: pyrender's 8-bit FLAT colour within one "
-                     "step.")(measure_scene)
+    for _check in checks_for(scenes.scene(_scene), "pyrender"):
+        if _check.name in _COLOUR_CASES:
+            _label, _description = _COLOUR_CASES[_check.name]
+            case("VIEW-01", scene=_scene, oracle="pyrender", metric=_check.metric,
+                 criterion=_check.criterion, expect=dict(_check.expect),
+                 name=f"{_label}_{_scene}", params={"scene": _scene, "unlit_colour": True},
+                 description=_description)(measure_scene)
