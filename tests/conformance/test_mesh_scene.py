@@ -63,3 +63,15 @@ def test_mesh_scene_toml_refuses_a_camera_inside_the_bounding_sphere():
         mesh_scene_toml(MESHES["ant"], distance=0.5)
     with pytest.raises(SceneError, match="expected a camera direction of length > 0"):
         mesh_scene_toml(MESHES["ant"], direction=(0.0, 0.0, 0.0))
+
+
+@pytest.mark.parametrize("suffix", ["obj", "stl", "off", "glb"])
+def test_mesh_scene_every_mesh_format_frames_the_same_geometry(tmp_path, suffix):
+    # The sphere exported by trimesh in each format: the same framing, pixels and depths (STL
+    # keeps no shared vertices, which the geometry does not see).
+    trimesh = pytest.importorskip("trimesh")
+    exported = tmp_path / f"sphere.{suffix}"
+    trimesh.load(MESHES["sphere"], force="mesh", process=False).export(exported)
+    ply, other = render(mesh_scene(MESHES["sphere"])[0]), render(mesh_scene(exported)[0])
+    assert np.array_equal(ply.coverage, other.coverage)
+    assert np.array_equal(ply.depth, other.depth)

@@ -82,3 +82,14 @@ def test_pyproject_declares_the_pytest11_entry_point():
     project = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
     assert project["entry-points"]["pytest11"] == {
         "conformance.pytest_plugin": "conformance.pytest_plugin"}
+
+
+def test_assert_conforms_known_divergence_passes_and_own_criteria_judge(vtk_oracle):
+    # The suite's checks: VTK's Gouraud is a known divergence, so the assertion holds, with the
+    # divergence in the returned metrics; a criterion of the user's is judged instead.
+    from conformance.criteria import AtLeast
+    measured = assert_conforms("lit_gouraud", vtk_oracle)
+    assert 115.831 <= measured["flat.max_abs_255"] <= 117.831
+    assert measured["per_pixel.max_abs_255"] <= 1.0
+    with pytest.raises(pytest.fail.Exception, match=r"color.ssim = 0.978\d* \(criterion >= 0.99\)"):
+        assert_conforms("lit_gouraud", vtk_oracle, metrics={"color.ssim": AtLeast(0.99)})
