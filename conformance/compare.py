@@ -14,9 +14,9 @@ import numpy as np
 
 from conformance import metrics
 from conformance.images import depth_to_rgb, difference_to_rgb, flip_to_rgb, signed_to_rgb
-from conformance.lit_colour import lit_errors, per_fragment_errors
+from conformance.lit_colour import blend_errors, lit_errors, per_fragment_errors
 from conformance.measurement import Measurement
-from conformance.scene_checks import DEPTH_ALONG_NORMAL, Check, checks_for
+from conformance.scene_checks import DEPTH_ALONG_NORMAL, Check, blends, checks_for
 from conformance.verdict import Judgement, judge_checks
 from reference_impl.framebuffer import RenderResult
 from reference_impl.pipeline import camera_matrices
@@ -44,6 +44,8 @@ def measure(scene: Scene, oracle: str | None, reference: RenderResult, theirs: R
         measured.update(per_fragment_errors(scene, reference, theirs)[0])
     elif oracle == "opengl":
         measured.update(lit_errors(reference.color, reference, theirs)[0])
+        if blends(scene):
+            measured.update(blend_errors(scene, reference, theirs)[0])
     elif oracle == "mitsuba":
         measured[DEPTH_ALONG_NORMAL] = depth_along_normal(scene, reference, theirs)
     return Measurement(measured, notes=f"{scene.name} against {oracle or 'the renderer'}")

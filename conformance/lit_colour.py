@@ -9,7 +9,7 @@ import numpy as np
 from conformance import metrics
 from reference_impl.camera.projection import centre_of_projection
 from reference_impl.framebuffer import RenderResult
-from reference_impl.pipeline import camera_matrices
+from reference_impl.pipeline import camera_matrices, render
 from reference_impl.scene.graph import instances
 from reference_impl.scene.model import Scene
 from reference_impl.shading.lighting import illuminate
@@ -109,3 +109,50 @@ def per_fragment_errors(scene: Scene, reference: RenderResult, oracle: RenderRes
     return ({**flat, **pixel,
              "per_pixel.predicted_divergence_255": predicted["predicted.max_abs_255"]},
             flat_map, pixel_map)
+
+
+def transparent_layers(scene: Scene) -> np.ndarray:
+    """(H, W): how many transparent nodes cover each pixel in front of the opaque surfaces.
+
+    Each transparent top-level node is rendered alone and counted where it lies nearer than the
+    render of the opaque nodes only (a pane behind the cube blends nothing). A ValueError for a
+    scene whose top-level nodes have children.
+    """
+    children = scene.root.children
+    if any(child.children for child in children):
+        raise ValueError(f"{scene.name}: transparent_layers counts top-level leaf nodes only")
+
+    def alone(nodes):
+        return render(dataclasses.replace(scene, root=dataclasses.replace(scene.root,
+                                                                          children=nodes)))
+    clear = [c for c in children if scene.materials[c.material].transparency > 0]
+    opaque = alone([c for c in children if c not in clear])
+    layers = np.zeros((scene.height, scene.width), np.int64)
+    for node in clear:
+        layer = alone([node])
+        layers += layer.coverage & (layer.depth < opaque.depth)
+    return layers
+
+
+def blend_errors(scene: Scene, reference: RenderResult, oracle: RenderResult
+                 ) -> tuple[dict[str, float], np.ndarray, int]:
+    """An 8-bit blending renderer's colour (GL's) against the reference's back-to-front
+    composite: ``transparency.max_excess_255``, the largest excess of the error over the
+    rounding bound 0.5 (1 + L) steps of the L layers blended at a pixel, where both see the same
+    object, facet edges left out; with the layer counts and how many edge pixels were left out.
+    """
+    layers = transparent_layers(scene)
+    same = reference.coverage & (reference.ids == oracle.ids)
+    error = np.abs(oracle.color.astype(np.float64) - reference.color).max(axis=-1) * 255
+    on_edge, rows, cols = metrics.near_edges(same & (error > 0.5 * (1 + layers)), reference.edges)
+    judged = same.copy()
+    judged[rows[on_edge], cols[on_edge]] = False
+    excess = error - 0.5 * (1 + layers)
+    measured = {"transparency.max_layers": int(layers[judged].max()),
+                "transparency.max_excess_255": float(excess[judged].max()),
+                "transparency.pixels_blended": int((judged & (layers > 0)).sum())}
+    for count in range(1, int(layers.max()) + 1):
+        mine = judged & (layers == count)
+        if mine.any():
+            measured[f"transparency.max_abs_255_{count}_layers"] = float(error[mine].max())
+    return measured, layers, int(on_edge.sum())

@@ -15,7 +15,8 @@ the same content gets.
   a feature VTK lights differently by design (:func:`vtk_divergences`), a known divergence
   whose band is the one measured on the suite's scene of that content, or else predicted
   (``conformance.criteria.PredictedDivergence``) while VTK is judged within one step of the
-  course's model at each pixel; OpenGL's lit colour within one step of the course's render.
+  course's model at each pixel; OpenGL's lit colour within one step of the course's render, or
+  where transparent panes blend, within the 8-bit rounding of the layers at each pixel.
 """
 from __future__ import annotations
 
@@ -70,6 +71,11 @@ BILINEAR_STEPS = 2.0
 # Lit colour, in 1/255 steps: 8-bit output rounded (0.5) and half a step for float32 lighting;
 # measured 0.34 to 0.50 against VTK and 0.50 against OpenGL on every lit suite scene.
 LIT_STEPS = 1.0
+# Transparency against GL: every blend is rounded to 8 bits and its error carried on with weight
+# 1 - t < 1, so a pixel under L layers is within 0.5 (1 + L) steps of the exact composite; this
+# much more for GL's float32 lighting (measured: the largest excess -0.06 on gl_transparency;
+# conformance.cases.opengl_fixed says how).
+BLEND_NOISE_STEPS = 0.02
 
 PER_FRAGMENT = ("VTK lights each fragment (the course's model at each pixel's point is judged "
                 "within one step); the course's flat shading lights each facet once, at its "
@@ -179,11 +185,27 @@ def checks_for(scene: Scene, oracle: str | None) -> tuple[Check, ...]:
                         AtMost(unlit_colour_steps(scene) / 255)))
     elif oracle == "vtk":
         colour = vtk_colour_checks(scene, measured_divergence(scene))
+    elif oracle == "opengl" and blends(scene):
+        colour = (Check("colour", "transparency.max_excess_255", AtMost(BLEND_NOISE_STEPS)),)
     elif oracle == "opengl":
         colour = (Check("colour", "lit.max_abs_255", AtMost(LIT_STEPS)),)
     else:
         colour = (Check("colour", "color.ssim", AtLeast(UNLIT_SSIM)),)
     return geometry_checks(oracle) + colour
+
+
+def blends(scene: Scene) -> bool:
+    """Whether ``scene`` has transparent materials on top-level leaf nodes, whose blending the
+    transparency check judges layer by layer (``conformance.lit_colour.blend_errors``).
+
+    >>> from reference_impl.scene.examples import one_triangle
+    >>> blends(one_triangle())
+    False
+    """
+    children = scene.root.children
+    return (not any(child.children for child in children)
+            and any(scene.materials[child.material].transparency > 0 for child in children
+                    if child.mesh))
 
 
 def measured_divergence(scene: Scene) -> tuple[float, float] | None:

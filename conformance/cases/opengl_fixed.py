@@ -45,7 +45,6 @@ Divergence bands: the maximum of an 8-bit render moves by up to one step with GL
 """
 from __future__ import annotations
 
-import dataclasses
 import functools
 
 import numpy as np
@@ -53,14 +52,14 @@ import numpy as np
 from conformance import metrics, scenes
 from conformance.criteria import AtMost, Exact, KnownDivergence
 from conformance.images import signed_to_rgb
-from conformance.lit_colour import lit_errors
+from conformance.lit_colour import blend_errors, lit_errors
 from conformance.measurement import Measurement
 from conformance.registry import case
+from conformance.scene_checks import BLEND_NOISE_STEPS
 from reference_impl.pipeline import render
 
 ORACLE = "opengl"
 LIT_STEPS = 1.0               # one rounding to 8 bits (0.5, measured 0.50) + float32 lighting
-BLEND_NOISE_STEPS = 0.02      # GL's float32 arithmetic over the 0.5 (1 + L) rounding bound
 MOMENT_NOISE_STEPS = 1e-3     # float32 colour of clipped corners' attributes (measured 0)
 MAX_BAND, MEAN_BAND = 1.0, 0.25
 
@@ -88,50 +87,15 @@ def measure_colour(oracle, scene: str, interpolation: str = "perspective") -> Me
                              f"{measured['lit.pixels']} pixels")
 
 
-def transparent_layers(name: str) -> np.ndarray:
-    """(H, W): how many transparent nodes cover each pixel in front of the opaque surfaces.
-
-    Each transparent top-level node is rendered alone and counted where it lies nearer than the
-    render of the opaque nodes only (a pane behind the cube blends nothing).
-    """
-    scene = scenes.scene(name)
-    children = scene.root.children
-    if any(child.children for child in children):
-        raise ValueError(f"{name}: transparent_layers counts top-level leaf nodes only")
-
-    def alone(nodes):
-        return render(dataclasses.replace(scene, root=dataclasses.replace(scene.root,
-                                                                          children=nodes)))
-    clear = [c for c in children if scene.materials[c.material].transparency > 0]
-    opaque = alone([c for c in children if c not in clear])
-    layers = np.zeros((scene.height, scene.width), np.int64)
-    for node in clear:
-        layer = alone([node])
-        layers += layer.coverage & (layer.depth < opaque.depth)
-    return layers
-
-
 def measure_transparency(oracle, scene: str) -> Measurement:
     """GL's blending against the reference's back-to-front composite, judged per pixel against
-    the rounding bound of the layers blended there: the excess of the error over 0.5 (1 + L)."""
+    the rounding bound of the layers blended there: the excess of the error over 0.5 (1 + L)
+    (``conformance.lit_colour.blend_errors``)."""
     measured = measure_colour(oracle, scene)
     reference, theirs = scenes.reference_render(scene), scenes.oracle_render(oracle, scene)
-    layers = transparent_layers(scene)
-    same = reference.coverage & (reference.ids == theirs.ids)
-    error = np.abs(theirs.color.astype(np.float64) - reference.color).max(axis=-1) * 255
-    on_edge, rows, cols = metrics.near_edges(same & (error > 0.5 * (1 + layers)), reference.edges)
-    judged = same.copy()
-    judged[rows[on_edge], cols[on_edge]] = False
-    excess = error - 0.5 * (1 + layers)
-    measured.metrics.update({
-        "transparency.max_layers": int(layers[judged].max()),
-        "transparency.max_excess_255": float(excess[judged].max()),
-        "transparency.pixels_blended": int((judged & (layers > 0)).sum())})
-    for count in range(1, int(layers.max()) + 1):
-        mine = judged & (layers == count)
-        if mine.any():
-            measured.metrics[f"transparency.max_abs_255_{count}_layers"] = float(error[mine].max())
-    measured.rules["facet edge (transparency bound)"] = int(on_edge.sum())
+    blended, layers, on_edge = blend_errors(scenes.scene(scene), reference, theirs)
+    measured.metrics.update(blended)
+    measured.rules["facet edge (transparency bound)"] = on_edge
     measured.images["layers"] = layers / max(1, layers.max())
     return measured
 

@@ -103,3 +103,22 @@ def test_judge_a_planted_depth_error_fails_and_the_same_render_passes():
     planted = judge(scene, "pyrender", measure(scene, "pyrender", reference, far, reference))
     assert planted.status == "fail"
     assert [line.split(":")[0] for line in planted.failures()] == ["depth"]
+
+
+def test_checks_for_opengl_blending_is_the_run_light_08_bound():
+    # Transparent panes: GL's 8-bit blending judged per pixel against the rounding of its
+    # layers, as the run's LIGHT-08 case; an opaque scene: one step.
+    run, = [c for c in all_cases() if c.algorithm == "LIGHT-08" and c.oracle == "opengl"]
+    colour = checks_for(scenes.scene("gl_transparency"), "opengl")[-1]
+    assert (colour.metric, colour.criterion) == (run.metric, run.criterion)
+    assert checks_for(scenes.scene("gl_emission"), "opengl")[-1].metric == "lit.max_abs_255"
+
+
+def test_compare_opengl_transparency_measures_the_excess_and_fails_a_wrong_blend(opengl_oracle):
+    scene = scenes.scene("gl_transparency")
+    reference, theirs = scenes.reference_render("gl_transparency"), opengl_oracle.render(scene)
+    judged = judge(scene, "opengl", measure(scene, "opengl", reference, theirs))
+    assert judged.status == "pass"
+    # GL's colours 10 % darker: far past the rounding bound of any number of layers.
+    darker = dataclasses.replace(theirs, color=(theirs.color * 0.9).astype(theirs.color.dtype))
+    assert judge(scene, "opengl", measure(scene, "opengl", reference, darker)).status == "fail"
