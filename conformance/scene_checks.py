@@ -189,6 +189,11 @@ def checks_for(scene: Scene, oracle: str | None) -> tuple[Check, ...]:
         colour = (Check("colour", "transparency.max_excess_255", AtMost(BLEND_NOISE_STEPS)),)
     elif oracle == "opengl":
         colour = (Check("colour", "lit.max_abs_255", AtMost(LIT_STEPS)),)
+    elif oracle == "mitsuba" and any(m.transparency > 0 for m in scene.materials.values()):
+        # Mitsuba's adapter paints each pixel with the base colour of the first surface its ray
+        # hits (oracles.mitsuba_oracle): it blends nothing, so its colour says nothing about a
+        # transparent scene's, and no colour check is made (coverage, ids and depth are).
+        colour = ()
     else:
         colour = (Check("colour", "color.ssim", AtLeast(UNLIT_SSIM)),)
     return geometry_checks(oracle) + colour

@@ -122,3 +122,10 @@ def test_compare_opengl_transparency_measures_the_excess_and_fails_a_wrong_blend
     # GL's colours 10 % darker: far past the rounding bound of any number of layers.
     darker = dataclasses.replace(theirs, color=(theirs.color * 0.9).astype(theirs.color.dtype))
     assert judge(scene, "opengl", measure(scene, "opengl", reference, darker)).status == "fail"
+
+
+def test_checks_for_mitsuba_judges_no_colour_where_panes_blend():
+    # Its adapter paints the first hit's base colour: nothing blends, so no colour check.
+    assert [c.name for c in checks_for(scenes.scene("gl_transparency"), "mitsuba")] == \
+        ["coverage", "ids", "depth"]
+    assert checks_for(scenes.scene("cube"), "mitsuba")[-1].metric == "color.ssim"
