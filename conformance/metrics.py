@@ -9,6 +9,7 @@ import os
 
 import numpy as np
 
+from conformance.edge_bins import near_segments
 from reference_impl.geometry.polygon import distance_to_segments
 
 # Distance (in pixels) from a pixel centre to a projected edge under which the two renderers may
@@ -17,6 +18,9 @@ from reference_impl.geometry.polygon import distance_to_segments
 # centre within one such step of an edge can fall either way. Measured on the scene suite against
 # pyrender/OSMesa: every coverage mismatch lies within 0.0015 px of an edge (0.37 of a step).
 EDGE_EPSILON_PX = 1.0 / 256.0
+# Above this many pixel x edge pairs, near_edges tests each edge against its nearby pixels only
+# (conformance.edge_bins: the same answer); below it, every pixel against every edge.
+BINNED_PAIRS = 1_000_000
 
 # SSIM parameters fixed by docs/conventions.md (those of Wang et al. 2004, as skimage documents
 # them).
@@ -35,6 +39,10 @@ def near_edges(mask: np.ndarray, edges: np.ndarray | None, epsilon: float = EDGE
     rows, cols = np.nonzero(mask)
     if edges is None:
         return np.zeros(len(rows), bool), rows, cols
+    if len(rows) * len(edges) > BINNED_PAIRS:       # a fine mesh: each edge's nearby pixels
+        found = near_segments(mask, edges[:, 0], edges[:, 1], epsilon)
+        if found is not None:
+            return found, rows, cols
     centres = np.stack([cols + 0.5, rows + 0.5], axis=1).astype(np.float64)
     return distance_to_segments(centres, edges[:, 0], edges[:, 1]) <= epsilon, rows, cols
 
