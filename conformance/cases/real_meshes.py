@@ -2,7 +2,8 @@
 oracle.
 
 Each mesh of ``conformance.mesh_scene.shipped_meshes`` (pyvista's example PLYs: airplane, ant,
-nut, sphere, 840 to 2,452 triangles) is framed as ``conformance compare MESH_FILE`` frames it
+nut, sphere, 840 to 2,452 triangles), and fine copies of two of them (FINE: 39,232 and 16,736
+triangles), is framed as ``conformance compare MESH_FILE`` frames it
 (``conformance.mesh_scene``) from VIEWPOINTS directions: the first is the issue's
 (0.6, 0.9, 1.4), the others drawn uniformly on the sphere from VIEWPOINT_SEED; viewpoint i is
 shaded with ``SHADINGS[i % 4]`` (flat, Gouraud, Phong, unlit), so each model is seen from two
@@ -21,16 +22,17 @@ of differing pixels by triangle (issue 20, items 1 and 2) are in: the thresholds
 are, and these cases are not declared to pass meanwhile. One more waits for another reason
 (AWAITING_GRAZING_DEPTH: Mitsuba's float32 depth on a face seen edge-on).
 
-Cost (the 534 cases through pytest's runner of cases, images written, on a shared 2-core
-machine): 136 s in all; per case 0.51 s against VTK (its per-pixel lighting model), 0.21 s
-against pyrender, 0.16 s against Mitsuba, 0.12 s against OpenGL; per scene and oracle, all its
-checks together, 2.0, 1.0, 0.64 and 0.43 s. A scene is measured twice per oracle: once for its
-geometry checks (HSR-07) and once for its colour check, which the run reaches later (cases run
-in the order oracle, algorithm, key).
+Cost (the 802 cases through pytest's runner of cases, images written, on a shared 2-core
+machine): 216 s in all; per case, on the shipped meshes and on the fine copies, 0.37 and 0.46 s
+against VTK (its per-pixel lighting model), 0.22 and 0.31 s against pyrender, 0.21 and 0.39 s
+against Mitsuba, 0.12 and 0.21 s against OpenGL. A scene is measured twice per oracle: once for
+its geometry checks (HSR-07) and once for its colour check, which the run reaches later (cases
+run in the order oracle, algorithm, key).
 """
 from __future__ import annotations
 
 import functools
+from pathlib import Path
 
 import numpy as np
 
@@ -45,6 +47,13 @@ from reference_impl.pipeline import render
 from reference_impl.scene.model import Scene
 
 ORACLES = ("pyrender", "vtk", "opengl", "mitsuba")
+# Fine meshes, where slivers and shared edges are: these shipped meshes with every triangle cut
+# into four at its edges' midpoints, SUBDIVISIONS times (trimesh.remesh.subdivide: the same
+# surface, 16 times the triangles: the airplane 39,232, the nut 16,736), written once as PLY
+# files under .cache/real_meshes/ so that `conformance compare` reads them as any mesh file.
+FINE = ("airplane", "nut")
+SUBDIVISIONS = 2
+FINE_DIR = Path(__file__).resolve().parents[2] / ".cache" / "real_meshes"
 VIEWPOINTS = 8
 VIEWPOINT_SEED = 20
 # The algorithm a check judges: the Z-buffer's geometry, and the colour of the shading model
@@ -69,9 +78,15 @@ AWAITING_TRIANGLE_IDS: dict[tuple[str, str], str] = {
     **{("real_ant_view5_gouraud_depth", oracle):
        _ONE_PIXEL.format(rel="1.09e-1", px="0.0003") + " (row 83, column 101)"
        for oracle in ("pyrender", "vtk", "opengl")},
+    **{("real_airplane_fine_view2_phong_depth", oracle):
+       _ONE_PIXEL.format(rel="1.25e-2", px="0.0005") + " (row 53, column 93: the coarse mesh's "
+       "edge, kept by the subdivision)" for oracle in ("pyrender", "vtk")},
     ("real_nut_view7_unlit_depth", "pyrender"):
         "5 pixels of row 132 (columns 95 to 99), depth off by 1.022e-4 relative (bound 1e-4), "
         "centres 0.0001 to 0.0017 px from the edge of a face seen edge-on (|cos| 0.0012)",
+    ("real_nut_fine_view7_unlit_depth", "pyrender"):
+        _ONE_PIXEL.format(rel="1.31e-4", px="0.0006") + " (row 132, column 94: that face, cut "
+        "into four by the subdivision)",
 }
 # Mitsuba's depth at grazing incidence: on the nut from viewpoint 7, 11 pixels of row 132 lie on
 # a face seen edge-on (|cos| = 0.0012 between the ray and the normal), where float32 geometry
@@ -82,9 +97,9 @@ AWAITING_TRIANGLE_IDS: dict[tuple[str, str], str] = {
 # the normal.
 GRAZING_DEPTH_JUDGED = False
 AWAITING_GRAZING_DEPTH: dict[tuple[str, str], str] = {
-    ("real_nut_view7_unlit_depth", "mitsuba"):
-        "11 pixels, depth.max_rel 1.64e-5 (bound 1e-5) at |cos| 0.0012; along the normal "
-        "1.75e-7 (bound 1e-6)",
+    **{(f"real_{mesh}_view7_unlit_depth", "mitsuba"):
+       "11 pixels, depth.max_rel 1.64e-5 (bound 1e-5) at |cos| 0.0012; along the normal "
+       "1.75e-7 (bound 1e-6)" for mesh in ("nut", "nut_fine")},
 }
 
 
@@ -105,10 +120,35 @@ def scene_label(mesh: str, view: int) -> str:
     return f"{mesh}_view{view}_{SHADINGS[view % len(SHADINGS)]}"
 
 
+@functools.lru_cache(maxsize=1)
+def real_meshes() -> dict[str, Path]:
+    """The meshes of the real-scene cases by name: ``shipped_meshes``, and for each of FINE
+    its subdivided copy ``<name>_fine`` (written when missing or different)."""
+    import io
+
+    import trimesh
+    found = dict(shipped_meshes())
+    for name in FINE:
+        if name not in found:
+            continue
+        mesh = trimesh.load(found[name], force="mesh", process=False)
+        vertices, faces = mesh.vertices, mesh.faces
+        for _ in range(SUBDIVISIONS):
+            vertices, faces = trimesh.remesh.subdivide(vertices, faces)
+        stream = io.BytesIO()
+        trimesh.Trimesh(vertices, faces, process=False).export(stream, file_type="ply")
+        path = FINE_DIR / f"{name}_fine.ply"
+        if not path.is_file() or path.read_bytes() != stream.getvalue():
+            FINE_DIR.mkdir(parents=True, exist_ok=True)
+            path.write_bytes(stream.getvalue())
+        found[f"{name}_fine"] = path
+    return found
+
+
 @functools.lru_cache(maxsize=None)
 def real_scene(mesh: str, view: int) -> Scene:
-    """The scene of ``mesh`` (a name of ``shipped_meshes``) from viewpoint ``view``."""
-    scene, _ = mesh_scene(shipped_meshes()[mesh], direction=viewpoints()[view],
+    """The scene of ``mesh`` (a name of :func:`real_meshes`) from viewpoint ``view``."""
+    scene, _ = mesh_scene(real_meshes()[mesh], direction=viewpoints()[view],
                           shading=SHADINGS[view % len(SHADINGS)])
     return scene
 
@@ -151,7 +191,7 @@ def _declared(name: str, oracle: str) -> bool:
 
 
 def _declare() -> None:
-    meshes = shipped_meshes()
+    meshes = real_meshes()
     for mesh in sorted(meshes):
         for view in range(VIEWPOINTS):
             label = scene_label(mesh, view)
@@ -164,7 +204,7 @@ def _declare() -> None:
                         continue
                     colour = "VIEW-01" if oracle in UNLIT_ORACLES else COLOUR_ALGORITHM[shading]
                     case("HSR-07" if check.name in ("coverage", "ids", "depth") else colour,
-                         scene=f"{meshes[mesh].name} (pyvista), viewpoint {view}, {shading}",
+                         scene=f"{meshes[mesh].name}, viewpoint {view}, {shading}",
                          oracle=oracle, metric=check.metric, criterion=check.criterion,
                          expect=dict(check.expect), name=name,
                          params={"mesh": mesh, "view": view},

@@ -22,7 +22,8 @@ def test_real_meshes_every_mesh_viewpoint_and_oracle_has_its_checks():
     waiting = set(real_meshes.AWAITING_TRIANGLE_IDS) | set(real_meshes.AWAITING_GRAZING_DEPTH)
     declared = {(c.name, c.oracle) for c in REAL}
     assert len(shipped_meshes()) >= 4 and real_meshes.VIEWPOINTS >= 8
-    for mesh in shipped_meshes():
+    assert set(real_meshes.real_meshes()) == {*shipped_meshes(), "airplane_fine", "nut_fine"}
+    for mesh in real_meshes.real_meshes():
         for view in range(real_meshes.VIEWPOINTS):
             scene = real_meshes.real_scene(mesh, view)
             for oracle in real_meshes.ORACLES:
@@ -77,3 +78,14 @@ def test_real_scene_frames_the_whole_mesh_from_every_viewpoint(mesh):
         assert covered.any() and not border.any(), (mesh, view)
         rows, cols = np.nonzero(covered)
         assert max(np.ptp(rows), np.ptp(cols)) > covered.shape[0] / 4, (mesh, view)
+
+
+def test_real_meshes_fine_copies_are_the_same_surface_16_times_finer():
+    from reference_impl.scene.mesh_files import read_mesh
+    for name in real_meshes.FINE:
+        coarse, coarse_faces = read_mesh(shipped_meshes()[name])
+        fine, fine_faces = read_mesh(real_meshes.real_meshes()[f"{name}_fine"])
+        assert len(fine_faces) == 16 * len(coarse_faces)
+        # Midpoints only: the bounds, hence the framing, are the coarse mesh's.
+        assert np.array_equal(fine.min(axis=0), coarse.min(axis=0))
+        assert np.array_equal(fine.max(axis=0), coarse.max(axis=0))
