@@ -40,34 +40,23 @@ from __future__ import annotations
 import numpy as np
 
 from conformance import scenes
-from conformance.criteria import AtMost, Criterion, Exact, KnownDivergence
+from conformance.compare import depth_along_normal
+from conformance.criteria import AtMost, Exact, KnownDivergence
 from conformance.images import signed_to_rgb
 from conformance.lit_colour import lit_errors
 from conformance.measurement import Measurement
 from conformance.registry import case
-from reference_impl.pipeline import camera_matrices, render
-from reference_impl.visibility.raycast import camera_rays
+from conformance.scene_checks import (
+    DEPTH_ALONG_NORMAL,
+    DEPTH_EXTRA,
+    geometry_checks,
+)
+from reference_impl.pipeline import render
 from reference_impl.visibility.zbuffer import zbuffer
 
 # Oracle -> whether its colour is the unlit base colour (pyrender's FLAT, Mitsuba's adapter)
 # rather than lit.
 GEOMETRY_ORACLES = {"pyrender": True, "vtk": False, "opengl": False, "mitsuba": True}
-COVERAGE, IDS, DEPTH = ("silhouette.mismatch_outside_edge", "ids.mismatch_unexplained",
-                        "depth.max_rel")
-# Depth bounds per oracle (module docstring): depth buffers (pyrender, VTK) and ray hits (Mitsuba).
-DEPTH_MAX_REL = {"pyrender": 1e-4, "vtk": 1e-4, "opengl": 1e-4, "mitsuba": 1e-5}
-# Mitsuba's float32 geometry, seen along the surface normal (module docstring): 2.6e-7 measured.
-DEPTH_ALONG_NORMAL = "depth.max_rel_along_normal"
-DEPTH_EXTRA: dict[str, dict[str, Criterion]] = {"mitsuba": {DEPTH_ALONG_NORMAL: AtMost(1e-6)}}
-# The edge band bounded (conformance.pixel_classes.edge_band_depth): where the oracle shows
-# another triangle at a pixel of the band, its depth is that triangle's own at the pixel centre
-# as the reference's geometry gives it, within the oracle's depth bound. Measured on the suite:
-# at most 2.4e-5 for pyrender, VTK and OpenGL (near_plane, 238, 202 and 220 band
-# pixels over the suite), 9.4e-8 for Mitsuba (lit_spot, 77 pixels); 0 where no pixel is in the
-# band. A renderer without triangle ids has nothing measured here (NaN fails): the cases
-# assume pyrender on OSMesa, whose FLAT pass is not multisampled (oracles.pyrender_oracle).
-EDGE_BAND_DEPTH = "depth.edge_band_max_rel"
-BAND_EXACT: dict[str, Criterion] = {"silhouette.band_against_geometry": Exact(0)}
 
 
 def measure_scene(oracle, scene: str, unlit_colour: bool) -> Measurement:
@@ -78,15 +67,21 @@ def measure_scene(oracle, scene: str, unlit_colour: bool) -> Measurement:
     if oracle.name in DEPTH_EXTRA:
         key = (oracle.name, scene)
         if key not in _along_normal:    # the scene's three checks share it, as the comparison
-            _along_normal[key] = depth_along_normal(scene, scenes.reference_render(scene),
+            _along_normal[key] = depth_along_normal(scenes.scene(scene),
+                                                    scenes.reference_render(scene),
                                                     scenes.oracle_render(oracle, scene))
         measured[DEPTH_ALONG_NORMAL] = _along_normal[key]
+    return geometry_measurement(measured, images, scenes.visibility_level(oracle, scene))
+
+
+def geometry_measurement(measured: dict, images: dict, level: str) -> Measurement:
+    """The Measurement of a comparison's metrics, with the counts of each divergence rule;
+    ``level`` is the visibility level judged (``conformance.compare.visibility_level``)."""
     rules = {"coverage: centre within 1/256 px of an edge": measured["silhouette.mismatch_on_edge"],
              "ids: centre within 1/256 px of an edge": measured["ids.mismatch_on_edge"],
              "ids: surfaces tie in depth within 1e-4": measured["ids.mismatch_depth_tie"],
              "ids: another triangle of the instance, centre within 1/256 px of an edge of either":
                  measured["ids.triangle_mismatch_on_edge"]}
-    level = scenes.visibility_level(oracle, scene)
     notes = (f"{measured['silhouette.mismatch']} coverage mismatches "
              f"({measured['silhouette.mismatch_on_edge']} on an edge, "
              f"{measured['silhouette.band_checked']} of them checked against the geometry), "
@@ -101,38 +96,12 @@ def measure_scene(oracle, scene: str, unlit_colour: bool) -> Measurement:
 _along_normal: dict[tuple[str, str], float] = {}
 
 
-def depth_along_normal(name: str, reference, theirs) -> float:
-    """Max over the pixels where both see the same object of the relative depth error times
-    ``|cos|`` of the angle between the pixel's ray and the oracle's surface normal: the error of
-    the hit point along the normal, relative to depth (what float32 positions displace); NaN
-    where nothing is compared or the oracle gives no normals."""
-    same = (reference.ids == theirs.ids) & np.isfinite(reference.depth) & \
-        np.isfinite(theirs.depth)
-    if theirs.normals is None or not same.any():
-        return float("nan")
-    scene = scenes.scene(name)
-    camera_from_world, ndc_from_camera = camera_matrices(scene.camera, scene.width, scene.height)
-    rows, cols = np.nonzero(same)
-    _, directions, _ = camera_rays(camera_from_world, ndc_from_camera,
-                                   np.stack([cols + 0.5, rows + 0.5], axis=1).astype(float),
-                                   scene.width, scene.height)
-    cosine = np.abs(np.einsum("ij,ij->i", directions, theirs.normals[same].astype(np.float64)))
-    ref = reference.depth[same].astype(np.float64)
-    return float((np.abs(theirs.depth[same] - ref) / ref * cosine).max())
-
-
 def _check(algorithm: str, oracle: str, scene: str, check: str, description: str,
            label: str | None = None, expect=None):
-    checks: dict[str, tuple[str, Criterion, dict[str, Criterion]]] = {
-        "coverage": (COVERAGE, Exact(0), BAND_EXACT),
-        "ids": (IDS, Exact(0), {}),
-        "depth": (DEPTH, AtMost(DEPTH_MAX_REL[oracle]),
-                  {**DEPTH_EXTRA.get(oracle, {}),
-                   EDGE_BAND_DEPTH: AtMost(DEPTH_MAX_REL[oracle])}),
-    }
-    metric, criterion, extra = checks[check]
-    case(algorithm, scene=scene, oracle=oracle, metric=metric, criterion=criterion,
-         expect={**extra, **(expect or {})}, name=f"{label or check}_{scene}",
+    declared = {c.name: c for c in geometry_checks(oracle)}[check]
+    case(algorithm, scene=scene, oracle=oracle, metric=declared.metric,
+         criterion=declared.criterion, expect={**dict(declared.expect), **(expect or {})},
+         name=f"{label or check}_{scene}",
          params={"scene": scene, "unlit_colour": GEOMETRY_ORACLES[oracle]},
          description=description)(measure_scene)
 
@@ -291,13 +260,13 @@ for _oracle in GEOMETRY_ORACLES:
     # of each extent (0.011 in x and 0.020 in y for this cube); 0.03 allows both, and a
     # cavalier/cabinet mix-up (0.5) or the receding direction's sine and cosine swapped (0.21
     # in x) are far outside.
-    for _check_name, _metric, _criterion in (("coverage", COVERAGE, Exact(0)),
-                                             ("depth", DEPTH, AtMost(DEPTH_MAX_REL[_oracle]))):
-        case("VIEW-04", scene="oblique_cube", oracle=_oracle, metric=_metric,
-             criterion=_criterion,
-             expect={**(BAND_EXACT if _check_name == "coverage" else
-                        {**DEPTH_EXTRA.get(_oracle, {}),
-                         EDGE_BAND_DEPTH: AtMost(DEPTH_MAX_REL[_oracle])}),
+    for _declared in geometry_checks(_oracle):
+        if _declared.name == "ids":
+            continue
+        _check_name = _declared.name
+        case("VIEW-04", scene="oblique_cube", oracle=_oracle, metric=_declared.metric,
+             criterion=_declared.criterion,
+             expect={**dict(_declared.expect),
                      "oblique.receding_x_error": AtMost(0.03),
                      "oblique.receding_y_error": AtMost(0.03)},
              name=f"oblique_{_check_name}_oblique_cube",

@@ -10,11 +10,25 @@ import numpy as np
 import pytest
 
 from conformance import pixel_classes
-from conformance.compare import compare_renders, comparison_failures, unlit, visibility_level
+from conformance.compare import compare_renders, judge, unlit, visibility_level
+from conformance.measurement import Measurement
+from conformance.statuses import FAIL
 from reference_impl.framebuffer import RenderResult
 from reference_impl.pipeline import render
 from reference_impl.scene.mesh_files import read_mesh
 from reference_impl.scene.model import Camera, Light, Material, Mesh, Node, Scene
+
+
+def _failed(scene: Scene, measured: dict) -> set[str]:
+    """The metrics (a check's own or a condition's) that the one judge fails on ``measured``
+    (from compare_renders) for ``scene``, a renderer unknown here (``conformance compare``'s
+    geometry of a depth buffer and colour SSIM)."""
+    failed = set()
+    for check, verdict in judge(scene, None, Measurement(measured)).verdicts:
+        if check.criterion.judge(verdict.value)[0] == FAIL:
+            failed.add(check.metric)
+        failed.update(c["metric"] for c in verdict.conditions if c["status"] == FAIL)
+    return failed
 
 
 def _square(size: int = 8, depth: float = 5.0) -> Scene:
@@ -78,7 +92,10 @@ def test_classify_instance_level_without_triangle_ids_names_it():
     measured = compare_renders(mine, theirs)
     assert measured["pixels.triangle_level"] == 0
     assert np.isnan(measured["depth.edge_band_max_rel"])
-    assert comparison_failures(measured) == []      # the band's depth is not judged there
+    assert _failed(_square(), measured) == set()     # the band's depth is not judged there
+    judged = judge(_square(), None, Measurement(measured))
+    depth = [check for check, _ in judged.verdicts if check.name == "depth"][0]
+    assert "depth.edge_band_max_rel" not in dict(depth.expect)
 
 
 def test_classify_depth_tie_where_both_triangles_cover_the_centre():
@@ -127,8 +144,7 @@ def test_edge_band_depth_bounds_the_band():
     measured = compare_renders(mine, wrong)
     assert measured["pixels.edge_band"] == 1
     assert measured["depth.edge_band_max_rel"] == pytest.approx(0.01, rel=1e-5)   # float32
-    assert any(line.startswith("depth.edge_band_max_rel") for line in
-               comparison_failures(measured))
+    assert _failed(_square(), measured) == {"depth.edge_band_max_rel"}
 
 
 # pyvista's airplane (2,452 triangles), the issue's first viewpoint: camera at the bounds'
@@ -172,12 +188,12 @@ def test_compare_renders_airplane_pixel_is_edge_band_at_triangle_level(airplane)
     assert measured["ids.triangle_mismatch"] >= 1 and measured["pixels.edge_band"] >= 1
     # Bounded: the oracle's depth at the band's pixels is its own triangle's (measured 8.3e-6).
     assert measured["depth.edge_band_max_rel"] <= 1e-4
-    assert comparison_failures(measured) == []
+    assert _failed(airplane_scene(), measured) == set()
     # The same render judged by instance alone (no triangle ids) fails depth, as it did.
     by_instance = compare_renders(reference, RenderResult(theirs.color, theirs.depth, theirs.ids),
                                   unlit_reference)
     assert by_instance["depth.max_rel"] > 1e-3
-    assert any(line.startswith("depth.max_rel") for line in comparison_failures(by_instance))
+    assert "depth.max_rel" in _failed(airplane_scene(), by_instance)
 
 
 def test_compare_renders_airplane_one_triangle_deeper_by_one_percent_fails(airplane):
@@ -189,9 +205,8 @@ def test_compare_renders_airplane_one_triangle_deeper_by_one_percent_fails(airpl
         depth = np.where(planted, theirs.depth * np.float32(1.01), theirs.depth)
         wrong = dataclasses.replace(theirs, depth=depth.astype(np.float32))
         measured = compare_renders(reference, wrong, unlit_reference)
-        failures = comparison_failures(measured)
-        assert any(line.startswith(("depth.max_rel", "depth.edge_band_max_rel"))
-                   for line in failures), (face, failures)
+        failures = _failed(airplane_scene(), measured)
+        assert failures & {"depth.max_rel", "depth.edge_band_max_rel"}, (face, failures)
         assert measured["depth.max_rel"] == pytest.approx(0.01, rel=1e-3) or \
             measured["depth.edge_band_max_rel"] == pytest.approx(0.01, rel=1e-2)
     # Only the band's one pixel 1 % deeper: the band's own bound catches it.
@@ -201,8 +216,7 @@ def test_compare_renders_airplane_one_triangle_deeper_by_one_percent_fails(airpl
                                unlit_reference)
     assert measured["depth.max_rel"] <= 1e-4
     assert measured["depth.edge_band_max_rel"] == pytest.approx(0.01, rel=1e-2)
-    assert any(line.startswith("depth.edge_band_max_rel") for line in
-               comparison_failures(measured))
+    assert _failed(airplane_scene(), measured) == {"depth.edge_band_max_rel"}
 
 
 def test_disagreements_airplane_the_three_mesa_renderers_against_the_reference_and_mitsuba(
