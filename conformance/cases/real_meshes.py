@@ -12,15 +12,18 @@ viewpoints of every mesh. Every scene is judged against every 3D oracle by the c
 with the criteria, measured and justified there, of the suite's own scenes. A scene a renderer
 cannot express (Phong under fixed-function GL) is refused by its adapter: ``not-supported``.
 
-Some checks fail today at single pixels that are not errors: where two triangles of one mesh
-meet, a pixel centre within the rasterisers' 1/256 px snapping band of the shared edge is
-covered by a different triangle in each renderer, and the instance ids cannot tell that another
-triangle of the same mesh won, so the depth of a neighbouring facet is compared. Those cases are
-listed in AWAITING_TRIANGLE_IDS with what was measured; they are declared only once
-TRIANGLE_IDS_CLASSIFY is set, when the framebuffer's triangle-level ids and the classification
-of differing pixels by triangle (issue 20, items 1 and 2) are in: the thresholds stay as they
-are, and these cases are not declared to pass meanwhile. One more waits for another reason
-(AWAITING_GRAZING_DEPTH: Mitsuba's float32 depth on a face seen edge-on).
+Where two triangles of one mesh meet, a pixel centre within the rasterisers' 1/256 px snapping
+band of the shared edge is covered by a different triangle in each renderer: the triangle-level
+classification (``conformance.pixel_classes``) puts it in the edge band, its depth is not compared
+with the other facet's, and ``depth.edge_band_max_rel`` holds the oracle's depth there to its own
+triangle's. Measured (pyrender 0.1.45, VTK 9.7.2, Mesa 22.3.6 llvmpipe), pixels that instance ids
+alone would fail on depth.max_rel, each a triangle of the same mesh in the band: the airplane from
+viewpoint 2 (row 53, column 93, 1.25e-2 relative, centre 0.0005 px from an edge; pyrender, VTK;
+its fine copy too), the ant from viewpoint 3 (row 101, column 113, 3.86e-2, 0.00006 px) and 5
+(row 83, column 101, 1.09e-1, 0.0003 px; pyrender, VTK, OpenGL); all pass. Four cases wait
+(AWAITING_GRAZING_DEPTH): the nut from viewpoint 7 against pyrender and Mitsuba, its coarse mesh
+and its fine copy, fail at a face seen edge-on by float32 depth at grazing incidence, not by a
+triangle choice.
 
 Cost (the 802 cases through pytest's runner of cases, images written, on a shared 2-core
 machine): 216 s in all; per case, on the shipped meshes and on the fine copies, 0.37 and 0.46 s
@@ -62,44 +65,29 @@ COLOUR_ALGORITHM = {"flat": "SHADE-01", "gouraud": "SHADE-02", "phong": "SHADE-0
                     "unlit": "VIEW-01"}
 UNLIT_ORACLES = ("pyrender", "mitsuba")
 
-# The cases that wait for the triangle-level classification (module docstring): (case name,
-# oracle) -> what was measured (pyrender 0.1.45, VTK 9.7.2, Mesa 22.3.6 llvmpipe). Every one has
-# ids.mismatch_unexplained = 0 and fails depth.max_rel at pixels whose centre lies inside the
-# 1/256 px band of a triangle edge. Declared once TRIANGLE_IDS_CLASSIFY is True.
-TRIANGLE_IDS_CLASSIFY = False
-_ONE_PIXEL = "1 pixel, depth off by {rel} relative, centre {px} px from an edge"
-AWAITING_TRIANGLE_IDS: dict[tuple[str, str], str] = {
-    **{("real_airplane_view2_phong_depth", oracle):
-       _ONE_PIXEL.format(rel="1.25e-2", px="0.0005") + " (row 53, column 93)"
-       for oracle in ("pyrender", "vtk")},
-    **{("real_ant_view3_unlit_depth", oracle):
-       _ONE_PIXEL.format(rel="3.86e-2", px="0.00006") + " (row 101, column 113)"
-       for oracle in ("pyrender", "vtk", "opengl")},
-    **{("real_ant_view5_gouraud_depth", oracle):
-       _ONE_PIXEL.format(rel="1.09e-1", px="0.0003") + " (row 83, column 101)"
-       for oracle in ("pyrender", "vtk", "opengl")},
-    **{("real_airplane_fine_view2_phong_depth", oracle):
-       _ONE_PIXEL.format(rel="1.25e-2", px="0.0005") + " (row 53, column 93: the coarse mesh's "
-       "edge, kept by the subdivision)" for oracle in ("pyrender", "vtk")},
-    ("real_nut_view7_unlit_depth", "pyrender"):
-        "5 pixels of row 132 (columns 95 to 99), depth off by 1.022e-4 relative (bound 1e-4), "
-        "centres 0.0001 to 0.0017 px from the edge of a face seen edge-on (|cos| 0.0012)",
-    ("real_nut_fine_view7_unlit_depth", "pyrender"):
-        _ONE_PIXEL.format(rel="1.31e-4", px="0.0006") + " (row 132, column 94: that face, cut "
-        "into four by the subdivision)",
-}
-# Mitsuba's depth at grazing incidence: on the nut from viewpoint 7, 11 pixels of row 132 lie on
-# a face seen edge-on (|cos| = 0.0012 between the ray and the normal), where float32 geometry
-# moves the hit along the ray by its error along the normal / |cos|: depth.max_rel 1.64e-5 over
-# the bound 1e-5, while the error along the normal, 1.75e-7, is well within its bound 1e-6
-# (conformance.cases.geometry_3d). Not a triangle choice, so triangle ids will not explain it;
-# declared once GRAZING_DEPTH_JUDGED is True, when depth at grazing incidence is judged along
-# the normal.
+# Depth at grazing incidence: on the nut from viewpoint 7, row 132 lies on a face seen edge-on
+# (|cos| = 0.00121 between the ray and the normal), where the face's depth changes by 1.38e-2
+# relative per 1/256 px down the image, so a float32 error in a position moves the depth by its
+# error along the normal / |cos|. Mitsuba: 11 pixels, depth.max_rel 1.64e-5 over the bound 1e-5,
+# while the error along the normal, 1.75e-7, is well within its bound 1e-6
+# (conformance.cases.geometry_3d). pyrender: on the coarse nut 5 pixels (columns 95 to 99) where
+# both renders show the same triangle (837), depth.max_rel 1.022e-4 over the bound 1e-4; on the
+# fine copy the pixel (132, 94), in the edge band (triangle 13407 shown where the reference has
+# 13393), depth.edge_band_max_rel 1.31e-4: the face's depth 2.9e-5 and 3.7e-5 px away, about two
+# float32 steps of a window coordinate near row 132 (1.5e-5 px). Neither is a triangle choice, so
+# triangle ids do not explain them; declared once GRAZING_DEPTH_JUDGED is True, when depth at
+# grazing incidence is judged along the normal.
 GRAZING_DEPTH_JUDGED = False
 AWAITING_GRAZING_DEPTH: dict[tuple[str, str], str] = {
     **{(f"real_{mesh}_view7_unlit_depth", "mitsuba"):
        "11 pixels, depth.max_rel 1.64e-5 (bound 1e-5) at |cos| 0.0012; along the normal "
        "1.75e-7 (bound 1e-6)" for mesh in ("nut", "nut_fine")},
+    ("real_nut_view7_unlit_depth", "pyrender"):
+        "5 pixels of row 132 (columns 95 to 99), the same triangle in both renders, "
+        "depth.max_rel 1.022e-4 (bound 1e-4) at |cos| 0.0012",
+    ("real_nut_fine_view7_unlit_depth", "pyrender"):
+        "1 pixel (row 132, column 94) in the edge band, depth.edge_band_max_rel 1.31e-4 "
+        "(bound 1e-4) at |cos| 0.0012",
 }
 
 
@@ -186,9 +174,8 @@ def measure_real(oracle, mesh: str, view: int) -> Measurement:
 
 
 def _declared(name: str, oracle: str) -> bool:
-    """Whether the case is declared now (not waiting in one of the lists above)."""
-    return not ((name, oracle) in AWAITING_TRIANGLE_IDS and not TRIANGLE_IDS_CLASSIFY
-                or (name, oracle) in AWAITING_GRAZING_DEPTH and not GRAZING_DEPTH_JUDGED)
+    """Whether the case is declared now (not waiting in the list above)."""
+    return not ((name, oracle) in AWAITING_GRAZING_DEPTH and not GRAZING_DEPTH_JUDGED)
 
 
 def _declare() -> None:

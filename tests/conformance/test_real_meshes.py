@@ -19,7 +19,7 @@ REAL = [c for c in all_cases() if c.measure is real_meshes.measure_real]
 
 
 def test_real_meshes_every_mesh_viewpoint_and_oracle_has_its_checks():
-    waiting = set(real_meshes.AWAITING_TRIANGLE_IDS) | set(real_meshes.AWAITING_GRAZING_DEPTH)
+    waiting = set(real_meshes.AWAITING_GRAZING_DEPTH)
     declared = {(c.name, c.oracle) for c in REAL}
     assert len(shipped_meshes()) >= 4 and real_meshes.VIEWPOINTS >= 8
     assert set(real_meshes.real_meshes()) == {*shipped_meshes(), "airplane_fine", "nut_fine"}
