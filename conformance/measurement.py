@@ -7,7 +7,7 @@ same verdict, and no case can pass because its own code said so.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 
@@ -29,6 +29,9 @@ class Measurement:
         or depth maps (float with inf).
     notes : str
         What was measured, in words, true whatever the verdict (no "passed" or "failed").
+    later_images : callable, optional
+        Images too costly to make for a measurement nobody may look at, made only when written
+        (:meth:`all_images`): ``conformance run`` writes every case's, the tests a failure's.
     """
 
     metrics: dict[str, float]
@@ -36,6 +39,16 @@ class Measurement:
     details: dict[str, Any] = field(default_factory=dict)
     images: dict[str, np.ndarray] = field(default_factory=dict)
     notes: str = ""
+    later_images: Callable[[], dict[str, np.ndarray]] | None = None
+
+    def all_images(self) -> dict[str, np.ndarray]:
+        """``images`` and the ``later_images``, made now.
+
+        >>> Measurement({}, images={"a": np.zeros(1)}, later_images=lambda: {"b": np.ones(1)}
+        ...             ).all_images()
+        {'a': array([0.]), 'b': array([1.])}
+        """
+        return {**self.images, **(self.later_images() if self.later_images else {})}
 
     def value(self, key: str):
         """The number called ``key``: a metric, or ``rules.<name>`` for a rule's count.

@@ -118,9 +118,10 @@ def execute(case: Case, oracle, images_dir: Path | None,
         if not isinstance(measurement, Measurement):
             measurement = None
     record = case_record(case, verdict, measurement, time.perf_counter() - started)
-    if images_dir is not None and measurement is not None and measurement.images and (
+    if images_dir is not None and measurement is not None and (
+            measurement.images or measurement.later_images) and (
             images_of is None or verdict.status in images_of):
-        record["images"] = write_images(measurement.images, images_dir / case.key,
+        record["images"] = write_images(measurement.all_images(), images_dir / case.key,
                                         images_dir.name + "/" + case.key)
     return record
 

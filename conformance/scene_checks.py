@@ -198,6 +198,24 @@ def at_instance_level(checks: tuple[Check, ...]) -> tuple[Check, ...]:
                  for check in checks if check.metric != EDGE_BAND_DEPTH)
 
 
+def joined(name: str, checks: tuple[Check, ...]) -> Check:
+    """One check that fails where any of ``checks`` fails: the first's metric and criterion, the
+    others' and every condition as its conditions (a case that judges them in one verdict).
+
+    >>> whole = joined("geometry", geometry_checks("vtk"))
+    >>> whole.metric, [key for key, _ in whole.expect][1]
+    ('silhouette.mismatch_outside_edge', 'ids.mismatch_unexplained')
+    """
+    first, *rest = checks
+    conditions = dict(first.expect)
+    for check in rest:
+        for key, criterion in ((check.metric, check.criterion), *check.expect):
+            if conditions.get(key, criterion) != criterion or key == first.metric:
+                raise ValueError(f"{name}: {key} judged twice")
+            conditions[key] = criterion
+    return Check(name, first.metric, first.criterion, tuple(conditions.items()))
+
+
 def checks_for(scene: Scene, oracle: str | None) -> tuple[Check, ...]:
     """Every check of ``oracle``'s render of ``scene`` (``None``: a renderer unknown here, held
     to the geometry of a depth buffer and the unlit or lit colour's SSIM).

@@ -4,13 +4,16 @@ oracle.
 Each mesh of ``conformance.mesh_scene.shipped_meshes`` (pyvista's example PLYs: airplane, ant,
 nut, sphere, 840 to 2,452 triangles), and fine copies of two of them (FINE: 39,232 and 16,736
 triangles), is framed as ``conformance compare MESH_FILE`` frames it
-(``conformance.mesh_scene``) from VIEWPOINTS directions: the first is the issue's
-(0.6, 0.9, 1.4), the others drawn uniformly on the sphere from VIEWPOINT_SEED; viewpoint i is
-shaded with ``SHADINGS[i % 4]`` (flat, Gouraud, Phong, unlit), so each model is seen from two
-viewpoints of every mesh. Every scene is judged against every 3D oracle by the checks
-``conformance compare`` gives it (``conformance.scene_checks.checks_for``): one case a check,
-with the criteria, measured and justified there, of the suite's own scenes. A scene a renderer
-cannot express (Phong under fixed-function GL) is refused by its adapter: ``not-supported``.
+(``conformance.mesh_scene``) from VIEWPOINTS directions (FINE_VIEWPOINTS for the fine copies):
+the first is the issue's (0.6, 0.9, 1.4), the others drawn uniformly on the sphere from
+VIEWPOINT_SEED; viewpoint i is shaded with ``SHADINGS[i % 4]`` (flat, Gouraud, Phong, unlit), so
+each model is seen from two viewpoints of every shipped mesh. Every scene is judged against every
+3D oracle by the checks ``conformance compare`` gives it (``conformance.scene_checks.checks_for``),
+with the criteria, measured and justified there, of the suite's own scenes, in two cases
+(:func:`case_checks`): ``geometry`` (HSR-07: coverage, ids, depth) and ``colour`` (the shading
+model's ID, VIEW-01 for an oracle that draws base colours), each failing where any of its checks
+fails. A scene a renderer cannot express (Phong under fixed-function GL) is refused by its
+adapter: ``not-supported``.
 
 Where two triangles of one mesh meet, a pixel centre within the rasterisers' 1/256 px snapping
 band of the shared edge is covered by a different triangle in each renderer: the triangle-level
@@ -25,12 +28,12 @@ its fine copy too), the ant from viewpoint 3 (row 101, column 113, 3.86e-2, 0.00
 and its fine copy, fail at a face seen edge-on by float32 depth at grazing incidence, not by a
 triangle choice.
 
-Cost (the 802 cases through pytest's runner of cases, images written, on a shared 2-core
-machine): 216 s in all; per case, on the shipped meshes and on the fine copies, 0.37 and 0.46 s
-against VTK (its per-pixel lighting model), 0.22 and 0.31 s against pyrender, 0.21 and 0.39 s
-against Mitsuba, 0.12 and 0.21 s against OpenGL. A scene is measured twice per oracle: once for
-its geometry checks (HSR-07) and once for its colour check, which the run reaches later (cases
-run in the order oracle, algorithm, key).
+Cost: each scene is rendered once per oracle and process for its two cases (under pytest-xdist
+they share a group), and the comparison's images are made only when written. Measured on the
+shared 2-core machine, ``pytest tests/conformance/test_cases.py -k real -n 2 --dist loadgroup``
+(286 cases): 54 CPU-seconds (user + sys), of which about 21 the same command spends selecting 8
+cases (collecting the suite, starting the oracles); a scene against one oracle costs about
+0.22 s of CPU on a shipped mesh and 0.34 s on a fine copy, most of it the oracle's render.
 """
 from __future__ import annotations
 
@@ -44,8 +47,7 @@ from conformance.compare import comparison_images, measure, unlit, visibility_le
 from conformance.measurement import Measurement
 from conformance.mesh_scene import DIRECTION, SHADINGS, mesh_scene, shipped_meshes
 from conformance.registry import case
-from conformance.scene_checks import checks_for
-from reference_impl.framebuffer import RenderResult
+from conformance.scene_checks import Check, checks_for, joined
 from reference_impl.pipeline import render
 from reference_impl.scene.model import Scene
 
@@ -58,7 +60,14 @@ FINE = ("airplane", "nut")
 SUBDIVISIONS = 2
 FINE_DIR = Path(__file__).resolve().parents[2] / ".cache" / "real_meshes"
 VIEWPOINTS = 8
+# The fine copies from the first two viewpoints (flat and Gouraud shading: VTK's predicted
+# divergence at 17k and 39k triangles): a scene of theirs costs about 1.5 times a coarse one's
+# against an oracle (0.34 s against 0.22 s of CPU, measured), and the coarse meshes keep all
+# eight viewpoints against every oracle.
+FINE_VIEWPOINTS = 2
 VIEWPOINT_SEED = 20
+# The checks of conformance compare that the geometry case joins (the rest: the colour case).
+GEOMETRY = ("coverage", "ids", "depth")
 # The algorithm a check judges: the Z-buffer's geometry, and the colour of the shading model
 # (an unlit-colour oracle, pyrender or Mitsuba, shows the base colour whatever the model).
 COLOUR_ALGORITHM = {"flat": "SHADE-01", "gouraud": "SHADE-02", "phong": "SHADE-03",
@@ -70,24 +79,21 @@ UNLIT_ORACLES = ("pyrender", "mitsuba")
 # relative per 1/256 px down the image, so a float32 error in a position moves the depth by its
 # error along the normal / |cos|. Mitsuba: 11 pixels, depth.max_rel 1.64e-5 over the bound 1e-5,
 # while the error along the normal, 1.75e-7, is well within its bound 1e-6
-# (conformance.cases.geometry_3d). pyrender: on the coarse nut 5 pixels (columns 95 to 99) where
-# both renders show the same triangle (837), depth.max_rel 1.022e-4 over the bound 1e-4; on the
-# fine copy the pixel (132, 94), in the edge band (triangle 13407 shown where the reference has
-# 13393), depth.edge_band_max_rel 1.31e-4: the face's depth 2.9e-5 and 3.7e-5 px away, about two
-# float32 steps of a window coordinate near row 132 (1.5e-5 px). Neither is a triangle choice, so
-# triangle ids do not explain them; declared once GRAZING_DEPTH_JUDGED is True, when depth at
-# grazing incidence is judged along the normal.
+# (conformance.cases.geometry_3d). pyrender: 5 pixels (columns 95 to 99) where both renders show
+# the same triangle (837), depth.max_rel 1.022e-4 over the bound 1e-4: the face's depth 2.9e-5 px
+# away, about two float32 steps of a window coordinate near row 132 (1.5e-5 px); the fine copy
+# from that viewpoint (past FINE_VIEWPOINTS) shows it at one pixel of the edge band, (132, 94),
+# depth.edge_band_max_rel 1.31e-4. Neither is a triangle choice, so triangle ids do not explain
+# them; declared once GRAZING_DEPTH_JUDGED is True, when depth at grazing incidence is judged
+# along the normal. Each waits with the scene's other geometry checks (one case judges them).
 GRAZING_DEPTH_JUDGED = False
 AWAITING_GRAZING_DEPTH: dict[tuple[str, str], str] = {
-    **{(f"real_{mesh}_view7_unlit_depth", "mitsuba"):
-       "11 pixels, depth.max_rel 1.64e-5 (bound 1e-5) at |cos| 0.0012; along the normal "
-       "1.75e-7 (bound 1e-6)" for mesh in ("nut", "nut_fine")},
-    ("real_nut_view7_unlit_depth", "pyrender"):
+    ("real_nut_view7_unlit_geometry", "mitsuba"):
+        "11 pixels, depth.max_rel 1.64e-5 (bound 1e-5) at |cos| 0.0012; along the normal "
+        "1.75e-7 (bound 1e-6)",
+    ("real_nut_view7_unlit_geometry", "pyrender"):
         "5 pixels of row 132 (columns 95 to 99), the same triangle in both renders, "
         "depth.max_rel 1.022e-4 (bound 1e-4) at |cos| 0.0012",
-    ("real_nut_fine_view7_unlit_depth", "pyrender"):
-        "1 pixel (row 132, column 94) in the edge band, depth.edge_band_max_rel 1.31e-4 "
-        "(bound 1e-4) at |cos| 0.0012",
 }
 
 
@@ -141,31 +147,26 @@ def real_scene(mesh: str, view: int) -> Scene:
     return scene
 
 
-@functools.lru_cache(maxsize=4)
-def _references(mesh: str, view: int) -> tuple[RenderResult, RenderResult]:
-    scene = real_scene(mesh, view)
-    return render(scene), render(unlit(scene))
-
-
 _measured: dict[tuple[str, str, int], Measurement] = {}
 
 
 def measure_real(oracle, mesh: str, view: int) -> Measurement:
     """Every metric of the oracle's render of the real scene against the reference's, computed
-    once a process for the scene's checks."""
+    once a process for the scene's cases; the comparison's images made only when written."""
     key = (oracle.name, mesh, view)
     if key not in _measured:
-        # A scene's checks of one algorithm run one after the other (their keys, in the run's
-        # order: oracle, algorithm, key, share the scene's label), so one measurement is kept.
+        # Under pytest-xdist a scene's two cases against one oracle share a group and run one
+        # after the other (tests/conformance/test_cases.py), so one measurement is kept; the
+        # run, ordered by oracle, algorithm and key, measures a scene once for each case.
         _measured.clear()
         scene = real_scene(mesh, view)
-        reference, unlit_reference = _references(mesh, view)
+        reference = render(scene)
         theirs = oracle.render(scene)
-        colour = unlit_reference if oracle.name in UNLIT_ORACLES else None
+        # The unlit render only for an oracle that draws base colours.
+        colour = render(unlit(scene)) if oracle.name in UNLIT_ORACLES else None
         measured = measure(scene, oracle.name, reference, theirs, colour)
-        result = geometry_measurement(measured.metrics,
-                                      comparison_images(reference, theirs, colour),
-                                      visibility_level(reference, theirs))
+        result = geometry_measurement(measured.metrics, {}, visibility_level(reference, theirs))
+        result.later_images = functools.partial(comparison_images, reference, theirs, colour)
         result.details.update({"mesh": mesh, "viewpoint": list(viewpoints()[view]),
                                "seed": VIEWPOINT_SEED,
                                "triangles": int(len(scene.meshes["mesh"].faces))})
@@ -178,28 +179,49 @@ def _declared(name: str, oracle: str) -> bool:
     return not ((name, oracle) in AWAITING_GRAZING_DEPTH and not GRAZING_DEPTH_JUDGED)
 
 
+def case_checks(scene: Scene, oracle: str) -> tuple[Check, ...]:
+    """The checks of ``conformance compare`` for ``oracle``'s render of ``scene``, joined into
+    the two cases of the scene: ``geometry`` (coverage, ids, depth) and ``colour`` (every other
+    check; none where the oracle's colour is not judged).
+
+    >>> from conformance.scene_checks import Check, checks_for, joined
+    >>> scene = real_scene("sphere", 0)
+    >>> [check.name for check in case_checks(scene, "pyrender")]
+    ['geometry', 'colour']
+    """
+    checks = checks_for(scene, oracle)
+    geometry = tuple(c for c in checks if c.name in GEOMETRY)
+    colour = tuple(c for c in checks if c.name not in GEOMETRY)
+    return (joined("geometry", geometry),) + ((joined("colour", colour),) if colour else ())
+
+
+def views(mesh: str) -> range:
+    """The viewpoints a mesh is seen from: VIEWPOINTS, FINE_VIEWPOINTS for a fine copy."""
+    return range(FINE_VIEWPOINTS if mesh.endswith("_fine") else VIEWPOINTS)
+
+
 def _declare() -> None:
     meshes = real_meshes()
     for mesh in sorted(meshes):
-        for view in range(VIEWPOINTS):
+        for view in views(mesh):
             label = scene_label(mesh, view)
             scene = real_scene(mesh, view)
             shading = SHADINGS[view % len(SHADINGS)]
             for oracle in ORACLES:
-                for check in checks_for(scene, oracle):
+                for check in case_checks(scene, oracle):
                     name = f"real_{label}_{check.name}"
                     if not _declared(name, oracle):
                         continue
                     colour = "VIEW-01" if oracle in UNLIT_ORACLES else COLOUR_ALGORITHM[shading]
-                    case("HSR-07" if check.name in ("coverage", "ids", "depth") else colour,
+                    case("HSR-07" if check.name == "geometry" else colour,
                          scene=f"{meshes[mesh].name}, viewpoint {view}, {shading}",
                          oracle=oracle, metric=check.metric, criterion=check.criterion,
                          expect=dict(check.expect), name=name,
                          params={"mesh": mesh, "view": view},
                          description=f"A real mesh ({meshes[mesh].name}, framed automatically "
                                      f"from viewpoint {view} of seed {VIEWPOINT_SEED}, "
-                                     f"{shading} shading): the {check.name} check of "
-                                     f"`conformance compare`.")(measure_real)
+                                     f"{shading} shading): the {check.name} checks of "
+                                     f"`conformance compare`, judged in one verdict.")(measure_real)
 
 
 _declare()

@@ -9,9 +9,11 @@ import pytest
 
 from conformance.cases import real_meshes
 from conformance.compare import judge, measure, unlit
+from conformance.measurement import Measurement
 from conformance.mesh_scene import SHADINGS, shipped_meshes
 from conformance.registry import all_cases
 from conformance.scene_checks import checks_for
+from conformance.verdict import judge_case
 from reference_impl.pipeline import render
 
 pytestmark = pytest.mark.skipif(not shipped_meshes(), reason="pyvista's meshes are not installed")
@@ -23,14 +25,39 @@ def test_real_meshes_every_mesh_viewpoint_and_oracle_has_its_checks():
     declared = {(c.name, c.oracle) for c in REAL}
     assert len(shipped_meshes()) >= 4 and real_meshes.VIEWPOINTS >= 8
     assert set(real_meshes.real_meshes()) == {*shipped_meshes(), "airplane_fine", "nut_fine"}
+    seen = set()
     for mesh in real_meshes.real_meshes():
-        for view in range(real_meshes.VIEWPOINTS):
+        assert len(real_meshes.views(mesh)) == (real_meshes.FINE_VIEWPOINTS if mesh.endswith(
+            "_fine") else real_meshes.VIEWPOINTS)
+        for view in real_meshes.views(mesh):
             scene = real_meshes.real_scene(mesh, view)
             for oracle in real_meshes.ORACLES:
-                for check in checks_for(scene, oracle):
+                cases = real_meshes.case_checks(scene, oracle)
+                # Every check of conformance compare is judged by one of the scene's cases.
+                judged = {key for c in cases for key in (c.metric, *dict(c.expect))}
+                assert {c.metric for c in checks_for(scene, oracle)} <= judged
+                for check in cases:
                     key = (f"real_{real_meshes.scene_label(mesh, view)}_{check.name}", oracle)
                     assert (key in declared) != (key in waiting), key
-    assert waiting and not waiting & declared
+                    seen.add(key)
+    assert waiting and waiting <= seen and not waiting & declared
+    assert declared <= seen
+
+
+def test_case_checks_fail_where_any_check_of_the_scene_fails():
+    # The joined geometry case judges coverage, ids and depth (edge band included) at once: a
+    # measurement passing all passes it, and each one failing fails it, named in the reason.
+    scene = real_meshes.real_scene("airplane", 0)
+    geometry, colour = real_meshes.case_checks(scene, "vtk")
+    passing = {"silhouette.mismatch_outside_edge": 0, "silhouette.band_against_geometry": 0,
+               "ids.mismatch_unexplained": 0, "depth.max_rel": 1e-6,
+               "depth.edge_band_max_rel": 1e-6}
+    assert judge_case(geometry, Measurement(passing)).status == "pass"
+    for key, wrong in (("silhouette.band_against_geometry", 1), ("ids.mismatch_unexplained", 2),
+                       ("depth.max_rel", 2e-4), ("depth.edge_band_max_rel", 2e-4)):
+        verdict = judge_case(geometry, Measurement({**passing, key: wrong}))
+        assert verdict.status == "fail" and key in verdict.reason, key
+    assert colour.metric == "flat.max_abs_255" and dict(colour.expect) == {}
 
 
 def test_real_meshes_viewpoints_are_seeded_and_cycle_the_shading_models():
@@ -89,3 +116,17 @@ def test_real_meshes_fine_copies_are_the_same_surface_16_times_finer():
         # Midpoints only: the bounds, hence the framing, are the coarse mesh's.
         assert np.array_equal(fine.min(axis=0), coarse.min(axis=0))
         assert np.array_equal(fine.max(axis=0), coarse.max(axis=0))
+
+
+def test_measure_real_images_made_when_written(tmp_path, pyrender_oracle):
+    # The comparison's images are not made with the metrics, only when a record writes them.
+    from conformance.runner import execute
+    declared, = [c for c in REAL if c.oracle == "pyrender"
+                 and c.name == "real_sphere_view0_flat_geometry"]
+    measured = declared.run(pyrender_oracle)
+    assert measured.images == {} and measured.later_images is not None
+    record = execute(declared, pyrender_oracle, tmp_path / "images")
+    assert record["status"] == "pass"
+    assert {"reference", "oracle", "coverage", "depth_error_vs_threshold"} <= set(
+        record["images"])
+    assert (tmp_path / "images" / declared.key / "coverage.png").is_file()
