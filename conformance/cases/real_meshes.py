@@ -22,11 +22,11 @@ with the other facet's, and ``depth.edge_band_max_rel`` holds the oracle's depth
 triangle's. Measured (pyrender 0.1.45, VTK 9.7.2, Mesa 22.3.6 llvmpipe), pixels that instance ids
 alone would fail on depth.max_rel, each a triangle of the same mesh in the band: the airplane from
 viewpoint 2 (row 53, column 93, 1.25e-2 relative, centre 0.0005 px from an edge; pyrender, VTK;
-its fine copy too), the ant from viewpoint 3 (row 101, column 113, 3.86e-2, 0.00006 px) and 5
-(row 83, column 101, 1.09e-1, 0.0003 px; pyrender, VTK, OpenGL); all pass. Four cases wait
-(AWAITING_GRAZING_DEPTH): the nut from viewpoint 7 against pyrender and Mitsuba, its coarse mesh
-and its fine copy, fail at a face seen edge-on by float32 depth at grazing incidence, not by a
-triangle choice.
+its fine copy too, from a viewpoint past FINE_VIEWPOINTS), the ant from viewpoint 3 (row 101,
+column 113, 3.86e-2, 0.00006 px) and 5 (row 83, column 101, 1.09e-1, 0.0003 px; pyrender, VTK,
+OpenGL); all pass. Two cases wait (AWAITING_GRAZING_DEPTH): the nut's geometry from viewpoint 7
+against pyrender and Mitsuba fails at a face seen edge-on, by float32 depth at grazing
+incidence, not by a triangle choice.
 
 Cost: each scene is rendered once per oracle and process for its two cases (under pytest-xdist
 they share a group), and the comparison's images are made only when written. Measured on the
