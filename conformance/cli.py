@@ -1,7 +1,7 @@
 """The ``conformance`` command: run the suite, compare one scene, check the oracles.
 
     conformance run [--oracle NAME]... [--algorithm ID]... [--out DIR] [--timeout S] [--resume]
-    conformance compare SCENE --oracle NAME [--json] [--timeout S]
+    conformance compare SCENE|MESH_FILE --oracle NAME [--json] [--timeout S] [--print-scene]
     conformance check SCENE [--json]      (the reference alone: load and render)
     conformance mutants [--only ID]... [--out DIR] [--jobs N] [--timeout S]
     conformance mutants --sample N [--seed S] [--module PATH]   (generated operator mutants)
@@ -95,14 +95,18 @@ def main(argv=None) -> int:
                          help="with --sample: only this operator mutant (its id; repeatable), "
                               "e.g. to run a survivor again")
     compare = commands.add_parser("compare", help="one scene against one oracle")
-    compare.add_argument("scene", help="a scene file, or the name of one in scenes/")
+    compare.add_argument("scene", help="a scene file, the name of one in scenes/, or a mesh "
+                                       "file (.ply, .obj, .stl, .off, .glb), framed "
+                                       "automatically")
     compare.add_argument("--oracle", required=True)
     compare.add_argument("--json", action="store_true", help="print one JSON object")
     compare.add_argument("--timeout", type=seconds, default=None,
                          help="seconds allowed for the oracle's render (default: the oracle's "
                               "own, conformance.runner.DEFAULT_TIMEOUTS)")
+    compare.add_argument("--print-scene", action="store_true",
+                         help="a mesh file: print the TOML of the scene it is framed in first")
     check = commands.add_parser("check", help="load and render one scene with the reference only")
-    check.add_argument("scene", help="a scene file, or the name of one in scenes/")
+    check.add_argument("scene", help="a scene file, the name of one in scenes/, or a mesh file")
     check.add_argument("--json", action="store_true", help="print one JSON object")
     commands.add_parser("doctor", help="say which oracles are available here, and why not")
     report = commands.add_parser("report", help="rebuild the HTML report from results.json")
@@ -260,22 +264,28 @@ LAUNCHER_PID = "CONFORMANCE_LAUNCHER_PID"
 
 
 def _load_and_render(name: str, lit_and_unlit: bool):
-    """(scene, reference, unlit reference or None), or a one-line error message."""
+    """(scene, reference, unlit reference or None, the TOML of a mesh file's scene or None), or
+    a one-line error message."""
     from conformance.compare import unlit
+    from conformance.mesh_scene import is_mesh_file, mesh_scene
     from conformance.scenes import scene_path
     from reference_impl.errors import InvalidInputError, one_line
     from reference_impl.pipeline import render
     from reference_impl.scene.loader import SceneError, load_scene
-    path = scene_path(name)
+    text = None
+    path = Path(name) if is_mesh_file(name) else scene_path(name)
     try:
-        scene = load_scene(path)
+        if is_mesh_file(name):
+            scene, text = mesh_scene(path)
+        else:
+            scene = load_scene(path)
     except SceneError as exc:
         return str(exc)
     except (RecursionError, MemoryError) as exc:
         return f"{one_line(os.fspath(path), 200)}: {type(exc).__name__} while loading"
     try:
         reference = render(scene)
-        return scene, reference, render(unlit(scene)) if lit_and_unlit else None
+        return scene, reference, render(unlit(scene)) if lit_and_unlit else None, text
     except (SceneError, InvalidInputError) as exc:
         return str(exc)
     except MemoryError:
@@ -283,14 +293,10 @@ def _load_and_render(name: str, lit_and_unlit: bool):
 
 
 def _compare(args) -> int:
+    """One scene (or mesh file) against one oracle, judged as the run judges its cases."""
     from conformance import jsonsafe
-    from conformance.compare import (
-        compare_renders,
-        comparison_failures,
-        render_in_worker,
-        visibility_level,
-    )
-    from conformance.statuses import FAIL, PASS
+    from conformance.compare import judge, measure, render_in_worker, visibility_level
+    from conformance.statuses import FAILING
     from oracles import ORACLES, get_oracle
     if args.oracle not in ORACLES:
         return _error(f"unknown oracle {args.oracle!r}; known: {', '.join(ORACLES)}")
@@ -300,7 +306,9 @@ def _compare(args) -> int:
     loaded = _load_and_render(args.scene, lit_and_unlit=True)
     if isinstance(loaded, str):
         return _error(loaded)
-    scene, reference, unlit_reference = loaded
+    scene, reference, unlit_reference, scene_text = loaded
+    if args.print_scene and scene_text is not None and not args.json:
+        print(scene_text)
     # The oracle renders in a worker process, stopped after --timeout seconds: a hanging or
     # crashing renderer costs one line, never the command.
     from conformance.runner import default_timeout
@@ -316,25 +324,33 @@ def _compare(args) -> int:
     # only draws base colours (pyrender's FLAT) with the unlit one.
     lit = "lit-color" in oracle.capabilities
     try:
-        measured = compare_renders(reference, value, None if lit else unlit_reference)
+        measured = measure(scene, args.oracle, reference, value, None if lit else unlit_reference)
     except Exception as exc:       # a render of the wrong shape or type from the oracle
         return _error(f"{scene.source}: compare: the {args.oracle} render cannot be compared "
                       f"({type(exc).__name__}: {exc})", code=5)
-    failed = bool(comparison_failures(measured))
-    result = {"scene": scene.name, "oracle": args.oracle, "status": FAIL if failed else PASS,
-              "color_reference": "lit" if lit else "unlit",
-              "visibility_level": visibility_level(reference, value)}
-    for name, value in measured.items():
+    judged = judge(scene, args.oracle, measured)
+    result: dict = {"scene": scene.name, "oracle": args.oracle, "status": judged.status,
+                    "color_reference": "lit" if lit else "unlit",
+                    "visibility_level": visibility_level(reference, value),
+                    "checks": judged.to_json()}
+    for name, number in measured.metrics.items():
         group, field = name.split(".", 1)
-        result.setdefault(group, {})[field] = value
+        result.setdefault(group, {})[field] = number
+    if scene_text is not None:
+        result["scene_toml"] = scene_text
     if args.json:
         print(jsonsafe.dumps(result, indent=1))
     else:
         for group in ("silhouette", "ids", "depth", "color", "pixels"):
             print(f"{group:<11}" + "  ".join(f"{k}={v:.4g}" for k, v in result[group].items()))
         print(f"visibility {result['visibility_level']}")
-        print(f"status     {result['status']}")
-    return 1 if failed else 0
+        for check, verdict in judged.verdicts:
+            shown = verdict.value if isinstance(verdict.value, (int, float)) else math.nan
+            print(f"{check.name:<15}{verdict.status:<17}{check.metric} = "
+                  f"{shown:.6g} ({check.criterion.text()})"
+                  + (f": {verdict.reason}" if verdict.reason else ""))
+        print(f"status     {judged.status}")
+    return 1 if judged.status in FAILING else 0
 
 
 def _check(args) -> int:
@@ -346,7 +362,7 @@ def _check(args) -> int:
     loaded = _load_and_render(args.scene, lit_and_unlit=False)
     if isinstance(loaded, str):
         return _error(loaded)
-    scene, reference, _ = loaded
+    scene, reference, _, _ = loaded
     found = instances(scene)
     hit = np.isfinite(reference.depth)
     result = {"scene": scene.name, "width": scene.width, "height": scene.height,
