@@ -6,6 +6,8 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
+import pytest
+
 # Importing it loads the property tests' profile (dev, ci where CI is set, or thorough) before any
 # test module is imported.
 from tests.properties import PROFILE
@@ -24,6 +26,13 @@ os.environ.setdefault("DRJIT_CACHE_DIR", str(ROOT / ".cache" / "drjit"))
 # The oracle fixtures (``<name>_oracle``, session-wide, skipping with the reason where the
 # backend is missing) are the pytest plugin's, the same that other projects' tests use.
 pytest_plugins = ("conformance.pytest_plugin",)
+
+
+def shares_renders(oracle: str, scene: str):
+    """The mark that keeps a test in the pytest-xdist worker of the cases of ``oracle`` and
+    ``scene`` (``make test``'s ``--dist loadgroup``), so that it reuses that worker's renders of
+    the scene (``conformance.scenes``' caches) instead of rendering it again."""
+    return pytest.mark.xdist_group(f"renders:{oracle}:{scene}")
 
 
 def pytest_report_header() -> str:

@@ -16,7 +16,7 @@ from conformance.pytest_plugin import available_oracle
 from conformance.registry import all_cases
 from conformance.runner import execute
 from conformance.statuses import FAILING, NEEDS_REASON, STATUSES
-from tests.conftest import FAILURES_DIR
+from tests.conftest import FAILURES_DIR, shares_renders
 
 CASES = all_cases()
 CASES_DIR = Path(__file__).resolve().parents[2] / "conformance" / "cases"
@@ -25,9 +25,8 @@ CASES_DIR = Path(__file__).resolve().parents[2] / "conformance" / "cases"
 # Under pytest-xdist (``make test``) the cases of one oracle and one scene run in one worker, one
 # after the other, as ``conformance run`` schedules them: they share that worker's renders of the
 # scene (``conformance.scenes``' caches), so each render is made once per test run.
-@pytest.mark.parametrize("case", [
-    pytest.param(c, id=c.key, marks=pytest.mark.xdist_group(f"case:{c.oracle}:{c.scene}"))
-    for c in CASES])
+@pytest.mark.parametrize("case", [pytest.param(c, id=c.key, marks=shares_renders(c.oracle, c.scene))
+                                  for c in CASES])
 def test_case(case):
     oracle = available_oracle(case.oracle)
     folder = FAILURES_DIR / "images"

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from conformance import pixel_classes, scenes
+from tests.conftest import shares_renders
 
 # Instances of one mesh (scene_dag), a near-plane cut (near_plane: several rows a triangle),
 # a fine mesh (icosphere), many small meshes, Gouraud shading (VTK's smoothed copy, GL's
@@ -46,22 +47,26 @@ def _instance_meshes(scene):
     return [i.mesh for i in instances(scene)]
 
 
-@pytest.mark.parametrize("name", SCENES)
+@pytest.mark.parametrize("name", [pytest.param(n, marks=shares_renders("pyrender", n))
+                                  for n in SCENES])
 def test_render_triangle_ids_pyrender(pyrender_oracle, name):
     _check(pyrender_oracle, name)
 
 
-@pytest.mark.parametrize("name", SCENES)
+@pytest.mark.parametrize("name", [pytest.param(n, marks=shares_renders("vtk", n))
+                                  for n in SCENES])
 def test_render_triangle_ids_vtk(vtk_oracle, name):
     _check(vtk_oracle, name)
 
 
-@pytest.mark.parametrize("name", SCENES)
+@pytest.mark.parametrize("name", [pytest.param(n, marks=shares_renders("opengl", n))
+                                  for n in SCENES])
 def test_render_triangle_ids_opengl(opengl_oracle, name):
     _check(opengl_oracle, name)
 
 
-@pytest.mark.parametrize("name", SCENES)
+@pytest.mark.parametrize("name", [pytest.param(n, marks=shares_renders("mitsuba", n))
+                                  for n in SCENES])
 def test_render_triangle_ids_mitsuba(mitsuba_oracle, name):
     _check(mitsuba_oracle, name)
 
