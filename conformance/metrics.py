@@ -76,14 +76,18 @@ def seen_nearby(ids: np.ndarray, rows: np.ndarray, cols: np.ndarray, wanted: np.
     return found
 
 
-def _depth_ties(reference_ids, oracle_ids, reference_depth, oracle_depth, rows, cols,
-                depth_tolerance: float):
+def depth_ties(reference_ids, oracle_ids, reference_depth, oracle_depth, rows, cols,
+               depth_tolerance: float):
     """Which of the pixels (rows, cols) are explained as two surfaces crossing at equal depth.
 
     The two visible surfaces must be at the same depth within ``depth_tolerance`` (relative),
     and each renderer's surface must show in the other's image within one pixel: where two
     surfaces interpenetrate, both are seen along the crossing line. Equal depth alone would
     excuse an object drawn under another's id (a relabelling is at the same depth everywhere).
+
+    >>> mine, theirs, depth = np.array([[0, 1]]), np.array([[1, 0]]), np.ones((1, 2))
+    >>> depth_ties(mine, theirs, depth, depth, np.array([0]), np.array([0]), 1e-6).tolist()
+    [True]
     """
     both = (reference_ids[rows, cols] >= 0) & (oracle_ids[rows, cols] >= 0)
     reference_depths = np.where(both, reference_depth[rows, cols], 1.0)
@@ -98,14 +102,14 @@ def ids(reference_ids, oracle_ids, reference_depth, oracle_depth, edges=None,
     """Visible-object ids compared where both renderers hit something.
 
     A disagreement is explained when the pixel centre is within ``epsilon`` of an edge, or when
-    two surfaces cross there (:func:`_depth_ties`: the same depth within ``depth_tolerance``,
+    two surfaces cross there (:func:`depth_ties`: the same depth within ``depth_tolerance``,
     relative, and both surfaces seen within one pixel in both images), where which one wins is
     a rounding tie.
     """
     both = (reference_ids >= 0) & (oracle_ids >= 0)
     mismatch = both & (reference_ids != oracle_ids)
     on_edge, rows, cols = near_edges(mismatch, edges, epsilon)
-    tie = ~on_edge & _depth_ties(reference_ids, oracle_ids, reference_depth, oracle_depth,
+    tie = ~on_edge & depth_ties(reference_ids, oracle_ids, reference_depth, oracle_depth,
                                  rows, cols, depth_tolerance)
     return {"ids.mismatch": int(mismatch.sum()), "ids.mismatch_on_edge": int(on_edge.sum()),
             "ids.mismatch_depth_tie": int(tie.sum()),
@@ -119,7 +123,7 @@ def explained_pixels(reference_ids, oracle_ids, reference_depth, oracle_depth, e
     differ = reference_ids != oracle_ids
     on_edge, rows, cols = near_edges(differ, edges, epsilon)
     explained = np.zeros(differ.shape, bool)
-    explained[rows, cols] = on_edge | _depth_ties(reference_ids, oracle_ids, reference_depth,
+    explained[rows, cols] = on_edge | depth_ties(reference_ids, oracle_ids, reference_depth,
                                                   oracle_depth, rows, cols, depth_tolerance)
     return explained
 

@@ -128,18 +128,27 @@ def run_mutant(mutant: Mutant, timeout: float = 120.0, root: Path = ROOT) -> dic
     except ValueError as exc:
         return {**record, "status": "stale", "reason": str(exc), "seconds": 0.0}
     try:
-        for selection in (mutant.algorithm, mutant.family):
-            results = run_cases(copy, [selection], timeout)
-            record["cases_run"] += len(results)
-            failing = [c for c in results if c["status"] in ("fail", "crash", "timeout")]
-            if failing:
-                record.update(status="killed", killed_by=failing[0]["key"],
-                              reason=f"{failing[0]['status']}: {failing[0]['reason']}"[:300])
-                break
+        run_stages(copy, [([mutant.algorithm], None), ([mutant.family], None)], timeout, record)
     finally:
         shutil.rmtree(copy, ignore_errors=True)
     record["seconds"] = round(time.perf_counter() - started, 2)
     return record
+
+
+def run_stages(copy: Path, stages, timeout: float, record: dict) -> bool:
+    """Run each stage's cases in the mutated copy, ``stages`` a sequence of ``(selections,
+    limit)`` for :func:`run_cases`, until a case fails, crashes or times out: the mutant is then
+    ``killed`` by it (``record`` updated, True returned). ``record["cases_run"]`` counts the
+    cases run."""
+    for selections, limit in stages:
+        results = run_cases(copy, selections, timeout, limit)
+        record["cases_run"] += len(results)
+        failing = [c for c in results if c["status"] in ("fail", "crash", "timeout")]
+        if failing:
+            record.update(status="killed", killed_by=failing[0]["key"],
+                          reason=f"{failing[0]['status']}: {failing[0]['reason']}"[:300])
+            return True
+    return False
 
 
 def run_cases(copy: Path, selections: list[str], timeout: float,

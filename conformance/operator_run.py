@@ -22,7 +22,7 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
-from conformance.mutants import ROOT, copy_project, run_cases
+from conformance.mutants import ROOT, copy_project, run_stages
 from conformance.operator_mutants import OperatorMutant, mutated_source
 
 RESULTS = "operator_mutants.json"
@@ -76,18 +76,11 @@ def run_operator_mutant(mutant: OperatorMutant, cases_by_id: dict[str, int],
     copy = copy_project(root, prefix=f"operator-{mutant.id}-")
     try:
         (copy / mutant.file).write_text(changed)
-        for selection in stages(mutant, cases_by_id):
-            limit = STARTUP_S + 4 * timeout + PER_CASE_S * sum(cases_by_id[a] for a in selection)
-            results = run_cases(copy, selection, timeout, limit)
-            record["cases_run"] += len(results)
-            failing = [c for c in results if c["status"] in ("fail", "crash", "timeout")]
-            if failing:
-                record.update(status="killed", killed_by=failing[0]["key"],
-                              reason=f"{failing[0]['status']}: {failing[0]['reason']}"[:300])
-                break
-        else:
-            if not record["cases_run"]:
-                record.update(status="no-case", reason="no ID of this mutant has a case")
+        limited = [(selection, STARTUP_S + 4 * timeout
+                    + PER_CASE_S * sum(cases_by_id[a] for a in selection))
+                   for selection in stages(mutant, cases_by_id)]
+        if not run_stages(copy, limited, timeout, record) and not record["cases_run"]:
+            record.update(status="no-case", reason="no ID of this mutant has a case")
     finally:
         shutil.rmtree(copy, ignore_errors=True)
     record["seconds"] = round(time.perf_counter() - started, 2)

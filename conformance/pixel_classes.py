@@ -30,7 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from conformance.metrics import EDGE_EPSILON_PX, near_edges, seen_nearby
+from conformance.metrics import EDGE_EPSILON_PX, depth_ties, near_edges
 from reference_impl.framebuffer import RenderResult
 from reference_impl.pipeline.screen import triangle_edges
 
@@ -138,7 +138,7 @@ def classify(reference: RenderResult, oracle: RenderResult, epsilon: float = EDG
     if at_triangles and reference.triangle_planes is not None:
         tie = ~on_edge & _coplanar(reference, oracle, mine, theirs, rows, cols, depth_tolerance)
     else:
-        tie = ~on_edge & _depth_tie(mine, theirs, reference.depth, oracle.depth, rows, cols,
+        tie = ~on_edge & depth_ties(mine, theirs, reference.depth, oracle.depth, rows, cols,
                                     depth_tolerance)
     band, coplanar, unexplained = (np.zeros(differ.shape, bool) for _ in range(3))
     for mask, which in ((band, on_edge), (coplanar, tie), (unexplained, ~on_edge & ~tie)):
@@ -298,16 +298,3 @@ def _coplanar(reference: RenderResult, oracle: RenderResult, mine, theirs, rows,
         tie[at] = ((inside >= 0) & (np.abs(depth - mine_depth) <= tolerance * mine_depth)
                    & (np.abs(seen - depth) <= tolerance * np.abs(depth)))
     return tie
-
-
-def _depth_tie(mine, theirs, reference_depth, oracle_depth, rows, cols, tolerance: float):
-    """Which of the pixels (rows, cols) are two surfaces at one depth within ``tolerance``
-    (relative), each render's primitive seen within one pixel in the other's image: a
-    relabelling (a primitive drawn under another's key) is at the same depth everywhere, and
-    only a crossing or coplanar pair shows both sides along the line where they meet."""
-    both = (mine[rows, cols] >= 0) & (theirs[rows, cols] >= 0)
-    depth_mine = np.where(both, reference_depth[rows, cols], 1.0)
-    relative = np.abs(reference_depth[rows, cols] - oracle_depth[rows, cols]) / depth_mine
-    crossing = (seen_nearby(mine, rows, cols, theirs[rows, cols])
-                & seen_nearby(theirs, rows, cols, mine[rows, cols]))
-    return both & (relative <= tolerance) & crossing
