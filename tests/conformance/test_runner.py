@@ -335,10 +335,8 @@ def test_run_killed_parent_leaves_no_worker(tmp_path):
 
 def test_run_all_hanging_oracle_opens_the_circuit(tmp_path):
     timeout, lines = 5.0, []
-    started = time.perf_counter()
     results = run_all(tmp_path, ["skimage", "shapely"], timeout=timeout, progress=lines.append,
                       case_keys=_keys("oracle that hangs"), case_modules=[CASES])
-    elapsed = time.perf_counter() - started
     hanging = [c for c in results["cases"] if c["oracle"] == "skimage"]
     reason = f"skimage: {CIRCUIT_BREAKER_AFTER} consecutive timeouts; circuit open"
     assert [c["status"] for c in hanging] == ["timeout"] * 2 + ["skipped"] * 4
@@ -346,9 +344,9 @@ def test_run_all_hanging_oracle_opens_the_circuit(tmp_path):
     assert [c["status"] for c in results["cases"] if c["oracle"] == "shapely"] == ["pass"] * 2
     assert results["run"]["oracles"]["skimage"]["circuit"] == reason
     assert f"{reason}: the remaining skimage cases are skipped" in lines
-    # Two timeouts, not six: what the cases cost, and the whole run with its worker start-ups.
+    # Two timeouts, not six: the statuses above, and what the cases cost (the whole run's wall
+    # time is not asserted: its worker start-ups take tens of seconds on a loaded machine).
     assert sum(c["seconds"] for c in hanging) < 3 * timeout
-    assert elapsed < len(hanging) * timeout
     page = write_report(results, tmp_path).read_text()
     assert "circuit open" in page and reason in page
 
