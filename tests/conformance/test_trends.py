@@ -92,11 +92,12 @@ def _record(connection, commit, date, reference, oracle):
 
 
 def test_speed_regressions_real_sleep_flagged_at_its_commit(tmp_path):
-    # Real rounds: the "reference" sorts like the oracle, then at commit b sleeps 20 ms more than
-    # the sort's few milliseconds (a factor of several, far above MIN_EFFECT and the noise).
+    # Real rounds: the "reference" sorts like the oracle, then at commit b sleeps 150 ms more than
+    # the sort's few milliseconds: a factor of several, far above MIN_EFFECT, and above the noise
+    # of a loaded machine too (with 20 ms, two suites run at once on 2 cores hid the step).
     data = np.random.default_rng(0).random(200_000)
     connection = open_store(tmp_path / "h.sqlite")
-    for commit, date, extra in [("a", "1", 0.0), ("b", "2", 0.02)]:
+    for commit, date, extra in [("a", "1", 0.0), ("b", "2", 0.15)]:
         def reference():        # timed within this iteration, so extra is the current one
             np.sort(data)
             time.sleep(extra)   # noqa: B023
