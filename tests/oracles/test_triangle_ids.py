@@ -47,28 +47,12 @@ def _instance_meshes(scene):
     return [i.mesh for i in instances(scene)]
 
 
-@pytest.mark.parametrize("name", [pytest.param(n, marks=shares_renders("pyrender", n))
-                                  for n in SCENES])
-def test_render_triangle_ids_pyrender(pyrender_oracle, name):
-    _check(pyrender_oracle, name)
-
-
-@pytest.mark.parametrize("name", [pytest.param(n, marks=shares_renders("vtk", n))
-                                  for n in SCENES])
-def test_render_triangle_ids_vtk(vtk_oracle, name):
-    _check(vtk_oracle, name)
-
-
-@pytest.mark.parametrize("name", [pytest.param(n, marks=shares_renders("opengl", n))
-                                  for n in SCENES])
-def test_render_triangle_ids_opengl(opengl_oracle, name):
-    _check(opengl_oracle, name)
-
-
-@pytest.mark.parametrize("name", [pytest.param(n, marks=shares_renders("mitsuba", n))
-                                  for n in SCENES])
-def test_render_triangle_ids_mitsuba(mitsuba_oracle, name):
-    _check(mitsuba_oracle, name)
+@pytest.mark.parametrize("oracle, name", [
+    pytest.param(oracle, n, id=f"{oracle}-{n}", marks=shares_renders(oracle, n))
+    for oracle in ("pyrender", "vtk", "opengl", "mitsuba") for n in SCENES])
+def test_render_triangle_ids(request, oracle, name):
+    # The session's oracle fixture (conformance.pytest_plugin), skipping where it is missing.
+    _check(request.getfixturevalue(f"{oracle}_oracle"), name)
 
 
 @pytest.mark.parametrize("name", ["pyrender", "vtk", "opengl"])
