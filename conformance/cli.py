@@ -59,6 +59,9 @@ def main(argv=None) -> int:
     run.add_argument("--stop-on-failure", action="store_true",
                      help="end the run at the first failing case")
     run.add_argument("--quiet", action="store_true", help="print only the summary")
+    run.add_argument("--no-cache", action="store_true",
+                     help="compute every oracle answer anew, neither reading nor writing the "
+                          "oracle cache (.cache/oracle, or $CONFORMANCE_ORACLE_CACHE)")
     run.add_argument("--no-report", action="store_true",
                      help="write results.json only (no HTML, JUnit or history)")
     run.add_argument("--resume", action="store_true",
@@ -187,6 +190,7 @@ def _locked(out: Path, work, *arguments) -> int:
 
 def _run_locked(args) -> int:
     from conformance.history import append_history, read_history
+    from conformance.oracle_cache import cache_dir as oracle_cache_dir
     from conformance.progress import Progress
     from conformance.registry import CaseModuleError
     from conformance.runner import run_all
@@ -196,7 +200,8 @@ def _run_locked(args) -> int:
                               algorithms=args.algorithm, stop_on_failure=args.stop_on_failure,
                               case_modules=args.case_module, resume=args.resume,
                               history=not args.no_report, parallel_oracles=args.workers,
-                              shard=args.shard)
+                              shard=args.shard,
+                              oracle_cache=None if args.no_cache else oracle_cache_dir())
     except CaseModuleError as exc:
         return _error(str(exc))
     counts = _tally(results)

@@ -163,8 +163,12 @@ def run_cases(copy: Path, selections: list[str], timeout: float,
         f"{selections[0]}+{len(selections) - 1}"
     limit = timeout * 4 + 120 if limit is None else limit
     out = copy / "out" / selection
+    from conformance.oracle_cache import ENVIRONMENT, cache_dir
+    # The copy reads the project's oracle cache: a mutant changes the reference alone, so every
+    # oracle answer it asks for is found there (conformance.oracle_cache).
     environment = {**os.environ, "PYTHONPATH": str(copy), "MESA_SHADER_CACHE_DISABLE": "true",
-                   "CONFORMANCE_LAUNCHER_PID": str(os.getpid())}
+                   "CONFORMANCE_LAUNCHER_PID": str(os.getpid()),
+                   ENVIRONMENT: str(cache_dir() or "off")}
     command = [sys.executable, "-m", "conformance.cli", "run",
                *(part for name in selections for part in ("--algorithm", name)),
                "--out", str(out), "--timeout", str(timeout), "--stop-on-failure", "--quiet",

@@ -212,13 +212,15 @@ def die_with_parent(parent_pid: int | None = None):
 
 
 def _worker(connection, oracle_name: str, images_dir: str | None, case_modules=(),
-            parent_pid: int | None = None, clock_cells=None):
+            parent_pid: int | None = None, clock_cells=None, cache_folder: str | None = None):
     """Worker process: load the oracle and the cases, report ready, run the cases it is sent.
 
     The first message is ``("ready", available, reason)``; then one record a case key, until
     ``None``. An unavailable oracle's worker ends after its ready message. The cases see the
     oracle through :class:`conformance.oracle_clock.TimedOracle`, which keeps the time of its
-    calls in ``clock_cells`` (shared with the parent).
+    calls in ``clock_cells`` (shared with the parent), and, with a ``cache_folder``, through
+    :class:`conformance.oracle_cache.CachedOracle`: each record then says whether its oracle
+    answers came from the cache (``oracle_cache``: ``hit``, ``miss`` or ``partial``).
     """
     die_with_parent(parent_pid)
     with contextlib.suppress(OSError):
@@ -234,6 +236,11 @@ def _worker(connection, oracle_name: str, images_dir: str | None, case_modules=(
     connection.send(("ready", bool(ok), str(why)))
     if not ok:
         return
+    cache = None
+    if cache_folder is not None:
+        from conformance.oracle_cache import CachedOracle, OracleCache, Uncacheable
+        with contextlib.suppress(Uncacheable):      # an adapter without a source file
+            oracle = cache = CachedOracle(oracle, OracleCache(Path(cache_folder)), version=why)
     if clock_cells is not None:
         from conformance.oracle_clock import OracleClock, TimedOracle
         oracle = TimedOracle(oracle, OracleClock(clock_cells))
@@ -241,15 +248,35 @@ def _worker(connection, oracle_name: str, images_dir: str | None, case_modules=(
         key = connection.recv()
         if key is None:
             return
-        connection.send(execute(find_case(key), oracle, Path(images_dir) if images_dir else None))
+        if cache is not None:
+            cache.begin(key)
+        record = execute(find_case(key), oracle, Path(images_dir) if images_dir else None)
+        if cache is not None:
+            cache.end()
+            record.update(cache_outcome(cache.counts()))
+        connection.send(record)
+
+
+def cache_outcome(counts: dict[str, int]) -> dict[str, str]:
+    """The record's ``oracle_cache`` field for a case's cache counts: ``hit`` (every oracle
+    answer read from the cache), ``miss`` (every one computed), ``partial``; none without calls.
+
+    >>> cache_outcome({"hits": 2, "misses": 0}), cache_outcome({"hits": 0, "misses": 0})
+    ({'oracle_cache': 'hit'}, {})
+    """
+    hits, misses = counts["hits"], counts["misses"]
+    if not hits + misses:
+        return {}
+    return {"oracle_cache": "miss" if not hits else "hit" if not misses else "partial"}
 
 
 class _Worker:
     """The parent's handle on one oracle's worker process, restarted after a fault."""
 
-    def __init__(self, oracle_name: str, images_dir: Path | None, case_modules=()):
+    def __init__(self, oracle_name: str, images_dir: Path | None, case_modules=(),
+                 cache_folder: Path | None = None):
         self.oracle_name, self.images_dir = oracle_name, images_dir
-        self.case_modules = tuple(case_modules)
+        self.case_modules, self.cache_folder = tuple(case_modules), cache_folder
         self.process: BaseProcess | None = None
         self.startup_s: float | None = None     # seconds the latest start took, until ready
         self.clock: OracleClock | None = None   # the oracle's time in the worker, shared
@@ -268,7 +295,8 @@ class _Worker:
         self.process = process = context.Process(
             target=_worker, args=(child, self.oracle_name,
                                   str(self.images_dir) if self.images_dir else None,
-                                  self.case_modules, os.getpid(), self.clock.cells),
+                                  self.case_modules, os.getpid(), self.clock.cells,
+                                  str(self.cache_folder) if self.cache_folder else None),
             daemon=True)
         process.start()
         child.close()               # the worker's end: its death must read as end of file here
@@ -505,7 +533,7 @@ def default_timeout(oracle: str) -> float:
 def run_all(out_dir: Path, oracle_names=None, timeout: float | None = None,
             progress=print, case_keys=None, case_modules=(), algorithms=None,
             stop_on_failure: bool = False, resume: bool = False, history: bool = False,
-            parallel_oracles: int = 1, shard=None) -> dict:
+            parallel_oracles: int = 1, shard=None, oracle_cache: Path | None = None) -> dict:
     """Run every registered case (of the chosen oracles); write results.json as it goes.
 
     ``case_keys`` restricts the run to those cases, ``algorithms`` to the cases of those
@@ -519,7 +547,9 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float | None = None,
     queues at once, each in its own worker (``conformance.scheduling``). ``timeout`` (seconds)
     bounds each case's time inside its oracle's calls and, apart, the rest of the case (its
     measurement); None gives each oracle its default (:func:`default_timeout`) and the
-    measurement :data:`DEFAULT_TIMEOUT_S`.
+    measurement :data:`DEFAULT_TIMEOUT_S`. With ``oracle_cache`` (a folder), the oracles'
+    answers are read from and kept in that cache (``conformance.oracle_cache``), trimmed at
+    the end of the run.
     """
     from conformance.progress import call_if_any, finished_callback
     from conformance.scheduling import insert_record, run_queues, shard_cases
@@ -544,7 +574,7 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float | None = None,
         kept = _resume(out_dir / RESULTS_NAME, run, cases, progress) if resume else {}
         results = {"schema": 1, "run": run, "cases": []}
         store = _Store(out_dir, run, resumed="resumed" in run) if history else None
-        workers = {name: _Worker(name, out_dir / "images", case_modules)
+        workers = {name: _Worker(name, out_dir / "images", case_modules, oracle_cache)
                    for name in sorted({c.oracle for c in cases})}
         breaker, checked = CircuitBreaker(), set[str]()
         earlier = run.pop("earlier_s", 0.0)     # the interrupted runs' time, on a resume
@@ -591,6 +621,9 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float | None = None,
             write_results(results, out_dir / RESULTS_NAME)
             if store is not None:
                 store.finish(run)
+            if oracle_cache is not None:
+                from conformance.oracle_cache import OracleCache
+                OracleCache(oracle_cache).trim()
         finally:
             for worker in workers.values():
                 worker.stop()

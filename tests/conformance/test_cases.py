@@ -6,12 +6,14 @@ A failing case leaves its images in tests/_failures/<case key>/ to look at.
 from __future__ import annotations
 
 import ast
+import functools
 import shutil
 from pathlib import Path
 
 import pytest
 
 from conformance import criteria
+from conformance.oracle_cache import CachedOracle, OracleCache, cache_dir
 from conformance.pytest_plugin import available_oracle
 from conformance.registry import all_cases
 from conformance.runner import execute
@@ -28,10 +30,14 @@ CASES_DIR = Path(__file__).resolve().parents[2] / "conformance" / "cases"
 @pytest.mark.parametrize("case", [pytest.param(c, id=c.key, marks=shares_renders(c.oracle, c.scene))
                                   for c in CASES])
 def test_case(case):
-    oracle = available_oracle(case.oracle)
+    oracle = _cached_oracle(case.oracle)
     folder = FAILURES_DIR / "images"
     shutil.rmtree(folder / case.key, ignore_errors=True)
+    if isinstance(oracle, CachedOracle):
+        oracle.begin(case.key)
     record = execute(case, oracle, folder, images_of=FAILING)
+    if isinstance(oracle, CachedOracle):
+        oracle.end()
     summary = (f"{case.algorithm} {case.scene} vs {case.oracle}: {record['status']} "
                f"{case.metric}={record['value']} ({case.criterion.text()}) {record['reason']}")
     if record["status"] in FAILING:
@@ -41,6 +47,15 @@ def test_case(case):
     assert record["criterion"] == case.criterion.to_json()
     if record["status"] != "not-supported":
         assert case.metric in record["metrics"] or case.metric.startswith("rules."), summary
+
+
+@functools.cache
+def _cached_oracle(name: str):
+    """The oracle's adapter behind the work tree's oracle cache, as ``conformance run`` sees it
+    (``conformance.oracle_cache``): the answers of an earlier run or test run are read there,
+    under keys of everything they depend on."""
+    adapter, folder = available_oracle(name), cache_dir()
+    return adapter if folder is None else CachedOracle(adapter, OracleCache(folder))
 
 
 def test_registry_keys_are_unique_and_ids_known():
