@@ -60,9 +60,15 @@ MEANINGS = {
     TIMEOUT: "the case ran past its time limit",
 }
 
-# Worst first: a matrix cell shows the worst status of its cases. Unchecked (not-supported,
-# skipped) ranks below any real result but above pass, so a half-checked cell does not look green.
-SEVERITY = (CRASH, TIMEOUT, FAIL, QUALITY_WARNING, KNOWN_DIVERGENCE, NOT_SUPPORTED, SKIPPED, PASS)
+# Worst first: a matrix cell takes the colour of the worst status of its cases and lists its
+# counts in this order. Not-supported and skipped judged nothing, so they rank below pass and
+# colour a cell only when it holds nothing else: ranked above pass, they painted HSR-07 x
+# pyrender "not-supported" over its 102 passing cases, and a reader took the Z-buffer for
+# unjudged (issue 23). The counts beside the colour keep the unjudged cases in sight.
+SEVERITY = (CRASH, TIMEOUT, FAIL, QUALITY_WARNING, KNOWN_DIVERGENCE, PASS, NOT_SUPPORTED, SKIPPED)
+# The matrix cells' names of the statuses, short so that a cell's counts fit a narrow column.
+SHORT = {PASS: "pass", FAIL: "fail", QUALITY_WARNING: "warn", KNOWN_DIVERGENCE: "div",
+         NOT_SUPPORTED: "n/s", SKIPPED: "skip", CRASH: "crash", TIMEOUT: "timeout"}
 FIRST_IMAGES = ("reference", "oracle", "difference")
 # Captions that state what a picture's colours mean (the scale of conformance/images.py).
 CAPTIONS = {
@@ -87,6 +93,18 @@ tr.uncovered td { color: #999; }
 td.cell { text-align: center; white-space: nowrap; }
 td.cell a, .badge { display: inline-block; padding: .1em .5em; border-radius: .3em;
   text-decoration: none; font-weight: 600; font-size: .9em; }
+div.matrix { overflow-x: auto; max-width: 100%; }
+div.matrix table { margin: 0; }
+div.matrix th, div.matrix td { padding: .25em .3em; }
+div.matrix td:first-child, div.matrix tr:first-child th:first-child { position: sticky; left: 0;
+  background: #fff; z-index: 1; white-space: nowrap; }
+div.matrix tr:first-child th:first-child { background: #f3f3f3; }
+div.matrix td.title { min-width: 9em; }
+div.matrix td.cell { white-space: normal; }
+td.cell.counts a { display: block; padding: .15em .25em; line-height: 1.25; font-size: .8em; }
+.bar { display: flex; gap: 1px; height: .5em; margin: .1em 0 .2em; border: 1px solid #fff;
+  background: #fff; } .bar span { min-width: 3px; }
+.count { white-space: nowrap; }
 .verdict { display: inline-block; padding: .2em .8em; border-radius: .3em; font-size: 1.4em;
   font-weight: 700; color: #fff; }
 .verdict.passed { background: #2e7d32; } .verdict.failed { background: #c62828; }
@@ -226,10 +244,6 @@ def _page_name(entry: dict) -> str:
 def _rank(status: str) -> int:
     # An unknown status ranks as the worst: a report must never make it look harmless.
     return SEVERITY.index(status) if status in SEVERITY else -1
-
-
-def _worst(statuses) -> str:
-    return min(statuses, key=_rank)
 
 
 def _case_order(entry: dict):
@@ -389,9 +403,12 @@ def _totals(cases: list[dict]) -> str:
 
 
 def _legend() -> str:
-    rows = "".join(f"<tr><td>{_badge(status)}</td><td>{_esc(MEANINGS[status])}</td></tr>"
-                   for status in STATUSES)
-    return f"<h2>Legend</h2>\n<table>{rows}</table>"
+    rows = "".join(f"<tr><td>{_badge(status)}</td><td>{_esc(SHORT[status])}</td>"
+                   f"<td>{_esc(MEANINGS[status])}</td></tr>" for status in STATUSES)
+    return ("<h2>Legend</h2>\n<p>A matrix cell counts its cases by status, worst first, and "
+            "takes the colour of the worst status that judged something (not-supported and "
+            "skipped colour a cell only when it holds nothing else).</p>\n<table><tr><th>Status"
+            f"</th><th>In the matrix</th><th>Meaning</th></tr>{rows}</table>")
 
 
 def _oracle_table(run: dict) -> str:
@@ -451,8 +468,10 @@ def _matrix(cases: list[dict], oracles: list[str], scores: dict | None = None,
                              operator_scores) for algorithm in algorithms]
     total = sum(len(ids) for ids in groups.values())
     coverage = f"<p>{len(covered)} of {total} algorithms have at least one case.</p>"
-    return (f"{coverage}\n<table><tr><th>ID</th><th>Algorithm</th>{heads}</tr>\n"
-            + "\n".join(rows) + "</table>")
+    # The table scrolls inside its own box, the ID column held in place, so that a narrow
+    # window cuts no column off the page; at 1280 px the compact cells fit without scrolling.
+    return (f'{coverage}\n<div class="matrix"><table><tr><th>ID</th><th>Algorithm</th>{heads}'
+            "</tr>\n" + "\n".join(rows) + "</table></div>")
 
 
 def _matrix_row(algorithm: str, oracles: list[str], cells: dict, covered: bool,
@@ -470,23 +489,46 @@ def _matrix_row(algorithm: str, oracles: list[str], cells: dict, covered: bool,
         tds += operator_report.matrix_cell(algorithm, operator_scores.get(algorithm))
     return (f'<tr id="{_esc(_slug(algorithm))}"{row_class} data-algorithm="{_esc(algorithm)}" '
             f'data-family="{_esc(_family(algorithm))}"><td>{_esc(algorithm)}</td>'
-            f"<td>{label}</td>{tds}</tr>")
+            f'<td class="title">{label}</td>{tds}</tr>')
+
+
+def status_counts(statuses) -> dict[str, int]:
+    """How many of ``statuses`` are of each status, worst first (:data:`SEVERITY`; an unknown
+    status before all, as :func:`_rank` ranks it): the first key is the one a cell shows.
+
+    >>> status_counts(["pass", "not-supported", "pass", "fail"])
+    {'fail': 1, 'pass': 2, 'not-supported': 1}
+    >>> next(iter(status_counts(["not-supported", "pass"])))
+    'pass'
+    """
+    counts: dict[str, int] = {}
+    for status in statuses:
+        counts[str(status)] = counts.get(str(status), 0) + 1
+    return dict(sorted(counts.items(), key=lambda item: (_rank(item[0]), item[0])))
 
 
 def _matrix_cell(algorithm: str, oracle: str, entries: list[dict]) -> str:
     column = f' data-col="{_esc(oracle)}"'
     if not entries:
         return f'<td class="cell"{column} data-statuses="" title="no case yet">&mdash;</td>'
-    status = _worst(entry.get("status", "") for entry in entries)
+    counts = status_counts(entry.get("status", "") for entry in entries)
+    status = next(iter(counts))
     background, colour = COLOURS.get(status, UNKNOWN_COLOUR)
     target = (f"cases/{_page_name(entries[0])}" if len(entries) == 1
               else f"#{_cell_anchor(algorithm, oracle)}")
     breakdown = ", ".join(f"{entry.get('status')}: {entry.get('key')}" for entry in entries)
-    statuses = " ".join(sorted({str(entry.get("status", "")) for entry in entries}))
-    return (f'<td class="cell"{column} data-statuses="{_esc(statuses)}">'
-            f'<a href="{_esc(quote(target, safe="/#."))}" '
+    statuses = " ".join(sorted(counts))
+    # The bar's segments in the order of the counts, each as wide as its share of the cases;
+    # a cell of one status has none, for its colour says it all.
+    segments = "".join(f'<span style="flex-grow:{n};background:'
+                       f'{COLOURS.get(s, UNKNOWN_COLOUR)[0]}"></span>' for s, n in counts.items())
+    bar = f'<span class="bar">{segments}</span>' if len(counts) > 1 else ""
+    numbers = "&nbsp;&middot; ".join(f'<span class="count">{n} {_esc(SHORT.get(s, s))}</span>'
+                                for s, n in counts.items())
+    return (f'<td class="cell counts"{column} data-status="{_esc(status)}" '
+            f'data-statuses="{_esc(statuses)}"><a href="{_esc(quote(target, safe="/#."))}" '
             f'title="{_esc(breakdown)}" style="background:{background};color:{colour}">'
-            f"{_esc(status)} &times;{len(entries)}</a></td>")
+            f"{bar}{numbers}</a></td>")
 
 
 def _cell_anchor(algorithm: str, oracle: str) -> str:

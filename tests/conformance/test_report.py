@@ -86,13 +86,54 @@ def test_write_report_matrix_row_no_oracle_reason(tmp_path):
     assert "no oracle: a cost measurement" in row and "&mdash; no case yet" not in row
 
 
-def test_write_report_matrix_cell_worst_status_and_count(tmp_path):
+def _cell(text, algorithm, oracle):
+    row = re.search(rf'<tr id="{algorithm}".*?</tr>', text).group(0)
+    return re.search(rf'<td class="cell counts" data-col="{oracle}".*?</td>', row).group(0)
+
+
+def test_write_report_matrix_cell_worst_status_and_counts(tmp_path):
     _, text = read_index(make_results(tmp_path), tmp_path)
-    row = re.search(r'<tr id="LINE-02".*?</tr>', text).group(0)
-    # One known-divergence and one quality-warning: the cell shows the worse of the two.
-    assert "quality-warning &times;2" in row
-    assert 'href="#cell-LINE-02-skimage"' in row
+    cell = _cell(text, "LINE-02", "skimage")
+    # One known-divergence and one quality-warning: the colour is the worse, the counts both.
+    assert 'data-status="quality-warning"' in cell and "background:#f9a825" in cell
+    assert ('<span class="count">1 warn</span>&nbsp;&middot; <span class="count">1 div</span>'
+            in cell)
+    assert 'href="#cell-LINE-02-skimage"' in cell
     assert 'id="cell-LINE-02-skimage"' in text
+
+
+def test_write_report_matrix_cell_not_supported_below_pass(tmp_path):
+    results = make_results(tmp_path)
+    results["cases"] += [make_case(f"hsr-07-pyrender-{i}", "HSR-07", "pyrender", status, 0.0)
+                         for i, status in enumerate(["not-supported"] * 2 + ["pass"])]
+    _, text = read_index(results, tmp_path)
+    cell = _cell(text, "HSR-07", "pyrender")
+    assert 'data-status="pass"' in cell and 'data-statuses="not-supported pass"' in cell
+    assert ('<span class="count">2 pass</span>&nbsp;&middot; <span class="count">2 n/s</span>'
+            in cell)
+    # The bar's segments: as wide as their counts, in the counts' order and colours.
+    assert ('<span class="bar"><span style="flex-grow:2;background:#2e7d32"></span>'
+            '<span style="flex-grow:2;background:#757575"></span></span>' in cell)
+
+
+def test_write_report_matrix_cell_failures_first(tmp_path):
+    results = make_results(tmp_path)
+    results["cases"] += [make_case(f"hsr-07-pyrender-{status}", "HSR-07", "pyrender", status,
+                                   0.0) for status in ["not-supported", "crash", "fail"]]
+    _, text = read_index(results, tmp_path)
+    cell = _cell(text, "HSR-07", "pyrender")
+    assert re.findall(r'<span class="count">([^<]*)</span>', cell) == [
+        "1 crash", "1 fail", "1 pass", "1 n/s"]
+    assert 'data-status="crash"' in cell
+
+
+def test_write_report_matrix_cell_only_not_supported(tmp_path):
+    results = make_results(tmp_path)
+    results["cases"].append(make_case("clip-02-shapely-x", "CLIP-02", "shapely",
+                                      "not-supported", None))
+    _, text = read_index(results, tmp_path)
+    cell = _cell(text, "CLIP-02", "shapely")
+    assert 'data-status="not-supported"' in cell and '<span class="count">1 n/s</span>' in cell
 
 
 def test_write_report_links_to_existing_case_pages(tmp_path):

@@ -5,6 +5,7 @@ Screenshots of the index, the trends page and a case page (after three recorded 
 under reports/screenshots/ as CI artefacts."""
 from __future__ import annotations
 
+import html
 import json
 import os
 import re
@@ -14,8 +15,9 @@ import subprocess
 import numpy as np
 import pytest
 
-from conformance.report import write_report
+from conformance.report import COLOURS, write_report
 from conformance.store import open_store, record_benchmark_rounds, record_results
+from oracles import ORACLES
 from tests.conformance.test_report import make_case, make_results
 from tests.conftest import ROOT
 
@@ -136,3 +138,89 @@ def test_report_in_chromium_pages_images_console_filters(tmp_path):
         shot = _chromium(tmp_path, f"--screenshot={target}", f"--window-size=1200,{height}",
                          "--hide-scrollbars", (out / page).as_uri())
         assert target.is_file() and target.stat().st_size > 5000, shot.stderr[-1000:]
+
+
+# Opens the index in a 1280 px wide frame and reads the matrix back: every cell's status,
+# statuses, text and drawn colour, and the boxes of the matrix's container and its last column.
+MATRIX_HARNESS = """<!DOCTYPE html><html><body style="margin:0">
+<iframe id="f" width="1280" height="800" style="border:0"></iframe>
+<pre id="out">pending</pre><script>
+var frame = document.getElementById("f");
+frame.onload = function () {
+  var doc = frame.contentDocument, view = frame.contentWindow;
+  var box = doc.querySelector("div.matrix"), heads = box.querySelectorAll("tr:first-child th");
+  var last = heads[heads.length - 1].getBoundingClientRect(), rect = box.getBoundingClientRect();
+  var cells = Array.prototype.map.call(box.querySelectorAll("td.counts"), function (td) {
+    return {id: td.parentNode.dataset.algorithm, col: td.dataset.col, status: td.dataset.status,
+            statuses: td.dataset.statuses, text: td.textContent,
+            colour: view.getComputedStyle(td.querySelector("a")).backgroundColor};
+  });
+  document.getElementById("out").textContent = JSON.stringify({
+    viewport: doc.documentElement.clientWidth, box: [rect.left, rect.right],
+    last: [heads[heads.length - 1].textContent, last.left, last.right],
+    scroll: [box.scrollWidth, box.clientWidth], overflow: view.getComputedStyle(box).overflowX,
+    cells: cells});
+};
+frame.src = "index.html";
+</script></body></html>"""
+
+
+def _full_matrix(out):
+    """A report with a case in every oracle's column, cells of three-digit counts, and the
+    two mutation columns: the widest matrix a full run draws."""
+    from conformance import mutants, operator_run
+    results = make_results(out)
+    # HSR-07 x pyrender as a full run has it, 102 passing and 12 not supported: make_results
+    # holds one of the passing cases.
+    statuses = {"pyrender": [("pass", 101), ("not-supported", 12)]}
+    for oracle in ORACLES:
+        for status, count in statuses.get(oracle, [("pass", 78), ("known-divergence", 37)]):
+            results["cases"] += [make_case(f"hsr-07-{oracle}-{status}-{i}", "HSR-07", oracle,
+                                           status, 0.0) for i in range(count)]
+        results["cases"] += [make_case(f"shade-02-{oracle}-{status}", "SHADE-02", oracle,
+                                       status, None) for status in ("crash", "timeout", "skipped")]
+    killed = [{"algorithm": "HSR-07", "id": f"hsr-07-m{i}", "description": "a planted bug",
+               "file": "reference_impl/hsr.py", "status": "killed", "killed_by": "a case",
+               "seconds": 1.0} for i in range(3)]
+    (out / "mutants.json").write_text(json.dumps(
+        {"mutants": killed, "summary": mutants.score(killed), "duration_s": 3.0}))
+    drawn = [{"algorithms": ["HSR-07"], "id": f"op-{i}", "where": "reference_impl/hsr.py:1",
+              "function": "zbuffer", "operator": "< to <=", "before": "a < b", "after": "a <= b",
+              "source": "a < b", "status": "killed" if i else "survived", "seconds": 1.0}
+             for i in range(30)]
+    (out / operator_run.RESULTS).write_text(json.dumps(
+        {"sample": 30, "seed": 1, "population": 900, "mutants": drawn,
+         "summary": operator_run.score(drawn), "duration_s": 30.0}))
+    write_report(results, out)
+    return results
+
+
+def _rgb(colour):
+    return "rgb({}, {}, {})".format(*(int(colour[i:i + 2], 16) for i in (1, 3, 5)))
+
+
+def test_report_in_chromium_matrix_counts_colours_fit_1280(tmp_path):
+    out = tmp_path / "report"
+    _full_matrix(out)
+    (out / "_matrix.html").write_text(MATRIX_HARNESS)
+    completed = _chromium(tmp_path, "--virtual-time-budget=20000", "--window-size=1400,900",
+                          "--dump-dom", (out / "_matrix.html").as_uri())
+    found = re.search(r'<pre id="out">(.*?)</pre>', completed.stdout, re.S)
+    assert found and found.group(1) != "pending", completed.stderr[-2000:]
+    seen = json.loads(html.unescape(found.group(1)))      # --dump-dom escapes the text
+    cells = {(c["id"], c["col"]): c for c in seen["cells"]}
+    # HSR-07 x pyrender shows both counts, and pass, not not-supported, as its colour.
+    hsr = cells["HSR-07", "pyrender"]
+    assert " ".join(hsr["text"].split()) == "102 pass · 12 n/s"
+    assert hsr["status"] == "pass" and hsr["colour"] == _rgb(COLOURS["pass"][0])
+    assert " ".join(cells["SHADE-02", "vtk"]["text"].split()) == "1 crash · 1 timeout · 1 skip"
+    for cell in seen["cells"]:
+        assert not (cell["status"] == "not-supported" and "pass" in cell["statuses"].split()), cell
+        assert cell["colour"] == _rgb(COLOURS[cell["status"]][0]), cell
+    # Every oracle's column and both mutation columns, none cut at 1280 px: the last header
+    # ends inside the container, which ends inside the window and needs no scrolling.
+    assert len(cells) == 2 * len(ORACLES) + 2         # + make_results' LINE-02 and FILL-05
+    assert seen["last"][0] == "operator mutants" and seen["overflow"] == "auto"
+    assert seen["box"][1] <= seen["viewport"] <= 1280
+    assert seen["last"][2] <= seen["box"][1], seen
+    assert seen["scroll"][0] <= seen["scroll"][1], seen
