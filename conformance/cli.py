@@ -7,6 +7,7 @@
     conformance mutants --sample N [--seed S] [--module PATH]   (generated operator mutants)
     conformance doctor
     conformance report [--out DIR]        (rebuild the HTML from DIR/results.json)
+    conformance report --format markdown|csv|json [--algorithm ID]... [--oracle NAME]...
     conformance history [--case KEY] [--since REV] [--out DIR]   (trends from DIR/history.sqlite)
     conformance render SCENE --oracle NAME --out FILE   (FILE.png: colour; FILE.npz: all buffers)
     conformance hsr-costs [--out DIR]     (HSR-09 benchmark: DIR/hsr_costs.json, a few minutes)
@@ -109,8 +110,7 @@ def main(argv=None) -> int:
     check.add_argument("scene", help="a scene file, the name of one in scenes/, or a mesh file")
     check.add_argument("--json", action="store_true", help="print one JSON object")
     commands.add_parser("doctor", help="say which oracles are available here, and why not")
-    report = commands.add_parser("report", help="rebuild the HTML report from results.json")
-    report.add_argument("--out", type=Path, default=Path("reports"))
+    _report_parser(commands)
     costs = commands.add_parser("hsr-costs", help="HSR-09: time and memory of each hidden-"
                                                   "surface algorithm at 100, 2,500 and 60,000 "
                                                   "polygons (pytest-benchmark, a few minutes)")
@@ -522,16 +522,50 @@ def _doctor(args) -> int:
     return 0
 
 
+def _report_parser(commands):
+    from conformance.accuracy import FORMATS
+    report = commands.add_parser("report", help="rebuild the HTML report from results.json, "
+                                                "or print its cases as text (--format)")
+    report.add_argument("--out", type=Path, default=Path("reports"),
+                        help="the folder of results.json, and of the report (reports/)")
+    report.add_argument("--format", choices=FORMATS, default=None,
+                        help="print every case's value, criterion, band and status, and the "
+                             "counts of each algorithm x oracle, instead of writing the HTML")
+    report.add_argument("--algorithm", action="append",
+                        help="with --format: only this algorithm ID or family (repeatable)")
+    report.add_argument("--oracle", action="append",
+                        help="with --format: only this oracle's cases (repeatable)")
+
+
 def _report(args) -> int:
     from conformance.healing import check_writable
     from conformance.records import ResultsError, read_results
     from conformance.report import write_report
+    if args.format is None and (args.algorithm or args.oracle):
+        return _error("report: --algorithm and --oracle select the cases of --format "
+                      "markdown|csv|json; the HTML report holds every case")
     try:
         results = read_results(args.out / "results.json")
     except ResultsError as exc:
         return _error(str(exc))
+    if args.format is not None:
+        return _accuracy(results, args)
     check_writable(args.out)
     print(f"report: {write_report(results, args.out)}")
+    return 0
+
+
+def _accuracy(results: dict, args) -> int:
+    """Print the selected cases of ``results`` in ``args.format``; none selected is an error,
+    for a misspelt ID or oracle would otherwise print an empty table that looks like news."""
+    from conformance.accuracy import build, render
+    table = build(results, args.algorithm, args.oracle)
+    if not table.cases:
+        chosen = ", ".join((args.algorithm or []) + (args.oracle or []))
+        return _error(f"{args.out / 'results.json'}: no case of {chosen}")
+    sys.stdout.write(render(table, args.format))
+    if args.format == "markdown":
+        sys.stdout.write("\n")
     return 0
 
 
