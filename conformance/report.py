@@ -121,11 +121,14 @@ svg.sparkline { vertical-align: middle; } svg.chart { display: block; margin: .4
 code.command { display: block; background: #f6f6f6; padding: .4em; user-select: all; }
 img { image-rendering: pixelated; image-rendering: crisp-edges; width: 320px; height: auto;
   border: 1px solid #999; background: #888; }
+img.thumb { width: 160px; } div.wide { overflow-x: auto; max-width: 100%; }
+div.wide table { width: 100%; } td.reason { min-width: 18em; }
 """
 
 
 def write_report(results: dict, out_dir: pathlib.Path) -> pathlib.Path:
-    """Write ``index.html`` and ``cases/<key>.html`` under ``out_dir``; return the index's path.
+    """Write ``index.html``, ``cases/<key>.html`` and ``algorithms/<ID>.html`` under
+    ``out_dir``; return the index's path.
 
     Parameters
     ----------
@@ -159,6 +162,7 @@ def write_report(results: dict, out_dir: pathlib.Path) -> pathlib.Path:
     if operators:
         (out_dir / "operator_mutants.html").write_text(
             _page("Operator mutants", operator_report.body(operators)), encoding="utf-8")
+    _write_algorithm_pages(results, out_dir, mutation, operators)
     index = out_dir / "index.html"
     index.write_text(_with_hsr_costs(_index_page(results.get("run", {}), cases, mutation,
                                                  operators), out_dir), encoding="utf-8")
@@ -487,8 +491,11 @@ def _matrix_row(algorithm: str, oracles: list[str], cells: dict, covered: bool,
         tds += _mutation_cell(algorithm, scores.get(algorithm))
     if operator_scores is not None:
         tds += operator_report.matrix_cell(algorithm, operator_scores.get(algorithm))
+    head = (f'<a href="algorithms/{_esc(quote(_algorithm_page_name(algorithm)))}" '
+            f'title="every case of {_esc(algorithm)}, its figures and bands">{_esc(algorithm)}</a>'
+            if covered else _esc(algorithm))
     return (f'<tr id="{_esc(_slug(algorithm))}"{row_class} data-algorithm="{_esc(algorithm)}" '
-            f'data-family="{_esc(_family(algorithm))}"><td>{_esc(algorithm)}</td>'
+            f'data-family="{_esc(_family(algorithm))}"><td>{head}</td>'
             f'<td class="title">{label}</td>{tds}</tr>')
 
 
@@ -792,3 +799,122 @@ def _anchor(mutant: dict, first: dict) -> str:
     if first.get(mutant["algorithm"]) != mutant["id"]:
         return ""
     return f' id="{_esc(_slug(mutant["algorithm"]))}"'
+
+
+
+# ----------------------------------------------------------------------------- algorithm pages
+
+def _algorithm_page_name(algorithm: str) -> str:
+    return f"{case_slug(algorithm)}.html"
+
+
+def _write_algorithm_pages(results: dict, out_dir: pathlib.Path, mutation: dict | None,
+                           operators: dict | None) -> None:
+    """``algorithms/<ID>.html`` for every ID with a case: the accuracy report of the ID, from
+    the table that ``conformance report --format`` prints (:func:`conformance.accuracy.build`),
+    so that the page and the text never disagree."""
+    from conformance.accuracy import build
+    folder = pathlib.Path(out_dir) / "algorithms"
+    folder.mkdir(parents=True, exist_ok=True)
+    images = {entry.get("key"): entry.get("images") or {} for entry in results.get("cases", [])}
+    scores = (mutation or {}).get("summary", {}).get("algorithms") or {}
+    operator_scores = (operators or {}).get("summary", {}).get("algorithms") or {}
+    for algorithm in sorted({str(e.get("algorithm") or "") for e in results.get("cases", [])}
+                            - {""}):
+        table = build(results, [algorithm])
+        # build takes a family too: an ID without a dash is its own family, and its page must
+        # not take the cases of that family's other IDs.
+        table.cases = [row for row in table.cases if row["algorithm"] == algorithm]
+        table.summary = [cell for cell in table.summary if cell["algorithm"] == algorithm]
+        page = _algorithm_page(algorithm, table, images, scores.get(algorithm),
+                               operator_scores.get(algorithm))
+        (folder / _algorithm_page_name(algorithm)).write_text(page, encoding="utf-8")
+
+
+def _algorithm_page(algorithm: str, table, images: dict, mutants: dict | None,
+                    operators: dict | None) -> str:
+    """One ID's cases against every oracle: the counts, the bands of its known divergences,
+    every case's figures side by side, its mutation score, and its pictures."""
+    from conformance.accuracy import HEADINGS
+    heading = f"{algorithm} {title(algorithm)}".strip()
+    run = table.run
+    counts = "".join(
+        f"<tr><td>{_esc(cell['oracle'])}</td><td>"
+        + " ".join(_badge(status, f"{n} {status}") for status, n in cell["counts"].items())
+        + f'</td><td class="num">{cell["total"]}</td></tr>' for cell in table.summary)
+    divergences = [row for row in table.cases if row["band"] is not None]
+    bands = "".join(
+        f"<tr><td>{_esc(row['oracle'])}</td><td>{_case_link(row, '../cases/')}</td>"
+        f"<td><code>{_esc(row['metric'])}</code></td>"
+        f'<td class="num">{_figure(row["value"])}</td><td class="num">{_band(row["band"])}</td>'
+        f"<td>{_badge(row['status'])}</td><td>{_esc(row['reason'])}</td></tr>"
+        for row in divergences)
+    heads = "".join(f"<th>{_esc(HEADINGS[c])}</th>" for c in (
+        "oracle", "key", "scene", "metric", "value", "criterion", "band", "status", "reason"))
+    rows = "".join(
+        f"<tr><td>{_esc(row['oracle'])}</td><td>{_case_link(row, '../cases/')}</td>"
+        f"<td>{_esc(row['scene'])}</td><td><code>{_esc(row['metric'])}</code></td>"
+        f'<td class="num">{_figure(row["value"])}</td><td>{_esc(row["criterion"])}</td>'
+        f'<td class="num">{_band(row["band"])}</td><td>{_badge(row["status"])}</td>'
+        f"<td class=\"reason\">{_esc(row['reason'])}</td></tr>" for row in table.cases)
+    body = [
+        f'<p><a href="../index.html#{_esc(_slug(algorithm))}">&larr; back to the report</a></p>',
+        f"<h1>{_esc(heading)}</h1>",
+        f"<p>Commit {_esc(run.get('commit', 'unknown'))}, {_esc(run.get('date', 'unknown'))}: "
+        f"{len(table.cases)} cases against {len(table.summary)} oracles. The same table as "
+        f"text: <code>conformance report --format markdown --algorithm "
+        f"{_esc(algorithm)}</code>.</p>",
+        _algorithm_mutation(algorithm, mutants, operators),
+        "<h2>By oracle</h2>\n<table><tr><th>Oracle</th><th>Cases by status, worst first</th>"
+        f"<th>Cases</th></tr>{counts}</table>",
+        ("<h2>Known divergences</h2>\n<p>The band each was judged against (a predicted band "
+         "bound from the case's own measured prediction) and why the two differ.</p>\n<table>"
+         "<tr><th>Oracle</th><th>Case</th><th>Metric</th><th>Value</th><th>Band</th><th>Status"
+         f"</th><th>Reason</th></tr>{bands}</table>") if divergences else "",
+        f'<h2>Every case</h2>\n<div class="wide"><table><tr>{heads}</tr>{rows}</table></div>',
+        _algorithm_pictures(table.cases, images)]
+    return _page(f"{heading}: accuracy", "\n".join(part for part in body if part))
+
+
+def _figure(value) -> str:
+    """A value as the accuracy report prints it (six digits, as the bands it is read against,
+    :func:`conformance.accuracy.figure`), the full value in its tooltip."""
+    from conformance.accuracy import figure
+    return f'<span title="{_esc(repr(value))}">{_esc(figure(value))}</span>'
+
+
+def _band(bounds: list | None) -> str:
+    return "" if bounds is None else f"[{_figure(bounds[0])}, {_figure(bounds[1])}]"
+
+
+def _algorithm_mutation(algorithm: str, mutants: dict | None, operators: dict | None) -> str:
+    """The ID's mutation scores, when a mutation run left its results in the folder."""
+    parts = []
+    if mutants and mutants.get("total"):
+        parts.append(f'<a href="../mutants.html#{_esc(_slug(algorithm))}">planted bugs</a>: '
+                     f"<strong>{mutants['killed']}/{mutants['total']}</strong> killed by the "
+                     f"conformance cases ({mutants.get('equivalent', 0)} equivalent apart)")
+    if operators and operators.get("total"):
+        parts.append(f'<a href="../operator_mutants.html#{_esc(algorithm)}">operator mutants'
+                     f"</a>: <strong>{_esc(operator_report.share(operators))}</strong> killed "
+                     "(95% Wilson interval)")
+    return f"<p>Mutation score: {'; '.join(parts)}.</p>" if parts else ""
+
+
+def _algorithm_pictures(rows: list[dict], images: dict) -> str:
+    """Each case's first pictures (reference, oracle, difference) in a row, small, each
+    linking to itself at full size; loaded lazily, for an ID may have hundreds of cases."""
+    lines = []
+    for row in rows:
+        pictures = images.get(row["key"]) or {}
+        shown = [name for name in _image_order(pictures) if name in FIRST_IMAGES]
+        figures = "".join(
+            f'<figure><a href="{source}"><img class="thumb" loading="lazy" src="{source}" '
+            f'alt="{_esc(name)}"></a><figcaption>{_esc(name)}</figcaption></figure>'
+            for name, source in ((name, _esc(quote("../" + str(pictures[name]).replace(
+                "\\", "/"), safe="/."))) for name in shown))
+        if figures:
+            lines.append(f"<h3>{_case_link(row, '../cases/')} &mdash; {_esc(row['oracle'])}, "
+                         f"{_esc(row['scene'])}</h3>\n<div class=\"images\">{figures}</div>")
+    return ("<h2>Pictures</h2>\n<p>Reference, oracle and their difference, side by side (the "
+            "scale of each case's page).</p>\n" + "\n".join(lines)) if lines else ""

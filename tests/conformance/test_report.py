@@ -1,5 +1,6 @@
 """The HTML report: index with verdict, totals, matrix and case table; one page a case."""
 import copy
+import json
 import re
 
 import numpy as np
@@ -289,3 +290,53 @@ def test_history_round_trip(tmp_path):
     history = read_history(tmp_path / "h.jsonl")
     assert len(history) == 2 and history[-1]["cases"]["a"] == ["pass", 0.5, 0.1]
 
+
+
+def test_write_report_algorithm_page_linked_from_matrix(tmp_path):
+    _, text = read_index(make_results(tmp_path), tmp_path)
+    row = re.search(r'<tr id="LINE-02".*?</tr>', text).group(0)
+    assert '<td><a href="algorithms/LINE-02.html"' in row
+    assert "algorithms/" not in re.search(r'<tr id="HSR-01".*?</tr>', text).group(0)
+    assert sorted(p.name for p in (tmp_path / "algorithms").iterdir()) == [
+        "FILL-05.html", "HSR-07.html", "LINE-02.html"]
+
+
+def test_write_report_algorithm_page_cases_and_bands(tmp_path):
+    write_report(make_results(tmp_path), tmp_path)
+    page = tmp_path / "algorithms" / "LINE-02.html"
+    text = page.read_text(encoding="utf-8")
+    assert "<h1>LINE-02 Bresenham" in text and 'href="../index.html#LINE-02"' in text
+    bands = re.search(r"<h2>Known divergences</h2>.*?</table>", text, re.S).group(0)
+    assert "line-02-skimage-bresenham</a>" in bands and "-steep" not in bands
+    assert '[<span title="2">2</span>, <span title="4">4</span>]' in bands
+    assert "rounding of .5 differs" in bands
+    every = re.search(r"<h2>Every case</h2>.*?</table>", text, re.S).group(0)
+    assert every.count("<tr>") == 3 and "&gt;= 0.99 (loose 0.95)" in every
+    for link in re.findall(r'href="(\.\./cases/[^"]+)"', text):
+        assert (page.parent / link).resolve().is_file(), link
+    assert "Mutation score" not in text and "<h2>Pictures</h2>" not in text
+
+
+def test_write_report_algorithm_page_pictures(tmp_path):
+    write_report(make_results(tmp_path), tmp_path)
+    page = tmp_path / "algorithms" / "HSR-07.html"
+    sources = re.findall(r'<img class="thumb" loading="lazy" src="([^"]+)"',
+                         page.read_text(encoding="utf-8"))
+    assert [s.rsplit("/", 1)[1] for s in sources] == ["reference.png", "oracle.png",
+                                                      "difference.png"]
+    for source in sources:
+        assert (page.parent / source).resolve().is_file(), source
+
+
+def test_write_report_algorithm_page_mutation_score(tmp_path):
+    from conformance import mutants
+    records = [{"algorithm": "HSR-07", "id": f"m{i}", "description": "a bug", "file": "f.py",
+                "status": status, "seconds": 1.0} for i, status in enumerate(["killed",
+                                                                             "survived"])]
+    (tmp_path / "mutants.json").write_text(json.dumps(
+        {"mutants": records, "summary": mutants.score(records), "duration_s": 2.0}))
+    write_report(make_results(tmp_path), tmp_path)
+    text = (tmp_path / "algorithms" / "HSR-07.html").read_text(encoding="utf-8")
+    assert ('<p>Mutation score: <a href="../mutants.html#HSR-07">planted bugs</a>: '
+            "<strong>1/2</strong> killed by the conformance cases (0 equivalent apart).</p>"
+            in text)

@@ -103,8 +103,10 @@ def test_report_in_chromium_pages_images_console_filters(tmp_path):
     out = tmp_path / "report"
     results = _report_after_three_runs(out)
     pages = ["index.html", "trends.html"] + sorted(
-        f"cases/{p.name}" for p in (out / "cases").glob("*.html"))
-    assert len(pages) == 2 + len(results["cases"])
+        f"{p.parent.name}/{p.name}" for p in [*(out / "cases").glob("*.html"),
+                                               *(out / "algorithms").glob("*.html")])
+    algorithms = {c["algorithm"] for c in results["cases"]}
+    assert len(pages) == 2 + len(results["cases"]) + len(algorithms)
     (out / "_harness.html").write_text(HARNESS.replace("PAGES", json.dumps(pages)))
     completed = _chromium(tmp_path, "--virtual-time-budget=20000", "--dump-dom",
                           (out / "_harness.html").as_uri())
@@ -116,6 +118,7 @@ def test_report_in_chromium_pages_images_console_filters(tmp_path):
         assert facts["title"], page
         assert all(ok for _, ok in facts["images"]), (page, facts["images"])
     assert len(seen["cases/hsr-07-pyrender-zbuffer.html"]["images"]) == 4
+    assert len(seen["algorithms/HSR-07.html"]["images"]) == 3       # its pictures, side by side
     assert seen["trends.html"]["svgs"] == 2                 # time and ratio charts
     assert seen["cases/hsr-07-pyrender-zbuffer.html"]["svgs"] == 1      # its sparkline
     # The report's pages log nothing (an uncaught script error would show here).
