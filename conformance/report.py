@@ -60,9 +60,15 @@ MEANINGS = {
     TIMEOUT: "the case ran past its time limit",
 }
 
-# Worst first: a matrix cell shows the worst status of its cases. Unchecked (not-supported,
-# skipped) ranks below any real result but above pass, so a half-checked cell does not look green.
-SEVERITY = (CRASH, TIMEOUT, FAIL, QUALITY_WARNING, KNOWN_DIVERGENCE, NOT_SUPPORTED, SKIPPED, PASS)
+# Worst first: a matrix cell takes the colour of the worst status of its cases and lists its
+# counts in this order. Not-supported and skipped judged nothing, so they rank below pass and
+# colour a cell only when it holds nothing else: ranked above pass, they painted HSR-07 x
+# pyrender "not-supported" over its 102 passing cases, and a reader took the Z-buffer for
+# unjudged (issue 23). The counts beside the colour keep the unjudged cases in sight.
+SEVERITY = (CRASH, TIMEOUT, FAIL, QUALITY_WARNING, KNOWN_DIVERGENCE, PASS, NOT_SUPPORTED, SKIPPED)
+# The matrix cells' names of the statuses, short so that a cell's counts fit a narrow column.
+SHORT = {PASS: "pass", FAIL: "fail", QUALITY_WARNING: "warn", KNOWN_DIVERGENCE: "div",
+         NOT_SUPPORTED: "n/s", SKIPPED: "skip", CRASH: "crash", TIMEOUT: "timeout"}
 FIRST_IMAGES = ("reference", "oracle", "difference")
 # Captions that state what a picture's colours mean (the scale of conformance/images.py).
 CAPTIONS = {
@@ -87,6 +93,18 @@ tr.uncovered td { color: #999; }
 td.cell { text-align: center; white-space: nowrap; }
 td.cell a, .badge { display: inline-block; padding: .1em .5em; border-radius: .3em;
   text-decoration: none; font-weight: 600; font-size: .9em; }
+div.matrix { overflow-x: auto; max-width: 100%; }
+div.matrix table { margin: 0; }
+div.matrix th, div.matrix td { padding: .25em .3em; }
+div.matrix td:first-child, div.matrix tr:first-child th:first-child { position: sticky; left: 0;
+  background: #fff; z-index: 1; white-space: nowrap; }
+div.matrix tr:first-child th:first-child { background: #f3f3f3; }
+div.matrix td.title { min-width: 9em; }
+div.matrix td.cell { white-space: normal; }
+td.cell.counts a { display: block; padding: .15em .25em; line-height: 1.25; font-size: .8em; }
+.bar { display: flex; gap: 1px; height: .5em; margin: .1em 0 .2em; border: 1px solid #fff;
+  background: #fff; } .bar span { min-width: 3px; }
+.count { white-space: nowrap; }
 .verdict { display: inline-block; padding: .2em .8em; border-radius: .3em; font-size: 1.4em;
   font-weight: 700; color: #fff; }
 .verdict.passed { background: #2e7d32; } .verdict.failed { background: #c62828; }
@@ -103,11 +121,14 @@ svg.sparkline { vertical-align: middle; } svg.chart { display: block; margin: .4
 code.command { display: block; background: #f6f6f6; padding: .4em; user-select: all; }
 img { image-rendering: pixelated; image-rendering: crisp-edges; width: 320px; height: auto;
   border: 1px solid #999; background: #888; }
+img.thumb { width: 160px; } div.wide { overflow-x: auto; max-width: 100%; }
+div.wide table { width: 100%; } td.reason { min-width: 18em; }
 """
 
 
 def write_report(results: dict, out_dir: pathlib.Path) -> pathlib.Path:
-    """Write ``index.html`` and ``cases/<key>.html`` under ``out_dir``; return the index's path.
+    """Write ``index.html``, ``cases/<key>.html`` and ``algorithms/<ID>.html`` under
+    ``out_dir``; return the index's path.
 
     Parameters
     ----------
@@ -141,6 +162,7 @@ def write_report(results: dict, out_dir: pathlib.Path) -> pathlib.Path:
     if operators:
         (out_dir / "operator_mutants.html").write_text(
             _page("Operator mutants", operator_report.body(operators)), encoding="utf-8")
+    _write_algorithm_pages(results, out_dir, mutation, operators)
     index = out_dir / "index.html"
     index.write_text(_with_hsr_costs(_index_page(results.get("run", {}), cases, mutation,
                                                  operators), out_dir), encoding="utf-8")
@@ -226,10 +248,6 @@ def _page_name(entry: dict) -> str:
 def _rank(status: str) -> int:
     # An unknown status ranks as the worst: a report must never make it look harmless.
     return SEVERITY.index(status) if status in SEVERITY else -1
-
-
-def _worst(statuses) -> str:
-    return min(statuses, key=_rank)
 
 
 def _case_order(entry: dict):
@@ -389,9 +407,12 @@ def _totals(cases: list[dict]) -> str:
 
 
 def _legend() -> str:
-    rows = "".join(f"<tr><td>{_badge(status)}</td><td>{_esc(MEANINGS[status])}</td></tr>"
-                   for status in STATUSES)
-    return f"<h2>Legend</h2>\n<table>{rows}</table>"
+    rows = "".join(f"<tr><td>{_badge(status)}</td><td>{_esc(SHORT[status])}</td>"
+                   f"<td>{_esc(MEANINGS[status])}</td></tr>" for status in STATUSES)
+    return ("<h2>Legend</h2>\n<p>A matrix cell counts its cases by status, worst first, and "
+            "takes the colour of the worst status that judged something (not-supported and "
+            "skipped colour a cell only when it holds nothing else).</p>\n<table><tr><th>Status"
+            f"</th><th>In the matrix</th><th>Meaning</th></tr>{rows}</table>")
 
 
 def _oracle_table(run: dict) -> str:
@@ -451,8 +472,10 @@ def _matrix(cases: list[dict], oracles: list[str], scores: dict | None = None,
                              operator_scores) for algorithm in algorithms]
     total = sum(len(ids) for ids in groups.values())
     coverage = f"<p>{len(covered)} of {total} algorithms have at least one case.</p>"
-    return (f"{coverage}\n<table><tr><th>ID</th><th>Algorithm</th>{heads}</tr>\n"
-            + "\n".join(rows) + "</table>")
+    # The table scrolls inside its own box, the ID column held in place, so that a narrow
+    # window cuts no column off the page; at 1280 px the compact cells fit without scrolling.
+    return (f'{coverage}\n<div class="matrix"><table><tr><th>ID</th><th>Algorithm</th>{heads}'
+            "</tr>\n" + "\n".join(rows) + "</table></div>")
 
 
 def _matrix_row(algorithm: str, oracles: list[str], cells: dict, covered: bool,
@@ -468,25 +491,51 @@ def _matrix_row(algorithm: str, oracles: list[str], cells: dict, covered: bool,
         tds += _mutation_cell(algorithm, scores.get(algorithm))
     if operator_scores is not None:
         tds += operator_report.matrix_cell(algorithm, operator_scores.get(algorithm))
+    head = (f'<a href="algorithms/{_esc(quote(_algorithm_page_name(algorithm)))}" '
+            f'title="every case of {_esc(algorithm)}, its figures and bands">{_esc(algorithm)}</a>'
+            if covered else _esc(algorithm))
     return (f'<tr id="{_esc(_slug(algorithm))}"{row_class} data-algorithm="{_esc(algorithm)}" '
-            f'data-family="{_esc(_family(algorithm))}"><td>{_esc(algorithm)}</td>'
-            f"<td>{label}</td>{tds}</tr>")
+            f'data-family="{_esc(_family(algorithm))}"><td>{head}</td>'
+            f'<td class="title">{label}</td>{tds}</tr>')
+
+
+def status_counts(statuses) -> dict[str, int]:
+    """How many of ``statuses`` are of each status, worst first (:data:`SEVERITY`; an unknown
+    status before all, as :func:`_rank` ranks it): the first key is the one a cell shows.
+
+    >>> status_counts(["pass", "not-supported", "pass", "fail"])
+    {'fail': 1, 'pass': 2, 'not-supported': 1}
+    >>> next(iter(status_counts(["not-supported", "pass"])))
+    'pass'
+    """
+    counts: dict[str, int] = {}
+    for status in statuses:
+        counts[str(status)] = counts.get(str(status), 0) + 1
+    return dict(sorted(counts.items(), key=lambda item: (_rank(item[0]), item[0])))
 
 
 def _matrix_cell(algorithm: str, oracle: str, entries: list[dict]) -> str:
     column = f' data-col="{_esc(oracle)}"'
     if not entries:
         return f'<td class="cell"{column} data-statuses="" title="no case yet">&mdash;</td>'
-    status = _worst(entry.get("status", "") for entry in entries)
+    counts = status_counts(entry.get("status", "") for entry in entries)
+    status = next(iter(counts))
     background, colour = COLOURS.get(status, UNKNOWN_COLOUR)
     target = (f"cases/{_page_name(entries[0])}" if len(entries) == 1
               else f"#{_cell_anchor(algorithm, oracle)}")
     breakdown = ", ".join(f"{entry.get('status')}: {entry.get('key')}" for entry in entries)
-    statuses = " ".join(sorted({str(entry.get("status", "")) for entry in entries}))
-    return (f'<td class="cell"{column} data-statuses="{_esc(statuses)}">'
-            f'<a href="{_esc(quote(target, safe="/#."))}" '
+    statuses = " ".join(sorted(counts))
+    # The bar's segments in the order of the counts, each as wide as its share of the cases;
+    # a cell of one status has none, for its colour says it all.
+    segments = "".join(f'<span style="flex-grow:{n};background:'
+                       f'{COLOURS.get(s, UNKNOWN_COLOUR)[0]}"></span>' for s, n in counts.items())
+    bar = f'<span class="bar">{segments}</span>' if len(counts) > 1 else ""
+    numbers = "&nbsp;&middot; ".join(f'<span class="count">{n} {_esc(SHORT.get(s, s))}</span>'
+                                for s, n in counts.items())
+    return (f'<td class="cell counts"{column} data-status="{_esc(status)}" '
+            f'data-statuses="{_esc(statuses)}"><a href="{_esc(quote(target, safe="/#."))}" '
             f'title="{_esc(breakdown)}" style="background:{background};color:{colour}">'
-            f"{_esc(status)} &times;{len(entries)}</a></td>")
+            f"{bar}{numbers}</a></td>")
 
 
 def _cell_anchor(algorithm: str, oracle: str) -> str:
@@ -750,3 +799,122 @@ def _anchor(mutant: dict, first: dict) -> str:
     if first.get(mutant["algorithm"]) != mutant["id"]:
         return ""
     return f' id="{_esc(_slug(mutant["algorithm"]))}"'
+
+
+
+# ----------------------------------------------------------------------------- algorithm pages
+
+def _algorithm_page_name(algorithm: str) -> str:
+    return f"{case_slug(algorithm)}.html"
+
+
+def _write_algorithm_pages(results: dict, out_dir: pathlib.Path, mutation: dict | None,
+                           operators: dict | None) -> None:
+    """``algorithms/<ID>.html`` for every ID with a case: the accuracy report of the ID, from
+    the table that ``conformance report --format`` prints (:func:`conformance.accuracy.build`),
+    so that the page and the text never disagree."""
+    from conformance.accuracy import build
+    folder = pathlib.Path(out_dir) / "algorithms"
+    folder.mkdir(parents=True, exist_ok=True)
+    images = {entry.get("key"): entry.get("images") or {} for entry in results.get("cases", [])}
+    scores = (mutation or {}).get("summary", {}).get("algorithms") or {}
+    operator_scores = (operators or {}).get("summary", {}).get("algorithms") or {}
+    for algorithm in sorted({str(e.get("algorithm") or "") for e in results.get("cases", [])}
+                            - {""}):
+        table = build(results, [algorithm])
+        # build takes a family too: an ID without a dash is its own family, and its page must
+        # not take the cases of that family's other IDs.
+        table.cases = [row for row in table.cases if row["algorithm"] == algorithm]
+        table.summary = [cell for cell in table.summary if cell["algorithm"] == algorithm]
+        page = _algorithm_page(algorithm, table, images, scores.get(algorithm),
+                               operator_scores.get(algorithm))
+        (folder / _algorithm_page_name(algorithm)).write_text(page, encoding="utf-8")
+
+
+def _algorithm_page(algorithm: str, table, images: dict, mutants: dict | None,
+                    operators: dict | None) -> str:
+    """One ID's cases against every oracle: the counts, the bands of its known divergences,
+    every case's figures side by side, its mutation score, and its pictures."""
+    from conformance.accuracy import HEADINGS
+    heading = f"{algorithm} {title(algorithm)}".strip()
+    run = table.run
+    counts = "".join(
+        f"<tr><td>{_esc(cell['oracle'])}</td><td>"
+        + " ".join(_badge(status, f"{n} {status}") for status, n in cell["counts"].items())
+        + f'</td><td class="num">{cell["total"]}</td></tr>' for cell in table.summary)
+    divergences = [row for row in table.cases if row["band"] is not None]
+    bands = "".join(
+        f"<tr><td>{_esc(row['oracle'])}</td><td>{_case_link(row, '../cases/')}</td>"
+        f"<td><code>{_esc(row['metric'])}</code></td>"
+        f'<td class="num">{_figure(row["value"])}</td><td class="num">{_band(row["band"])}</td>'
+        f"<td>{_badge(row['status'])}</td><td>{_esc(row['reason'])}</td></tr>"
+        for row in divergences)
+    heads = "".join(f"<th>{_esc(HEADINGS[c])}</th>" for c in (
+        "oracle", "key", "scene", "metric", "value", "criterion", "band", "status", "reason"))
+    rows = "".join(
+        f"<tr><td>{_esc(row['oracle'])}</td><td>{_case_link(row, '../cases/')}</td>"
+        f"<td>{_esc(row['scene'])}</td><td><code>{_esc(row['metric'])}</code></td>"
+        f'<td class="num">{_figure(row["value"])}</td><td>{_esc(row["criterion"])}</td>'
+        f'<td class="num">{_band(row["band"])}</td><td>{_badge(row["status"])}</td>'
+        f"<td class=\"reason\">{_esc(row['reason'])}</td></tr>" for row in table.cases)
+    body = [
+        f'<p><a href="../index.html#{_esc(_slug(algorithm))}">&larr; back to the report</a></p>',
+        f"<h1>{_esc(heading)}</h1>",
+        f"<p>Commit {_esc(run.get('commit', 'unknown'))}, {_esc(run.get('date', 'unknown'))}: "
+        f"{len(table.cases)} cases against {len(table.summary)} oracles. The same table as "
+        f"text: <code>conformance report --format markdown --algorithm "
+        f"{_esc(algorithm)}</code>.</p>",
+        _algorithm_mutation(algorithm, mutants, operators),
+        "<h2>By oracle</h2>\n<table><tr><th>Oracle</th><th>Cases by status, worst first</th>"
+        f"<th>Cases</th></tr>{counts}</table>",
+        ("<h2>Known divergences</h2>\n<p>The band each was judged against (a predicted band "
+         "bound from the case's own measured prediction) and why the two differ.</p>\n<table>"
+         "<tr><th>Oracle</th><th>Case</th><th>Metric</th><th>Value</th><th>Band</th><th>Status"
+         f"</th><th>Reason</th></tr>{bands}</table>") if divergences else "",
+        f'<h2>Every case</h2>\n<div class="wide"><table><tr>{heads}</tr>{rows}</table></div>',
+        _algorithm_pictures(table.cases, images)]
+    return _page(f"{heading}: accuracy", "\n".join(part for part in body if part))
+
+
+def _figure(value) -> str:
+    """A value as the accuracy report prints it (six digits, as the bands it is read against,
+    :func:`conformance.accuracy.figure`), the full value in its tooltip."""
+    from conformance.accuracy import figure
+    return f'<span title="{_esc(repr(value))}">{_esc(figure(value))}</span>'
+
+
+def _band(bounds: list | None) -> str:
+    return "" if bounds is None else f"[{_figure(bounds[0])}, {_figure(bounds[1])}]"
+
+
+def _algorithm_mutation(algorithm: str, mutants: dict | None, operators: dict | None) -> str:
+    """The ID's mutation scores, when a mutation run left its results in the folder."""
+    parts = []
+    if mutants and mutants.get("total"):
+        parts.append(f'<a href="../mutants.html#{_esc(_slug(algorithm))}">planted bugs</a>: '
+                     f"<strong>{mutants['killed']}/{mutants['total']}</strong> killed by the "
+                     f"conformance cases ({mutants.get('equivalent', 0)} equivalent apart)")
+    if operators and operators.get("total"):
+        parts.append(f'<a href="../operator_mutants.html#{_esc(algorithm)}">operator mutants'
+                     f"</a>: <strong>{_esc(operator_report.share(operators))}</strong> killed "
+                     "(95% Wilson interval)")
+    return f"<p>Mutation score: {'; '.join(parts)}.</p>" if parts else ""
+
+
+def _algorithm_pictures(rows: list[dict], images: dict) -> str:
+    """Each case's first pictures (reference, oracle, difference) in a row, small, each
+    linking to itself at full size; loaded lazily, for an ID may have hundreds of cases."""
+    lines = []
+    for row in rows:
+        pictures = images.get(row["key"]) or {}
+        shown = [name for name in _image_order(pictures) if name in FIRST_IMAGES]
+        figures = "".join(
+            f'<figure><a href="{source}"><img class="thumb" loading="lazy" src="{source}" '
+            f'alt="{_esc(name)}"></a><figcaption>{_esc(name)}</figcaption></figure>'
+            for name, source in ((name, _esc(quote("../" + str(pictures[name]).replace(
+                "\\", "/"), safe="/."))) for name in shown))
+        if figures:
+            lines.append(f"<h3>{_case_link(row, '../cases/')} &mdash; {_esc(row['oracle'])}, "
+                         f"{_esc(row['scene'])}</h3>\n<div class=\"images\">{figures}</div>")
+    return ("<h2>Pictures</h2>\n<p>Reference, oracle and their difference, side by side (the "
+            "scale of each case's page).</p>\n" + "\n".join(lines)) if lines else ""
