@@ -18,8 +18,15 @@ from conformance.pixel_classes import primitive_keys
 from reference_impl.framebuffer import RenderResult
 
 
-def _keys(renders: dict[str, RenderResult]) -> dict[str, np.ndarray]:
-    """Each render's primitive keys, at the triangle level where every render has triangle ids."""
+def render_keys(renders: dict[str, RenderResult]) -> dict[str, np.ndarray]:
+    """Each render's primitive keys (:func:`conformance.pixel_classes.primitive_keys`), at the
+    triangle level where every render has triangle ids, else at the instance level: one level
+    for all, or a triangle key would never equal an instance key.
+
+    >>> one = RenderResult(np.zeros((1, 1, 3)), np.ones((1, 1)), np.array([[2]], np.int32))
+    >>> render_keys({"reference": one})["reference"].tolist()
+    [[2]]
+    """
     triangles = all(r.triangle_ids is not None for r in renders.values())
     return {name: primitive_keys(render, triangles) for name, render in renders.items()}
 
@@ -47,8 +54,17 @@ def agreement_matrix(renders: dict[str, RenderResult]) -> tuple[list[str], np.nd
     >>> agreement_matrix({"reference": one, "a": one, "b": two})[1].tolist()
     [[0, 0, 1], [0, 0, 1], [1, 1, 0]]
     """
-    keys = _keys(renders)
-    names = list(renders)
+    return key_matrix(render_keys(renders))
+
+
+def key_matrix(keys: dict[str, np.ndarray]) -> tuple[list[str], np.ndarray]:
+    """:func:`agreement_matrix` of primitive keys (:func:`render_keys`, or keys saved by a run:
+    ``conformance.agreement``): name -> (H, W) int64 key image, -1 where nothing is seen.
+
+    >>> key_matrix({"reference": np.array([[0, -1]]), "a": np.array([[0, 1]])})[1].tolist()
+    [[0, 1], [1, 0]]
+    """
+    names = list(keys)
     counts = np.zeros((len(names), len(names)), np.int64)
     for i, a in enumerate(names):
         for j, b in enumerate(names):
@@ -65,7 +81,7 @@ def camps(renders: dict[str, RenderResult], row: int, col: int) -> list[tuple[st
     >>> camps({"reference": one, "a": two, "b": one}, 0, 0)
     [('reference', 'b'), ('a',)]
     """
-    return _camps(_keys(renders), row, col)
+    return _camps(render_keys(renders), row, col)
 
 
 def _camps(keys: dict[str, np.ndarray], row: int, col: int) -> list[tuple[str, ...]]:
@@ -85,14 +101,40 @@ def disagreements(renders: dict[str, RenderResult], reference: str = "reference"
     >>> dict(disagreements({"reference": one, "a": two, "b": two}))
     {(('reference',), ('a', 'b')): 1}
     """
-    keys = _keys(renders)
-    mine = keys[reference]
-    differ = np.zeros(mine.shape, bool)
-    for key in keys.values():
-        differ |= key != mine
+    return key_splits(render_keys(renders), reference)
+
+
+def key_splits(keys: dict[str, np.ndarray], reference: str = "reference") -> Counter:
+    """:func:`disagreements` of primitive keys (as :func:`key_matrix` takes them), every
+    differing pixel at once: the camps of a pixel are the renders grouped by equal keys, each
+    group in ``keys``' order, the groups in the order of their first render, the reference's
+    group moved first.
+
+    >>> sorted(key_splits({"reference": np.array([[0, 0, 5]]), "a": np.array([[0, 1, 6]]),
+    ...                    "b": np.array([[0, 1, 5]])}).items())
+    [((('reference',), ('a', 'b')), 1), ((('reference', 'b'), ('a',)), 1)]
+    """
+    names = list(keys)
+    stack = np.stack([np.asarray(keys[name], np.int64) for name in names])
+    seen = stack[:, (stack != stack[names.index(reference)]).any(axis=0)]
+    # Each render's label at a pixel: the index of the first render showing the same key, so
+    # that two pixels split alike get the same column of labels whatever the keys are.
+    labels = np.empty(seen.shape, np.int64)
+    for i in range(len(names)):
+        labels[i] = i
+        for j in range(i - 1, -1, -1):
+            labels[i] = np.where(seen[j] == seen[i], j, labels[i])
     found: Counter = Counter()
-    for row, col in zip(*np.nonzero(differ)):
-        found[tuple(_camps(keys, int(row), int(col)))] += 1
+    if not seen.shape[1]:
+        return found
+    columns, pixels = np.unique(labels.T, axis=0, return_counts=True)
+    first = names.index(reference)
+    for column, count in zip(columns, pixels):
+        groups: dict[int, list[str]] = {}
+        for name, label in zip(names, column):
+            groups.setdefault(int(label), []).append(name)
+        ordered = sorted(groups.values(), key=lambda group: names[first] not in group)
+        found[tuple(tuple(group) for group in ordered)] += int(count)
     return found
 
 
