@@ -32,6 +32,11 @@ class Measurement:
     later_images : callable, optional
         Images too costly to make for a measurement nobody may look at, made only when written
         (:meth:`all_images`): ``conformance run`` writes every case's, the tests a failure's.
+    renders : dict
+        The renders the measurement compared, scene -> renderer (``"reference"`` or the
+        oracle's name) -> render: ``conformance run`` saves what of them the agreement across
+        oracles needs (``conformance.agreement``), the only place where the renders of one
+        scene by every oracle meet. Empty for a case that compares no scene's renders.
     """
 
     metrics: dict[str, float]
@@ -40,6 +45,7 @@ class Measurement:
     images: dict[str, np.ndarray] = field(default_factory=dict)
     notes: str = ""
     later_images: Callable[[], dict[str, np.ndarray]] | None = None
+    renders: dict[str, dict[str, Any]] = field(default_factory=dict)
 
     def all_images(self) -> dict[str, np.ndarray]:
         """``images`` and the ``later_images``, made now.

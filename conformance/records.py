@@ -113,6 +113,7 @@ got 'x'
         _expect(source, f"run.changes[{i}]", change, dict, optional=False)
         for field in ("key", "before", "after"):
             _expect(source, f"run.changes[{i}].{field}", change.get(field), str, optional=False)
+    _check_agreement(source, results.get("agreement"))
     seen: dict[str, int] = {}
     for i, record in enumerate(results["cases"]):
         _check_case(source, i, record)
@@ -170,6 +171,45 @@ def read_results(path, unique_keys: bool = True) -> dict:
         raise ResultsError(f"{path}: not a run's results (nested too deeply)") from None
     check_results(results, str(path), unique_keys)
     return results
+
+
+def _check_agreement(source: str, agreement) -> None:
+    """The optional ``agreement`` of a run (``conformance.agreement.run_agreement``): scene ->
+    an object with ``names`` (strings), ``counts`` (one list of numbers a name) and ``splits``
+    (objects with ``camps``, ``pixels`` and ``line``), each of the type the runner writes.
+
+    >>> _check_agreement("r.json", {"cube": {"names": ["reference"], "counts": [[0]],
+    ...                                      "splits": [{"camps": [], "pixels": 1, "line": 3}]}})
+    Traceback (most recent call last):
+    ...
+    conformance.records.ResultsError: r.json: agreement.cube.splits[0].line: expected a string, \
+got 3
+    """
+    _expect(source, "agreement", agreement, dict)
+    for scene, entry in (agreement or {}).items():
+        where = f"agreement.{_shown(scene)[1:-1]}"
+        _expect(source, where, entry, dict, optional=False)
+        for field in ("names", "counts", "splits"):
+            _expect(source, f"{where}.{field}", entry.get(field), list, optional=False)
+        for i, name in enumerate(entry["names"]):
+            _expect(source, f"{where}.names[{i}]", name, str, optional=False)
+        if len(entry["counts"]) != len(entry["names"]):
+            raise ResultsError(f"{source}: {where}.counts: expected {len(entry['names'])} rows, "
+                               f"one a name, got {len(entry['counts'])}")
+        for i, row in enumerate(entry["counts"]):
+            _expect(source, f"{where}.counts[{i}]", row, list, optional=False)
+            if len(row) != len(entry["names"]):
+                raise ResultsError(f"{source}: {where}.counts[{i}]: expected "
+                                   f"{len(entry['names'])} numbers, got {len(row)}")
+            for j, count in enumerate(row):
+                _expect(source, f"{where}.counts[{i}][{j}]", count, (int, float), optional=False)
+        for i, split in enumerate(entry["splits"]):
+            _expect(source, f"{where}.splits[{i}]", split, dict, optional=False)
+            _expect(source, f"{where}.splits[{i}].camps", split.get("camps"), list,
+                    optional=False)
+            _expect(source, f"{where}.splits[{i}].pixels", split.get("pixels"), (int, float),
+                    optional=False)
+            _expect(source, f"{where}.splits[{i}].line", split.get("line"), str, optional=False)
 
 
 def _refuse(constant: str):

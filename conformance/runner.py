@@ -35,6 +35,12 @@ Runs survive faults:
   its remaining cases are ``skipped`` with the reason (``"vtk: 2 consecutive timeouts; circuit
   open"``), which the report's oracle table shows too. A case that raises is not a fault of
   the oracle (the worker answered): it is that case's crash and does not count.
+
+Triangulation across oracles (:mod:`conformance.agreement`): no process holds every oracle's
+render of a scene, so each worker saves the renders its cases compared (their primitive ids)
+under ``<out>/agreement/``, and the run ends by reading them back into ``results.json``'s
+``agreement``: per scene the renderer x renderer matrix and which renderers side with which.
+A fresh run clears that folder first (a resume keeps it, with the records it keeps).
 """
 from __future__ import annotations
 
@@ -44,6 +50,7 @@ import math
 import multiprocessing
 import os
 import platform
+import shutil
 import signal
 import socket
 import subprocess
@@ -111,14 +118,16 @@ class FolderBusy(RuntimeError):
 
 
 def execute(case: Case, oracle, images_dir: Path | None,
-            images_of: Collection[str] | None = None) -> dict:
+            images_of: Collection[str] | None = None, renders_dir: Path | None = None) -> dict:
     """Measure one case in this process, judge it, and return its JSON record.
 
     The measurement returns numbers; the verdict comes from the case's declared criterion
     (``conformance.verdict``). An oracle that refuses the input makes it ``not-supported``; any
     other exception, or a measurement that is not a :class:`Measurement`, is a ``crash``.
     The measurement's images are written under ``images_dir`` (if given) for every status, or
-    only for the statuses in ``images_of`` (the tests keep a failure's images alone).
+    only for the statuses in ``images_of`` (the tests keep a failure's images alone). The
+    renders it compared (``Measurement.renders``) are saved under ``renders_dir`` (if given)
+    for the agreement across oracles (:mod:`conformance.agreement`).
     """
     from oracles.base import NotSupported
     started = time.perf_counter()
@@ -143,6 +152,9 @@ def execute(case: Case, oracle, images_dir: Path | None,
             images_of is None or verdict.status in images_of):
         record["images"] = write_images(measurement.all_images(), images_dir / case.key,
                                         images_dir.name + "/" + case.key)
+    if renders_dir is not None and measurement is not None and measurement.renders:
+        from conformance.agreement import save_renders
+        save_renders(renders_dir, measurement.renders)
     return record
 
 
@@ -212,13 +224,14 @@ def die_with_parent(parent_pid: int | None = None):
 
 
 def _worker(connection, oracle_name: str, images_dir: str | None, case_modules=(),
-            parent_pid: int | None = None, clock_cells=None):
+            parent_pid: int | None = None, clock_cells=None, renders_dir: str | None = None):
     """Worker process: load the oracle and the cases, report ready, run the cases it is sent.
 
     The first message is ``("ready", available, reason)``; then one record a case key, until
     ``None``. An unavailable oracle's worker ends after its ready message. The cases see the
     oracle through :class:`conformance.oracle_clock.TimedOracle`, which keeps the time of its
-    calls in ``clock_cells`` (shared with the parent).
+    calls in ``clock_cells`` (shared with the parent); the renders they compare are saved
+    under ``renders_dir`` (:func:`execute`).
     """
     die_with_parent(parent_pid)
     with contextlib.suppress(OSError):
@@ -241,15 +254,17 @@ def _worker(connection, oracle_name: str, images_dir: str | None, case_modules=(
         key = connection.recv()
         if key is None:
             return
-        connection.send(execute(find_case(key), oracle, Path(images_dir) if images_dir else None))
+        connection.send(execute(find_case(key), oracle, Path(images_dir) if images_dir else None,
+                                renders_dir=Path(renders_dir) if renders_dir else None))
 
 
 class _Worker:
     """The parent's handle on one oracle's worker process, restarted after a fault."""
 
-    def __init__(self, oracle_name: str, images_dir: Path | None, case_modules=()):
+    def __init__(self, oracle_name: str, images_dir: Path | None, case_modules=(),
+                 renders_dir: Path | None = None):
         self.oracle_name, self.images_dir = oracle_name, images_dir
-        self.case_modules = tuple(case_modules)
+        self.case_modules, self.renders_dir = tuple(case_modules), renders_dir
         self.process: BaseProcess | None = None
         self.startup_s: float | None = None     # seconds the latest start took, until ready
         self.clock: OracleClock | None = None   # the oracle's time in the worker, shared
@@ -268,7 +283,8 @@ class _Worker:
         self.process = process = context.Process(
             target=_worker, args=(child, self.oracle_name,
                                   str(self.images_dir) if self.images_dir else None,
-                                  self.case_modules, os.getpid(), self.clock.cells),
+                                  self.case_modules, os.getpid(), self.clock.cells,
+                                  str(self.renders_dir) if self.renders_dir else None),
             daemon=True)
         process.start()
         child.close()               # the worker's end: its death must read as end of file here
@@ -519,7 +535,8 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float | None = None,
     queues at once, each in its own worker (``conformance.scheduling``). ``timeout`` (seconds)
     bounds each case's time inside its oracle's calls and, apart, the rest of the case (its
     measurement); None gives each oracle its default (:func:`default_timeout`) and the
-    measurement :data:`DEFAULT_TIMEOUT_S`.
+    measurement :data:`DEFAULT_TIMEOUT_S`. The results end with ``agreement``
+    (:func:`conformance.agreement.run_agreement`), from the renders the workers saved.
     """
     from conformance.progress import call_if_any, finished_callback
     from conformance.scheduling import insert_record, run_queues, shard_cases
@@ -542,9 +559,16 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float | None = None,
         if shard:
             run["shard"] = f"{shard[0]}/{shard[1]}"
         kept = _resume(out_dir / RESULTS_NAME, run, cases, progress) if resume else {}
-        results = {"schema": 1, "run": run, "cases": []}
+        from conformance import agreement
+        renders_dir = out_dir / agreement.FOLDER
+        if not kept:
+            # The renders saved by an earlier run (another commit, another selection) must not
+            # stand in for this run's; a resume keeps them with the records measured beside them.
+            shutil.rmtree(renders_dir, ignore_errors=True)
+        records: list[dict] = []
+        results = {"schema": 1, "run": run, "cases": records}
         store = _Store(out_dir, run, resumed="resumed" in run) if history else None
-        workers = {name: _Worker(name, out_dir / "images", case_modules)
+        workers = {name: _Worker(name, out_dir / "images", case_modules, renders_dir)
                    for name in sorted({c.oracle for c in cases})}
         breaker, checked = CircuitBreaker(), set[str]()
         earlier = run.pop("earlier_s", 0.0)     # the interrupted runs' time, on a resume
@@ -588,6 +612,7 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float | None = None,
             run_queues(cases, run_case, parallel_oracles, record_case,
                        on_start=getattr(progress, "started", None),
                        stop=lambda outcome: stop_on_failure and outcome[0]["status"] in FAILING)
+            results["agreement"] = agreement.run_agreement(renders_dir, records)
             write_results(results, out_dir / RESULTS_NAME)
             if store is not None:
                 store.finish(run)

@@ -189,7 +189,9 @@ def merge_results(folders, out: Path) -> dict:
     they are, make up all n of them. The merged run keeps the first shard's machine, the union
     of the oracles' availability, the latest date and, as its duration, the longest shard's
     (the wall time of the CI matrix); ``run["shards"]`` lists each shard's own. Images are
-    copied under ``out/images`` where the records' relative paths expect them. Raises
+    copied under ``out/images`` where the records' relative paths expect them, the saved
+    renders under ``out/agreement``, and the agreement across oracles is computed from their
+    union (``conformance.agreement``: a scene whose oracles ran in different shards). Raises
     ``ValueError`` with one line on any inconsistency.
     """
     runs: list[tuple[Path, dict]] = []
@@ -226,9 +228,14 @@ def merge_results(folders, out: Path) -> dict:
     run.pop("shard", None)
     merged = {**first, "run": run, "cases": sorted(cases, key=case_order)}
     out.mkdir(parents=True, exist_ok=True)
+    from conformance.agreement import FOLDER, run_agreement
     for folder, _ in runs:
-        if (folder / "images").is_dir() and folder.resolve() != out.resolve():
-            shutil.copytree(folder / "images", out / "images", dirs_exist_ok=True)
+        for part in ("images", FOLDER):
+            if (folder / part).is_dir() and folder.resolve() != out.resolve():
+                shutil.copytree(folder / part, out / part, dirs_exist_ok=True)
+    # Each shard saw some oracles of a scene: the agreement is computed again from the union of
+    # their saved renders (the reference's, the same in every shard, once).
+    merged["agreement"] = run_agreement(out / FOLDER, merged["cases"])
     from conformance.runner import write_results
     write_results(merged, out / "results.json")
     return merged

@@ -61,7 +61,8 @@ GEOMETRY_ORACLES = {"pyrender": True, "vtk": False, "opengl": False, "mitsuba": 
 
 def measure_scene(oracle, scene: str, unlit_colour: bool) -> Measurement:
     """Coverage, ids, depth and colour of the oracle's render of ``scene`` against the
-    reference's, with the counts of each divergence rule."""
+    reference's, with the counts of each divergence rule; the two renders go with it, for the
+    run's agreement across oracles (``conformance.agreement``)."""
     measured, images = scenes.comparison(oracle, scene, unlit_colour)
     measured = dict(measured)
     if oracle.name in DEPTH_EXTRA:
@@ -71,7 +72,10 @@ def measure_scene(oracle, scene: str, unlit_colour: bool) -> Measurement:
                                                     scenes.reference_render(scene),
                                                     scenes.oracle_render(oracle, scene))
         measured[DEPTH_ALONG_NORMAL] = _along_normal[key]
-    return geometry_measurement(measured, images, scenes.visibility_level(oracle, scene))
+    result = geometry_measurement(measured, images, scenes.visibility_level(oracle, scene))
+    result.renders = {scene: {"reference": scenes.reference_render(scene),
+                              oracle.name: scenes.oracle_render(oracle, scene)}}
+    return result
 
 
 def geometry_measurement(measured: dict, images: dict, level: str) -> Measurement:

@@ -109,6 +109,16 @@ def viewpoints(count: int = VIEWPOINTS, seed: int = VIEWPOINT_SEED) -> list[tupl
     return [DIRECTION, *(tuple(float(x) for x in row) for row in drawn)]
 
 
+def case_scene(mesh: str, view: int) -> str:
+    """The ``scene`` of the cases of ``mesh`` from viewpoint ``view``: its file's name, the
+    viewpoint and the shading.
+
+    >>> case_scene("sphere", 1)
+    'sphere.ply, viewpoint 1, gouraud'
+    """
+    return f"{real_meshes()[mesh].name}, viewpoint {view}, {SHADINGS[view % len(SHADINGS)]}"
+
+
 def scene_label(mesh: str, view: int) -> str:
     """The name of mesh ``mesh`` seen from viewpoint ``view``: ``airplane_view0_flat``."""
     return f"{mesh}_view{view}_{SHADINGS[view % len(SHADINGS)]}"
@@ -170,6 +180,8 @@ def measure_real(oracle, mesh: str, view: int) -> Measurement:
         result.details.update({"mesh": mesh, "viewpoint": list(viewpoints()[view]),
                                "seed": VIEWPOINT_SEED,
                                "triangles": int(len(scene.meshes["mesh"].faces))})
+        # Under the scene's name in its cases, which the run's agreement reads them by.
+        result.renders = {case_scene(mesh, view): {"reference": reference, oracle.name: theirs}}
         _measured[key] = result
     return _measured[key]
 
@@ -214,7 +226,7 @@ def _declare() -> None:
                         continue
                     colour = "VIEW-01" if oracle in UNLIT_ORACLES else COLOUR_ALGORITHM[shading]
                     case("HSR-07" if check.name == "geometry" else colour,
-                         scene=f"{meshes[mesh].name}, viewpoint {view}, {shading}",
+                         scene=case_scene(mesh, view),
                          oracle=oracle, metric=check.metric, criterion=check.criterion,
                          expect=dict(check.expect), name=name,
                          params={"mesh": mesh, "view": view},
