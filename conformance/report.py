@@ -141,9 +141,16 @@ def write_report(results: dict, out_dir: pathlib.Path) -> pathlib.Path:
     if operators:
         (out_dir / "operator_mutants.html").write_text(
             _page("Operator mutants", operator_report.body(operators)), encoding="utf-8")
+    agreement = results.get("agreement") or {}
+    if agreement:
+        (out_dir / "agreement").mkdir(exist_ok=True)
+    for scene, entry in agreement.items():
+        (out_dir / "agreement" / f"{case_slug(scene)}.html").write_text(
+            _agreement_page(scene, entry, cases), encoding="utf-8")
     index = out_dir / "index.html"
     index.write_text(_with_hsr_costs(_index_page(results.get("run", {}), cases, mutation,
-                                                 operators), out_dir), encoding="utf-8")
+                                                 operators, agreement), out_dir),
+                     encoding="utf-8")
     return index
 
 
@@ -228,7 +235,12 @@ def _rank(status: str) -> int:
     return SEVERITY.index(status) if status in SEVERITY else -1
 
 
-def _worst(statuses) -> str:
+def worst_status(statuses) -> str:
+    """The worst of ``statuses`` by :data:`SEVERITY` (an unknown one is worse than any).
+
+    >>> worst_status(["pass", "not-supported", "fail"]), worst_status(["pass", "odd"])
+    ('fail', 'odd')
+    """
     return min(statuses, key=_rank)
 
 
@@ -257,17 +269,20 @@ def _page(heading: str, body: str) -> str:
 # ----------------------------------------------------------------------------- index page
 
 def _index_page(run: dict, cases: list[dict], mutation: dict | None = None,
-                operators: dict | None = None) -> str:
+                operators: dict | None = None, agreement: dict | None = None) -> str:
     oracles = _oracle_columns(run, cases)
     scores = (mutation or {}).get("summary", {}).get("algorithms") if mutation else None
     operator_scores = operators["summary"]["algorithms"] if operators else None
     body = "\n".join([
         _header(run, cases), _changes(run), _legend(), _oracle_table(run),
         '<p><a href="trends.html">Trends: benchmarks across commits</a></p>',
+        f'<p><a href="#agreement">Agreement across renderers</a>: {len(agreement)} scenes, '
+        "which renderers side with which where they disagree</p>" if agreement else "",
         _filters(cases, oracles),
         "<h2>Matrix: algorithms &times; oracles</h2>", _mutation_summary(mutation),
         _matrix(cases, oracles, scores, operator_scores),
-        _cell_lists(cases), "<h2>All cases</h2>", _cases_table(cases), FILTER_SCRIPT])
+        _cell_lists(cases), _agreement_section(agreement or {}), "<h2>All cases</h2>",
+        _cases_table(cases), FILTER_SCRIPT])
     return _page("Conformance report", body)
 
 
@@ -477,7 +492,7 @@ def _matrix_cell(algorithm: str, oracle: str, entries: list[dict]) -> str:
     column = f' data-col="{_esc(oracle)}"'
     if not entries:
         return f'<td class="cell"{column} data-statuses="" title="no case yet">&mdash;</td>'
-    status = _worst(entry.get("status", "") for entry in entries)
+    status = worst_status(entry.get("status", "") for entry in entries)
     background, colour = COLOURS.get(status, UNKNOWN_COLOUR)
     target = (f"cases/{_page_name(entries[0])}" if len(entries) == 1
               else f"#{_cell_anchor(algorithm, oracle)}")
@@ -678,6 +693,110 @@ def _images(images: dict, out_dir: pathlib.Path) -> str:
         figures.append(f'<figure><a href="{source}"><img src="{source}" alt="{_esc(name)}"></a>'
                        f"<figcaption>{caption}</figcaption></figure>")
     return f'<h2>Images</h2>\n<div class="images">{"".join(figures)}</div>' if figures else ""
+
+
+# ----------------------------------------------------------------------------- agreement
+
+AGREEMENT_MEANING = (
+    "Where the reference and an oracle see a different primitive at a pixel (another "
+    "instance, another triangle, or coverage on one side only), which renderers side with "
+    "which: a split shared by every renderer built on one rasteriser (pyrender, VTK and "
+    "OpenGL all run on Mesa's llvmpipe) reads as that rasteriser's convention, one renderer "
+    "alone against all the others as that renderer's bug.")
+# The classification's counts (conformance.pixel_classes) shown above a scene's rules.
+PIXEL_CLASSES = ("pixels.differing", "pixels.edge_band", "pixels.depth_tie",
+                 "pixels.unexplained")
+
+
+def _agreement_section(agreement: dict) -> str:
+    """The index's list of scenes with an agreement page, most disagreeing pixels first."""
+    if not agreement:
+        return ""
+    rows = []
+    for scene, entry in sorted(agreement.items(),
+                               key=lambda item: (-_count(item[1].get("pixels")), item[0])):
+        splits = entry.get("splits") or []
+        shown = _esc(splits[0].get("line", "")) if splits else "all agree"
+        if len(splits) > 1:
+            shown += f" (and {len(splits) - 1} other split{'s' * (len(splits) > 2)})"
+        href = quote(f"agreement/{case_slug(scene)}.html", safe="/.")
+        rows.append(f'<tr><td><a href="{_esc(href)}">{_esc(scene)}</a></td>'
+                    f"<td>{_esc(', '.join(map(str, entry.get('names') or [])))}</td>"
+                    f"<td>{_esc(entry.get('level', ''))}</td>"
+                    f'<td class="num">{_number(entry.get("pixels"))}</td><td>{shown}</td></tr>')
+    return ('<h2 id="agreement">Agreement across renderers</h2>\n'
+            f"<p>{_esc(AGREEMENT_MEANING)} One page a scene: the renderer &times; renderer "
+            "matrix, every split, and the pixels each rule explained.</p>\n"
+            "<table><tr><th>Scene</th><th>Renderers</th><th>Level</th><th>Pixels</th>"
+            f"<th>Largest split</th></tr>{''.join(rows)}</table>")
+
+
+def _count(value) -> float:
+    return value if isinstance(value, (int, float)) and not isinstance(value, bool) else 0
+
+
+def _agreement_page(scene: str, entry: dict, cases: list[dict]) -> str:
+    """A scene's agreement: the matrix, the splits, and each oracle's rule counts and cases."""
+    names = [str(name) for name in entry.get("names") or []]
+    head = "".join(f"<th>{_esc(name)}</th>" for name in names)
+    rows = "".join(
+        f"<tr><th>{_esc(name)}</th>" + "".join(
+            f'<td class="num{"" if _count(count) else " zero"}">{_number(count)}</td>'
+            for count in row) + "</tr>"
+        for name, row in zip(names, entry.get("counts") or []))
+    splits = entry.get("splits") or []
+    lines = "".join(f"<li>{_esc(split.get('line', ''))}</li>" for split in splits)
+    oracles = names[1:]
+    own = [c for c in cases if c.get("scene") == scene and c.get("oracle") in oracles]
+    body = [
+        '<p><a href="../index.html#agreement">&larr; back to the report</a></p>',
+        f"<h1>Agreement across renderers &mdash; {_esc(scene)}</h1>",
+        f"<p>{_esc(AGREEMENT_MEANING)}</p>",
+        f"<p>Judged at the <strong>{_esc(entry.get('level', ''))}</strong> level; "
+        f"{_number(entry.get('pixels'))} pixels where some renderer differs from the "
+        f"reference.</p>",
+        "<h2>Renderer &times; renderer</h2>\n<p>Pixels where the row's and the column's "
+        "renderer see a different primitive.</p>"
+        f"<table><tr><th></th>{head}</tr>{rows}</table>",
+        "<h2>Splits</h2>\n" + (f"<ul>{lines}</ul>" if lines else
+                                "<p>None: every renderer shows the reference's primitive at "
+                                "every pixel.</p>"),
+        _agreement_rules(own, oracles), _left_out(entry.get("left_out")),
+        "<h2>Cases</h2>\n<ul>" + "".join(
+            f"<li>{_badge(c.get('status', ''))} {_esc(c.get('oracle', ''))}: "
+            f"{_case_link(c, '../cases/')}</li>" for c in own) + "</ul>"]
+    return _page(f"Agreement: {scene}", "\n".join(part for part in body if part))
+
+
+def _agreement_rules(cases: list[dict], oracles: list[str]) -> str:
+    """Per oracle, the classification's pixel counts and every divergence rule's count on the
+    scene (its cases measure one comparison, so a count is the largest any of them gives)."""
+    table: dict[str, dict[str, float]] = {}
+    for entry in cases:
+        metrics, rules = entry.get("metrics") or {}, entry.get("rules") or {}
+        counts = {**{name: metrics[name] for name in PIXEL_CLASSES if name in metrics},
+                  **rules}
+        for name, count in counts.items():
+            if isinstance(count, (int, float)) and not isinstance(count, bool):
+                cell = table.setdefault(str(name), {})
+                cell[entry["oracle"]] = max(cell.get(entry["oracle"], count), count)
+    if not table:
+        return ""
+    head = "".join(f"<th>{_esc(oracle)}</th>" for oracle in oracles)
+    rows = "".join(
+        f"<tr><td>{_esc(name)}</td>" + "".join(
+            f'<td class="num">{_number(counts.get(oracle))}</td>' for oracle in oracles)
+        + "</tr>" for name, counts in table.items())
+    return ("<h2>Pixels each rule explained</h2>\n<table><tr><th>Rule</th>"
+            f"{head}</tr>{rows}</table>")
+
+
+def _left_out(left_out) -> str:
+    if not isinstance(left_out, dict) or not left_out:
+        return ""
+    items = "".join(f"<li>{_esc(name)}: {_esc(why)}</li>" for name, why in left_out.items())
+    return (f"<h2>Left out</h2>\n<p>Renders of another size than the reference's:</p>"
+            f"<ul>{items}</ul>")
 
 
 # ----------------------------------------------------------------------------- mutation score
