@@ -1,7 +1,8 @@
 """The ``conformance`` command: run the suite, compare one scene, check the oracles.
 
     conformance run [--oracle NAME]... [--algorithm ID]... [--out DIR] [--timeout S] [--resume]
-    conformance compare SCENE|MESH_FILE --oracle NAME [--json] [--timeout S] [--print-scene]
+    conformance compare SCENE|MESH_FILE --oracle NAME... | --all-oracles [--json] [--timeout S]
+                        [--print-scene]
     conformance check SCENE [--json]      (the reference alone: load and render)
     conformance mutants [--only ID]... [--out DIR] [--jobs N] [--timeout S]
     conformance mutants --sample N [--seed S] [--module PATH]   (generated operator mutants)
@@ -94,11 +95,16 @@ def main(argv=None) -> int:
     mutants.add_argument("--mutant", action="append", metavar="MUTANT_ID",
                          help="with --sample: only this operator mutant (its id; repeatable), "
                               "e.g. to run a survivor again")
-    compare = commands.add_parser("compare", help="one scene against one oracle")
+    compare = commands.add_parser("compare", help="one scene against one oracle, or several "
+                                                  "(and which of them side with which)")
     compare.add_argument("scene", help="a scene file, the name of one in scenes/, or a mesh "
                                        "file (.ply, .obj, .stl, .off, .glb), framed "
                                        "automatically")
-    compare.add_argument("--oracle", required=True)
+    compare.add_argument("--oracle", action="append",
+                         help="a 3D oracle (repeatable: with several, where the reference and "
+                              "an oracle disagree, which others side with which)")
+    compare.add_argument("--all-oracles", action="store_true",
+                         help="every 3D oracle (those missing here are reported and left out)")
     compare.add_argument("--json", action="store_true", help="print one JSON object")
     compare.add_argument("--timeout", type=seconds, default=None,
                          help="seconds allowed for the oracle's render (default: the oracle's "
@@ -293,64 +299,149 @@ def _load_and_render(name: str, lit_and_unlit: bool):
 
 
 def _compare(args) -> int:
-    """One scene (or mesh file) against one oracle, judged as the run judges its cases."""
-    from conformance import jsonsafe
-    from conformance.compare import judge, measure, render_in_worker, visibility_level
-    from conformance.statuses import FAILING
+    """One scene (or mesh file) against one oracle, or several, judged as the run judges its
+    cases; with several, where the reference and an oracle disagree, which oracles side with
+    which (``conformance.agreement``)."""
     from oracles import ORACLES, get_oracle
-    if args.oracle not in ORACLES:
-        return _error(f"unknown oracle {args.oracle!r}; known: {', '.join(ORACLES)}")
-    oracle = get_oracle(args.oracle)
-    if not hasattr(oracle, "render"):
-        return _error(f"oracle {args.oracle!r} is a 2D oracle and renders no scenes")
+    names = list(dict.fromkeys(args.oracle or []))
+    for name in names:
+        if name not in ORACLES:
+            return _error(f"unknown oracle {name!r}; known: {', '.join(ORACLES)}")
+        if not hasattr(get_oracle(name), "render"):
+            return _error(f"oracle {name!r} is a 2D oracle and renders no scenes")
+    if args.all_oracles:
+        from conformance.agreement import ordered
+        names = [n for n in ordered(ORACLES) if hasattr(get_oracle(n), "render")]
+    if not names:
+        return _error("compare: expected --oracle NAME (repeatable) or --all-oracles")
     loaded = _load_and_render(args.scene, lit_and_unlit=True)
     if isinstance(loaded, str):
         return _error(loaded)
     scene, reference, unlit_reference, scene_text = loaded
     if args.print_scene and scene_text is not None and not args.json:
         print(scene_text)
+    if len(names) == 1:
+        code, result, judged, _ = _compare_one(args, names[0], scene, reference,
+                                               unlit_reference)
+        if judged is None:
+            return _error(result["reason"], code=code)
+        if scene_text is not None:
+            result["scene_toml"] = scene_text
+        _print_comparison(args, result, judged)
+        return code
+    return _compare_several(args, names, scene, reference, unlit_reference, scene_text)
+
+
+def _compare_one(args, name: str, scene, reference, unlit_reference):
+    """``name``'s render of the scene, measured and judged: (exit status, the result object,
+    the judgement, the render), or (exit status, {"status", "reason"}, None, None) where the
+    oracle gave no render to judge."""
+    from conformance.compare import judge, measure, render_in_worker, visibility_level
+    from conformance.runner import default_timeout
+    from conformance.statuses import CRASH, NOT_SUPPORTED, SKIPPED
+    from oracles import get_oracle
     # The oracle renders in a worker process, stopped after --timeout seconds: a hanging or
     # crashing renderer costs one line, never the command.
-    from conformance.runner import default_timeout
-    kind, value = render_in_worker(args.oracle, scene,
-                                   args.timeout or default_timeout(args.oracle))
-    if kind == "unavailable":
-        return _error(f"oracle {args.oracle} is not available: {value}", code=3)
-    if kind == "not-supported":
-        return _error(f"{scene.source}: not supported by {args.oracle}: {value}", code=4)
+    kind, value = render_in_worker(name, scene, args.timeout or default_timeout(name))
+    failed = {"unavailable": (3, SKIPPED, f"oracle {name} is not available: {value}"),
+              "not-supported": (4, NOT_SUPPORTED,
+                                f"{scene.source}: not supported by {name}: {value}")}
     if kind != "ok":
-        return _error(f"{scene.source}: oracle {args.oracle}: {value}", code=5)
+        code, status, reason = failed.get(kind, (5, CRASH, f"{scene.source}: oracle {name}: "
+                                                           f"{value}"))
+        return code, {"oracle": name, "status": status, "reason": reason}, None, None
     # An oracle that lights with the course's model is compared with the lit reference; one that
     # only draws base colours (pyrender's FLAT) with the unlit one.
-    lit = "lit-color" in oracle.capabilities
+    lit = "lit-color" in get_oracle(name).capabilities
     try:
-        measured = measure(scene, args.oracle, reference, value, None if lit else unlit_reference)
+        measured = measure(scene, name, reference, value, None if lit else unlit_reference)
     except Exception as exc:       # a render of the wrong shape or type from the oracle
-        return _error(f"{scene.source}: compare: the {args.oracle} render cannot be compared "
-                      f"({type(exc).__name__}: {exc})", code=5)
-    judged = judge(scene, args.oracle, measured)
-    result: dict = {"scene": scene.name, "oracle": args.oracle, "status": judged.status,
+        return 5, {"oracle": name, "status": CRASH,
+                   "reason": f"{scene.source}: compare: the {name} render cannot be compared "
+                             f"({type(exc).__name__}: {exc})"}, None, None
+    judged = judge(scene, name, measured)
+    result: dict = {"scene": scene.name, "oracle": name, "status": judged.status,
                     "color_reference": "lit" if lit else "unlit",
                     "visibility_level": visibility_level(reference, value),
                     "checks": judged.to_json()}
-    for name, number in measured.metrics.items():
-        group, field = name.split(".", 1)
+    for metric, number in measured.metrics.items():
+        group, field = metric.split(".", 1)
         result.setdefault(group, {})[field] = number
-    if scene_text is not None:
-        result["scene_toml"] = scene_text
+    return (1 if judged.status in FAILING else 0), result, judged, value
+
+
+def _print_comparison(args, result: dict, judged) -> None:
+    """One oracle's comparison: its JSON object, or its lines."""
+    from conformance import jsonsafe
     if args.json:
         print(jsonsafe.dumps(result, indent=1))
+        return
+    for group in ("silhouette", "ids", "depth", "color", "pixels"):
+        print(f"{group:<11}" + "  ".join(f"{k}={v:.4g}" for k, v in result[group].items()))
+    print(f"visibility {result['visibility_level']}")
+    for check, verdict in judged.verdicts:
+        shown = verdict.value if isinstance(verdict.value, (int, float)) else math.nan
+        print(f"{check.name:<15}{verdict.status:<17}{check.metric} = "
+              f"{shown:.6g} ({check.criterion.text()})"
+              + (f": {verdict.reason}" if verdict.reason else ""))
+    print(f"status     {judged.status}")
+
+
+def _compare_several(args, names, scene, reference, unlit_reference, scene_text) -> int:
+    """Every oracle of ``names`` against the reference, then the agreement of all their renders:
+    for each oracle the splits where it leaves the reference's camp (``sides``), and the
+    renderer x renderer matrix. An oracle without a render (missing here, a feature it lacks,
+    a crash) is reported and left out of the agreement. Exit status 1 when an oracle fails, 5
+    when none fails and one crashed, else 0."""
+    from conformance import jsonsafe
+    from conformance.agreement import REFERENCE, oracle_sides, scene_agreement
+    from conformance.report import worst_status
+    from conformance.statuses import CRASH, FAIL
+    results, renders, judgements = {}, {REFERENCE: reference}, {}
+    for name in names:
+        _, result, judged, render = _compare_one(args, name, scene, reference, unlit_reference)
+        result.pop("scene", None)
+        results[name] = result
+        if judged is not None:
+            renders[name], judgements[name] = render, judged
+    agreement = scene_agreement(renders) if len(renders) > 1 else None
+    for name, result in results.items():
+        if name in judgements:
+            result["sides"] = oracle_sides(agreement, name) if agreement else []
+    statuses = [result["status"] for result in results.values()]
+    status = worst_status(statuses)
+    out: dict = {"scene": scene.name, "status": status, "oracles": results,
+                 "agreement": agreement}
+    if scene_text is not None:
+        out["scene_toml"] = scene_text
+    if args.json:
+        print(jsonsafe.dumps(out, indent=1))
     else:
-        for group in ("silhouette", "ids", "depth", "color", "pixels"):
-            print(f"{group:<11}" + "  ".join(f"{k}={v:.4g}" for k, v in result[group].items()))
-        print(f"visibility {result['visibility_level']}")
-        for check, verdict in judged.verdicts:
-            shown = verdict.value if isinstance(verdict.value, (int, float)) else math.nan
-            print(f"{check.name:<15}{verdict.status:<17}{check.metric} = "
-                  f"{shown:.6g} ({check.criterion.text()})"
-                  + (f": {verdict.reason}" if verdict.reason else ""))
-        print(f"status     {judged.status}")
-    return 1 if judged.status in FAILING else 0
+        for name, result in results.items():
+            print(f"== {name}: {result['status']}")
+            if name in judgements:
+                _print_comparison(args, result, judgements[name])
+                for side in result["sides"]:
+                    print(f"sides      {side['line']}")
+            else:
+                print(f"reason     {result['reason']}")
+        if agreement:
+            _print_agreement(agreement)
+        print(f"status     {status}")
+    return 1 if FAIL in statuses else 5 if CRASH in statuses else 0
+
+
+def _print_agreement(agreement: dict) -> None:
+    """The renderer x renderer matrix and every split, as lines."""
+    names = agreement["names"]
+    width = max(len(name) for name in names) + 2
+    print(f"agreement  {agreement['pixels']} px where some renderer differs from the reference "
+          f"({agreement['level']} level)")
+    print(" " * (11 + width) + "".join(f"{name:>{width}}" for name in names))
+    for name, row in zip(names, agreement["counts"]):
+        print(" " * 11 + f"{name:<{width}}" + "".join(f"{count:>{width}}" for count in row))
+    for split in agreement["splits"]:
+        print(f"split      {split['line']}")
 
 
 def _check(args) -> int:

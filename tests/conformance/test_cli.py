@@ -67,6 +67,41 @@ def test_compare_unknown_oracle_and_missing_file(tmp_path, capsys):
     assert "cannot read the file" in capsys.readouterr().err
 
 
+def test_compare_without_an_oracle_one_line_error(capsys):
+    assert main(["compare", "triangle"]) == 2
+    assert capsys.readouterr().err == ("conformance: error: compare: expected --oracle NAME "
+                                       "(repeatable) or --all-oracles\n")
+
+
+def test_compare_all_oracles_json_says_which_oracles_side_with_which(
+        pyrender_oracle, vtk_oracle, opengl_oracle, mitsuba_oracle, capsys):
+    assert main(["compare", "triangle", "--all-oracles", "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert result["status"] == "pass" and list(result["oracles"]) == ["pyrender", "vtk",
+                                                                        "opengl", "mitsuba"]
+    agreement = result["agreement"]
+    assert agreement["names"] == ["reference", "pyrender", "vtk", "opengl", "mitsuba"]
+    line = f"pyrender, vtk and opengl against reference and mitsuba, {agreement['pixels']} px"
+    assert [split["line"] for split in agreement["splits"]] == [line]
+    for name in ("pyrender", "vtk", "opengl"):
+        assert [side["line"] for side in result["oracles"][name]["sides"]] == [line]
+        # The sides are of the pixels the oracle's own comparison found differing.
+        assert result["oracles"][name]["pixels"]["differing"] == agreement["pixels"]
+    assert result["oracles"]["mitsuba"]["sides"] == []
+
+
+def test_compare_two_oracles_text_prints_each_side_and_the_matrix(pyrender_oracle,
+                                                                  mitsuba_oracle, capsys):
+    assert main(["compare", "triangle", "--oracle", "pyrender", "--oracle", "mitsuba"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert "== pyrender: pass" in lines and "== mitsuba: pass" in lines
+    sides = [line for line in lines if line.startswith("sides ")]
+    assert len(sides) == 1 and "pyrender against reference and mitsuba" in sides[0]
+    assert any(line.startswith("split      pyrender against reference and mitsuba")
+               for line in lines)
+    assert lines[-1] == "status     pass"
+
+
 def test_compare_not_supported_feature(pyrender_oracle, capsys, tmp_path):
     # pyrender's nodes hold translation, rotation and scale only: a sheared node is refused
     scene = tmp_path / "sheared.toml"
