@@ -36,7 +36,7 @@ REFERENCE = "reference"
 ORDER = ("pyrender", "vtk", "opengl", "mitsuba")
 
 # (folder, scene, renderer) this process has saved: a scene's cases share one measurement, and
-# its renders are written once.
+# its renders are looked for once.
 _saved: set[tuple[str, str, str]] = set()
 
 
@@ -53,9 +53,12 @@ def save_renders(folder: Path, renders: dict[str, dict[str, RenderResult]]) -> N
     """Save each render of ``renders`` (scene -> renderer -> render) under ``folder``: its
     instance ids, its triangle ids where it has them, and the scene's and renderer's names.
 
-    Written through a temporary file and :func:`os.replace` (two workers may write the
-    reference's render of one scene at once: both write the same, and a reader sees a whole
-    file), once per process.
+    A render whose file is there already is not written again: the run clears the folder
+    when it starts (a resume keeps what the run it resumes saved, at the same commit), so the
+    reference's render of a scene is written by the first worker that measures the scene.
+    Written through a temporary file and :func:`os.replace`: two workers may write the
+    reference's render of one scene at once, both write the same, and a reader sees a whole
+    file.
 
     >>> import tempfile
     >>> seen = RenderResult(np.zeros((1, 2, 3)), np.ones((1, 2)), np.array([[0, -1]], np.int32))
@@ -67,9 +70,9 @@ def save_renders(folder: Path, renders: dict[str, dict[str, RenderResult]]) -> N
     for scene, by_renderer in renders.items():
         for renderer, render in by_renderer.items():
             done = (str(folder), scene, renderer)
-            if done in _saved:
-                continue
             path = render_path(folder, scene, renderer)
+            if done in _saved or path.is_file():
+                continue
             path.parent.mkdir(parents=True, exist_ok=True)
             arrays: dict[str, Any] = {"scene": np.array(scene), "renderer": np.array(renderer),
                       "ids": np.asarray(render.ids, np.int32)}
