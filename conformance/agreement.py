@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import zipfile
 from pathlib import Path
 from typing import Any
 
@@ -74,8 +75,9 @@ def save_renders(folder: Path, renders: dict[str, dict[str, RenderResult]]) -> N
             if done in _saved or path.is_file():
                 continue
             path.parent.mkdir(parents=True, exist_ok=True)
-            arrays: dict[str, Any] = {"scene": np.array(scene), "renderer": np.array(renderer),
-                      "ids": np.asarray(render.ids, np.int32)}
+            arrays: dict[str, Any] = {"scene": np.array(scene),
+                                      "renderer": np.array(renderer),
+                                      "ids": np.asarray(render.ids, np.int32)}
             if render.triangle_ids is not None:
                 arrays["triangle_ids"] = np.asarray(render.triangle_ids, np.int32)
             temporary = path.with_name(f".{path.name}.{os.getpid()}.tmp")
@@ -101,7 +103,7 @@ def load_renders(folder: Path) -> dict[str, dict[str, RenderResult]]:
                 scene, renderer = str(saved["scene"]), str(saved["renderer"])
                 ids = saved["ids"]
                 triangles = saved["triangle_ids"] if "triangle_ids" in saved else None
-        except (OSError, ValueError, KeyError):
+        except (OSError, ValueError, KeyError, EOFError, zipfile.BadZipFile):
             continue
         depth = np.where(ids >= 0, 0.0, np.inf)
         found.setdefault(scene, {})[renderer] = RenderResult(

@@ -247,3 +247,10 @@ def test_run_agreement_airplane_three_mesa_renderers_against_reference_and_mitsu
     assert compare_renders(reference, renders["mitsuba"])["pixels.differing"] == 0
     assert split[0]["line"] == (f"pyrender, vtk and opengl against reference and mitsuba, "
                                 f"{split[0]['pixels']} px")
+
+
+def test_load_renders_unreadable_file_left_out(tmp_path):
+    agreement.save_renders(tmp_path, {"cube": {"reference": _render([[0]])}})
+    broken = agreement.render_path(tmp_path, "cube", "vtk")
+    broken.write_bytes(b"PK\x03\x04 not a zip file")
+    assert list(agreement.load_renders(tmp_path)["cube"]) == ["reference"]
