@@ -61,6 +61,10 @@ def main(argv=None) -> int:
     run.add_argument("--stop-on-failure", action="store_true",
                      help="end the run at the first failing case")
     run.add_argument("--quiet", action="store_true", help="print only the summary")
+    run.add_argument("--in-process", action="store_true",
+                     help="run the cases in this process, not in a worker process per oracle: "
+                          "no crash containment, a timeout by alarm; for a run that a process "
+                          "of its own contains (each mutant's)")
     run.add_argument("--no-cache", action="store_true",
                      help="compute every oracle answer anew, neither reading nor writing the "
                           "oracle cache (.cache/oracle, or $CONFORMANCE_ORACLE_CACHE)")
@@ -180,6 +184,8 @@ def _run(args) -> int:
     for name in args.oracle or []:
         if name not in ORACLES:
             return _error(f"unknown oracle {name!r}; known: {', '.join(ORACLES)}")
+    if args.in_process and args.workers > 1:
+        return _error("--in-process runs one oracle's queue at a time: leave out --workers")
     return _locked(args.out, _run_locked, args)
 
 
@@ -207,7 +213,8 @@ def _run_locked(args) -> int:
                               case_modules=args.case_module, resume=args.resume,
                               history=not args.no_report, parallel_oracles=args.workers,
                               shard=args.shard,
-                              oracle_cache=None if args.no_cache else oracle_cache_dir())
+                              oracle_cache=None if args.no_cache else oracle_cache_dir(),
+                              in_process=args.in_process)
     except CaseModuleError as exc:
         return _error(str(exc))
     counts = _tally(results)

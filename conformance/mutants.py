@@ -153,8 +153,9 @@ def run_stages(copy: Path, stages, timeout: float, record: dict) -> bool:
 
 def run_cases(copy: Path, selections: list[str], timeout: float,
               limit: float | None = None) -> list[dict]:
-    """The cases of ``selections`` (IDs or families), run by ``conformance run`` in the copy,
-    stopping at the first failure, into the copy's own folder (its lock is the copy's, never
+    """The cases of ``selections`` (IDs or families), run by ``conformance run --in-process``
+    in the copy (this subprocess contains the mutant: no worker per oracle to start), stopping
+    at the first failure, into the copy's own folder (its lock is the copy's, never
     the main report folder's); the records of ``results.json``. The run dies with this process
     (``CONFORMANCE_LAUNCHER_PID``: a killed ``conformance mutants`` leaves no run behind, and
     the run's workers die with the run), and after ``limit`` seconds (by default four cases'
@@ -172,7 +173,7 @@ def run_cases(copy: Path, selections: list[str], timeout: float,
     command = [sys.executable, "-m", "conformance.cli", "run",
                *(part for name in selections for part in ("--algorithm", name)),
                "--out", str(out), "--timeout", str(timeout), "--stop-on-failure", "--quiet",
-               "--no-report"]
+               "--no-report", "--in-process"]
     try:
         subprocess.run(command, cwd=copy, env=environment, capture_output=True,
                        timeout=limit)

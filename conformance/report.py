@@ -409,9 +409,35 @@ def _header(run: dict, cases: list[dict]) -> str:
              ("Machine", machine_text),
              ("Duration", "unknown" if duration is None else f"{format_number(duration)} s"),
              ("Cases", len(cases))]
+    cache = _cache_use(cases)
+    if cache:
+        facts.append(("Oracle cache", cache))
     rows = "".join(f"<tr><th>{name}</th><td>{_esc(value)}</td></tr>" for name, value in facts)
     return (f"<h1>Conformance report</h1>\n<p>{verdict}</p>\n<table>{rows}</table>\n"
             f"{_totals(cases)}")
+
+
+# What a case record's ``oracle_cache`` says (conformance.runner.cache_outcome), for a reader.
+CACHE_WORDS = {"hit": "every oracle answer read from the oracle cache",
+               "partial": "some oracle answers read from the oracle cache, the rest computed",
+               "miss": "every oracle answer computed (and kept in the oracle cache)"}
+
+
+def _cache_use(cases: list[dict]) -> str:
+    """The header's line on the oracle cache: how many cases read their oracle's answers from
+    it; empty for a run without it.
+
+    >>> _cache_use([{"oracle_cache": "hit"}, {"oracle_cache": "miss"}, {}])[:57]
+    '1 case read its oracle answers from .cache/oracle, 1 comp'
+    """
+    counts = {kind: sum(entry.get("oracle_cache") == kind for entry in cases)
+              for kind in CACHE_WORDS}
+    if not any(counts.values()):
+        return ""
+    hit = counts["hit"]
+    return (f"{hit} case{'' if hit == 1 else 's'} read {'its' if hit == 1 else 'their'} oracle "
+            f"answers from .cache/oracle, {counts['miss']} computed them "
+            f"({counts['partial']} in part); conformance run --no-cache computes every one")
 
 
 def _totals(cases: list[dict]) -> str:
@@ -630,6 +656,8 @@ def _case_page(entry: dict, out_dir: pathlib.Path, sparkline: str = "") -> str:
         f"<p>{_badge(entry.get('status', ''))} <code>{_esc(entry.get('key', ''))}</code></p>",
         _seal_note(entry),
         f"<p><strong>Reason:</strong> {_esc(reason)}</p>" if reason else "",
+        f"<p><strong>Oracle:</strong> {CACHE_WORDS[entry['oracle_cache']]}</p>"
+        if entry.get("oracle_cache") in CACHE_WORDS else "",
         f'<p class="description">{_esc(entry.get("description", ""))}</p>',
         f"<p><strong>Measured:</strong> {_esc(entry['notes'])}</p>" if entry.get("notes") else "",
         _judged_metric(entry),

@@ -223,6 +223,46 @@ def die_with_parent(parent_pid: int | None = None):
         os._exit(1)
 
 
+class _Served:
+    """An oracle made ready to serve cases, in whichever process runs them: the case modules
+    imported, the adapter loaded and checked (``ok``, ``why``), seen through the cache (with a
+    ``cache_folder``: :class:`conformance.oracle_cache.CachedOracle`, each record then saying
+    whether its oracle answers came from the cache) and through ``clock``
+    (:class:`conformance.oracle_clock.TimedOracle`, the time inside the oracle's calls)."""
+
+    def __init__(self, oracle_name: str, case_modules, clock: OracleClock,
+                 cache_folder: str | Path | None):
+        from oracles import get_oracle
+        self.clock, self.cache = clock, None
+        try:
+            import_case_modules(case_modules)
+            all_cases()             # every case module imported now, not in the first case
+            oracle = get_oracle(oracle_name)
+            ok, why = oracle.available()
+        except Exception as exc:    # an oracle that fails to load is unavailable, with why
+            ok, why, oracle = False, f"failed to load: {type(exc).__name__}: {exc}", None
+        self.ok, self.why = bool(ok), str(why)
+        if ok and cache_folder is not None:
+            from conformance.oracle_cache import CachedOracle, OracleCache, Uncacheable
+            with contextlib.suppress(Uncacheable):      # an adapter without a source file
+                oracle = self.cache = CachedOracle(oracle, OracleCache(Path(cache_folder)),
+                                                   version=why)
+        from conformance.oracle_clock import TimedOracle
+        self.oracle = TimedOracle(oracle, clock)
+
+    def run(self, key: str, images_dir: str | Path | None,
+            renders_dir: str | Path | None) -> dict:
+        """The record of the case ``key`` (:func:`execute`)."""
+        if self.cache is not None:
+            self.cache.begin(key)
+        record = execute(find_case(key), self.oracle, Path(images_dir) if images_dir else None,
+                         renders_dir=Path(renders_dir) if renders_dir else None)
+        if self.cache is not None:
+            self.cache.end()
+            record.update(cache_outcome(self.cache.counts()))
+        return record
+
+
 def _worker(connection, oracle_name: str, images_dir: str | None, case_modules=(),
             parent_pid: int | None = None, clock_cells=None, renders_dir: str | None = None,
             cache_folder: str | None = None):
@@ -230,46 +270,23 @@ def _worker(connection, oracle_name: str, images_dir: str | None, case_modules=(
 
     The first message is ``("ready", available, reason)``; then one record a case key, until
     ``None``. An unavailable oracle's worker ends after its ready message. The cases see the
-    oracle through :class:`conformance.oracle_clock.TimedOracle`, which keeps the time of its
-    calls in ``clock_cells`` (shared with the parent); the renders they compare are saved
-    under ``renders_dir`` (:func:`execute`). With a ``cache_folder``, the oracle is seen
-    through :class:`conformance.oracle_cache.CachedOracle`: each record then says whether its
-    oracle answers came from the cache (``oracle_cache``: ``hit``, ``miss`` or ``partial``).
+    oracle as :class:`_Served` shows it, the clock in ``clock_cells`` (shared with the
+    parent, which reads it to bound the oracle's time); the renders they compare are saved
+    under ``renders_dir`` (:func:`execute`).
     """
     die_with_parent(parent_pid)
     with contextlib.suppress(OSError):
         os.setpgid(0, 0)            # a group of its own: killed whole, out of the terminal's Ctrl-C
-    from oracles import get_oracle
-    try:
-        import_case_modules(case_modules)
-        all_cases()                 # every case module imported now, not in the first case
-        oracle = get_oracle(oracle_name)
-        ok, why = oracle.available()
-    except Exception as exc:        # an oracle that fails to load is unavailable, with why
-        ok, why, oracle = False, f"failed to load: {type(exc).__name__}: {exc}", None
-    connection.send(("ready", bool(ok), str(why)))
-    if not ok:
+    clock = OracleClock(clock_cells) if clock_cells is not None else OracleClock.local()
+    served = _Served(oracle_name, case_modules, clock, cache_folder)
+    connection.send(("ready", served.ok, served.why))
+    if not served.ok:
         return
-    cache = None
-    if cache_folder is not None:
-        from conformance.oracle_cache import CachedOracle, OracleCache, Uncacheable
-        with contextlib.suppress(Uncacheable):      # an adapter without a source file
-            oracle = cache = CachedOracle(oracle, OracleCache(Path(cache_folder)), version=why)
-    if clock_cells is not None:
-        from conformance.oracle_clock import OracleClock, TimedOracle
-        oracle = TimedOracle(oracle, OracleClock(clock_cells))
     while True:
         key = connection.recv()
         if key is None:
             return
-        if cache is not None:
-            cache.begin(key)
-        record = execute(find_case(key), oracle, Path(images_dir) if images_dir else None,
-                         renders_dir=Path(renders_dir) if renders_dir else None)
-        if cache is not None:
-            cache.end()
-            record.update(cache_outcome(cache.counts()))
-        connection.send(record)
+        connection.send(served.run(key, images_dir, renders_dir))
 
 
 def cache_outcome(counts: dict[str, int]) -> dict[str, str]:
@@ -401,6 +418,72 @@ class _Worker:
                 os.killpg(pid, signal.SIGKILL)
         except (ProcessLookupError, PermissionError):
             pass
+
+
+class CaseTimedOut(BaseException):
+    """Raised by the alarm in a case run in this process (not an ``Exception``: the case's own
+    handlers must not take it for a crash)."""
+
+
+def _alarm(signum, frame):
+    raise CaseTimedOut
+
+
+class _InProcessWorker:
+    """An oracle's cases run in this process, with the records a :class:`_Worker` gives: for a
+    run that is contained already (each mutant's run is a process of its own, killed whole
+    past its limit), which then pays no worker start-up. A case out of time is stopped by an
+    alarm after its oracle and measurement limits together (the alarm interrupts Python code
+    only, so a call inside a renderer ends first); its oracle is then loaded again.
+    """
+
+    def __init__(self, oracle_name: str, images_dir: Path | None, case_modules=(),
+                 renders_dir: Path | None = None, cache_folder: Path | None = None):
+        self.oracle_name, self.images_dir = oracle_name, images_dir
+        self.case_modules, self.renders_dir = tuple(case_modules), renders_dir
+        self.cache_folder = cache_folder
+        self.served: _Served | None = None
+        self.startup_s: float | None = None
+
+    @property
+    def alive(self) -> bool:
+        return self.served is not None
+
+    def start(self) -> tuple[bool, str]:
+        started = time.perf_counter()
+        served = _Served(self.oracle_name, self.case_modules, OracleClock.local(),
+                         self.cache_folder)
+        self.startup_s = round(time.perf_counter() - started, 3)
+        self.served = served if served.ok else None
+        return served.ok, served.why
+
+    def run(self, case: Case, timeout: float, measurement_timeout: float | None = None) -> dict:
+        assert self.served is not None, "a case runs in a started worker"
+        limit = timeout if measurement_timeout is None else measurement_timeout
+        clock = self.served.clock
+        clock.reset()
+        started = time.monotonic()
+        previous = signal.signal(signal.SIGALRM, _alarm)
+        signal.setitimer(signal.ITIMER_REAL, timeout + limit)
+        try:
+            return self.served.run(case.key, self.images_dir, self.renders_dir)
+        except CaseTimedOut:
+            inside = clock.oracle_seconds()
+        finally:
+            signal.setitimer(signal.ITIMER_REAL, 0)
+            signal.signal(signal.SIGALRM, previous)
+        self.served = None              # interrupted anywhere: its state is not to be trusted
+        fault = TIMEOUT if inside > timeout else "measurement"
+        reason = (f"the oracle's calls took over {timeout:g} s" if fault == TIMEOUT else
+                  f"the measurement (the case's own work, outside the oracle's {inside:.3g} s) "
+                  f"took over {limit:g} s; not charged to the oracle")
+        record = case_record(case, Verdict(TIMEOUT, None, f"{reason}; the case was stopped"),
+                             None, time.monotonic() - started)
+        record["fault"] = fault
+        return record
+
+    def stop(self, politely: bool = True):
+        self.served = None
 
 
 class CircuitBreaker:
@@ -550,7 +633,8 @@ def default_timeout(oracle: str) -> float:
 def run_all(out_dir: Path, oracle_names=None, timeout: float | None = None,
             progress=print, case_keys=None, case_modules=(), algorithms=None,
             stop_on_failure: bool = False, resume: bool = False, history: bool = False,
-            parallel_oracles: int = 1, shard=None, oracle_cache: Path | None = None) -> dict:
+            parallel_oracles: int = 1, shard=None, oracle_cache: Path | None = None,
+            in_process: bool = False) -> dict:
     """Run every registered case (of the chosen oracles); write results.json as it goes.
 
     ``case_keys`` restricts the run to those cases, ``algorithms`` to the cases of those
@@ -566,11 +650,15 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float | None = None,
     measurement); None gives each oracle its default (:func:`default_timeout`) and the
     measurement :data:`DEFAULT_TIMEOUT_S`. With ``oracle_cache`` (a folder), the oracles'
     answers are read from and kept in that cache (``conformance.oracle_cache``), trimmed at
-    the end of the run. The results end with ``agreement``
+    the end of the run. ``in_process`` runs the cases in this process
+    (:class:`_InProcessWorker`, one oracle's queue at a time), for a run contained by a
+    process of its own. The results end with ``agreement``
     (:func:`conformance.agreement.run_agreement`), from the renders the workers saved.
     """
     from conformance.progress import call_if_any, finished_callback
     from conformance.scheduling import insert_record, run_queues, shard_cases
+    if in_process and parallel_oracles > 1:
+        raise ValueError("an in-process run runs one oracle's queue at a time")
     timeout = None if timeout is None else check_timeout(timeout)
     started = time.perf_counter()
     import_case_modules(case_modules)
@@ -599,8 +687,9 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float | None = None,
         records: list[dict] = []
         results = {"schema": 1, "run": run, "cases": records}
         store = _Store(out_dir, run, resumed="resumed" in run) if history else None
-        workers = {name: _Worker(name, out_dir / "images", case_modules, renders_dir,
-                                 oracle_cache)
+        kind: type[_Worker] | type[_InProcessWorker] = _InProcessWorker if in_process else \
+            _Worker
+        workers = {name: kind(name, out_dir / "images", case_modules, renders_dir, oracle_cache)
                    for name in sorted({c.oracle for c in cases})}
         breaker, checked = CircuitBreaker(), set[str]()
         earlier = run.pop("earlier_s", 0.0)     # the interrupted runs' time, on a resume
@@ -659,8 +748,8 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float | None = None,
     return results
 
 
-def _run_case(case: Case, worker: _Worker, breaker: CircuitBreaker, oracles: dict,
-              checked: set, timeout: float, measurement_timeout: float) -> dict:
+def _run_case(case: Case, worker: _Worker | _InProcessWorker, breaker: CircuitBreaker,
+              oracles: dict, checked: set, timeout: float, measurement_timeout: float) -> dict:
     """One case's record: skipped (circuit open, oracle unavailable) or run in its worker.
 
     The worker is started (or restarted after a fault) before the case's clock starts; the

@@ -340,3 +340,19 @@ def test_write_report_algorithm_page_mutation_score(tmp_path):
     assert ('<p>Mutation score: <a href="../mutants.html#HSR-07">planted bugs</a>: '
             "<strong>1/2</strong> killed by the conformance cases (0 equivalent apart).</p>"
             in text)
+
+
+def test_write_report_says_which_cases_used_the_oracle_cache(tmp_path):
+    results = make_results(tmp_path)
+    for entry, outcome in zip(results["cases"], ("hit", "hit", "miss", "partial")):
+        entry["oracle_cache"] = outcome
+    _, text = read_index(results, tmp_path)
+    assert ("2 cases read their oracle answers from .cache/oracle, 1 computed them (1 in part)"
+            in text)
+    page = (tmp_path / "cases" / "hsr-07-pyrender-zbuffer.html").read_text(encoding="utf-8")
+    assert "every oracle answer read from the oracle cache" in page
+
+
+def test_write_report_without_the_oracle_cache_says_nothing_of_it(tmp_path):
+    _, text = read_index(make_results(tmp_path), tmp_path)
+    assert "Oracle cache" not in text

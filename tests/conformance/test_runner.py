@@ -391,9 +391,10 @@ def test_mutants_killed_leaves_no_run_and_no_worker(tmp_path):
                                env=environment, stdout=subprocess.DEVNULL,
                                stderr=subprocess.DEVNULL)
     try:
+        # Each mutant's run holds its cases in its own process (--in-process): no workers.
         runs = _wait_for(lambda: {p for p in _descendants(mutants.pid)
                                   if " conformance.cli run " in _cmdline(p)
-                                  and _workers_of(p)}, 180)
+                                  and "--in-process" in _cmdline(p)}, 180)
         everything = _descendants(mutants.pid)
         commands = [_cmdline(run).split() for run in runs]
         os.kill(mutants.pid, signal.SIGKILL)
@@ -405,3 +406,21 @@ def test_mutants_killed_leaves_no_run_and_no_worker(tmp_path):
         mutants.kill()
         for copy in (set(scratch.iterdir()) if scratch.exists() else set()) - before:
             shutil.rmtree(copy, ignore_errors=True)
+
+
+def test_run_all_in_process_gives_the_workers_records(run, tmp_path):
+    """The in-process executor (each mutant's run): the same statuses as the workers' run for
+    the cases that do not kill their process, a hang stopped by the alarm and charged to the
+    oracle, and the cases after it run with the oracle loaded again."""
+    keys = [c["key"] for c in run[1]["cases"] if "segfault" not in c["key"]]
+    results = run_all(tmp_path, ["skimage"], timeout=1, progress=lambda *a: None,
+                      case_keys=keys, case_modules=[MODULE], in_process=True)
+    statuses = {c["key"]: c["status"] for c in results["cases"]}
+    assert statuses == {c["key"]: c["status"] for c in run[1]["cases"] if c["key"] in keys}
+    hang = _status(results, "hangs_forever")
+    assert hang["fault"] == "timeout" and "oracle's calls took over 1 s" in hang["reason"]
+
+
+def test_run_all_in_process_refuses_parallel_queues(tmp_path):
+    with pytest.raises(ValueError, match="one oracle's queue at a time"):
+        run_all(tmp_path, ["skimage"], in_process=True, parallel_oracles=2, case_keys=[])
