@@ -12,6 +12,7 @@ import numpy as np
 from conformance.criteria import AtLeast, AtMost
 from conformance.measurement import Measurement
 from conformance.registry import case
+from conformance.runner import CIRCUIT_BREAKER_AFTER
 from oracles.base import NotSupported
 
 STEADY = "steady run"              # MATH-02 on skimage: deterministic, 0.3 s a case
@@ -85,7 +86,8 @@ def slow_measurement(oracle):
 
 case("MATH-06", scene=SPLIT, oracle="skimage", metric="value", criterion=AtMost(1),
      name="a_slow_on_both_sides")(slow_on_both_sides)
-for _i in range(3):
+# As many in a row as would open the circuit if the runner charged them to the oracle.
+for _i in range(CIRCUIT_BREAKER_AFTER):
     case("MATH-06", scene=SPLIT, oracle="skimage", metric="value", criterion=AtMost(1),
          name=f"b_slow_measurement_{_i}")(slow_measurement)
 case("MATH-06", scene=SPLIT, oracle="skimage", metric="value", criterion=AtMost(1),

@@ -21,13 +21,17 @@ from conformance.report import write_report
 from conformance.runner import CIRCUIT_BREAKER_AFTER, folder_lock, run_all, write_results
 from tests.conftest import ROOT
 
-# Under pytest-xdist the module's tests share one worker, so that its fixture
-# (the runner's run) is made once per test run.
-pytestmark = pytest.mark.xdist_group(__name__)
+# Under pytest-xdist the tests of each module-scoped fixture share one worker, so that the
+# fixture (a run) is made once per test run; the other tests go to either worker.
+RUN_GROUP = pytest.mark.xdist_group(f"{__name__}:run")
+STEADY_GROUP = pytest.mark.xdist_group(f"{__name__}:steady")
 
 MODULE = "tests.conformance.misbehaving_cases"
 CASES = "tests.conformance.runner_cases"
 SLOW_START = "tests.conformance.slow_start_cases"
+# The per-case timeout of the fixture's run: its cases end at once or never (the hang), so a
+# short one only shortens the wait for the hang; the reason names it.
+RUN_TIMEOUT_S = 2
 
 
 @pytest.fixture(scope="module")
@@ -37,8 +41,8 @@ def run(tmp_path_factory, request):
     keys = [c.key for c in all_cases() if c.scene == "runner test"]
     out = tmp_path_factory.mktemp("run")
     lines = []
-    results = run_all(out, ["skimage"], timeout=5, progress=lines.append, case_keys=keys,
-                      case_modules=[MODULE])
+    results = run_all(out, ["skimage"], timeout=RUN_TIMEOUT_S, progress=lines.append,
+                      case_keys=keys, case_modules=[MODULE])
     return out, results, lines
 
 
@@ -46,21 +50,25 @@ def _status(results, name):
     return next(c for c in results["cases"] if c["key"].endswith(name.replace("_", "-")))
 
 
+@RUN_GROUP
 def test_run_all_crashing_worker_is_a_crash(run):
     record = _status(run[1], "dies_like_a_segfault")
     assert record["status"] == "crash" and "exit code 139" in record["reason"]
 
 
+@RUN_GROUP
 def test_run_all_hanging_case_times_out(run):
     record = _status(run[1], "hangs_forever")
-    assert record["status"] == "timeout" and "5 s" in record["reason"]
+    assert record["status"] == "timeout" and f"over {RUN_TIMEOUT_S} s" in record["reason"]
 
 
+@RUN_GROUP
 def test_run_all_exception_is_a_crash_with_its_cause(run):
     record = _status(run[1], "raises_an_error")
     assert record["status"] == "crash" and "IndexError" in record["reason"]
 
 
+@RUN_GROUP
 def test_run_all_goes_on_after_crashes(run):
     out, results, lines = run
     record = _status(results, "passes_after_the_others")
@@ -69,6 +77,7 @@ def test_run_all_goes_on_after_crashes(run):
     assert len(lines) == 4 and lines[0].startswith("[1/4]")
 
 
+@RUN_GROUP
 def test_run_all_results_json_holds_every_case_and_the_run(run):
     out, results, _ = run
     saved = json.loads((out / "results.json").read_text())
@@ -195,9 +204,13 @@ def test_write_results_concurrent_writers_never_tear(tmp_path):
     assert oct(path.stat().st_mode & 0o777) == "0o644"
 
 
-def test_run_second_run_into_the_same_folder_refuses_at_once(tmp_path):
-    out = tmp_path / "reports"
-    first = _launch("--algorithm", "MATH-02", "--no-report", "--timeout", "60", out=out)
+@pytest.fixture(scope="module")
+def steady(tmp_path_factory):
+    """One uninterrupted run of the steady cases, and a second run into the same folder
+    launched while it runs; a reader reads results.json all along. The first run's
+    results.json is also what a killed and resumed run must end with."""
+    out = tmp_path_factory.mktemp("steady") / "reports"
+    first = _launch("--algorithm", "MATH-02", "--timeout", "60", out=out)
     results = out / "results.json"
     reads, torn, done = [0], [], threading.Event()
 
@@ -210,6 +223,7 @@ def test_run_second_run_into_the_same_folder_refuses_at_once(tmp_path):
                 pass
             except ValueError as exc:
                 torn.append(exc)
+            time.sleep(0.001)       # thousands of reads a second, not a core spinning
     reader = threading.Thread(target=read)
     reader.start()
     try:
@@ -218,20 +232,30 @@ def test_run_second_run_into_the_same_folder_refuses_at_once(tmp_path):
         second = _launch("--algorithm", "MATH-02", "--no-report", out=out)
         _, error = second.communicate(timeout=60)
         refused_in = time.monotonic() - started
-        assert first.poll() is None, "the first run must still be running"
-        output, first_error = first.communicate(timeout=120)
+        first_running = first.poll() is None
+        _, first_error = first.communicate(timeout=120)
     finally:
         done.set()
         reader.join()
         first.kill()
-    assert second.returncode == 2 and refused_in < 30
+    return {"out": out, "first": first, "first_error": first_error,
+            "first_running": first_running, "second": second, "error": error,
+            "refused_in": refused_in, "reads": reads[0], "torn": torn,
+            "results": _strict(results.read_text())}
+
+
+@STEADY_GROUP
+def test_run_second_run_into_the_same_folder_refuses_at_once(steady):
+    out, first, error = steady["out"], steady["first"], steady["error"]
+    assert steady["first_running"], "the first run must still be running"
+    assert steady["second"].returncode == 2 and steady["refused_in"] < 30
     assert error.splitlines() == [
         f"conformance: error: {out}: another conformance run (pid {first.pid}, started "
         f"{error.split('started ')[1].split(')')[0]}) is writing into this folder; wait for it "
         f"to end or choose another output folder"]
-    assert first.returncode == 1 and "Traceback" not in first_error      # steady_5 crashes
-    assert torn == [] and reads[0] > 0
-    assert len(_strict(results.read_text())["cases"]) == 8
+    assert first.returncode == 1 and "Traceback" not in steady["first_error"]  # steady_5 crashes
+    assert steady["torn"] == [] and steady["reads"] > 0
+    assert len(steady["results"]["cases"]) == 8
 
 
 def _comparable(results: dict) -> dict:
@@ -246,12 +270,11 @@ def _comparable(results: dict) -> dict:
                       for c in results["cases"]]}
 
 
-def test_run_killed_then_resumed_matches_an_uninterrupted_run(tmp_path):
-    whole, broken = tmp_path / "whole", tmp_path / "broken"
-    uninterrupted = _launch("--algorithm", "MATH-02", "--timeout", "60", out=whole)
-    uninterrupted.communicate(timeout=180)
-    assert uninterrupted.returncode == 1                # steady_5 crashes, on purpose
-    expected = _strict((whole / "results.json").read_text())
+@STEADY_GROUP
+def test_run_killed_then_resumed_matches_an_uninterrupted_run(tmp_path, steady):
+    broken = tmp_path / "broken"
+    assert steady["first"].returncode == 1              # steady_5 crashes, on purpose
+    expected = steady["results"]
 
     killed = _launch("--algorithm", "MATH-02", "--timeout", "60", out=broken)
     _wait_for(lambda: (broken / "results.json").exists()
@@ -334,7 +357,7 @@ def test_run_killed_parent_leaves_no_worker(tmp_path):
 
 
 def test_run_all_hanging_oracle_opens_the_circuit(tmp_path):
-    timeout, lines = 5.0, []
+    timeout, lines = 3.0, []
     results = run_all(tmp_path, ["skimage", "shapely"], timeout=timeout, progress=lines.append,
                       case_keys=_keys("oracle that hangs"), case_modules=[CASES])
     hanging = [c for c in results["cases"] if c["oracle"] == "skimage"]
@@ -363,12 +386,13 @@ def test_run_all_worker_start_up_is_not_charged_to_the_first_case(tmp_path):
 def test_run_all_measurement_time_is_not_charged_to_the_oracle(tmp_path):
     """Each side of a case has the whole timeout: a case 0.6 of it in the oracle and 0.6 in
     its measurement passes; a measurement that never ends is a timeout that says it is not
-    the oracle's, and three of them in a row leave the oracle's circuit closed."""
+    the oracle's, and as many of them in a row as open the circuit when they are the oracle's
+    (CIRCUIT_BREAKER_AFTER) leave it closed: the case after them runs and passes."""
     from tests.conformance.runner_cases import SPLIT
     results = run_all(tmp_path, ["skimage"], timeout=2, progress=lambda line: None,
                       case_keys=_keys(SPLIT), case_modules=[CASES])
     statuses = [c["status"] for c in sorted(results["cases"], key=lambda c: c["key"])]
-    assert statuses == ["pass", "timeout", "timeout", "timeout", "pass"], statuses
+    assert statuses == ["pass", *["timeout"] * CIRCUIT_BREAKER_AFTER, "pass"], statuses
     slow = [c for c in results["cases"] if "b-slow-measurement" in c["key"]]
     assert all("not charged to the oracle" in c["reason"] and c["fault"] == "measurement"
                for c in slow), [c["reason"] for c in slow]
