@@ -14,13 +14,13 @@ from conformance.registry import all_cases
 from conformance.runner import run_all
 from conformance.scheduling import case_order, merge_results, parse_shard, run_queues, shard_cases
 
-# Under pytest-xdist the module's tests share one worker, so that its fixture
-# (the serial and the sharded runs) is made once per test run.
-pytestmark = pytest.mark.xdist_group(__name__)
+# Under pytest-xdist the tests of the module's fixture (the serial and the sharded runs) share
+# one worker, so that it is made once per test run; the other tests go to either worker.
+RUNS_GROUP = pytest.mark.xdist_group(f"{__name__}:runs")
 
-# Two families of cheap cases with two oracles (trimesh for MATH, skimage for LINE): enough for
-# each shard to hold both oracles, and for two queues to run at once.
-SUBSET = ["MATH", "LINE"]
+# Instant cases of two oracles (skimage, shapely), several each: enough for each shard to hold
+# both oracles, and for two queues to run at once.
+CASE_MODULE = "tests.conformance.scheduling_cases"
 
 
 def _cases(spec):
@@ -146,30 +146,32 @@ def _without_timings(results):
 @pytest.fixture(scope="module")
 def runs(tmp_path_factory):
     """One serial run of the subset, and the same as two shards, each with two workers, merged."""
+    import importlib
     out = tmp_path_factory.mktemp("scale-out")
-    # The package's own cases only: other test modules register misbehaving ones (crashes,
-    # hangs) under MATH-01 in the same process.
-    keys = [c.key for c in all_cases() if c.module.startswith("conformance.cases.")
-            and c.family in SUBSET]
-    serial = run_all(out / "serial", progress=lambda line: None, algorithms=SUBSET,
-                     case_keys=keys)
+    importlib.import_module(CASE_MODULE)
+    # Those cases only: other test modules register theirs (crashes, hangs) in the same process.
+    keys = [c.key for c in all_cases() if c.module == CASE_MODULE]
+    serial = run_all(out / "serial", progress=lambda line: None, case_keys=keys,
+                     case_modules=[CASE_MODULE])
     for index in (1, 2):
-        run_all(out / f"shard{index}", progress=lambda line: None, algorithms=SUBSET,
-                case_keys=keys,
-                parallel_oracles=2, shard=(index, 2))
+        run_all(out / f"shard{index}", progress=lambda line: None, case_keys=keys,
+                case_modules=[CASE_MODULE], parallel_oracles=2, shard=(index, 2))
     code = main(["merge", str(out / "shard1"), str(out / "shard2"), "--out", str(out / "merged")])
     return out, serial, code
 
 
+@RUNS_GROUP
 def test_run_all_shards_and_workers_merged_equal_the_serial_run(runs):
     out, serial, code = runs
     merged = json.loads((out / "merged" / "results.json").read_text())
-    assert code == 0 and len(serial["cases"]) >= 8
+    assert code == 1 and len(serial["cases"]) >= 8      # 1: the merged run has a fail
     assert len({c["oracle"] for c in serial["cases"]}) >= 2       # several oracles' queues
+    assert {"pass", "fail", "not-supported"} <= {c["status"] for c in serial["cases"]}
     assert _without_timings(merged) == _without_timings(serial)
     assert [s["shard"] for s in merged["run"]["shards"]] == ["1/2", "2/2"]
 
 
+@RUNS_GROUP
 def test_run_all_shard_holds_its_part_of_each_oracle(runs):
     out, serial, _ = runs
     parts = [json.loads((out / f"shard{i}" / "results.json").read_text()) for i in (1, 2)]
@@ -181,6 +183,7 @@ def test_run_all_shard_holds_its_part_of_each_oracle(runs):
     assert sum(len(part["cases"]) for part in parts) == len(serial["cases"])
 
 
+@RUNS_GROUP
 def test_merge_cli_writes_the_report_junit_and_images(runs):
     out, serial, _ = runs
     merged = out / "merged"
