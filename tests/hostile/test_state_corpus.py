@@ -1,5 +1,8 @@
 """The damaged-state corpus (tests/hostile/state_corpus.py): every damage gives its expected
-outcome through the command line, in a subprocess, on a copy of a folder one real run filled.
+outcome through the command line, in a process of its own, on a copy of a folder one real run
+filled. The processes are forked from one server (tests/cli_server.py) that imported the command
+line and the registry once: a command costs its own work, not 1.5 s of start-up; a command
+that runs with its folder read-only is a fresh ``python -m conformance.cli`` behind ``unshare``.
 
 A read-only folder is a read-only bind mount in a user namespace of its own (``unshare``), so
 that root is refused too (chmod does not stop root); where user namespaces are not allowed the
@@ -17,6 +20,7 @@ from pathlib import Path
 
 import pytest
 
+from tests.cli_server import Server
 from tests.conftest import ROOT
 from tests.hostile.state_corpus import RUN, damage_corpus
 
@@ -27,16 +31,23 @@ BIND_READ_ONLY = ('mount --bind "$1" "$1" && mount -o remount,bind,ro "$1" "$1" 
                   'exec "$@"')
 
 
-def _cli(argv, prefix=()):
+def _cli(argv, prefix):
     return subprocess.run([*prefix, sys.executable, "-m", "conformance.cli", *argv],
                           capture_output=True, text=True, cwd=ROOT, env=ENV, timeout=300)
 
 
 @pytest.fixture(scope="module")
-def filled(tmp_path_factory):
+def server(tmp_path_factory):
+    server = Server(tmp_path_factory.mktemp("server"), ROOT, ENV)
+    yield server
+    server.close()
+
+
+@pytest.fixture(scope="module")
+def filled(tmp_path_factory, server):
     """A folder one real run of the corpus's cases filled: results.json, the store, the log."""
     folder = tmp_path_factory.mktemp("filled")
-    completed = _cli([part.replace("{out}", str(folder)) for part in RUN])
+    completed = server.run([part.replace("{out}", str(folder)) for part in RUN])
     assert completed.returncode == 0, completed.stderr
     return folder
 
@@ -57,7 +68,7 @@ def _read_only_prefix(folder: Path) -> list[str]:
 
 
 @pytest.mark.parametrize("damage", CASES, ids=[c.name for c in CASES])
-def test_damaged_state_gives_its_expected_outcome(request, tmp_path, damage):
+def test_damaged_state_gives_its_expected_outcome(request, tmp_path, server, damage):
     folder = tmp_path / "out"
     if damage.fresh:
         folder.mkdir()
@@ -66,7 +77,8 @@ def test_damaged_state_gives_its_expected_outcome(request, tmp_path, damage):
     damage.build(folder)
     prefix = _read_only_prefix(folder) if damage.read_only else []
     before = sorted(p.name for p in folder.iterdir()) if damage.read_only else None
-    completed = _cli([part.replace("{out}", str(folder)) for part in damage.argv], prefix)
+    argv = [part.replace("{out}", str(folder)) for part in damage.argv]
+    completed = _cli(argv, prefix) if prefix else server.run(argv)
     if damage.read_only:
         folder.chmod(0o755)
         assert sorted(p.name for p in folder.iterdir()) == before, "nothing was written"
