@@ -60,7 +60,11 @@ from reference_impl.raster.antialias import (
     uniform_pattern,
     voronoi_weights,
 )
-from reference_impl.raster.antialiased_lines import line_aa_area, line_aa_weighted
+from reference_impl.raster.antialiased_lines import (
+    line_aa_area,
+    line_aa_area_simple,
+    line_aa_weighted,
+)
 from reference_impl.raster.gupta_sproull import line_gupta_sproull
 
 SHAPE = (32, 32)
@@ -282,6 +286,41 @@ def supersampling_against_exact_coverage(oracle) -> Measurement:
     return measured
 
 
+# The polygon scene's other kinds, beside the star (non-convex, crossing itself): a triangle, the
+# fewest vertices a polygon has, and a convex pentagon, vertices off the pixel grid. Measured at
+# x7: edge mean 0.0058 (triangle) and 0.0070 (pentagon), both under the star's REGULAR_X7_BOUND;
+# off the edge exact (2.2e-16).
+POLYGON_KINDS = {"triangle": ((3.3, 2.1), (28.7, 9.4), (11.2, 29.6)),
+                 "convex pentagon": ((4.2, 16.0), (12.5, 3.7), (27.1, 6.3), (29.4, 21.8),
+                                     (14.6, 28.9))}
+
+
+@case("AA-01", scene="a triangle and a convex pentagon on 32x32, regular supersampling x3, x5, "
+                     "x7 + box filter",
+      oracle="shapely", metric="error.edge_mean", criterion=AtMost(REGULAR_X7_BOUND),
+      expect=OFF_EDGE, covers=("factor-3-5-7", "filter-box", "polygon-kinds"))
+def supersampling_polygon_kinds_against_exact_coverage(oracle) -> Measurement:
+    """Supersampled coverage of a triangle and of a convex pentagon vs their exact areas in each
+    pixel: ``error.edge_mean`` the larger of the two edge means at x7, ``error.off_edge_max``
+    the largest error off the edges at any k."""
+    metrics: dict[str, float] = {}
+    images = {}
+    for name, vertices in POLYGON_KINDS.items():
+        scene, exact = polygon_scene(vertices), _exact_coverage(oracle, vertices)
+        edge = (exact > 1e-12) & (exact < 1 - 1e-12)
+        for k in (3, 5, 7):
+            error = np.abs(downsample(render_supersampled(scene, SHAPE, k), k) - exact)
+            metrics[f"{name}.x{k}.edge_mean"] = float(error[edge].mean())
+            metrics[f"{name}.x{k}.off_edge_max"] = float(error[~edge].max(initial=0.0))
+        images[f"{name} x7"] = downsample(render_supersampled(scene, SHAPE, 7), 7)
+    metrics["error.edge_mean"] = max(v for k, v in metrics.items() if k.endswith("x7.edge_mean"))
+    metrics["error.off_edge_max"] = max(v for k, v in metrics.items()
+                                        if k.endswith("off_edge_max"))
+    return Measurement(metrics, {}, {"polygons": {k: list(v) for k, v in POLYGON_KINDS.items()}},
+                       images, f"x7 edge mean at most {metrics['error.edge_mean']:.3g}, off the "
+                               f"edges {metrics['error.off_edge_max']:.3g}")
+
+
 # Thresholds per pattern, 16 samples a pixel (Poisson: ~11), seed PATTERN_SEED; "seeds 0-4" are
 # the same case measured with seeds 0 to 4 to see the spread:
 # - uniform: E|e| <= sqrt(E e^2) = sqrt(a (1 - a) / n) per pixel; over this star's edge pixels
@@ -457,12 +496,20 @@ def _last_worst(values) -> int:
     return len(backwards) - 1 - int(np.argmax(backwards))   # argmax stops at the first NaN
 
 
+# The course form loops over pixels in Python: the first 20 segments
+# (every kind of the 200, every 10th being axis-aligned or diagonal) judge it.
+COURSE_FORM_SEGMENTS = 20
+
+
 @case("AA-04", scene=f"200 random float segments in 48x48 (seed {SEGMENT_SEED}), width 1; "
       "every 10th horizontal, vertical or 45 degrees", oracle="shapely",
       metric="error.max", criterion=AtMost(1e-9),
-      covers=("random-segments", "axis-aligned", "diagonal"))
+      expect={"course_form.error.max": AtMost(1e-9)},
+      covers=("random-segments", "axis-aligned", "diagonal", "course-form"))
 def area_sampling_against_shapely(oracle) -> Measurement:
-    """Exact pixel coverage of a width-1 band (flat caps) vs shapely's intersection areas.
+    """Exact pixel coverage of a width-1 band (flat caps) vs shapely's intersection areas; the
+    course's pixel-by-pixel form (``line_aa_area_simple``, the specification beside the
+    vectorised one) on the first :data:`COURSE_FORM_SEGMENTS` segments too.
 
     Both compute the same areas in double precision; measured 8e-15 at most. 1e-9 is the
     precision the oracle's own docstring claims.
@@ -478,10 +525,14 @@ def area_sampling_against_shapely(oracle) -> Measurement:
         means.append(float(error[(ours > 0) | (exact > 0)].mean()))
         maxima.append(float(error.max()))
         pairs.append((ours, exact, segment))
+    course_form = max(float(np.abs(_scatter(shape, *line_aa_area_simple(*segment))
+                                   - exact).max())
+                      for _, exact, segment in pairs[:COURSE_FORM_SEGMENTS])
     worst_index = _last_worst(maxima)
     worst = maxima[worst_index]
     ours, exact, segment = pairs[worst_index]
-    return Measurement({"error.max": worst, "error.mean": float(np.mean(means))}, {},
+    return Measurement({"error.max": worst, "error.mean": float(np.mean(means)),
+                        "course_form.error.max": course_form}, {},
                        {"seed": SEGMENT_SEED, "segments": 200, "worst_segment": list(segment)},
                        {"worst segment": ours,
                         "difference x1e12": signed_to_rgb((ours - exact) * 1e12, scale=1.0)},

@@ -53,6 +53,7 @@ from conformance.rules.fill import (
     predicted_boundary_inside,
     unexplained_differences,
 )
+from reference_impl.errors import InvalidInputError
 from reference_impl.geometry.polygon import distance_to_boundary
 from reference_impl.raster.point_in_polygon import (
     point_in_convex_polygon,
@@ -374,9 +375,14 @@ def _flood_case(oracle, connectivity: int) -> Measurement:
     regions, region_pixels = 0, 0
     examples: list[dict] = []
     picture: dict[str, np.ndarray] = {}
+    refusals_missed = 0
     for name, image in flood_images(FLOOD_SEED, FLOOD_SIZE):
-        for _ in range(3):
-            seed = tuple(int(v) for v in rng.integers(0, image.shape, 2))
+        rows, cols = image.shape
+        refusals_missed += _refusals_missed(image, connectivity)
+        # three random seeds, and the four corners: the seed's domain ends at the border
+        corners = [(0, 0), (0, cols - 1), (rows - 1, 0), (rows - 1, cols - 1)]
+        for seed in [tuple(int(v) for v in rng.integers(0, image.shape, 2)) for _ in range(3)] \
+                + corners:
             truth = np.asarray(oracle.flood_fill(image, seed, new_value, connectivity)) == new_value
             results = {"scanline": seed_fill_scanline(image, seed, connectivity),
                        "stack": seed_fill_stack(image, seed, connectivity)}
@@ -398,6 +404,7 @@ def _flood_case(oracle, connectivity: int) -> Measurement:
                                                                       np.nonzero(truth))
     value = sum(differing.values())
     return Measurement({"differing_pixels": float(value), "regions": float(regions),
+                        "refusals_missed": float(refusals_missed),
                         "region_pixels": float(region_pixels),
                         **{f"differing.{k}": float(v) for k, v in differing.items()}},
                        {}, {"seed": FLOOD_SEED + connectivity, "image_seed": FLOOD_SEED,
@@ -406,19 +413,39 @@ def _flood_case(oracle, connectivity: int) -> Measurement:
                        f"method {differing}")
 
 
+def _refusals_missed(image, connectivity: int) -> int:
+    """How many seeds one step outside the image (beyond each side, the other coordinate
+    inside) both seed fills fail to refuse with InvalidInputError: the seed's domain is the
+    image, and skimage cannot judge it (a negative seed wraps round there, as numpy indexes)."""
+    rows, cols = image.shape
+    missed = 0
+    for seed in ((-1, cols // 2), (rows, cols // 2), (rows // 2, -1), (rows // 2, cols)):
+        for fill in (seed_fill_scanline, seed_fill_stack):
+            try:
+                fill(image, seed, connectivity)
+            except InvalidInputError:
+                continue
+            except Exception:       # refused, but not as an input error: missed too
+                pass
+            missed += 1
+    return missed
+
+
 @case("FILL-06", scene=f"9 images {FLOOD_SIZE}x{FLOOD_SIZE} (seed {FLOOD_SEED}: noise, 3-level "
-      "blocks, mazes, nested rings) x 3 random seeds, 4-connected", oracle="skimage",
-      metric="differing_pixels", criterion=Exact(0),
-      covers=("connectivity-4", "deep-recursion"))
+      "blocks, mazes, nested rings) x 3 random seeds and the 4 corners, 4-connected",
+      oracle="skimage", metric="differing_pixels", criterion=Exact(0),
+      expect={"refusals_missed": Exact(0)},
+      covers=("connectivity-4", "deep-recursion", "seed-border"))
 def seed_fill_4_against_skimage(oracle) -> Measurement:
     """Scan-line and stack seed fills, 4-connected, against skimage flood_fill (connectivity=1)."""
     return _flood_case(oracle, 4)
 
 
 @case("FILL-06", scene=f"9 images {FLOOD_SIZE}x{FLOOD_SIZE} (seed {FLOOD_SEED}: noise, 3-level "
-      "blocks, mazes, nested rings) x 3 random seeds, 8-connected", oracle="skimage",
-      metric="differing_pixels", criterion=Exact(0),
-      covers=("connectivity-8", "deep-recursion"))
+      "blocks, mazes, nested rings) x 3 random seeds and the 4 corners, 8-connected",
+      oracle="skimage", metric="differing_pixels", criterion=Exact(0),
+      expect={"refusals_missed": Exact(0)},
+      covers=("connectivity-8", "deep-recursion", "seed-border"))
 def seed_fill_8_against_skimage(oracle) -> Measurement:
     """Scan-line and stack seed fills, 8-connected, against skimage flood_fill (connectivity=2)."""
     return _flood_case(oracle, 8)

@@ -262,9 +262,9 @@ def course_form_mismatches(segments) -> int:
       f"[-{SPAN}, {SPAN}]^2: uniform, shallow, steep, diagonal, zero-length, axis-aligned, "
       f"forced ties", oracle="skimage", metric="unclassified", criterion=Exact(0),
       expect={"tie_pixels.missing": Exact(0), "scalar_vs_batch_mismatches": Exact(0),
-              "course_forms_vs_batch_mismatches": Exact(0)},
+              "course_forms_vs_batch_mismatches": Exact(0), "empty_batch_pixels": Exact(0)},
       covers=("octant-all", "axis-aligned", "diagonal", "zero-length", "midpoint-tie",
-              "course-forms"))
+              "course-forms", "empty-batch"))
 def bresenham_against_skimage_line(oracle) -> Measurement:
     """Eight-octant Bresenham (batch form) against skimage.draw.line, pixel sets per segment.
 
@@ -279,7 +279,10 @@ def bresenham_against_skimage_line(oracle) -> Measurement:
         lambda k, n, m, sign, ref, ora: tie_step_rule(k, n, m, ref, ora))
     images = {_IMAGE_KEY: fan_picture(_bresenham_batch, oracle.line)}
     head = segments[:SCALAR_SEGMENTS]
-    consistency = {"scalar_vs_batch_mismatches": float(scalar_mismatches(head, line(head))),
+    # An empty batch (no segment, as a list or a (0, 4) array) draws no pixel.
+    empty = sum(len(line(batch)[0]) for batch in ([], np.zeros((0, 4), np.int64)))
+    consistency = {"empty_batch_pixels": float(empty),
+                   "scalar_vs_batch_mismatches": float(scalar_mismatches(head, line(head))),
                    "course_forms_vs_batch_mismatches": float(course_form_mismatches(
                        segments[:COURSE_FORM_SEGMENTS]))}
     return _line_measurement("midpoint-tie", counts, unclassified, differing,
@@ -397,7 +400,9 @@ def requirement_control_misses(segments, rr, cc, index) -> dict[str, int]:
     For each segment with at least 3 pixels (the first ``CONTROL_SEGMENTS``): the middle pixel
     removed (not connected), repeated (neither connected nor minimal), the last pixel removed
     (not minimal), the middle pixel moved one pixel further from the ideal segment along the
-    minor axis (not within 1/2), and one pixel added beyond the end (not within the segment).
+    minor axis (not within 1/2), and one pixel added beyond the end (not within the segment);
+    and for the one-point segment at each one's start, its pixel moved one step along its row
+    or its column (not within 1/2).
     """
     bounds = np.searchsorted(index, np.arange(len(segments) + 1))
     misses = {"connected": 0, "minimal": 0, "within_half_pixel": 0}
@@ -417,13 +422,19 @@ def requirement_control_misses(segments, rr, cc, index) -> dict[str, int]:
                               + is_minimal(pr[:-1], pc[:-1], r0, c0, r1, c1, 8))
         misses["within_half_pixel"] += (is_within_half_pixel(moved_r, moved_c, r0, c0, r1, c1)
                                         + is_within_half_pixel(*beyond, r0, c0, r1, c1))
+    # The degenerate segment of one point (r0 = r1, c0 = c1), at each segment's start: its pixel
+    # moved one step along its row, or its column, is no longer the point's pixel.
+    for r0, c0 in segments[:CONTROL_SEGMENTS, :2].tolist():
+        for dr, dc in ((0, 1), (1, 0), (0, -1), (-1, 0)):
+            misses["within_half_pixel"] += is_within_half_pixel([r0 + dr], [c0 + dc],
+                                                                r0, c0, r0, c0)
     return misses
 
 
 @case("LINE-03", scene=f"the {N_SEGMENTS:,} LINE-02 random segments (seed {SEGMENT_SEED})",
       oracle="skimage", metric="failures", criterion=Exact(0),
       expect={"control_misses": Exact(0)},
-      covers=("broken-lines", "octant-all"))
+      covers=("broken-lines", "octant-all", "point-segment"))
 def segment_requirements(oracle) -> Measurement:
     """The course's three requirements on the reference's lines and on skimage's.
 
