@@ -301,9 +301,10 @@ def _stable_id(file: str, site: _Site) -> str:
 # ----------------------------------------------------------------------------- IDs
 
 def load_data(path: Path = DATA) -> dict:
-    """``operator_mutants.toml``: ``modules`` (file -> IDs), ``unmapped`` (file -> why no case
-    judges it), ``unmapped_functions`` (``file:function`` -> why) and ``equivalent`` (mutant id
-    -> its entry).
+    """``operator_mutants.toml``: ``modules`` (file -> IDs), ``functions`` (``file:function``
+    -> IDs its cases run beside the catalogue's), ``unmapped`` (file -> why no case judges
+    it), ``unmapped_functions`` (``file:function`` -> why) and ``equivalent`` (mutant id -> its
+    entry).
 
     >>> data = load_data()
     >>> data["modules"]["reference_impl/raster/antialias/samples.py"]
@@ -319,6 +320,7 @@ def load_data(path: Path = DATA) -> dict:
                              f"{entry}")
         equivalents[entry["id"]] = entry
     return {"modules": {k: tuple(v) for k, v in data.get("modules", {}).items()},
+            "functions": {k: tuple(v) for k, v in data.get("functions", {}).items()},
             "unmapped": dict(data.get("unmapped", {})),
             "unmapped_functions": dict(data.get("unmapped_functions", {})),
             "equivalent": equivalents}
@@ -402,7 +404,9 @@ def generate(root: Path = ROOT, module: str | None = None, data: dict | None = N
         for site in sites(text):
             if f"{file}:{site.function.split('.')[0]}" in data["unmapped_functions"]:
                 continue
-            algorithms = _ids_of(file, site.function, by_function, by_file, data["modules"])
+            algorithms = tuple(sorted({
+                *_ids_of(file, site.function, by_function, by_file, data["modules"]),
+                *data["functions"].get(f"{file}:{site.function.split('.')[0]}", ())}))
             if mapped_only and not algorithms:
                 continue
             mutant_id = _stable_id(file, site)

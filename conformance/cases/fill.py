@@ -42,6 +42,7 @@ from conformance.images import centres_picture, pixel_sets_to_rgb
 from conformance.inputs import POLYGON_KINDS as KINDS
 from conformance.inputs import fill_polygons, flood_images, sample_points
 from conformance.measurement import Measurement
+from conformance.refusals import refusals_missed
 from conformance.registry import case
 from conformance.rules.fill import (
     OFF_BOUNDARY,
@@ -53,7 +54,6 @@ from conformance.rules.fill import (
     predicted_boundary_inside,
     unexplained_differences,
 )
-from reference_impl.errors import InvalidInputError
 from reference_impl.geometry.polygon import distance_to_boundary
 from reference_impl.raster.point_in_polygon import (
     point_in_convex_polygon,
@@ -418,17 +418,9 @@ def _refusals_missed(image, connectivity: int) -> int:
     inside) both seed fills fail to refuse with InvalidInputError: the seed's domain is the
     image, and skimage cannot judge it (a negative seed wraps round there, as numpy indexes)."""
     rows, cols = image.shape
-    missed = 0
-    for seed in ((-1, cols // 2), (rows, cols // 2), (rows // 2, -1), (rows // 2, cols)):
-        for fill in (seed_fill_scanline, seed_fill_stack):
-            try:
-                fill(image, seed, connectivity)
-            except InvalidInputError:
-                continue
-            except Exception:       # refused, but not as an input error: missed too
-                pass
-            missed += 1
-    return missed
+    outside = ((-1, cols // 2), (rows, cols // 2), (rows // 2, -1), (rows // 2, cols))
+    return refusals_missed((fill, (image, seed, connectivity)) for seed in outside
+                           for fill in (seed_fill_scanline, seed_fill_stack))
 
 
 @case("FILL-06", scene=f"9 images {FLOOD_SIZE}x{FLOOD_SIZE} (seed {FLOOD_SEED}: noise, 3-level "

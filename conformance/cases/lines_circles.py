@@ -280,7 +280,7 @@ def bresenham_against_skimage_line(oracle) -> Measurement:
     images = {_IMAGE_KEY: fan_picture(_bresenham_batch, oracle.line)}
     head = segments[:SCALAR_SEGMENTS]
     # An empty batch (no segment, as a list or a (0, 4) array) draws no pixel.
-    empty = sum(len(line(batch)[0]) for batch in ([], np.zeros((0, 4), np.int64)))
+    empty = len(line([])[0]) + len(line(np.zeros((0, 4), np.int64))[0])
     consistency = {"empty_batch_pixels": float(empty),
                    "scalar_vs_batch_mismatches": float(scalar_mismatches(head, line(head))),
                    "course_forms_vs_batch_mismatches": float(course_form_mismatches(

@@ -23,6 +23,7 @@ import numpy as np
 
 from conformance.criteria import AtMost, Exact
 from conformance.measurement import Measurement
+from conformance.refusals import refusals_missed
 from conformance.registry import case
 from reference_impl.errors import InvalidInputError
 from reference_impl.geometry import transforms as tf
@@ -115,8 +116,9 @@ def matrices_against_trimesh(oracle) -> Measurement:
 @case("MATH-03", scene=f"{COUNT} random perspective projections onto planes, and view frusta "
                        f"(seed {SEED})", oracle="trimesh", metric="max_rel",
       criterion=AtMost(PROJECTION_TOLERANCE),
-      expect={"max_rel.frustum_corners": AtMost(PRODUCT_TOLERANCE)},
-      covers=("perspective-divide",))
+      expect={"max_rel.frustum_corners": AtMost(PRODUCT_TOLERANCE),
+              "refusals_missed": Exact(0)},
+      covers=("perspective-divide", "refused-shapes"))
 def homogeneous_against_trimesh(oracle) -> Measurement:
     """Points (x, y, z, 1) through trimesh's perspective matrices, divided by w: onto a plane
     (``projection_matrix`` with a perspective point, whose last row is not (0, 0, 0, 1)) they
@@ -149,7 +151,20 @@ def homogeneous_against_trimesh(oracle) -> Measurement:
                     cube.append([cx, cy, cz])
         errors["frustum_corners"] = max(errors["frustum_corners"], _relative(
             tf.transform_points(clip, np.array(corners)), np.array(cube), 1.0))
-    return _measurement(errors)
+    measured = _measurement(errors)
+    measured.metrics["refusals_missed"] = float(_homogeneous_refusals_missed())
+    return measured
+
+
+def _homogeneous_refusals_missed() -> int:
+    """How many inputs outside MATH-03's domain the reference fails to refuse with
+    InvalidInputError: a scalar and points of 2 or 4 coordinates for ``to_homogeneous``, and a
+    point sent to infinity (w = 0: on the plane z = 0 of a perspective divide by z)."""
+    divide_by_z = np.eye(4)[[0, 1, 2, 2]]              # w = z
+    return refusals_missed([
+        (tf.to_homogeneous, (np.float64(1.0),)), (tf.to_homogeneous, (np.ones((5, 2)),)),
+        (tf.to_homogeneous, (np.ones((5, 4)),)),
+        (tf.transform_points, (divide_by_z, np.array([[1.0, 2.0, 0.0]])))])
 
 
 # Singular and nearly singular matrices: trimesh's projections onto planes (orthographic and

@@ -107,6 +107,15 @@ def test_generate_maps_function_to_catalogue_ids():
     assert generate(module="reference_impl/errors.py") == []
 
 
+def test_generate_function_table_adds_ids_to_the_catalogue_ones():
+    extra = load_data()["functions"]
+    for name, ids in extra.items():
+        file, function = name.split(":")
+        mutants = [m for m in generate(module=file) if m.function.split(".")[0] == function]
+        assert mutants, f"[functions] names {name}, where no operator mutant lies"
+        assert all(set(ids) < set(m.algorithms) for m in mutants), name
+
+
 def test_generate_unknown_module_refused():
     with pytest.raises(ValueError, match="no such file"):
         generate(module="reference_impl/nowhere.py")
