@@ -92,6 +92,9 @@ def main(argv=None) -> int:
     mutants.add_argument("--new", action="store_true",
                          help="only the mutants that DIR/mutants.json has no record of, or whose "
                               "definition changed since (an incremental run)")
+    mutants.add_argument("--changed-since", metavar="REV",
+                         help="only the mutants in files of reference_impl/ that differ from "
+                              "the commit REV (committed or not): those a change touched")
     mutants.add_argument("--sample", type=count, metavar="N",
                          help="operator mutants instead of the catalogue: N drawn at random "
                               "from every operator mutant of reference_impl/")
@@ -504,10 +507,19 @@ def count(text: str) -> int:
 def _mutants(args) -> int:
     if args.sample is not None or args.module or args.mutant:
         return _operator_mutants(args)
-    from conformance.mutants import catalogue
+    from conformance.mutants import catalogue, changed_files
     args.timeout = args.timeout or 120.0
     mutants = [m for m in catalogue()
                if not args.only or m.algorithm in args.only or m.family in args.only]
+    if args.changed_since:
+        try:
+            changed = changed_files(args.changed_since)
+        except ValueError as exc:
+            return _error(str(exc))
+        mutants = [m for m in mutants if m.file in changed]
+        if not mutants:
+            print(f"no catalogue mutant lies in a file changed since {args.changed_since}")
+            return 0
     if args.new:
         from conformance.mutants import recorded
         known = recorded(args.out / "mutants.json")
@@ -558,6 +570,10 @@ def _operator_mutants(args) -> int:
         population = [m for m in everything
                       if (not args.only or set(args.only) & {*m.algorithms, *m.families})
                       and (not args.mutant or m.id in args.mutant)]
+        if args.changed_since:
+            from conformance.mutants import changed_files
+            changed = changed_files(args.changed_since)
+            population = [m for m in population if m.file in changed]
     except ValueError as exc:
         return _error(str(exc))
     if not population:

@@ -111,6 +111,23 @@ def copy_project(root: Path = ROOT, into: Path | None = None, prefix: str = "mut
     return into
 
 
+def changed_files(since: str, root: Path = ROOT) -> set[str]:
+    """The files of ``reference_impl/`` that differ between the commit ``since`` and the work
+    tree (committed or not), as paths from ``root``: the files whose mutants a change touched.
+    ``ValueError`` with git's one line for a revision git does not know.
+
+    >>> "reference_impl/pipeline/__init__.py" in changed_files("HEAD") | \
+    ...     {"reference_impl/pipeline/__init__.py"}
+    True
+    """
+    done = subprocess.run(["git", "diff", "--name-only", since, "--", "reference_impl"],
+                          cwd=root, capture_output=True, text=True)
+    if done.returncode:
+        lines = (done.stderr or done.stdout).strip().splitlines()
+        raise ValueError(f"--changed-since {since}: {lines[0] if lines else 'git diff failed'}")
+    return {line.strip() for line in done.stdout.splitlines() if line.strip()}
+
+
 def _scratch(root: Path) -> Path:
     folder = root / ".cache" / "mutants"
     folder.mkdir(parents=True, exist_ok=True)

@@ -37,9 +37,11 @@ case's ``name`` (by default the function's name) makes its key unique.
 """
 from __future__ import annotations
 
+import contextlib
 import importlib
 import pkgutil
 import re
+import sys
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any, Callable
@@ -62,6 +64,7 @@ class Case:
     expect: tuple[tuple[str, Criterion], ...] = ()
     description: str = ""
     covers: tuple[str, ...] = ()
+    declared_in: str = ""           # the module whose call to case() declared it
 
     @property
     def key(self) -> str:
@@ -75,7 +78,9 @@ class Case:
 
     @property
     def module(self) -> str:
-        return self.measure.__module__
+        """The module that declared the case (a table of cases may be measured by another
+        module's function); importing it registers the case."""
+        return self.declared_in or self.measure.__module__
 
     def run(self, oracle) -> Measurement:
         """Measure the case with ``oracle`` (an available adapter); no verdict."""
@@ -105,13 +110,14 @@ def case(algorithm: str, *, scene: str, oracle: str, metric: str, criterion: Cri
                         f"object, got {criterion!r}")
 
     regions = set(covers) | set(_scene_features(scene))
+    declared_in = sys._getframe(1).f_globals.get("__name__", "")
 
     def register(function: Callable[..., Measurement]):
         declared = Case(algorithm, scene, oracle, metric, criterion, function,
                         name or function.__name__, tuple(sorted((params or {}).items())),
                         tuple((expect or {}).items()),
                         (description or function.__doc__ or "").strip(),
-                        tuple(sorted(regions)))
+                        tuple(sorted(regions)), declared_in)
         if declared.key in _CASES:
             first = _CASES[declared.key]
             same = "" if first.name == declared.name else (
@@ -182,7 +188,18 @@ def all_cases() -> list[Case]:
     return sorted(_CASES.values(), key=lambda c: (c.algorithm, c.oracle, c.key))
 
 
-def find_case(key: str) -> Case:
+def find_case(key: str, module: str | None = None) -> Case:
+    """The case ``key``: registered already, or once ``module`` (the one that declares it) is
+    imported, or once every case module is.
+
+    >>> find_case("math-01-trimesh-products-against-trimesh").module
+    'conformance.cases.matrices_trimesh'
+    """
+    if key not in _CASES and module:
+        with contextlib.suppress(ImportError):
+            importlib.import_module(module)
+    if key in _CASES:
+        return _CASES[key]
     cases = {c.key: c for c in all_cases()}
     try:
         return cases[key]

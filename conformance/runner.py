@@ -235,8 +235,9 @@ class _Served:
         from oracles import get_oracle
         self.clock, self.cache = clock, None
         try:
+            # The case modules named are imported now; each of the package's is imported with
+            # its first case (find_case): a worker for two cases need not declare 1,000.
             import_case_modules(case_modules)
-            all_cases()             # every case module imported now, not in the first case
             oracle = get_oracle(oracle_name)
             ok, why = oracle.available()
         except Exception as exc:    # an oracle that fails to load is unavailable, with why
@@ -250,12 +251,13 @@ class _Served:
         from conformance.oracle_clock import TimedOracle
         self.oracle = TimedOracle(oracle, clock)
 
-    def run(self, key: str, images_dir: str | Path | None,
+    def run(self, key: str, module: str, images_dir: str | Path | None,
             renders_dir: str | Path | None) -> dict:
-        """The record of the case ``key`` (:func:`execute`)."""
+        """The record of the case ``key``, declared in ``module`` (:func:`execute`)."""
+        declared = find_case(key, module)
         if self.cache is not None:
             self.cache.begin(key)
-        record = execute(find_case(key), self.oracle, Path(images_dir) if images_dir else None,
+        record = execute(declared, self.oracle, Path(images_dir) if images_dir else None,
                          renders_dir=Path(renders_dir) if renders_dir else None)
         if self.cache is not None:
             self.cache.end()
@@ -268,11 +270,11 @@ def _worker(connection, oracle_name: str, images_dir: str | None, case_modules=(
             cache_folder: str | None = None):
     """Worker process: load the oracle and the cases, report ready, run the cases it is sent.
 
-    The first message is ``("ready", available, reason)``; then one record a case key, until
-    ``None``. An unavailable oracle's worker ends after its ready message. The cases see the
-    oracle as :class:`_Served` shows it, the clock in ``clock_cells`` (shared with the
-    parent, which reads it to bound the oracle's time); the renders they compare are saved
-    under ``renders_dir`` (:func:`execute`).
+    The first message is ``("ready", available, reason)``; then one record a case (its key and
+    declaring module), until ``None``. An unavailable oracle's worker ends after its ready
+    message. The cases see the oracle as :class:`_Served` shows it, the clock in
+    ``clock_cells`` (shared with the parent, which reads it to bound the oracle's time); the
+    renders they compare are saved under ``renders_dir`` (:func:`execute`).
     """
     die_with_parent(parent_pid)
     with contextlib.suppress(OSError):
@@ -283,10 +285,11 @@ def _worker(connection, oracle_name: str, images_dir: str | None, case_modules=(
     if not served.ok:
         return
     while True:
-        key = connection.recv()
-        if key is None:
+        request = connection.recv()
+        if request is None:
             return
-        connection.send(served.run(key, images_dir, renders_dir))
+        key, module = request
+        connection.send(served.run(key, module, images_dir, renders_dir))
 
 
 def cache_outcome(counts: dict[str, int]) -> dict[str, str]:
@@ -362,7 +365,7 @@ class _Worker:
         limit = timeout if measurement_timeout is None else measurement_timeout
         assert self.clock is not None, "a case runs in a started worker"
         self.clock.reset()
-        self.connection.send(case.key)
+        self.connection.send((case.key, case.module))
         fault = TIMEOUT
         try:
             while not self.connection.poll(_POLL_S):
@@ -466,7 +469,7 @@ class _InProcessWorker:
         previous = signal.signal(signal.SIGALRM, _alarm)
         signal.setitimer(signal.ITIMER_REAL, timeout + limit)
         try:
-            return self.served.run(case.key, self.images_dir, self.renders_dir)
+            return self.served.run(case.key, case.module, self.images_dir, self.renders_dir)
         except CaseTimedOut:
             inside = clock.oracle_seconds()
         finally:

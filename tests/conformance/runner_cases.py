@@ -5,6 +5,7 @@ ID of its own among the skimage cases, so ``--oracle skimage --algorithm ID`` se
 """
 from __future__ import annotations
 
+import os
 import time
 
 import numpy as np
@@ -24,10 +25,20 @@ SPLIT = "oracle time apart"        # MATH-06: the oracle's time and the measurem
 SPLIT_S = 1.2                      # each part: 0.6 of the 2 s timeout the test gives
 
 
+# A file whose existence case steady_2 waits for (at most HOLD_S), where the environment names
+# one: a test then knows the run is still going while it tries a second run into its folder.
+HOLD = "RUNNER_CASES_HOLD"
+HOLD_S = 120.0
+
+
 def steady(oracle, i: int):
     """A value, an infinite PSNR (strict JSON's null and note) and an image, all from ``i``;
     one case is refused and one raises, so that every kind of record is resumed."""
     time.sleep(STEP_S)
+    if i == 2 and os.environ.get(HOLD):
+        waited = time.monotonic()
+        while not os.path.exists(os.environ[HOLD]) and time.monotonic() - waited < HOLD_S:
+            time.sleep(0.02)
     if i == 3:
         raise NotSupported("case 3 is refused, as an oracle refuses an input")
     if i == 5:

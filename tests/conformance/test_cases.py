@@ -58,6 +58,18 @@ def _cached_oracle(name: str):
     return adapter if folder is None else CachedOracle(adapter, OracleCache(folder))
 
 
+def test_case_module_is_the_one_that_declares_it():
+    """The report's "Declared in" names ``Case.module``: the module whose call to ``case()``
+    declared it (a table of cases in one module may be measured by another's function)."""
+    import importlib.util
+    for declared in CASES:
+        spec = importlib.util.find_spec(declared.module)
+        source = Path(spec.origin).read_text()
+        assert "case(" in source, f"{declared.key}: {declared.module} declares no case"
+    pyrender = [c for c in CASES if c.key.startswith("view-01-pyrender-unlit-color")]
+    assert pyrender and {c.module for c in pyrender} == {"conformance.cases.pipeline_pyrender"}
+
+
 def test_registry_keys_are_unique_and_ids_known():
     from conformance.catalogue import ALGORITHMS, BEYOND_COURSE
     known = set(ALGORITHMS) | set(BEYOND_COURSE)

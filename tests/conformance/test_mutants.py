@@ -118,3 +118,23 @@ def test_issue_mutant_killed_by_each_oracle(mutant_id, algorithm, oracle, issue_
     failing = [c["key"] for c in mine if c["status"] in ("fail", "crash", "timeout")]
     assert failing, (f"{mutant_id} survives every {algorithm} case against {oracle}: "
                      f"{[(c['key'], c['status']) for c in mine]} {stderr}")
+
+
+def test_changed_files_names_what_differs_from_the_commit(tmp_path):
+    from conformance.mutants import changed_files
+
+    def git(*arguments):
+        subprocess.run(["git", "-c", "user.name=t", "-c", "user.email=t@t", *arguments],
+                       cwd=tmp_path, check=True, capture_output=True)
+    (tmp_path / "reference_impl").mkdir()
+    for name in ("kept.py", "edited.py"):
+        (tmp_path / "reference_impl" / name).write_text("x = 1\n")
+    (tmp_path / "README.md").write_text("a\n")
+    git("init", "-q")
+    git("add", ".")
+    git("commit", "-q", "-m", "start")
+    (tmp_path / "reference_impl" / "edited.py").write_text("x = 2\n")   # not committed
+    (tmp_path / "README.md").write_text("b\n")                          # outside reference_impl
+    assert changed_files("HEAD", root=tmp_path) == {"reference_impl/edited.py"}
+    with pytest.raises(ValueError, match="--changed-since nowhere: fatal"):
+        changed_files("nowhere", root=tmp_path)

@@ -108,8 +108,8 @@ def _strict(text: str):
     return json.loads(text, parse_constant=refuse)
 
 
-def _launch(*args, out: Path) -> subprocess.Popen:
-    environment = {**os.environ, "MESA_SHADER_CACHE_DISABLE": "true"}
+def _launch(*args, out: Path, **extra_environment: str) -> subprocess.Popen:
+    environment = {**os.environ, "MESA_SHADER_CACHE_DISABLE": "true", **extra_environment}
     return subprocess.Popen([sys.executable, "-m", "conformance.cli", "run", "--out", str(out),
                              "--case-module", CASES, "--oracle", "skimage", *args],
                             cwd=ROOT, env=environment, stdout=subprocess.PIPE,
@@ -210,7 +210,9 @@ def steady(tmp_path_factory):
     launched while it runs; a reader reads results.json all along. The first run's
     results.json is also what a killed and resumed run must end with."""
     out = tmp_path_factory.mktemp("steady") / "reports"
-    first = _launch("--algorithm", "MATH-02", "--timeout", "60", out=out)
+    hold = out.parent / "hold"          # steady_2 waits for it: the first run is still going
+    first = _launch("--algorithm", "MATH-02", "--timeout", "60", out=out,
+                    RUNNER_CASES_HOLD=str(hold))
     results = out / "results.json"
     reads, torn, done = [0], [], threading.Event()
 
@@ -233,8 +235,10 @@ def steady(tmp_path_factory):
         _, error = second.communicate(timeout=60)
         refused_in = time.monotonic() - started
         first_running = first.poll() is None
+        hold.touch()
         _, first_error = first.communicate(timeout=120)
     finally:
+        hold.touch()
         done.set()
         reader.join()
         first.kill()
