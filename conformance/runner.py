@@ -707,7 +707,8 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float | None = None,
                              timeout or default_timeout(case.oracle),
                              timeout or DEFAULT_TIMEOUT_S), own
 
-        written = [time.perf_counter()]      # when results.json was last rewritten
+        written = [time.perf_counter(), 0.0]     # when results.json was last rewritten, and
+        # how long that rewrite took
 
         def record_case(case, outcome):  # one at a time, whichever queue finished it
             record, own = outcome
@@ -723,12 +724,15 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float | None = None,
                 store.record(record, run["oracles"])
             if case.key not in kept:
                 # Rewriting the whole file after every case costs O(cases^2) in all; at most
-                # once a RESULTS_WRITE_INTERVAL_S (and after any fault) loses at most that much
+                # once a RESULTS_WRITE_INTERVAL_S, or WRITE_SHARE times the last write's own
+                # time once the file is large (and after any fault), loses at most that much
                 # of an interrupted run, which --resume then measures again.
-                if record.get("fault") or time.perf_counter() - written[0] >= \
-                        RESULTS_WRITE_INTERVAL_S:
+                since = time.perf_counter() - written[0]
+                if record.get("fault") or since >= max(RESULTS_WRITE_INTERVAL_S,
+                                                       written[1] * WRITE_SHARE):
                     write_results(results, out_dir / RESULTS_NAME)
-                    written[0] = time.perf_counter()
+                    now = time.perf_counter()
+                    written[:] = [now, now - written[0] - since]
                 finished(case, progress_line(len(results["cases"]), len(cases), record))
             if opened:
                 progress(f"{opened}: the remaining {case.oracle} cases are skipped")
@@ -942,6 +946,10 @@ def progress_line(done: int, total: int, record: dict) -> str:
 # Seconds between two rewrites of results.json during a run (see run_all): measured, a
 # 750-case file takes 15-30 ms to write, so a rewrite after each case cost about 10 s a run.
 RESULTS_WRITE_INTERVAL_S = 1.0
+# The run spends at most about 1/WRITE_SHARE of its time rewriting results.json: at one write a
+# second, the 240 records of VTK's cases took 0.3 s a write on a loaded machine (profiled: 73
+# rewrites, 16 % of the run).
+WRITE_SHARE = 20
 
 
 def write_results(results: dict, path: Path):
