@@ -65,6 +65,9 @@ ENVIRONMENT = "CONFORMANCE_ORACLE_CACHE"
 # A full run's answers take about 150 MB compressed (1,134 cases); four times that keeps the
 # answers of a few adapter versions while bounding the work tree.
 MAX_BYTES = 600 * 2 ** 20
+# The entries' layout: part of every key, so that entries of another layout are not read
+# (2: an answer keeps the seconds it took to compute).
+FORMAT = 2
 # Answers up to this size (pickled) are kept in their case's entry, larger ones in their own.
 SMALL_BYTES = 64 * 2 ** 10
 # Project packages whose modules an adapter may import: their source is part of its key.
@@ -349,12 +352,16 @@ class CachedOracle:
         kind = type(oracle)
         if version is None:
             version = str(oracle.available())
-        self._fixed = {"adapter": f"{kind.__module__}.{kind.__qualname__}:"
+        self._fixed = {"format": str(FORMAT),
+                       "adapter": f"{kind.__module__}.{kind.__qualname__}:"
                                   f"{adapter_digest(kind.__module__)}",
                        "versions": hashlib.sha256(
                            f"{version}\n{versions_digest()}".encode()).hexdigest(),
                        "platform": platform_digest()}
         self._methods: dict[str, object] = {}
+        # The seconds the last answer took to compute, read from its entry on a hit (the
+        # renderer's own time, for the run's speed records), or None.
+        self.last_seconds: float | None = None
         self.begin(None)
 
     def begin(self, group: str | None) -> None:
@@ -412,16 +419,19 @@ class CachedOracle:
             entry = self._lookup(call)
             if entry is not None:
                 self.hits += 1
+                self.last_seconds = entry.get("seconds")
                 if "refused" in entry:
                     raise NotSupported(entry["refused"])
                 return entry["answer"]
             self.misses += 1
+            started = time.perf_counter()
             try:
                 answer = method(*args, **kwargs)
             except NotSupported as exc:
                 self._store(call, {"refused": str(exc)})
                 raise
-            self._store(call, {"answer": answer})
+            self.last_seconds = time.perf_counter() - started
+            self._store(call, {"answer": answer, "seconds": self.last_seconds})
             return answer
         return cached
 

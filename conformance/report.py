@@ -378,10 +378,15 @@ def _trends_page(charts: str) -> str:
             "<p>Per benchmark group and oracle: the median time of each side, and the ratio "
             "reference / oracle on which regressions are judged (a Mann-Whitney U test on the "
             "rounds and a minimum effect; <code>conformance history</code> prints the same). "
+            "Every <code>conformance run</code> records the render of each scene its geometry "
+            "cases compare (groups <code>render SCENE</code>: the reference's, one round a 3D "
+            "oracle's worker, and the oracle's, its time when computed where the oracle cache "
+            "answered); <code>make bench</code> adds pytest-benchmark's. "
             "Dashed lines mark the steps: red a regression, green an improvement.</p>",
-            charts or "<p>No benchmark recorded yet: run the benchmarks "
-                      "(<code>pytest tests/benchmarks</code>), then <code>conformance run</code>"
-                      " imports their saved rounds.</p>"]
+            charts or "<p>No benchmark recorded yet: a <code>conformance run</code> with its "
+                      "report (not <code>--no-report</code>) records the renders of the scenes "
+                      "it compares; <code>make bench</code> saves pytest-benchmark's rounds, "
+                      "which the next run imports.</p>"]
     return _page("Benchmarks across commits", "\n".join(body))
 
 

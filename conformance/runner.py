@@ -743,7 +743,7 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float | None = None,
             results["agreement"] = agreement.run_agreement(renders_dir, records)
             write_results(results, out_dir / RESULTS_NAME)
             if store is not None:
-                store.finish(run)
+                store.finish(run, records)
             if oracle_cache is not None:
                 from conformance.oracle_cache import OracleCache
                 OracleCache(oracle_cache).trim()
@@ -919,9 +919,21 @@ class _Store:
                 self.oracles[name] = dict(info)
         record_case(self.connection, self.run_id, record)
 
-    def finish(self, run: dict):
-        from conformance.store import finish_run
+    def finish(self, run: dict, cases: list[dict]):
+        """The run complete, and its render times as benchmark rounds (once a run: a resumed
+        run's are not recorded twice), which ``trends.html`` and ``--fail-on-regression``
+        read with pytest-benchmark's."""
+        from conformance.render_timing import render_rounds
+        from conformance.store import finish_run, record_benchmark_rounds
         finish_run(self.connection, self.run_id, run["duration_s"])
+        rounds = render_rounds(cases)
+        recorded = self.connection.execute(
+            "SELECT 1 FROM runs WHERE kind = 'benchmark' AND commit_id = ? AND date = ?",
+            (run["commit"], run["date"])).fetchone()
+        if rounds and not recorded:
+            versions = {f"oracle:{name}": info.get("reason")
+                        for name, info in run.get("oracles", {}).items()}
+            record_benchmark_rounds(self.connection, {**run, "versions": versions}, rounds)
 
     def close(self):
         self.connection.close()

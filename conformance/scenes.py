@@ -34,9 +34,16 @@ def scene(name: str) -> Scene:
     return load_scene(scene_path(name))
 
 
+# Seconds of the renders made in this process: the reference's by scene, each oracle's by
+# (oracle, scene) (conformance.render_timing).
+_render_seconds: dict[tuple[str | None, str], float | None] = {}
+
+
 @functools.lru_cache(maxsize=16)
 def reference_render(name: str) -> RenderResult:
-    return render(scene(name))
+    from conformance.render_timing import timed
+    result, _render_seconds[None, name] = timed(lambda: render(scene(name)))
+    return result
 
 
 @functools.lru_cache(maxsize=16)
@@ -51,10 +58,20 @@ _oracle_renders: dict[tuple[str, str], RenderResult] = {}
 
 def oracle_render(oracle, name: str) -> RenderResult:
     """The oracle's render of a scene, cached per process (cases share them)."""
+    from conformance.render_timing import timed
     key = (oracle.name, name)
     if key not in _oracle_renders:
-        _oracle_renders[key] = oracle.render(scene(name))
+        _oracle_renders[key], _render_seconds[key] = timed(lambda: oracle.render(scene(name)),
+                                                           oracle)
     return _oracle_renders[key]
+
+
+def render_seconds(oracle, name: str) -> dict[str, float]:
+    """The seconds of the reference's and the oracle's renders of a scene made in this
+    process (those the comparison read), for the run's speed records."""
+    found = {"reference": _render_seconds.get((None, name)),
+             "oracle": _render_seconds.get((oracle.name, name))}
+    return {side: seconds for side, seconds in found.items() if seconds is not None}
 
 
 _comparisons: dict[tuple[str, str, bool], tuple[dict, dict]] = {}

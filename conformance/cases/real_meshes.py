@@ -47,6 +47,7 @@ from conformance.compare import comparison_images, measure, unlit, visibility_le
 from conformance.measurement import Measurement
 from conformance.mesh_scene import DIRECTION, SHADINGS, mesh_scene, shipped_meshes
 from conformance.registry import case
+from conformance.render_timing import timed
 from conformance.scene_checks import Check, checks_for, joined
 from reference_impl.pipeline import render
 from reference_impl.scene.model import Scene
@@ -170,8 +171,8 @@ def measure_real(oracle, mesh: str, view: int) -> Measurement:
         # run, ordered by oracle, algorithm and key, measures a scene once for each case.
         _measured.clear()
         scene = real_scene(mesh, view)
-        reference = render(scene)
-        theirs = oracle.render(scene)
+        reference, reference_seconds = timed(lambda: render(scene))
+        theirs, oracle_seconds = timed(lambda: oracle.render(scene), oracle)
         # The unlit render only for an oracle that draws base colours.
         colour = render(unlit(scene)) if oracle.name in UNLIT_ORACLES else None
         measured = measure(scene, oracle.name, reference, theirs, colour)
@@ -179,7 +180,9 @@ def measure_real(oracle, mesh: str, view: int) -> Measurement:
         result.later_images = functools.partial(comparison_images, reference, theirs, colour)
         result.details.update({"mesh": mesh, "viewpoint": list(viewpoints()[view]),
                                "seed": VIEWPOINT_SEED,
-                               "triangles": int(len(scene.meshes["mesh"].faces))})
+                               "triangles": int(len(scene.meshes["mesh"].faces)),
+                               "render_seconds": {"reference": reference_seconds,
+                                                  "oracle": oracle_seconds}})
         # Under the scene's name in its cases, which the run's agreement reads them by.
         result.renders = {case_scene(mesh, view): {"reference": reference, oracle.name: theirs}}
         _measured[key] = result

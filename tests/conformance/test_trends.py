@@ -212,3 +212,37 @@ def test_format_history_case_trend():
     with pytest.raises(LookupError):
         format_history(connection, since="zzz")
 
+
+
+def _run_with_render_times(out, commit, date, reference, oracle):
+    """What a run's store gets at its end from records whose details carry render times."""
+    from conformance.runner import _Store
+    run = {"commit": commit, "date": date, "duration_s": 1.0,
+           "machine": {"hostname": "ci-1", "python": "3.11"},
+           "oracles": {"vtk": {"available": True, "reason": "vtk 9.7"}}}
+    store = _Store(out, run, resumed=False)
+    cases = [{"key": f"hsr-07-vtk-{n}", "scene": "cube", "oracle": "vtk", "status": "pass",
+              "details": {"render_seconds": {"reference": r, "oracle": oracle}}}
+             for n, r in enumerate(reference)]
+    cases.append({"key": "hsr-07-vtk-cube-again", "scene": "cube", "oracle": "vtk",
+                  "details": {"render_seconds": {"reference": 9.0, "oracle": 9.0}}})
+    store.finish(run, cases)
+    store.finish(run, cases)                    # a resumed run: recorded once
+    store.close()
+
+
+def test_run_render_times_become_benchmark_series(tmp_path):
+    """The main job's render times, one series a scene and oracle, from its first run: a
+    scene's records give one round each (every oracle worker renders the reference once),
+    the same scene and oracle counted once."""
+    from conformance.store import open_folder_store
+    _run_with_render_times(tmp_path, "a" * 40, "2026-12-24T10:00:00", [0.02], 0.01)
+    _run_with_render_times(tmp_path, "b" * 40, "2026-12-25T10:00:00", [0.04], 0.01)
+    connection = open_folder_store(tmp_path)
+    try:
+        series = benchmark_series(connection)[("render cube", "vtk")]
+    finally:
+        connection.close()
+    assert [p.commit for p in series["ratio"]] == ["a" * 40, "b" * 40]
+    assert [p.median for p in series["ratio"]] == pytest.approx([2.0, 4.0])
+    assert series["oracle"][0].label == "vtk 9.7"
