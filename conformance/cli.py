@@ -138,6 +138,7 @@ def main(argv=None) -> int:
     from conformance.records import ResultsError
     from conformance.registry import CaseModuleError
     from conformance.store import StoreError
+    from oracles import OracleEntryPointError
     command = {"run": _run, "compare": _compare, "check": _check, "doctor": _doctor,
                "report": _report, "mutants": _mutants, "render": _render,
                "history": _history, "hsr-costs": _hsr_costs, "merge": _merge}[args.command]
@@ -147,7 +148,8 @@ def main(argv=None) -> int:
         return _error("interrupted", code=130)
     except MemoryError:
         return _error("out of memory")
-    except (FolderNotWritable, StoreError, CaseModuleError, ResultsError) as exc:  # named
+    except (FolderNotWritable, StoreError, CaseModuleError, ResultsError,
+            OracleEntryPointError) as exc:    # each names what is wrong in its one line
         return _error(str(exc))
     except OSError as exc:       # a file of the tool's own state: name it, and what failed
         where = f"{exc.filename}: " if exc.filename else ""
@@ -180,10 +182,18 @@ def seconds(text: str) -> float:
 def _run(args) -> int:
     """Run the cases into ``args.out``, which stays locked until the report is written too: a
     second run into the same folder is refused at once (conformance.runner.FolderBusy)."""
-    from oracles import ORACLES
+    from conformance.healing import warn
+    from oracles import ORACLES, OracleEntryPointError, entry_point_oracles, oracle_class
     for name in args.oracle or []:
         if name not in ORACLES:
             return _error(f"unknown oracle {name!r}; known: {', '.join(ORACLES)}")
+        oracle_class(name)          # a broken entry point: its one line, before any case
+    # An entry point that cannot be loaded has no cases; say so rather than leave it out quietly.
+    for name in entry_point_oracles():
+        try:
+            oracle_class(name)
+        except OracleEntryPointError as exc:
+            warn(f"{exc}; its cases are left out")
     if args.in_process and args.workers > 1:
         return _error("--in-process runs one oracle's queue at a time: leave out --workers")
     return _locked(args.out, _run_locked, args)
@@ -618,10 +628,11 @@ def _operator_mutants_locked(args, drawn, population: int, current: set[str]) ->
 
 def _doctor(args) -> int:
     from conformance.runner import oracle_status
-    from oracles import ORACLES
+    from oracles import ORACLES, oracle_origin
     for name, status in oracle_status(list(ORACLES)).items():
+        origin = oracle_origin(name)
         print(f"{name:<10} {'available' if status['available'] else 'MISSING':<10} "
-              f"{status['reason']}")
+              f"{status['reason']}" + ("" if origin == "built-in" else f" ({origin})"))
     return 0
 
 

@@ -3,8 +3,9 @@
 Installed with the package (entry point ``pytest11`` named ``conformance``), it offers:
 
 - one fixture per oracle of ``oracles.ORACLES``, named ``<name>_oracle`` (``pyrender_oracle``,
-  ``vtk_oracle``, ``mitsuba_oracle``...): the oracle's adapter, built and checked once a
-  session, or a skip that says why the renderer is not available here;
+  ``vtk_oracle``, ``mitsuba_oracle``..., and one for each oracle another package declares by
+  an entry point, ``oracles.ENTRY_POINT_GROUP``): the oracle's adapter, built and checked once
+  a session, or a skip that says why the renderer is not available here;
 - :func:`assert_conforms`, which renders a scene with the reference pipeline and with an oracle
   and judges it as ``conformance compare`` and the run do (``conformance.verdict``, with the
   suite's checks for the scene's content and the oracle, ``conformance.scene_checks``), or with
@@ -33,7 +34,7 @@ from typing import TYPE_CHECKING
 
 import pytest
 
-from oracles import ORACLES
+from oracles import BUILTIN_ORACLES, ORACLES, OracleEntryPointError
 
 if TYPE_CHECKING:
     from oracles.base import Oracle
@@ -68,8 +69,20 @@ def _oracle_fixture(name: str):
     return pytest.fixture(scope="session", name=f"{name}_oracle")(fixture)
 
 
-for _name in ORACLES:
+# A clash of oracle names must not break the import of the plugin (pytest would print a
+# traceback): the built-ins get their fixtures, and pytest_configure stops the session with it.
+try:
+    _NAMES, _TABLE_ERROR = list(ORACLES), None
+except OracleEntryPointError as _exc:
+    _NAMES, _TABLE_ERROR = list(BUILTIN_ORACLES), str(_exc)
+for _name in _NAMES:
     globals()[f"{_name}_oracle"] = _oracle_fixture(_name)
+
+
+def pytest_configure(config):
+    """Stop the session with the one line of a clash of oracle names, if there is one."""
+    if _TABLE_ERROR is not None:
+        raise pytest.UsageError(_TABLE_ERROR)
 
 
 def assert_conforms(scene, oracle, metrics=None, lit: bool | None = None) -> dict:

@@ -673,6 +673,16 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 SCENE_ORACLES = ("pyrender", "vtk", "mitsuba", "opengl")   # the oracles `compare` can render
 
 
+def _scene_oracles() -> tuple[str, ...]:
+    """:data:`SCENE_ORACLES` and the 3D oracles installed packages declare (entry points); a
+    broken declaration only loses its ``compare`` command here (the run said why)."""
+    from oracles import OracleEntryPointError, scene_oracles_from_entry_points
+    try:
+        return (*SCENE_ORACLES, *scene_oracles_from_entry_points())
+    except OracleEntryPointError:
+        return SCENE_ORACLES
+
+
 def _reproduce(entry: dict, out_dir: pathlib.Path) -> str:
     """Where the case is declared, its scene file, and the commands that reproduce it."""
     import os
@@ -694,7 +704,7 @@ def _reproduce(entry: dict, out_dir: pathlib.Path) -> str:
         items.append(f"<li>Scene file {link(scene_file)}</li>")
     oracle, algorithm = str(entry.get("oracle", "")), str(entry.get("algorithm", ""))
     commands = [f"conformance run --algorithm {algorithm} --oracle {oracle} --out /tmp/case"]
-    if scene_file is not None and oracle in SCENE_ORACLES:
+    if scene_file is not None and oracle in _scene_oracles():
         commands.append(f"conformance compare {scene} --oracle {oracle} --json")
     shown = "".join(f'<code class="command">{_esc(c)}</code>' for c in commands)
     return (f"<h2>Reproduce</h2>\n<ul>{''.join(items)}</ul>\n"

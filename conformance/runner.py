@@ -588,8 +588,11 @@ def oracle_status(names) -> dict[str, dict]:
 
 
 def _availability(name: str):
-    from oracles import get_oracle
-    return get_oracle(name).available()
+    from oracles import OracleEntryPointError, get_oracle
+    try:
+        return get_oracle(name).available()
+    except OracleEntryPointError as exc:    # a broken entry point: unavailable, and why
+        return False, str(exc)
 
 
 def run_metadata(started: float, oracles: dict) -> dict:

@@ -51,12 +51,19 @@ from conformance.scene_checks import (
     DEPTH_EXTRA,
     geometry_checks,
 )
+from oracles import scene_oracles_from_entry_points
 from reference_impl.pipeline import render
 from reference_impl.visibility.zbuffer import zbuffer
 
 # Oracle -> whether its colour is the unlit base colour (pyrender's FLAT, Mitsuba's adapter)
 # rather than lit.
 GEOMETRY_ORACLES = {"pyrender": True, "vtk": False, "opengl": False, "mitsuba": True}
+# A 3D renderer another package declares (an entry point, oracles.ENTRY_POINT_GROUP) gets the
+# same tables: the geometry every renderer is held to, with the depth buffers' bound
+# (scene_checks.DEPTH_BUFFER_MAX_REL); what it cannot draw it refuses at run time
+# (not-supported). Its capabilities say which colour it draws.
+GEOMETRY_ORACLES.update({name: "lit-color" not in cls.capabilities
+                         for name, cls in scene_oracles_from_entry_points().items()})
 
 
 def measure_scene(oracle, scene: str, unlit_colour: bool) -> Measurement:
