@@ -1,0 +1,242 @@
+"""A small numpy rasteriser, judged by cg-conformance as a third-party oracle, with one flaw.
+
+It is written from the scene format's conventions alone (docs/conventions.md of cg-conformance):
+look-at viewing, OpenGL's projections (eye looking along -z, NDC z in [-1, 1]), the oblique
+projection as a shear about the picture plane through the camera's target then orthographic,
+the viewport with row 0 at the top and pixel centres at +0.5, homogeneous clipping against the
+near and far planes, back faces culled (counter-clockwise is front), the depth test strict so
+that the first triangle drawn wins a tie, ids numbering the occurrences of drawn nodes depth
+first. Only the data types come from cg-conformance (``reference_impl.scene.model``,
+``RenderResult``) and its ``NotSupported``; nothing of its reference renderer is used.
+
+The planted flaw: the depth written at each pixel is the corners' eye depths interpolated
+linearly in screen space, not perspective-correctly (``1 / sum(l / d)`` with screen weights
+``l``). The visibility test itself compares NDC z, which is affine in screen space and so
+exact: coverage and which surface is seen stay right; the depth read back is wrong wherever a
+perspective camera sees a triangle whose corners lie at different depths. Orthographic and
+oblique projections are affine, and there screen-space interpolation is exact.
+
+>>> import numpy as np
+>>> from reference_impl.scene.model import Camera, Material, Mesh, Node, Scene
+>>> mesh = Mesh("t", np.array([[-1.0, -1, 0], [1, -1, 0], [0, 1, 0]]), np.array([[0, 1, 2]]))
+>>> scene = Scene(8, 8, Camera("orthographic", (0.0, 0.0, 5.0), (0.0, 0.0, 0.0)),
+...               Node("root", children=[Node("t", mesh="t")]), {"t": mesh},
+...               {"default": Material()})
+>>> result = ScreenDepthRenderer().render(scene)
+>>> int((result.ids == 0).sum()), float(result.depth[4, 4])
+(32, 5.0)
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from oracles.base import NotSupported
+from reference_impl.framebuffer import RenderResult
+from reference_impl.scene.model import Camera, Node, Scene
+
+__version__ = "0.1.0"
+
+
+class ScreenDepthRenderer:
+    """The oracle ``example``: :func:`rasterise` behind the oracle protocol."""
+
+    name = "example"
+    # No "lit-color": it paints each surface in its material's base colour, so the harness
+    # compares its colour with the reference's unlit render.
+    capabilities = frozenset({"depth", "ids", "triangle-ids", "unlit-color", "perspective",
+                              "orthographic", "oblique"})
+
+    def available(self) -> tuple[bool, str]:
+        """Always available: numpy is all it needs."""
+        return True, f"screen-depth-example {__version__} (numpy {np.__version__})"
+
+    def render(self, scene: Scene) -> RenderResult:
+        """The render of ``scene``; a clip region or a transparent material is refused."""
+        if scene.clip_region is not None:
+            raise NotSupported("screen-depth-example has no clip region (CLIP-06)")
+        for material in scene.materials.values():
+            if material.transparency > 0:
+                raise NotSupported(f"material {material.name!r}: screen-depth-example blends "
+                                   f"nothing (transparency)")
+        return rasterise(scene)
+
+
+def view_matrix(camera: Camera) -> np.ndarray:
+    """``eye_from_world`` of a look-at camera: the eye at the origin looking along -z.
+
+    >>> cam = Camera("perspective", (0.0, 0.0, 5.0), (0.0, 0.0, 0.0))
+    >>> (view_matrix(cam) @ [0, 0, 0, 1]).tolist()
+    [0.0, 0.0, -5.0, 1.0]
+    """
+    eye, target = np.asarray(camera.position, float), np.asarray(camera.target, float)
+    forward = (target - eye) / np.linalg.norm(target - eye)
+    side = np.cross(forward, camera.up)
+    side /= np.linalg.norm(side)
+    up = np.cross(side, forward)
+    rotation = np.array([side, up, -forward])
+    matrix = np.eye(4)
+    matrix[:3, :3], matrix[:3, 3] = rotation, -rotation @ eye
+    return matrix
+
+
+def projection_matrix(camera: Camera, aspect: float) -> np.ndarray:
+    """``clip_from_eye`` of the camera's projection (OpenGL's; ``aspect`` = width / height).
+
+    >>> cam = Camera("orthographic", (0.0, 0.0, 5.0), (0.0, 0.0, 0.0), near=1.0, far=3.0)
+    >>> (projection_matrix(cam, 1.0) @ [0, 0, -3, 1]).tolist()
+    [0.0, 0.0, 1.0, 1.0]
+    """
+    near, far = camera.near, camera.far
+    if camera.type == "perspective":
+        f = 1.0 / math.tan(math.radians(camera.yfov_deg) / 2)
+        return np.array([[f / aspect, 0, 0, 0], [0, f, 0, 0],
+                         [0, 0, (far + near) / (near - far), 2 * far * near / (near - far)],
+                         [0, 0, -1, 0]])
+    orthographic = np.array([[1 / (camera.ymag * aspect), 0, 0, 0], [0, 1 / camera.ymag, 0, 0],
+                             [0, 0, -2 / (far - near), -(far + near) / (far - near)],
+                             [0, 0, 0, 1]])
+    if camera.type == "orthographic":
+        return orthographic
+    # Oblique: a point t = depth - focus behind the picture plane moves t L (cos a, sin a) on
+    # the screen, L = 1 / tan(oblique angle) (cavalier 1, cabinet 1/2), then orthographic.
+    angle = camera.oblique_angle_deg
+    length = 0.0 if angle == 90 else 1 / math.tan(math.radians(angle))
+    direction = math.radians(camera.oblique_direction_deg)
+    dx, dy = length * math.cos(direction), length * math.sin(direction)
+    focus = math.dist(camera.position, camera.target)
+    shear = np.array([[1, 0, -dx, -dx * focus], [0, 1, -dy, -dy * focus], [0, 0, 1, 0],
+                      [0, 0, 0, 1]], float)
+    return orthographic @ shear
+
+
+def occurrences(root: Node) -> list[tuple[np.ndarray, Node]]:
+    """(world_from_node, node) of each occurrence of a node with a mesh: depth first, a node
+    before its children, children in file order, a shared node once per path (its id is its
+    index here).
+
+    >>> leaf = Node("leaf", mesh="m")
+    >>> root = Node("root", children=[Node("a", children=[leaf]), Node("b", children=[leaf])])
+    >>> len(occurrences(root))
+    2
+    """
+    found = []
+    stack = [(root, np.eye(4))]
+    while stack:
+        node, parent = stack.pop()
+        world = parent @ np.asarray(node.parent_from_node, float)
+        if node.mesh is not None:
+            found.append((world, node))
+        stack.extend((child, world) for child in reversed(node.children))
+    return found
+
+
+def clip_polygon(corners: np.ndarray) -> np.ndarray:
+    """``corners`` (N x 5: clip x, y, z, w and eye depth) clipped to the near (z >= -w) and
+    far (z <= w) planes, Sutherland-Hodgman; eye depth is affine in clip space, so it is
+    interpolated along the cut edges as the coordinates are.
+
+    >>> clip_polygon(np.array([[0, 0, -2, 1, 1], [1, 0, 0, 1, 1], [0, 1, 0, 1, 1.0]])).shape
+    (4, 5)
+    """
+    for sign in (1.0, -1.0):        # near: w + z >= 0; far: w - z >= 0
+        if len(corners) == 0:
+            break
+        distance = corners[:, 3] + sign * corners[:, 2]
+        kept = []
+        for i in range(len(corners)):
+            j = (i + 1) % len(corners)
+            if distance[i] >= 0:
+                kept.append(corners[i])
+            if (distance[i] >= 0) != (distance[j] >= 0):
+                t = distance[i] / (distance[i] - distance[j])
+                kept.append(corners[i] + t * (corners[j] - corners[i]))
+        corners = np.array(kept).reshape(-1, 5)
+    return corners
+
+
+class _Buffers:
+    """The framebuffer being drawn: NDC z for the test, and what the render returns."""
+
+    def __init__(self, width: int, height: int, background):
+        self.width, self.height = width, height
+        self.z = np.full((height, width), np.inf)
+        self.depth = np.full((height, width), np.inf)
+        self.ids = np.full((height, width), -1, np.int32)
+        self.triangle_ids = np.full((height, width), -1, np.int32)
+        self.color = np.empty((height, width, 3))
+        self.color[:] = background
+
+    def draw(self, screen: np.ndarray, z: np.ndarray, depth: np.ndarray, instance: int,
+             face: int, colour) -> None:
+        """One triangle: ``screen`` 3 x 2 pixel coordinates, ``z`` NDC z, ``depth`` eye
+        depth at its corners."""
+        (x0, y0), (x1, y1), (x2, y2) = screen
+        area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
+        if area == 0:
+            return
+        c0 = max(0, math.ceil(min(x0, x1, x2) - 0.5))
+        c1 = min(self.width - 1, math.floor(max(x0, x1, x2) - 0.5))
+        r0 = max(0, math.ceil(min(y0, y1, y2) - 0.5))
+        r1 = min(self.height - 1, math.floor(max(y0, y1, y2) - 0.5))
+        if c0 > c1 or r0 > r1:
+            return
+        x = np.arange(c0, c1 + 1)[None, :] + 0.5
+        y = np.arange(r0, r1 + 1)[:, None] + 0.5
+        # Screen-space barycentric weights of each pixel centre.
+        l0 = ((x1 - x) * (y2 - y) - (x2 - x) * (y1 - y)) / area
+        l1 = ((x2 - x) * (y0 - y) - (x0 - x) * (y2 - y)) / area
+        l2 = 1.0 - l0 - l1
+        inside = (l0 >= 0) & (l1 >= 0) & (l2 >= 0)
+        fragment_z = l0 * z[0] + l1 * z[1] + l2 * z[2]
+        window = (slice(r0, r1 + 1), slice(c0, c1 + 1))
+        wins = inside & (fragment_z < self.z[window])
+        self.z[window][wins] = fragment_z[wins]
+        # THE FLAW: eye depth interpolated in screen space (perspective-correct would be
+        # 1 / (l0 / d0 + l1 / d1 + l2 / d2) for a perspective camera).
+        self.depth[window][wins] = (l0 * depth[0] + l1 * depth[1] + l2 * depth[2])[wins]
+        self.ids[window][wins] = instance
+        self.triangle_ids[window][wins] = face
+        self.color[window][wins] = colour
+
+
+def rasterise(scene: Scene) -> RenderResult:
+    """``scene``'s colour (base colours), depth, ids and triangle ids, every triangle of every
+    occurrence drawn in order (the first drawn wins a tie of the strict depth test).
+
+    >>> from reference_impl.scene.model import Material, Mesh
+    >>> mesh = Mesh("t", np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0]]), np.array([[0, 2, 1]]))
+    >>> scene = Scene(4, 4, Camera("orthographic", (0.0, 0.0, 5.0), (0.0, 0.0, 0.0)),
+    ...               Node("root", children=[Node("t", mesh="t")]), {"t": mesh},
+    ...               {"default": Material()})
+    >>> int((rasterise(scene).ids >= 0).sum())        # clockwise: a back face, culled
+    0
+    """
+    width, height = scene.width, scene.height
+    eye_from_world = view_matrix(scene.camera)
+    clip_from_world = projection_matrix(scene.camera, width / height) @ eye_from_world
+    buffers = _Buffers(width, height, scene.background)
+    for instance, (world, node) in enumerate(occurrences(scene.root)):
+        mesh = scene.meshes[node.mesh]
+        points = np.c_[mesh.vertices, np.ones(len(mesh.vertices))]
+        clip = points @ (clip_from_world @ world).T
+        depth = -(points @ (eye_from_world @ world).T)[:, 2]
+        corners = np.concatenate([clip, depth[:, None]], axis=1)[mesh.faces]    # F x 3 x 5
+        colour = scene.materials[node.material].color
+        for face, triangle in enumerate(corners):
+            polygon = clip_polygon(triangle)
+            if len(polygon) < 3:
+                continue
+            ndc = polygon[:, :3] / polygon[:, 3:4]
+            # Counter-clockwise in NDC (y up) is front; the shoelace sum of the clipped polygon
+            # keeps the triangle's orientation.
+            x, y = ndc[:, 0], ndc[:, 1]
+            if np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y) <= 0:
+                continue
+            screen = np.stack([(x + 1) / 2 * width, (1 - y) / 2 * height], axis=1)
+            for k in range(1, len(polygon) - 1):          # a fan over the clipped polygon
+                fan = [0, k, k + 1]
+                buffers.draw(screen[fan], ndc[fan, 2], polygon[fan, 4], instance, face, colour)
+    return RenderResult(buffers.color.astype(np.float32), buffers.depth.astype(np.float32),
+                        buffers.ids, triangle_ids=buffers.triangle_ids)

@@ -1,0 +1,132 @@
+"""The worked example, examples/screen_depth: a third-party 3D oracle installed by pip.
+
+The package is installed into a folder of the test's own (``pip install --target``, never into
+the project's environment) and that folder is put on the path of each command: its entry point
+alone makes the oracle ``example`` known. Its planted flaw is the depth written at each pixel,
+interpolated in screen space instead of perspective-correctly, so the run must fail exactly the
+depth cases, and only under a perspective camera (an orthographic or oblique projection is
+affine, where the flaw vanishes); coverage and ids must pass, and a scene it cannot draw
+(a clip region, transparency) is not-supported.
+"""
+from __future__ import annotations
+
+import html
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from oracles import BUILTIN_ORACLES
+from reference_impl.scene.loader import load_scene
+from tests.conftest import ROOT
+
+EXAMPLE = ROOT / "examples" / "screen_depth"
+
+
+@pytest.fixture(scope="module")
+def site(tmp_path_factory) -> Path:
+    """The folder the example package is installed into (from a copy of its source, so that
+    the build leaves nothing in the work tree)."""
+    folder = tmp_path_factory.mktemp("example")
+    source = shutil.copytree(EXAMPLE, folder / "source")
+    target = folder / "site"
+    completed = subprocess.run([sys.executable, "-m", "pip", "install", "--quiet",
+                                "--no-build-isolation", "--no-deps", "--no-index",
+                                "--target", str(target), str(source)],
+                               capture_output=True, text=True, timeout=300)
+    assert completed.returncode == 0, completed.stdout + completed.stderr
+    return target
+
+
+def _run(site: Path, *command: str, cwd: Path = ROOT) -> subprocess.CompletedProcess:
+    environment = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT), str(site)]),
+                   "CONFORMANCE_ORACLE_CACHE": "off"}
+    return subprocess.run([sys.executable, *command], capture_output=True, text=True, cwd=cwd,
+                          env=environment, timeout=600)
+
+
+def test_example_not_named_by_the_project():
+    assert "example" not in BUILTIN_ORACLES
+    for path in (ROOT / "pyproject.toml", ROOT / "oracles" / "__init__.py"):
+        assert "screen_depth" not in path.read_text(), path
+
+
+def test_example_doctests(site):
+    completed = _run(site, "-c", "import doctest, screen_depth; "
+                                 "raise SystemExit(doctest.testmod(screen_depth).failed)")
+    assert completed.returncode == 0, completed.stdout + completed.stderr
+
+
+def test_doctor_lists_example(site):
+    completed = _run(site, "-m", "conformance.cli", "doctor")
+    assert completed.returncode == 0, completed.stderr
+    line = next(line for line in completed.stdout.splitlines() if line.split()[0] == "example")
+    assert line.split()[1] == "available"
+    assert line.endswith("(entry point of screen-depth-example 0.1.0)")
+
+
+def _perspective(scene: str) -> bool:
+    from conformance.scenes import scene_path
+    return load_scene(scene_path(scene)).camera.type == "perspective"
+
+
+def test_run_example_hsr07_fails_its_flaw(site, tmp_path):
+    out = tmp_path / "out"
+    completed = _run(site, "-m", "conformance.cli", "run", "--oracle", "example",
+                     "--algorithm", "HSR-07", "--out", str(out), "--quiet")
+    assert completed.returncode == 1, completed.stdout + completed.stderr   # its cases fail
+    results = json.loads((out / "results.json").read_text())
+    cases = results["cases"]
+    assert cases and {c["oracle"] for c in cases} == {"example"}
+    assert {c["algorithm"] for c in cases} == {"HSR-07"}
+    assert results["run"]["oracles"]["example"]["available"]
+    by_status: dict[str, list[dict]] = {}
+    for record in cases:
+        by_status.setdefault(record["status"], []).append(record)
+    assert set(by_status) == {"pass", "fail", "not-supported"}
+    # The flaw breaks depth alone, and only where the projection is not affine.
+    for record in by_status["fail"]:
+        assert record["metric"] == "depth.max_rel", record["key"]
+        assert _perspective(record["scene"]), record["key"]
+        assert "> 0.0001" in record["reason"], record["reason"]
+    depth_ok = {r["scene"] for r in by_status["pass"] if r["metric"] == "depth.max_rel"}
+    assert {s for s in depth_ok if not _perspective(s)} >= {"ortho_cubes", "oblique_cube"}
+    # What it cannot draw is refused with the reason, every check of that scene alike.
+    for record in by_status["not-supported"]:
+        assert "clip region" in record["reason"] or "transparency" in record["reason"]
+    assert {r["scene"] for r in by_status["not-supported"]} == {
+        "gl_clip_convex", "gl_clip_rectangle", "gl_clip_star", "gl_transparency"}
+    # The report: the oracle's column, a page a case with the reason of its failure.
+    assert "example" in (out / "index.html").read_text()
+    failed = by_status["fail"][0]
+    assert html.escape(failed["reason"]) in (out / "cases" / f"{failed['key']}.html").read_text()
+
+
+def test_compare_and_render_example(site, tmp_path):
+    affine = _run(site, "-m", "conformance.cli", "compare", "ortho_cubes", "--oracle", "example",
+                  "--json")
+    assert affine.returncode == 0, affine.stderr
+    assert json.loads(affine.stdout)["status"] == "pass"
+    perspective = _run(site, "-m", "conformance.cli", "compare", "triangle", "--oracle",
+                       "example")
+    assert perspective.returncode == 1
+    assert "depth" in perspective.stdout and "fail" in perspective.stdout
+    out = tmp_path / "triangle.npz"
+    rendered = _run(site, "-m", "conformance.cli", "render", "triangle", "--oracle", "example",
+                    "--out", str(out))
+    assert rendered.returncode == 0, rendered.stderr
+    assert rendered.stdout.strip().endswith("from example")
+
+
+def test_pytest_plugin_example_oracle_fixture(site, tmp_path):
+    test_file = tmp_path / "test_mine.py"
+    test_file.write_text("from conformance.pytest_plugin import assert_conforms\n\n\n"
+                         "def test_ortho(example_oracle):\n"
+                         "    assert_conforms('ortho_cubes', example_oracle)\n")
+    completed = _run(site, "-m", "pytest", "-p", "conformance.pytest_plugin", "-p",
+                     "no:cacheprovider", "-q", str(test_file), cwd=tmp_path)
+    assert completed.returncode == 0, completed.stdout + completed.stderr
