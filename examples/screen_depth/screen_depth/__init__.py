@@ -111,6 +111,32 @@ def projection_matrix(camera: Camera, aspect: float) -> np.ndarray:
     return orthographic @ shear
 
 
+def pixel_matrix(camera: Camera, width: int, height: int) -> np.ndarray:
+    """``pixel_from_eye`` (3 x 4): homogeneous pixel coordinates (x w, y w, w) of an eye-space
+    point, the projection and the viewport in one, built from the pixels a unit spans
+    (``height / 2 ymag`` or ``height f / 2``) so that a vertex meant to land on a pixel centre
+    lands there exactly (dividing by ``ymag`` first would round).
+
+    >>> cam = Camera("orthographic", (0.0, 0.0, 5.0), (0.0, 0.0, 0.0), ymag=24.0)
+    >>> (pixel_matrix(cam, 64, 48) @ [-18.5, 3.5, -5.0, 1.0]).tolist()
+    [13.5, 20.5, 1.0]
+    """
+    half_w, half_h = width / 2, height / 2
+    if camera.type == "perspective":
+        scale = half_h / math.tan(math.radians(camera.yfov_deg) / 2)
+        return np.array([[scale, 0, -half_w, 0], [0, -scale, -half_h, 0], [0, 0, -1, 0]])
+    scale = height / (2 * camera.ymag)
+    dx = dy = focus = 0.0
+    if camera.type == "oblique":       # the shear of projection_matrix, in pixels
+        angle = camera.oblique_angle_deg
+        length = 0.0 if angle == 90 else 1 / math.tan(math.radians(angle))
+        direction = math.radians(camera.oblique_direction_deg)
+        dx, dy = length * math.cos(direction), length * math.sin(direction)
+        focus = math.dist(camera.position, camera.target)
+    return np.array([[scale, 0, -scale * dx, half_w - scale * dx * focus],
+                     [0, -scale, scale * dy, half_h + scale * dy * focus], [0, 0, 0, 1]])
+
+
 def occurrences(root: Node) -> list[tuple[np.ndarray, Node]]:
     """(world_from_node, node) of each occurrence of a node with a mesh: depth first, a node
     before its children, children in file order, a shared node once per path (its id is its
@@ -133,17 +159,17 @@ def occurrences(root: Node) -> list[tuple[np.ndarray, Node]]:
 
 
 def clip_polygon(corners: np.ndarray) -> np.ndarray:
-    """``corners`` (N x 5: clip x, y, z, w and eye depth) clipped to the near (z >= -w) and
-    far (z <= w) planes, Sutherland-Hodgman; eye depth is affine in clip space, so it is
-    interpolated along the cut edges as the coordinates are.
+    """``corners`` (N x K: clip z and w, then any attributes affine in eye space: pixel
+    coordinates, eye depth) clipped to the near (z >= -w) and far (z <= w) planes,
+    Sutherland-Hodgman; every column is interpolated along the cut edges alike.
 
-    >>> clip_polygon(np.array([[0, 0, -2, 1, 1], [1, 0, 0, 1, 1], [0, 1, 0, 1, 1.0]])).shape
-    (4, 5)
+    >>> clip_polygon(np.array([[-2, 1, 7], [0, 1, 7], [0, 1, 7.0]])).shape
+    (4, 3)
     """
     for sign in (1.0, -1.0):        # near: w + z >= 0; far: w - z >= 0
         if len(corners) == 0:
             break
-        distance = corners[:, 3] + sign * corners[:, 2]
+        distance = corners[:, 1] + sign * corners[:, 0]
         kept = []
         for i in range(len(corners)):
             j = (i + 1) % len(corners)
@@ -152,7 +178,7 @@ def clip_polygon(corners: np.ndarray) -> np.ndarray:
             if (distance[i] >= 0) != (distance[j] >= 0):
                 t = distance[i] / (distance[i] - distance[j])
                 kept.append(corners[i] + t * (corners[j] - corners[i]))
-        corners = np.array(kept).reshape(-1, 5)
+        corners = np.array(kept).reshape(-1, corners.shape[1])
     return corners
 
 
@@ -171,11 +197,14 @@ class _Buffers:
     def draw(self, screen: np.ndarray, z: np.ndarray, depth: np.ndarray, instance: int,
              face: int, colour) -> None:
         """One triangle: ``screen`` 3 x 2 pixel coordinates, ``z`` NDC z, ``depth`` eye
-        depth at its corners."""
-        (x0, y0), (x1, y1), (x2, y2) = screen
-        area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
+        depth at its corners. A centre on an edge is covered for a top or a left edge only."""
+        area = _edge(screen[0], screen[1], screen[2])
         if area == 0:
             return
+        if area < 0:                # one orientation (positive area) for the top-left rule
+            order = [0, 2, 1]
+            screen, z, depth, area = screen[order], z[order], depth[order], -area
+        (x0, y0), (x1, y1), (x2, y2) = screen
         c0 = max(0, math.ceil(min(x0, x1, x2) - 0.5))
         c1 = min(self.width - 1, math.floor(max(x0, x1, x2) - 0.5))
         r0 = max(0, math.ceil(min(y0, y1, y2) - 0.5))
@@ -184,21 +213,36 @@ class _Buffers:
             return
         x = np.arange(c0, c1 + 1)[None, :] + 0.5
         y = np.arange(r0, r1 + 1)[:, None] + 0.5
-        # Screen-space barycentric weights of each pixel centre.
-        l0 = ((x1 - x) * (y2 - y) - (x2 - x) * (y1 - y)) / area
-        l1 = ((x2 - x) * (y0 - y) - (x0 - x) * (y2 - y)) / area
-        l2 = 1.0 - l0 - l1
-        inside = (l0 >= 0) & (l1 >= 0) & (l2 >= 0)
-        fragment_z = l0 * z[0] + l1 * z[1] + l2 * z[2]
+        # Each edge's function, positive inside; weight i is that of the edge facing corner i.
+        inside = np.ones((len(y), x.shape[1]), bool)
+        weights = []
+        for a, b in ((1, 2), (2, 0), (0, 1)):
+            (ax, ay), (bx, by) = screen[a], screen[b]
+            w = (bx - ax) * (y - ay) - (by - ay) * (x - ax)
+            # Positive area with y down: a top edge runs in +x along a row, a left edge upwards.
+            top_left = (by == ay and bx > ax) or by < ay
+            inside &= (w > 0) | ((w == 0) & top_left)
+            weights.append(w / area)
+        _, l1, l2 = weights
+        # From corner 0, so that a triangle of one depth gives exactly that depth everywhere
+        # (coplanar triangles then tie exactly, and the first drawn wins).
+        fragment_z = z[0] + l1 * (z[1] - z[0]) + l2 * (z[2] - z[0])
         window = (slice(r0, r1 + 1), slice(c0, c1 + 1))
         wins = inside & (fragment_z < self.z[window])
         self.z[window][wins] = fragment_z[wins]
         # THE FLAW: eye depth interpolated in screen space (perspective-correct would be
         # 1 / (l0 / d0 + l1 / d1 + l2 / d2) for a perspective camera).
-        self.depth[window][wins] = (l0 * depth[0] + l1 * depth[1] + l2 * depth[2])[wins]
+        self.depth[window][wins] = (depth[0] + l1 * (depth[1] - depth[0])
+                                    + l2 * (depth[2] - depth[0]))[wins]
         self.ids[window][wins] = instance
         self.triangle_ids[window][wins] = face
         self.color[window][wins] = colour
+
+
+def _edge(a, b, p) -> float:
+    """Twice the signed area of (a, b, p) in pixel coordinates (y down): > 0 when ``p`` lies
+    on the side of a -> b that a positive triangle's inside is."""
+    return float((b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]))
 
 
 def rasterise(scene: Scene) -> RenderResult:
@@ -215,28 +259,29 @@ def rasterise(scene: Scene) -> RenderResult:
     """
     width, height = scene.width, scene.height
     eye_from_world = view_matrix(scene.camera)
-    clip_from_world = projection_matrix(scene.camera, width / height) @ eye_from_world
+    # Clip z and w (the near and far planes, NDC z for the depth test), the homogeneous pixel
+    # coordinates and the eye depth: four rows of one matrix acting on each vertex.
+    rows = np.vstack([projection_matrix(scene.camera, width / height)[2:],
+                      pixel_matrix(scene.camera, width, height), [[0, 0, -1, 0]]])
     buffers = _Buffers(width, height, scene.background)
     for instance, (world, node) in enumerate(occurrences(scene.root)):
         mesh = scene.meshes[node.mesh]
         points = np.c_[mesh.vertices, np.ones(len(mesh.vertices))]
-        clip = points @ (clip_from_world @ world).T
-        depth = -(points @ (eye_from_world @ world).T)[:, 2]
-        corners = np.concatenate([clip, depth[:, None]], axis=1)[mesh.faces]    # F x 3 x 5
+        corners = (points @ (rows @ eye_from_world @ world).T)[mesh.faces]      # F x 3 x 6
         colour = scene.materials[node.material].color
         for face, triangle in enumerate(corners):
             polygon = clip_polygon(triangle)
             if len(polygon) < 3:
                 continue
-            ndc = polygon[:, :3] / polygon[:, 3:4]
-            # Counter-clockwise in NDC (y up) is front; the shoelace sum of the clipped polygon
-            # keeps the triangle's orientation.
-            x, y = ndc[:, 0], ndc[:, 1]
-            if np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y) <= 0:
+            screen = polygon[:, 2:4] / polygon[:, 4:5]
+            # Counter-clockwise in NDC (y up) is front: clockwise on the screen (y down), a
+            # negative shoelace sum, which the clipped polygon keeps.
+            x, y = screen[:, 0], screen[:, 1]
+            if np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y) >= 0:
                 continue
-            screen = np.stack([(x + 1) / 2 * width, (1 - y) / 2 * height], axis=1)
+            z = polygon[:, 0] / polygon[:, 1]
             for k in range(1, len(polygon) - 1):          # a fan over the clipped polygon
                 fan = [0, k, k + 1]
-                buffers.draw(screen[fan], ndc[fan, 2], polygon[fan, 4], instance, face, colour)
+                buffers.draw(screen[fan], z[fan], polygon[fan, 5], instance, face, colour)
     return RenderResult(buffers.color.astype(np.float32), buffers.depth.astype(np.float32),
                         buffers.ids, triangle_ids=buffers.triangle_ids)
