@@ -1,6 +1,7 @@
 """The ``conformance`` command: run the suite, compare one scene, check the oracles.
 
     conformance run [--oracle NAME]... [--algorithm ID]... [--out DIR] [--timeout S] [--resume]
+                    [--subject NAME]   (that 3D renderer judged in the reference's place)
     conformance compare SCENE|MESH_FILE --oracle NAME... | --all-oracles [--json] [--timeout S]
                         [--print-scene]
     conformance check SCENE [--json]      (the reference alone: load and render)
@@ -73,6 +74,10 @@ def main(argv=None) -> int:
     run.add_argument("--resume", action="store_true",
                      help="keep the cases DIR/results.json measured at this commit (same keys "
                           "and criteria) and run the rest")
+    run.add_argument("--subject", metavar="NAME",
+                     help="judge this 3D renderer (an oracle's name, built-in or an entry "
+                          "point's) instead of the reference: its render in the reference's "
+                          "place in the 3D scene cases, against the other oracles")
     run.add_argument("--case-module", action="append", default=[], metavar="MODULE",
                      help="also import this module, which registers cases kept outside the "
                           "package (repeatable)")
@@ -196,7 +201,28 @@ def _run(args) -> int:
             warn(f"{exc}; its cases are left out")
     if args.in_process and args.workers > 1:
         return _error("--in-process runs one oracle's queue at a time: leave out --workers")
+    if args.subject is not None:
+        refused = _subject_problem(args.subject, args.oracle or [])
+        if refused:
+            return _error(refused, code=3 if "not available" in refused else 2)
     return _locked(args.out, _run_locked, args)
+
+
+def _subject_problem(name: str, oracles: list[str]) -> str | None:
+    """Why ``--subject name`` cannot be judged (with ``--oracle oracles``), or None."""
+    from conformance.runner import oracle_status
+    from oracles import ORACLES, oracle_class
+    if name not in ORACLES:
+        return f"--subject: unknown oracle {name!r}; known: {', '.join(ORACLES)}"
+    if not callable(getattr(oracle_class(name), "render", None)):
+        return f"--subject {name}: a 2D oracle renders no scenes; a subject is a 3D renderer"
+    if name in oracles:
+        return (f"--subject {name} is judged against the other oracles; leave it out of "
+                f"--oracle")
+    status = oracle_status([name])[name]
+    if not status["available"]:
+        return f"--subject {name} is not available: {status['reason']}"
+    return None
 
 
 def _locked(out: Path, work, *arguments) -> int:
@@ -224,7 +250,7 @@ def _run_locked(args) -> int:
                               history=not args.no_report, parallel_oracles=args.workers,
                               shard=args.shard,
                               oracle_cache=None if args.no_cache else oracle_cache_dir(),
-                              in_process=args.in_process)
+                              in_process=args.in_process, subject=args.subject)
     except CaseModuleError as exc:
         return _error(str(exc))
     counts = _tally(results)

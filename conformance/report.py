@@ -296,7 +296,8 @@ def _index_page(run: dict, cases: list[dict], mutation: dict | None = None,
     scores = (mutation or {}).get("summary", {}).get("algorithms") if mutation else None
     operator_scores = operators["summary"]["algorithms"] if operators else None
     body = "\n".join([
-        _header(run, cases), _changes(run), _legend(), _oracle_table(run),
+        _header(run, cases), _subject_section(run, cases, scores), _changes(run), _legend(),
+        _oracle_table(run),
         '<p><a href="trends.html">Trends: benchmarks across commits</a></p>',
         f'<p><a href="#agreement">Agreement across renderers</a>: {len(agreement)} scenes, '
         "which renderers side with which where they disagree</p>" if agreement else "",
@@ -306,6 +307,44 @@ def _index_page(run: dict, cases: list[dict], mutation: dict | None = None,
         _cell_lists(cases), _agreement_section(agreement or {}), "<h2>All cases</h2>",
         _cases_table(cases), FILTER_SCRIPT])
     return _page("Conformance report", body)
+
+
+# A subject run's grade of an ID -> the status whose colour shows it.
+GRADE_COLOURS = {"pass": PASS, "fail": FAIL, "not provided": "not-supported",
+                 "skipped": "skipped"}
+
+
+def _subject_section(run: dict, cases: list[dict], scores: dict | None) -> str:
+    """A subject run's grade per algorithm ID (``conformance.subject.grades``): pass, fail with
+    each failing case (its page holds the pictures and the rules' counts), or not provided;
+    beside it the reference's mutation score of the ID where ``mutants.json`` is in the folder
+    (how strict the ID's cases are). Empty for a run of the reference."""
+    subject = run.get("subject")
+    if not subject:
+        return ""
+    from conformance.subject import grades
+    rows = []
+    for algorithm, entry in grades(cases).items():
+        counts = ", ".join(f"{number} {status}" for status, number in entry["counts"].items())
+        failures = "".join(
+            f'<li><a href="cases/{_esc(quote(_page_name(record)))}">{_esc(record["key"])}</a>: '
+            f'<code>{_esc(record.get("metric", ""))}</code> {_esc(record.get("reason") or "")}'
+            f"</li>" for record in entry["failures"])
+        tally = (scores or {}).get(algorithm)
+        score = f"{tally['killed']}/{tally['total']}" if tally else "&ndash;"
+        rows.append(f"<tr><td>{_esc(algorithm)}</td>"
+                    f"<td>{_badge(GRADE_COLOURS[entry['grade']], entry['grade'])}</td>"
+                    f"<td>{_esc(counts)}</td><td class=\"num\">{score}</td>"
+                    f"<td>{'<ul>' + failures + '</ul>' if failures else ''}</td></tr>")
+    return (f"<h2>Subject {_esc(subject)}: grade per algorithm ID</h2>\n<p>Every 3D scene case "
+            f"was run with the render of <code>{_esc(subject)}</code> in the reference's place "
+            f"(the same oracles and criteria; <code>conformance/subject.py</code>); "
+            f"&ldquo;reference&rdquo; in the case and agreement pages means that render. An ID "
+            f"is not provided when the subject or the oracles refused all its cases. Mutants: "
+            f"the reference's mutation score of the ID, how strict its cases are "
+            f"(<code>conformance mutants --out</code> this folder).</p>\n"
+            f"<table><tr><th>ID</th><th>grade</th><th>cases</th><th>mutants</th>"
+            f"<th>failing cases</th></tr>{''.join(rows)}</table>")
 
 
 def _family(algorithm: str) -> str:
@@ -413,7 +452,9 @@ def _header(run: dict, cases: list[dict]) -> str:
     if cache:
         facts.append(("Oracle cache", cache))
     rows = "".join(f"<tr><th>{name}</th><td>{_esc(value)}</td></tr>" for name, value in facts)
-    return (f"<h1>Conformance report</h1>\n<p>{verdict}</p>\n<table>{rows}</table>\n"
+    title = (f"Conformance report: subject {_esc(run['subject'])}" if run.get("subject")
+             else "Conformance report")
+    return (f"<h1>{title}</h1>\n<p>{verdict}</p>\n<table>{rows}</table>\n"
             f"{_totals(cases)}")
 
 

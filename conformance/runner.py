@@ -637,7 +637,7 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float | None = None,
             progress=print, case_keys=None, case_modules=(), algorithms=None,
             stop_on_failure: bool = False, resume: bool = False, history: bool = False,
             parallel_oracles: int = 1, shard=None, oracle_cache: Path | None = None,
-            in_process: bool = False) -> dict:
+            in_process: bool = False, subject: str | None = None) -> dict:
     """Run every registered case (of the chosen oracles); write results.json as it goes.
 
     ``case_keys`` restricts the run to those cases, ``algorithms`` to the cases of those
@@ -657,7 +657,20 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float | None = None,
     (:class:`_InProcessWorker`, one oracle's queue at a time), for a run contained by a
     process of its own. The results end with ``agreement``
     (:func:`conformance.agreement.run_agreement`), from the renders the workers saved.
+    ``subject`` (an oracle's name) runs the 3D scene cases with that renderer's render in the
+    reference's place (:mod:`conformance.subject`), and only those; the run's ``subject`` says
+    so, and a resume keeps only the records of a run of the same subject.
     """
+    from conformance.subject import subject_cases, subject_environment, subject_name
+    if subject_name() != subject:
+        # The workers are spawned with this environment: that is how they learn the subject.
+        with subject_environment(subject):
+            return run_all(out_dir, oracle_names, timeout, progress=progress,
+                           case_keys=case_keys, case_modules=case_modules,
+                           algorithms=algorithms, stop_on_failure=stop_on_failure,
+                           resume=resume, history=history, parallel_oracles=parallel_oracles,
+                           shard=shard, oracle_cache=oracle_cache, in_process=in_process,
+                           subject=subject)
     from conformance.progress import call_if_any, finished_callback
     from conformance.scheduling import insert_record, run_queues, shard_cases
     if in_process and parallel_oracles > 1:
@@ -670,6 +683,8 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float | None = None,
                     and (not algorithms or c.algorithm in algorithms
                          or c.family in algorithms)),
                    key=lambda c: (c.oracle, c.algorithm, c.key))
+    if subject is not None:
+        cases = subject_cases(cases, subject)
     if shard:
         cases = shard_cases(cases, *shard)
     call_if_any(progress, "begin", len(cases))
@@ -680,6 +695,8 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float | None = None,
         run = run_metadata(started, {})
         if shard:
             run["shard"] = f"{shard[0]}/{shard[1]}"
+        if subject:
+            run["subject"] = subject
         kept = _resume(out_dir / RESULTS_NAME, run, cases, progress) if resume else {}
         from conformance import agreement
         renders_dir = out_dir / agreement.FOLDER
@@ -797,6 +814,10 @@ def _resume(path: Path, run: dict, cases: list[Case], progress) -> dict[str, dic
     if run["commit"] == "unknown" or before.get("commit") != run["commit"]:
         progress(f"resume: {path} is from commit {before.get('commit')}, not {run['commit']}; "
                  f"running every case")
+        return {}
+    if before.get("subject") != run.get("subject"):
+        progress(f"resume: {path} judged {before.get('subject') or 'the reference'}, not "
+                 f"{run.get('subject') or 'the reference'}; running every case")
         return {}
     declared = {c.key: c for c in cases}
     counts: dict[str, int] = {}

@@ -34,16 +34,29 @@ def scene(name: str) -> Scene:
     return load_scene(scene_path(name))
 
 
-@functools.lru_cache(maxsize=16)
 def reference_render(name: str) -> RenderResult:
-    return render(scene(name))
+    """The render the oracles' renders of a scene are compared with: the reference's, or in a
+    subject run (``conformance.subject``) the subject's, with the scene's geometry."""
+    from conformance.subject import subject_name
+    return _judged_render(name, subject_name(), lit=True)
 
 
-@functools.lru_cache(maxsize=16)
 def unlit_reference_render(name: str) -> RenderResult:
-    """The reference render with every node unlit: what pyrender's FLAT colour shows."""
+    """The reference render with every node unlit: what pyrender's FLAT colour shows (the
+    subject's, in a subject run)."""
+    from conformance.subject import subject_name
+    return _judged_render(name, subject_name(), lit=False)
+
+
+@functools.lru_cache(maxsize=32)
+def _judged_render(name: str, subject: str | None, lit: bool) -> RenderResult:
     from conformance.compare import unlit
-    return render(unlit(scene(name)))
+    shown = scene(name) if lit else unlit(scene(name))
+    reference = render(shown)
+    if subject is None:
+        return reference
+    from conformance.subject import subject_render
+    return subject_render(subject, shown, reference)
 
 
 _oracle_renders: dict[tuple[str, str], RenderResult] = {}
@@ -57,7 +70,7 @@ def oracle_render(oracle, name: str) -> RenderResult:
     return _oracle_renders[key]
 
 
-_comparisons: dict[tuple[str, str, bool], tuple[dict, dict]] = {}
+_comparisons: dict[tuple[str, str, bool, str | None], tuple[dict, dict]] = {}
 
 
 def comparison(oracle, name: str, unlit_colour: bool) -> tuple[dict, dict]:
@@ -68,7 +81,8 @@ def comparison(oracle, name: str, unlit_colour: bool) -> tuple[dict, dict]:
     colours, such as pyrender's FLAT), else with the lit one.
     """
     from conformance.compare import compare_renders, comparison_images
-    key = (oracle.name, name, unlit_colour)
+    from conformance.subject import subject_name
+    key = (oracle.name, name, unlit_colour, subject_name())
     if key not in _comparisons:
         reference, theirs = reference_render(name), oracle_render(oracle, name)
         colour = unlit_reference_render(name) if unlit_colour else None

@@ -51,6 +51,7 @@ from conformance.scene_checks import (
     DEPTH_EXTRA,
     geometry_checks,
 )
+from conformance.subject import subject_name
 from oracles import scene_oracles_from_entry_points
 from reference_impl.pipeline import render
 from reference_impl.visibility.zbuffer import zbuffer
@@ -73,7 +74,7 @@ def measure_scene(oracle, scene: str, unlit_colour: bool) -> Measurement:
     measured, images = scenes.comparison(oracle, scene, unlit_colour)
     measured = dict(measured)
     if oracle.name in DEPTH_EXTRA:
-        key = (oracle.name, scene)
+        key = (oracle.name, scene, subject_name())
         if key not in _along_normal:    # the scene's three checks share it, as the comparison
             _along_normal[key] = depth_along_normal(scenes.scene(scene),
                                                     scenes.reference_render(scene),
@@ -104,7 +105,7 @@ def geometry_measurement(measured: dict, images: dict, level: str) -> Measuremen
                        details={"visibility_level": level})
 
 
-_along_normal: dict[tuple[str, str], float] = {}
+_along_normal: dict[tuple[str, str, str | None], float] = {}
 
 
 def _check(algorithm: str, oracle: str, scene: str, check: str, description: str,
@@ -285,6 +286,11 @@ for _oracle in GEOMETRY_ORACLES:
              description="Cabinet projection (shear then orthographic, built by the adapter "
                          "from the course's definition) against the reference; the receding "
                          "edges' factor (1/2) measured on the reference image.")(measure_oblique)
+
+# The measurements that compare a scene's render with an oracle's, and nothing of the
+# reference's internals: a subject's render takes the reference's place in them
+# (conformance.subject; culling alone, below, measures the reference's own stages).
+SUBJECT_MEASURES = (measure_scene, measure_oblique)
 
 # Culling alone, against VTK's lit colour (pyrender's unlit colour cannot tell two faces of one
 # object apart). One step of 1/255, as for every lit case (pipeline_vtk: rounding is 0.5). The

@@ -130,3 +130,34 @@ def test_pytest_plugin_example_oracle_fixture(site, tmp_path):
     completed = _run(site, "-m", "pytest", "-p", "conformance.pytest_plugin", "-p",
                      "no:cacheprovider", "-q", str(test_file), cwd=tmp_path)
     assert completed.returncode == 0, completed.stdout + completed.stderr
+
+
+# The IDs whose cases the planted flaw breaks when the example stands in the reference's place:
+# each judges depth under a perspective camera (the Z-buffer's depth, the perspective
+# projection's, the near-plane clip's).
+FLAWED_IDS = {"HSR-07", "VIEW-05", "CLIP-07"}
+
+
+def test_run_subject_example_fails_exactly_its_flaw(site, tmp_path):
+    out = tmp_path / "subject"
+    completed = _run(site, "-m", "conformance.cli", "run", "--subject", "example", "--oracle",
+                     "opengl", "--out", str(out), "--quiet")
+    assert completed.returncode == 1, completed.stdout + completed.stderr
+    results = json.loads((out / "results.json").read_text())
+    assert results["run"]["subject"] == "example"
+    cases = results["cases"]
+    assert {c["oracle"] for c in cases} == {"opengl"}
+    from conformance.subject import grades
+    graded = grades(cases)
+    failing = {algorithm for algorithm, entry in graded.items() if entry["grade"] == "fail"}
+    assert failing == FLAWED_IDS
+    assert all(entry["grade"] == "pass" for algorithm, entry in graded.items()
+               if algorithm not in FLAWED_IDS)
+    for record in (r for entry in graded.values() for r in entry["failures"]):
+        assert record["metric"] == "depth.max_rel" and _perspective(record["scene"]), record
+    # A scene the subject refuses says so, apart from the oracle's own refusals.
+    refused = [c for c in cases if c["status"] == "not-supported"]
+    assert any(c["reason"].startswith("the subject example does not render") for c in refused)
+    index = (out / "index.html").read_text()
+    assert "<h1>Conformance report: subject example</h1>" in index
+    assert "Subject example: grade per algorithm ID" in index
