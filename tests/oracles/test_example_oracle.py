@@ -103,7 +103,9 @@ def test_run_example_hsr07_fails_its_flaw(site, tmp_path):
     # The report: the oracle's column, a page a case with the reason of its failure.
     assert "example" in (out / "index.html").read_text()
     failed = by_status["fail"][0]
-    assert html.escape(failed["reason"]) in (out / "cases" / f"{failed['key']}.html").read_text()
+    page = (out / "cases" / f"{failed['key']}.html").read_text()
+    assert html.escape(failed["reason"]) in page
+    assert f"conformance compare {failed['scene']} --oracle example --json" in page
 
 
 def test_compare_and_render_example(site, tmp_path):
