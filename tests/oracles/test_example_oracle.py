@@ -6,7 +6,7 @@ alone makes the oracle ``example`` known. Its planted flaw is the depth written 
 interpolated in screen space instead of perspective-correctly, so the run must fail exactly the
 depth cases, and only under a perspective camera (an orthographic or oblique projection is
 affine, where the flaw vanishes); coverage and ids must pass, and a scene it cannot draw
-(a clip region, transparency) is not-supported.
+(a clip region, transparency, textures) is not-supported.
 """
 from __future__ import annotations
 
@@ -97,9 +97,11 @@ def test_run_example_hsr07_fails_its_flaw(site, tmp_path):
     assert {s for s in depth_ok if not _perspective(s)} >= {"ortho_cubes", "oblique_cube"}
     # What it cannot draw is refused with the reason, every check of that scene alike.
     for record in by_status["not-supported"]:
-        assert "clip region" in record["reason"] or "transparency" in record["reason"]
+        assert any(word in record["reason"] for word in ("clip region", "transparency",
+                                                           "textures")), record["reason"]
     assert {r["scene"] for r in by_status["not-supported"]} == {
-        "gl_clip_convex", "gl_clip_rectangle", "gl_clip_star", "gl_transparency"}
+        "gl_clip_convex", "gl_clip_rectangle", "gl_clip_star", "gl_transparency",
+        "gl_texture_bilinear", "gl_texture_nearest"}
     # The report: the oracle's column, a page a case with the reason of its failure.
     assert "example" in (out / "index.html").read_text()
     failed = by_status["fail"][0]

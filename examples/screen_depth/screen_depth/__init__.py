@@ -53,13 +53,17 @@ class ScreenDepthRenderer:
         return True, f"screen-depth-example {__version__} (numpy {np.__version__})"
 
     def render(self, scene: Scene) -> RenderResult:
-        """The render of ``scene``; a clip region or a transparent material is refused."""
+        """The render of ``scene``; a clip region, a transparent or a textured material is
+        refused (painting the base colour there would be a fake answer)."""
         if scene.clip_region is not None:
             raise NotSupported("screen-depth-example has no clip region (CLIP-06)")
         for material in scene.materials.values():
             if material.transparency > 0:
                 raise NotSupported(f"material {material.name!r}: screen-depth-example blends "
                                    f"nothing (transparency)")
+            if material.texture is not None:
+                raise NotSupported(f"material {material.name!r}: screen-depth-example has no "
+                                   f"textures (SHADE-04)")
         return rasterise(scene)
 
 
