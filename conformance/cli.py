@@ -1,6 +1,7 @@
 """The ``conformance`` command: run the suite, compare one scene, check the oracles.
 
     conformance run [--oracle NAME]... [--algorithm ID]... [--out DIR] [--timeout S] [--resume]
+                    [--subject NAME]   (that 3D renderer judged in the reference's place)
     conformance compare SCENE|MESH_FILE --oracle NAME... | --all-oracles [--json] [--timeout S]
                         [--print-scene]
     conformance check SCENE [--json]      (the reference alone: load and render)
@@ -73,6 +74,10 @@ def main(argv=None) -> int:
     run.add_argument("--resume", action="store_true",
                      help="keep the cases DIR/results.json measured at this commit (same keys "
                           "and criteria) and run the rest")
+    run.add_argument("--subject", metavar="NAME",
+                     help="judge this 3D renderer (an oracle's name, built-in or an entry "
+                          "point's) instead of the reference: its render in the reference's "
+                          "place in the 3D scene cases, against the other oracles")
     run.add_argument("--case-module", action="append", default=[], metavar="MODULE",
                      help="also import this module, which registers cases kept outside the "
                           "package (repeatable)")
@@ -141,6 +146,7 @@ def main(argv=None) -> int:
     from conformance.records import ResultsError
     from conformance.registry import CaseModuleError
     from conformance.store import StoreError
+    from oracles import OracleEntryPointError
     command = {"run": _run, "compare": _compare, "check": _check, "doctor": _doctor,
                "report": _report, "mutants": _mutants, "render": _render,
                "history": _history, "hsr-costs": _hsr_costs, "merge": _merge}[args.command]
@@ -150,7 +156,8 @@ def main(argv=None) -> int:
         return _error("interrupted", code=130)
     except MemoryError:
         return _error("out of memory")
-    except (FolderNotWritable, StoreError, CaseModuleError, ResultsError) as exc:  # named
+    except (FolderNotWritable, StoreError, CaseModuleError, ResultsError,
+            OracleEntryPointError) as exc:    # each names what is wrong in its one line
         return _error(str(exc))
     except OSError as exc:       # a file of the tool's own state: name it, and what failed
         where = f"{exc.filename}: " if exc.filename else ""
@@ -183,13 +190,42 @@ def seconds(text: str) -> float:
 def _run(args) -> int:
     """Run the cases into ``args.out``, which stays locked until the report is written too: a
     second run into the same folder is refused at once (conformance.runner.FolderBusy)."""
-    from oracles import ORACLES
+    from conformance.healing import warn
+    from oracles import ORACLES, OracleEntryPointError, entry_point_oracles, oracle_class
     for name in args.oracle or []:
         if name not in ORACLES:
             return _error(f"unknown oracle {name!r}; known: {', '.join(ORACLES)}")
+        oracle_class(name)          # a broken entry point: its one line, before any case
+    # An entry point that cannot be loaded has no cases; say so rather than leave it out quietly.
+    for name in entry_point_oracles():
+        try:
+            oracle_class(name)
+        except OracleEntryPointError as exc:
+            warn(f"{exc}; its cases are left out")
     if args.in_process and args.workers > 1:
         return _error("--in-process runs one oracle's queue at a time: leave out --workers")
+    if args.subject is not None:
+        refused = _subject_problem(args.subject, args.oracle or [])
+        if refused:
+            return _error(refused, code=3 if "not available" in refused else 2)
     return _locked(args.out, _run_locked, args)
+
+
+def _subject_problem(name: str, oracles: list[str]) -> str | None:
+    """Why ``--subject name`` cannot be judged (with ``--oracle oracles``), or None."""
+    from conformance.runner import oracle_status
+    from oracles import ORACLES, oracle_class
+    if name not in ORACLES:
+        return f"--subject: unknown oracle {name!r}; known: {', '.join(ORACLES)}"
+    if not callable(getattr(oracle_class(name), "render", None)):
+        return f"--subject {name}: a 2D oracle renders no scenes; a subject is a 3D renderer"
+    if name in oracles:
+        return (f"--subject {name} is judged against the other oracles; leave it out of "
+                f"--oracle")
+    status = oracle_status([name])[name]
+    if not status["available"]:
+        return f"--subject {name} is not available: {status['reason']}"
+    return None
 
 
 def _locked(out: Path, work, *arguments) -> int:
@@ -217,7 +253,7 @@ def _run_locked(args) -> int:
                               history=not args.no_report, parallel_oracles=args.workers,
                               shard=args.shard,
                               oracle_cache=None if args.no_cache else oracle_cache_dir(),
-                              in_process=args.in_process)
+                              in_process=args.in_process, subject=args.subject)
     except CaseModuleError as exc:
         return _error(str(exc))
     counts = _tally(results)
@@ -634,10 +670,11 @@ def _operator_mutants_locked(args, drawn, population: int, current: set[str]) ->
 
 def _doctor(args) -> int:
     from conformance.runner import oracle_status
-    from oracles import ORACLES
+    from oracles import ORACLES, oracle_origin
     for name, status in oracle_status(list(ORACLES)).items():
+        origin = oracle_origin(name)
         print(f"{name:<10} {'available' if status['available'] else 'MISSING':<10} "
-              f"{status['reason']}")
+              f"{status['reason']}" + ("" if origin == "built-in" else f" ({origin})"))
     return 0
 
 

@@ -39,18 +39,32 @@ def scene(name: str) -> Scene:
 _render_seconds: dict[tuple[str | None, str], float | None] = {}
 
 
-@functools.lru_cache(maxsize=16)
 def reference_render(name: str) -> RenderResult:
-    from conformance.render_timing import timed
-    result, _render_seconds[None, name] = timed(lambda: render(scene(name)))
-    return result
+    """The render the oracles' renders of a scene are compared with: the reference's, or in a
+    subject run (``conformance.subject``) the subject's, with the scene's geometry."""
+    from conformance.subject import subject_name
+    return _judged_render(name, subject_name(), lit=True)
 
 
-@functools.lru_cache(maxsize=16)
 def unlit_reference_render(name: str) -> RenderResult:
-    """The reference render with every node unlit: what pyrender's FLAT colour shows."""
+    """The reference render with every node unlit: what pyrender's FLAT colour shows (the
+    subject's, in a subject run)."""
+    from conformance.subject import subject_name
+    return _judged_render(name, subject_name(), lit=False)
+
+
+@functools.lru_cache(maxsize=32)
+def _judged_render(name: str, subject: str | None, lit: bool) -> RenderResult:
     from conformance.compare import unlit
-    return render(unlit(scene(name)))
+    from conformance.render_timing import timed
+    shown = scene(name) if lit else unlit(scene(name))
+    reference, seconds = timed(lambda: render(shown))
+    if subject is None:
+        if lit:                     # the render the speed records hold (the reference's)
+            _render_seconds[None, name] = seconds
+        return reference
+    from conformance.subject import subject_render
+    return subject_render(subject, shown, reference)
 
 
 _oracle_renders: dict[tuple[str, str], RenderResult] = {}
@@ -74,7 +88,7 @@ def render_seconds(oracle, name: str) -> dict[str, float]:
     return {side: seconds for side, seconds in found.items() if seconds is not None}
 
 
-_comparisons: dict[tuple[str, str, bool], tuple[dict, dict]] = {}
+_comparisons: dict[tuple[str, str, bool, str | None], tuple[dict, dict]] = {}
 
 
 def comparison(oracle, name: str, unlit_colour: bool) -> tuple[dict, dict]:
@@ -85,7 +99,8 @@ def comparison(oracle, name: str, unlit_colour: bool) -> tuple[dict, dict]:
     colours, such as pyrender's FLAT), else with the lit one.
     """
     from conformance.compare import compare_renders, comparison_images
-    key = (oracle.name, name, unlit_colour)
+    from conformance.subject import subject_name
+    key = (oracle.name, name, unlit_colour, subject_name())
     if key not in _comparisons:
         reference, theirs = reference_render(name), oracle_render(oracle, name)
         colour = unlit_reference_render(name) if unlit_colour else None

@@ -51,12 +51,20 @@ from conformance.scene_checks import (
     DEPTH_EXTRA,
     geometry_checks,
 )
+from conformance.subject import subject_name
+from oracles import scene_oracles_from_entry_points
 from reference_impl.pipeline import render
 from reference_impl.visibility.zbuffer import zbuffer
 
 # Oracle -> whether its colour is the unlit base colour (pyrender's FLAT, Mitsuba's adapter)
 # rather than lit.
 GEOMETRY_ORACLES = {"pyrender": True, "vtk": False, "opengl": False, "mitsuba": True}
+# A 3D renderer another package declares (an entry point, oracles.ENTRY_POINT_GROUP) gets the
+# same tables: the geometry every renderer is held to, with the depth buffers' bound
+# (scene_checks.DEPTH_BUFFER_MAX_REL); what it cannot draw it refuses at run time
+# (not-supported). Its capabilities say which colour it draws.
+GEOMETRY_ORACLES.update({name: "lit-color" not in cls.capabilities
+                         for name, cls in scene_oracles_from_entry_points().items()})
 
 
 def measure_scene(oracle, scene: str, unlit_colour: bool) -> Measurement:
@@ -66,7 +74,7 @@ def measure_scene(oracle, scene: str, unlit_colour: bool) -> Measurement:
     measured, images = scenes.comparison(oracle, scene, unlit_colour)
     measured = dict(measured)
     if oracle.name in DEPTH_EXTRA:
-        key = (oracle.name, scene)
+        key = (oracle.name, scene, subject_name())
         if key not in _along_normal:    # the scene's three checks share it, as the comparison
             _along_normal[key] = depth_along_normal(scenes.scene(scene),
                                                     scenes.reference_render(scene),
@@ -98,7 +106,7 @@ def geometry_measurement(measured: dict, images: dict, level: str) -> Measuremen
                        details={"visibility_level": level})
 
 
-_along_normal: dict[tuple[str, str], float] = {}
+_along_normal: dict[tuple[str, str, str | None], float] = {}
 
 
 def _check(algorithm: str, oracle: str, scene: str, check: str, description: str,
@@ -279,6 +287,11 @@ for _oracle in GEOMETRY_ORACLES:
              description="Cabinet projection (shear then orthographic, built by the adapter "
                          "from the course's definition) against the reference; the receding "
                          "edges' factor (1/2) measured on the reference image.")(measure_oblique)
+
+# The measurements that compare a scene's render with an oracle's, and nothing of the
+# reference's internals: a subject's render takes the reference's place in them
+# (conformance.subject; culling alone, below, measures the reference's own stages).
+SUBJECT_MEASURES = (measure_scene, measure_oblique)
 
 # Culling alone, against VTK's lit colour (pyrender's unlit colour cannot tell two faces of one
 # object apart). One step of 1/255, as for every lit case (pipeline_vtk: rounding is 0.5). The
