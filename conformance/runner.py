@@ -305,16 +305,24 @@ def cache_outcome(counts: dict[str, int]) -> dict[str, str]:
     return {"oracle_cache": "miss" if not hits else "hit" if not misses else "partial"}
 
 
-class _Worker:
-    """The parent's handle on one oracle's worker process, restarted after a fault."""
+class _Executor:
+    """What both executors of an oracle's cases hold: the oracle, where a case's images and
+    renders go, the extra case modules, the oracle cache's folder (None: no cache)."""
 
     def __init__(self, oracle_name: str, images_dir: Path | None, case_modules=(),
                  renders_dir: Path | None = None, cache_folder: Path | None = None):
         self.oracle_name, self.images_dir = oracle_name, images_dir
         self.case_modules, self.renders_dir = tuple(case_modules), renders_dir
         self.cache_folder = cache_folder
-        self.process: BaseProcess | None = None
         self.startup_s: float | None = None     # seconds the latest start took, until ready
+
+
+class _Worker(_Executor):
+    """The parent's handle on one oracle's worker process, restarted after a fault."""
+
+    def __init__(self, *arguments, **options):
+        super().__init__(*arguments, **options)
+        self.process: BaseProcess | None = None
         self.clock: OracleClock | None = None   # the oracle's time in the worker, shared
 
     @property
@@ -432,7 +440,7 @@ def _alarm(signum, frame):
     raise CaseTimedOut
 
 
-class _InProcessWorker:
+class _InProcessWorker(_Executor):
     """An oracle's cases run in this process, with the records a :class:`_Worker` gives: for a
     run that is contained already (each mutant's run is a process of its own, killed whole
     past its limit), which then pays no worker start-up. A case out of time is stopped by an
@@ -440,13 +448,9 @@ class _InProcessWorker:
     only, so a call inside a renderer ends first); its oracle is then loaded again.
     """
 
-    def __init__(self, oracle_name: str, images_dir: Path | None, case_modules=(),
-                 renders_dir: Path | None = None, cache_folder: Path | None = None):
-        self.oracle_name, self.images_dir = oracle_name, images_dir
-        self.case_modules, self.renders_dir = tuple(case_modules), renders_dir
-        self.cache_folder = cache_folder
+    def __init__(self, *arguments, **options):
+        super().__init__(*arguments, **options)
         self.served: _Served | None = None
-        self.startup_s: float | None = None
 
     @property
     def alive(self) -> bool:
