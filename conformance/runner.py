@@ -87,7 +87,7 @@ except ImportError:                     # not POSIX: runs are not locked
 # a sweep) and for the load, which moved single renders by x3 here; the floor, for an oracle
 # whose slowest render is under a second, keeps a loaded machine's first-use set-up (a JIT
 # compile, a context) from being taken for a hang.
-DEFAULT_TIMEOUTS = {"pyrender": 160.0, "vtk": 60.0, "opengl": 60.0, "mitsuba": 60.0,
+DEFAULT_TIMEOUTS = {"pyrender": 60.0, "vtk": 60.0, "opengl": 60.0, "mitsuba": 60.0,
                     "skimage": 60.0, "shapely": 60.0, "trimesh": 60.0}
 # An oracle without a measured default, and the limit on a case's own measurement (the
 # reference's render, the comparison: the harness's work, not the oracle's), which has no
@@ -635,7 +635,7 @@ def default_timeout(oracle: str) -> float:
     """The default limit on ``oracle``'s own time in one case (:data:`DEFAULT_TIMEOUTS`).
 
     >>> default_timeout("pyrender"), default_timeout("an oracle added later")
-    (160.0, 300.0)
+    (60.0, 300.0)
     """
     return DEFAULT_TIMEOUTS.get(oracle, DEFAULT_TIMEOUT_S)
 

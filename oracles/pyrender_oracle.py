@@ -224,8 +224,43 @@ class PyrenderOracle:
 
     def _renderer(self, pyrender, width: int, height: int):
         if (width, height) not in self._renderers:
-            self._renderers[(width, height)] = pyrender.OffscreenRenderer(width, height)
+            renderer = pyrender.OffscreenRenderer(width, height)
+            renderer._renderer._program_cache = _one_context_programs()
+            self._renderers[(width, height)] = renderer
         return self._renderers[(width, height)]
+
+
+def _one_context_programs():
+    """A shader-program cache for one pyrender renderer (one GL context), keyed by the shaders
+    and their defines alone.
+
+    pyrender keys its cache by ``OpenGL.contextdata.getContext()`` too, and on OSMesa PyOpenGL
+    returns a new ``OSMesaContext_pointer`` object at each call (equal hashes, never equal:
+    ctypes compares pointers by identity), so the key never matched: every primitive drawn
+    compiled and linked its program again, and llvmpipe compiled each one's code at its first
+    draw (measured: 216 programs for the 72 nodes x 3 passes of many_small, 48 ms a draw, 11.7
+    s the render). The same shaders with the same defines: the pixels are unchanged.
+    """
+    from pyrender.shader_program import ShaderProgramCache
+
+    class OneContextPrograms(ShaderProgramCache):
+        def __init__(self):
+            super().__init__()
+            self._by_shaders: dict[tuple, Any] = {}
+
+        def get_program(self, vertex_shader, fragment_shader, geometry_shader=None,
+                        defines=None):
+            key = (vertex_shader, fragment_shader, geometry_shader,
+                   tuple(sorted((defines or {}).items())))
+            if key not in self._by_shaders:
+                self._by_shaders[key] = super().get_program(vertex_shader, fragment_shader,
+                                                            geometry_shader, defines)
+            return self._by_shaders[key]
+
+        def clear(self):
+            super().clear()
+            self._by_shaders = {}
+    return OneContextPrograms()
 
 
 _FILTERS = {"nearest": "GL_NEAREST", "bilinear": "GL_LINEAR"}

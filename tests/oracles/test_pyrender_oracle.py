@@ -331,3 +331,19 @@ def test_pyrender_float32_reach_not_supported(pyrender_oracle, monkeypatch):
     assert (pyrender_oracle.render(_reaching(100.0)).ids == 0).all()      # within reach
     monkeypatch.setattr(reach, "TOLERANCE_PX", np.inf)                   # the check removed
     assert (pyrender_oracle.render(_reaching(1e8)).ids == 0).sum() == 1152
+
+
+def test_pyrender_compiles_each_program_once_per_renderer(pyrender_oracle):
+    """pyrender's own program cache never hits on OSMesa (its key holds a context pointer
+    object that equals no other): the adapter's cache gives the 72 nodes of many_small, in
+    three passes, the few programs their shaders and defines need, and the render is the
+    same at a second call."""
+    from conformance.scenes import scene
+    many = scene("many_small")
+    first = pyrender_oracle.render(many)
+    renderer = pyrender_oracle._renderers[(many.width, many.height)]
+    programs = renderer._renderer._program_cache
+    assert len(programs._by_shaders) <= 6
+    assert len(programs._program_cache) == len(programs._by_shaders)
+    second = pyrender_oracle.render(many)
+    assert np.array_equal(first.color, second.color) and np.array_equal(first.ids, second.ids)
