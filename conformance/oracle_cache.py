@@ -62,8 +62,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 DEFAULT_DIR = ROOT / ".cache" / "oracle"
 ENVIRONMENT = "CONFORMANCE_ORACLE_CACHE"
-# A full run's answers take about 150 MB compressed (1,134 cases); four times that keeps the
-# answers of a few adapter versions while bounding the work tree.
+# A full run's answers take about 45 MB compressed (1,134 cases, 483 entries): 600 MB keeps
+# those of a dozen adapter versions or platforms while bounding the work tree.
 MAX_BYTES = 600 * 2 ** 20
 # The entries' layout: part of every key, so that entries of another layout are not read
 # (2: an answer keeps the seconds it took to compute).
