@@ -18,6 +18,9 @@ and none of the reference's code:
   course leaves it open), among the first CANDIDATES polygons the first whose plane cuts none
   of the others, else the fewest cuts, ties going to the most even split (the fewest
   ``|2 ahead - n|``), the first candidate on a full tie.
+- HSR-04, Warnock's statistics: what the course's recursion implies of any quadtree (each
+  quadrant visited counted in one case, the image the one quadrant of level 0, four children
+  per subdivision on a power-of-two square, two to four on odd sides).
 """
 from __future__ import annotations
 
@@ -227,3 +230,67 @@ def bsp_root_choice_exact(oracle) -> Measurement:
                        {"seed": BSP_SEED, "first_differing_sets": first}, {},
                        f"the root's plane differs from the documented choice on {differing} of "
                        f"{BSP_SETS} sets ({balance} decided by the balance)")
+
+
+WARNOCK_SEED, WARNOCK_SETS, WARNOCK_TRIANGLES = 4, 20, 8
+WARNOCK_SIZES = ((16, 16), (13, 11))        # (width, height): a power of two, and odd sides
+
+
+def quadtree_violations(statistics: dict, width: int, height: int) -> dict:
+    """What a quadtree's counts must satisfy, from the recursion alone: every quadrant visited
+    falls in exactly one case; the whole image is the one quadrant of level 0 and the deepest
+    level is ``depth``; a subdivided block has 2 to 4 non-empty quadrants (a block one pixel
+    wide or high has 2), exactly 4 when the image is a square whose side is a power of two.
+
+    >>> quadtree_violations({"empty": 3, "single": 1, "surrounding": 0, "pixel": 0,
+    ...                      "subdivided": 1, "levels": [1, 4], "depth": 1}, 2, 2)
+    {'unaccounted': 0, 'levels': 0, 'children': 0}
+    """
+    levels = statistics["levels"]
+    visited = sum(levels)
+    cases = sum(statistics[name] for name in ("empty", "single", "surrounding", "pixel",
+                                              "subdivided"))
+    children, subdivided = visited - 1, statistics["subdivided"]
+    square = width == height and width & (width - 1) == 0
+    wrong = (children != 4 * subdivided if square
+             else not 2 * subdivided <= children <= 4 * subdivided)
+    return {"unaccounted": abs(visited - cases),
+            "levels": int(levels[0] != 1 or statistics["depth"] != len(levels) - 1),
+            "children": int(wrong)}
+
+
+@case("HSR-04", scene=f"{WARNOCK_SETS} random sets of {WARNOCK_TRIANGLES} triangles (seed "
+      f"{WARNOCK_SEED}), integer corners, depths 2 to 10, on 16x16 and 13x11 images",
+      oracle="exact", metric="quadtree.violations", criterion=Exact(0),
+      # one-pixel quadrants reached (measured 2026-12-25: 1,136 over the 40 renders), so that
+      # the recursion's deepest case is among those counted
+      expect={"quadtree.pixel_quadrants": AtLeast(1)},
+      covers=("image-sizes",),
+      description="HSR-04 Warnock's statistics against what the course's recursion implies: "
+                  "each quadrant visited in one case, four quadrants per subdivision on a "
+                  "power-of-two square, two to four on odd sides.")
+def warnock_quadtree_counts(oracle) -> Measurement:
+    from reference_impl.visibility.warnock import warnock
+    rng = np.random.default_rng(WARNOCK_SEED)
+    totals = {"unaccounted": 0, "levels": 0, "children": 0}
+    pixel_quadrants, first = 0, []
+    for k in range(WARNOCK_SETS):
+        for width, height in WARNOCK_SIZES:
+            screen, depth = _triangles(rng, WARNOCK_TRIANGLES, max(width, height))
+            screen = np.minimum(screen, [width, height])
+            keep = (np.cross(screen[:, 1] - screen[:, 0], screen[:, 2] - screen[:, 0]) > 0)
+            result = warnock(screen[keep], np.ones((int(keep.sum()), 3)), depth[keep], width,
+                             height)
+            violations = quadtree_violations(result.statistics, width, height)
+            for name, count in violations.items():
+                totals[name] += count
+            if any(violations.values()) and len(first) < 5:
+                first.append((k, width, height))
+            pixel_quadrants += result.statistics["pixel"]
+    metrics = {"quadtree.violations": sum(totals.values()),
+               "quadtree.pixel_quadrants": pixel_quadrants,
+               **{f"quadtree.{name}": count for name, count in totals.items()}}
+    return Measurement(metrics, {}, {"seed": WARNOCK_SEED, "first_violations": first}, {},
+                       f"Warnock's quadtree counts break the recursion's invariants {totals} "
+                       f"times over {WARNOCK_SETS} sets x {len(WARNOCK_SIZES)} sizes "
+                       f"({pixel_quadrants} one-pixel quadrants)")
