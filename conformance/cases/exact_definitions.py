@@ -20,7 +20,7 @@ from conformance.criteria import AtMost, Exact
 from conformance.inputs import line_drawings, radii_pairs
 from conformance.measurement import Measurement
 from conformance.registry import case
-from reference_impl.camera.viewing import world_from_camera
+from reference_impl.camera.viewing import look_at, world_from_camera
 from reference_impl.errors import InvalidInputError
 from reference_impl.raster.circles import circle_octant
 from reference_impl.raster.ellipses import (
@@ -245,19 +245,23 @@ def texture_lookup_against_definition(oracle) -> Measurement:
 # angles and 1.0 at the generic ones (an ulp or two of a unit axis); 4 leaves four times that,
 # while a wrong axis or order is off by order 1 (C ~ 1e15 at the generic angles). Below 1e-12
 # |up| the reference refuses (its documented limit), so angles of 1e-11 and more must be
-# accepted and exact parallels refused.
+# accepted and exact parallels refused. With up left out (the y axis, the signature's
+# default; N_DEFAULT_UP random poses, look_at and world_from_camera) measured C = 1.0: the same
+# bound.
 LOOK_AT_SEED = 43
 LOOK_AT_ANGLES = (1e-2, 1e-4, 1e-6, 1e-8, 1e-10, 1e-11)
 N_LOOK_AT = 60
+N_DEFAULT_UP = 20
 LOOK_AT_CONSTANT = 4.0
 EPS = float(np.finfo(float).eps)
 
 
 @case("VIEW-02", scene=f"look-at with up at 1e-2 to 1e-11 rad from the view direction, scaled "
-      f"1e-6 to 1e6, generic and exactly parallel ({N_LOOK_AT} each, seed {LOOK_AT_SEED})",
+      f"1e-6 to 1e6, generic and exactly parallel ({N_LOOK_AT} each, seed {LOOK_AT_SEED}); "
+      f"{N_DEFAULT_UP} with up left out",
       oracle="exact", metric="error_constant", criterion=AtMost(LOOK_AT_CONSTANT),
-      expect={"wrong_refusals": Exact(0)},
-      covers=("up-near-view-direction", "up-scaled"))
+      expect={"wrong_refusals": Exact(0), "default_up.error_constant": AtMost(LOOK_AT_CONSTANT)},
+      covers=("up-near-view-direction", "up-scaled", "up-default"))
 def look_at_near_parallel_against_decimals(oracle) -> Measurement:
     """world_from_camera against the pose in 60-digit decimals: ``error_constant`` is the
     largest |reference - exact| of the axes times sin(angle) / eps; ``wrong_refusals`` counts
@@ -288,7 +292,18 @@ def look_at_near_parallel_against_decimals(oracle) -> Measurement:
                 continue
             error = float(np.max(np.abs(ours - exact)[:3, :3]))
             worst = max(worst, float(error * np.sin(theta) / EPS))
-    return Measurement({"error_constant": worst, "wrong_refusals": float(wrong)}, {},
+    # up left out: the y axis (the signature's default), for look_at and world_from_camera
+    default = 0.0
+    for _ in range(N_DEFAULT_UP):
+        position, target = rng.uniform(-10, 10, (2, 3))
+        exact = oracle.look_at_pose(position, target, (0.0, 1.0, 0.0))
+        forward = (target - position) / np.linalg.norm(target - position)
+        sine = float(np.sqrt(max(1.0 - forward[1] ** 2, 0.0)))
+        error = max(float(np.max(np.abs(world_from_camera(position, target) - exact)[:3, :3])),
+                    float(np.max(np.abs(look_at(position, target)[:3, :3] - exact[:3, :3].T))))
+        default = max(default, error * sine / EPS)
+    return Measurement({"error_constant": worst, "wrong_refusals": float(wrong),
+                        "default_up.error_constant": default}, {},
                        {"seed": LOOK_AT_SEED, "angles": list(LOOK_AT_ANGLES)}, {},
                        f"pose error at most {worst:.3g} eps / sin(angle); {wrong} wrong "
                        f"refusals")
