@@ -1,0 +1,125 @@
+"""Cases: what the pipeline's framebuffer must hold whatever the renderer, judged exactly.
+
+LIGHT-08's world triangles (``pipeline.world``) carry, beside each triangle's colour terms and
+its t = 1 - transparency, the instance it belongs to and its index among its mesh's faces. Two
+inputs of that stage no suite scene reaches, judged against the scene's definition:
+
+- a scene with no object: every pixel shows the background, with no id and infinite depth
+  (the course's framebuffer before anything is drawn);
+- the face seen at each pixel (``triangle_ids``, and ``triangle_keys`` of the rasterised
+  triangles): an orthographic view straight down onto a grid of faces in the plane z = 0,
+  stored in a seeded random order after one degenerate face (no area: culled, or dropped by
+  Gouraud shading before its normals, so the indices after it must not shift). Every pixel
+  centre strictly inside a face
+  must show that face's index in the mesh (exact integers: the corners are at multiples of
+  16/3 pixels); a centre on an edge is left to the top-left rule.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from conformance.criteria import AtLeast, Exact
+from conformance.measurement import Measurement
+from conformance.registry import case
+from reference_impl.pipeline import render
+from reference_impl.scene.model import Camera, Light, Material, Mesh, Node, Scene
+
+BACKGROUND = (0.25, 0.5, 0.75)
+CAMERAS = {"orthographic": Camera("orthographic", (0.0, 0.0, 5.0), (0.0, 0.0, 0.0), ymag=1.0),
+           "perspective": Camera("perspective", (1.0, 2.0, 6.0), (0.0, 0.0, 0.0))}
+
+
+@case("LIGHT-08", scene="a scene with no object, orthographic and perspective, 24x16, "
+      f"background {BACKGROUND}", oracle="exact", metric="pixels.not_background",
+      criterion=Exact(0), covers=("empty-scene",),
+      description="LIGHT-08 a scene with no object: every pixel the background colour, no id, "
+                  "infinite depth.")
+def empty_scene_background(oracle) -> Measurement:
+    wrong = 0
+    for name, camera in CAMERAS.items():
+        scene = Scene(24, 16, camera, Node("root"), {}, {}, [Light("ambient", intensity=0.5)],
+                      background=BACKGROUND, name=f"empty_{name}")
+        result = render(scene)
+        wrong += int(np.sum(np.any(result.color != np.float32(BACKGROUND), axis=2)
+                            | (result.ids != -1) | (result.depth != np.inf)))
+    return Measurement({"pixels.not_background": wrong}, {}, {"cameras": list(CAMERAS)}, {},
+                       f"{wrong} pixels of the two empty renders not the background")
+
+
+GRID_SEED, GRID_CELLS, GRID_SIZE = 8, 6, 32     # 6 x 6 cells over [-1, 1]^2, 32 x 32 pixels
+
+
+def face_grid(seed: int = GRID_SEED, cells: int = GRID_CELLS):
+    """Vertices (z = 0) and faces of the grid, counter-clockwise seen from +z, in a seeded
+    random order after one degenerate face (three times the same corner)."""
+    ticks = np.linspace(-1.0, 1.0, cells + 1)
+    xs, ys = np.meshgrid(ticks, ticks)
+    vertices = np.stack([xs.ravel(), ys.ravel(), np.zeros(xs.size)], axis=1)
+    at = np.arange((cells + 1) ** 2).reshape(cells + 1, cells + 1)
+    faces = []
+    for i in range(cells):
+        for j in range(cells):
+            a, b, c, d = at[i, j], at[i, j + 1], at[i + 1, j + 1], at[i + 1, j]
+            faces += [(a, b, c), (a, c, d)] if (i + j) % 2 else [(a, b, d), (b, c, d)]
+    order = np.random.default_rng(seed).permutation(len(faces))
+    return vertices, np.array([(0, 0, 0)] + [faces[k] for k in order], np.int64)
+
+
+def exact_faces(vertices, faces, size: int, cells: int = GRID_CELLS) -> np.ndarray:
+    """(size, size) index of the face whose interior holds each pixel centre, -1 where the
+    centre is on an edge or outside every face (orthographic, half-height 1, square image:
+    x = (X + 1) size / 2, y = (1 - Y) size / 2 in pixels).
+
+    Exact in integers: corner k of the ticks is at k size / cells pixels and a centre at
+    (2c + 1) / 2, so in units of 1 / (2 cells) pixel both are integers.
+    """
+    ticks = np.rint((vertices[:, :2] + 1) * cells / 2).astype(np.int64)   # tick indices
+    x, y = 2 * size * ticks[:, 0], 2 * size * (cells - ticks[:, 1])
+    centre = (2 * np.arange(size) + 1) * cells
+    px, py = centre[None, :, None], centre[:, None, None]               # (row, col, face)
+    signs = []
+    for i, j in ((0, 1), (1, 2), (2, 0)):
+        ox, oy, qx, qy = x[faces[:, i]], y[faces[:, i]], x[faces[:, j]], y[faces[:, j]]
+        signs.append((qx - ox) * (py - oy) - (qy - oy) * (px - ox))
+    signs = np.stack(signs)
+    inside = np.all(signs < 0, axis=0) | np.all(signs > 0, axis=0)    # (row, col, face)
+    return np.where(inside.any(axis=2), inside.argmax(axis=2), -1)
+
+
+@case("LIGHT-08", scene=f"a {GRID_CELLS}x{GRID_CELLS} grid of faces in z = 0 in a random order "
+      f"(seed {GRID_SEED}) after a degenerate face, flat and Gouraud, orthographic from +z, "
+      f"{GRID_SIZE}x{GRID_SIZE}", oracle="exact", metric="pixels.wrong_face",
+      criterion=Exact(0),
+      # centres strictly inside a face (measured 2026-12-25: 960 of the 1,024 of each render;
+      # the others on an edge), so that the comparison is never empty
+      expect={"keys.wrong": Exact(0), "pixels.judged": AtLeast(1)},
+      covers=("face-index",),
+      description="LIGHT-08 the face seen at each pixel centre strictly inside a face, "
+                  "(instance, face) of the rasterised triangles, against the mesh's own faces "
+                  "in exact integers.")
+def face_index_of_each_pixel(oracle) -> Measurement:
+    vertices, faces = face_grid()
+    expected = exact_faces(vertices, faces, GRID_SIZE)
+    inside = expected >= 0
+    wrong = judged = wrong_keys = 0
+    for shading in ("flat", "gouraud"):
+        node = Node("grid", mesh="grid", material="clay", shading=shading)
+        scene = Scene(GRID_SIZE, GRID_SIZE, CAMERAS["orthographic"], Node("root", children=[node]),
+                      {"grid": Mesh("grid", vertices, faces)},
+                      {"clay": Material("clay", color=(1.0, 0.5, 0.0), ambient=1.0)},
+                      [Light("ambient", intensity=0.5)], name=f"face_grid_{shading}")
+        result = render(scene)
+        wrong += int(np.sum(result.triangle_ids[inside] != expected[inside]))
+        judged += int(inside.sum())
+        keys = np.asarray(result.triangle_keys)
+        seen = set(np.unique(expected[inside]).tolist())
+        # every face seen inside is a rasterised triangle of instance 0, and no key names a
+        # face that is not one of the mesh's (the degenerate face 0 is never rasterised)
+        wrong_keys += int(np.sum((keys[:, 0] != 0) | (keys[:, 1] < 1)
+                                 | (keys[:, 1] >= len(faces))))
+        wrong_keys += len(seen - set(keys[:, 1].tolist()))
+    return Measurement({"pixels.wrong_face": wrong, "pixels.judged": judged,
+                        "keys.wrong": wrong_keys}, {},
+                       {"seed": GRID_SEED, "faces": int(len(faces))}, {},
+                       f"{wrong} of {judged} pixel centres inside a face show another face; "
+                       f"{wrong_keys} wrong (instance, face) keys")
