@@ -47,15 +47,13 @@ from conformance.rules.antialiasing import (
     opencv_sigma,
 )
 from reference_impl.raster.antialias import (
-    adaptive_pattern,
     downsample,
+    downsample_simple,
     estimate_coverage,
     filter_kernel,
-    jittered_pattern,
-    poisson_disk_pattern,
     polygon_scene,
-    regular_pattern,
     render_supersampled,
+    sample_pattern,
     sample_weights,
     uniform_pattern,
     voronoi_weights,
@@ -138,7 +136,8 @@ GAUSSIAN_CASES = ((3, 3), (5, 5), (7, 7), (3, 5), (3, 7), (5, 7), (5, 3), (7, 3)
 
 @case("AA-03", scene="7-point star on 32x32, supersampled x3/x5/x7, Gaussian 3x3, 5x5, 7x7",
       oracle="skimage", metric="max_abs", criterion=AtMost(1e-12),
-      covers=("kernel-sizes", "filter-gaussian"))
+      expect={"simple.max_abs": AtMost(1e-12)},
+      covers=("kernel-sizes", "filter-gaussian", "kernel-beyond-pixel-simple"))
 def gaussian_filter_against_skimage_gaussian(oracle) -> Measurement:
     """Gaussian kernel (size s, sigma in samples) vs skimage.filters.gaussian + decimation.
 
@@ -149,7 +148,8 @@ def gaussian_filter_against_skimage_gaussian(oracle) -> Measurement:
     centre, index ``k // 2 + k * r`` (odd k). sigma = OpenCV's rule (0.8, 1.1, 1.4), written
     here from OpenCV's documentation and given to skimage, while the reference's kernel uses its
     own default. Measured 2.2e-16 at most: 1e-12 allows rounding only (a sigma off by 1 % gives
-    ~1e-4).
+    ~1e-4). Where the kernel is wider than k, the pixel loop ``downsample_simple`` is judged the
+    same way (measured 2.2e-16 too).
     """
     scene = polygon_scene(STAR)
     metrics = {}
@@ -160,7 +160,12 @@ def gaussian_filter_against_skimage_gaussian(oracle) -> Measurement:
         theirs = oracle.gaussian(high, sigma, truncate=(size - 1) / 2 / sigma,
                                  mode="nearest")[k // 2::k, k // 2::k]
         metrics[f"x{k}.{size}x{size}.max_abs"] = float(np.abs(ours - theirs).max())
-    metrics["max_abs"] = max(metrics.values())
+        if size > k:        # the pixel loop too, where the kernel reaches beyond the pixel
+            metrics[f"simple.x{k}.{size}x{size}.max_abs"] = float(np.abs(
+                downsample_simple(high, k, filter_kernel("gaussian", k, size=size))
+                - theirs).max())
+    metrics["simple.max_abs"] = max(v for key, v in metrics.items() if key.startswith("simple."))
+    metrics["max_abs"] = max(v for key, v in metrics.items() if not key.startswith("simple."))
     return Measurement(metrics, {}, {"(k, size)": [list(c) for c in GAUSSIAN_CASES],
                                      "sigma": {s: opencv_sigma(s) for s in (3, 5, 7)}},
                        {"x5 gaussian 5x5": downsample(render_supersampled(scene, SHAPE, 5), 5,
@@ -355,23 +360,24 @@ def _theory(exact, n):
 @case("AA-02", scene="7-point star on 32x32, regular 4x4 samples a pixel, box",
       oracle="shapely", metric="error.edge_mean", criterion=AtMost(REGULAR_BOUND),
       expect=OFF_EDGE,
-      covers=("pattern-regular",))
+      covers=("pattern-regular", "pattern-by-name"))
 def regular_pattern_against_exact_coverage(oracle) -> Measurement:
     """Regular 4x4 grid (centres of the sub-squares) vs exact coverage."""
     exact = _exact_coverage(oracle, STAR)
-    estimate = estimate_coverage(polygon_scene(STAR), regular_pattern(SHAPE, 16), SHAPE)
+    estimate = estimate_coverage(polygon_scene(STAR), sample_pattern("regular", SHAPE, 16),
+                                 SHAPE)
     return _coverage_measurement(estimate, exact, {"samples_per_pixel": 16.0})
 
 
 @case("AA-02", scene=f"7-point star on 32x32, 16 uniform random samples a pixel (seed "
       f"{PATTERN_SEED})", oracle="shapely", metric="error.edge_mean",
       criterion=AtMost(UNIFORM_BOUND), expect=OFF_EDGE,
-      covers=("pattern-uniform",))
+      covers=("pattern-uniform", "pattern-by-name"))
 def uniform_pattern_against_exact_coverage(oracle) -> Measurement:
     """Uniform random samples vs exact coverage; bound sqrt(a(1-a)/n) from the binomial."""
     exact = _exact_coverage(oracle, STAR)
-    estimate = estimate_coverage(polygon_scene(STAR), uniform_pattern(SHAPE, 16, PATTERN_SEED),
-                                 SHAPE)
+    estimate = estimate_coverage(polygon_scene(STAR),
+                                 sample_pattern("uniform", SHAPE, 16, PATTERN_SEED), SHAPE)
     return _coverage_measurement(estimate, exact, {"samples_per_pixel": 16.0,
                                                    "theory.rms_bound": _theory(exact, 16)},
                                  {"seed": PATTERN_SEED})
@@ -387,11 +393,11 @@ JITTER_CORRELATION_BOUND = 0.05
       criterion=AtMost(JITTERED_BOUND),
       expect={**OFF_EDGE, "strata_violations": Exact(0),
               "jitter_correlation": AtMost(JITTER_CORRELATION_BOUND)},
-      covers=("pattern-jittered",))
+      covers=("pattern-jittered", "pattern-by-name"))
 def jittered_pattern_against_exact_coverage(oracle) -> Measurement:
     """Jittered (stratified) samples vs exact coverage; n^(1/4) better than uniform."""
     exact = _exact_coverage(oracle, STAR)
-    samples = jittered_pattern(SHAPE, 16, PATTERN_SEED)
+    samples = sample_pattern("jittered", SHAPE, 16, PATTERN_SEED)
     estimate = estimate_coverage(polygon_scene(STAR), samples, SHAPE)
     return _coverage_measurement(estimate, exact,
                                  {"samples_per_pixel": 16.0,
@@ -405,11 +411,11 @@ def jittered_pattern_against_exact_coverage(oracle) -> Measurement:
 @case("AA-02", scene=f"7-point star on 32x32, Poisson disk r=0.2 (seed {PATTERN_SEED})",
       oracle="shapely", metric="error.edge_mean", criterion=AtMost(POISSON_BOUND),
       expect={**OFF_EDGE, "min_sample_distance": AtLeast(0.2)},
-      covers=("pattern-poisson",))
+      covers=("pattern-poisson", "pattern-by-name"))
 def poisson_pattern_against_exact_coverage(oracle) -> Measurement:
     """Poisson disk (dart throwing, min distance 0.2 px across pixels) vs exact coverage."""
     exact = _exact_coverage(oracle, STAR)
-    samples = poisson_disk_pattern(SHAPE, 0.2, PATTERN_SEED)
+    samples = sample_pattern("poisson", SHAPE, seed=PATTERN_SEED, min_distance=0.2)
     estimate = estimate_coverage(polygon_scene(STAR), samples, SHAPE)
     per_pixel = len(samples.x) / (SHAPE[0] * SHAPE[1])
     return _coverage_measurement(estimate, exact,
@@ -427,12 +433,12 @@ ADAPTIVE_SAMPLES_BOUND = 17.0
 @case("AA-02", scene="7-point star on 32x32, adaptive: 3x3 a pixel, refined once to 9x9",
       oracle="shapely", metric="error.edge_mean", criterion=AtMost(ADAPTIVE_BOUND),
       expect={**OFF_EDGE, "samples_per_pixel": AtMost(ADAPTIVE_SAMPLES_BOUND)},
-      covers=("pattern-adaptive",))
+      covers=("pattern-adaptive", "pattern-by-name"))
 def adaptive_pattern_against_exact_coverage(oracle) -> Measurement:
     """Adaptive sampling (refine where the coarse samples disagree) vs exact coverage."""
     exact = _exact_coverage(oracle, STAR)
     scene = polygon_scene(STAR)
-    samples = adaptive_pattern(scene, SHAPE, initial=3, levels=1)
+    samples = sample_pattern("adaptive", SHAPE, scene=scene, initial=3, levels=1)
     estimate = estimate_coverage(scene, samples, SHAPE)
     return _coverage_measurement(estimate, exact,
                                  {"samples_per_pixel": len(samples.x) / (SHAPE[0] * SHAPE[1])},
