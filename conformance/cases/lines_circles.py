@@ -431,10 +431,28 @@ def requirement_control_misses(segments, rr, cc, index) -> dict[str, int]:
     return misses
 
 
-@case("LINE-03", scene=f"the {N_SEGMENTS:,} LINE-02 random segments (seed {SEGMENT_SEED})",
-      oracle="skimage", metric="failures", criterion=Exact(0),
-      expect={"control_misses": Exact(0)},
-      covers=("broken-lines", "octant-all", "point-segment"))
+# Pixel sets whose bounding box spans 2**62 cells or more (indices go to +-2**53): is_minimal
+# cannot key the pixels in int64 there and compares them pairwise instead. With the segment
+# (0, 0)-(0, 2) (3 pixels the least): three distinct far pixels, a repeated one, one too few.
+FAR = 2 ** 52
+FAR_SETS = (([0, 2 ** 31, FAR], [0, -FAR, FAR]), ([0, FAR, 0], [0, FAR, 0]), ([-FAR, FAR], [0, FAR]))
+
+
+def far_minimal_wrong() -> int:
+    """How many FAR_SETS is_minimal judges otherwise than the definition: as many pixels as
+    the longer axis of (0, 0)-(0, 2) plus one, all distinct (Python integers and sets)."""
+    wrong = 0
+    for rr, cc in FAR_SETS:
+        pairs = list(zip(rr, cc))
+        wanted = len(pairs) == 3 and len(set(pairs)) == len(pairs)
+        wrong += is_minimal(rr, cc, 0, 0, 0, 2, 8) != wanted
+    return wrong
+
+
+@case("LINE-03", scene=f"the {N_SEGMENTS:,} LINE-02 random segments (seed {SEGMENT_SEED}); "
+      "pixel sets spanning 2**62 cells", oracle="skimage", metric="failures",
+      criterion=Exact(0), expect={"control_misses": Exact(0), "far.wrong": Exact(0)},
+      covers=("broken-lines", "octant-all", "point-segment", "far-pixels"))
 def segment_requirements(oracle) -> Measurement:
     """The course's three requirements on the reference's lines and on skimage's.
 
@@ -453,7 +471,8 @@ def segment_requirements(oracle) -> Measurement:
                "control_misses": float(sum(misses.values())),
                **{f"reference.{k}": float(v) for k, v in ref_fail.items()},
                **{f"skimage.{k}": float(v) for k, v in ora_fail.items()},
-               **{f"control_misses.{k}": float(v) for k, v in misses.items()}}
+               **{f"control_misses.{k}": float(v) for k, v in misses.items()},
+               "far.wrong": float(far_minimal_wrong())}
     details = {"seed": SEGMENT_SEED, "requirements": {
         "connected": "consecutive pixels 8-adjacent",
         "minimal": "max(|dr|, |dc|) + 1 distinct pixels",
