@@ -435,7 +435,8 @@ def requirement_control_misses(segments, rr, cc, index) -> dict[str, int]:
 # cannot key the pixels in int64 there and compares them pairwise instead. With the segment
 # (0, 0)-(0, 2) (3 pixels the least): three distinct far pixels, a repeated one, one too few.
 FAR = 2 ** 52
-FAR_SETS = (([0, 2 ** 31, FAR], [0, -FAR, FAR]), ([0, FAR, 0], [0, FAR, 0]), ([-FAR, FAR], [0, FAR]))
+FAR_SETS = (([0, 2 ** 31, FAR], [0, -FAR, FAR]), ([0, FAR, 0], [0, FAR, 0]),
+            ([-FAR, FAR], [0, FAR]))
 
 
 def far_minimal_wrong() -> int:
