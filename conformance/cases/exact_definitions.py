@@ -30,7 +30,7 @@ from reference_impl.raster.ellipses import (
     ellipse_quadrant_direct,
 )
 from reference_impl.raster.gupta_sproull import distance_filter, line_gupta_sproull
-from reference_impl.shading.texture import sample_bilinear, sample_nearest
+from reference_impl.shading.texture import checkerboard, sample_bilinear, sample_nearest
 
 ELLIPSE_SEED, SEGMENT_SEED = 29, 31
 # Every pair of radii 0..ALL_RADII (961 ellipses: zero, equal, thin, flat tips), then seeded
@@ -236,6 +236,36 @@ def texture_lookup_against_definition(oracle) -> Measurement:
     return Measurement({"max_abs_error": largest, "lookups": float(lookups)}, {},
                        {"seed": TEXTURE_SEED, "worst": worst}, {},
                        f"max |reference - definition| {largest:.3g} over {lookups} lookups")
+
+
+# The procedural checkerboard (scene files' ``checkerboard`` textures): ``squares`` = (across,
+# down) squares, column j in square floor(j across / width) and row i in floor(i down / height),
+# the top-left square colors[0], alternating; colours left out: white, then black.
+CHECKERBOARDS = ((1, 1, (1, 1)), (4, 2, (2, 1)), (7, 5, (3, 2)), (64, 64, (8, 8)),
+                 (5, 9, (5, 9)), (10, 3, (4, 3)))
+CHECKER_COLOURS = ((0.2, 0.4, 0.6), (0.9, 0.1, 0.0))
+
+
+@case("SHADE-04", scene=f"{len(CHECKERBOARDS)} checkerboards (1x1 to 64x64, sizes not multiples "
+      "of the squares), default and given colours", oracle="exact", metric="texels.wrong",
+      criterion=Exact(0), covers=("checkerboard",),
+      description="SHADE-04 the procedural checkerboard texture against its definition, texel "
+                  "by texel.")
+def checkerboard_against_definition(oracle) -> Measurement:
+    wrong = texels = 0
+    for width, height, (across, down) in CHECKERBOARDS:
+        for colours in (None, CHECKER_COLOURS):
+            image = (checkerboard(width, height, (across, down)) if colours is None
+                     else checkerboard(width, height, (across, down), colours))
+            pair = ((1.0, 1.0, 1.0), (0.0, 0.0, 0.0)) if colours is None else colours
+            for i in range(height):
+                for j in range(width):
+                    square = (i * down // height) + (j * across // width)
+                    wrong += tuple(image[i, j].tolist()) != tuple(pair[square % 2])
+                    texels += 1
+    return Measurement({"texels.wrong": wrong, "texels": texels}, {},
+                       {"boards": [list(b[:2]) + list(b[2]) for b in CHECKERBOARDS]}, {},
+                       f"{wrong} of {texels} checkerboard texels not the definition's colour")
 
 
 # Look-at with an up vector nearly parallel to the view: angles of 1e-2 to 1e-11 rad between
