@@ -18,6 +18,9 @@ and none of the reference's code:
   course leaves it open), among the first CANDIDATES polygons the first whose plane cuts none
   of the others, else the fewest cuts, ties going to the most even split (the fewest
   ``|2 ahead - n|``), the first candidate on a full tie.
+- HSR-08, Moller-Trumbore: one ray against one triangle with each culling mode, the hit
+  (t, u, v) solved by Cramer's rule in rationals, coordinates multiples of 1/8 (exact in
+  floats) so that determinants below 1 occur.
 - HSR-04, Warnock's statistics: what the course's recursion implies of any quadtree (each
   quadrant visited counted in one case, the image the one quadrant of level 0, four children
   per subdivision on a power-of-two square, two to four on odd sides).
@@ -294,3 +297,95 @@ def warnock_quadtree_counts(oracle) -> Measurement:
                        f"Warnock's quadtree counts break the recursion's invariants {totals} "
                        f"times over {WARNOCK_SETS} sets x {len(WARNOCK_SIZES)} sizes "
                        f"({pixel_quadrants} one-pixel quadrants)")
+
+
+RAY_SEED, RAY_TRIANGLES, RAYS_PER_TRIANGLE = 93, 60, 20     # coordinates k/8, |k| <= 16
+# t, u, v against the exact ones: measured 2.2e-16 relative at most (each a quotient of exact
+# dyadic terms, rounded once or twice); 1e-12 leaves rounding room, where a wrong formula or a
+# swapped corner is off by order 1.
+HIT_REL_ERROR = 1e-12
+
+
+def exact_hit(o, d, a, b, c, cull: str):
+    """Moller-Trumbore's answer in rationals: (t, u, v) of the hit of o + t d (t >= 0) on the
+    triangle, or None (refused by ``cull``: 'back' where det <= 0, 'front' where det >= 0,
+    'none' where det = 0 only); and whether the pair is on a boundary (u, v, 1 - u - v or t
+    exactly 0), left unjudged."""
+    def sub(x, y):
+        return [x[i] - y[i] for i in range(3)]
+
+    def cross(x, y):
+        return [x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0]]
+
+    def dot(x, y):
+        return sum(x[i] * y[i] for i in range(3))
+    e1, e2, s = sub(b, a), sub(c, a), sub(o, a)
+    p = cross(d, e2)
+    det = dot(e1, p)
+    if det == 0 or (cull == "back" and det < 0) or (cull == "front" and det > 0):
+        return None, False
+    q = cross(s, e1)
+    u, v, t = dot(s, p) / det, dot(d, q) / det, dot(e2, q) / det
+    boundary = 0 in (u, v, 1 - u - v, t)
+    if u < 0 or v < 0 or u + v > 1 or t < 0:
+        return None, boundary
+    return (t, u, v), boundary
+
+
+@case("HSR-08", scene=f"{RAY_TRIANGLES} random triangles x {RAYS_PER_TRIANGLE} rays (seed "
+      f"{RAY_SEED}), coordinates multiples of 1/8 (|det| below and above 1), both windings; "
+      "cull back, front and none", oracle="exact", metric="hits.differing",
+      criterion=Exact(0),
+      # measured 2026-12-25: 430 hits among the 3,596 pairs judged (4 on a boundary left
+      # out), 23 front faces hit with 0 < det < 1 that cull='front' must refuse; at least one
+      # each, so that hits, misses and small determinants stay judged
+      expect={"nearest_hits.differing": Exact(0), "hits.exact": AtLeast(1),
+              "hits.small_det": AtLeast(1)},
+      covers=("cull-modes",),
+      description="HSR-08 Moller-Trumbore, one ray against one triangle (moller_trumbore) and "
+                  "the vectorised nearest_hits, with each culling mode, against the hit "
+                  "solved in exact rationals (Cramer's rule).")
+def moller_trumbore_exact(oracle) -> Measurement:
+    from reference_impl.visibility.raycast import moller_trumbore, nearest_hits
+    rng = np.random.default_rng(RAY_SEED)
+    differing = nearest_differing = judged = hits = small = boundary = 0
+    worst = 0.0
+    for _ in range(RAY_TRIANGLES):
+        corners = rng.integers(-16, 17, (3, 3)) / 8
+        origins = rng.integers(-16, 17, (RAYS_PER_TRIANGLE, 3)) / 8 + [0, 0, 4]
+        aims = rng.integers(-8, 9, (RAYS_PER_TRIANGLE, 3)) / 8
+        directions = (aims - origins) / 8              # short: |det| below 1 as often as not
+        directions[np.all(directions == 0, axis=1)] = (0, 0, -1)
+        for cull in ("back", "front", "none"):
+            found = nearest_hits(origins, directions, corners[None], cull=cull)
+            for i in range(RAYS_PER_TRIANGLE):
+                o, d = origins[i], directions[i]
+                rational = ([Fraction(x) for x in o], [Fraction(x) for x in d],
+                            *([Fraction(x) for x in corner] for corner in corners))
+                exact, on_boundary = exact_hit(*rational, cull)
+                if on_boundary:
+                    boundary += 1
+                    continue
+                judged += 1
+                ours = moller_trumbore(o, d, *corners, cull=cull)
+                if (ours is None) != (exact is None):
+                    differing += 1
+                elif exact is not None:
+                    error = max(abs(x - float(y)) / max(1.0, abs(float(y)))
+                                for x, y in zip(ours, exact))
+                    worst = max(worst, error)
+                    differing += error > HIT_REL_ERROR
+                nearest_differing += bool(found.triangle[i] == 0) != (exact is not None)
+                hits += exact is not None
+                if cull == "front" and exact is None:   # a front face hit, |det| < 1: refused
+                    e1, e2 = corners[1] - corners[0], corners[2] - corners[0]
+                    det = float(np.dot(e1, np.cross(d, e2)))
+                    small += 0 < det < 1 and exact_hit(*rational, "none")[0] is not None
+    return Measurement({"hits.differing": differing,
+                        "nearest_hits.differing": int(nearest_differing),
+                        "hits.exact": hits, "hits.small_det": small, "pairs.judged": judged,
+                        "pairs.boundary": boundary, "hits.max_rel_error": worst}, {},
+                       {"seed": RAY_SEED}, {},
+                       f"moller_trumbore differs from the exact hit on {differing} of {judged} "
+                       f"pairs, nearest_hits on {nearest_differing} ({hits} hits, {small} with "
+                       f"|det| < 1; {boundary} pairs on a boundary left out)")
