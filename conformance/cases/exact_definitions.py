@@ -20,7 +20,7 @@ from conformance.criteria import AtMost, Exact
 from conformance.inputs import line_drawings, radii_pairs
 from conformance.measurement import Measurement
 from conformance.registry import case
-from reference_impl.camera.viewing import world_from_camera
+from reference_impl.camera.viewing import look_at, world_from_camera
 from reference_impl.errors import InvalidInputError
 from reference_impl.raster.circles import circle_octant
 from reference_impl.raster.ellipses import (
@@ -30,7 +30,7 @@ from reference_impl.raster.ellipses import (
     ellipse_quadrant_direct,
 )
 from reference_impl.raster.gupta_sproull import distance_filter, line_gupta_sproull
-from reference_impl.shading.texture import sample_bilinear, sample_nearest
+from reference_impl.shading.texture import checkerboard, sample_bilinear, sample_nearest
 
 ELLIPSE_SEED, SEGMENT_SEED = 29, 31
 # Every pair of radii 0..ALL_RADII (961 ellipses: zero, equal, thin, flat tips), then seeded
@@ -238,6 +238,36 @@ def texture_lookup_against_definition(oracle) -> Measurement:
                        f"max |reference - definition| {largest:.3g} over {lookups} lookups")
 
 
+# The procedural checkerboard (scene files' ``checkerboard`` textures): ``squares`` = (across,
+# down) squares, column j in square floor(j across / width) and row i in floor(i down / height),
+# the top-left square colors[0], alternating; colours left out: white, then black.
+CHECKERBOARDS = ((1, 1, (1, 1)), (4, 2, (2, 1)), (7, 5, (3, 2)), (64, 64, (8, 8)),
+                 (5, 9, (5, 9)), (10, 3, (4, 3)))
+CHECKER_COLOURS = ((0.2, 0.4, 0.6), (0.9, 0.1, 0.0))
+
+
+@case("SHADE-04", scene=f"{len(CHECKERBOARDS)} checkerboards (1x1 to 64x64, sizes not multiples "
+      "of the squares), default and given colours", oracle="exact", metric="texels.wrong",
+      criterion=Exact(0), covers=("checkerboard",),
+      description="SHADE-04 the procedural checkerboard texture against its definition, texel "
+                  "by texel.")
+def checkerboard_against_definition(oracle) -> Measurement:
+    wrong = texels = 0
+    for width, height, (across, down) in CHECKERBOARDS:
+        for colours in (None, CHECKER_COLOURS):
+            image = (checkerboard(width, height, (across, down)) if colours is None
+                     else checkerboard(width, height, (across, down), colours))
+            pair = ((1.0, 1.0, 1.0), (0.0, 0.0, 0.0)) if colours is None else colours
+            for i in range(height):
+                for j in range(width):
+                    square = (i * down // height) + (j * across // width)
+                    wrong += tuple(image[i, j].tolist()) != tuple(pair[square % 2])
+                    texels += 1
+    return Measurement({"texels.wrong": wrong, "texels": texels}, {},
+                       {"boards": [list(b[:2]) + list(b[2]) for b in CHECKERBOARDS]}, {},
+                       f"{wrong} of {texels} checkerboard texels not the definition's colour")
+
+
 # Look-at with an up vector nearly parallel to the view: angles of 1e-2 to 1e-11 rad between
 # them (and generic ones, 0.1 to pi/2), up scaled by 10^-6 to 10^6, and up exactly parallel.
 # right = up x backward has length |up| sin(angle), so normalising it multiplies its rounding
@@ -245,19 +275,23 @@ def texture_lookup_against_definition(oracle) -> Measurement:
 # angles and 1.0 at the generic ones (an ulp or two of a unit axis); 4 leaves four times that,
 # while a wrong axis or order is off by order 1 (C ~ 1e15 at the generic angles). Below 1e-12
 # |up| the reference refuses (its documented limit), so angles of 1e-11 and more must be
-# accepted and exact parallels refused.
+# accepted and exact parallels refused. With up left out (the y axis, the signature's
+# default; N_DEFAULT_UP random poses, look_at and world_from_camera) measured C = 1.0: the same
+# bound.
 LOOK_AT_SEED = 43
 LOOK_AT_ANGLES = (1e-2, 1e-4, 1e-6, 1e-8, 1e-10, 1e-11)
 N_LOOK_AT = 60
+N_DEFAULT_UP = 20
 LOOK_AT_CONSTANT = 4.0
 EPS = float(np.finfo(float).eps)
 
 
 @case("VIEW-02", scene=f"look-at with up at 1e-2 to 1e-11 rad from the view direction, scaled "
-      f"1e-6 to 1e6, generic and exactly parallel ({N_LOOK_AT} each, seed {LOOK_AT_SEED})",
+      f"1e-6 to 1e6, generic and exactly parallel ({N_LOOK_AT} each, seed {LOOK_AT_SEED}); "
+      f"{N_DEFAULT_UP} with up left out",
       oracle="exact", metric="error_constant", criterion=AtMost(LOOK_AT_CONSTANT),
-      expect={"wrong_refusals": Exact(0)},
-      covers=("up-near-view-direction", "up-scaled"))
+      expect={"wrong_refusals": Exact(0), "default_up.error_constant": AtMost(LOOK_AT_CONSTANT)},
+      covers=("up-near-view-direction", "up-scaled", "up-default"))
 def look_at_near_parallel_against_decimals(oracle) -> Measurement:
     """world_from_camera against the pose in 60-digit decimals: ``error_constant`` is the
     largest |reference - exact| of the axes times sin(angle) / eps; ``wrong_refusals`` counts
@@ -288,7 +322,18 @@ def look_at_near_parallel_against_decimals(oracle) -> Measurement:
                 continue
             error = float(np.max(np.abs(ours - exact)[:3, :3]))
             worst = max(worst, float(error * np.sin(theta) / EPS))
-    return Measurement({"error_constant": worst, "wrong_refusals": float(wrong)}, {},
+    # up left out: the y axis (the signature's default), for look_at and world_from_camera
+    default = 0.0
+    for _ in range(N_DEFAULT_UP):
+        position, target = rng.uniform(-10, 10, (2, 3))
+        exact = oracle.look_at_pose(position, target, (0.0, 1.0, 0.0))
+        forward = (target - position) / np.linalg.norm(target - position)
+        sine = float(np.sqrt(max(1.0 - forward[1] ** 2, 0.0)))
+        error = max(float(np.max(np.abs(world_from_camera(position, target) - exact)[:3, :3])),
+                    float(np.max(np.abs(look_at(position, target)[:3, :3] - exact[:3, :3].T))))
+        default = max(default, error * sine / EPS)
+    return Measurement({"error_constant": worst, "wrong_refusals": float(wrong),
+                        "default_up.error_constant": default}, {},
                        {"seed": LOOK_AT_SEED, "angles": list(LOOK_AT_ANGLES)}, {},
                        f"pose error at most {worst:.3g} eps / sin(angle); {wrong} wrong "
                        f"refusals")
