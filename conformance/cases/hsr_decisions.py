@@ -284,7 +284,8 @@ def warnock_quadtree_counts(oracle) -> Measurement:
         for width, height in WARNOCK_SIZES:
             screen, depth = _triangles(rng, WARNOCK_TRIANGLES, max(width, height))
             screen = np.minimum(screen, [width, height])
-            keep = (np.cross(screen[:, 1] - screen[:, 0], screen[:, 2] - screen[:, 0]) > 0)
+            u, v = screen[:, 1] - screen[:, 0], screen[:, 2] - screen[:, 0]
+            keep = u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0] > 0      # counter-clockwise
             result = warnock(screen[keep], np.ones((int(keep.sum()), 3)), depth[keep], width,
                              height)
             violations = quadtree_violations(result.statistics, width, height)
