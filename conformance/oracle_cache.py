@@ -350,8 +350,8 @@ class CachedOracle:
     def __init__(self, oracle, cache: OracleCache, version: str | None = None):
         self._oracle, self._cache = oracle, cache
         kind = type(oracle)
-        if version is None:
-            version = str(oracle.available())
+        if version is None:             # what the runner's workers pass: available()'s words
+            version = str(oracle.available()[1])
         self._fixed = {"format": str(FORMAT),
                        "adapter": f"{kind.__module__}.{kind.__qualname__}:"
                                   f"{adapter_digest(kind.__module__)}",

@@ -244,3 +244,14 @@ def test_run_all_second_run_reads_the_cache_with_the_same_results(tmp_path):
         assert (second[key]["status"], json.dumps(second[key]["metrics"])) == \
             (first[key]["status"], json.dumps(first[key]["metrics"])) == \
             (third[key]["status"], json.dumps(third[key]["metrics"]))
+
+
+def test_cached_oracle_version_read_from_available_matches_the_workers(adapter_module,
+                                                                       tmp_path):
+    """pytest's cases (no version given: read from ``available()``) and the run's workers (its
+    reason passed) key an answer alike, so either finds what the other computed."""
+    tests_side = CachedOracle(adapter_module.CountingAdapter(), OracleCache(tmp_path))
+    tests_side.area(VERTICES)
+    workers_side, _ = _cached(adapter_module, tmp_path, version="counting 1.0")
+    workers_side.area(VERTICES)
+    assert workers_side.counts() == {"hits": 1, "misses": 0}
