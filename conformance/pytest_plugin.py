@@ -61,6 +61,17 @@ def available_oracle(name: str):
     return _ADAPTERS[name]
 
 
+def oracle_version(name: str) -> str:
+    """What the oracle ``name``'s check said (its renderer and version), from the one check
+    :func:`available_oracle` made in this process; a skip where it is not available.
+
+    >>> oracle_version("trimesh").startswith("trimesh")
+    True
+    """
+    available_oracle(name)
+    return _AVAILABILITY[name][1]
+
+
 def _oracle_fixture(name: str):
     def fixture():
         return available_oracle(name)

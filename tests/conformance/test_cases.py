@@ -14,7 +14,7 @@ import pytest
 
 from conformance import criteria
 from conformance.oracle_cache import CachedOracle, OracleCache, cache_dir
-from conformance.pytest_plugin import available_oracle
+from conformance.pytest_plugin import available_oracle, oracle_version
 from conformance.registry import all_cases
 from conformance.runner import execute
 from conformance.statuses import FAILING, NEEDS_REASON, STATUSES
@@ -55,7 +55,9 @@ def _cached_oracle(name: str):
     (``conformance.oracle_cache``): the answers of an earlier run or test run are read there,
     under keys of everything they depend on."""
     adapter, folder = available_oracle(name), cache_dir()
-    return adapter if folder is None else CachedOracle(adapter, OracleCache(folder))
+    # The version the fixture's check read: checking again would start the renderer again.
+    return adapter if folder is None else CachedOracle(adapter, OracleCache(folder),
+                                                       version=oracle_version(name))
 
 
 def test_case_module_is_the_one_that_declares_it():
