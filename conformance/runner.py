@@ -731,8 +731,9 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float | None = None,
                              timeout or default_timeout(case.oracle),
                              timeout or DEFAULT_TIMEOUT_S), own
 
-        written = [time.perf_counter(), 0.0]     # when results.json was last rewritten, and
-        # how long that rewrite took
+        # When results.json was last rewritten (never yet: the first record is written at
+        # once, so that the file exists while a long case runs), and how long that took.
+        written: list[float | None] = [None, 0.0]
 
         def record_case(case, outcome):  # one at a time, whichever queue finished it
             record, own = outcome
@@ -751,12 +752,12 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float | None = None,
                 # once a RESULTS_WRITE_INTERVAL_S, or WRITE_SHARE times the last write's own
                 # time once the file is large (and after any fault), loses at most that much
                 # of an interrupted run, which --resume then measures again.
-                since = time.perf_counter() - written[0]
-                if record.get("fault") or since >= max(RESULTS_WRITE_INTERVAL_S,
-                                                       written[1] * WRITE_SHARE):
+                last, took = written
+                if last is None or record.get("fault") or time.perf_counter() - last >= max(
+                        RESULTS_WRITE_INTERVAL_S, (took or 0.0) * WRITE_SHARE):
+                    began = time.perf_counter()
                     write_results(results, out_dir / RESULTS_NAME)
-                    now = time.perf_counter()
-                    written[:] = [now, now - written[0] - since]
+                    written[:] = [time.perf_counter(), time.perf_counter() - began]
                 finished(case, progress_line(len(results["cases"]), len(cases), record))
             if opened:
                 progress(f"{opened}: the remaining {case.oracle} cases are skipped")

@@ -260,17 +260,22 @@ def test_run_second_run_into_the_same_folder_refuses_at_once(steady):
     assert first.returncode == 1 and "Traceback" not in steady["first_error"]  # steady_5 crashes
     assert steady["torn"] == [] and steady["reads"] > 0
     assert len(steady["results"]["cases"]) == 8
+    # results.json is written at the first record, not a second later: steady_2, holding the
+    # run until the second one was refused, ended well within its timeout
+    assert "timeout" not in {c["status"] for c in steady["results"]["cases"]}
 
 
 def _comparable(results: dict) -> dict:
-    """results.json without what differs from run to run: dates and timings."""
+    """results.json without what differs from run to run: dates, timings, cache hits."""
     run = {k: v for k, v in results["run"].items()
            if k not in ("date", "duration_s", "resumed")}
     run["oracles"] = {name: {k: v for k, v in info.items() if k != "startup_s"}
                       for name, info in run["oracles"].items()}
     return {"schema": results["schema"], "run": run,
-            # the checksum is a digest of the record, its seconds included
-            "cases": [{k: v for k, v in c.items() if k not in ("seconds", "checksum")}
+            # the checksum is a digest of the record, its seconds included; whether the
+            # oracle's answer came from the cache depends on the runs before this one
+            "cases": [{k: v for k, v in c.items()
+                       if k not in ("seconds", "checksum", "oracle_cache")}
                       for c in results["cases"]]}
 
 
