@@ -26,6 +26,8 @@ its integral by quadrature (``scipy.integrate.quad``).
 - :func:`midpoint_circle_octant`: the midpoint circle's second octant from its closed
   definition (each column's row the one whose midpoint test puts the circle between
   ``y - 1/2`` and ``y + 1/2``), with Python's exact integer square root.
+- :func:`line_from_equation`: the course's first line (LINE-01, ``DroiteSimple``), one pixel
+  per column from ``y = a x + b`` in rationals, truncated as C's ``(int)`` or rounded half up.
 - :func:`look_at_pose`: the look-at camera pose (right = up x backward, normalised; true up =
   backward x right) in 60-digit decimals, for up vectors nearly parallel to the view.
 - :func:`texture_lookup`: SHADE-04's nearest and bilinear lookups with OpenGL 4.5's wrap modes
@@ -319,6 +321,31 @@ def midpoint_circle_octant(radius: int) -> list[tuple[int, int]]:
         x += 1
 
 
+def line_from_equation(x1: int, y1: int, x2: int, y2: int,
+                       rounding: str = "truncate") -> list[tuple[int, int]] | None:
+    """The course's first line, ``DroiteSimple``: for each column x from x1 to x2 (both
+    included), the pixel ``(x, (int)(a x + b))`` with ``a = (y2 - y1) / (x2 - x1)`` and
+    ``b = y1 - a x1``, in rationals; ``"nearest"`` rounds ``a x + b`` half up instead of
+    towards zero. A single point is its one pixel; a vertical segment has no equation
+    ``y = a x + b``: ``None``.
+
+    >>> line_from_equation(1, 1, 5, 6)                  # the course's example
+    [(1, 1), (2, 2), (3, 3), (4, 4), (5, 6)]
+    >>> line_from_equation(0, 0, -2, -1), line_from_equation(0, 0, -2, -1, "nearest")
+    ([(0, 0), (-1, 0), (-2, -1)], [(0, 0), (-1, 0), (-2, -1)])
+    >>> line_from_equation(3, 1, 3, 4) is None, line_from_equation(3, 1, 3, 1)
+    (True, [(3, 1)])
+    """
+    if x1 == x2:
+        return [(x1, y1)] if y1 == y2 else None
+    a = Fraction(y2 - y1, x2 - x1)
+    b = y1 - a * x1
+    step = 1 if x2 > x1 else -1
+    # int() of a Fraction truncates towards zero, as C's (int) cast does
+    pick = int if rounding == "truncate" else (lambda v: math.floor(v + HALF))
+    return [(x, pick(a * x + b)) for x in range(x1, x2 + step, step)]
+
+
 def look_at_pose(position, target, up) -> np.ndarray | None:
     """``world_from_camera`` of a camera at ``position`` looking at ``target``, computed in
     60-digit decimals from the float inputs (taken exactly) and rounded once: columns right,
@@ -364,7 +391,8 @@ class ExactArithmeticOracle:
     name = "exact"
     capabilities = frozenset({"ellipse_quadrant", "ellipse_region1_violations",
                               "gupta_sproull", "distance_filter", "texture_lookup",
-                              "look_at_pose", "midpoint_circle_octant"})
+                              "look_at_pose", "midpoint_circle_octant",
+                              "line_from_equation"})
 
     def available(self) -> tuple[bool, str]:
         try:
@@ -407,3 +435,8 @@ class ExactArithmeticOracle:
     def midpoint_circle_octant(self, radius: int) -> list[tuple[int, int]]:
         """:func:`midpoint_circle_octant`."""
         return midpoint_circle_octant(radius)
+
+    def line_from_equation(self, x1: int, y1: int, x2: int, y2: int,
+                           rounding: str = "truncate") -> list[tuple[int, int]] | None:
+        """:func:`line_from_equation`."""
+        return line_from_equation(x1, y1, x2, y2, rounding)

@@ -1,7 +1,8 @@
 """The reference's own algorithm judged exactly where its renderers compute another (CIRC-02,
 AA-06) or reach only part of the input domain (SHADE-04's lookups: the scenes wrap by repeat
 and mirror only, inside a few tiles; VIEW-02's look-at: every scene's up is far from the view
-direction), against the exact-arithmetic oracle
+direction; LINE-01's first version, which no renderer draws: its steep lines are
+disconnected), against the exact-arithmetic oracle
 (``oracles/exact_arithmetic.py``).
 
 skimage's ellipse is Zingl's and its antialiased line is Zingl's ``plotLineAA``: their cases
@@ -16,9 +17,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from conformance.criteria import AtMost, Exact
-from conformance.inputs import line_drawings, radii_pairs
+from conformance.criteria import AtLeast, AtMost, Exact
+from conformance.inputs import line_drawings, line_segments, radii_pairs
 from conformance.measurement import Measurement
+from conformance.refusals import refusals_missed
 from conformance.registry import case
 from reference_impl.camera.viewing import look_at, world_from_camera
 from reference_impl.errors import InvalidInputError
@@ -30,6 +32,7 @@ from reference_impl.raster.ellipses import (
     ellipse_quadrant_direct,
 )
 from reference_impl.raster.gupta_sproull import distance_filter, line_gupta_sproull
+from reference_impl.raster.line_equation import line_equation_x
 from reference_impl.shading.texture import checkerboard, sample_bilinear, sample_nearest
 
 ELLIPSE_SEED, SEGMENT_SEED = 29, 31
@@ -363,3 +366,57 @@ def midpoint_circle_octant_against_definition(oracle) -> Measurement:
                        {"seed": None, "radii": list(LARGEST_RADII)}, {},
                        f"{differing} differing points of the octants at radii "
                        f"{', '.join(f'{r:,}' for r in LARGEST_RADII)}")
+
+
+# LINE-01's first version (x stepping, the course's DroiteSimple) on every kind of segment of
+# the LINE cases, steep ones included (its pixels are then disconnected, as the course's
+# (1,1)-(5,6) example shows), ends in [-64, 64]^2 so that both roundings meet negative
+# ordinates (towards zero and half up part there), plus one point and vertical segments, which
+# it must refuse (no equation y = a x + b). About 0.3 s of rationals.
+FIRST_VERSION_SEED, FIRST_VERSION_SEGMENTS, FIRST_VERSION_SPAN = 37, 600, 64
+
+
+@case("LINE-01", scene=f"{FIRST_VERSION_SEGMENTS} segments of every kind (seed "
+      f"{FIRST_VERSION_SEED}), ends in [-{FIRST_VERSION_SPAN}, {FIRST_VERSION_SPAN}]^2, both "
+      f"roundings, the first (x stepping) version", oracle="exact",
+      metric="first_version.pixels_differing", criterion=Exact(0),
+      expect={"first_version.refusals_missed": Exact(0),
+              # the draw must reach what makes the version: steep, vertical and point segments
+              "steep_segments": AtLeast(1), "vertical_segments": AtLeast(1),
+              "point_segments": AtLeast(1)},
+      covers=("first-version", "first-version-vertical", "rounding-nearest",
+              "rounding-truncate"))
+def line_equation_x_against_definition(oracle) -> Measurement:
+    """``line_equation_x`` against ``y = a x + b`` column by column in rationals.
+
+    ``first_version.pixels_differing``: pixels (in order) of either line not in the other's
+    place, over every non-vertical segment and both roundings; ``refusals_missed``: vertical
+    segments it did not refuse with an input error.
+    """
+    segments, _ = line_segments(FIRST_VERSION_SEED, FIRST_VERSION_SEGMENTS, FIRST_VERSION_SPAN)
+    differing, counts = 0, {"steep": 0, "vertical": 0, "point": 0}
+    worst: list[tuple] = []
+    verticals: list[tuple[int, int, int, int]] = []
+    for r0, c0, r1, c1 in segments.tolist():
+        counts["steep"] += abs(r1 - r0) > abs(c1 - c0) > 0
+        counts["point"] += (r0, c0) == (r1, c1)
+        for rounding in ("truncate", "nearest"):
+            exact = oracle.line_from_equation(c0, r0, c1, r1, rounding)
+            if exact is None:           # vertical: line_equation_x must refuse it
+                verticals += [(c0, r0, c1, r1)] if rounding == "truncate" else []
+                continue
+            xx, yy = line_equation_x(c0, r0, c1, r1, rounding)
+            ours = list(zip(xx.tolist(), yy.tolist()))
+            wrong = sum(a != b for a, b in zip(ours, exact)) + abs(len(ours) - len(exact))
+            if wrong and len(worst) < 10:
+                worst.append((r0, c0, r1, c1, rounding))
+            differing += wrong
+    counts["vertical"] = len(verticals)
+    missed = refusals_missed((line_equation_x, segment) for segment in verticals)
+    return Measurement({"first_version.pixels_differing": float(differing),
+                        "first_version.refusals_missed": float(missed),
+                        **{f"{kind}_segments": float(n) for kind, n in counts.items()}}, {},
+                       {"seed": FIRST_VERSION_SEED, "segments_differing": worst}, {},
+                       f"{differing} pixels differ from y = a x + b in rationals over "
+                       f"{len(segments)} segments and both roundings; {missed} of "
+                       f"{len(verticals)} vertical segments not refused")

@@ -110,11 +110,11 @@ _along_normal: dict[tuple[str, str, str | None], float] = {}
 
 
 def _check(algorithm: str, oracle: str, scene: str, check: str, description: str,
-           label: str | None = None, expect=None):
+           label: str | None = None, expect=None, covers: tuple[str, ...] = ()):
     declared = {c.name: c for c in geometry_checks(oracle)}[check]
     case(algorithm, scene=scene, oracle=oracle, metric=declared.metric,
          criterion=declared.criterion, expect={**dict(declared.expect), **(expect or {})},
-         name=f"{label or check}_{scene}",
+         name=f"{label or check}_{scene}", covers=covers,
          params={"scene": scene, "unlit_colour": GEOMETRY_ORACLES[oracle]},
          description=description)(measure_scene)
 
@@ -287,6 +287,18 @@ for _oracle in GEOMETRY_ORACLES:
              description="Cabinet projection (shear then orthographic, built by the adapter "
                          "from the course's definition) against the reference; the receding "
                          "edges' factor (1/2) measured on the reference image.")(measure_oblique)
+
+# The perspective projection at the ends of its field of view (scenes/camera, outside the suite:
+# the every-scene tests need not draw them): half a degree, f = 229, and 150 degrees on an image
+# twice as wide as high, f = 0.27. Every oracle builds its own camera from the same yfov.
+FIELDS_OF_VIEW = {"camera/telephoto": ("fov-narrow",),
+                  "camera/wide_angle": ("fov-wide", "aspect-wide")}
+for _oracle in GEOMETRY_ORACLES:
+    for _scene, _covers in FIELDS_OF_VIEW.items():
+        for _check_name in ("coverage", "ids", "depth"):
+            _check("VIEW-05", _oracle, _scene, _check_name,
+                   f"Perspective projection at an end of its field of view ({_scene}): "
+                   f"{_check_name} against the oracle's own camera.", covers=_covers)
 
 # The measurements that compare a scene's render with an oracle's, and nothing of the
 # reference's internals: a subject's render takes the reference's place in them

@@ -28,6 +28,11 @@ compare every suite scene instead):
 - ties/coplanar_decals (Warnock against OpenGL): coplanar triangles at one exact depth, where
   only single pixels decide, with the Z-buffer's tie rule.
 
+The course's forms of the painter, the BSP tree (both traversals) and the Z-buffer
+(``algorithms.SIMPLE``: pixel after pixel, piece after piece, the specification of the
+vectorised stages) are judged the same way on the cycle, the crossing and the parallel
+projection, against pyrender.
+
 VTK judges the two cheapest scenes only: the oracles agree with each other on the suite
 (``geometry_3d``), and each algorithm's render is computed once per oracle worker.
 
@@ -49,6 +54,7 @@ from conformance.registry import case
 from reference_impl.visibility.algorithms import (
     ALGORITHM_ID,
     DEPTH_TIE,
+    SIMPLE,
     VISIBILITY,
     compare_buffers,
     render_buffers,
@@ -71,6 +77,10 @@ SCENES = {
     "scanline_zbuffer": CHEAP + ("warnock_deep", "ortho_cubes", "near_plane"),
 }
 ORACLE_SCENES = {"pyrender": None, "vtk": CHEAP}       # None: every scene of the algorithm
+# The course's forms (algorithms.SIMPLE) against pyrender, on the scenes that make each step
+# work (a cycle, a crossing, a parallel projection) and cost 0.03 to 0.7 s each: painter,
+# BSP tree and Z-buffer pixel after pixel. (The pipeline's own stage is the vectorised form.)
+SIMPLE_SCENES = CHEAP + ("ortho_cubes",)
 
 # Against the Z-buffer, every algorithm but the scan-line Z-buffer may differ at exact depth
 # ties only; the scan-line Z-buffer is the Z-buffer line by line (same spans, same strict test,
@@ -96,10 +106,11 @@ DESCRIPTIONS = {
 
 
 @functools.lru_cache(maxsize=64)
-def algorithm_render(name: str, scene: str):
-    """(RenderResult, DepthBuffers, seconds) of ``scene`` with the visibility stage ``name``,
-    computed once per process: the oracles' cases of one scene share it."""
-    return render_buffers(scenes.scene(scene), VISIBILITY[name])
+def algorithm_render(name: str, scene: str, simple: bool = False):
+    """(RenderResult, DepthBuffers, seconds) of ``scene`` with the visibility stage ``name``
+    (its course's form with ``simple``), computed once per process: the oracles' cases of one
+    scene share it."""
+    return render_buffers(scenes.scene(scene), (SIMPLE if simple else VISIBILITY)[name])
 
 
 def buffer_differences(buffers, reference) -> dict:
@@ -120,10 +131,11 @@ def buffer_differences(buffers, reference) -> dict:
     return counts
 
 
-def measure_algorithm(oracle, algorithm: str, scene: str) -> Measurement:
-    """The algorithm's render of ``scene`` against the oracle's (coverage, ids, depth) and its
-    triangle buffer against the Z-buffer's, with the count of each divergence rule."""
-    result, buffers, seconds = algorithm_render(algorithm, scene)
+def measure_algorithm(oracle, algorithm: str, scene: str, simple: bool = False) -> Measurement:
+    """The algorithm's render of ``scene`` (its course's form with ``simple``) against the
+    oracle's (coverage, ids, depth) and its triangle buffer against the Z-buffer's, with the
+    count of each divergence rule."""
+    result, buffers, seconds = algorithm_render(algorithm, scene, simple)
     _, reference, zbuffer_seconds = algorithm_render("zbuffer", scene)
     theirs = scenes.oracle_render(oracle, scene)
     measured = metrics.silhouette(result.coverage, theirs.coverage, result.edges)
@@ -183,6 +195,20 @@ for _algorithm, _scenes in SCENES.items():
                  name=f"{_algorithm}_{_scene}",
                  params={"algorithm": _algorithm, "scene": _scene},
                  description=DESCRIPTIONS[_algorithm])(measure_algorithm)
+
+for _algorithm in SIMPLE:
+    for _scene in SIMPLE_SCENES:
+        # The Z-buffer's course form is the Z-buffer: not even a tie may differ from it.
+        _extra = {"zbuffer.mismatch": Exact(0)} if _algorithm == "zbuffer" else {}
+        case(ALGORITHM_ID[_algorithm], scene=_scene, oracle="pyrender", metric=IDS,
+             criterion=Exact(0),
+             expect={COVERAGE: Exact(0), "silhouette.band_against_geometry": Exact(0),
+                     DEPTH: AtMost(DEPTH_MAX_REL), **ZBUFFER_EXACT, **_extra},
+             name=f"{_algorithm}_simple_{_scene}",
+             params={"algorithm": _algorithm, "scene": _scene, "simple": True},
+             description=f"The course's form of {ALGORITHM_ID[_algorithm]} ({_algorithm}: "
+                         f"pixel after pixel, the specification of the vectorised stage) "
+                         f"against the oracle and the Z-buffer.")(measure_algorithm)
 
 
 def _step_left_out(algorithm_id: str, variant: str, scene: str, pixels: int, reason: str,

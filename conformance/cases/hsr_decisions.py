@@ -21,6 +21,11 @@ and none of the reference's code:
 - HSR-08, Moller-Trumbore: one ray against one triangle with each culling mode, the hit
   (t, u, v) solved by Cramer's rule in rationals, coordinates multiples of 1/8 (exact in
   floats) so that determinants below 1 occur.
+- HSR-08, the nearest hit on a tie: triangles drawn twice and coplanar pairs, the nearest t
+  solved in rationals; the winner is at that t and never a later copy of a triangle, in the
+  BVH's search and the course's.
+- HSR-01, the back-face test: the sign of the eye vector's dot product with the normal in
+  rationals, on faces of 2^-30 and 2^20 units, eyes at infinity and in the face's own plane.
 - HSR-04, Warnock's statistics: what the course's recursion implies of any quadtree (each
   quadrant visited counted in one case, the image the one quadrant of level 0, four children
   per subdivision on a power-of-two square, two to four on odd sides).
@@ -393,3 +398,139 @@ def moller_trumbore_exact(oracle) -> Measurement:
                        f"moller_trumbore differs from the exact hit on {differing} of {judged} "
                        f"pairs, nearest_hits on {nearest_differing} ({hits} hits, {small} with "
                        f"|det| < 1; {boundary} pairs on a boundary left out)")
+
+
+# The nearest hit of each ray among triangles that tie: every triangle drawn twice (its copy
+# later in the list) and pairs sharing a plane, coordinates multiples of 1/8 as above. The
+# nearest t is solved in rationals (exact_hit, cull 'none') over every triangle; the expected
+# triangle is one at that t, never a copy (the lowest index wins a tie, the rule the Z-buffer's
+# first drawn sets: raycast.py). Rays with a boundary hit are left out.
+TIE_SEED, TIE_SETS, TIE_TRIANGLES, TIE_RAYS = 94, 12, 4, 24
+
+
+def _tie_set(rng) -> np.ndarray:
+    """TIE_TRIANGLES triangles, then a second triangle in each one's plane (its corners moved
+    within the plane), then the copies of all of them: (3 TIE_TRIANGLES, 3, 3)."""
+    base = rng.integers(-16, 17, (TIE_TRIANGLES, 3, 3)) / 8
+    along = rng.integers(-4, 5, (TIE_TRIANGLES, 3, 2)) / 8
+    e1, e2 = base[:, 1] - base[:, 0], base[:, 2] - base[:, 0]
+    coplanar = base + along[..., :1] * e1[:, None] + along[..., 1:] * e2[:, None]
+    return np.concatenate([base, coplanar, base, coplanar])
+
+
+@case("HSR-08", scene=f"{TIE_SETS} sets of {TIE_TRIANGLES} random triangles, each with a "
+      f"coplanar one and both drawn twice (seed {TIE_SEED}), {TIE_RAYS} rays a set",
+      oracle="exact", metric="nearest.differing", criterion=Exact(0),
+      # the draw must reach hits and ties: measured 2026-12-25, 171 rays judged, each on a
+      # tie between a triangle and its copy, 67 of them between coplanar triangles too
+      expect={"nearest_simple.differing": Exact(0), "ties.judged": AtLeast(1),
+              "ties.coplanar": AtLeast(1)},
+      covers=("tie-rule",),
+      description="HSR-08 the nearest hit among triangles at the same t (each drawn twice, "
+                  "coplanar pairs): one at the exact nearest t, never the later copy, in both "
+                  "searches (the BVH's nearest_hits and the course's nearest_hits_simple), "
+                  "against the hits solved in exact rationals.")
+def nearest_hit_tie_rule_exact(oracle) -> Measurement:
+    from reference_impl.visibility.raycast import nearest_hits, nearest_hits_simple
+    rng = np.random.default_rng(TIE_SEED)
+    differing = {"nearest": 0, "nearest_simple": 0}
+    ties = coplanar = judged = 0
+    for _ in range(TIE_SETS):
+        triangles = _tie_set(rng)
+        origins = rng.integers(-16, 17, (TIE_RAYS, 3)) / 8 + [0, 0, 4]
+        aims = rng.integers(-8, 9, (TIE_RAYS, 3)) / 8
+        directions = aims - origins
+        found = {"nearest": nearest_hits(origins, directions, triangles, cull="none"),
+                 "nearest_simple": nearest_hits_simple(origins, directions, triangles,
+                                                       cull="none")}
+        exact_triangles = [[[Fraction(x) for x in corner] for corner in t] for t in triangles]
+        for i in range(TIE_RAYS):
+            o, d = ([Fraction(x) for x in v] for v in (origins[i], directions[i]))
+            answers = [exact_hit(o, d, a, b, c, "none") for a, b, c in exact_triangles]
+            hit_t = [a[0][0] for a in answers if a[0] is not None]
+            if not hit_t:
+                continue
+            nearest = min(hit_t)
+            at = [k for k, a in enumerate(answers) if a[0] is not None and a[0][0] == nearest]
+            # a boundary hit at that t (an edge shared by coplanar triangles) is left to rounding
+            if any(answers[k][1] for k in range(len(answers))
+                   if answers[k][0] is not None and answers[k][0][0] == nearest) or \
+                    any(a[1] and a[0] is None for a in answers):
+                continue
+            judged += 1
+            ties += len(at) > 1
+            coplanar += len({k % (2 * TIE_TRIANGLES) for k in at}) > 1
+            for name, hits in found.items():
+                # Coplanar triangles reach the same exact t through different roundings, so
+                # either may be nearer in floats; a copy's t is its original's bit for bit, so
+                # a copy must never win: the winner is at the exact t, and an original.
+                won = int(hits.triangle[i])
+                differing[name] += won not in at or won >= 2 * TIE_TRIANGLES
+    return Measurement({"nearest.differing": differing["nearest"],
+                        "nearest_simple.differing": differing["nearest_simple"],
+                        "rays.judged": judged, "ties.judged": ties, "ties.coplanar": coplanar},
+                       {}, {"seed": TIE_SEED}, {},
+                       f"of {judged} rays hitting a tie set, nearest_hits gives a triangle not "
+                       f"at the exact nearest t, or a copy, on {differing['nearest']}, "
+                       f"nearest_hits_simple on {differing['nearest_simple']} ({ties} ties, "
+                       f"{coplanar} between coplanar triangles)")
+
+
+# Backface culling's test, the sign of (eye - w a) . ((b - a) x (c - a)): integer corners to
+# +-2^9 (every product exact in float64), scaled by 2^-30 (exact: tiny faces, whose products
+# are far below 1) or 2^20; eyes at finite points (w = 1) and at infinity (w = 0, a parallel
+# view), and one eye in each triangle's own plane (edge-on: the product is exactly 0, culled).
+CULL_SEED, CULL_TRIANGLES, CULL_SCALES = 95, 400, (2.0 ** -30, 1.0, 2.0 ** 20)
+
+
+def exact_front(triangle, eye) -> bool:
+    """Whether ``eye`` (homogeneous) sees the triangle's front, in rationals."""
+    a, b, c = ([Fraction(x) for x in corner] for corner in triangle)
+    e1, e2 = [b[i] - a[i] for i in range(3)], [c[i] - a[i] for i in range(3)]
+    normal = [e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+              e1[0] * e2[1] - e1[1] * e2[0]]
+    w = Fraction(eye[3])
+    return sum((Fraction(eye[i]) - w * a[i]) * normal[i] for i in range(3)) > 0
+
+
+@case("HSR-01", scene=f"{CULL_TRIANGLES} random triangles (seed {CULL_SEED}) at scales "
+      f"2^-30, 1 and 2^20, eyes finite, at infinity and edge-on", oracle="exact",
+      metric="front_facing.differing", criterion=Exact(0),
+      # measured 2026-12-25: of 4,800 (triangle, eye) pairs 1,816 see the front and 2,984
+      # the back, 1,200 of those edge-on
+      expect={"front_facing_mesh.differing": Exact(0), "edge_on": AtLeast(1),
+              "front": AtLeast(1), "back": AtLeast(1)},
+      covers=("edge-on", "scale-extremes", "eye-at-infinity"),
+      description="HSR-01 the back-face test of front_facing and front_facing_mesh against the "
+                  "sign of the eye vector's dot product with the normal in exact rationals, "
+                  "tiny and large faces, eyes at a point, at infinity and in the face's plane.")
+def backface_test_exact(oracle) -> Measurement:
+    from reference_impl.visibility.backface import front_facing, front_facing_mesh
+    rng = np.random.default_rng(CULL_SEED)
+    differing = {"front_facing": 0, "front_facing_mesh": 0}
+    counts = {"edge_on": 0, "front": 0, "back": 0}
+    for scale in CULL_SCALES:
+        triangles = rng.integers(-512, 513, (CULL_TRIANGLES, 3, 3)) * scale
+        eyes = [np.append(rng.integers(-512, 513, 3) * scale, 1.0),
+                np.append(rng.integers(-512, 513, 3), 0.0),                 # a direction
+                np.append(-rng.integers(-512, 513, 3), 0.0)]
+        for triangle in triangles:
+            a, b, c = triangle
+            # an eye in the triangle's plane: a + i (b - a) + j (c - a), exact in floats
+            i, j = rng.integers(-3, 4, 2)
+            edge_on = np.append(a + i * (b - a) + j * (c - a), 1.0)
+            for eye in (*eyes, edge_on):
+                expected = exact_front(triangle, eye)
+                counts["front" if expected else "back"] += 1
+                counts["edge_on"] += eye is edge_on and not expected
+                vertices, faces = triangle, np.array([[0, 1, 2]])
+                differing["front_facing"] += bool(front_facing(triangle[None], eye)[0]) != expected
+                differing["front_facing_mesh"] += bool(
+                    front_facing_mesh(vertices, faces, eye)[0]) != expected
+    return Measurement({"front_facing.differing": differing["front_facing"],
+                        "front_facing_mesh.differing": differing["front_facing_mesh"],
+                        **counts}, {}, {"seed": CULL_SEED}, {},
+                       f"front_facing differs from the exact sign on "
+                       f"{differing['front_facing']} of {counts['front'] + counts['back']} "
+                       f"(triangle, eye) pairs, front_facing_mesh on "
+                       f"{differing['front_facing_mesh']}")

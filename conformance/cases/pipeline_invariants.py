@@ -12,7 +12,9 @@ inputs of that stage no suite scene reaches, judged against the scene's definiti
   Gouraud shading before its normals, so the indices after it must not shift). Every pixel
   centre strictly inside a face
   must show that face's index in the mesh (exact integers: the corners are at multiples of
-  16/3 pixels); a centre on an edge is left to the top-left rule.
+  16/3 pixels); a centre on an edge is left to the top-left rule. The same grid again after
+  50,000 vertices no face uses, turned about z: the modelling transform goes through the
+  vertices in blocks, and every face is in the second.
 """
 from __future__ import annotations
 
@@ -86,6 +88,35 @@ def exact_faces(vertices, faces, size: int, cells: int = GRID_CELLS) -> np.ndarr
     return np.where(inside.any(axis=2), inside.argmax(axis=2), -1)
 
 
+def _face_index_measurement(vertices, faces, expected, parent_from_node, name) -> Measurement:
+    """Flat and Gouraud renders of the mesh under one node, each pixel's face against
+    ``expected`` (``exact_faces``) where a centre is strictly inside a face."""
+    inside = expected >= 0
+    wrong = judged = wrong_keys = 0
+    for shading in ("flat", "gouraud"):
+        node = Node("grid", parent_from_node, mesh="grid", material="clay", shading=shading)
+        scene = Scene(GRID_SIZE, GRID_SIZE, CAMERAS["orthographic"], Node("root", children=[node]),
+                      {"grid": Mesh("grid", vertices, faces)},
+                      {"clay": Material("clay", color=(1.0, 0.5, 0.0), ambient=1.0)},
+                      [Light("ambient", intensity=0.5)], name=f"{name}_{shading}")
+        result = render(scene)
+        wrong += int(np.sum(np.asarray(result.triangle_ids)[inside] != expected[inside]))
+        judged += int(inside.sum())
+        keys = np.asarray(result.triangle_keys)
+        seen = set(np.unique(expected[inside]).tolist())
+        # every face seen inside is a rasterised triangle of instance 0, and no key names a
+        # face that is not one of the mesh's (the degenerate face 0 is never rasterised)
+        wrong_keys += int(np.sum((keys[:, 0] != 0) | (keys[:, 1] < 1)
+                                 | (keys[:, 1] >= len(faces))))
+        wrong_keys += len(seen - set(keys[:, 1].tolist()))
+    return Measurement({"pixels.wrong_face": wrong, "pixels.judged": judged,
+                        "keys.wrong": wrong_keys}, {},
+                       {"seed": GRID_SEED, "faces": int(len(faces)),
+                        "vertices": int(len(vertices))}, {},
+                       f"{wrong} of {judged} pixel centres inside a face show another face; "
+                       f"{wrong_keys} wrong (instance, face) keys")
+
+
 @case("LIGHT-08", scene=f"a {GRID_CELLS}x{GRID_CELLS} grid of faces in z = 0 in a random order "
       f"(seed {GRID_SEED}) after a degenerate face, flat and Gouraud, orthographic from +z, "
       f"{GRID_SIZE}x{GRID_SIZE}", oracle="exact", metric="pixels.wrong_face",
@@ -99,27 +130,31 @@ def exact_faces(vertices, faces, size: int, cells: int = GRID_CELLS) -> np.ndarr
                   "in exact integers.")
 def face_index_of_each_pixel(oracle) -> Measurement:
     vertices, faces = face_grid()
-    expected = exact_faces(vertices, faces, GRID_SIZE)
-    inside = expected >= 0
-    wrong = judged = wrong_keys = 0
-    for shading in ("flat", "gouraud"):
-        node = Node("grid", mesh="grid", material="clay", shading=shading)
-        scene = Scene(GRID_SIZE, GRID_SIZE, CAMERAS["orthographic"], Node("root", children=[node]),
-                      {"grid": Mesh("grid", vertices, faces)},
-                      {"clay": Material("clay", color=(1.0, 0.5, 0.0), ambient=1.0)},
-                      [Light("ambient", intensity=0.5)], name=f"face_grid_{shading}")
-        result = render(scene)
-        wrong += int(np.sum(np.asarray(result.triangle_ids)[inside] != expected[inside]))
-        judged += int(inside.sum())
-        keys = np.asarray(result.triangle_keys)
-        seen = set(np.unique(expected[inside]).tolist())
-        # every face seen inside is a rasterised triangle of instance 0, and no key names a
-        # face that is not one of the mesh's (the degenerate face 0 is never rasterised)
-        wrong_keys += int(np.sum((keys[:, 0] != 0) | (keys[:, 1] < 1)
-                                 | (keys[:, 1] >= len(faces))))
-        wrong_keys += len(seen - set(keys[:, 1].tolist()))
-    return Measurement({"pixels.wrong_face": wrong, "pixels.judged": judged,
-                        "keys.wrong": wrong_keys}, {},
-                       {"seed": GRID_SEED, "faces": int(len(faces))}, {},
-                       f"{wrong} of {judged} pixel centres inside a face show another face; "
-                       f"{wrong_keys} wrong (instance, face) keys")
+    return _face_index_measurement(vertices, faces, exact_faces(vertices, faces, GRID_SIZE),
+                                   np.eye(4), "face_grid")
+
+
+# The modelling transform goes through a mesh's vertices in blocks (world.VERTICES_PER_BLOCK,
+# 49,152) when the node's transform is more than a translation: the grid's vertices placed
+# after 50,000 that no face uses (a mesh file may hold such), under a quarter turn about z with
+# a shift along z (exact in floating point: entries 0, 1, -1), so that every face's corners are
+# in the second block.
+UNUSED_VERTICES = 50_000
+QUARTER_TURN = np.array([[0.0, -1, 0, 0], [1, 0, 0, 0], [0, 0, 1, 0.25], [0, 0, 0, 1]])
+
+
+@case("LIGHT-08", scene=f"the {GRID_CELLS}x{GRID_CELLS} grid of faces after {UNUSED_VERTICES:,} "
+      f"unused vertices, a quarter turn about z, flat and Gouraud, orthographic from +z",
+      oracle="exact", metric="pixels.wrong_face", criterion=Exact(0),
+      expect={"keys.wrong": Exact(0), "pixels.judged": AtLeast(1)},
+      covers=("vertex-blocks",),
+      description="LIGHT-08 the face seen at each pixel of a mesh whose faces use only vertices "
+                  "past the modelling transform's first block, turned about z, against the "
+                  "turned grid's faces in exact integers.")
+def face_index_past_one_block(oracle) -> Measurement:
+    vertices, faces = face_grid()
+    turned = np.stack([-vertices[:, 1], vertices[:, 0], vertices[:, 2]], axis=1)
+    padded = np.concatenate([np.zeros((UNUSED_VERTICES, 3)), vertices])
+    return _face_index_measurement(padded, faces + UNUSED_VERTICES,
+                                   exact_faces(turned, faces, GRID_SIZE), QUARTER_TURN,
+                                   "face_grid_past_one_block")

@@ -37,7 +37,10 @@ VISIBILITY = {
     "watkins_no_crossings": functools.partial(watkins, crossings=False),
     "scanline_zbuffer": scanline_zbuffer,                                 # HSR-06
 }
-SIMPLE = {"zbuffer": zbuffer_simple, "painter": painter_simple, "bsp": bsp_simple}
+# The course's form of an algorithm (pixel after pixel, piece after piece) beside VISIBILITY's
+# optimised one of the same name: the same buffers, the specification of the other.
+SIMPLE = {"zbuffer": zbuffer_simple, "painter": painter_simple, "bsp": bsp_simple,
+          "bsp_front_to_back": functools.partial(bsp_simple, front_to_back=True)}
 ALGORITHM_ID = {"zbuffer": "HSR-07", "painter": "HSR-02", "painter_no_split": "HSR-02",
                 "bsp": "HSR-03", "bsp_front_to_back": "HSR-03", "warnock": "HSR-04",
                 "watkins": "HSR-05", "watkins_no_crossings": "HSR-05",
