@@ -60,10 +60,9 @@ def _triangles(rng, count: int, span: int) -> tuple[np.ndarray, np.ndarray]:
             continue
         screen[made] = corners if turn > 0 else corners[[0, 2, 1]]
         made += 1
-    # Depths from 2 (z_s >= 1): at depth 1 a corner at the origin has z_s = 0 and every term of
-    # the plane-side test near 0, and the BSP build loops on such a set (seed 45, depths 1 to 9,
-    # set 69: a piece cut from triangle 4 is off its own plane by -8.9e-16 against a tolerance
-    # of 1e-12 of a scale near 0, so it never lands in its node); left to its own issue.
+    # Depths from 2 (z_s >= 1), the draws the measured counts beside each case come from. (At
+    # depth 1 a corner at the origin has z_s = 0, where the BSP build once looped: the set is
+    # tests/reference_impl/visibility/test_bsp.py's OFF_OWN_PLANE.)
     return screen, rng.integers(2, 11, (count, 3)).astype(float)
 
 

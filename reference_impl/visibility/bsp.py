@@ -109,10 +109,18 @@ class _Slot:
 
 
 def _choose(members, table: PieceTable, planes: Planes):
-    """The partition polygon (index into ``members``) and every member's vertex sides."""
+    """The partition polygon (index into ``members``) and every member's vertex sides.
+
+    A piece cut from the candidate's own triangle lies on its plane by definition: its sides
+    are 0, not the rounding of the cut's vertices (a cut vertex can be off its own plane by
+    ulps, beyond SIDE_TOLERANCE where every term is near 0, and the piece would then go to one
+    side and be chosen again there, for ever).
+    """
     best: tuple[tuple[int, int], int, np.ndarray] | None = None
+    sources = table.source[members]
     for k in range(min(CANDIDATES, len(members))):
-        sides = planes.side(table.source[members[k]], table.points[members])
+        sides = planes.side(sources[k], table.points[members])
+        sides[sources == sources[k]] = 0.0
         cuts = int(np.count_nonzero((sides < 0).any(axis=1) & (sides > 0).any(axis=1)))
         ahead = int(np.count_nonzero((sides <= 0).all(axis=1) & (sides < 0).any(axis=1)))
         score = (cuts, abs(2 * ahead - len(members)))

@@ -61,6 +61,22 @@ def test_bsp_partition_prefers_a_plane_cutting_nothing():
     assert statistics["splits"] == 1
 
 
+# A set whose build never returned: triangle 4 has a corner at (0, 0) with z_s = 0, where
+# every term of the side test is near 0, and a piece cut from it was off its own plane by
+# -8.9e-16, beyond SIDE_TOLERANCE of that scale, so it never landed in its own node.
+OFF_OWN_PLANE = np.array([[[10, 12], [1, 6], [1, 4]], [[7, 3], [9, 8], [1, 0]],
+                          [[11, 2], [7, 4], [2, 4]], [[1, 5], [11, 0], [9, 10]],
+                          [[3, 1], [10, 9], [0, 0]], [[0, 10], [11, 2], [12, 8]]], float)
+OFF_OWN_PLANE_DEPTH = [[9, 6, 2], [8, 4, 1], [7, 7, 2], [1, 5, 7], [7, 8, 1], [8, 4, 2]]
+
+
+@pytest.mark.timeout(60)     # (it returns in milliseconds; a regression would never return)
+@pytest.mark.parametrize("function", [bsp, bsp_simple])
+def test_bsp_piece_is_on_its_own_plane(function):
+    case = (OFF_OWN_PLANE, *orthographic(OFF_OWN_PLANE_DEPTH), 13, 13)
+    assert_like_zbuffer(function(*case), *case)
+
+
 @settings(max_examples=examples(40), deadline=None)
 @given(triangle_sets())
 def test_bsp_like_zbuffer(case):
