@@ -14,6 +14,8 @@
     conformance render SCENE --oracle NAME --out FILE   (FILE.png: colour; FILE.npz: all buffers)
     conformance hsr-costs [--out DIR]     (HSR-09 benchmark: DIR/hsr_costs.json, a few minutes)
     conformance merge DIR... --out DIR    (the shards of `run --shard i/n` into one report)
+    conformance bisect KEY --good REV --bad REV   (the first commit where the case's status
+                                                   changes; --scene S --oracle O for speed)
 """
 from __future__ import annotations
 
@@ -140,6 +142,7 @@ def main(argv=None) -> int:
     _history_parser(commands)
     _render_parser(commands)
     _merge_parser(commands)
+    _bisect_parser(commands)
     args = parser.parse_args(argv)
     _die_with_launcher()
     from conformance.healing import FolderNotWritable
@@ -149,7 +152,8 @@ def main(argv=None) -> int:
     from oracles import OracleEntryPointError
     command = {"run": _run, "compare": _compare, "check": _check, "doctor": _doctor,
                "report": _report, "mutants": _mutants, "render": _render,
-               "history": _history, "hsr-costs": _hsr_costs, "merge": _merge}[args.command]
+               "history": _history, "hsr-costs": _hsr_costs, "merge": _merge,
+               "bisect": _bisect}[args.command]
     try:
         return command(args)
     except KeyboardInterrupt:
@@ -957,6 +961,56 @@ def _merge_locked(args) -> int:
     record_run(args.out, results, args.benchmarks)    # the shards ran without a store
     append_history(results, args.out / "history.jsonl")
     return _verdict(args, counts, index, f"merged {len(args.shards)} shards: " + _summary(counts))
+
+
+def _bisect_parser(commands):
+    bisect = commands.add_parser("bisect", help="the first commit between --good and --bad "
+                                                "where a case's status changes, or where the "
+                                                "reference's render time steps (--scene)")
+    bisect.add_argument("key", nargs="?", help="the case's key (as in results.json)")
+    bisect.add_argument("--good", required=True, help="a commit where all was well")
+    bisect.add_argument("--bad", default="HEAD", help="a later commit that differs (HEAD)")
+    bisect.add_argument("--algorithm", help="the case's algorithm ID, where this checkout no "
+                                            "longer has the case (read from it otherwise)")
+    bisect.add_argument("--oracle", help="the case's oracle, likewise; for --scene, the oracle "
+                                         "whose render time the reference's is divided by")
+    bisect.add_argument("--scene", help="bisect a speed step instead: the reference/oracle "
+                                        "render-time ratio on this suite scene")
+    from conformance.bisect import ROUNDS
+    bisect.add_argument("--rounds", type=int, default=ROUNDS,
+                        help=f"timed renders of each side a commit, for --scene ({ROUNDS})")
+    bisect.add_argument("--timeout", type=seconds, default=900.0,
+                        help="seconds allowed for one commit's probe (900)")
+    _min_effect_option(bisect)
+
+
+def _bisect(args) -> int:
+    from conformance.bisect import bisect, case_probe, describe, speed_probe
+    root = Path(__file__).resolve().parent.parent
+    if args.scene:
+        if not args.oracle or args.key:
+            return _error("bisect --scene SCENE --oracle NAME: a scene and an oracle, no case key")
+        probe = speed_probe(args.scene, args.oracle, max(2, args.rounds), args.timeout)
+    else:
+        if not args.key:
+            return _error("bisect: give a case key, or --scene and --oracle for a speed step")
+        algorithm, oracle = args.algorithm, args.oracle
+        if not (algorithm and oracle):
+            from conformance.registry import find_case
+            try:
+                found = find_case(args.key)
+            except KeyError:
+                return _error(f"bisect: no case {args.key!r} in this checkout; give its "
+                              f"--algorithm and --oracle")
+            algorithm, oracle = algorithm or found.algorithm, oracle or found.oracle
+        probe = case_probe(args.key, algorithm, oracle, args.timeout)
+    try:
+        changed, before = bisect(root, args.good, args.bad, probe, speed=bool(args.scene),
+                                 min_effect=args.min_effect)
+    except ValueError as exc:
+        return _error(f"bisect: {exc}")
+    print(describe(changed, before, bool(args.scene), args.min_effect))
+    return 0
 
 
 def _error(message: str, code: int = 2) -> int:
