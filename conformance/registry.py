@@ -65,6 +65,7 @@ class Case:
     description: str = ""
     covers: tuple[str, ...] = ()
     declared_in: str = ""           # the module whose call to case() declared it
+    judges: tuple[str, ...] = ()    # the subject protocol's functions its measurement calls
 
     @property
     def key(self) -> str:
@@ -93,12 +94,14 @@ _CASES: dict[str, Case] = {}
 def case(algorithm: str, *, scene: str, oracle: str, metric: str, criterion: Criterion,
          expect: Mapping[str, Criterion] | None = None, name: str | None = None,
          params: dict[str, Any] | None = None, description: str | None = None,
-         covers: Iterable[str] = ()):
+         covers: Iterable[str] = (), judges: Iterable[str] = ()):
     """Declare a case measured by the decorated function; the function is returned unchanged.
 
     ``name`` defaults to the function's name, ``description`` to its docstring; ``params`` are
     passed to the function as keyword arguments after the oracle; ``covers`` names the input
-    domain's regions the case reaches (``docs/input-domains.md``).
+    domain's regions the case reaches (``docs/input-domains.md``); ``judges`` the functions of
+    the subject protocol (``conformance.subject.FUNCTIONS``) that its measurement takes through
+    ``judged_function``, so that a subject providing them is judged by the case.
     """
     if isinstance(covers, str):
         raise TypeError(f"covers of {algorithm} {name}: expected names of regions, got the "
@@ -117,7 +120,7 @@ def case(algorithm: str, *, scene: str, oracle: str, metric: str, criterion: Cri
                         name or function.__name__, tuple(sorted((params or {}).items())),
                         tuple((expect or {}).items()),
                         (description or function.__doc__ or "").strip(),
-                        tuple(sorted(regions)), declared_in)
+                        tuple(sorted(regions)), declared_in, tuple(judges))
         if declared.key in _CASES:
             first = _CASES[declared.key]
             same = "" if first.name == declared.name else (

@@ -15,6 +15,12 @@ judged, and a pixel is excused only within 1/256 px of the scene's true edges, w
 subject's own coverage is checked against the exact point-in-triangle test
 (``silhouette.band_against_geometry``), so the subject's tie rule is judged too.
 
+A subject may also provide 2D functions, methods of its class named as in :data:`FUNCTIONS`
+(the protocol: each function's signature, and the IDs whose cases call it). The cases declared
+with ``judges=`` take the function they judge through :func:`judged_function`: the reference's
+without a subject, the subject's method with one, and a subject that lacks it is not-supported
+there ("not provided" in its grades).
+
 The subject's name reaches the oracles' worker processes through :data:`SUBJECT_ENV` (they are
 spawned with the parent's environment), which :func:`conformance.scenes.reference_render` reads.
 """
@@ -69,6 +75,45 @@ def subject_environment(name: str | None):
 
 _ADAPTERS: dict = {}
 
+# The subject protocol's 2D functions: name -> (the IDs whose cases judge it, its signature).
+# The coordinates are skimage.draw's: r the row (down), c the column; the pixels are returned as
+# two integer arrays, in any order unless the signature says otherwise.
+FUNCTIONS = {
+    "line": (("LINE-02",), "line(r0, c0, r1, c1) -> (rr, cc): the pixels of the segment's "
+                           "8-connected line from (r0, c0) to (r1, c1), both ends included"),
+    "circle_perimeter": (("CIRC-01",), "circle_perimeter(r, c, radius) -> (rr, cc): the "
+                                       "pixels of the circle of integer radius about (r, c)"),
+}
+
+
+def _adapter(name: str):
+    from oracles import get_oracle
+    if name not in _ADAPTERS:
+        _ADAPTERS[name] = get_oracle(name)
+    return _ADAPTERS[name]
+
+
+def judged_function(name: str, reference):
+    """The function a case judges under the protocol's ``name``: ``reference`` (the
+    reference's own) when no subject is judged, else the subject's method of that name; a
+    subject without it raises ``NotSupported`` naming the function and its signature.
+
+    >>> from reference_impl.raster.lines import line_simple
+    >>> judged_function("line", line_simple) is line_simple        # no subject
+    True
+    """
+    if name not in FUNCTIONS:
+        raise KeyError(f"{name!r} is not a function of the subject protocol "
+                       f"({', '.join(FUNCTIONS)})")
+    subject = subject_name()
+    if subject is None or subject == "reference":
+        return reference
+    from oracles import NotSupported
+    provided = getattr(_adapter(subject), name, None)
+    if not callable(provided):
+        raise NotSupported(f"the subject {subject} provides no {FUNCTIONS[name][1]}")
+    return provided
+
 
 def subject_render(name: str, scene: Scene, reference: RenderResult) -> RenderResult:
     """The subject ``name``'s render of ``scene``, with ``reference``'s geometry of the scene
@@ -83,11 +128,9 @@ def subject_render(name: str, scene: Scene, reference: RenderResult) -> RenderRe
     """
     if name == "reference":
         return reference
-    from oracles import NotSupported, get_oracle
-    if name not in _ADAPTERS:
-        _ADAPTERS[name] = get_oracle(name)
+    from oracles import NotSupported
     try:
-        theirs = _ADAPTERS[name].render(scene)
+        theirs = _adapter(name).render(scene)
     except NotSupported as exc:
         raise NotSupported(f"the subject {name} does not render {scene.name}: {exc}") from None
     return dataclasses.replace(theirs, **{field: getattr(reference, field)
@@ -96,9 +139,11 @@ def subject_render(name: str, scene: Scene, reference: RenderResult) -> RenderRe
 
 def subject_cases(cases: Iterable[Case], subject: str) -> list[Case]:
     """The cases of ``cases`` a subject is judged by: those measured by
-    :data:`SUBJECT_MEASURES`, against an oracle other than the subject itself."""
+    :data:`SUBJECT_MEASURES` and those judging a function of the protocol (``judges``),
+    against an oracle other than the subject itself."""
     from conformance.cases.geometry_3d import SUBJECT_MEASURES
-    return [case for case in cases if case.measure in SUBJECT_MEASURES and case.oracle != subject]
+    return [case for case in cases if (case.measure in SUBJECT_MEASURES or case.judges)
+            and case.oracle != subject]
 
 
 def grades(records: Iterable[dict]) -> dict[str, dict]:

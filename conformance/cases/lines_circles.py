@@ -52,6 +52,7 @@ from conformance.rules.lines import (
     predicted_tie_pixels,
     tie_step_rule,
 )
+from conformance.subject import judged_function
 from reference_impl.raster.circles import (
     circle_octant_float,
     circle_perimeter,
@@ -190,12 +191,22 @@ def _bresenham_batch(segments):
     return line(segments)[:2]
 
 
+def _drawn_lines(draw, segments):
+    """(rr, cc, index) of ``draw(r0, c0, r1, c1) -> (rr, cc)`` on each segment, as the batch
+    ``line(segments)`` gives them."""
+    drawn = [draw(*segment) for segment in segments.tolist()]
+    rr = np.concatenate([np.asarray(r, np.int64).ravel() for r, _ in drawn] or [[]])
+    cc = np.concatenate([np.asarray(c, np.int64).ravel() for _, c in drawn] or [[]])
+    counts = [np.size(r) for r, _ in drawn]
+    return rr.astype(np.int64), cc.astype(np.int64), np.repeat(np.arange(len(segments)), counts)
+
+
 def _equation_lines(segments, rounding="nearest"):
     """LINE-01 (second version) on (r0, c0, r1, c1) segments: x is the column, y the row."""
-    drawn = [line_equation(c0, r0, c1, r1, rounding) for r0, c0, r1, c1 in segments.tolist()]
-    cc = np.concatenate([xx for xx, _ in drawn]).astype(np.int64)
-    rr = np.concatenate([yy for _, yy in drawn]).astype(np.int64)
-    return rr, cc, np.repeat(np.arange(len(segments)), [len(xx) for xx, _ in drawn])
+    def draw(r0, c0, r1, c1):
+        xx, yy = line_equation(c0, r0, c1, r1, rounding)
+        return yy, xx
+    return _drawn_lines(draw, segments)
 
 
 def _line_measurement(rule_name, rule_counts, unclassified, differing_segments, predicted,
@@ -301,16 +312,18 @@ GRID_SIDE = 9
 @case("LINE-02", scene=f"every segment between two points of a {GRID_SIDE} x {GRID_SIDE} grid",
       oracle="skimage", metric="unclassified", criterion=Exact(0),
       expect={"tie_pixels.missing": Exact(0)},
-      covers=("grid-exhaustive",))
+      covers=("grid-exhaustive",), judges=("line",))
 def bresenham_grid_against_skimage_line(oracle) -> Measurement:
-    """Eight-octant Bresenham (batch form) against skimage.draw.line on every segment of a
-    grid: pixel sets per segment, differing at exactly the midpoint ties."""
+    """Eight-octant Bresenham, one segment at a time (``line_simple``, or a subject's ``line``)
+    against skimage.draw.line on every segment of a grid: pixel sets per segment, differing at
+    exactly the midpoint ties."""
     side = np.arange(GRID_SIDE)
     points = np.stack(np.meshgrid(side, side, indexing="ij"), axis=-1).reshape(-1, 2)
     segments = np.hstack([np.repeat(points, len(points), axis=0),
                           np.tile(points, (len(points), 1))])
     counts, unclassified, differing = compare_lines(
-        segments, line(segments), _oracle_lines(oracle, segments),
+        segments, _drawn_lines(judged_function("line", line_simple), segments),
+        _oracle_lines(oracle, segments),
         lambda k, n, m, sign, ref, ora: tie_step_rule(k, n, m, ref, ora))
     predicted = predicted_tie_pixels(segments)
     return Measurement(
@@ -604,14 +617,16 @@ def _unique_pixels(rr_cc):
 
 @case("CIRC-01", scene=f"every radius 0..{MAX_CIRCLE_RADIUS}", oracle="skimage",
       metric="differing_pixels", criterion=Exact(0),
-      covers=("radius-zero", "radius-small", "radius-large", "centre-offset"))
+      covers=("radius-zero", "radius-small", "radius-large", "centre-offset"),
+      judges=("circle_perimeter",))
 def midpoint_circle_against_skimage_bresenham(oracle) -> Measurement:
-    """Midpoint circle (integer form) against circle_perimeter(method="bresenham").
+    """Midpoint circle (integer form, or a subject's ``circle_perimeter``) against
+    circle_perimeter(method="bresenham").
 
     skimage's ``d = 3 - 2r`` is ``2h + 1`` of the course's ``h``: same decisions, so identical
     pixel sets are expected, with no rule.
     """
-    return _against_bresenham(oracle, circle_perimeter)
+    return _against_bresenham(oracle, judged_function("circle_perimeter", circle_perimeter))
 
 
 def float_form_perimeter(r, c, radius):

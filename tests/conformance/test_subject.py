@@ -13,14 +13,24 @@ from conformance import runner
 from conformance.cases.geometry_3d import SUBJECT_MEASURES
 from conformance.cli import main
 from conformance.registry import all_cases
-from conformance.subject import grades, subject_cases, subject_environment, subject_name
+from conformance.subject import (
+    FUNCTIONS,
+    grades,
+    subject_cases,
+    subject_environment,
+    subject_name,
+)
 
 
 def test_subject_cases_only_scene_comparisons_against_others():
     chosen = subject_cases(all_cases(), "vtk")
-    assert chosen and all(case.measure in SUBJECT_MEASURES for case in chosen)
+    scenes = [case for case in chosen if case.measure in SUBJECT_MEASURES]
+    functions = [case for case in chosen if case.measure not in SUBJECT_MEASURES]
+    # beside the scene comparisons, only the cases judging a function of the protocol
+    assert scenes and functions and all(case.judges for case in functions)
+    assert {name for case in functions for name in case.judges} == set(FUNCTIONS)
     assert "vtk" not in {case.oracle for case in chosen}      # never judged against itself
-    assert {case.oracle for case in chosen} == {"pyrender", "opengl", "mitsuba"}
+    assert {case.oracle for case in scenes} == {"pyrender", "opengl", "mitsuba"}
     # The reference's own stages (culling alone) have no subject counterpart.
     assert not any(case.name.startswith("culling_alone") for case in chosen)
     assert {"HSR-07", "VIEW-05", "CLIP-07", "SCENE-01"} <= {case.algorithm for case in chosen}

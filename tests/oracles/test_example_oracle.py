@@ -165,3 +165,23 @@ def test_run_subject_example_fails_exactly_its_flaw(site, tmp_path):
     index = (out / "index.html").read_text()
     assert "<h1>Conformance report: subject example</h1>" in index
     assert "Subject example: grade per algorithm ID" in index
+
+
+def test_run_subject_example_2d_functions_fail_exactly_the_circle(site, tmp_path):
+    """The example's 2D functions in the reference's place (the subject protocol): its line is
+    Bresenham's with the course's tie rule and passes; its circle stops one step before the
+    diagonal and fails, at the radii whose circle passes through a diagonal pixel."""
+    out = tmp_path / "subject_2d"
+    completed = _run(site, "-m", "conformance.cli", "run", "--subject", "example", "--oracle",
+                     "skimage", "--algorithm", "LINE", "--algorithm", "CIRC", "--out", str(out),
+                     "--quiet")
+    assert completed.returncode == 1, completed.stdout + completed.stderr
+    cases = json.loads((out / "results.json").read_text())["cases"]
+    from conformance.subject import FUNCTIONS, grades
+    judged = {algorithm for ids, _ in FUNCTIONS.values() for algorithm in ids}
+    assert {c["algorithm"] for c in cases} == judged == {"LINE-02", "CIRC-01"}
+    graded = grades(cases)
+    assert graded["LINE-02"]["grade"] == "pass" and graded["CIRC-01"]["grade"] == "fail"
+    [failure] = graded["CIRC-01"]["failures"]
+    assert failure["metric"] == "differing_pixels" and failure["value"] > 0
+    assert 3 in failure["details"]["radii_differing"]     # radius 3: the midpoint circle has (2, 2)

@@ -16,6 +16,10 @@ exact: coverage and which surface is seen stay right; the depth read back is wro
 perspective camera sees a triangle whose corners lie at different depths. Orthographic and
 oblique projections are affine, and there screen-space interpolation is exact.
 
+As a subject (``conformance run --subject example``) it also provides two 2D functions of the
+subject protocol (``screen_depth.drawing``): a correct line, and a circle with a second planted
+flaw (its octants stop one step before the diagonal).
+
 >>> import numpy as np
 >>> from reference_impl.scene.model import Camera, Material, Mesh, Node, Scene
 >>> mesh = Mesh("t", np.array([[-1.0, -1, 0], [1, -1, 0], [0, 1, 0]]), np.array([[0, 1, 2]]))
@@ -35,6 +39,7 @@ import numpy as np
 from oracles.base import NotSupported
 from reference_impl.framebuffer import RenderResult
 from reference_impl.scene.model import Camera, Node, Scene
+from screen_depth import drawing
 
 __version__ = "0.1.0"
 
@@ -65,6 +70,15 @@ class ScreenDepthRenderer:
                 raise NotSupported(f"material {material.name!r}: screen-depth-example has no "
                                    f"textures (SHADE-04)")
         return rasterise(scene)
+
+    # The 2D functions of cg-conformance's subject protocol (``run --subject example``).
+    def line(self, r0: int, c0: int, r1: int, c1: int):
+        """:func:`screen_depth.drawing.line`."""
+        return drawing.line(r0, c0, r1, c1)
+
+    def circle_perimeter(self, r: int, c: int, radius: int):
+        """:func:`screen_depth.drawing.circle_perimeter` (with its planted flaw)."""
+        return drawing.circle_perimeter(r, c, radius)
 
 
 def view_matrix(camera: Camera) -> np.ndarray:
