@@ -13,7 +13,8 @@ and none of the reference's code:
   their intersection, clipped exactly (Sutherland-Hodgman in rationals, a method other than the
   reference's separating edge). The same pairs go through both painters as two-triangle scenes:
   when the farther polygon's z extent overlaps the nearer one's and a test decides, the depth
-  sort runs that test once and nothing else (``statistics["tests"]``).
+  sort runs that test once and nothing else (``statistics["tests"]``), moving and splitting
+  nothing; where no test decides, it moves or splits.
 - HSR-03, the partition plane of the BSP tree's root: the reference's documented choice (the
   course leaves it open), among the first CANDIDATES polygons the first whose plane cuts none
   of the others, else the fewest cuts, ties going to the most even split (the fewest
@@ -139,6 +140,10 @@ def exact_newell(p, q) -> int:
       oracle="exact", metric="newell_test.differing", criterion=Exact(0),
       expect={"painter.tests_differing": Exact(0),
               "painter_simple.tests_differing": Exact(0),
+              # where a test decides, nothing is moved or split; where none does, something is
+              # (measured 2026-12-25: 263 pairs overlap in z with no test deciding)
+              "painter.steps_differing": Exact(0), "painter_simple.steps_differing": Exact(0),
+              "pairs.overlapping_undecided": AtLeast(1),
               # the pairs decided by each test, exact side (measured 2026-12-25): none 323,
               # tests 1 to 5: 62, 60, 71, 41, 43; at least one each, so that every test,
               # the fifth included, stays judged if the draw changes
@@ -152,6 +157,8 @@ def newell_tests_exact(oracle) -> Measurement:
     screen, depth = _triangles(rng, 2 * NEWELL_PAIRS, NEWELL_SPAN)
     decided = [0] * 6
     differing = {"newell_test": 0, "painter": 0, "painter_simple": 0}
+    steps_differing = {"painter": 0, "painter_simple": 0}
+    undecided = 0
     first: list = []
     for k in range(NEWELL_PAIRS):
         pair = slice(2 * k, 2 * k + 2)
@@ -170,18 +177,25 @@ def newell_tests_exact(oracle) -> Measurement:
             test = None
         else:
             test = exact_newell(exact[far], exact[near])
-            if test == 0:
-                continue                      # a move or a split follows: not predicted here
         wanted = [0] * 6
-        if test is not None:
+        if test:
             wanted[test] = 1
         for name, stage in (("painter", painter), ("painter_simple", painter_simple)):
             result = stage(screen[pair], np.ones((2, 3)), depth[pair], NEWELL_SPAN + 1,
                            NEWELL_SPAN + 1)
-            differing[name] += result.statistics["tests"] != wanted
+            steps = result.statistics["moves"] + result.statistics["splits"]
+            # no test deciding, a move or a split follows (which, and the tests after it, are
+            # the painter's to choose: not predicted here)
+            steps_differing[name] += (steps == 0) if test == 0 else (steps != 0)
+            undecided += test == 0 and name == "painter"
+            if test != 0:
+                differing[name] += result.statistics["tests"] != wanted
     metrics: dict[str, float] = {"newell_test.differing": differing["newell_test"],
                "painter.tests_differing": differing["painter"],
                "painter_simple.tests_differing": differing["painter_simple"],
+               "painter.steps_differing": steps_differing["painter"],
+               "painter_simple.steps_differing": steps_differing["painter_simple"],
+               "pairs.overlapping_undecided": undecided,
                **{f"decided_by.{t}": decided[t] for t in range(6)}}
     return Measurement(metrics, {}, {"seed": NEWELL_SEED, "first_differing_pairs": first}, {},
                        f"newell_test differs from the exact tests on {differing['newell_test']} "
