@@ -202,30 +202,37 @@ def _cone_of_cells(oracle, areas, k: int, size: int) -> np.ndarray:
     return (weight * values).sum(axis=(2, 3)) / weight.sum(axis=(2, 3))
 
 
-def _cone_of_samples(oracle, samples) -> np.ndarray:
+def _cone_of_samples(oracle, samples, sigma: float | None = None) -> np.ndarray:
     """The cone-weighted coverage of scattered samples from geometry: each sample inside the
     star (GEOS) weighted by ``max(1 - d / R, 0)``, d its distance to its pixel's centre and R
-    the distance from the centre to the pixel's corner, normalised per pixel."""
+    the distance from the centre to the pixel's corner, normalised per pixel; with ``sigma``,
+    weighted by the Gaussian ``exp(-d^2 / (2 sigma^2))`` instead."""
     points = np.stack([samples.x, samples.y], 1)
     centre = np.stack([samples.cc + 0.5, samples.rr + 0.5], 1)
     inside = (oracle.point_in_polygon(points, STAR) | oracle.on_boundary(points, STAR))
-    weight = np.maximum(1 - oracle.distances(points, centre)
-                        / oracle.distances(centre + 0.5, centre), 0.0)
+    d = oracle.distances(points, centre)
+    weight = (np.maximum(1 - d / oracle.distances(centre + 0.5, centre), 0.0) if sigma is None
+              else np.exp(-d ** 2 / (2 * sigma ** 2)))
     flat = samples.rr * SHAPE[1] + samples.cc
     total = np.bincount(flat, weights=weight * inside, minlength=SHAPE[0] * SHAPE[1])
     norm = np.bincount(flat, weights=weight, minlength=SHAPE[0] * SHAPE[1])
     return (total / norm).reshape(SHAPE)
 
 
+# sample_weights' Gaussian at its default sigma (0.3 px), below and above a pixel.
+SAMPLE_SIGMAS = (0.3, 0.7, 1.5)
+
+
 @case("AA-03", scene="7-point star on 32x32, cells of 1/k px (k = 3, 5, 7) with shapely's "
                      "exact areas, cone filter 3x3 to 7x7; 16 uniform samples a pixel "
-                     f"(seed {PATTERN_SEED}), cone weights",
+                     f"(seed {PATTERN_SEED}), cone and Gaussian weights (sigma "
+                     f"{', '.join(map(str, SAMPLE_SIGMAS))})",
       oracle="shapely", metric="max_abs", criterion=AtMost(1e-12),
-      covers=("kernel-sizes", "filter-cone"))
+      covers=("kernel-sizes", "filter-cone", "samples-gaussian"))
 def cone_filter_against_geometry(oracle) -> Measurement:
     """The cone filter of ``filter_kernel`` (samples on the k x k grid, footprint size/k
-    pixels) and of ``sample_weights`` (scattered samples, radius the pixel's half-diagonal)
-    against the same definition computed from geometry (:func:`_cone_of_cells`,
+    pixels) and of ``sample_weights`` (scattered samples, radius the pixel's half-diagonal; and
+    its Gaussian, at three sigmas) against the same definition computed from geometry (:func:`_cone_of_cells`,
     :func:`_cone_of_samples`): distances by GEOS, inside-ness by GEOS, no offset or radius of
     the reference's code.
 
@@ -248,6 +255,11 @@ def cone_filter_against_geometry(oracle) -> Measurement:
     theirs = _cone_of_samples(oracle, samples)
     metrics["samples.max_abs"] = float(np.abs(ours - theirs).max())
     images["uniform x16 cone"] = ours
+    for sigma in SAMPLE_SIGMAS:
+        ours = estimate_coverage(polygon_scene(STAR), samples, SHAPE,
+                                 sample_weights(samples, "gaussian", sigma))
+        theirs = _cone_of_samples(oracle, samples, sigma)
+        metrics[f"samples.gaussian.{sigma}.max_abs"] = float(np.abs(ours - theirs).max())
     metrics["max_abs"] = max(metrics.values())
     return Measurement(metrics, {}, {"(k, size)": [list(c) for c in CONE_CASES],
                                      "seed": PATTERN_SEED}, images,

@@ -56,6 +56,7 @@ from conformance.rules.fill import (
 )
 from reference_impl.geometry.polygon import distance_to_boundary
 from reference_impl.raster.point_in_polygon import (
+    on_polygon_boundary,
     point_in_convex_polygon,
     point_in_polygon_crossings,
     point_in_polygon_winding,
@@ -231,6 +232,71 @@ def crossing_test_against_shapely(oracle) -> Measurement:
     """Crossing count (half-open rule) against shapely contains (strict interior)."""
     return _points_case(oracle, point_in_polygon_crossings, KINDS, "half-open", True,
                         ("boundary_reference_inside",))
+
+
+# ----------------------------------------------------------------------------------------------
+# FILL-02, FILL-03, FILL-05: polygons without area, and polygons outside the image
+# ----------------------------------------------------------------------------------------------
+# (rows, cols): no vertex, one, two (a segment), three collinear, and triangles wholly beyond
+# each side of an 8 x 8 image. None encloses a pixel centre of the image; skimage draws the
+# vertex pixels of the zero-area ones (its boundary pixels), the course's fill none.
+DEGENERATE_POLYGONS = (([], []), ([3], [4]), ([1, 5], [1, 5]), ([1, 2, 3], [1, 2, 3]),
+                       ([20, 22, 25], [1, 5, 2]), ([-5, -3, -6], [1, 5, 2]),
+                       ([1, 5, 2], [20, 22, 25]), ([1, 5, 2], [-9, -12, -20]))
+DEGENERATE_SHAPE = (8, 8)
+
+
+def _on_closed_segment(p, a, b) -> bool:
+    """Whether the integer point ``p`` lies on the closed segment ``ab`` (exact integers:
+    collinear, and within the segment's box)."""
+    cross = (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0])
+    return cross == 0 and min(a[0], b[0]) <= p[0] <= max(a[0], b[0]) \
+        and min(a[1], b[1]) <= p[1] <= max(a[1], b[1])
+
+
+_DEGENERATE_SCENE = (f"{len(DEGENERATE_POLYGONS)} polygons: no vertex, one, two, three "
+                     f"collinear, triangles beyond each side of an 8x8 image")
+
+
+@case("FILL-05", scene=_DEGENERATE_SCENE, oracle="exact", metric="pixels", criterion=Exact(0),
+      expect={"arrays_unequal": Exact(0)}, covers=("degenerate-polygon", "beyond-image"))
+def degenerate_polygons_fill_exact(oracle) -> Measurement:
+    """The scan-line fill of polygons with no area or wholly outside the image draws no pixel:
+    ``rr`` and ``cc`` both empty."""
+    pixels = unequal = 0
+    for rows, cols in DEGENERATE_POLYGONS:
+        rr, cc = polygon(np.array(rows, float), np.array(cols, float), shape=DEGENERATE_SHAPE)
+        pixels += max(len(rr), len(cc))
+        unequal += len(rr) != len(cc)
+    return Measurement({"pixels": float(pixels), "arrays_unequal": float(unequal)}, {},
+                       {"seed": None, "polygons": len(DEGENERATE_POLYGONS)}, {},
+                       f"{pixels} pixels drawn over {len(DEGENERATE_POLYGONS)} polygons of no "
+                       f"area or beyond the image")
+
+
+@case("FILL-02", scene=_DEGENERATE_SCENE + ", the integer points of [-1, 6]^2", oracle="exact",
+      metric="inside_points", criterion=Exact(0),
+      expect={"boundary_points_differing": Exact(0)}, covers=("degenerate-polygon",))
+def degenerate_polygons_points_exact(oracle) -> Measurement:
+    """The point tests (winding, crossings) put no point inside a polygon without area, and
+    the boundary test puts a point on one exactly where it lies on a closed edge (every point
+    of a one-vertex polygon's vertex, of a segment's; none of an empty polygon)."""
+    inside = differing = 0
+    grid = [(x, y) for x in range(-1, 7) for y in range(-1, 7)]
+    points = np.array(grid, float)
+    for rows, cols in DEGENERATE_POLYGONS[:4]:
+        vertices = np.column_stack([cols, rows]).astype(float).reshape(-1, 2)
+        for test in (point_in_polygon_winding, point_in_polygon_crossings):
+            inside += int(test(points, vertices).sum())
+        corners = list(zip(cols, rows))
+        edges = list(zip(corners, corners[1:] + corners[:1]))
+        expected = np.array([any(_on_closed_segment(p, a, b) for a, b in edges) for p in grid])
+        differing += int((on_polygon_boundary(points, vertices) != expected).sum())
+    return Measurement({"inside_points": float(inside),
+                        "boundary_points_differing": float(differing)}, {},
+                       {"seed": None, "polygons": 4}, {},
+                       f"{inside} points inside the polygons without area; {differing} "
+                       f"boundary answers differ from their closed edges")
 
 
 # ----------------------------------------------------------------------------------------------

@@ -14,7 +14,8 @@ and none of the reference's code:
   reference's separating edge). The same pairs go through both painters as two-triangle scenes:
   when the farther polygon's z extent overlaps the nearer one's and a test decides, the depth
   sort runs that test once and nothing else (``statistics["tests"]``), moving and splitting
-  nothing; where no test decides, it moves or splits.
+  nothing; where no test decides, it moves Q once if Q can go first (the reversed tests 3' and
+  4'), and splits otherwise.
 - HSR-03, the partition plane of the BSP tree's root: the reference's documented choice (the
   course leaves it open), among the first CANDIDATES polygons the first whose plane cuts none
   of the others, else the fewest cuts, ties going to the most even split (the fewest
@@ -140,10 +141,11 @@ def exact_newell(p, q) -> int:
       oracle="exact", metric="newell_test.differing", criterion=Exact(0),
       expect={"painter.tests_differing": Exact(0),
               "painter_simple.tests_differing": Exact(0),
-              # where a test decides, nothing is moved or split; where none does, something is
-              # (measured 2026-12-25: 263 pairs overlap in z with no test deciding)
+              # where a test decides, nothing is moved or split; where none does, Q is moved
+              # once if it can go first (3' or 4'), else the two are split (measured
+              # 2026-12-25: 263 pairs overlap in z with no test deciding, 23 of them movable)
               "painter.steps_differing": Exact(0), "painter_simple.steps_differing": Exact(0),
-              "pairs.overlapping_undecided": AtLeast(1),
+              "pairs.overlapping_undecided": AtLeast(1), "pairs.movable": AtLeast(1),
               # the pairs decided by each test, exact side (measured 2026-12-25): none 323,
               # tests 1 to 5: 62, 60, 71, 41, 43; at least one each, so that every test,
               # the fifth included, stays judged if the draw changes
@@ -158,7 +160,7 @@ def newell_tests_exact(oracle) -> Measurement:
     decided = [0] * 6
     differing = {"newell_test": 0, "painter": 0, "painter_simple": 0}
     steps_differing = {"painter": 0, "painter_simple": 0}
-    undecided = 0
+    undecided = movable_pairs = 0
     first: list = []
     for k in range(NEWELL_PAIRS):
         pair = slice(2 * k, 2 * k + 2)
@@ -183,11 +185,18 @@ def newell_tests_exact(oracle) -> Measurement:
         for name, stage in (("painter", painter), ("painter_simple", painter_simple)):
             result = stage(screen[pair], np.ones((2, 3)), depth[pair], NEWELL_SPAN + 1,
                            NEWELL_SPAN + 1)
-            steps = result.statistics["moves"] + result.statistics["splits"]
-            # no test deciding, a move or a split follows (which, and the tests after it, are
-            # the painter's to choose: not predicted here)
-            steps_differing[name] += (steps == 0) if test == 0 else (steps != 0)
-            undecided += test == 0 and name == "painter"
+            moves, splits = result.statistics["moves"], result.statistics["splits"]
+            if test == 0:
+                # No test deciding: where Q can go first (3': Q behind P's plane, or 4': P in
+                # front of Q's), the course moves it, once, and then test 3 decides; else P
+                # and Q cut each other.
+                movable = (all(x >= 0 for x in _sides(_plane(exact[far]), exact[near]))
+                           or all(x <= 0 for x in _sides(_plane(exact[near]), exact[far])))
+                steps_differing[name] += (moves, splits) != (1, 0) if movable else splits == 0
+                undecided += name == "painter"
+                movable_pairs += movable and name == "painter"
+            else:
+                steps_differing[name] += moves + splits != 0
             if test != 0:
                 differing[name] += result.statistics["tests"] != wanted
     metrics: dict[str, float] = {"newell_test.differing": differing["newell_test"],
@@ -195,7 +204,7 @@ def newell_tests_exact(oracle) -> Measurement:
                "painter_simple.tests_differing": differing["painter_simple"],
                "painter.steps_differing": steps_differing["painter"],
                "painter_simple.steps_differing": steps_differing["painter_simple"],
-               "pairs.overlapping_undecided": undecided,
+               "pairs.overlapping_undecided": undecided, "pairs.movable": movable_pairs,
                **{f"decided_by.{t}": decided[t] for t in range(6)}}
     return Measurement(metrics, {}, {"seed": NEWELL_SEED, "first_differing_pairs": first}, {},
                        f"newell_test differs from the exact tests on {differing['newell_test']} "

@@ -407,6 +407,23 @@ def middle_moved_away(pr, pc, r0, c0, r1, c1):
     return moved_r, moved_c
 
 
+def four_connected(pr, pc) -> tuple[np.ndarray, np.ndarray]:
+    """The 8-connected pixels (pr, pc) made 4-connected: at each diagonal step the pixel of the
+    row's step alone inserted before it.
+
+    >>> [a.tolist() for a in four_connected(np.array([0, 1, 1]), np.array([0, 1, 2]))]
+    [[0, 1, 1, 1], [0, 0, 1, 2]]
+    """
+    rows, cols = [int(pr[0])], [int(pc[0])]
+    for r, c in zip(pr[1:].tolist(), pc[1:].tolist()):
+        if r != rows[-1] and c != cols[-1]:
+            rows.append(r)
+            cols.append(cols[-1])
+        rows.append(r)
+        cols.append(c)
+    return np.array(rows), np.array(cols)
+
+
 def requirement_control_misses(segments, rr, cc, index) -> dict[str, int]:
     """How many broken copies of the given lines each requirement test fails to reject.
 
@@ -415,10 +432,13 @@ def requirement_control_misses(segments, rr, cc, index) -> dict[str, int]:
     (not minimal), the middle pixel moved one pixel further from the ideal segment along the
     minor axis (not within 1/2), and one pixel added beyond the end (not within the segment);
     and for the one-point segment at each one's start, its pixel moved one step along its row
-    or its column (not within 1/2).
+    or its column (not within 1/2). With 4-connectivity: the line made a staircase
+    (:func:`four_connected`) must pass both tests, the line itself (where it steps diagonally)
+    fail the connection, the staircase less its last pixel fail minimality.
     """
     bounds = np.searchsorted(index, np.arange(len(segments) + 1))
-    misses = {"connected": 0, "minimal": 0, "within_half_pixel": 0}
+    misses = {"connected": 0, "minimal": 0, "within_half_pixel": 0, "connected4": 0,
+              "minimal4": 0}
     done = 0
     for i, (r0, c0, r1, c1) in enumerate(segments.tolist()):
         pr, pc = rr[bounds[i]:bounds[i + 1]], cc[bounds[i]:bounds[i + 1]]
@@ -435,6 +455,15 @@ def requirement_control_misses(segments, rr, cc, index) -> dict[str, int]:
                               + is_minimal(pr[:-1], pc[:-1], r0, c0, r1, c1, 8))
         misses["within_half_pixel"] += (is_within_half_pixel(moved_r, moved_c, r0, c0, r1, c1)
                                         + is_within_half_pixel(*beyond, r0, c0, r1, c1))
+        # 4-connectivity: the line made a staircase (a pixel added at each diagonal step, the
+        # row's step first) is 4-connected and 4-minimal; the 8-connected line, with a
+        # diagonal step, is not 4-connected, and the staircase less a pixel not 4-minimal.
+        stair_r, stair_c = four_connected(pr, pc)
+        diagonal = bool(np.any((np.diff(pr) != 0) & (np.diff(pc) != 0)))
+        misses["connected4"] += ((not is_connected(stair_r, stair_c, 4))
+                                 + (diagonal and is_connected(pr, pc, 4)))
+        misses["minimal4"] += ((not is_minimal(stair_r, stair_c, r0, c0, r1, c1, 4))
+                               + is_minimal(stair_r[:-1], stair_c[:-1], r0, c0, r1, c1, 4))
     # The degenerate segment of one point (r0 = r1, c0 = c1), at each segment's start: its pixel
     # moved one step along its row, or its column, is no longer the point's pixel.
     for r0, c0 in segments[:CONTROL_SEGMENTS, :2].tolist():
@@ -466,7 +495,7 @@ def far_minimal_wrong() -> int:
 @case("LINE-03", scene=f"the {N_SEGMENTS:,} LINE-02 random segments (seed {SEGMENT_SEED}); "
       "pixel sets spanning 2**62 cells", oracle="skimage", metric="failures",
       criterion=Exact(0), expect={"control_misses": Exact(0), "far.wrong": Exact(0)},
-      covers=("broken-lines", "octant-all", "point-segment", "far-pixels"))
+      covers=("broken-lines", "octant-all", "point-segment", "far-pixels", "connectivity-4"))
 def segment_requirements(oracle) -> Measurement:
     """The course's three requirements on the reference's lines and on skimage's.
 

@@ -194,6 +194,10 @@ LIT_CASES = (
     ("LIGHT-06", "gl_blinn_phong_infinite", "blinn_phong_infinite_viewer",
      "Blinn-Phong specular with an infinite viewer (V the camera's backward axis everywhere, "
      "GL's default viewer)."),
+    ("LIGHT-06", "lighting/gl_infinite_viewer_side", "blinn_phong_infinite_viewer",
+     "Blinn-Phong specular with an infinite viewer seen from the side, the camera's z 0 (V "
+     "the backward axis whatever the eye's coordinates; a local viewer differs by up to 43 "
+     "steps here)."),
     # SHADE-02: Gouraud, perspective-correct variant judged; the course's affine one a divergence.
     ("SHADE-02", "gl_gouraud_perspective", "gouraud_perspective_correct",
      "Gouraud shading (the model at the vertices, colours interpolated perspective-correctly) "
