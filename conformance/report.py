@@ -127,8 +127,8 @@ div.wide table { width: 100%; } td.reason { min-width: 18em; }
 
 
 def write_report(results: dict, out_dir: pathlib.Path) -> pathlib.Path:
-    """Write ``index.html``, ``cases/<key>.html`` and ``algorithms/<ID>.html`` under
-    ``out_dir``; return the index's path.
+    """Write ``index.html``, ``cases/<key>.html``, ``algorithms/<ID>.html`` and
+    ``oracles/<name>.html`` under ``out_dir``; return the index's path.
 
     Parameters
     ----------
@@ -544,7 +544,10 @@ def _matrix(cases: list[dict], oracles: list[str], scores: dict | None = None,
             operator_scores: dict | None = None) -> str:
     cells = _cells(cases)
     covered = {algorithm for algorithm, _ in cells}
-    heads = "".join(f'<th data-col="{_esc(oracle)}">{_esc(oracle)}</th>' for oracle in oracles)
+    heads = "".join(f'<th data-col="{_esc(oracle)}"><a href="oracles/'
+                    f'{_esc(quote(_oracle_page_name(oracle)))}" title="every case of '
+                    f'{_esc(oracle)}, its figures and bands">{_esc(oracle)}</a></th>'
+                    for oracle in oracles)
     if scores is not None:
         heads += MUTATION_HEAD
     if operator_scores is not None:
@@ -796,8 +799,9 @@ def _metrics_table(metrics: dict) -> str:
 
 def _details(details: dict) -> str:
     rules = details.get("divergence_rules")
-    rest = {key: value for key, value in details.items() if key != "divergence_rules"}
-    parts = []
+    rest = {key: value for key, value in details.items()
+            if key not in ("divergence_rules", "error_histograms")}
+    parts = [_histograms(details.get("error_histograms"), "Per-pixel error")]
     if isinstance(rules, dict):
         rows = "".join(f'<tr><td>{_esc(rule)}</td><td class="num">{_number(count)}</td></tr>'
                        for rule, count in rules.items())
@@ -809,7 +813,19 @@ def _details(details: dict) -> str:
         text = json.dumps(rest, indent=2, sort_keys=True, default=str)
         # quote=False keeps the JSON readable in the page source; < and & are still escaped.
         parts.append(f"<h2>Details</h2>\n<pre>{html.escape(text, quote=False)}</pre>")
-    return "\n".join(parts)
+    return "\n".join(part for part in parts if part)
+
+
+def _histograms(histograms, heading: str, note: str = "") -> str:
+    """The per-pixel error's histograms (``conformance.error_histograms``) as SVG charts."""
+    from conformance.error_histograms import KINDS, svg
+    if not isinstance(histograms, dict):
+        return ""
+    charts = "".join(svg(histograms[kind], label) for kind, label in KINDS.items()
+                     if isinstance(histograms.get(kind), dict))
+    return (f"<h2>{_esc(heading)}</h2>\n<p>Pixels per bin (heights on a log scale, each bar's "
+            f"lower edge under it, its count in its tooltip){_esc(note)}.</p>\n"
+            f'<div class="images">{charts}</div>') if charts else ""
 
 
 def _image_order(images: dict) -> list[str]:
@@ -1017,53 +1033,108 @@ def _algorithm_page_name(algorithm: str) -> str:
 
 def _write_algorithm_pages(results: dict, out_dir: pathlib.Path, mutation: dict | None,
                            operators: dict | None) -> None:
-    """``algorithms/<ID>.html`` for every ID with a case: the accuracy report of the ID, from
-    the table that ``conformance report --format`` prints (:func:`conformance.accuracy.build`),
-    so that the page and the text never disagree."""
+    """``algorithms/<ID>.html`` for every ID with a case and ``oracles/<name>.html`` for every
+    oracle: the accuracy report of the ID or the oracle, from the table that ``conformance
+    report --format`` prints (:func:`conformance.accuracy.build`), so that the pages and the
+    text never disagree."""
     from conformance.accuracy import build
-    folder = pathlib.Path(out_dir) / "algorithms"
-    folder.mkdir(parents=True, exist_ok=True)
-    images = {entry.get("key"): entry.get("images") or {} for entry in results.get("cases", [])}
+    entries = results.get("cases", [])
+    images = {entry.get("key"): entry.get("images") or {} for entry in entries}
+    histograms = {entry.get("key"): (entry.get("details") or {}).get("error_histograms")
+                  for entry in entries}
     scores = (mutation or {}).get("summary", {}).get("algorithms") or {}
     operator_scores = (operators or {}).get("summary", {}).get("algorithms") or {}
-    for algorithm in sorted({str(e.get("algorithm") or "") for e in results.get("cases", [])}
-                            - {""}):
+    folder = pathlib.Path(out_dir) / "algorithms"
+    folder.mkdir(parents=True, exist_ok=True)
+    for algorithm in sorted({str(e.get("algorithm") or "") for e in entries} - {""}):
         table = build(results, [algorithm])
         # build takes a family too: an ID without a dash is its own family, and its page must
         # not take the cases of that family's other IDs.
         table.cases = [row for row in table.cases if row["algorithm"] == algorithm]
         table.summary = [cell for cell in table.summary if cell["algorithm"] == algorithm]
-        page = _algorithm_page(algorithm, table, images, scores.get(algorithm),
+        page = _algorithm_page(algorithm, table, images, histograms, scores.get(algorithm),
                                operator_scores.get(algorithm))
         (folder / _algorithm_page_name(algorithm)).write_text(page, encoding="utf-8")
+    folder = pathlib.Path(out_dir) / "oracles"
+    folder.mkdir(parents=True, exist_ok=True)
+    for oracle in sorted({str(e.get("oracle") or "") for e in entries} - {""}):
+        page = _oracle_page(oracle, build(results, None, [oracle]), histograms,
+                            (results.get("run", {}).get("oracles") or {}).get(oracle) or {})
+        (folder / _oracle_page_name(oracle)).write_text(page, encoding="utf-8")
 
 
-def _algorithm_page(algorithm: str, table, images: dict, mutants: dict | None,
-                    operators: dict | None) -> str:
-    """One ID's cases against every oracle: the counts, the bands of its known divergences,
-    every case's figures side by side, its mutation score, and its pictures."""
-    from conformance.accuracy import HEADINGS
-    heading = f"{algorithm} {title(algorithm)}".strip()
-    run = table.run
-    counts = "".join(
-        f"<tr><td>{_esc(cell['oracle'])}</td><td>"
-        + " ".join(_badge(status, f"{n} {status}") for status, n in cell["counts"].items())
-        + f'</td><td class="num">{cell["total"]}</td></tr>' for cell in table.summary)
-    divergences = [row for row in table.cases if row["band"] is not None]
+def _oracle_page_name(oracle: str) -> str:
+    return f"{case_slug(oracle)}.html"
+
+
+def _summed_histograms(rows: list[dict], histograms: dict) -> dict:
+    """The histograms of ``rows``' cases added up, each comparison once: the cases of one scene
+    and oracle (coverage, ids, depth, colour) judge the same one."""
+    from conformance.error_histograms import KINDS, summed
+    seen, chosen = set(), []
+    for row in rows:
+        if histograms.get(row["key"]) and (row["oracle"], row["scene"]) not in seen:
+            seen.add((row["oracle"], row["scene"]))
+            chosen.append(histograms[row["key"]])
+    return {kind: summed(h.get(kind) for h in chosen) for kind in KINDS} if chosen else {}
+
+
+def _histogram_groups(rows: list[dict], histograms: dict, by: str, heading: str) -> str:
+    """One pair of histograms for each value of ``rows``' field ``by`` (an oracle, an ID)."""
+    from conformance.error_histograms import KINDS, svg
+    parts = []
+    for name in sorted({row[by] for row in rows}):
+        total = _summed_histograms([row for row in rows if row[by] == name], histograms)
+        charts = "".join(svg(total[kind], f"{name}: {label}") for kind, label in KINDS.items()
+                         if total.get(kind))
+        if charts:
+            parts.append(f'<h3>{_esc(name)}</h3>\n<div class="images">{charts}</div>')
+    return (f"<h2>{_esc(heading)}</h2>\n<p>The pixels of every scene comparison (each scene "
+            f"once), per bin (heights on a log scale; a bar's count in its tooltip).</p>\n"
+            + "\n".join(parts)) if parts else ""
+
+
+def _divergence_table(rows: list[dict]) -> str:
+    divergences = [row for row in rows if row["band"] is not None]
     bands = "".join(
-        f"<tr><td>{_esc(row['oracle'])}</td><td>{_case_link(row, '../cases/')}</td>"
-        f"<td><code>{_esc(row['metric'])}</code></td>"
+        f"<tr><td>{_esc(row['algorithm'])}</td><td>{_esc(row['oracle'])}</td>"
+        f"<td>{_case_link(row, '../cases/')}</td><td><code>{_esc(row['metric'])}</code></td>"
         f'<td class="num">{_figure(row["value"])}</td><td class="num">{_band(row["band"])}</td>'
         f"<td>{_badge(row['status'])}</td><td>{_esc(row['reason'])}</td></tr>"
         for row in divergences)
+    return ("<h2>Known divergences</h2>\n<p>The band each was judged against (a predicted band "
+            "bound from the case's own measured prediction) and why the two differ.</p>\n<table>"
+            "<tr><th>ID</th><th>Oracle</th><th>Case</th><th>Metric</th><th>Value</th><th>Band"
+            f"</th><th>Status</th><th>Reason</th></tr>{bands}</table>") if divergences else ""
+
+
+def _accuracy_rows(rows: list[dict]) -> str:
+    from conformance.accuracy import HEADINGS
     heads = "".join(f"<th>{_esc(HEADINGS[c])}</th>" for c in (
-        "oracle", "key", "scene", "metric", "value", "criterion", "band", "status", "reason"))
-    rows = "".join(
-        f"<tr><td>{_esc(row['oracle'])}</td><td>{_case_link(row, '../cases/')}</td>"
+        "algorithm", "oracle", "key", "scene", "metric", "value", "criterion", "band", "status",
+        "reason"))
+    body = "".join(
+        f"<tr><td>{_esc(row['algorithm'])}</td><td>{_esc(row['oracle'])}</td>"
+        f"<td>{_case_link(row, '../cases/')}</td>"
         f"<td>{_esc(row['scene'])}</td><td><code>{_esc(row['metric'])}</code></td>"
         f'<td class="num">{_figure(row["value"])}</td><td>{_esc(row["criterion"])}</td>'
         f'<td class="num">{_band(row["band"])}</td><td>{_badge(row["status"])}</td>'
-        f"<td class=\"reason\">{_esc(row['reason'])}</td></tr>" for row in table.cases)
+        f"<td class=\"reason\">{_esc(row['reason'])}</td></tr>" for row in rows)
+    return f'<h2>Every case</h2>\n<div class="wide"><table><tr>{heads}</tr>{body}</table></div>'
+
+
+def _algorithm_page(algorithm: str, table, images: dict, histograms: dict,
+                    mutants: dict | None, operators: dict | None) -> str:
+    """One ID's cases against every oracle: the counts, the bands of its known divergences,
+    every case's figures side by side, the per-pixel error by oracle, its mutation score, and
+    its pictures."""
+    heading = f"{algorithm} {title(algorithm)}".strip()
+    run = table.run
+    counts = "".join(
+        f'<tr><td><a href="../oracles/{_esc(quote(_oracle_page_name(cell["oracle"])))}">'
+        f"{_esc(cell['oracle'])}</a></td><td>"
+        + " ".join(_badge(status, f"{n} {status}") for status, n in cell["counts"].items())
+        + f'</td><td class="num">{cell["total"]}</td></tr>' for cell in table.summary)
     body = [
         f'<p><a href="../index.html#{_esc(_slug(algorithm))}">&larr; back to the report</a></p>',
         f"<h1>{_esc(heading)}</h1>",
@@ -1074,13 +1145,34 @@ def _algorithm_page(algorithm: str, table, images: dict, mutants: dict | None,
         _algorithm_mutation(algorithm, mutants, operators),
         "<h2>By oracle</h2>\n<table><tr><th>Oracle</th><th>Cases by status, worst first</th>"
         f"<th>Cases</th></tr>{counts}</table>",
-        ("<h2>Known divergences</h2>\n<p>The band each was judged against (a predicted band "
-         "bound from the case's own measured prediction) and why the two differ.</p>\n<table>"
-         "<tr><th>Oracle</th><th>Case</th><th>Metric</th><th>Value</th><th>Band</th><th>Status"
-         f"</th><th>Reason</th></tr>{bands}</table>") if divergences else "",
-        f'<h2>Every case</h2>\n<div class="wide"><table><tr>{heads}</tr>{rows}</table></div>',
+        _divergence_table(table.cases), _accuracy_rows(table.cases),
+        _histogram_groups(table.cases, histograms, "oracle", "Per-pixel error by oracle"),
         _algorithm_pictures(table.cases, images)]
     return _page(f"{heading}: accuracy", "\n".join(part for part in body if part))
+
+
+def _oracle_page(oracle: str, table, histograms: dict, info: dict) -> str:
+    """One oracle's cases over every ID: its version, the counts per ID, the bands of its known
+    divergences and why, every case's figures, and the per-pixel error per ID."""
+    run = table.run
+    counts = "".join(
+        f'<tr><td><a href="../algorithms/{_esc(quote(_algorithm_page_name(cell["algorithm"])))}"'
+        f">{_esc(cell['algorithm'])}</a></td><td>{_esc(title(cell['algorithm']))}</td><td>"
+        + " ".join(_badge(status, f"{n} {status}") for status, n in cell["counts"].items())
+        + f'</td><td class="num">{cell["total"]}</td></tr>' for cell in table.summary)
+    version = info.get("reason") or ""
+    body = [
+        '<p><a href="../index.html">&larr; back to the report</a></p>',
+        f"<h1>Oracle {_esc(oracle)}: accuracy</h1>",
+        f"<p>{_esc(version)}</p>" if version else "",
+        f"<p>Commit {_esc(run.get('commit', 'unknown'))}, {_esc(run.get('date', 'unknown'))}: "
+        f"{len(table.cases)} cases over {len(table.summary)} algorithm IDs. The same table as "
+        f"text: <code>conformance report --format markdown --oracle {_esc(oracle)}</code>.</p>",
+        "<h2>By algorithm</h2>\n<table><tr><th>ID</th><th>Algorithm</th><th>Cases by status, "
+        f"worst first</th><th>Cases</th></tr>{counts}</table>",
+        _divergence_table(table.cases), _accuracy_rows(table.cases),
+        _histogram_groups(table.cases, histograms, "algorithm", "Per-pixel error by ID")]
+    return _page(f"Oracle {oracle}: accuracy", "\n".join(part for part in body if part))
 
 
 def _figure(value) -> str:

@@ -109,6 +109,22 @@ def comparison(oracle, name: str, unlit_colour: bool) -> tuple[dict, dict]:
     return _comparisons[key]
 
 
+_histograms: dict[tuple[str, str, bool, str | None], dict] = {}
+
+
+def error_histograms(oracle, name: str, unlit_colour: bool) -> dict:
+    """The per-pixel error's histograms of the oracle's render of a scene
+    (``conformance.error_histograms``), computed once per process as :func:`comparison`."""
+    from conformance.error_histograms import error_histograms as histograms
+    from conformance.subject import subject_name
+    key = (oracle.name, name, unlit_colour, subject_name())
+    if key not in _histograms:
+        colour = unlit_reference_render(name) if unlit_colour else None
+        _histograms[key] = histograms(reference_render(name), oracle_render(oracle, name),
+                                      colour)
+    return _histograms[key]
+
+
 def visibility_level(oracle, name: str) -> str:
     """The level at which :func:`comparison` judged the oracle's render of a scene: "triangle",
     or "instance (why)" where a render has no triangle ids."""

@@ -231,10 +231,10 @@ SAMPLE_SIGMAS = (0.3, 0.7, 1.5)
       covers=("kernel-sizes", "filter-cone", "samples-gaussian"))
 def cone_filter_against_geometry(oracle) -> Measurement:
     """The cone filter of ``filter_kernel`` (samples on the k x k grid, footprint size/k
-    pixels) and of ``sample_weights`` (scattered samples, radius the pixel's half-diagonal; and
-    its Gaussian, at three sigmas) against the same definition computed from geometry (:func:`_cone_of_cells`,
-    :func:`_cone_of_samples`): distances by GEOS, inside-ness by GEOS, no offset or radius of
-    the reference's code.
+    pixels) and of ``sample_weights`` (scattered samples, radius the pixel's half-diagonal;
+    and its Gaussian, at three sigmas) against the same definition computed from geometry
+    (:func:`_cone_of_cells`, :func:`_cone_of_samples`): distances by GEOS, inside-ness by
+    GEOS, no offset or radius of the reference's code.
 
     The grid filter is given the cells' exact coverages (shapely) as its supersampled image,
     so that both sides weight the same numbers: measured 7.8e-16 at most (2026-12-16), and

@@ -240,9 +240,9 @@ def crossing_test_against_shapely(oracle) -> Measurement:
 # (rows, cols): no vertex, one, two (a segment), three collinear, and triangles wholly beyond
 # each side of an 8 x 8 image. None encloses a pixel centre of the image; skimage draws the
 # vertex pixels of the zero-area ones (its boundary pixels), the course's fill none.
-DEGENERATE_POLYGONS = (([], []), ([3], [4]), ([1, 5], [1, 5]), ([1, 2, 3], [1, 2, 3]),
-                       ([20, 22, 25], [1, 5, 2]), ([-5, -3, -6], [1, 5, 2]),
-                       ([1, 5, 2], [20, 22, 25]), ([1, 5, 2], [-9, -12, -20]))
+DEGENERATE_POLYGONS: tuple[tuple[list[int], list[int]], ...] = (
+    ([], []), ([3], [4]), ([1, 5], [1, 5]), ([1, 2, 3], [1, 2, 3]), ([20, 22, 25], [1, 5, 2]),
+    ([-5, -3, -6], [1, 5, 2]), ([1, 5, 2], [20, 22, 25]), ([1, 5, 2], [-9, -12, -20]))
 DEGENERATE_SHAPE = (8, 8)
 
 

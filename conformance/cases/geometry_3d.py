@@ -82,6 +82,7 @@ def measure_scene(oracle, scene: str, unlit_colour: bool) -> Measurement:
         measured[DEPTH_ALONG_NORMAL] = _along_normal[key]
     result = geometry_measurement(measured, images, scenes.visibility_level(oracle, scene))
     result.details["render_seconds"] = scenes.render_seconds(oracle, scene)
+    result.details["error_histograms"] = scenes.error_histograms(oracle, scene, unlit_colour)
     result.renders = {scene: {"reference": scenes.reference_render(scene),
                               oracle.name: scenes.oracle_render(oracle, scene)}}
     return result

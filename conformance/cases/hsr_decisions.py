@@ -17,7 +17,7 @@ and none of the reference's code:
   nothing; where no test decides, it moves Q once if Q can go first (the reversed tests 3' and
   4'), and splits otherwise.
 - HSR-03, the partition plane of the BSP tree's root: the reference's documented choice (the
-  course leaves it open), among the first CANDIDATES polygons the first whose plane cuts none
+  course leaves it open), among the first five polygons the first whose plane cuts none
   of the others, else the fewest cuts, ties going to the most even split (the fewest
   ``|2 ahead - n|``), the first candidate on a full tie.
 - HSR-08, Moller-Trumbore: one ray against one triangle with each culling mode, the hit
@@ -28,6 +28,8 @@ and none of the reference's code:
   BVH's search and the course's.
 - HSR-01, the back-face test: the sign of the eye vector's dot product with the normal in
   rationals, on faces of 2^-30 and 2^20 units, eyes at infinity and in the face's own plane.
+- HSR-07, the Z-buffer's coverage: triangles with corners at multiples of 1/2 px (edges
+  through centres), both forms against the top-left rule derived and evaluated in integers.
 - HSR-04, Warnock's statistics: what the course's recursion implies of any quadtree (each
   quadrant visited counted in one case, the image the one quadrant of level 0, four children
   per subdivision on a power-of-two square, two to four on odd sides).
@@ -41,12 +43,15 @@ import numpy as np
 from conformance.criteria import AtLeast, Exact
 from conformance.measurement import Measurement
 from conformance.registry import case
-from reference_impl.visibility.bsp import CANDIDATES, build
+from reference_impl.visibility.bsp import build
 from reference_impl.visibility.painter import newell_test, painter, painter_simple
 from reference_impl.visibility.polygons import triangle_pieces
 
 NEWELL_SEED, NEWELL_PAIRS, NEWELL_SPAN = 27, 600, 10     # corners in [0, 10]^2, depths 2 to 10
 BSP_SEED, BSP_SETS, BSP_TRIANGLES, BSP_SPAN = 45, 150, 6, 12
+# The documented choice looks at the first five polygons (bsp.py's docstring); the number is
+# the specification here, not read from the module it judges.
+ROOT_CANDIDATES = 5
 
 
 def _triangles(rng, count: int, span: int) -> tuple[np.ndarray, np.ndarray]:
@@ -219,7 +224,7 @@ def exact_root_choice(triangles) -> tuple[int, bool]:
     n = len(triangles)
     best = None
     fewest_first = None
-    for k in range(min(CANDIDATES, n)):
+    for k in range(min(ROOT_CANDIDATES, n)):
         plane = _plane(triangles[k])
         sides = [_sides(plane, t) for t in triangles]
         cuts = sum(1 for s in sides if min(s) < 0 < max(s))
@@ -556,3 +561,84 @@ def backface_test_exact(oracle) -> Measurement:
                        f"{differing['front_facing']} of {counts['front'] + counts['back']} "
                        f"(triangle, eye) pairs, front_facing_mesh on "
                        f"{differing['front_facing_mesh']}")
+
+
+# The Z-buffer's coverage against the top-left rule in exact integers: triangles with corners
+# at multiples of 1/2 px in [0, 16]^2 (edges through pixel centres, vertices on them, every
+# small slope, horizontal and vertical edges), each drawn alone on a 16x16 grid by both forms.
+# The rule, derived here and not read from the rasteriser: a centre is covered when, for each
+# edge, it lies strictly on the third corner's side, or on the edge and the edge is a left edge
+# (the inside towards +x) or a top edge (horizontal, the inside towards +y, y pointing down).
+COVER_SEED, COVER_TRIANGLES, COVER_SIZE = 96, 300, 16
+
+
+def exact_coverage(corners2: np.ndarray, size: int) -> np.ndarray:
+    """(size, size) coverage of a triangle whose corners are given doubled (integers), by the
+    top-left rule at the centres (2c + 1, 2r + 1) in the same doubled units."""
+    covered = np.zeros((size, size), bool)
+    (ax, ay), (bx, by), (cx, cy) = corners2.tolist()
+    area = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
+    if area == 0:
+        return covered
+    for r in range(size):
+        for c in range(size):
+            px, py = 2 * c + 1, 2 * r + 1
+            inside = True
+            for (x0, y0), (x1, y1), (ox, oy) in (((ax, ay), (bx, by), (cx, cy)),
+                                                 ((bx, by), (cx, cy), (ax, ay)),
+                                                 ((cx, cy), (ax, ay), (bx, by))):
+                dx, dy = x1 - x0, y1 - y0
+                side = dx * (oy - y0) - dy * (ox - x0)          # the third corner's sign
+                here = dx * (py - y0) - dy * (px - x0)
+                if here * side > 0:
+                    continue
+                # on the edge: moving +x changes the edge function by -dy, moving +y by dx
+                left = dy != 0 and -dy * side > 0
+                top = dy == 0 and dx * side > 0
+                if here != 0 or not (left or top):
+                    inside = False
+                    break
+            covered[r, c] = inside
+    return covered
+
+
+@case("HSR-07", scene=f"{COVER_TRIANGLES} random triangles (seed {COVER_SEED}), corners at "
+      f"multiples of 1/2 px in [0, {COVER_SIZE}]^2, each alone on {COVER_SIZE}x{COVER_SIZE}",
+      oracle="exact", metric="zbuffer.pixels_differing", criterion=Exact(0),
+      # measured 2026-12-25: 6,351 covered pixels, 1,809 centres exactly on an edge's line
+      expect={"zbuffer_simple.pixels_differing": Exact(0), "centres_on_edges": AtLeast(1)},
+      covers=("edges-through-centres", "half-pixel-corners"),
+      description="HSR-07 the Z-buffer's coverage (the vectorised and the course's form) of "
+                  "triangles whose edges pass through pixel centres, against the top-left "
+                  "rule evaluated in exact integers.")
+def zbuffer_coverage_exact(oracle) -> Measurement:
+    from reference_impl.visibility.zbuffer import zbuffer, zbuffer_simple
+    rng = np.random.default_rng(COVER_SEED)
+    differing = {"zbuffer": 0, "zbuffer_simple": 0}
+    covered = on_edges = 0
+    first: list = []
+    for k in range(COVER_TRIANGLES):
+        corners2 = rng.integers(0, 2 * COVER_SIZE + 1, (3, 2))
+        expected = exact_coverage(corners2, COVER_SIZE)
+        covered += int(expected.sum())
+        screen = corners2[None] / 2.0
+        ones = np.ones((1, 3))
+        for name, stage in (("zbuffer", zbuffer), ("zbuffer_simple", zbuffer_simple)):
+            seen = stage(screen, ones, ones, COVER_SIZE, COVER_SIZE).triangle == 0
+            wrong = int((seen != expected).sum())
+            differing[name] += wrong
+            if wrong and len(first) < 5:
+                first.append(k)
+        centres = 2 * np.arange(COVER_SIZE) + 1
+        px, py = np.meshgrid(centres, centres)
+        for i in range(3):
+            (x0, y0), (x1, y1) = corners2[i], corners2[(i + 1) % 3]
+            on_edges += int(np.sum(((x1 - x0) * (py - y0) - (y1 - y0) * (px - x0)) == 0))
+    return Measurement({"zbuffer.pixels_differing": differing["zbuffer"],
+                        "zbuffer_simple.pixels_differing": differing["zbuffer_simple"],
+                        "pixels_covered": covered, "centres_on_edges": on_edges}, {},
+                       {"seed": COVER_SEED, "first_differing_triangles": first}, {},
+                       f"the Z-buffer's coverage differs from the exact top-left rule at "
+                       f"{differing['zbuffer']} pixels, the course's form at "
+                       f"{differing['zbuffer_simple']} ({covered} covered; {on_edges} centres "
+                       f"on an edge line)")

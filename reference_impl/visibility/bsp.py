@@ -7,7 +7,7 @@ node; draw the subtree of the half-space where the observer is NOT (far), then t
 polygons, then the subtree where the observer is (near) (``renderBSP``). Front to back, the
 option, is the reverse order (near, node, far) with each pixel written only once.
 
-Partition-plane choice (the course leaves it open): among the first CANDIDATES polygons of a
+Partition-plane choice (the course leaves it open): among the first five (CANDIDATES) polygons of a
 node's list, the first whose plane cuts none of the others, else the one that cuts the fewest
 (ties: the most even split). Cutting fewer polygons keeps the tree small; looking at a few
 candidates only keeps the build at O(n) planes per node.

@@ -223,14 +223,14 @@ def test_write_report_minimal_entries(tmp_path):
     results = {"schema": 1, "run": {}, "cases": [{"key": "x", "algorithm": "MATH-01",
                                                  "oracle": "numpy", "status": "crash"}]}
     _, text = read_index(results, tmp_path)
-    assert '<th data-col="numpy">numpy</th>' in text and "FAILED" in text
+    assert '<th data-col="numpy"><a href="oracles/numpy.html"' in text and "FAILED" in text
 
 
 def test_write_report_unknown_id_and_oracle_kept(tmp_path):
     results = make_results(tmp_path)
     results["cases"].append(make_case("hsr-99-vtk-new", "HSR-99", "vtk", "pass", 0.0))
     _, text = read_index(results, tmp_path)
-    assert '<tr id="HSR-99"' in text and '<th data-col="vtk">vtk</th>' in text
+    assert '<tr id="HSR-99"' in text and '<th data-col="vtk"><a href="oracles/vtk.html"' in text
 
 
 def test_write_report_does_not_modify_results(tmp_path):
