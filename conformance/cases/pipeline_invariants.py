@@ -15,12 +15,15 @@ inputs of that stage no suite scene reaches, judged against the scene's definiti
   16/3 pixels); a centre on an edge is left to the top-left rule. The same grid again after
   50,000 vertices no face uses, turned about z: the modelling transform goes through the
   vertices in blocks, and every face is in the second.
+
+And LIGHT-01's degenerate point: a surface point at a light's own position, which gets nothing
+of that light (no direction towards it), its own ambient term included.
 """
 from __future__ import annotations
 
 import numpy as np
 
-from conformance.criteria import AtLeast, Exact
+from conformance.criteria import AtLeast, AtMost, Exact
 from conformance.measurement import Measurement
 from conformance.registry import case
 from reference_impl.pipeline import render
@@ -158,3 +161,43 @@ def face_index_past_one_block(oracle) -> Measurement:
     return _face_index_measurement(padded, faces + UNUSED_VERTICES,
                                    exact_faces(turned, faces, GRID_SIZE), QUARTER_TURN,
                                    "face_grid_past_one_block")
+
+
+# A surface point at a light's own position has no direction towards it (L = 0/0): the course's
+# model gives it nothing of that light, its own ambient term included (the light's terms are
+# all weighted by its strength there, 0), so only the emission and the scene's ambient light
+# remain. Point and spot lights with their own ambient colour, at the points and beside them.
+AT_LIGHT = (Light("point", position=(0.5, -1.0, 2.0), intensity=0.8, ambient=(0.3, 0.2, 0.1)),
+            Light("spot", position=(-1.0, 0.25, 0.0), direction=(0.0, 0.0, -1.0), cutoff_deg=80,
+                  ambient=(0.1, 0.3, 0.2)),
+            Light("ambient", intensity=0.25))
+
+
+@case("LIGHT-01", scene="points at a point light's and a spot light's own positions, and beside "
+      "them; each light with an ambient colour of its own", oracle="exact",
+      metric="at_light.max_abs", criterion=AtMost(0.0),
+      expect={"beside.lit": Exact(2)}, covers=("light-at-point",),
+      description="LIGHT-01 a surface point at a light's position: that light gives it nothing "
+                  "(its own ambient included), only the emission and the scene's ambient light "
+                  "remain; a point beside it is lit.")
+def point_at_the_light(oracle) -> Measurement:
+    from reference_impl.shading.lighting import illuminate
+    material = Material("m", color=(0.6, 0.5, 0.4), ambient=0.5, diffuse=0.8, specular=0.5,
+                        shininess=8.0, emission=(0.05, 0.0, 0.02))
+    lights = list(AT_LIGHT)
+    expected = (np.asarray(material.emission)
+                + material.ambient * 0.25 * np.asarray(material.color))   # scene ambient only
+    worst, lit = 0.0, 0
+    for light in lights[:2]:
+        at = np.asarray([light.position], float)
+        beside = at + [[0.0, 0.0, -0.5]]            # below it, in the spot's cone
+        normals = np.array([[0.0, 0.0, 1.0]])
+        # each light alone with the scene's ambient, so that the other cannot light the point
+        alone = [light, lights[2]]
+        colour = illuminate(at, normals, normals, material, alone)[0]
+        worst = max(worst, float(np.abs(colour - expected).max()))
+        lit += bool(np.any(illuminate(beside, normals, normals, material, alone)[0]
+                           > expected + 1e-9))
+    return Measurement({"at_light.max_abs": worst, "beside.lit": lit}, {}, {}, {},
+                       f"a point at a light's position differs from emission plus the scene's "
+                       f"ambient by {worst:.3g}; {lit} of 2 points beside a light are lit by it")
