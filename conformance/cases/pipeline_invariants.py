@@ -176,10 +176,11 @@ AT_LIGHT = (Light("point", position=(0.5, -1.0, 2.0), intensity=0.8, ambient=(0.
 @case("LIGHT-01", scene="points at a point light's and a spot light's own positions, and beside "
       "them; each light with an ambient colour of its own", oracle="exact",
       metric="at_light.max_abs", criterion=AtMost(0.0),
-      expect={"beside.lit": Exact(2)}, covers=("light-at-point",),
+      expect={"beside.lit": Exact(2), "matte_without_view.max_abs": AtMost(0.0)},
+      covers=("light-at-point",),
       description="LIGHT-01 a surface point at a light's position: that light gives it nothing "
                   "(its own ambient included), only the emission and the scene's ambient light "
-                  "remain; a point beside it is lit.")
+                  "remain; a point beside it is lit; a matte material needs no view vector.")
 def point_at_the_light(oracle) -> Measurement:
     from reference_impl.shading.lighting import illuminate
     material = Material("m", color=(0.6, 0.5, 0.4), ambient=0.5, diffuse=0.8, specular=0.5,
@@ -198,6 +199,13 @@ def point_at_the_light(oracle) -> Measurement:
         worst = max(worst, float(np.abs(colour - expected).max()))
         lit += bool(np.any(illuminate(beside, normals, normals, material, alone)[0]
                            > expected + 1e-9))
-    return Measurement({"at_light.max_abs": worst, "beside.lit": lit}, {}, {}, {},
+    # A material without a specular term needs no view vector (to_viewer=None): the same colours.
+    matte = Material("matte", color=material.color, ambient=0.5, diffuse=0.8)
+    points = np.array([[0.0, 0.0, 0.0], [1.0, 0.5, -0.5]])
+    normals = np.array([[0.0, 0.0, 1.0], [0.0, 0.6, 0.8]])
+    matte_error = float(np.abs(illuminate(points, normals, None, matte, lights)
+                               - illuminate(points, normals, normals, matte, lights)).max())
+    return Measurement({"at_light.max_abs": worst, "beside.lit": lit,
+                        "matte_without_view.max_abs": matte_error}, {}, {}, {},
                        f"a point at a light's position differs from emission plus the scene's "
                        f"ambient by {worst:.3g}; {lit} of 2 points beside a light are lit by it")
