@@ -357,6 +357,56 @@ def orientation_and_convexity_against_shapely(oracle) -> Measurement:
                                "unclassified_examples": examples}, {}, notes)
 
 
+# A spike at the lowest of the leftmost vertices: the polygon goes straight down from it and
+# back up past it, so that the extreme vertex's two neighbours are on one vertical line
+# through it (its turn is 0) and the orientation is the signed area's: the shoelace sum in
+# rationals, from the vertices as given (floats taken exactly). Integer and non-integer
+# polygons of every kind, half of them reversed.
+SPIKE_SEED, SPIKE_POLYGONS = 41, 120
+
+
+def _with_spike(vertices: np.ndarray, depth: float) -> np.ndarray:
+    extreme = int(np.lexsort((vertices[:, 1], vertices[:, 0]))[0])
+    p = vertices[extreme]
+    spike = [p, p - [0.0, depth], p + [0.0, depth / 2]]
+    return np.concatenate([vertices[:extreme], spike, vertices[extreme + 1:]])
+
+
+def exact_signed_area_sign(vertices) -> int:
+    """The sign of the shoelace sum of ``vertices`` (x, y), in rationals."""
+    from fractions import Fraction
+    points = [(Fraction(float(x)), Fraction(float(y))) for x, y in vertices]
+    total = sum((a[0] * b[1] - b[0] * a[1] for a, b in zip(points, points[1:] + points[:1])),
+                Fraction(0))
+    return (total > 0) - (total < 0)
+
+
+@case("FILL-04", scene=f"{SPIKE_POLYGONS} random polygons (seed {SPIKE_SEED}) with a spike at "
+      "the extreme vertex, either orientation", oracle="exact", metric="orientation_differing",
+      # every spike puts a zero turn at the extreme vertex: the signed area decides each one
+      criterion=Exact(0), expect={"extreme_turn_zero": Exact(SPIKE_POLYGONS)},
+      covers=("extreme-vertex-collinear",))
+def orientation_with_a_spike_exact(oracle) -> Measurement:
+    """polygon_orientation where the extreme vertex's turn is 0 (its neighbours on one
+    vertical line through it) against the sign of the signed area in rationals."""
+    from reference_impl.raster.polygon_shape import vertex_turns
+    rng = np.random.default_rng(SPIKE_SEED)
+    differing = zero_turns = 0
+    for _kind, _integer, vertices in fill_polygons(SPIKE_SEED, SPIKE_POLYGONS, GRID):
+        if rng.random() < 0.5:
+            vertices = vertices[::-1]
+        spiked = _with_spike(vertices, float(rng.integers(1, 4)))
+        extreme = int(np.lexsort((spiked[:, 1], spiked[:, 0]))[0])
+        zero_turns += vertex_turns(spiked)[extreme] == 0
+        differing += polygon_orientation(spiked) != exact_signed_area_sign(spiked)
+    return Measurement({"orientation_differing": float(differing),
+                        "extreme_turn_zero": float(zero_turns)}, {},
+                       {"seed": SPIKE_SEED}, {},
+                       f"polygon_orientation differs from the signed area's sign on "
+                       f"{differing} of {SPIKE_POLYGONS} spiked polygons ({zero_turns} with a "
+                       f"zero turn at the extreme vertex)")
+
+
 # ----------------------------------------------------------------------------------------------
 # FILL-05: scan-line fill
 # ----------------------------------------------------------------------------------------------
