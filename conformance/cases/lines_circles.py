@@ -38,6 +38,8 @@ met by the ideal segment, consecutive squares touching, the least pixel count.
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from conformance.criteria import Exact, KnownDivergence, Within
@@ -86,6 +88,10 @@ CENTRE = (23, -17)
 # segments, 0.6 s for the forms on 300), while the batch form is the one compared with skimage.
 SCALAR_SEGMENTS = 2000
 COURSE_FORM_SEGMENTS = 300
+# Segments whose slope is a dyadic rational (major a power of two, minor odd) have an exact
+# midpoint tie at half their length, which the float form reaches exactly (e = 1/2).
+DYADIC_TIES = np.array([(0, 0, minor, major) for major in (2, 4, 8, 16, 64, 256)
+                        for minor in range(1, major, 2)][::3], np.int64)
 # Negative controls of LINE-03: the requirement tests must reject broken copies of skimage's
 # lines (a gap, a repeated pixel, a missing end, a pixel moved off the line, one beyond the end)
 # of the first segments with at least 3 pixels.
@@ -248,7 +254,9 @@ def course_form_mismatches(segments) -> int:
     segment moved to the first octant: from (0, 0) to (major, minor).
 
     The first form accumulates ``dy/dx`` in floats, so at an exact midpoint tie its error may
-    land on either side of 1/2 (its docstring): there, and only there, it may differ.
+    land on either side of 1/2 (its docstring): there, and only there, it may differ, unless
+    ``dy/dx`` is a dyadic rational (its reduced denominator a power of two), which floats add
+    exactly: then the tie is exactly ``e = 1/2`` and the form keeps the row as the others do.
     """
     dr, dc = np.abs(segments[:, 2] - segments[:, 0]), np.abs(segments[:, 3] - segments[:, 1])
     major, minor = np.maximum(dr, dc), np.minimum(dr, dc)
@@ -263,7 +271,9 @@ def course_form_mismatches(segments) -> int:
                 bad += 1
                 continue
             differ = np.flatnonzero(yy != expected_y)
-            allowed = (is_midpoint_tie(differ, x2, y2) if form is BRESENHAM_FORMS[0]
+            denominator = x2 // math.gcd(x2, y2) if x2 else 1
+            inexact = denominator & (denominator - 1) != 0       # not a power of two
+            allowed = (is_midpoint_tie(differ, x2, y2) if form is BRESENHAM_FORMS[0] and inexact
                        else np.zeros(len(differ), bool))
             bad += not np.all(allowed)
     return bad
@@ -295,7 +305,7 @@ def bresenham_against_skimage_line(oracle) -> Measurement:
     consistency = {"empty_batch_pixels": float(empty),
                    "scalar_vs_batch_mismatches": float(scalar_mismatches(head, line(head))),
                    "course_forms_vs_batch_mismatches": float(course_form_mismatches(
-                       segments[:COURSE_FORM_SEGMENTS]))}
+                       np.concatenate([segments[:COURSE_FORM_SEGMENTS], DYADIC_TIES])))}
     return _line_measurement("midpoint-tie", counts, unclassified, differing,
                              predicted_tie_pixels(segments), segments, kinds, len(reference[0]),
                              images, consistency,
