@@ -162,7 +162,7 @@ def write_report(results: dict, out_dir: pathlib.Path) -> pathlib.Path:
     if operators:
         (out_dir / "operator_mutants.html").write_text(
             _page("Operator mutants", operator_report.body(operators)), encoding="utf-8")
-    _write_algorithm_pages(results, out_dir, mutation, operators)
+    _write_algorithm_pages(results, out_dir, mutation, operators, trends)
     agreement = results.get("agreement") or {}
     if agreement:
         (out_dir / "agreement").mkdir(exist_ok=True)
@@ -1032,7 +1032,7 @@ def _algorithm_page_name(algorithm: str) -> str:
 
 
 def _write_algorithm_pages(results: dict, out_dir: pathlib.Path, mutation: dict | None,
-                           operators: dict | None) -> None:
+                           operators: dict | None, trends: dict | None = None) -> None:
     """``algorithms/<ID>.html`` for every ID with a case and ``oracles/<name>.html`` for every
     oracle: the accuracy report of the ID or the oracle, from the table that ``conformance
     report --format`` prints (:func:`conformance.accuracy.build`), so that the pages and the
@@ -1053,13 +1053,14 @@ def _write_algorithm_pages(results: dict, out_dir: pathlib.Path, mutation: dict 
         table.cases = [row for row in table.cases if row["algorithm"] == algorithm]
         table.summary = [cell for cell in table.summary if cell["algorithm"] == algorithm]
         page = _algorithm_page(algorithm, table, images, histograms, scores.get(algorithm),
-                               operator_scores.get(algorithm))
+                               operator_scores.get(algorithm), trends or {})
         (folder / _algorithm_page_name(algorithm)).write_text(page, encoding="utf-8")
     folder = pathlib.Path(out_dir) / "oracles"
     folder.mkdir(parents=True, exist_ok=True)
     for oracle in sorted({str(e.get("oracle") or "") for e in entries} - {""}):
         page = _oracle_page(oracle, build(results, None, [oracle]), histograms,
-                            (results.get("run", {}).get("oracles") or {}).get(oracle) or {})
+                            (results.get("run", {}).get("oracles") or {}).get(oracle) or {},
+                            trends or {})
         (folder / _oracle_page_name(oracle)).write_text(page, encoding="utf-8")
 
 
@@ -1108,23 +1109,28 @@ def _divergence_table(rows: list[dict]) -> str:
             f"</th><th>Status</th><th>Reason</th></tr>{bands}</table>") if divergences else ""
 
 
-def _accuracy_rows(rows: list[dict]) -> str:
+def _accuracy_rows(rows: list[dict], trends: dict) -> str:
+    """Every case's figures, with its value over the recorded runs (a sparkline, where the
+    history holds two runs or more of it)."""
     from conformance.accuracy import HEADINGS
     heads = "".join(f"<th>{_esc(HEADINGS[c])}</th>" for c in (
         "algorithm", "oracle", "key", "scene", "metric", "value", "criterion", "band", "status",
-        "reason"))
+        "reason")) + "<th>Over the runs</th>"
     body = "".join(
         f"<tr><td>{_esc(row['algorithm'])}</td><td>{_esc(row['oracle'])}</td>"
         f"<td>{_case_link(row, '../cases/')}</td>"
         f"<td>{_esc(row['scene'])}</td><td><code>{_esc(row['metric'])}</code></td>"
         f'<td class="num">{_figure(row["value"])}</td><td>{_esc(row["criterion"])}</td>'
         f'<td class="num">{_band(row["band"])}</td><td>{_badge(row["status"])}</td>'
-        f"<td class=\"reason\">{_esc(row['reason'])}</td></tr>" for row in rows)
-    return f'<h2>Every case</h2>\n<div class="wide"><table><tr>{heads}</tr>{body}</table></div>'
+        f"<td class=\"reason\">{_esc(row['reason'])}</td><td>{trends.get(row['key'], '')}</td>"
+        "</tr>" for row in rows)
+    return (f"<h2>Every case</h2>\n<p>Over the runs: the case's value in each complete run "
+            f"recorded in the folder's history, oldest left (dot colour: status).</p>\n"
+            f'<div class="wide"><table><tr>{heads}</tr>{body}</table></div>')
 
 
 def _algorithm_page(algorithm: str, table, images: dict, histograms: dict,
-                    mutants: dict | None, operators: dict | None) -> str:
+                    mutants: dict | None, operators: dict | None, trends: dict) -> str:
     """One ID's cases against every oracle: the counts, the bands of its known divergences,
     every case's figures side by side, the per-pixel error by oracle, its mutation score, and
     its pictures."""
@@ -1145,13 +1151,13 @@ def _algorithm_page(algorithm: str, table, images: dict, histograms: dict,
         _algorithm_mutation(algorithm, mutants, operators),
         "<h2>By oracle</h2>\n<table><tr><th>Oracle</th><th>Cases by status, worst first</th>"
         f"<th>Cases</th></tr>{counts}</table>",
-        _divergence_table(table.cases), _accuracy_rows(table.cases),
+        _divergence_table(table.cases), _accuracy_rows(table.cases, trends),
         _histogram_groups(table.cases, histograms, "oracle", "Per-pixel error by oracle"),
         _algorithm_pictures(table.cases, images)]
     return _page(f"{heading}: accuracy", "\n".join(part for part in body if part))
 
 
-def _oracle_page(oracle: str, table, histograms: dict, info: dict) -> str:
+def _oracle_page(oracle: str, table, histograms: dict, info: dict, trends: dict) -> str:
     """One oracle's cases over every ID: its version, the counts per ID, the bands of its known
     divergences and why, every case's figures, and the per-pixel error per ID."""
     run = table.run
@@ -1170,7 +1176,7 @@ def _oracle_page(oracle: str, table, histograms: dict, info: dict) -> str:
         f"text: <code>conformance report --format markdown --oracle {_esc(oracle)}</code>.</p>",
         "<h2>By algorithm</h2>\n<table><tr><th>ID</th><th>Algorithm</th><th>Cases by status, "
         f"worst first</th><th>Cases</th></tr>{counts}</table>",
-        _divergence_table(table.cases), _accuracy_rows(table.cases),
+        _divergence_table(table.cases), _accuracy_rows(table.cases, trends),
         _histogram_groups(table.cases, histograms, "algorithm", "Per-pixel error by ID")]
     return _page(f"Oracle {oracle}: accuracy", "\n".join(part for part in body if part))
 
