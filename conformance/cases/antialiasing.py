@@ -30,6 +30,7 @@ reported as ``error.off_edge_max``).
 """
 from __future__ import annotations
 
+from collections.abc import Callable
 from functools import partial
 
 import numpy as np
@@ -39,6 +40,7 @@ from conformance.images import signed_to_rgb
 from conformance.inputs import float_segments, line_drawings, star_polygon
 from conformance.measurement import Measurement
 from conformance.metrics import ssim
+from conformance.refusals import refusals_missed
 from conformance.registry import case
 from conformance.rules.antialiasing import (
     gupta_sproull_tie_violations,
@@ -228,6 +230,7 @@ SAMPLE_SIGMAS = (0.3, 0.7, 1.5)
                      f"(seed {PATTERN_SEED}), cone and Gaussian weights (sigma "
                      f"{', '.join(map(str, SAMPLE_SIGMAS))})",
       oracle="shapely", metric="max_abs", criterion=AtMost(1e-12),
+      expect={"sigma.refusals_missed": Exact(0)},
       covers=("kernel-sizes", "filter-cone", "samples-gaussian"))
 def cone_filter_against_geometry(oracle) -> Measurement:
     """The cone filter of ``filter_kernel`` (samples on the k x k grid, footprint size/k
@@ -260,7 +263,13 @@ def cone_filter_against_geometry(oracle) -> Measurement:
                                  sample_weights(samples, "gaussian", sigma))
         theirs = _cone_of_samples(oracle, samples, sigma)
         metrics[f"samples.gaussian.{sigma}.max_abs"] = float(np.abs(ours - theirs).max())
+    # sigma's domain is > 0: zero, negative and non-finite ones are refused, by both filters
+    refused: list[tuple[Callable, tuple]] = [
+        (sample_weights, (samples, "gaussian", bad)) for bad in (0.0, -0.3, np.nan)]
+    refused += [(filter_kernel, ("gaussian", 3, 3, bad)) for bad in (0.0, -1.0, np.inf)]
+    missed = float(refusals_missed(refused))
     metrics["max_abs"] = max(metrics.values())
+    metrics["sigma.refusals_missed"] = missed
     return Measurement(metrics, {}, {"(k, size)": [list(c) for c in CONE_CASES],
                                      "seed": PATTERN_SEED}, images,
                        f"max |reference cone - geometric cone| {metrics['max_abs']:.3g} over "

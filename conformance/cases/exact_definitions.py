@@ -31,7 +31,11 @@ from reference_impl.raster.ellipses import (
     ellipse_quadrant,
     ellipse_quadrant_direct,
 )
-from reference_impl.raster.gupta_sproull import distance_filter, line_gupta_sproull
+from reference_impl.raster.gupta_sproull import (
+    distance_filter,
+    line_gupta_sproull,
+    line_gupta_sproull_simple,
+)
 from reference_impl.raster.line_equation import line_equation_x
 from reference_impl.shading.texture import checkerboard, sample_bilinear, sample_nearest
 
@@ -103,7 +107,8 @@ FAR = 2 ** 40
 KIND_SEGMENTS = [(0, 0, dr, dc) for dr, dc in
                  ((5, 17), (17, 5), (-5, 17), (-17, 5), (5, -17), (17, -5), (-5, -17), (-17, -5),
                   (0, 9), (0, -9), (9, 0), (-9, 0), (7, 7), (-7, 7), (7, -7), (-7, -7),
-                  (0, 0), (30, 7), (-7, -30), (4, 1), (-1, -4))]
+                  (0, 0), (30, 7), (-7, -30), (4, 1), (-1, -4),
+                  (0, 1), (1, 0), (1, 1), (-1, 1), (1, -1))]         # one step: two pixels
 KIND_SEGMENTS += [(3, -2, 3 + 1201, -2 + 4000), (FAR, -FAR, FAR + 13, -FAR + 40)]
 N_RANDOM_SEGMENTS = 200
 # The cone filter costs a quadrature a distinct distance (about 0.2 ms): the kind segments but
@@ -156,11 +161,15 @@ def gupta_sproull_against_definition(oracle) -> Measurement:
     for index, segment in enumerate(segments):
         r0, c0, r1, c1 = segment
         for filter in ("gaussian", "cone") if index in cone_segments else ("gaussian",):
-            rr, cc, val = line_gupta_sproull(r0, c0, r1, c1, filter=filter)
-            ours = {(int(r), int(c)): float(v) for r, c, v in zip(rr, cc, val)}
             exact = oracle.gupta_sproull(*segment, filter=filter)
-            count, worst = _compare(ours, exact)
-            differing, largest = differing + count, max(largest, worst)
+            # the course's loop too, on the kinds (its pixel loop is slow on the long ones)
+            forms = (line_gupta_sproull, line_gupta_sproull_simple) \
+                if index < kinds - 2 else (line_gupta_sproull,)
+            for form in forms:
+                rr, cc, val = form(r0, c0, r1, c1, filter=filter)
+                ours = {(int(r), int(c)): float(v) for r, c, v in zip(rr, cc, val)}
+                count, worst = _compare(ours, exact)
+                differing, largest = differing + count, max(largest, worst)
             cone_pixels += len(exact) if filter == "cone" else 0
     # distance_filter on its own: every sigma, and the cone up to and past its support (1.5)
     distances = np.linspace(0.0, 2.0, 81)

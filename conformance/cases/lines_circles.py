@@ -62,7 +62,12 @@ from reference_impl.raster.circles import (
 )
 from reference_impl.raster.ellipses import ellipse_perimeter
 from reference_impl.raster.line_equation import line_equation
-from reference_impl.raster.line_requirements import is_connected, is_minimal, is_within_half_pixel
+from reference_impl.raster.line_requirements import (
+    is_connected,
+    is_minimal,
+    is_within_half_pixel,
+    meets_segment_requirements,
+)
 from reference_impl.raster.lines import BRESENHAM_FORMS, line, line_simple
 
 SEGMENT_SEED, ELLIPSE_SEED = 7, 11
@@ -384,14 +389,14 @@ def equation_against_skimage_line(oracle) -> Measurement:
 
 
 def requirement_failures(segments, rr, cc, index) -> dict[str, int]:
-    """Segments failing each LINE-03 requirement (8-connected, minimal, within 1/2 pixel)."""
+    """Segments failing each LINE-03 requirement (8-connected, minimal, within 1/2 pixel), by
+    ``meets_segment_requirements``, the three tests at once."""
     bounds = np.searchsorted(index, np.arange(len(segments) + 1))
     failures = {"connected": 0, "minimal": 0, "within_half_pixel": 0}
     for i, (r0, c0, r1, c1) in enumerate(segments.tolist()):
         pr, pc = rr[bounds[i]:bounds[i + 1]], cc[bounds[i]:bounds[i + 1]]
-        failures["connected"] += not is_connected(pr, pc, 8)
-        failures["minimal"] += not is_minimal(pr, pc, r0, c0, r1, c1, 8)
-        failures["within_half_pixel"] += not is_within_half_pixel(pr, pc, r0, c0, r1, c1)
+        for name, met in meets_segment_requirements(pr, pc, r0, c0, r1, c1).items():
+            failures[name] += not met
     return failures
 
 
