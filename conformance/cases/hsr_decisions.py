@@ -26,6 +26,7 @@ and none of the reference's code:
 - HSR-08, the nearest hit on a tie: triangles drawn twice and coplanar pairs, the nearest t
   solved in rationals; the winner is at that t and never a later copy of a triangle, in the
   BVH's search and the course's.
+- HSR-08, the t range: closed at both ends, on flat triangles whose BVH boxes start at the hit.
 - HSR-01, the back-face test: the sign of the eye vector's dot product with the normal in
   rationals, on faces of 2^-30 and 2^20 units, eyes at infinity and in the face's own plane.
 - HSR-07, the Z-buffer's coverage: triangles with corners at multiples of 1/2 px (edges
@@ -642,3 +643,46 @@ def zbuffer_coverage_exact(oracle) -> Measurement:
                        f"{differing['zbuffer']} pixels, the course's form at "
                        f"{differing['zbuffer_simple']} ({covered} covered; {on_edges} centres "
                        f"on an edge line)")
+
+
+# The search's t range is closed, [t_min, t_max]: axis-aligned triangles (z = k/8, the rays
+# along -z from z = 4, so that every t is exact and the BVH's boxes are flat, their entry t the
+# hit's own) hit at exactly t_max or t_min must be found, and one ulp inside the range's other
+# side must not.
+RANGE_SEED, RANGE_TRIANGLES, RANGE_RAYS = 97, 24, 40
+
+
+@case("HSR-08", scene=f"{RANGE_TRIANGLES} axis-aligned triangles (seed {RANGE_SEED}), "
+      f"{RANGE_RAYS} rays along -z, t_max and t_min exactly at the nearest hit and one ulp "
+      "beyond", oracle="exact", metric="range.wrong", criterion=Exact(0),
+      expect={"rays.hitting": AtLeast(1)}, covers=("t-range-closed",),
+      description="HSR-08 the nearest hit with t_max or t_min exactly at its t (the range is "
+                  "closed) and one ulp past it (excluded), in both searches, on flat triangles "
+                  "whose BVH boxes start at the hit.")
+def hit_range_closed_exact(oracle) -> Measurement:
+    from reference_impl.visibility.raycast import nearest_hits, nearest_hits_simple
+    rng = np.random.default_rng(RANGE_SEED)
+    corners = rng.integers(-16, 17, (RANGE_TRIANGLES, 3, 2)) / 8
+    depth = rng.integers(-16, 17, RANGE_TRIANGLES) / 8
+    triangles = np.concatenate([corners, np.repeat(depth[:, None, None], 3, axis=1)], axis=2)
+    origins = np.column_stack([rng.integers(-16, 17, (RANGE_RAYS, 2)) / 8,
+                               np.full(RANGE_RAYS, 4.0)])
+    directions = np.tile([0.0, 0.0, -1.0], (RANGE_RAYS, 1))
+    wrong = hitting = 0
+    for search in (nearest_hits, nearest_hits_simple):
+        free = search(origins, directions, triangles, cull="none")
+        hit = free.triangle >= 0
+        hitting = int(hit.sum())
+        t = np.where(hit, free.t, 1.0)
+        for t_min, t_max, found in ((0.0, t, True), (t, np.inf, True),
+                                    (0.0, np.nextafter(t, 0), False),
+                                    (np.nextafter(t, np.inf), np.inf, None)):
+            hits = search(origins, directions, triangles, t_min=t_min, t_max=t_max, cull="none")
+            if found is None:        # past the nearest: another, farther hit may remain
+                wrong += int(np.sum(hit & (hits.triangle >= 0) & (hits.t <= t)))
+            else:
+                wrong += int(np.sum(hit & ((hits.triangle == free.triangle) != found)))
+    return Measurement({"range.wrong": wrong, "rays.hitting": hitting}, {},
+                       {"seed": RANGE_SEED}, {},
+                       f"{wrong} answers wrong at the ends of the t range over {hitting} rays "
+                       f"hitting (both searches)")
