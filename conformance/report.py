@@ -1129,6 +1129,12 @@ def _accuracy_rows(rows: list[dict], trends: dict) -> str:
             f'<div class="wide"><table><tr>{heads}</tr>{body}</table></div>')
 
 
+def _count_row(head: str, cell: dict) -> str:
+    """A summary cell's row: ``head`` (HTML), its cases by status worst first, their number."""
+    badges = " ".join(_badge(status, f"{n} {status}") for status, n in cell["counts"].items())
+    return f'<tr><td>{head}</td><td>{badges}</td><td class="num">{cell["total"]}</td></tr>'
+
+
 def _algorithm_page(algorithm: str, table, images: dict, histograms: dict,
                     mutants: dict | None, operators: dict | None, trends: dict) -> str:
     """One ID's cases against every oracle: the counts, the bands of its known divergences,
@@ -1136,11 +1142,9 @@ def _algorithm_page(algorithm: str, table, images: dict, histograms: dict,
     its pictures."""
     heading = f"{algorithm} {title(algorithm)}".strip()
     run = table.run
-    counts = "".join(
-        f'<tr><td><a href="../oracles/{_esc(quote(_oracle_page_name(cell["oracle"])))}">'
-        f"{_esc(cell['oracle'])}</a></td><td>"
-        + " ".join(_badge(status, f"{n} {status}") for status, n in cell["counts"].items())
-        + f'</td><td class="num">{cell["total"]}</td></tr>' for cell in table.summary)
+    counts = "".join(_count_row(
+        f'<a href="../oracles/{_esc(quote(_oracle_page_name(cell["oracle"])))}">'
+        f"{_esc(cell['oracle'])}</a>", cell) for cell in table.summary)
     body = [
         f'<p><a href="../index.html#{_esc(_slug(algorithm))}">&larr; back to the report</a></p>',
         f"<h1>{_esc(heading)}</h1>",
@@ -1161,11 +1165,10 @@ def _oracle_page(oracle: str, table, histograms: dict, info: dict, trends: dict)
     """One oracle's cases over every ID: its version, the counts per ID, the bands of its known
     divergences and why, every case's figures, and the per-pixel error per ID."""
     run = table.run
-    counts = "".join(
-        f'<tr><td><a href="../algorithms/{_esc(quote(_algorithm_page_name(cell["algorithm"])))}"'
-        f">{_esc(cell['algorithm'])}</a></td><td>{_esc(title(cell['algorithm']))}</td><td>"
-        + " ".join(_badge(status, f"{n} {status}") for status, n in cell["counts"].items())
-        + f'</td><td class="num">{cell["total"]}</td></tr>' for cell in table.summary)
+    counts = "".join(_count_row(
+        f'<a href="../algorithms/{_esc(quote(_algorithm_page_name(cell["algorithm"])))}">'
+        f"{_esc(cell['algorithm'])}</a></td><td>{_esc(title(cell['algorithm']))}", cell)
+        for cell in table.summary)
     version = info.get("reason") or ""
     body = [
         '<p><a href="../index.html">&larr; back to the report</a></p>',
