@@ -24,6 +24,7 @@ from conformance.refusals import refusals_missed
 from conformance.registry import case
 from reference_impl.camera.viewing import look_at, world_from_camera
 from reference_impl.errors import InvalidInputError
+from reference_impl.geometry import classes
 from reference_impl.raster.circles import circle_octant
 from reference_impl.raster.ellipses import (
     MAX_RADIUS,
@@ -429,3 +430,46 @@ def line_equation_x_against_definition(oracle) -> Measurement:
                        f"{differing} pixels differ from y = a x + b in rationals over "
                        f"{len(segments)} segments and both roundings; {missed} of "
                        f"{len(verticals)} vertical segments not refused")
+
+
+# The cross-ratio (A, B; C, D) = (AC / BC) / (AD / BD) of four collinear points: seeded points
+# a + k u on lines of integer direction (every ratio exact in rationals), then the same four
+# points through a projective map (x, y, z, w) -> (M p), which the cross-ratio is invariant
+# under (the course's projective invariant). Measured 2.3e-16 relative at most, 3.2e-14 after
+# the map (the points' parameters computed by dot products in floats, the images divided by
+# w); 1e-9 still tells a wrong sign or a swapped point (another order of the points gives
+# another ratio, off by order 1).
+CROSS_SEED, CROSS_LINES = 43, 200
+CROSS_BOUND = 1e-9
+
+
+@case("MATH-07", scene=f"{CROSS_LINES} lines of four seeded collinear points (seed "
+      f"{CROSS_SEED}), and their images by a projective map", oracle="exact",
+      metric="cross_ratio.max_rel_error", criterion=AtMost(CROSS_BOUND),
+      expect={"projected.max_rel_error": AtMost(CROSS_BOUND)}, covers=("cross-ratio",))
+def cross_ratio_against_definition(oracle) -> Measurement:
+    """``cross_ratio`` against (AC / BC) / (AD / BD) from the points' exact parameters along
+    their line, and its invariance under a projective map of the four points."""
+    from fractions import Fraction
+    rng = np.random.default_rng(CROSS_SEED)
+    worst = projected = 0.0
+    for _ in range(CROSS_LINES):
+        origin, direction = rng.integers(-8, 9, 3), rng.integers(-4, 5, 3)
+        if not direction.any():
+            direction[0] = 1
+        ks = rng.choice(np.arange(-20, 21), 4, replace=False)
+        points = [origin + k * direction for k in ks]
+        ka, kb, kc, kd = (Fraction(int(k)) for k in ks)
+        exact = float(((kc - ka) / (kc - kb)) / ((kd - ka) / (kd - kb)))
+        ours = classes.cross_ratio(*points)
+        worst = max(worst, abs(ours - exact) / abs(exact))
+        matrix = np.eye(4) + rng.uniform(-0.3, 0.3, (4, 4))
+        images = [(matrix @ np.append(p, 1.0)) for p in points]
+        if min(abs(image[3]) for image in images) < 0.05:
+            continue                   # a point sent (nearly) to infinity: no finite image
+        moved = classes.cross_ratio(*(image[:3] / image[3] for image in images))
+        projected = max(projected, abs(moved - exact) / abs(exact))
+    return Measurement({"cross_ratio.max_rel_error": worst, "projected.max_rel_error": projected},
+                       {}, {"seed": CROSS_SEED}, {},
+                       f"cross_ratio off the exact ratio by {worst:.3g} relative at most, "
+                       f"{projected:.3g} after a projective map")

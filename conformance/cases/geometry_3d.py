@@ -225,6 +225,10 @@ SCENE_CHECKS = (
     ("CLIP-07", "near_plane", "coverage",
      "Clipping in homogeneous space: the near-plane cut leaves the same pixels.",
      "silhouette_mismatch_outside_edge"),
+    *(("CLIP-07", "ortho_near_far", _check_name,
+       f"Clipping in homogeneous space against the far plane as well as the near one (a slab "
+       f"and a box cut by both, orthographic): the {_check_name} the cuts leave.",
+       f"far_plane_{_check_name}") for _check_name in ("coverage", "depth")),
     *(("HSR-01", "open_box", _check_name,
        "Backface culling on an open mesh with objects inside and behind it: through the opening "
        "the inner walls face away and are culled, so what is seen there is culling's decision.",

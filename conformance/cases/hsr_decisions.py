@@ -658,7 +658,7 @@ RANGE_SEED, RANGE_TRIANGLES, RANGE_RAYS = 97, 24, 40
       expect={"rays.hitting": AtLeast(1)}, covers=("t-range-closed",),
       description="HSR-08 the nearest hit with t_max or t_min exactly at its t (the range is "
                   "closed) and one ulp past it (excluded), in both searches, on flat triangles "
-                  "whose BVH boxes start at the hit.")
+                  "whose BVH boxes start at the hit; and no hit among no triangle.")
 def hit_range_closed_exact(oracle) -> Measurement:
     from reference_impl.visibility.raycast import nearest_hits, nearest_hits_simple
     rng = np.random.default_rng(RANGE_SEED)
@@ -682,6 +682,10 @@ def hit_range_closed_exact(oracle) -> Measurement:
                 wrong += int(np.sum(hit & (hits.triangle >= 0) & (hits.t <= t)))
             else:
                 wrong += int(np.sum(hit & ((hits.triangle == free.triangle) != found)))
+    # No triangle at all: every ray misses, in both searches (the BVH of nothing included).
+    for search in (nearest_hits, nearest_hits_simple):
+        empty = search(origins, directions, np.zeros((0, 3, 3)), cull="none")
+        wrong += int(np.sum(empty.triangle != -1)) + int(np.sum(np.isfinite(empty.t)))
     return Measurement({"range.wrong": wrong, "rays.hitting": hitting}, {},
                        {"seed": RANGE_SEED}, {},
                        f"{wrong} answers wrong at the ends of the t range over {hitting} rays "
