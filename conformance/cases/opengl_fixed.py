@@ -204,6 +204,10 @@ LIT_CASES = (
      "on a steeply receding floor of two triangles, against GL_SMOOTH."),
     ("SHADE-02", "gl_blinn_phong_local", "gouraud_perspective_correct",
      "Gouraud shading of a sphere and a floor with Blinn-Phong highlights, against GL_SMOOTH."),
+    # CLIP-07: attributes through homogeneous clipping (GL clips its colours in clip space).
+    ("CLIP-07", "lighting/gl_gouraud_near_cut", "gouraud_through_the_near_plane",
+     "Gouraud colours carried through homogeneous clipping: a floor reaching behind the eye, "
+     "both triangles cut by the near plane, against GL's clipped GL_SMOOTH."),
     # LIGHT-07: the full model with Fd = 1 / (k0 + k1 d + k2 d^2), GL's attenuation.
     ("LIGHT-07", "gl_attenuation", "attenuation",
      "The complete model with attenuation: one light with every term, one quadratic only "
