@@ -546,7 +546,15 @@ def test_course_form_mismatches_none_on_the_course_forms():
 def test_requirement_control_misses_none_for_the_real_tests():
     segments = np.array([[0, 0, 1, 4], [0, 0, -3, 9], [0, 0, 7, 7], [0, 0, 5, 0], [1, 1, 1, 1]])
     assert cases.requirement_control_misses(segments, *line(segments)) == {
-        "connected": 0, "minimal": 0, "within_half_pixel": 0}
+        "connected": 0, "minimal": 0, "within_half_pixel": 0, "connected4": 0, "minimal4": 0}
+
+
+def test_requirement_control_misses_a_connection_test_blind_to_connectivity(monkeypatch):
+    # a 4-connection test that takes diagonal steps (the 8-connected rule) is caught
+    segments = np.array([[0, 0, 1, 4], [0, 0, -3, 9], [0, 0, 7, 7]])
+    blind = cases.is_connected
+    monkeypatch.setattr(cases, "is_connected", lambda rr, cc, connectivity: blind(rr, cc, 8))
+    assert cases.requirement_control_misses(segments, *line(segments))["connected4"] == 3
 
 
 def test_requirement_control_misses_counts_a_lax_test(monkeypatch):
