@@ -16,8 +16,10 @@ inputs of that stage no suite scene reaches, judged against the scene's definiti
   50,000 vertices no face uses, turned about z: the modelling transform goes through the
   vertices in blocks, and every face is in the second.
 
-And LIGHT-01's degenerate point: a surface point at a light's own position, which gets nothing
-of that light (no direction towards it), its own ambient term included.
+LIGHT-07's complete model as its own function (``extended.illuminate_attenuated``) against the
+course's formula written out term by term. And LIGHT-01's degenerate point: a surface point at
+a light's own position, which gets nothing of that light (no direction towards it), its own
+ambient term included.
 """
 from __future__ import annotations
 
@@ -209,3 +211,64 @@ def point_at_the_light(oracle) -> Measurement:
                         "matte_without_view.max_abs": matte_error}, {}, {}, {},
                        f"a point at a light's position differs from emission plus the scene's "
                        f"ambient by {worst:.3g}; {lit} of 2 points beside a light are lit by it")
+
+
+# LIGHT-07's complete model as a function of its own (extended.illuminate_attenuated: the
+# pipeline lights through shading.lighting instead), against the course's formula written out
+# here: I = E + pa Ia C + sum over the lights of Fd (pd C Il cos(theta1) + ps Il cos(theta2)^n),
+# cos(theta1) = N.L, cos(theta2) = R.V with R = 2 (N.L) N - L, both terms only where N.L > 0,
+# Fd = 1 / d^2 (quadratic) or 1 (none), a directional light at infinity keeping Fd = 1.
+MODEL_SEED, MODEL_POINTS = 61, 200
+# Measured 1.3e-15 at most (the same sums in another order); 1e-12 is rounding, a missing Fd,
+# a squared distance taken once or a cosine of the wrong sign off by 1e-2 and more.
+MODEL_BOUND = 1e-12
+
+
+@case("LIGHT-07", scene=f"{MODEL_POINTS} random surface points (seed {MODEL_SEED}) under a "
+      "point, a directional and an ambient light, both attenuation models", oracle="exact",
+      metric="model.max_abs", criterion=AtMost(MODEL_BOUND), expect={"lit": AtLeast(1)},
+      covers=("attenuation-models",),
+      description="LIGHT-07 illuminate_attenuated, the complete model with Fd, against the "
+                  "course's formula evaluated term by term at random points.")
+def attenuated_model_against_formula(oracle) -> Measurement:
+    from reference_impl.shading.extended import illuminate_attenuated
+    rng = np.random.default_rng(MODEL_SEED)
+    points = rng.uniform(-1, 1, (MODEL_POINTS, 3))
+    normals = rng.normal(size=(MODEL_POINTS, 3))
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    to_viewer = rng.normal(size=(MODEL_POINTS, 3))
+    to_viewer /= np.linalg.norm(to_viewer, axis=1, keepdims=True)
+    material = Material("m", color=(0.7, 0.5, 0.3), ambient=0.3, diffuse=0.8, specular=0.4,
+                        shininess=12.0, emission=(0.02, 0.01, 0.0))
+    point = Light("point", position=(0.5, 2.0, 1.5), intensity=1.5, color=(1.0, 0.9, 0.8))
+    sun = Light("directional", direction=(-0.3, -1.0, -0.2), intensity=0.6)
+    lights = [point, sun, Light("ambient", intensity=0.2)]
+    colour = np.asarray(material.color)
+    worst, lit = 0.0, 0
+    for model in ("none", "quadratic"):
+        expected = np.tile(np.asarray(material.emission) + material.ambient * 0.2 * colour,
+                           (MODEL_POINTS, 1))
+        for light in lights[:2]:
+            if light.type == "point":
+                towards = np.asarray(light.position) - points
+                distance = np.linalg.norm(towards, axis=1)
+                towards = towards / distance[:, None]
+                fd = 1 / distance ** 2 if model == "quadratic" else np.ones(MODEL_POINTS)
+            else:
+                direction = np.asarray(light.direction, float)
+                direction = direction / np.linalg.norm(direction)
+                towards, fd = np.tile(-direction, (MODEL_POINTS, 1)), np.ones(MODEL_POINTS)
+            cos1 = np.sum(normals * towards, axis=1)
+            reflected = 2 * cos1[:, None] * normals - towards
+            cos2 = np.maximum(np.sum(reflected * to_viewer, axis=1), 0.0)
+            front = cos1 > 0
+            lit += int(front.sum())
+            radiance = np.asarray(light.color) * light.intensity
+            expected += (fd * front)[:, None] * radiance * (
+                material.diffuse * np.maximum(cos1, 0)[:, None] * colour
+                + (material.specular * cos2 ** material.shininess)[:, None])
+        ours = illuminate_attenuated(points, normals, to_viewer, material, lights, model)
+        worst = max(worst, float(np.abs(ours - expected).max()))
+    return Measurement({"model.max_abs": worst, "lit": lit}, {}, {"seed": MODEL_SEED}, {},
+                       f"illuminate_attenuated off the course's formula by {worst:.3g} at most "
+                       f"over {MODEL_POINTS} points and both attenuation models")
