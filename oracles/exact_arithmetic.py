@@ -321,6 +321,18 @@ def midpoint_circle_octant(radius: int) -> list[tuple[int, int]]:
         x += 1
 
 
+def shoelace(points) -> Fraction:
+    """Twice the signed area of a polygon, its vertices ``(x, y)`` taken exactly as
+    rationals (counter-clockwise positive, with y up).
+
+    >>> shoelace([(0, 0), (2, 0), (0, 1)]), shoelace([(0, 0), (0, 1), (2, 0)])
+    (Fraction(2, 1), Fraction(-2, 1))
+    """
+    exact = [(Fraction(x), Fraction(y)) for x, y in points]
+    return sum((a[0] * b[1] - b[0] * a[1] for a, b in zip(exact, exact[1:] + exact[:1])),
+               Fraction(0))
+
+
 def line_from_equation(x1: int, y1: int, x2: int, y2: int,
                        rounding: str = "truncate") -> list[tuple[int, int]] | None:
     """The course's first line, ``DroiteSimple``: for each column x from x1 to x2 (both

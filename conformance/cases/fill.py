@@ -54,6 +54,7 @@ from conformance.rules.fill import (
     predicted_boundary_inside,
     unexplained_differences,
 )
+from oracles.exact_arithmetic import shoelace
 from reference_impl.geometry.polygon import distance_to_boundary
 from reference_impl.raster.point_in_polygon import (
     on_polygon_boundary,
@@ -374,10 +375,7 @@ def _with_spike(vertices: np.ndarray, depth: float) -> np.ndarray:
 
 def exact_signed_area_sign(vertices) -> int:
     """The sign of the shoelace sum of ``vertices`` (x, y), in rationals."""
-    from fractions import Fraction
-    points = [(Fraction(float(x)), Fraction(float(y))) for x, y in vertices]
-    total = sum((a[0] * b[1] - b[0] * a[1] for a, b in zip(points, points[1:] + points[:1])),
-                Fraction(0))
+    total = shoelace((float(x), float(y)) for x, y in vertices)
     return (total > 0) - (total < 0)
 
 

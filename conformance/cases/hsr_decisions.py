@@ -44,6 +44,7 @@ import numpy as np
 from conformance.criteria import AtLeast, Exact
 from conformance.measurement import Measurement
 from conformance.registry import case
+from oracles.exact_arithmetic import shoelace
 from reference_impl.visibility.bsp import build
 from reference_impl.visibility.painter import newell_test, painter, painter_simple
 from reference_impl.visibility.polygons import triangle_pieces
@@ -114,9 +115,6 @@ def _clip(subject, window):
     return out
 
 
-def _area(polygon) -> Fraction:
-    return abs(sum((p[0] * q[1] - q[0] * p[1] for p, q in zip(polygon, polygon[1:] + polygon[:1])),
-                   Fraction(0))) / 2
 
 
 def exact_newell(p, q) -> int:
@@ -137,7 +135,7 @@ def exact_newell(p, q) -> int:
     if all(s <= 0 for s in _sides(_plane(p), q)):
         return 4
     overlap = _clip([v[:2] for v in p], [v[:2] for v in q])
-    if len(overlap) < 3 or _area(overlap) == 0:
+    if len(overlap) < 3 or shoelace(overlap) == 0:
         return 5
     return 0
 
