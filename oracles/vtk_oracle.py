@@ -7,8 +7,13 @@ pinned in ``tests/oracles/test_vtk_oracle.py``):
   X display is ever opened (without it pyvista first tries an X window and warns "bad X server
   connection"). ``MESA_SHADER_CACHE_DISABLE=true`` keeps Mesa out of ``~/.cache``, and
   ``MPLCONFIGDIR`` (default ``<work tree>/.cache/matplotlib``) keeps the font cache of the
-  matplotlib that pyvista imports inside the work tree. VTK itself writes no cache. One
-  ``pyvista.Plotter(off_screen=True, lighting='none')`` per render, closed afterwards.
+  matplotlib that pyvista imports inside the work tree. VTK itself writes no cache.
+- Window: one ``pyvista.Plotter(off_screen=True, lighting='none')`` per adapter, emptied before
+  each render (actors, lights, a new ``vtkCamera``, size and background set anew), because the
+  window holds VTK's shader cache: a new window compiles every shader program again on
+  llvmpipe (about 0.1 s a pass; 4 ms a pass in a warm window). A test pins that renders through
+  one window equal fresh windows' to the bit, and after another oracle's OSMesa context in the
+  same process; a render that raises closes the window.
 - Sampling: VTK's default 8x MSAA shifts depth and blends edges, so ``disable_anti_aliasing()``
   (and FXAA off): coverage is sampled at pixel centres, as in the reference.
 - float32: VTK's OpenGL mappers draw from float32 vertex buffers on llvmpipe; a scene whose
@@ -130,6 +135,7 @@ class VtkOracle:
     def __init__(self, window: str | None = None, triangle_ids: bool = True):
         self.window = window or os.environ.get("VTK_DEFAULT_OPENGL_WINDOW") or "vtkEGLRenderWindow"
         self.triangle_pass = triangle_ids     # False: no triangle pass (a timing of the rest)
+        self._open = None                     # the plotter kept between renders
 
     def _import(self):
         os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", self.window)
@@ -164,7 +170,7 @@ class VtkOracle:
             raise NotSupported(f"VTK has no {camera.type} camera")
         _refuse_unmapped(scene)
         width, height = scene.width, scene.height
-        plotter = self._plotter(pv, width, height, scene.background)
+        plotter = self._emptied_plotter(pv, width, height, scene.background)
         try:
             direct = [light for light in scene.lights if light.type != "ambient"]
             for light in direct:
@@ -188,9 +194,38 @@ class VtkOracle:
                 # third pass: each face's code
                 plotter.render_window.Render()
                 triangle_ids = rgb_to_id(_read_rgb(plotter.render_window, width, height))
-        finally:
-            plotter.close()
+        except NotSupported:
+            raise               # refused before drawing: the window is as the next render needs
+        except BaseException:
+            self.close()        # the next render starts from a new window
+            raise
         return RenderResult(color, depth.astype(np.float32), ids, triangle_ids=triangle_ids)
+
+    def close(self) -> None:
+        """Close the window kept between renders (the next render opens a new one)."""
+        if self._open is not None:
+            self._open.close()
+            self._open = None
+
+    def _emptied_plotter(self, pv, width: int, height: int, background):
+        """The kept plotter with nothing of the last scene in it, or a new one."""
+        if self._open is None:
+            self._open = self._plotter(pv, width, height, background)
+            return self._open
+        from vtkmodules.vtkRenderingCore import vtkCamera
+        plotter = self._open
+        plotter.renderer.clear_actors()
+        plotter.renderer.remove_all_lights()
+        plotter.renderer.SetActiveCamera(vtkCamera())
+        plotter.renderer.SetBackground(*background)
+        plotter.render_window.SetSize(width, height)
+        # Another oracle in this process (GL, pyrender) may have made its OSMesa context current
+        # since: Mesa's dispatch then follows it, while glvnd still holds this EGL context as
+        # current and would skip making it current again. Released first, the switch is real.
+        plotter.render_window.ReleaseCurrent()
+        plotter.render_window.SetForceMakeCurrent()
+        plotter.render_window.MakeCurrent()
+        return plotter
 
     def _plotter(self, pv, width: int, height: int, background):
         plotter = pv.Plotter(off_screen=True, lighting="none", window_size=(width, height))

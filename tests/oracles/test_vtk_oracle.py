@@ -393,3 +393,65 @@ def test_vtk_float32_reach_not_supported(vtk_oracle, monkeypatch):
     assert (vtk_oracle.render(_reaching(100.0)).ids == 0).all()
     monkeypatch.setattr(reach, "TOLERANCE_PX", np.inf)
     assert (vtk_oracle.render(_reaching(1e8)).ids == 0).sum() == 1152
+
+
+# Scenes that change every part of the window's state from one render to the next: size,
+# perspective / orthographic / oblique (an explicit projection matrix), lights of every kind
+# and none, Gouraud's world-space meshes, instancing, the triangle pass.
+WINDOW_SEQUENCE = ("oblique_cube", "lit_spot", "cube", "lit_gouraud", "ortho_cubes",
+                   "scene_graph", "lit_point", "oblique_cube", "triangle")
+
+
+def test_vtk_one_window_renders_as_fresh_windows(vtk_oracle):
+    """The adapter keeps its window between renders (its shader cache): a sequence of scenes
+    through one window gives, to the bit, what a new window gives for each scene."""
+    from conformance.scenes import scene
+    from oracles.vtk_oracle import VtkOracle
+    kept = VtkOracle()
+    for name in WINDOW_SEQUENCE:
+        fresh = VtkOracle()
+        expected, got = fresh.render(scene(name)), kept.render(scene(name))
+        fresh.close()
+        for field in ("color", "depth", "ids", "triangle_ids"):
+            np.testing.assert_array_equal(getattr(got, field), getattr(expected, field),
+                                          err_msg=f"{name}: {field}")
+    kept.close()
+
+
+def test_vtk_render_that_raises_closes_its_window(vtk_oracle, monkeypatch):
+    """A render that fails inside VTK leaves no half-drawn window behind: the next one opens
+    a new window and draws as a fresh adapter would."""
+    from conformance.scenes import scene
+    from oracles import vtk_oracle as module
+    adapter = module.VtkOracle()
+    adapter.render(scene("cube"))
+
+    def broken(*args):
+        raise RuntimeError("lost context")
+    monkeypatch.setattr(module, "_read_rgb", broken)
+    with pytest.raises(RuntimeError, match="lost context"):
+        adapter.render(scene("cube"))
+    assert adapter._open is None
+    monkeypatch.undo()
+    again = adapter.render(scene("triangle"))
+    np.testing.assert_array_equal(again.ids, module.VtkOracle().render(scene("triangle")).ids)
+    adapter.close()
+
+
+@pytest.mark.parametrize("other", ["opengl", "pyrender"])
+def test_vtk_renders_right_after_another_gl_context(vtk_oracle, other):
+    """In one process (pytest, ``run --in-process``) another oracle's OSMesa context may be made
+    current between two VTK renders; Mesa's GL dispatch then follows it while glvnd still holds
+    VTK's EGL context as current, so the adapter makes its context current anew each render
+    (without that VTK drew nothing after pyrender, and 10 stray pixels after GL)."""
+    from conformance.pytest_plugin import available_oracle
+    from conformance.scenes import scene
+    from oracles.vtk_oracle import VtkOracle
+    adapter, cube = VtkOracle(), scene("cube")
+    before = adapter.render(cube)
+    available_oracle(other).render(cube)
+    after = adapter.render(cube)
+    adapter.close()
+    for field in ("color", "depth", "ids", "triangle_ids"):
+        np.testing.assert_array_equal(getattr(after, field), getattr(before, field),
+                                      err_msg=field)
