@@ -32,7 +32,6 @@ import math
 import sqlite3
 import time
 from dataclasses import dataclass, field
-from functools import lru_cache
 from typing import Callable
 
 import numpy as np
@@ -62,37 +61,13 @@ RANK = {PASS: 0, KNOWN_DIVERGENCE: 0, QUALITY_WARNING: 1, FAIL: 2, CRASH: 2, TIM
 
 # ----------------------------------------------------------------------------- the U test
 
-@lru_cache(maxsize=256)
-def _u_counts(m: int, n: int) -> tuple[int, ...]:
-    """Number of orderings of m x's and n y's giving each U = #(y > x) (no ties)."""
-    # f(m, n, u) = f(m - 1, n, u) + f(m, n - 1, u - m): the largest value is an x or a y.
-    if m == 0 or n == 0:
-        return (1,)
-    a, b = _u_counts(m - 1, n), _u_counts(m, n - 1)
-    counts = [0] * (m * n + 1)
-    for u, c in enumerate(a):
-        counts[u] += c
-    for u, c in enumerate(b):
-        counts[u + m] += c
-    return tuple(counts)
-
-
-def _average_ranks(values: np.ndarray) -> np.ndarray:
-    order = np.argsort(values, kind="mergesort")
-    ranks = np.empty(len(values))
-    ranks[order] = np.arange(1, len(values) + 1)
-    _, inverse, counts = np.unique(values, return_inverse=True, return_counts=True)
-    sums = np.bincount(inverse, weights=ranks)
-    return (sums / counts)[inverse]
-
-
 def mann_whitney_u(before, after) -> tuple[float, float]:
     """Mann-Whitney U of ``after`` against ``before`` and the one-sided p that after is larger.
 
     U counts the pairs (x in before, y in after) with y > x, a tie counting one half. p is the
-    probability, with both samples from one distribution, of a U at least this large: exact
-    (counting orderings) for small samples without ties, else the normal approximation with
-    the tie and continuity corrections.
+    probability, with both samples from one distribution, of a U at least this large:
+    ``scipy.stats.mannwhitneyu``, exact (counting orderings) for small samples without ties,
+    else the normal approximation with the tie and continuity corrections.
 
     Parameters
     ----------
@@ -109,24 +84,17 @@ def mann_whitney_u(before, after) -> tuple[float, float]:
     >>> mann_whitney_u([4, 5, 6], [1, 2, 3])
     (0.0, 1.0)
     """
+    from scipy.stats import mannwhitneyu
     x, y = np.asarray(before, float), np.asarray(after, float)
     m, n = len(x), len(y)
     if m == 0 or n == 0:
         return 0.0, 1.0
-    ranks = _average_ranks(np.concatenate([x, y]))
-    u = float(ranks[m:].sum() - n * (n + 1) / 2)
     ties = len(np.unique(np.concatenate([x, y]))) < m + n
-    if not ties and m * n <= EXACT_CELLS:
-        counts = _u_counts(m, n)
-        return u, float(sum(counts[int(u):]) / sum(counts))
-    _, tie_counts = np.unique(ranks, return_counts=True)
-    total = m + n
-    variance = m * n / 12 * ((total + 1) - np.sum(tie_counts ** 3 - tie_counts)
-                             / (total * (total - 1)))
-    if variance <= 0:
-        return u, 1.0
-    z = (u - m * n / 2 - 0.5) / math.sqrt(variance)
-    return u, float(0.5 * math.erfc(z / math.sqrt(2)))
+    exact = not ties and m * n <= EXACT_CELLS
+    result = mannwhitneyu(y, x, alternative="greater",
+                          method="exact" if exact else "asymptotic")
+    p = float(result.pvalue)
+    return float(result.statistic), (1.0 if math.isnan(p) else p)
 
 
 # ----------------------------------------------------------------------------- steps

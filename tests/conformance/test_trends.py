@@ -34,7 +34,8 @@ def test_mann_whitney_u_separated_samples():
     assert mann_whitney_u([1, 2, 3], [1, 2, 3])[0] == 4.5
 
 
-def test_mann_whitney_u_matches_scipy():
+def test_mann_whitney_u_exact_small_untied_else_asymptotic():
+    """The method rule: exact without ties up to EXACT_CELLS, else the normal approximation."""
     stats = pytest.importorskip("scipy.stats")
     rng = np.random.default_rng(7)
     for m, n, decimals, method in [(5, 7, None, "exact"), (15, 15, None, "exact"),
