@@ -143,6 +143,10 @@ def main(argv=None) -> int:
     _render_parser(commands)
     _merge_parser(commands)
     _bisect_parser(commands)
+    index = commands.add_parser("where", help="an algorithm ID's functions, cases, tests and "
+                                              "mutants")
+    index.add_argument("algorithm", nargs="+", help="catalogue IDs, such as LIGHT-07")
+    index.add_argument("--json", action="store_true", help="print one JSON object an ID")
     args = parser.parse_args(argv)
     _die_with_launcher()
     from conformance.healing import FolderNotWritable
@@ -153,7 +157,7 @@ def main(argv=None) -> int:
     command = {"run": _run, "compare": _compare, "check": _check, "doctor": _doctor,
                "report": _report, "mutants": _mutants, "render": _render,
                "history": _history, "hsr-costs": _hsr_costs, "merge": _merge,
-               "bisect": _bisect}[args.command]
+               "bisect": _bisect, "where": _where}[args.command]
     try:
         return command(args)
     except KeyboardInterrupt:
@@ -1010,6 +1014,19 @@ def _bisect(args) -> int:
     except ValueError as exc:
         return _error(f"bisect: {exc}")
     print(describe(changed, before, bool(args.scene), args.min_effect))
+    return 0
+
+
+def _where(args) -> int:
+    import json
+
+    from conformance.where import format_place, places
+    try:
+        found = places(args.algorithm)
+    except ValueError as exc:
+        return _error(str(exc))
+    for place in found.values():
+        print(json.dumps(place.to_json()) if args.json else format_place(place) + "\n")
     return 0
 
 

@@ -1,0 +1,135 @@
+"""Where an algorithm ID lives: its functions, its cases, its tests and its mutants.
+
+``conformance where LIGHT-07`` prints them. Each part is read from the one place that decides
+it, so the index cannot drift from the project:
+
+- **functions**: the functions of ``reference_impl/`` whose operator mutants count for the ID
+  (:func:`conformance.operator_mutants.generate`: the catalogue mutants' functions, and the
+  ``[functions]`` and ``[modules]`` tables of ``operator_mutants.toml``), so a function is
+  listed exactly where the mutation score judges it for that ID;
+- **cases**: the registry's cases of that ID, each with the module whose ``case()`` call
+  declared it;
+- **tests**: the test functions under ``tests/`` that name the ID in a string or call one of
+  its functions by name;
+- **mutants**: the catalogue's planted bugs of the ID and the number of operator mutants.
+"""
+from __future__ import annotations
+
+import ast
+from dataclasses import dataclass
+from pathlib import Path
+
+from conformance.catalogue import ALGORITHMS, BEYOND_COURSE, NO_ORACLE, title
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+@dataclass(frozen=True)
+class Place:
+    """Everything of one algorithm ID, each part sorted."""
+    algorithm: str
+    title: str
+    functions: tuple[str, ...]              # "reference_impl/...py:function"
+    cases: tuple[tuple[str, str, str], ...]  # (case key, oracle, declaring module's file)
+    tests: tuple[str, ...]                  # "tests/...py::test_name"
+    catalogue_mutants: tuple[str, ...]      # the catalogue's mutant ids
+    operator_mutants: int                   # operator mutants counted for the ID
+
+    def to_json(self) -> dict:
+        return {"algorithm": self.algorithm, "title": self.title,
+                "functions": list(self.functions),
+                "cases": [{"key": k, "oracle": o, "declared_in": d} for k, o, d in self.cases],
+                "tests": list(self.tests), "catalogue_mutants": list(self.catalogue_mutants),
+                "operator_mutants": self.operator_mutants}
+
+
+def known_ids() -> list[str]:
+    """Every ID of the catalogue, the course's first."""
+    return [*ALGORITHMS, *BEYOND_COURSE]
+
+
+def places(algorithms=None, root: Path = ROOT) -> dict[str, Place]:
+    """The :class:`Place` of each ID of ``algorithms`` (default: every catalogue ID).
+
+    >>> place = places(["LINE-02"])["LINE-02"]
+    >>> "reference_impl/raster/lines.py:bresenham_integer" in place.functions
+    True
+    """
+    from conformance.mutants import catalogue
+    from conformance.operator_mutants import generate
+    from conformance.registry import all_cases
+    wanted = list(algorithms or known_ids())
+    unknown = [a for a in wanted if a not in ALGORITHMS and a not in BEYOND_COURSE]
+    if unknown:
+        raise ValueError(f"{unknown[0]!r} is not an ID of the catalogue (ALGORITHMS.md, "
+                         f"conformance/catalogue.py), such as LINE-02 or LIGHT-07")
+    functions: dict[str, set[str]] = {a: set() for a in wanted}
+    operator_counts = dict.fromkeys(wanted, 0)
+    for generated in generate(root):
+        for algorithm in set(generated.algorithms) & set(wanted):
+            functions[algorithm].add(f"{generated.file}:{generated.function.split('.')[0]}")
+            operator_counts[algorithm] += 1
+    cases: dict[str, list[tuple[str, str, str]]] = {a: [] for a in wanted}
+    for case in all_cases():
+        if case.algorithm in cases:
+            cases[case.algorithm].append((case.key, case.oracle, _module_file(case.module)))
+    planted: dict[str, list[str]] = {a: [] for a in wanted}
+    for mutant in catalogue():
+        if mutant.algorithm in planted:
+            planted[mutant.algorithm].append(mutant.id)
+    tests = _tests_by_id(wanted, functions, root)
+    return {a: Place(a, title(a), tuple(sorted(functions[a])), tuple(sorted(cases[a])),
+                     tuple(sorted(tests[a])), tuple(sorted(planted[a])), operator_counts[a])
+            for a in wanted}
+
+
+def _module_file(module: str) -> str:
+    return module.replace(".", "/") + ".py"
+
+
+def _tests_by_id(wanted, functions, root: Path) -> dict[str, set[str]]:
+    """Test functions naming each ID in a string, or calling one of its functions by name."""
+    names = {a: {f.rsplit(":", 1)[1] for f in functions[a]} for a in wanted}
+    found: dict[str, set[str]] = {a: set() for a in wanted}
+    for path in sorted((root / "tests").rglob("test_*.py")):
+        relative = path.relative_to(root).as_posix()
+        for test, strings, called in _test_functions(path.read_text()):
+            for algorithm in wanted:
+                if any(algorithm in s for s in strings) or names[algorithm] & called:
+                    found[algorithm].add(f"{relative}::{test}")
+    return found
+
+
+def _test_functions(text: str):
+    """(name, string constants, names called) of each top-level ``test_*`` function."""
+    for node in ast.parse(text).body:
+        if isinstance(node, ast.FunctionDef) and node.name.startswith("test_"):
+            strings, called = set(), set()
+            for inner in ast.walk(node):
+                if isinstance(inner, ast.Constant) and isinstance(inner.value, str):
+                    strings.add(inner.value)
+                elif isinstance(inner, ast.Call):
+                    target = inner.func
+                    called.add(target.id if isinstance(target, ast.Name) else
+                               target.attr if isinstance(target, ast.Attribute) else "")
+            for decorator in node.decorator_list:      # parametrize ids and arguments
+                strings |= {c.value for c in ast.walk(decorator)
+                            if isinstance(c, ast.Constant) and isinstance(c.value, str)}
+            yield node.name, strings, called
+
+
+def format_place(place: Place) -> str:
+    """The text ``conformance where`` prints for one ID."""
+    lines = [f"{place.algorithm}  {place.title}"]
+    if place.algorithm in NO_ORACLE:
+        lines.append(f"  no oracle: {NO_ORACLE[place.algorithm]}")
+    lines.append(f"functions ({len(place.functions)}):")
+    lines += [f"  {f}" for f in place.functions]
+    lines.append(f"cases ({len(place.cases)}):")
+    lines += [f"  {key}  [{oracle}]  {declared}" for key, oracle, declared in place.cases]
+    lines.append(f"tests ({len(place.tests)}):")
+    lines += [f"  {t}" for t in place.tests]
+    lines.append(f"mutants: {len(place.catalogue_mutants)} in the catalogue, "
+                 f"{place.operator_mutants} operator mutants")
+    lines += [f"  {m}" for m in place.catalogue_mutants]
+    return "\n".join(lines)
