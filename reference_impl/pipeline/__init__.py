@@ -23,7 +23,6 @@ pipeline's boundary: the stages after it trust what they receive.
 from __future__ import annotations
 
 import dataclasses
-import inspect
 
 import numpy as np
 
@@ -37,11 +36,12 @@ from reference_impl.pipeline.illumination import lighting_viewer
 from reference_impl.pipeline.screen import check_fragments, screen_triangles, triangle_edges
 from reference_impl.pipeline.shading import Fragments
 from reference_impl.pipeline.world import world_triangles
-from reference_impl.scene.graph import instances
+from reference_impl.scene.graph import Instance, instances
 from reference_impl.scene.model import Camera, Scene
 from reference_impl.shading.lighting import check_light
 from reference_impl.shading.transparency import composite
 from reference_impl.visibility.backface import front_facing_mesh
+from reference_impl.visibility.stage import VisibilityStage, is_fragment_stage
 from reference_impl.visibility.zbuffer import fragments, zbuffer
 
 # Pixels shaded one by one (Gouraud, Phong, textures) at once: each carries its corners' values
@@ -51,8 +51,8 @@ PIXELS_PER_CHUNK = 1 << 16
 INTERPOLATIONS = ("perspective", "affine")
 
 
-def render(scene: Scene, rasterize=zbuffer, interpolation: str = "perspective",
-           clip_moment: str = "during") -> RenderResult:
+def render(scene: Scene, rasterize: VisibilityStage = zbuffer,
+           interpolation: str = "perspective", clip_moment: str = "during") -> RenderResult:
     """Render a scene: colour, depth (positive eye z, inf background), instance ids, normals,
     and the index of each pixel's triangle in its mesh (``triangle_ids``).
 
@@ -101,14 +101,15 @@ def camera_matrices(camera: Camera, width: int, height: int):
     return camera_from_world, ndc_from_camera
 
 
-def check_scene(scene: Scene):
+def check_scene(scene: Scene) -> list[Instance]:
     """Refuse, before any work, what the render cannot take: more instances than
     MAX_INSTANCES, a face whose vertex index is not one of its mesh's, uv coordinates not one
     pair a vertex, a render over the memory budget, a light the model cannot use (non-finite
     coordinates are refused by the first stage, on the world coordinates).
 
     This is the pipeline's boundary (a scene built in code has not been through the loader);
-    the stages after it trust what they receive.
+    the stages after it trust what they receive. Returns the scene's instances
+    (``scene.graph.instances``), which the stages are given: the graph is walked once a render.
 
     >>> import dataclasses
     >>> from reference_impl.scene.examples import one_triangle
@@ -140,10 +141,12 @@ def check_scene(scene: Scene):
     too_big = limits.budget_error(scene.width, scene.height, sum(faces), smooth, layers)
     if too_big:
         raise InvalidInputError(too_big)
+    return found
 
 
-def _render(scene: Scene, rasterize, interpolation: str, clip_moment: str) -> RenderResult:
-    check_scene(scene)
+def _render(scene: Scene, rasterize: VisibilityStage, interpolation: str, clip_moment: str,
+            found: list[Instance] | None = None) -> RenderResult:
+    found = check_scene(scene) if found is None else found
     if interpolation not in INTERPOLATIONS:
         raise InvalidInputError(f"interpolation: expected one of {', '.join(INTERPOLATIONS)},"
                                 f" got {interpolation!r}")
@@ -154,7 +157,7 @@ def _render(scene: Scene, rasterize, interpolation: str, clip_moment: str) -> Re
     if region is not None:
         if clip_moment == "after":
             return copy_window(_render(_without_region(scene), rasterize, interpolation,
-                                       "during"),
+                                       "during", found),
                                region_mask(region, scene.width, scene.height), scene.background)
         if clip_moment == "during":
             mask = region_mask(region, scene.width, scene.height)
@@ -166,7 +169,7 @@ def _render(scene: Scene, rasterize, interpolation: str, clip_moment: str) -> Re
     ndc_from_world = ndc_from_camera @ camera_from_world
     eye = projection.centre_of_projection(ndc_from_world)
     viewer = lighting_viewer(scene.camera, eye)
-    world = world_triangles(scene, viewer)
+    world = world_triangles(scene, viewer, found)
     # HSR-01. A face without area has no normal: culled with the back faces (so no test of
     # its area is needed after this one).
     visible = np.flatnonzero(front_facing_mesh(world.vertices, world.vertex_index, eye,
@@ -177,7 +180,7 @@ def _render(scene: Scene, rasterize, interpolation: str, clip_moment: str) -> Re
     bounds = check_fragments(screen, width, height)
     buffers = _rasterized(rasterize, screen, inv_w, depth_over_w, width, height, mask,
                           bounds)      # HSR-07
-    fragment = Fragments(scene, world, visible, attributes, inv_w, viewer, interpolation)
+    fragment = Fragments(scene, world, visible, attributes, inv_w, viewer, interpolation, found)
 
     # Tables over the rasterised triangles, the background a last row (the triangle -1 of its
     # pixels), each read once per pixel: the world face's id, whether the face is shaded pixel
@@ -259,20 +262,19 @@ def _without_region(scene: Scene) -> Scene:
     return dataclasses.replace(scene, clip_region=None)
 
 
-def _rasterized(rasterize, screen, inv_w, depth_over_w, width, height, mask, bounds):
-    """The visibility stage's buffers, with CLIP-06's mask (None: none) checked for every
-    fragment and the triangles' pixel boxes ``bounds`` handed over, where it takes them.
+def _rasterized(rasterize: VisibilityStage, screen, inv_w, depth_over_w, width, height, mask,
+                bounds):
+    """The visibility stage's buffers, with CLIP-06's mask (None: none) and the triangles'
+    pixel boxes ``bounds`` handed to a fragment stage (``visibility.stage``).
 
-    A visibility stage that takes no mask (painter, BSP, Warnock, ...) has its buffers cleared
-    outside it instead: each pixel is decided alone, so dropping the fragments outside the mask
-    or the pixels they made gives the same buffers.
+    Any other stage (painter, BSP, Warnock, ...) has its buffers cleared outside the mask
+    instead: each pixel is decided alone, so dropping the fragments outside the mask or the
+    pixels they made gives the same buffers.
     """
-    takes = inspect.signature(rasterize).parameters
-    extra = {"bounds": bounds} if "bounds" in takes else {}
-    if mask is not None and "mask" in takes:
-        extra["mask"] = mask
-    buffers = rasterize(screen, inv_w, depth_over_w, width, height, **extra)
-    if mask is not None and "mask" not in takes:
+    if is_fragment_stage(rasterize):
+        return rasterize(screen, inv_w, depth_over_w, width, height, mask=mask, bounds=bounds)
+    buffers = rasterize(screen, inv_w, depth_over_w, width, height)
+    if mask is not None:
         buffers.depth[~mask], buffers.triangle[~mask] = np.inf, -1
         buffers.weights[~mask] = 0
     return buffers

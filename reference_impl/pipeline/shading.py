@@ -8,7 +8,7 @@ import numpy as np
 
 from reference_impl.pipeline.illumination import lit, towards_viewer
 from reference_impl.pipeline.world import WorldTriangles, cross_of_columns
-from reference_impl.scene.graph import instances
+from reference_impl.scene.graph import Instance, instances
 from reference_impl.scene.model import SHADING_MODES, Scene
 from reference_impl.shading.smooth import interpolate
 from reference_impl.shading.texture import sample, screen_weights
@@ -32,9 +32,10 @@ class FaceShading:
     ([[0.5, 0.25, 0.0], [0.5, 0.25, 0.0]], [0.0, 0.0, 1.0])
     """
 
-    def __init__(self, scene: Scene, world: WorldTriangles, eye: np.ndarray):
+    def __init__(self, scene: Scene, world: WorldTriangles, eye: np.ndarray,
+                 found: list[Instance] | None = None):
         self.scene, self.world, self.eye = scene, world, eye
-        self.instances = instances(scene)
+        self.instances = instances(scene) if found is None else found
 
     def __call__(self, faces, added=True):
         """(colours, added, normals) of world faces ``faces`` (N,), each (N, 3) (added: None
@@ -120,14 +121,16 @@ class Fragments:
     ([[0.5, 0.25, 0.0]], [[0.0, 0.0, 1.0]])
     """
 
-    def __init__(self, scene, world, visible, attributes, inv_w, viewer, interpolation):
+    def __init__(self, scene, world, visible, attributes, inv_w, viewer, interpolation,
+                 found: list[Instance] | None = None):
         self.scene, self.world, self.visible = scene, world, visible
         self.attributes, self.inv_w, self.viewer = attributes, inv_w, viewer
         self.affine = interpolation == "affine"
-        self.materials = {i.id: scene.materials[i.material] for i in instances(scene)}
+        found = instances(scene) if found is None else found
+        self.materials = {i.id: scene.materials[i.material] for i in found}
         self.textured = {i: m.texture for i, m in sorted(self.materials.items())
                          if m.texture is not None}
-        self.faces = FaceShading(scene, world, viewer)
+        self.faces = FaceShading(scene, world, viewer, found)
 
     def per_pixel_faces(self) -> np.ndarray:
         """(F,) bool over the world faces: those shaded pixel by pixel (smooth or textured)."""

@@ -14,7 +14,7 @@ from reference_impl import limits
 from reference_impl.errors import InvalidInputError
 from reference_impl.geometry.transforms import to_homogeneous
 from reference_impl.pipeline.illumination import corner_values_of
-from reference_impl.scene.graph import instances
+from reference_impl.scene.graph import Instance, instances
 from reference_impl.scene.model import SHADING_MODES, Scene
 
 # Vertices transformed at once: a multiple of 3, the rows of one stack (see stacked_product).
@@ -149,11 +149,13 @@ def _transformed(points, target_from_source):
     return out
 
 
-def world_triangles(scene: Scene, eye: np.ndarray) -> WorldTriangles:
+def world_triangles(scene: Scene, eye: np.ndarray,
+                    found: list[Instance] | None = None) -> WorldTriangles:
     """Modelling transform; illumination at the corners for Gouraud and Phong (SHADE-02/03).
 
     ``eye`` is the homogeneous centre of projection; the view vector of a face points to it.
-    Flat and unlit faces are lit later, for those seen (:class:`FaceShading`).
+    Flat and unlit faces are lit later, for those seen (:class:`FaceShading`). ``found``: the
+    scene's instances, when the caller has them (default: ``instances(scene)``).
 
     >>> from reference_impl.scene.examples import one_triangle
     >>> world = world_triangles(one_triangle(), np.array([0, 0, 1.0, 0]))
@@ -161,7 +163,7 @@ def world_triangles(scene: Scene, eye: np.ndarray) -> WorldTriangles:
     ([[0, 1, 2]], [0], True)
     """
     parts, offset = [], 0
-    for instance in instances(scene):
+    for instance in instances(scene) if found is None else found:
         mesh, material = scene.meshes[instance.mesh], scene.materials[instance.material]
         vertices = _transformed(mesh.vertices, instance.world_from_object)
         faces = mesh.faces

@@ -2,8 +2,8 @@
 visible triangle it finds at a pixel is written into the Z-buffer's contract.
 
 A visibility stage (``pipeline.render``'s ``rasterize`` argument, an entry of
-``algorithms.VISIBILITY``) is called as ``stage(screen, inv_w, depth_over_w, width, height)``,
-with
+``algorithms.VISIBILITY``; its Protocol is ``visibility.stage.VisibilityStage``) is called as
+``stage(screen, inv_w, depth_over_w, width, height)``, with
 
 - ``screen``: (T, 3, 2) screen-space corners (x right, y down, pixel centres at +0.5);
 - ``inv_w``, ``depth_over_w``: (T, 3) 1/w and eye depth / w of each corner, the two quantities

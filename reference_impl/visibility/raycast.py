@@ -53,6 +53,7 @@ import numpy as np
 
 from reference_impl.errors import InvalidInputError, finite_array
 from reference_impl.visibility.buffers import show
+from reference_impl.visibility.stage import fragment_stage
 from reference_impl.visibility.zbuffer import DepthBuffers, empty_buffers
 
 CULL_MODES = ("back", "front", "none")
@@ -326,11 +327,14 @@ def _check(origins, directions, triangles, t_min, t_max, cull):
     return origins, directions, triangles, t_min, t_max
 
 
-def raycast(screen, inv_w, depth_over_w, width: int, height: int, mask=None) -> DepthBuffers:
+@fragment_stage
+def raycast(screen, inv_w, depth_over_w, width: int, height: int, mask=None,
+            bounds=None) -> DepthBuffers:
     """HSR-08 in the Z-buffer's place: one ray per pixel centre, the nearest hit.
 
     Same inputs and result as ``zbuffer.zbuffer`` (see the module docstring for the screen-space
-    rays), ``mask`` included (CLIP-06: no ray is cast where it is unset). A pixel centre exactly
+    rays), ``mask`` included (CLIP-06: no ray is cast where it is unset); ``bounds`` is not
+    read (a ray a pixel needs no pixel box). A pixel centre exactly
     on an edge is inside both triangles that share it (the test is inclusive, where the
     Z-buffer's top-left rule gives it to one).
 

@@ -20,6 +20,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from reference_impl.visibility.stage import fragment_stage
+
 FRAGMENTS_PER_CHUNK = 1 << 14     # fragments processed at once: their arrays stay in the cache
 TRIANGLES_PER_BLOCK = 1 << 15     # triangles set up at once, for the same reason
 SPANS_PER_BLOCK = 1 << 14         # and their spans (rows of their boxes): see _fragment_rows
@@ -219,8 +221,9 @@ def _weights(lam, i):
     return scaled / (scaled[0] + scaled[1] + scaled[2])
 
 
+@fragment_stage
 def zbuffer_simple(screen, inv_w, depth_over_w, width: int, height: int,
-                   mask=None) -> DepthBuffers:
+                   mask=None, bounds=None) -> DepthBuffers:
     """The course's Z-buffer, one triangle at a time (reference for ``zbuffer``).
 
     Parameters
@@ -231,6 +234,8 @@ def zbuffer_simple(screen, inv_w, depth_over_w, width: int, height: int,
         1/w and eye depth / w of each corner, the two quantities affine in screen space.
     mask : (H, W) bool array, optional
         CLIP-06 during conversion: a fragment is written only where the mask is set.
+    bounds : optional
+        Not read: the course's form computes each triangle's pixel box itself.
     """
     buffers = empty_buffers(width, height)
     edges = Edges.of(screen)
@@ -249,6 +254,7 @@ def zbuffer_simple(screen, inv_w, depth_over_w, width: int, height: int,
     return buffers
 
 
+@fragment_stage
 def zbuffer(screen, inv_w, depth_over_w, width: int, height: int, mask=None,
             bounds=None) -> DepthBuffers:
     """Vectorised Z-buffer: same inputs and result as :func:`zbuffer_simple`.

@@ -193,3 +193,47 @@ def test_render_shared_vertices_equal_separate_corners(shading):
     # (Gouraud's colours and normals differ: unshared corners have no vertex normal.)
     for name in ("ids", "depth") + (("color", "normals") if shading == "flat" else ()):
         np.testing.assert_array_equal(getattr(a, name), getattr(b, name))
+
+
+@pytest.mark.parametrize("name, moment", [("scene_graph", "during"), ("lit_gouraud", "during"),
+                                          ("gl_texture_bilinear", "during"),
+                                          ("gl_transparency", "during"),
+                                          ("gl_clip_star", "after")])
+def test_render_walks_the_scene_graph_once(monkeypatch, name, moment):
+    """The instances are found once a render (by check_scene) and handed to every stage:
+    flat and smooth shading, textures, transparency, a clip region applied after."""
+    import reference_impl.pipeline as pipeline
+    import reference_impl.pipeline.shading as shading
+    import reference_impl.pipeline.world as world
+    import reference_impl.scene.graph as graph
+    from conformance.scenes import scene as suite_scene
+    walks = []
+
+    def counted(scene):
+        walks.append(scene.name)
+        return graph.instances(scene)
+    for module in (pipeline, shading, world):
+        monkeypatch.setattr(module, "instances", counted)
+    render(suite_scene(name), clip_moment=moment)
+    assert len(walks) == 1
+
+
+def test_render_stage_contract_is_declared_not_inspected():
+    """The pipeline learns what a visibility stage takes from its declaration
+    (``visibility.stage.fragment_stage``), never from its signature."""
+    import ast
+    from pathlib import Path
+
+    import reference_impl.pipeline as pipeline
+    from reference_impl.visibility.raycast import raycast
+    from reference_impl.visibility.stage import is_fragment_stage
+    from reference_impl.visibility.warnock import warnock
+    from reference_impl.visibility.zbuffer import zbuffer
+    for path in Path(pipeline.__file__).parent.glob("*.py"):
+        imported = {alias.name for node in ast.walk(ast.parse(path.read_text()))
+                    if isinstance(node, (ast.Import, ast.ImportFrom))
+                    for alias in node.names} | {node.module for node in ast.walk(
+                        ast.parse(path.read_text())) if isinstance(node, ast.ImportFrom)}
+        assert "inspect" not in imported, path
+    assert [is_fragment_stage(s) for s in (zbuffer, zbuffer_simple, raycast, warnock)] == [
+        True, True, True, False]
