@@ -36,13 +36,14 @@ from reference_impl.pipeline.illumination import lighting_viewer
 from reference_impl.pipeline.screen import check_fragments, screen_triangles, triangle_edges
 from reference_impl.pipeline.shading import Fragments
 from reference_impl.pipeline.world import world_triangles
+from reference_impl.raster.triangles import fragments
 from reference_impl.scene.graph import Instance, instances
 from reference_impl.scene.model import Camera, Scene
 from reference_impl.shading.lighting import check_light
 from reference_impl.shading.transparency import composite
 from reference_impl.visibility.backface import front_facing_mesh
 from reference_impl.visibility.stage import VisibilityStage, is_fragment_stage
-from reference_impl.visibility.zbuffer import fragments, zbuffer
+from reference_impl.visibility.zbuffer import zbuffer
 
 # Pixels shaded one by one (Gouraud, Phong, textures) at once: each carries its corners' values
 # (about 300 bytes) through interpolation and lighting, so chunks bound the memory per pixel.

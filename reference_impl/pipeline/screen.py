@@ -12,7 +12,7 @@ from reference_impl.clip.homogeneous import clip_with_rounding
 from reference_impl.errors import InvalidInputError
 from reference_impl.geometry.transforms import to_homogeneous
 from reference_impl.pipeline.world import stacked_product
-from reference_impl.visibility.zbuffer import pixel_bounds
+from reference_impl.raster.triangles import pixel_bounds
 
 
 def screen_triangles(world, visible, camera_from_world, ndc_from_world, planes, width, height):

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from reference_impl.visibility.zbuffer import Edges
+from reference_impl.raster.triangles import Edges
 
 # Relative tolerance of the plane-side tests. A vertex on a plane (a shared vertex, a coplanar
 # neighbour) leaves a residual of a few units of rounding of the terms A x + B y + C - z (measured

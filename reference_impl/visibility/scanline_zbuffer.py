@@ -18,8 +18,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from reference_impl.raster.triangles import Edges
 from reference_impl.visibility.buffers import centre_weights, show, stage_inputs
-from reference_impl.visibility.zbuffer import DepthBuffers, Edges, empty_buffers, interpolate_depth
+from reference_impl.visibility.zbuffer import DepthBuffers, empty_buffers, interpolate_depth
 
 
 def row_spans(edges: Edges, screen, row: int, width: int, triangles=None):

@@ -35,9 +35,10 @@ from typing import Any
 
 import numpy as np
 
+from reference_impl.raster.triangles import Edges
 from reference_impl.visibility.buffers import centre_weights, show, stage_inputs
 from reference_impl.visibility.polygons import triangle_planes
-from reference_impl.visibility.zbuffer import DepthBuffers, Edges, empty_buffers, interpolate_depth
+from reference_impl.visibility.zbuffer import DepthBuffers, empty_buffers, interpolate_depth
 
 CASES = ("empty", "single", "surrounding", "pixel", "subdivided")
 

@@ -3,8 +3,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from reference_impl.raster.triangles import Edges
 from reference_impl.visibility.buffers import centre_weights, show, stage_inputs
-from reference_impl.visibility.zbuffer import Edges, empty_buffers, zbuffer
+from reference_impl.visibility.zbuffer import empty_buffers, zbuffer
 
 # A 4 x 2 band cut along its diagonal: triangle 0 above it (its top edge y = 0.5 through the
 # centres of row 0), triangle 1 below (its bottom edge y = 2.5 through the centres of row 2).

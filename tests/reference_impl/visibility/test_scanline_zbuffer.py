@@ -4,8 +4,9 @@ from __future__ import annotations
 import numpy as np
 from hypothesis import given, settings
 
+from reference_impl.raster.triangles import Edges
 from reference_impl.visibility.scanline_zbuffer import row_spans, scanline_zbuffer
-from reference_impl.visibility.zbuffer import Edges, zbuffer
+from reference_impl.visibility.zbuffer import zbuffer
 from tests.properties import examples
 from tests.reference_impl.visibility.hsr_cases import (
     TWO,

@@ -6,11 +6,10 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
+from reference_impl.raster.triangles import Edges
 from reference_impl.visibility.zbuffer import (
-    Edges,
     correct_weights,
     interpolate_depth,
-    pixel_bounds,
     zbuffer,
     zbuffer_simple,
 )
@@ -182,11 +181,6 @@ def test_zbuffer_perspective_correct_depth():
     np.testing.assert_allclose(buffers.weights.sum(axis=2)[buffers.triangle >= 0], 1.0)
 
 
-def test_pixel_bounds_half_open_ranges():
-    c0, c1, r0, r1 = pixel_bounds(np.array([[[0.5, 0.5], [2.5, 0.5], [0.5, 3.49]]]), 10, 10)
-    assert (c0[0], c1[0], r0[0], r1[0]) == (0, 3, 0, 3)
-
-
 triangles = st.lists(st.tuples(*[st.floats(-4, 20, allow_nan=False)] * 6), min_size=1,
                      max_size=12)
 
@@ -209,13 +203,13 @@ def test_zbuffer_vectorised_equals_simple(corners, seed):
 
 
 def test_zbuffer_chunks_give_the_same_result(monkeypatch):
-    import reference_impl.visibility.zbuffer as module
+    import reference_impl.raster.triangles as module
     rng = np.random.default_rng(3)
     screen = rng.uniform(-2, 34, (200, 3, 2))
     inv_w = rng.uniform(0.5, 1.5, (200, 3))
     whole = zbuffer(screen, inv_w, inv_w * 2, 32, 32)
     monkeypatch.setattr(module, "FRAGMENTS_PER_CHUNK", 97)
-    chunked = module.zbuffer(screen, inv_w, inv_w * 2, 32, 32)
+    chunked = zbuffer(screen, inv_w, inv_w * 2, 32, 32)
     np.testing.assert_array_equal(whole.triangle, chunked.triangle)
     np.testing.assert_array_equal(whole.depth, chunked.depth)
 
@@ -224,13 +218,13 @@ def test_zbuffer_chunks_give_the_same_result(monkeypatch):
 def test_zbuffer_blocks_of_spans_give_the_same_result(monkeypatch, spans):
     # Large triangles (boxes of up to 30 rows) cut into blocks of a few spans: the same
     # buffers, and the fragments still in drawing order.
-    import reference_impl.visibility.zbuffer as module
+    import reference_impl.raster.triangles as module
     rng = np.random.default_rng(11)
     screen = rng.uniform(-2, 34, (40, 3, 2))
     inv_w = rng.uniform(0.5, 1.5, (40, 3))
     simple = zbuffer_simple(screen, inv_w, inv_w * 2, 32, 32)
     monkeypatch.setattr(module, "SPANS_PER_BLOCK", spans)
-    blocked = module.zbuffer(screen, inv_w, inv_w * 2, 32, 32)
+    blocked = zbuffer(screen, inv_w, inv_w * 2, 32, 32)
     np.testing.assert_array_equal(simple.triangle, blocked.triangle)
     np.testing.assert_array_equal(simple.depth, blocked.depth)
     # every centre each triangle covers, triangle after triangle
@@ -270,7 +264,7 @@ def test_interpolate_depth_and_correct_weights_equal_the_sums_bit_for_bit():
 def test_zbuffer_ties_across_chunks_equal_simple(seed, chunk):
     # Coincident copies of triangles at equal depths, cut into chunks of any size: the first
     # drawn keeps every tied pixel, as in zbuffer_simple.
-    import reference_impl.visibility.zbuffer as module
+    import reference_impl.raster.triangles as module
     rng = np.random.default_rng(seed)
     base = np.round(rng.uniform(-2, 14, (4, 3, 2)) * 2) / 2
     screen = np.concatenate([base, base[::-1], base])
