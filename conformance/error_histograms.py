@@ -78,30 +78,3 @@ def summed(histograms: Iterable[dict | None]) -> dict | None:
         elif list(entry["edges"]) == total["edges"]:
             total["counts"] = [a + b for a, b in zip(total["counts"], entry["counts"])]
     return total
-
-
-def svg(entry: dict, label: str, width: int = 300, height: int = 90) -> str:
-    """A histogram as a small SVG bar chart: heights on a log scale (log10 of 1 + count, for
-    counts span orders of magnitude), each bar's lower edge under it and its count in its
-    tooltip.
-
-    >>> svg({"edges": [0.0, 0.5], "counts": [3, 0]}, "x").startswith('<svg class="histogram"')
-    True
-    """
-    from html import escape
-    counts, edges = entry["counts"], entry["edges"]
-    top = max((np.log10(1 + c) for c in counts), default=0) or 1.0
-    bar = width / max(len(counts), 1)
-    plot = height - 28
-    parts = [f'<svg class="histogram" width="{width}" height="{height}" role="img" '
-             f'aria-label="{escape(label)}"><title>{escape(label)}</title>']
-    for i, (count, edge) in enumerate(zip(counts, edges)):
-        tall = plot * np.log10(1 + count) / top
-        upper = f"{edges[i + 1]:g}" if i + 1 < len(edges) else "inf"
-        parts.append(f'<rect x="{i * bar + 1:.1f}" y="{14 + plot - tall:.1f}" '
-                     f'width="{bar - 2:.1f}" height="{tall:.1f}" fill="#4a78b5">'
-                     f"<title>[{edge:g}, {upper}): {count:,} pixels</title></rect>")
-        parts.append(f'<text x="{i * bar + bar / 2:.1f}" y="{height - 2}" font-size="8" '
-                     f'text-anchor="middle">{edge:g}</text>')
-    parts.append(f'<text x="2" y="10" font-size="9">{escape(label)}</text></svg>')
-    return "".join(parts)

@@ -144,7 +144,7 @@ def write_report(results: dict, out_dir: pathlib.Path) -> pathlib.Path:
         ``out_dir / "index.html"``.
     """
     from conformance.scaling import scaling_section
-    from conformance.sparklines import benchmark_charts, case_trends
+    from conformance.trends import benchmark_charts, case_trends
     out_dir = pathlib.Path(out_dir)
     (out_dir / "cases").mkdir(parents=True, exist_ok=True)
     cases = sorted(results.get("cases", []), key=_case_order)
@@ -818,7 +818,8 @@ def _details(details: dict) -> str:
 
 def _histograms(histograms, heading: str, note: str = "") -> str:
     """The per-pixel error's histograms (``conformance.error_histograms``) as SVG charts."""
-    from conformance.error_histograms import KINDS, svg
+    from conformance.charts import histogram_svg as svg
+    from conformance.error_histograms import KINDS
     if not isinstance(histograms, dict):
         return ""
     charts = "".join(svg(histograms[kind], label) for kind, label in KINDS.items()
@@ -1082,7 +1083,8 @@ def _summed_histograms(rows: list[dict], histograms: dict) -> dict:
 
 def _histogram_groups(rows: list[dict], histograms: dict, by: str, heading: str) -> str:
     """One pair of histograms for each value of ``rows``' field ``by`` (an oracle, an ID)."""
-    from conformance.error_histograms import KINDS, svg
+    from conformance.charts import histogram_svg as svg
+    from conformance.error_histograms import KINDS
     parts = []
     for name in sorted({row[by] for row in rows}):
         total = _summed_histograms([row for row in rows if row[by] == name], histograms)

@@ -1,4 +1,6 @@
-"""Regressions over time: speed steps located to a commit, accuracy that got worse.
+"""Regressions over time: speed steps located to a commit, accuracy that got worse; and the
+report's charts of them (each case's value over the runs, each benchmark over the commits,
+drawn by ``conformance.charts``).
 
 Speed is judged as asv judges it, on a noisy shared machine:
 
@@ -27,8 +29,11 @@ does not, the criterion changed.
 """
 from __future__ import annotations
 
+import html
 import json
 import math
+import os
+import pathlib
 import sqlite3
 import time
 from dataclasses import dataclass, field
@@ -36,6 +41,7 @@ from typing import Callable
 
 import numpy as np
 
+from conformance.charts import chart_svg, sparkline_svg
 from conformance.statuses import CRASH, FAIL, KNOWN_DIVERGENCE, PASS, QUALITY_WARNING, TIMEOUT
 
 # Two-sided significance of the U test. One benchmark group gives a handful of candidate splits a
@@ -404,3 +410,64 @@ def format_history(connection: sqlite3.Connection, case: str | None = None,
     if case and not lines:
         lines.append(f"case {case}: no recorded result")
     return "\n".join(lines) or "no change recorded (fewer than two runs, or nothing moved)"
+
+
+# ----------------------------------------------------------------------------- the report's charts
+
+def case_trends(out_dir: pathlib.Path) -> dict[str, str]:
+    """Per case key, the sparkline of its value over the complete runs in the store (only
+    for cases with two runs or more); {} when there is no store."""
+    path = pathlib.Path(out_dir) / "history.sqlite"
+    if not os.path.lexists(path):
+        return {}
+    from conformance.store import open_folder_store
+    connection = open_folder_store(out_dir)
+    try:
+        rows = connection.execute(
+            "SELECT c.key, r.commit_id, r.date, c.status, c.value FROM case_results c "
+            "JOIN runs r ON r.id = c.run_id WHERE r.complete = 1 ORDER BY r.date, r.id"
+        ).fetchall()
+    finally:
+        connection.close()
+    by_key: dict[str, list] = {}
+    for key, commit, date, status, value in rows:
+        by_key.setdefault(key, []).append((commit, date, status, value))
+    return {key: sparkline_svg([v for *_, v in runs], [s for _, _, s, _ in runs],
+                               [f"{c[:7]} {d[:19]}" for c, d, _, _ in runs])
+            for key, runs in by_key.items() if len(runs) > 1}
+
+
+def benchmark_charts(out_dir: pathlib.Path, benchmarks_dir: pathlib.Path | None = None) -> str:
+    """The HTML of the benchmark section: per group and oracle, a chart of the reference's and
+    the oracle's median time and one of the ratio, across commits, steps marked."""
+    path = pathlib.Path(out_dir) / "history.sqlite"
+    if not os.path.lexists(path):
+        return ""
+    from conformance.store import open_folder_store
+    connection = open_folder_store(out_dir)
+    try:
+        all_series = benchmark_series(connection)
+    finally:
+        connection.close()
+    blocks = []
+    for (group, oracle), series in all_series.items():
+        ratio = series["ratio"]
+        commits = [p.commit for p in ratio]
+        found = detect_steps(ratio)
+        steps = {s.index: s.regression for s in found}
+        labels = {p.label for p in series["oracle"] if p.label}
+        notes = "".join(f"<li>{'regression' if s.regression else 'improvement'} "
+                        f"&times;{s.factor:.2f} from <code>{html.escape(s.commit[:10])}</code> "
+                        f"(U test p = {s.p:.2g})</li>" for s in found)
+        blocks.append(
+            f'<section class="benchmark" id="bench-{html.escape(group)}-{html.escape(oracle)}">'
+            f"<h3>{html.escape(group)} vs {html.escape(oracle)}</h3>"
+            + chart_svg("median time per commit (ms)", commits,
+                        {"reference": [p.median * 1e3 for p in series["reference"]],
+                         oracle: [p.median * 1e3 for p in series["oracle"]]}, steps)
+            + chart_svg("ratio reference / oracle (median)", commits,
+                        {"ratio": [p.median for p in ratio]}, steps)
+            + (f"<p>Oracle versions: {html.escape(', '.join(sorted(labels)))}</p>"
+               if labels else "")
+            + (f"<ul>{notes}</ul>" if notes else "<p>No step detected.</p>") + "</section>")
+    return "\n".join(blocks)
