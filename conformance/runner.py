@@ -739,7 +739,8 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float | None = None,
             record, own = outcome
             if case.key not in kept:
                 seal(record)            # its checksum: an edit of results.json is seen
-            run["oracles"].update(own)
+            # By name, not by which queue answered first: the report's columns stay put.
+            run["oracles"] = dict(sorted({**run["oracles"], **own}.items()))
             opened = breaker.observe(record)
             if opened:
                 run["oracles"].setdefault(case.oracle, {})["circuit"] = opened

@@ -2,7 +2,9 @@
 
 A restructuring must not change behaviour: every case's status and value (and every other
 recorded field: metrics, rule counts, expectations, details, notes) must be identical before and
-after. Only the fields that measure time (``seconds``) may differ.
+after. Only the fields that measure time (``seconds``) may differ, with what depends on them or
+on the runs before: ``oracle_cache`` (whether an earlier run had the oracle's answer) and
+``checksum`` (the seal over the whole record, timings included).
 
 Usage::
 
@@ -22,12 +24,18 @@ import sys
 TIMING_SUFFIX = "seconds"
 
 
-def _untimed(value):
-    """``value`` without the keys that measure time, at every depth."""
+# A case's fields that differ between two runs of one commit: see the module docstring.
+RUN_DEPENDENT = ("oracle_cache", "checksum")
+
+
+def _untimed(value, top: bool = True):
+    """``value`` without the keys that measure time, at every depth (and at the top of a
+    case's record, without RUN_DEPENDENT)."""
     if isinstance(value, dict):
-        return {k: _untimed(v) for k, v in value.items() if not str(k).endswith(TIMING_SUFFIX)}
+        return {k: _untimed(v, False) for k, v in value.items()
+                if not str(k).endswith(TIMING_SUFFIX) and not (top and k in RUN_DEPENDENT)}
     if isinstance(value, list):
-        return [_untimed(v) for v in value]
+        return [_untimed(v, False) for v in value]
     return value
 
 
@@ -68,6 +76,9 @@ def differences(before: dict, after: dict) -> list[str]:
     >>> e = {"cases": [{"key": "k", "details": {"zbuffer_seconds": 0.1, "splits": 2}}]}
     >>> f = {"cases": [{"key": "k", "details": {"zbuffer_seconds": 0.3, "splits": 2}}]}
     >>> differences(e, f)
+    []
+    >>> g = {"cases": [{"key": "k", "oracle_cache": "hit", "checksum": "9f"}]}
+    >>> differences(g, {"cases": [{"key": "k", "oracle_cache": "miss", "checksum": "e6"}]})
     []
     >>> differences(a, {"cases": []})
     ['k: only in before']
