@@ -16,6 +16,7 @@ it, so the index cannot drift from the project:
 from __future__ import annotations
 
 import ast
+import functools
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -56,19 +57,15 @@ def places(algorithms=None, root: Path = ROOT) -> dict[str, Place]:
     True
     """
     from conformance.mutants import catalogue
-    from conformance.operator_mutants import generate
     from conformance.registry import all_cases
     wanted = list(algorithms or known_ids())
     unknown = [a for a in wanted if a not in ALGORITHMS and a not in BEYOND_COURSE]
     if unknown:
         raise ValueError(f"{unknown[0]!r} is not an ID of the catalogue (ALGORITHMS.md, "
                          f"conformance/catalogue.py), such as LINE-02 or LIGHT-07")
-    functions: dict[str, set[str]] = {a: set() for a in wanted}
-    operator_counts = dict.fromkeys(wanted, 0)
-    for generated in generate(root):
-        for algorithm in set(generated.algorithms) & set(wanted):
-            functions[algorithm].add(f"{generated.file}:{generated.function.split('.')[0]}")
-            operator_counts[algorithm] += 1
+    every_function, every_count = _operator_mutant_functions(root)
+    functions = {a: set(every_function.get(a, ())) for a in wanted}
+    operator_counts = {a: every_count.get(a, 0) for a in wanted}
     cases: dict[str, list[tuple[str, str, str]]] = {a: [] for a in wanted}
     for case in all_cases():
         if case.algorithm in cases:
@@ -81,6 +78,21 @@ def places(algorithms=None, root: Path = ROOT) -> dict[str, Place]:
     return {a: Place(a, title(a), tuple(sorted(functions[a])), tuple(sorted(cases[a])),
                      tuple(sorted(tests[a])), tuple(sorted(planted[a])), operator_counts[a])
             for a in wanted}
+
+
+@functools.cache
+def _operator_mutant_functions(root: Path) -> tuple[dict[str, frozenset[str]], dict[str, int]]:
+    """Per ID, the functions ("file:function") its operator mutants lie in, and their number;
+    once a process (generating the population parses every file of the reference)."""
+    from conformance.operator_mutants import generate
+    functions: dict[str, set[str]] = {}
+    counts: dict[str, int] = {}
+    for generated in generate(root):
+        for algorithm in generated.algorithms:
+            functions.setdefault(algorithm, set()).add(
+                f"{generated.file}:{generated.function.split('.')[0]}")
+            counts[algorithm] = counts.get(algorithm, 0) + 1
+    return {a: frozenset(f) for a, f in functions.items()}, counts
 
 
 def _module_file(module: str) -> str:

@@ -54,7 +54,11 @@ class _Scene:
 
     def __init__(self, screen, inv_w, depth_over_w):
         self.screen, self.inv_w, self.depth_over_w = screen, inv_w, depth_over_w
-        self.edges = Edges.of(screen)
+        self.edges = e = Edges.of(screen)
+        # Row-major copies of the edges' (T, 3) views: every quadrant gathers rows of them,
+        # which the corner-first layout of Edges makes slow.
+        self.x, self.y, self.dx, self.dy, self.top_left = (
+            np.ascontiguousarray(a) for a in (e.x, e.y, e.dx, e.dy, e.top_left))
         self.lo, self.hi = screen.min(axis=1), screen.max(axis=1)
         planes = triangle_planes(screen, inv_w, depth_over_w)
         self.a, self.b, self.c = planes.a, planes.b, planes.c
@@ -66,12 +70,15 @@ class _Scene:
     def covers(self, triangles, px, py):
         """(len(triangles), len(px)) coverage of points by triangles, and the (.., .., 3) edge
         values: the Z-buffer's rule (``Edges.covers``), broadcast over triangles x points."""
-        e = self.edges
-        x, y, dx, dy = (a[triangles][:, None, :] for a in (e.x, e.y, e.dx, e.dy))
-        edge = dx * (py[None, :, None] - y) - dy * (px[None, :, None] - x)
-        inside = np.all((edge > 0) | ((edge == 0) & e.top_left[triangles][:, None, :]), axis=2)
-        inside &= (e.area[triangles] > 0)[:, None]
+        edge = self._edge_values(triangles, px, py)
+        inside = np.all((edge > 0) | ((edge == 0) & self.top_left[triangles][:, None, :]), axis=2)
+        inside &= (self.edges.area[triangles] > 0)[:, None]
         return inside, edge
+
+    def _edge_values(self, triangles, px, py):
+        """The (len(triangles), len(px), 3) edge functions, the products of ``Edges.covers``."""
+        x, y, dx, dy = (a[triangles][:, None, :] for a in (self.x, self.y, self.dx, self.dy))
+        return dx * (py[None, :, None] - y) - dy * (px[None, :, None] - x)
 
     def potentially_visible(self, triangles, px, py):
         """The triangles that may cover a centre of the rectangle with corners (px, py)."""
@@ -79,8 +86,8 @@ class _Scene:
         inside_box = ((self.hi[t, 0] >= px[0]) & (self.lo[t, 0] <= px[1])
                       & (self.hi[t, 1] >= py[0]) & (self.lo[t, 1] <= py[2]))
         t = t[inside_box]
-        _, edge = self.covers(t, px, py)
-        outside = (edge < 0) | ((edge == 0) & ~self.edges.top_left[t][:, None, :])
+        edge = self._edge_values(t, px, py)
+        outside = (edge < 0) | ((edge == 0) & ~self.top_left[t][:, None, :])
         return t[~np.any(np.all(outside, axis=1), axis=1)]
 
     def depth_at(self, triangles, px, py):

@@ -10,6 +10,9 @@ from conformance.catalogue import NO_ORACLE
 from conformance.cli import main
 from conformance.where import format_place, known_ids, places
 
+# One worker runs the module: the operator mutants' mapping is generated once a process.
+pytestmark = pytest.mark.xdist_group(__name__)
+
 
 @pytest.fixture(scope="module")
 def every_place():
