@@ -30,6 +30,12 @@ its integral by quadrature (``scipy.integrate.quad``).
   per column from ``y = a x + b`` in rationals, truncated as C's ``(int)`` or rounded half up.
 - :func:`look_at_pose`: the look-at camera pose (right = up x backward, normalised; true up =
   backward x right) in 60-digit decimals, for up vectors nearly parallel to the view.
+- :func:`warnock_statistics`: Warnock's recursion (HSR-04) as the course states it, each
+  quadrant's polygon list and case decided in rationals at the corner centres of its block
+  (the rules of ``reference_impl/visibility/warnock.py``'s docstring: the screen box against
+  the rectangle R of the centres, an edge with every corner of R outside, the four corners
+  covered, the plane z_s = d/w - 1/w in front at the four corners), counting the quadrants of
+  each case and level.
 - :func:`texture_lookup`: SHADE-04's nearest and bilinear lookups with OpenGL 4.5's wrap modes
   (section 8.14.2 and table 8.20: ``repeat``, ``clamp`` to edge, ``mirror``ed repeat), the
   texel coordinates and blending weights in rationals.
@@ -393,6 +399,110 @@ def look_at_pose(position, target, up) -> np.ndarray | None:
         return pose
 
 
+def _edge_rules(corners):
+    """Per edge k (corner k+1 to k+2) of a counter-clockwise or clockwise triangle: (start,
+    direction, top-left) with the direction turned so that the inside is positive."""
+    (ax, ay), (bx, by), (cx, cy) = corners
+    turn = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
+    sign = 1 if turn > 0 else -1
+    rules = []
+    for k in range(3):
+        (x1, y1), (x2, y2) = corners[(k + 1) % 3], corners[(k + 2) % 3]
+        dx, dy = sign * (x2 - x1), sign * (y2 - y1)
+        rules.append((x1, y1, dx, dy, -dy > 0 or (dy == 0 and dx > 0)))
+    return rules, turn != 0
+
+
+def _edge_value(rule, x, y):
+    x1, y1, dx, dy, _ = rule
+    return dx * (y - y1) - dy * (x - x1)
+
+
+def warnock_statistics(screen, depth, width: int, height: int) -> dict:
+    """The quadrants of Warnock's recursion in each case (``empty``, ``single``, ``pixel``,
+    ``surrounding``, ``subdivided``) and per level, in rationals.
+
+    ``screen`` (T, 3, 2) window corners and ``depth`` (T, 3) their depths, under a parallel
+    projection (w = 1: z_s = depth - 1). A block of rows [r0, r1) x columns [c0, c1) is
+    judged at the corner centres of its rectangle R; it splits at the rounded-up middles into
+    up to four blocks, the first rows and columns first.
+
+    >>> stats = warnock_statistics([[[0, 0], [8, 0], [0, 8]], [[0, 0], [8, 0], [8, 8]]],
+    ...                            [[1, 1, 1], [2, 2, 2]], 8, 8)
+    >>> stats["surrounding"] > 0, stats["depth"]
+    (True, 3)
+    """
+    triangles = []
+    for corners, z in zip(screen, depth):
+        exact = [tuple(Fraction(float(v)) for v in corner) for corner in corners]
+        rules, alive = _edge_rules(exact)
+        if not alive:
+            continue
+        (x0, y0), (x1, y1), (x2, y2) = exact
+        za, zb, zc = (Fraction(float(v)) - 1 for v in z)
+        # z_s = A x + B y + C through the three corners (Cramer's rule)
+        det = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
+        a = ((zb - za) * (y2 - y0) - (zc - za) * (y1 - y0)) / det
+        b = ((x1 - x0) * (zc - za) - (x2 - x0) * (zb - za)) / det
+        triangles.append({"rules": rules, "plane": (a, b, za - a * x0 - b * y0),
+                          "lo": (min(x0, x1, x2), min(y0, y1, y2)),
+                          "hi": (max(x0, x1, x2), max(y0, y1, y2))})
+    counts = {"empty": 0, "single": 0, "surrounding": 0, "pixel": 0, "subdivided": 0}
+    levels: list[int] = []
+    deepest = 0
+    stack = [(0, height, 0, width, list(range(len(triangles))), 0)]
+    while stack:
+        r0, r1, c0, c1, candidates, level = stack.pop()
+        if level == len(levels):
+            levels.append(0)
+        levels[level] += 1
+        deepest = max(deepest, level)
+        half = Fraction(1, 2)
+        left, right, top, bottom = c0 + half, c1 - 1 + half, r0 + half, r1 - 1 + half
+        points = [(left, top), (right, top), (left, bottom), (right, bottom)]
+
+        def outside(rule, x, y):
+            value = _edge_value(rule, x, y)
+            return value < 0 or (value == 0 and not rule[4])
+
+        kept = [t for t in candidates
+                if triangles[t]["hi"][0] >= left and triangles[t]["lo"][0] <= right
+                and triangles[t]["hi"][1] >= top and triangles[t]["lo"][1] <= bottom
+                and not any(all(outside(rule, x, y) for x, y in points)
+                            for rule in triangles[t]["rules"])]
+        if not kept:
+            counts["empty"] += 1
+        elif len(kept) == 1:
+            counts["single"] += 1
+        elif r1 - r0 == 1 and c1 - c0 == 1:
+            counts["pixel"] += 1
+        elif _surrounding_in_front([triangles[t] for t in kept], points, outside):
+            counts["surrounding"] += 1
+        else:
+            counts["subdivided"] += 1
+            rm, cm = (r0 + r1 + 1) // 2, (c0 + c1 + 1) // 2
+            for rows in ((r0, rm), (rm, r1)):
+                for cols in ((c0, cm), (cm, c1)):
+                    if rows[1] > rows[0] and cols[1] > cols[0]:
+                        stack.append((*rows, *cols, kept, level + 1))
+    return {**counts, "levels": levels, "depth": deepest}
+
+
+def _surrounding_in_front(kept, points, outside) -> bool:
+    """Whether one polygon covers the four points and its plane lies, at the four points,
+    in front of (below) every other polygon's lowest value there."""
+    def z(t, x, y):
+        a, b, c = t["plane"]
+        return a * x + b * y + c
+    for k, t in enumerate(kept):
+        if all(not outside(rule, x, y) for x, y in points for rule in t["rules"]):
+            highest = max(z(t, x, y) for x, y in points)
+            if all(highest < min(z(o, x, y) for x, y in points)
+                   for j, o in enumerate(kept) if j != k):
+                return True
+    return False
+
+
 class ExactArithmeticOracle:
     """The definitions above behind the oracle protocol (``name``, ``capabilities``,
     ``available``).
@@ -404,7 +514,7 @@ class ExactArithmeticOracle:
     capabilities = frozenset({"ellipse_quadrant", "ellipse_region1_violations",
                               "gupta_sproull", "distance_filter", "texture_lookup",
                               "look_at_pose", "midpoint_circle_octant",
-                              "line_from_equation"})
+                              "line_from_equation", "warnock_statistics"})
 
     def available(self) -> tuple[bool, str]:
         try:
@@ -452,3 +562,7 @@ class ExactArithmeticOracle:
                            rounding: str = "truncate") -> list[tuple[int, int]] | None:
         """:func:`line_from_equation`."""
         return line_from_equation(x1, y1, x2, y2, rounding)
+
+    def warnock_statistics(self, screen, depth, width: int, height: int) -> dict:
+        """:func:`warnock_statistics`."""
+        return warnock_statistics(screen, depth, width, height)

@@ -334,6 +334,52 @@ def warnock_quadtree_counts(oracle) -> Measurement:
                        f"({pixel_quadrants} one-pixel quadrants)")
 
 
+
+def _warnock_sets(rng, grid: int):
+    """The sets of ``warnock_quadrant_cases``: (screen, depth, width, height), corners on a grid
+    of 1/grid pixel (grid 2: on pixel centres and pixel corners, where boxes and edges pass
+    exactly through the centres a quadrant is judged at)."""
+    for _ in range(WARNOCK_SETS):
+        for width, height in WARNOCK_SIZES:
+            screen, depth = _triangles(rng, WARNOCK_TRIANGLES, grid * max(width, height))
+            screen = np.minimum(screen / grid, [width, height])
+            u, v = screen[:, 1] - screen[:, 0], screen[:, 2] - screen[:, 0]
+            keep = u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0] > 0      # counter-clockwise
+            yield screen[keep], depth[keep], width, height
+
+
+@case("HSR-04", scene=f"{WARNOCK_SETS} random sets of {WARNOCK_TRIANGLES} triangles (seed "
+      f"{WARNOCK_SEED}) on 16x16 and 13x11 images, corners on the pixel grid and on the "
+      f"half-pixel grid", oracle="exact", metric="quadtree.renders_differing",
+      criterion=Exact(0),
+      # surrounding quadrants reached (measured: 284 over the 80 renders), so that the case
+      # with a depth comparison is among those compared
+      expect={"quadtree.surrounding": AtLeast(1)},
+      covers=("image-sizes", "exact-corners"),
+      description="HSR-04 Warnock's quadrants per case (empty, single, surrounding, one pixel, "
+                  "subdivided) and per level against the course's recursion decided exactly "
+                  "(oracles.exact_arithmetic.warnock_statistics): which polygons each "
+                  "quadrant keeps, not only the pixels it leaves.")
+def warnock_quadrant_cases(oracle) -> Measurement:
+    from reference_impl.visibility.warnock import warnock
+    rng = np.random.default_rng(WARNOCK_SEED)
+    differing, surrounding = 0, 0
+    first: list[dict] = []
+    for grid in (1, 2):
+        for k, (screen, depth, width, height) in enumerate(_warnock_sets(rng, grid)):
+            ours = warnock(screen, np.ones((len(screen), 3)), depth, width, height).statistics
+            exact = oracle.warnock_statistics(screen, depth, width, height)
+            surrounding += exact["surrounding"]
+            if ours != exact:
+                differing += 1
+                if len(first) < 5:
+                    first.append({"grid": grid, "set": k, "ours": ours, "exact": exact})
+    return Measurement({"quadtree.renders_differing": differing,
+                        "quadtree.surrounding": surrounding}, {},
+                       {"seed": WARNOCK_SEED, "first_differing": first}, {},
+                       f"Warnock's quadrant counts differ from the exact recursion's on "
+                       f"{differing} of {4 * WARNOCK_SETS} renders")
+
 RAY_SEED, RAY_TRIANGLES, RAYS_PER_TRIANGLE = 93, 60, 20     # coordinates k/8, |k| <= 16
 # t, u, v against the exact ones: measured 2.2e-16 relative at most (each a quotient of exact
 # dyadic terms, rounded once or twice); 1e-12 leaves rounding room, where a wrong formula or a
