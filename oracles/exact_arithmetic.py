@@ -399,23 +399,25 @@ def look_at_pose(position, target, up) -> np.ndarray | None:
         return pose
 
 
-def _edge_rules(corners):
-    """Per edge k (corner k+1 to k+2) of a counter-clockwise or clockwise triangle: (start,
-    direction, top-left) with the direction turned so that the inside is positive."""
-    (ax, ay), (bx, by), (cx, cy) = corners
-    turn = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
+def _edge_rules(corners, turn):
+    """Per edge k (corner k+1 to k+2) of a triangle whose corners turn by ``turn`` (its
+    shoelace): (start, direction, top-left), the direction turned so that the inside is
+    positive."""
     sign = 1 if turn > 0 else -1
     rules = []
     for k in range(3):
         (x1, y1), (x2, y2) = corners[(k + 1) % 3], corners[(k + 2) % 3]
         dx, dy = sign * (x2 - x1), sign * (y2 - y1)
         rules.append((x1, y1, dx, dy, -dy > 0 or (dy == 0 and dx > 0)))
-    return rules, turn != 0
+    return rules
 
 
-def _edge_value(rule, x, y):
-    x1, y1, dx, dy, _ = rule
-    return dx * (y - y1) - dy * (x - x1)
+def _outside(rule, x, y) -> bool:
+    """Whether (x, y) is outside an edge: its function negative, or 0 on an edge that is not
+    top or left."""
+    x1, y1, dx, dy, top_left = rule
+    value = dx * (y - y1) - dy * (x - x1)
+    return value < 0 or (value == 0 and not top_left)
 
 
 def warnock_statistics(screen, depth, width: int, height: int) -> dict:
@@ -435,40 +437,35 @@ def warnock_statistics(screen, depth, width: int, height: int) -> dict:
     triangles = []
     for corners, z in zip(screen, depth):
         exact = [tuple(Fraction(float(v)) for v in corner) for corner in corners]
-        rules, alive = _edge_rules(exact)
-        if not alive:
+        turn = shoelace(exact)
+        if turn == 0:
             continue
         (x0, y0), (x1, y1), (x2, y2) = exact
         za, zb, zc = (Fraction(float(v)) - 1 for v in z)
-        # z_s = A x + B y + C through the three corners (Cramer's rule)
-        det = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0)
-        a = ((zb - za) * (y2 - y0) - (zc - za) * (y1 - y0)) / det
-        b = ((x1 - x0) * (zc - za) - (x2 - x0) * (zb - za)) / det
-        triangles.append({"rules": rules, "plane": (a, b, za - a * x0 - b * y0),
+        # z_s = A x + B y + C through the three corners (Cramer's rule; the determinant is the
+        # shoelace)
+        a = ((zb - za) * (y2 - y0) - (zc - za) * (y1 - y0)) / turn
+        b = ((x1 - x0) * (zc - za) - (x2 - x0) * (zb - za)) / turn
+        triangles.append({"rules": _edge_rules(exact, turn), "plane": (a, b, za - a * x0 - b * y0),
                           "lo": (min(x0, x1, x2), min(y0, y1, y2)),
                           "hi": (max(x0, x1, x2), max(y0, y1, y2))})
     counts = {"empty": 0, "single": 0, "surrounding": 0, "pixel": 0, "subdivided": 0}
     levels: list[int] = []
     deepest = 0
     stack = [(0, height, 0, width, list(range(len(triangles))), 0)]
+    half = Fraction(1, 2)
     while stack:
         r0, r1, c0, c1, candidates, level = stack.pop()
         if level == len(levels):
             levels.append(0)
         levels[level] += 1
         deepest = max(deepest, level)
-        half = Fraction(1, 2)
         left, right, top, bottom = c0 + half, c1 - 1 + half, r0 + half, r1 - 1 + half
         points = [(left, top), (right, top), (left, bottom), (right, bottom)]
-
-        def outside(rule, x, y):
-            value = _edge_value(rule, x, y)
-            return value < 0 or (value == 0 and not rule[4])
-
         kept = [t for t in candidates
                 if triangles[t]["hi"][0] >= left and triangles[t]["lo"][0] <= right
                 and triangles[t]["hi"][1] >= top and triangles[t]["lo"][1] <= bottom
-                and not any(all(outside(rule, x, y) for x, y in points)
+                and not any(all(_outside(rule, x, y) for x, y in points)
                             for rule in triangles[t]["rules"])]
         if not kept:
             counts["empty"] += 1
@@ -476,7 +473,7 @@ def warnock_statistics(screen, depth, width: int, height: int) -> dict:
             counts["single"] += 1
         elif r1 - r0 == 1 and c1 - c0 == 1:
             counts["pixel"] += 1
-        elif _surrounding_in_front([triangles[t] for t in kept], points, outside):
+        elif _surrounding_in_front([triangles[t] for t in kept], points):
             counts["surrounding"] += 1
         else:
             counts["subdivided"] += 1
@@ -488,14 +485,14 @@ def warnock_statistics(screen, depth, width: int, height: int) -> dict:
     return {**counts, "levels": levels, "depth": deepest}
 
 
-def _surrounding_in_front(kept, points, outside) -> bool:
+def _surrounding_in_front(kept, points) -> bool:
     """Whether one polygon covers the four points and its plane lies, at the four points,
     in front of (below) every other polygon's lowest value there."""
     def z(t, x, y):
         a, b, c = t["plane"]
         return a * x + b * y + c
     for k, t in enumerate(kept):
-        if all(not outside(rule, x, y) for x, y in points for rule in t["rules"]):
+        if all(not _outside(rule, x, y) for x, y in points for rule in t["rules"]):
             highest = max(z(t, x, y) for x, y in points)
             if all(highest < min(z(o, x, y) for x, y in points)
                    for j, o in enumerate(kept) if j != k):
