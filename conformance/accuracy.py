@@ -14,7 +14,7 @@ import json
 import math
 from dataclasses import dataclass, field
 
-from conformance.report import status_counts
+from conformance.statuses import status_counts
 
 # The columns of a case row, in the order every format writes them.
 COLUMNS = ("algorithm", "oracle", "key", "scene", "metric", "value", "criterion", "band",

@@ -25,7 +25,7 @@ from typing import Any
 
 import numpy as np
 
-from conformance.report import case_slug
+from conformance.records import case_slug
 from conformance.statuses import JUDGED
 from conformance.triangulation import describe, key_matrix, key_splits
 from reference_impl.framebuffer import RenderResult

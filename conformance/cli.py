@@ -58,7 +58,7 @@ def main(argv=None) -> int:
     run.add_argument("--timeout", type=seconds, default=None,
                      help="seconds allowed for a case's oracle calls, and apart for its "
                           "measurement (default: each oracle's own, measured: "
-                          "conformance.runner.DEFAULT_TIMEOUTS, 300 for the measurement)")
+                          "conformance.executor.DEFAULT_TIMEOUTS, 300 for the measurement)")
     run.add_argument("--algorithm", action="append",
                      help="only the cases of this algorithm ID or family (repeatable)")
     run.add_argument("--stop-on-failure", action="store_true",
@@ -126,7 +126,7 @@ def main(argv=None) -> int:
     compare.add_argument("--json", action="store_true", help="print one JSON object")
     compare.add_argument("--timeout", type=seconds, default=None,
                          help="seconds allowed for the oracle's render (default: the oracle's "
-                              "own, conformance.runner.DEFAULT_TIMEOUTS)")
+                              "own, conformance.executor.DEFAULT_TIMEOUTS)")
     compare.add_argument("--print-scene", action="store_true",
                          help="a mesh file: print the TOML of the scene it is framed in first")
     check = commands.add_parser("check", help="load and render one scene with the reference only")
@@ -148,7 +148,8 @@ def main(argv=None) -> int:
     index.add_argument("algorithm", nargs="+", help="catalogue IDs, such as LIGHT-07")
     index.add_argument("--json", action="store_true", help="print one JSON object an ID")
     args = parser.parse_args(argv)
-    _die_with_launcher()
+    from conformance.workers import die_with_launcher
+    die_with_launcher()
     from conformance.healing import FolderNotWritable
     from conformance.records import ResultsError
     from conformance.registry import CaseModuleError
@@ -221,7 +222,7 @@ def _run(args) -> int:
 
 def _subject_problem(name: str, oracles: list[str]) -> str | None:
     """Why ``--subject name`` cannot be judged (with ``--oracle oracles``), or None."""
-    from conformance.runner import oracle_status
+    from conformance.workers import oracle_status
     from oracles import ORACLES, oracle_class
     if name not in ORACLES:
         return f"--subject: unknown oracle {name!r}; known: {', '.join(ORACLES)}"
@@ -316,18 +317,6 @@ def _verdict(args, counts, index, summary: str) -> int:
     return 1 if any(counts[s] for s in FAILING) or regressed else 0
 
 
-def _die_with_launcher():
-    """A run started by ``conformance mutants`` dies with it (the launcher sets the variable to
-    its pid; it is removed here so that nothing this process starts inherits it)."""
-    launcher = os.environ.pop(LAUNCHER_PID, None)
-    if launcher and launcher.isdigit():
-        from conformance.runner import die_with_parent
-        die_with_parent(int(launcher))
-
-
-LAUNCHER_PID = "CONFORMANCE_LAUNCHER_PID"
-
-
 def _load_and_render(name: str, lit_and_unlit: bool):
     """(scene, reference, unlit reference or None, the TOML of a mesh file's scene or None), or
     a one-line error message."""
@@ -395,13 +384,13 @@ def _compare_one(args, name: str, scene, reference, unlit_reference):
     """``name``'s render of the scene, measured and judged: (exit status, the result object,
     the judgement, the render), or (exit status, {"status", "reason"}, None, None) where the
     oracle gave no render to judge."""
-    from conformance.compare import judge, measure, render_in_worker, visibility_level
-    from conformance.runner import default_timeout
+    from conformance.compare import judge, measure, visibility_level
+    from conformance.executor import LocalExecutor, default_timeout
     from conformance.statuses import CRASH, NOT_SUPPORTED, SKIPPED
     from oracles import get_oracle
     # The oracle renders in a worker process, stopped after --timeout seconds: a hanging or
     # crashing renderer costs one line, never the command.
-    kind, value = render_in_worker(name, scene, args.timeout or default_timeout(name))
+    kind, value = LocalExecutor().render(name, scene, args.timeout or default_timeout(name))
     failed = {"unavailable": (3, SKIPPED, f"oracle {name} is not available: {value}"),
               "not-supported": (4, NOT_SUPPORTED,
                                 f"{scene.source}: not supported by {name}: {value}")}
@@ -454,8 +443,7 @@ def _compare_several(args, names, scene, reference, unlit_reference, scene_text)
     when none fails and one crashed, else 0."""
     from conformance import jsonsafe
     from conformance.agreement import REFERENCE, oracle_sides, scene_agreement
-    from conformance.report import worst_status
-    from conformance.statuses import CRASH, FAIL
+    from conformance.statuses import CRASH, FAIL, worst_status
     results, renders, judgements = {}, {REFERENCE: reference}, {}
     for name in names:
         _, result, judged, render = _compare_one(args, name, scene, reference, unlit_reference)
@@ -677,7 +665,7 @@ def _operator_mutants_locked(args, drawn, population: int, current: set[str]) ->
 
 
 def _doctor(args) -> int:
-    from conformance.runner import oracle_status
+    from conformance.workers import oracle_status
     from oracles import ORACLES, oracle_origin
     for name, status in oracle_status(list(ORACLES)).items():
         origin = oracle_origin(name)

@@ -8,7 +8,6 @@ agree on every scene.
 from __future__ import annotations
 
 import dataclasses
-from typing import Any, cast
 
 import numpy as np
 
@@ -26,7 +25,7 @@ from conformance.scene_checks import (
 from conformance.verdict import Judgement, judge_checks
 from reference_impl.framebuffer import RenderResult
 from reference_impl.pipeline import camera_matrices
-from reference_impl.scene.model import Node, Scene
+from reference_impl.scene.model import Scene
 from reference_impl.visibility.raycast import camera_rays
 
 
@@ -132,82 +131,6 @@ def rebuild_tree(scene: Scene, flat: tuple[list, list]) -> Scene:
     for node, children in zip(nodes, edges):
         node.children = [nodes[i] for i in children]
     return dataclasses.replace(scene, root=nodes[0])
-
-
-def die_with_parent() -> None:
-    """Ask Linux to kill this process when its parent dies (prctl PR_SET_PDEATHSIG, SIGKILL).
-
-    Called first thing in a worker process (an oracle render here, a case in the runner), so
-    that a killed run leaves no orphan holding a GL context; elsewhere than Linux it does
-    nothing, and the timeout still holds.
-
-    >>> die_with_parent()            # in this process too: it returns, and does nothing visible
-    """
-    try:
-        import ctypes
-        import signal
-        libc = ctypes.CDLL(None, use_errno=True)
-        libc.prctl(1, int(signal.SIGKILL), 0, 0, 0)          # 1 = PR_SET_PDEATHSIG
-    except (OSError, AttributeError):                         # not Linux: the timeout still holds
-        pass
-
-
-def _oracle_worker(name: str, scene: Scene, flat: tuple, connection):
-    """In the worker: the oracle's render of ``scene``, or why not, sent as (kind, value)."""
-    die_with_parent()
-    try:
-        scene = rebuild_tree(scene, flat)
-        from oracles import NotSupported, get_oracle
-        from oracles.base import SceneOracle
-        # A 3D oracle's name: the callers send only those (a 2D one fails at .render, below).
-        oracle = cast(SceneOracle, get_oracle(name))
-        ok, why = oracle.available()
-        if not ok:
-            connection.send(("unavailable", why))
-            return
-        try:
-            connection.send(("ok", oracle.render(scene)))
-        except NotSupported as exc:
-            connection.send(("not-supported", str(exc)))
-    except BaseException as exc:    # anything the renderer raises ends as one line
-        connection.send(("error", f"render failed: {type(exc).__name__}: {exc}"))
-    finally:
-        connection.close()
-
-
-def render_in_worker(name: str, scene: Scene, timeout: float) -> tuple[str, Any]:
-    """The oracle ``name``'s render of ``scene`` in a worker process, within ``timeout`` s.
-
-    Returns ``("ok", RenderResult)``, or ``(kind, message)`` with kind one of "unavailable",
-    "not-supported", "error" (an exception, a crash, or no result within the timeout). The worker
-    is a new interpreter (the tree is sent flat: pickling a 10,000-deep tree would exceed
-    pickle's recursion), killed when the time is up, and dies with its parent.
-    """
-    import multiprocessing
-    # spawn, not fork: a parent that already holds a GL context (llvmpipe's threads) would
-    # leave the forked child waiting on a lock no thread will release.
-    context = multiprocessing.get_context("spawn")
-    receiver, sender = context.Pipe(duplex=False)
-    bare = dataclasses.replace(scene, root=Node("<root>"))
-    worker = context.Process(target=_oracle_worker, args=(name, bare, flat_tree(scene), sender),
-                             daemon=True)
-    worker.start()
-    sender.close()
-    try:
-        if not receiver.poll(timeout):
-            return "error", f"no render within --timeout {timeout:g} s (the worker was stopped)"
-        try:
-            return receiver.recv()
-        except (EOFError, OSError):
-            worker.join(5)
-            return "error", f"the worker crashed (exit status {worker.exitcode})"
-        except Exception as exc:   # a result that cannot be unpickled
-            return "error", f"unreadable result ({type(exc).__name__}: {exc})"
-    finally:
-        receiver.close()
-        if worker.is_alive():
-            worker.kill()
-        worker.join(5)
 
 
 def compare_renders(reference: RenderResult, oracle: RenderResult,

@@ -24,10 +24,12 @@ import sys
 import tempfile
 import time
 import tomllib
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 from typing import Any
+
+from conformance.executor import LocalExecutor
+from conformance.workers import run_command
 
 ROOT = Path(__file__).resolve().parent.parent
 CATALOGUE = Path(__file__).resolve().parent / "mutant_catalogue"
@@ -174,9 +176,9 @@ def run_cases(copy: Path, selections: list[str], timeout: float,
     in the copy (this subprocess contains the mutant: no worker per oracle to start), stopping
     at the first failure, into the copy's own folder (its lock is the copy's, never
     the main report folder's); the records of ``results.json``. The run dies with this process
-    (``CONFORMANCE_LAUNCHER_PID``: a killed ``conformance mutants`` leaves no run behind, and
-    the run's workers die with the run), and after ``limit`` seconds (by default four cases'
-    ``timeout`` and two minutes of start-up), when it counts as a timeout."""
+    (:func:`conformance.workers.run_command`: a killed ``conformance mutants`` leaves no run
+    behind, and the run's workers die with the run), and after ``limit`` seconds (by default
+    four cases' ``timeout`` and two minutes of start-up), when it counts as a timeout."""
     selection = selections[0] if len(selections) == 1 else \
         f"{selections[0]}+{len(selections) - 1}"
     limit = timeout * 4 + 120 if limit is None else limit
@@ -185,16 +187,12 @@ def run_cases(copy: Path, selections: list[str], timeout: float,
     # The copy reads the project's oracle cache: a mutant changes the reference alone, so every
     # oracle answer it asks for is found there (conformance.oracle_cache).
     environment = {**os.environ, "PYTHONPATH": str(copy), "MESA_SHADER_CACHE_DISABLE": "true",
-                   "CONFORMANCE_LAUNCHER_PID": str(os.getpid()),
                    ENVIRONMENT: str(cache_dir() or "off")}
     command = [sys.executable, "-m", "conformance.cli", "run",
                *(part for name in selections for part in ("--algorithm", name)),
                "--out", str(out), "--timeout", str(timeout), "--stop-on-failure", "--quiet",
                "--no-report", "--in-process"]
-    try:
-        subprocess.run(command, cwd=copy, env=environment, capture_output=True,
-                       timeout=limit)
-    except subprocess.TimeoutExpired:
+    if not run_command(command, cwd=copy, environment=environment, timeout=limit):
         return [{"key": f"(the whole {selection} run)", "status": "timeout",
                  "reason": "the mutant's run did not finish"}]
     try:
@@ -223,14 +221,13 @@ def run_mutants(mutants: list[Mutant], out_dir: Path, timeout: float = 120.0, jo
     def run_one(mutant):
         call_if_any(progress, "started", mutant)
         return run_mutant(mutant, timeout)
-    with ThreadPoolExecutor(max(1, jobs)) as pool:
-        futures = [pool.submit(run_one, mutant) for mutant in mutants]
-        for index, (mutant, future) in enumerate(zip(mutants, futures)):
-            record = future.result()
-            records.append(record)
-            finished(mutant, f"[{index + 1:>{len(str(len(mutants)))}}/{len(mutants)}] "
-                     f"{record['status']:<8} {record['algorithm']:<8} {record['id']:<32} "
-                     f"{record['killed_by'] or record['equivalent'] or record['reason']}"[:160])
+
+    def on_outcome(mutant, record):
+        records.append(record)
+        finished(mutant, f"[{len(records):>{len(str(len(mutants)))}}/{len(mutants)}] "
+                 f"{record['status']:<8} {record['algorithm']:<8} {record['id']:<32} "
+                 f"{record['killed_by'] or record['equivalent'] or record['reason']}"[:160])
+    LocalExecutor(jobs=jobs).run_mutants(mutants, run_one, on_outcome)
     duration = round(time.perf_counter() - started, 1)
     if keep_others:
         records = _with_previous(records, out_dir / "mutants.json")

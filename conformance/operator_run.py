@@ -17,11 +17,11 @@ from __future__ import annotations
 import json
 import shutil
 import time
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
+from conformance.executor import LocalExecutor
 from conformance.mutants import ROOT, copy_project, run_stages
 from conformance.operator_mutants import OperatorMutant, mutated_source
 
@@ -162,17 +162,16 @@ def run_sample(mutants: list[OperatorMutant], out_dir: Path, *, sample: int, see
     def run_one(mutant):
         call_if_any(progress, "started", mutant)
         return run_operator_mutant(mutant, cases_by_id, timeout, root)
-    records = []
-    with ThreadPoolExecutor(max(1, jobs)) as pool:
-        futures = [pool.submit(run_one, mutant) for mutant in mutants]
-        width = len(str(len(mutants)))
-        for index, (mutant, future) in enumerate(zip(mutants, futures)):
-            record = future.result()
-            records.append(record)
-            finished(mutant, f"[{index + 1:>{width}}/{len(mutants)}] {record['status']:<10} "
-                     f"{','.join(mutant.algorithms):<18} {mutant.where} "
-                     f"{mutant.before!r}->{mutant.after!r} "
-                     f"{record['killed_by'] or record['reason']}"[:200])
+    records: list[dict] = []
+    width = len(str(len(mutants)))
+
+    def on_outcome(mutant, record):
+        records.append(record)
+        finished(mutant, f"[{len(records):>{width}}/{len(mutants)}] {record['status']:<10} "
+                 f"{','.join(mutant.algorithms):<18} {mutant.where} "
+                 f"{mutant.before!r}->{mutant.after!r} "
+                 f"{record['killed_by'] or record['reason']}"[:200])
+    LocalExecutor(jobs=jobs).run_mutants(mutants, run_one, on_outcome)
     head: dict[str, Any] = {"sample": sample, "seed": seed, "module": module,
                             "population": population,
                             "duration_s": round(time.perf_counter() - started, 1)}

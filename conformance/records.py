@@ -1,4 +1,4 @@
-"""``results.json`` as data to check: its shape, and a checksum sealing each case's record.
+"""``results.json`` as data: written whole, read back checked, each case's record sealed.
 
 A results file is read back by ``conformance report``, ``merge`` and ``run --resume``, and may
 have been edited by hand, truncated or produced by something else. :func:`check_results` says
@@ -22,8 +22,37 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import re
+from pathlib import Path
+
+from conformance import jsonsafe
 
 CHECKSUM = "checksum"
+RESULTS_NAME = "results.json"
+
+
+def slug(text: str) -> str:
+    """``text`` as a file or anchor name: every run of other characters than letters, digits,
+    ``.``, ``_`` and ``-`` made one ``-`` (not unique: :func:`case_slug` is).
+
+    >>> slug("HSR-07 / vtk")
+    'HSR-07-vtk'
+    """
+    return re.sub(r"[^A-Za-z0-9._-]+", "-", str(text)).strip("-") or "case"
+
+
+def case_slug(key) -> str:
+    """The file and anchor name of a case key, unique for distinct keys: a key that slugging
+    changes gets the start of its SHA-256 appended, so ``a b`` and ``a-b`` get two pages.
+
+    >>> case_slug("a-b"), case_slug("a b")
+    ('a-b', 'a-b-c8687a08')
+    """
+    text = str(key)
+    slugged = slug(text)
+    if slugged == text:
+        return slugged
+    return f"{slugged}-{hashlib.sha256(text.encode('utf-8', 'surrogatepass')).hexdigest()[:8]}"
 
 
 def checksum(record: dict) -> str:
@@ -63,6 +92,14 @@ def seal_problem(record: dict) -> str | None:
     except (TypeError, ValueError):        # not strict JSON: it cannot have been sealed
         pass
     return "its checksum does not match its content (edited since it was written)"
+
+
+def write_results(results: dict, path: Path):
+    """Write ``results`` as strict JSON to ``path`` atomically
+    (:func:`conformance.healing.write_atomically`); the run has sealed each record with its
+    checksum (:func:`seal`) as it came."""
+    from conformance.healing import write_atomically
+    write_atomically(jsonsafe.dumps(results, indent=1), Path(path))
 
 
 class ResultsError(ValueError):

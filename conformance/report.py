@@ -13,16 +13,15 @@ exception messages and oracle versions, which may contain anything.
 """
 from __future__ import annotations
 
-import hashlib
 import html
 import json
 import math
 import pathlib
-import re
 from urllib.parse import quote
 
 from conformance import operator_report
 from conformance.catalogue import FAMILIES, NO_ORACLE, by_family, title
+from conformance.records import case_slug, slug
 from conformance.statuses import (
     CRASH,
     FAIL,
@@ -34,6 +33,7 @@ from conformance.statuses import (
     SKIPPED,
     STATUSES,
     TIMEOUT,
+    status_counts,
 )
 
 # Background and text colour of each status badge.
@@ -60,12 +60,6 @@ MEANINGS = {
     TIMEOUT: "the case ran past its time limit",
 }
 
-# Worst first: a matrix cell takes the colour of the worst status of its cases and lists its
-# counts in this order. Not-supported and skipped judged nothing, so they rank below pass and
-# colour a cell only when it holds nothing else: ranked above pass, they painted HSR-07 x
-# pyrender "not-supported" over its 102 passing cases, and a reader took the Z-buffer for
-# unjudged (issue 23). The counts beside the colour keep the unjudged cases in sight.
-SEVERITY = (CRASH, TIMEOUT, FAIL, QUALITY_WARNING, KNOWN_DIVERGENCE, PASS, NOT_SUPPORTED, SKIPPED)
 # The matrix cells' names of the statuses, short so that a cell's counts fit a narrow column.
 SHORT = {PASS: "pass", FAIL: "fail", QUALITY_WARNING: "warn", KNOWN_DIVERGENCE: "div",
          NOT_SUPPORTED: "n/s", SKIPPED: "skip", CRASH: "crash", TIMEOUT: "timeout"}
@@ -230,40 +224,8 @@ def _esc(text) -> str:
     return html.escape(str(text), quote=True)
 
 
-def _slug(text: str) -> str:
-    return re.sub(r"[^A-Za-z0-9._-]+", "-", str(text)).strip("-") or "case"
-
-
-def case_slug(key) -> str:
-    """The file and anchor name of a case key, unique for distinct keys: a key that slugging
-    changes gets the start of its SHA-256 appended, so ``a b`` and ``a-b`` get two pages.
-
-    >>> case_slug("a-b"), case_slug("a b")
-    ('a-b', 'a-b-c8687a08')
-    """
-    text = str(key)
-    slug = _slug(text)
-    if slug == text:
-        return slug
-    return f"{slug}-{hashlib.sha256(text.encode('utf-8', 'surrogatepass')).hexdigest()[:8]}"
-
-
 def _page_name(entry: dict) -> str:
     return f"{case_slug(entry.get('key', 'case'))}.html"
-
-
-def _rank(status: str) -> int:
-    # An unknown status ranks as the worst: a report must never make it look harmless.
-    return SEVERITY.index(status) if status in SEVERITY else -1
-
-
-def worst_status(statuses) -> str:
-    """The worst of ``statuses`` by :data:`SEVERITY` (an unknown one is worse than any).
-
-    >>> worst_status(["pass", "not-supported", "fail"]), worst_status(["pass", "odd"])
-    ('fail', 'odd')
-    """
-    return min(statuses, key=_rank)
 
 
 def _case_order(entry: dict):
@@ -588,24 +550,9 @@ def _matrix_row(algorithm: str, oracles: list[str], cells: dict, covered: bool,
     head = (f'<a href="algorithms/{_esc(quote(_algorithm_page_name(algorithm)))}" '
             f'title="every case of {_esc(algorithm)}, its figures and bands">{_esc(algorithm)}</a>'
             if covered else _esc(algorithm))
-    return (f'<tr id="{_esc(_slug(algorithm))}"{row_class} data-algorithm="{_esc(algorithm)}" '
+    return (f'<tr id="{_esc(slug(algorithm))}"{row_class} data-algorithm="{_esc(algorithm)}" '
             f'data-family="{_esc(_family(algorithm))}"><td>{head}</td>'
             f'<td class="title">{label}</td>{tds}</tr>')
-
-
-def status_counts(statuses) -> dict[str, int]:
-    """How many of ``statuses`` are of each status, worst first (:data:`SEVERITY`; an unknown
-    status before all, as :func:`_rank` ranks it): the first key is the one a cell shows.
-
-    >>> status_counts(["pass", "not-supported", "pass", "fail"])
-    {'fail': 1, 'pass': 2, 'not-supported': 1}
-    >>> next(iter(status_counts(["not-supported", "pass"])))
-    'pass'
-    """
-    counts: dict[str, int] = {}
-    for status in statuses:
-        counts[str(status)] = counts.get(str(status), 0) + 1
-    return dict(sorted(counts.items(), key=lambda item: (_rank(item[0]), item[0])))
 
 
 def _matrix_cell(algorithm: str, oracle: str, entries: list[dict]) -> str:
@@ -633,7 +580,7 @@ def _matrix_cell(algorithm: str, oracle: str, entries: list[dict]) -> str:
 
 
 def _cell_anchor(algorithm: str, oracle: str) -> str:
-    return f"cell-{_slug(algorithm)}-{_slug(oracle)}"
+    return f"cell-{slug(algorithm)}-{slug(oracle)}"
 
 
 def _cell_lists(cases: list[dict]) -> str:
@@ -964,7 +911,7 @@ def _mutation_cell(algorithm: str, tally: dict | None) -> str:
         return '<td class="cell" title="no mutant of this algorithm">&mdash;</td>'
     status = PASS if tally["killed"] == tally["total"] else FAIL
     background, colour = COLOURS[status]
-    return (f'<td class="cell"><a href="mutants.html#{_esc(_slug(algorithm))}" '
+    return (f'<td class="cell"><a href="mutants.html#{_esc(slug(algorithm))}" '
             f'style="background:{background};color:{colour}">'
             f"{tally['killed']}/{tally['total']}</a></td>")
 
@@ -1022,7 +969,7 @@ def _anchor(mutant: dict, first: dict) -> str:
     """The matrix links to an algorithm's first mutant row."""
     if first.get(mutant["algorithm"]) != mutant["id"]:
         return ""
-    return f' id="{_esc(_slug(mutant["algorithm"]))}"'
+    return f' id="{_esc(slug(mutant["algorithm"]))}"'
 
 
 
@@ -1148,7 +1095,7 @@ def _algorithm_page(algorithm: str, table, images: dict, histograms: dict,
         f'<a href="../oracles/{_esc(quote(_oracle_page_name(cell["oracle"])))}">'
         f"{_esc(cell['oracle'])}</a>", cell) for cell in table.summary)
     body = [
-        f'<p><a href="../index.html#{_esc(_slug(algorithm))}">&larr; back to the report</a></p>',
+        f'<p><a href="../index.html#{_esc(slug(algorithm))}">&larr; back to the report</a></p>',
         f"<h1>{_esc(heading)}</h1>",
         f"<p>Commit {_esc(run.get('commit', 'unknown'))}, {_esc(run.get('date', 'unknown'))}: "
         f"{len(table.cases)} cases against {len(table.summary)} oracles. The same table as "
@@ -1201,7 +1148,7 @@ def _algorithm_mutation(algorithm: str, mutants: dict | None, operators: dict | 
     """The ID's mutation scores, when a mutation run left its results in the folder."""
     parts = []
     if mutants and mutants.get("total"):
-        parts.append(f'<a href="../mutants.html#{_esc(_slug(algorithm))}">planted bugs</a>: '
+        parts.append(f'<a href="../mutants.html#{_esc(slug(algorithm))}">planted bugs</a>: '
                      f"<strong>{mutants['killed']}/{mutants['total']}</strong> killed by the "
                      f"conformance cases ({mutants.get('equivalent', 0)} equivalent apart)")
     if operators and operators.get("total"):

@@ -236,7 +236,7 @@ def merge_results(folders, out: Path) -> dict:
     # Each shard saw some oracles of a scene: the agreement is computed again from the union of
     # their saved renders (the reference's, the same in every shard, once).
     merged["agreement"] = run_agreement(out / FOLDER, merged["cases"])
-    from conformance.runner import write_results
+    from conformance.records import write_results
     write_results(merged, out / "results.json")
     return merged
 

@@ -2,7 +2,7 @@
 
 The subject is a 3D oracle (built-in or another package's entry point, ``oracles.ORACLES``)
 whose render stands where the reference's stood in the 3D scene cases: every case whose
-measurement compares a scene's render with an oracle's (:data:`SUBJECT_MEASURES`, the tables of
+measurement compares a scene's render with an oracle's (``SUBJECT_MEASURES``, the tables of
 ``conformance.cases.geometry_3d``) is run with the subject's render against the same production
 oracles, with the same criteria. The cases that measure the reference's own internals (culling
 alone, its ray caster, its lighting terms) have no subject counterpart and are left out.
@@ -22,14 +22,15 @@ without a subject, the subject's method with one, and a subject that lacks it is
 there ("not provided" in its grades).
 
 The subject's name reaches the oracles' worker processes through :data:`SUBJECT_ENV` (they are
-spawned with the parent's environment), which :func:`conformance.scenes.reference_render` reads.
+spawned with the parent's environment), which
+:func:`conformance.scene_renders.reference_render` reads.
 """
 from __future__ import annotations
 
 import contextlib
 import dataclasses
 import os
-from collections.abc import Iterable
+from collections.abc import Collection, Iterable
 
 from conformance.registry import Case
 from conformance.statuses import FAILING, JUDGED, NOT_SUPPORTED
@@ -137,12 +138,12 @@ def subject_render(name: str, scene: Scene, reference: RenderResult) -> RenderRe
                                           for field in GEOMETRY_FIELDS})
 
 
-def subject_cases(cases: Iterable[Case], subject: str) -> list[Case]:
-    """The cases of ``cases`` a subject is judged by: those measured by
-    :data:`SUBJECT_MEASURES` and those judging a function of the protocol (``judges``),
-    against an oracle other than the subject itself."""
-    from conformance.cases.geometry_3d import SUBJECT_MEASURES
-    return [case for case in cases if (case.measure in SUBJECT_MEASURES or case.judges)
+def subject_cases(cases: Iterable[Case], subject: str, measures: Collection) -> list[Case]:
+    """The cases of ``cases`` a subject is judged by: those measured by one of ``measures``
+    (the measurements that compare a scene's render with an oracle's:
+    ``conformance.cases.geometry_3d.SUBJECT_MEASURES``) and those judging a function of the
+    protocol (``judges``), against an oracle other than the subject itself."""
+    return [case for case in cases if (case.measure in measures or case.judges)
             and case.oracle != subject]
 
 

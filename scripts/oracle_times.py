@@ -1,4 +1,4 @@
-"""Measure each oracle's own time, for the per-oracle default timeouts of conformance.runner.
+"""Measure each oracle's own time, for the per-oracle default timeouts of conformance.executor.
 
     python scripts/oracle_times.py [ORACLE...] [--json FILE]
 

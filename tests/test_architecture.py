@@ -7,7 +7,9 @@
   third-party package but numpy, except the one mesh-file reader (trimesh parses files there);
 - no module of the three packages imports another's private name (``_name``): what two modules
   share is public, with its docstring (a private module, such as a package's ``_checks``, may
-  be imported by its own package).
+  be imported by its own package);
+- no import cycle among the modules of the three packages: the layers of the harness (judging,
+  running, recording, reporting) each import only those below them.
 
 Imports inside functions count as much as those at the top of a module.
 """
@@ -94,6 +96,61 @@ def _modules(package: str) -> list[Path]:
 
 def _package_of(path: Path) -> str:
     return ".".join(path.relative_to(ROOT).parts[:-1])
+
+
+def _module_name(path: Path) -> str:
+    parts = path.relative_to(ROOT).with_suffix("").parts
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def import_graph(sources: dict[str, tuple[str, str]]) -> dict[str, set[str]]:
+    """Module -> the modules of ``sources`` it imports (at the top or inside a function);
+    ``sources`` maps a module's name to (its source, its package). An import of a name from a
+    module counts as an import of the module.
+
+    >>> import_graph({"p.a": ("from p.b import f", "p"), "p.b": ("import os", "p")})
+    {'p.a': {'p.b'}, 'p.b': set()}
+    """
+    graph: dict[str, set[str]] = {name: set() for name in sources}
+    for name, (source, package) in sources.items():
+        for _, imported in imported_names(source, package):
+            target = imported if imported in sources else imported.rpartition(".")[0]
+            if target in sources and target != name:
+                graph[name].add(target)
+    return graph
+
+
+def import_cycle(graph: dict[str, set[str]]) -> list[str]:
+    """One cycle of ``graph`` as the modules along it (the first again at the end), or [].
+
+    >>> import_cycle({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": set()})
+    ['a', 'b', 'c', 'a']
+    >>> import_cycle({"a": {"b"}, "b": set()})
+    []
+    """
+    done: set[str] = set()         # modules whose every import has been followed
+    for start in sorted(graph):
+        if start in done:
+            continue
+        path, unseen = [start], [iter(sorted(graph[start]))]
+        while unseen:
+            following = next(unseen[-1], None)
+            if following is None:
+                done.add(path.pop())
+                unseen.pop()
+            elif following in path:
+                return path[path.index(following):] + [following]
+            elif following not in done:
+                path.append(following)
+                unseen.append(iter(sorted(graph[following])))
+    return []
+
+
+def test_no_import_cycle():
+    sources = {_module_name(path): (path.read_text(), _package_of(path))
+               for package in PROJECT_PACKAGES for path in _modules(package)}
+    cycle = import_cycle(import_graph(sources))
+    assert not cycle, "import cycle: " + " -> ".join(cycle)
 
 
 @pytest.mark.parametrize("path", _modules("oracles"), ids=lambda p: p.name)

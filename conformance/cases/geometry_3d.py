@@ -39,7 +39,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from conformance import scenes
+from conformance import scene_renders, scenes
 from conformance.compare import depth_along_normal
 from conformance.criteria import AtMost, Exact, KnownDivergence
 from conformance.images import signed_to_rgb
@@ -71,20 +71,20 @@ def measure_scene(oracle, scene: str, unlit_colour: bool) -> Measurement:
     """Coverage, ids, depth and colour of the oracle's render of ``scene`` against the
     reference's, with the counts of each divergence rule; the two renders go with it, for the
     run's agreement across oracles (``conformance.agreement``)."""
-    measured, images = scenes.comparison(oracle, scene, unlit_colour)
+    measured, images = scene_renders.comparison(oracle, scene, unlit_colour)
     measured = dict(measured)
     if oracle.name in DEPTH_EXTRA:
         key = (oracle.name, scene, subject_name())
         if key not in _along_normal:    # the scene's three checks share it, as the comparison
             _along_normal[key] = depth_along_normal(scenes.scene(scene),
-                                                    scenes.reference_render(scene),
-                                                    scenes.oracle_render(oracle, scene))
+                                                    scene_renders.reference_render(scene),
+                                                    scene_renders.oracle_render(oracle, scene))
         measured[DEPTH_ALONG_NORMAL] = _along_normal[key]
-    result = geometry_measurement(measured, images, scenes.visibility_level(oracle, scene))
-    result.details["render_seconds"] = scenes.render_seconds(oracle, scene)
-    result.details["error_histograms"] = scenes.error_histograms(oracle, scene, unlit_colour)
-    result.renders = {scene: {"reference": scenes.reference_render(scene),
-                              oracle.name: scenes.oracle_render(oracle, scene)}}
+    result = geometry_measurement(measured, images, scene_renders.visibility_level(oracle, scene))
+    result.details["render_seconds"] = scene_renders.render_seconds(oracle, scene)
+    result.details["error_histograms"] = scene_renders.error_histograms(oracle, scene, unlit_colour)
+    result.renders = {scene: {"reference": scene_renders.reference_render(scene),
+                              oracle.name: scene_renders.oracle_render(oracle, scene)}}
     return result
 
 
@@ -123,9 +123,9 @@ def _check(algorithm: str, oracle: str, scene: str, check: str, description: str
 def measure_culling_alone(oracle, scene: str) -> Measurement:
     """Backface culling with no depth test at all (every depth equal, so the triangle order
     decides), against the oracle's lit colour: one convex object needs nothing more."""
-    reference = scenes.reference_render(scene)
+    reference = scene_renders.reference_render(scene)
     culled = render(scenes.scene(scene), rasterize=_culling_only)
-    theirs = scenes.oracle_render(oracle, scene)
+    theirs = scene_renders.oracle_render(oracle, scene)
     measured, error = lit_errors(culled.color, reference, theirs, "culled")
     measured["culled.pixels_differing_from_zbuffer"] = int(
         np.any(culled.color != reference.color, axis=-1).sum())
@@ -148,7 +148,7 @@ def receding_ratio(scene_name: str):
     grown by L * depth along the receding direction,
     so ``L = (extent / pixels per unit - front size) / (depth * |cos or sin of the direction|)``
     on each axis. The course: cavalier keeps receding lengths (L = 1), cabinet halves them."""
-    scene, image = scenes.scene(scene_name), scenes.reference_render(scene_name)
+    scene, image = scenes.scene(scene_name), scene_renders.reference_render(scene_name)
     camera = scene.camera
     per_unit = scene.height / (2 * camera.ymag)
     rows, cols = np.nonzero(image.coverage)

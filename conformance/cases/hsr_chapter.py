@@ -47,7 +47,7 @@ import functools
 
 import numpy as np
 
-from conformance import metrics, scenes
+from conformance import metrics, scene_renders, scenes
 from conformance.criteria import AtMost, Exact, KnownDivergence
 from conformance.measurement import Measurement
 from conformance.registry import case
@@ -118,7 +118,7 @@ def buffer_differences(buffers, reference) -> dict:
     metrics, and ``zbuffer.depth_differs``: pixels where both show the same triangle at
     different depths.
 
-    >>> from reference_impl.visibility.zbuffer import DepthBuffers
+    >>> from reference_impl.visibility.stage import DepthBuffers
     >>> a = DepthBuffers(np.array([[1.0, 2.0, np.inf]]), np.array([[0, 1, -1]]), None)
     >>> b = DepthBuffers(np.array([[1.0, 2.5, np.inf]]), np.array([[0, 1, -1]]), None)
     >>> buffer_differences(a, b)["zbuffer.depth_differs"]
@@ -137,7 +137,7 @@ def measure_algorithm(oracle, algorithm: str, scene: str, simple: bool = False) 
     count of each divergence rule."""
     result, buffers, seconds = algorithm_render(algorithm, scene, simple)
     _, reference, zbuffer_seconds = algorithm_render("zbuffer", scene)
-    theirs = scenes.oracle_render(oracle, scene)
+    theirs = scene_renders.oracle_render(oracle, scene)
     measured = metrics.silhouette(result.coverage, theirs.coverage, result.edges)
     measured.update(metrics.band_against_geometry(result.coverage, theirs.coverage, result.edges,
                                                   result.triangles))

@@ -49,7 +49,7 @@ import functools
 
 import numpy as np
 
-from conformance import metrics, scenes
+from conformance import metrics, scene_renders, scenes
 from conformance.criteria import AtMost, Exact, KnownDivergence
 from conformance.images import signed_to_rgb
 from conformance.lit_colour import blend_errors, lit_errors
@@ -67,14 +67,14 @@ MAX_BAND, MEAN_BAND = 1.0, 0.25
 @functools.lru_cache(maxsize=8)
 def _variant(name: str, interpolation: str = "perspective", clip_moment: str = "during"):
     if (interpolation, clip_moment) == ("perspective", "during"):
-        return scenes.reference_render(name)
+        return scene_renders.reference_render(name)
     return render(scenes.scene(name), interpolation=interpolation, clip_moment=clip_moment)
 
 
 def measure_colour(oracle, scene: str, interpolation: str = "perspective") -> Measurement:
     """GL's lit colour against the reference's render (``interpolation`` of its colours and
     texture coordinates), in 1/255 steps where both see the same object, facet edges left out."""
-    reference, theirs = _variant(scene, interpolation), scenes.oracle_render(oracle, scene)
+    reference, theirs = _variant(scene, interpolation), scene_renders.oracle_render(oracle, scene)
     measured, error = lit_errors(reference.color, reference, theirs)
     ids = metrics.ids(reference.ids, theirs.ids, reference.depth, theirs.depth, reference.edges)
     measured["ids.mismatch_unexplained"] = ids["ids.mismatch_unexplained"]
@@ -92,7 +92,8 @@ def measure_transparency(oracle, scene: str) -> Measurement:
     the rounding bound of the layers blended there: the excess of the error over 0.5 (1 + L)
     (``conformance.lit_colour.blend_errors``)."""
     measured = measure_colour(oracle, scene)
-    reference, theirs = scenes.reference_render(scene), scenes.oracle_render(oracle, scene)
+    reference = scene_renders.reference_render(scene)
+    theirs = scene_renders.oracle_render(oracle, scene)
     blended, layers, on_edge = blend_errors(scenes.scene(scene), reference, theirs)
     measured.metrics.update(blended)
     measured.rules["facet edge (transparency bound)"] = on_edge
@@ -118,7 +119,7 @@ def _is_convex(polygon) -> bool:
 def measure_clip(oracle, scene: str) -> Measurement:
     """Each moment of clipping against GL's scissor or stencil, and the moments against the
     mask during conversion (the default)."""
-    theirs = scenes.oracle_render(oracle, scene)
+    theirs = scene_renders.oracle_render(oracle, scene)
     renders = _moments(scene)
     during = renders["during"]
     measured, images = {}, {"oracle": theirs.color}

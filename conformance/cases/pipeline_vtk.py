@@ -35,7 +35,7 @@ Thresholds:
 """
 from __future__ import annotations
 
-from conformance import metrics, scenes
+from conformance import metrics, scene_renders, scenes
 from conformance.criteria import AtMost
 from conformance.images import signed_to_rgb
 from conformance.lit_colour import LIT_THRESHOLD_STEPS, lit_errors, per_fragment_errors
@@ -47,8 +47,8 @@ from conformance.scene_checks import VTK_MEASURED, vtk_colour_checks
 def measure_lighting(oracle, scene: str, per_pixel: bool = False) -> Measurement:
     """VTK's lit colour against the reference's flat render, and (``per_pixel``) against the
     course's model evaluated at each pixel's own surface point with VTK's viewer."""
-    model, reference = scenes.scene(scene), scenes.reference_render(scene)
-    theirs = scenes.oracle_render(oracle, scene)
+    model, reference = scenes.scene(scene), scene_renders.reference_render(scene)
+    theirs = scene_renders.oracle_render(oracle, scene)
     if per_pixel:
         measured, flat_map, pixel_map = per_fragment_errors(model, reference, theirs)
     else:

@@ -44,7 +44,7 @@ import functools
 
 import numpy as np
 
-from conformance import metrics, scenes
+from conformance import metrics, scene_renders, scenes
 from conformance.compare import depth_along_normal
 from conformance.criteria import AtMost, Exact
 from conformance.measurement import Measurement
@@ -127,7 +127,7 @@ def band_against_inclusive(ours: RenderResult, theirs_coverage: np.ndarray) -> d
 def measure_raycast(oracle, scene: str) -> Measurement:
     """The ray casting render of ``scene`` against the oracle's: coverage, ids, depth; and, as
     details, against the reference's own Z-buffer."""
-    ours, theirs = raycast_render(scene), scenes.oracle_render(oracle, scene)
+    ours, theirs = raycast_render(scene), scene_renders.oracle_render(oracle, scene)
     measured = metrics.silhouette(ours.coverage, theirs.coverage, ours.edges)
     measured.update(band_against_inclusive(ours, theirs.coverage))
     measured.update(metrics.ids(ours.ids, theirs.ids, ours.depth, theirs.depth, ours.edges))
@@ -135,7 +135,7 @@ def measure_raycast(oracle, scene: str) -> Measurement:
     if oracle.name in DEPTH_EXTRA:
         measured["depth.max_rel_along_normal"] = depth_along_normal(scenes.scene(scene), ours,
                                                                     theirs)
-    zbuffer = scenes.reference_render(scene)
+    zbuffer = scene_renders.reference_render(scene)
     versus = metrics.silhouette(ours.coverage, zbuffer.coverage, ours.edges)
     versus.update(metrics.ids(ours.ids, zbuffer.ids, ours.depth, zbuffer.depth, ours.edges))
     versus.update(metrics.depth(ours.depth, zbuffer.depth, ours.ids == zbuffer.ids))
@@ -178,7 +178,7 @@ def measure_world_rays(oracle, scene: str, search: str = "bvh",
     ids_differ = both & (ours.ids != theirs.ids)
     near = np.zeros(len(positions), bool)           # on an edge: asked of the mismatches only
     differ = np.flatnonzero(cover_differ | ids_differ)
-    edges = scenes.reference_render(scene).edges
+    edges = scene_renders.reference_render(scene).edges
     assert edges is not None, "the reference's renders keep their edges"
     near[differ] = distance_to_segments(positions[differ], edges[:, 0],
                                         edges[:, 1]) <= metrics.EDGE_EPSILON_PX

@@ -20,7 +20,7 @@ Thresholds (measured 2026-12-17, pyrender 0.1.45, Mesa 22.3.6 llvmpipe on OSMesa
 """
 from __future__ import annotations
 
-from conformance import metrics, scenes
+from conformance import metrics, scene_renders, scenes
 from conformance.criteria import AtMost, Exact
 from conformance.images import signed_to_rgb
 from conformance.lit_colour import lit_errors
@@ -38,7 +38,8 @@ def unlit_colour_bound(scene: str) -> float:
 
 def measure_texture(oracle, scene: str) -> Measurement:
     """pyrender's FLAT textured colour against the reference's unlit render, in 1/255 steps."""
-    reference, theirs = scenes.unlit_reference_render(scene), scenes.oracle_render(oracle, scene)
+    reference = scene_renders.unlit_reference_render(scene)
+    theirs = scene_renders.oracle_render(oracle, scene)
     measured, error = lit_errors(reference.color, reference, theirs)
     ids = metrics.ids(reference.ids, theirs.ids, reference.depth, theirs.depth, reference.edges)
     measured["ids.mismatch_unexplained"] = ids["ids.mismatch_unexplained"]

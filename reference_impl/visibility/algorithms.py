@@ -22,9 +22,10 @@ import numpy as np
 from reference_impl.visibility.bsp import bsp, bsp_simple
 from reference_impl.visibility.painter import painter, painter_simple
 from reference_impl.visibility.scanline_zbuffer import scanline_zbuffer
+from reference_impl.visibility.stage import DepthBuffers
 from reference_impl.visibility.warnock import warnock
 from reference_impl.visibility.watkins import watkins
-from reference_impl.visibility.zbuffer import DepthBuffers, zbuffer, zbuffer_simple
+from reference_impl.visibility.zbuffer import zbuffer, zbuffer_simple
 
 VISIBILITY = {
     "zbuffer": zbuffer,                                                   # HSR-07

@@ -35,7 +35,7 @@ from reference_impl.visibility.polygons import (
     split,
     triangle_pieces,
 )
-from reference_impl.visibility.zbuffer import DepthBuffers
+from reference_impl.visibility.stage import DepthBuffers
 
 CANDIDATES = 5
 EYE = np.array([0.0, 0.0, -1.0, 0.0])     # the viewer of window coordinates: z_s = -inf

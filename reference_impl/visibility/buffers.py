@@ -22,7 +22,8 @@ from __future__ import annotations
 import numpy as np
 
 from reference_impl.raster.triangles import Edges
-from reference_impl.visibility.zbuffer import DepthBuffers, correct_weights, interpolate_depth
+from reference_impl.visibility.stage import DepthBuffers
+from reference_impl.visibility.zbuffer import correct_weights, interpolate_depth
 
 
 def stage_inputs(screen, inv_w, depth_over_w):

@@ -46,7 +46,7 @@ from reference_impl.visibility.polygons import (
     split,
     triangle_pieces,
 )
-from reference_impl.visibility.zbuffer import DepthBuffers
+from reference_impl.visibility.stage import DepthBuffers
 
 TESTS = ("x extents disjoint", "y extents disjoint", "P behind Q's plane",
          "Q in front of P's plane", "projections disjoint")

@@ -14,7 +14,8 @@ import numpy as np
 from reference_impl.raster.triangles import Edges, fragment_chunks, pixel_bounds
 from reference_impl.visibility.buffers import centre_weights, show
 from reference_impl.visibility.polygons import Piece, Planes
-from reference_impl.visibility.zbuffer import DepthBuffers, empty_buffers
+from reference_impl.visibility.stage import DepthBuffers
+from reference_impl.visibility.zbuffer import empty_buffers
 
 
 def _keeps(cuts, px, py) -> np.ndarray:

@@ -53,8 +53,8 @@ import numpy as np
 
 from reference_impl.errors import InvalidInputError, finite_array
 from reference_impl.visibility.buffers import show
-from reference_impl.visibility.stage import fragment_stage
-from reference_impl.visibility.zbuffer import DepthBuffers, empty_buffers
+from reference_impl.visibility.stage import DepthBuffers, fragment_stage
+from reference_impl.visibility.zbuffer import empty_buffers
 
 CULL_MODES = ("back", "front", "none")
 LEAF_SIZE = 4                 # triangles per BVH leaf (measured on the icosphere: 4 is fastest)

@@ -38,7 +38,8 @@ import numpy as np
 from reference_impl.raster.triangles import Edges
 from reference_impl.visibility.buffers import centre_weights, show, stage_inputs
 from reference_impl.visibility.polygons import triangle_planes
-from reference_impl.visibility.zbuffer import DepthBuffers, empty_buffers, interpolate_depth
+from reference_impl.visibility.stage import DepthBuffers
+from reference_impl.visibility.zbuffer import empty_buffers, interpolate_depth
 
 CASES = ("empty", "single", "surrounding", "pixel", "subdivided")
 

@@ -25,7 +25,8 @@ from reference_impl.raster.triangles import Edges
 from reference_impl.visibility.buffers import centre_weights, show, stage_inputs
 from reference_impl.visibility.polygons import triangle_planes
 from reference_impl.visibility.scanline_zbuffer import row_spans
-from reference_impl.visibility.zbuffer import DepthBuffers, empty_buffers
+from reference_impl.visibility.stage import DepthBuffers
+from reference_impl.visibility.zbuffer import empty_buffers
 
 
 def span_intervals(z_lo, z_hi, start, end, crossings: bool = True):

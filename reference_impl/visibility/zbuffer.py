@@ -14,8 +14,6 @@ with numpy. They give identical buffers (tested).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
 
 from reference_impl.raster.triangles import (
@@ -24,21 +22,9 @@ from reference_impl.raster.triangles import (
     fragments_by_size,
     pixel_bounds,
 )
-from reference_impl.visibility.stage import fragment_stage
+from reference_impl.visibility.stage import DepthBuffers, fragment_stage
 
 UNDRAWN = np.iinfo(np.int64).max  # above every triangle index, for the scatter-minimum of ties
-
-
-@dataclass
-class DepthBuffers:
-    """What the depth test leaves: per pixel, the nearest triangle and where it was hit."""
-    depth: np.ndarray          # (H, W) float64 eye depth, inf where nothing was hit
-    triangle: np.ndarray       # (H, W) int64 index of the visible triangle, -1 for background
-    weights: np.ndarray        # (H, W, 3) perspective-correct barycentric weights of its corners
-
-    def weights_at(self, pixels) -> np.ndarray:
-        """(N, 3) weights at flat pixel indices ``r * width + c``."""
-        return self.weights.reshape(-1, 3)[pixels]
 
 
 class LazyWeights(DepthBuffers):

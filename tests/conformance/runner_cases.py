@@ -11,9 +11,9 @@ import time
 import numpy as np
 
 from conformance.criteria import AtLeast, AtMost
+from conformance.executor import CIRCUIT_BREAKER_AFTER
 from conformance.measurement import Measurement
 from conformance.registry import case
-from conformance.runner import CIRCUIT_BREAKER_AFTER
 from oracles.base import NotSupported
 
 STEADY = "steady run"              # MATH-02 on skimage: deterministic, 0.3 s a case

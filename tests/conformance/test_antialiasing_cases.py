@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 
 from conformance.cases import antialiasing as cases
+from conformance.execution import execute
 from conformance.pytest_plugin import available_oracle
 from conformance.registry import all_cases
-from conformance.runner import execute
 from conformance.statuses import FAILING
 
 

@@ -13,10 +13,10 @@ from pathlib import Path
 import pytest
 
 from conformance import criteria
+from conformance.execution import execute
 from conformance.oracle_cache import CachedOracle, OracleCache, cache_dir
 from conformance.pytest_plugin import available_oracle, oracle_version
 from conformance.registry import all_cases
-from conformance.runner import execute
 from conformance.statuses import FAILING, NEEDS_REASON, STATUSES
 from tests.conftest import FAILURES_DIR, shares_renders
 

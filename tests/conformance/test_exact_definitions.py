@@ -15,10 +15,10 @@ import pytest
 
 from conformance.criteria import KnownDivergence
 from conformance.domains import divergence_only
+from conformance.execution import execute
 from conformance.mutants import ROOT, catalogue
 from conformance.pytest_plugin import available_oracle
 from conformance.registry import all_cases
-from conformance.runner import execute
 from conformance.statuses import FAILING
 
 MUTANTS = {m.id: m for m in catalogue()}

@@ -8,9 +8,9 @@ import pytest
 
 from conformance import metrics
 from conformance.compare import compare_renders, comparison_images
+from conformance.execution import write_images
 from conformance.images import BAR_ROWS
 from conformance.report import write_report
-from conformance.runner import write_images
 from conformance.scene_checks import checks_for
 from conformance.scenes import scene_path
 from reference_impl.pipeline import render

@@ -120,7 +120,7 @@ def test_real_meshes_fine_copies_are_the_same_surface_16_times_finer():
 
 def test_measure_real_images_made_when_written(tmp_path, pyrender_oracle):
     # The comparison's images are not made with the metrics, only when a record writes them.
-    from conformance.runner import execute
+    from conformance.execution import execute
     declared, = [c for c in REAL if c.oracle == "pyrender"
                  and c.name == "real_sphere_view0_flat_geometry"]
     measured = declared.run(pyrender_oracle)

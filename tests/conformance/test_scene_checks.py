@@ -6,7 +6,7 @@ import shutil
 
 import pytest
 
-from conformance import scenes
+from conformance import scene_renders, scenes
 from conformance.cases.pipeline_vtk import FLAT_CASES
 from conformance.compare import judge, measure
 from conformance.criteria import AtMost, KnownDivergence, PredictedDivergence
@@ -148,7 +148,8 @@ def test_checks_for_opengl_blending_is_the_run_light_08_bound():
 
 def test_compare_opengl_transparency_measures_the_excess_and_fails_a_wrong_blend(opengl_oracle):
     scene = scenes.scene("gl_transparency")
-    reference, theirs = scenes.reference_render("gl_transparency"), opengl_oracle.render(scene)
+    reference = scene_renders.reference_render("gl_transparency")
+    theirs = opengl_oracle.render(scene)
     judged = judge(scene, "opengl", measure(scene, "opengl", reference, theirs))
     assert judged.status == "pass"
     # GL's colours 10 % darker: far past the rounding bound of any number of layers.

@@ -13,6 +13,7 @@ from conformance import runner
 from conformance.cases.geometry_3d import SUBJECT_MEASURES
 from conformance.cli import main
 from conformance.registry import all_cases
+from conformance.resume import kept_records
 from conformance.subject import (
     FUNCTIONS,
     grades,
@@ -23,7 +24,7 @@ from conformance.subject import (
 
 
 def test_subject_cases_only_scene_comparisons_against_others():
-    chosen = subject_cases(all_cases(), "vtk")
+    chosen = subject_cases(all_cases(), "vtk", SUBJECT_MEASURES)
     scenes = [case for case in chosen if case.measure in SUBJECT_MEASURES]
     functions = [case for case in chosen if case.measure not in SUBJECT_MEASURES]
     # beside the scene comparisons, only the cases judging a function of the protocol
@@ -80,5 +81,5 @@ def test_resume_other_subject_runs_every_case(tmp_path):
     path.write_text(json.dumps({"schema": 1, "run": {**run, "subject": "example"},
                                 "cases": []}))
     said: list[str] = []
-    assert runner._resume(path, dict(run), [], said.append) == {}
+    assert kept_records(path, dict(run), [], said.append) == {}
     assert said == [f"resume: {path} judged example, not the reference; running every case"]

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from conformance import agreement, triangulation
-from conformance.records import ResultsError, check_results
-from conformance.report import case_slug, write_report
+from conformance.records import ResultsError, case_slug, check_results
+from conformance.report import write_report
 from conformance.scheduling import merge_results
 from reference_impl.framebuffer import RenderResult
 

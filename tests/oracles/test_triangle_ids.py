@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conformance import pixel_classes, scenes
+from conformance import pixel_classes, scene_renders, scenes
 from tests.conftest import shares_renders
 
 # Instances of one mesh (scene_dag), a near-plane cut (near_plane: several rows a triangle),
@@ -17,9 +17,9 @@ SCENES = ("scene_dag", "near_plane", "icosphere", "many_small", "lit_gouraud", "
 
 
 def _check(oracle, name: str):
-    reference = scenes.reference_render(name)
+    reference = scene_renders.reference_render(name)
     try:
-        theirs = scenes.oracle_render(oracle, name)
+        theirs = scene_renders.oracle_render(oracle, name)
     except Exception as exc:         # an adapter refusing a scene raises NotSupported
         from oracles import NotSupported
         if isinstance(exc, NotSupported):
@@ -60,7 +60,7 @@ def test_render_triangle_ids_left_out_on_request(name):
     from conformance.pytest_plugin import available_oracle
     adapter = type(available_oracle(name))(triangle_ids=False)
     result = adapter.render(scenes.scene("triangle"))
-    full = scenes.oracle_render(available_oracle(name), "triangle")
+    full = scene_renders.oracle_render(available_oracle(name), "triangle")
     assert result.triangle_ids is None and full.triangle_ids is not None
     np.testing.assert_array_equal(result.ids, full.ids)
     np.testing.assert_array_equal(result.depth, full.depth)

@@ -257,7 +257,8 @@ def test_raycast_casts_no_ray_outside_the_mask():
 
 
 def test_raycast_renders_a_clipped_suite_scene_like_the_zbuffer():
-    from conformance.scenes import reference_render, scene
+    from conformance.scene_renders import reference_render
+    from conformance.scenes import scene
     from reference_impl.pipeline import render
     ray_cast = render(scene("gl_clip_star"), rasterize=raycast)
     z_buffer = reference_render("gl_clip_star")
@@ -266,7 +267,8 @@ def test_raycast_renders_a_clipped_suite_scene_like_the_zbuffer():
 
 
 def test_raycast_renders_a_suite_scene_like_the_zbuffer():
-    from conformance.scenes import reference_render, scene
+    from conformance.scene_renders import reference_render
+    from conformance.scenes import scene
     from reference_impl.pipeline import render
     ray_cast = render(scene("scene_graph"), rasterize=raycast)
     z_buffer = reference_render("scene_graph")
