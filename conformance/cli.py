@@ -92,6 +92,7 @@ def main(argv=None) -> int:
     mutants.add_argument("--out", type=Path, default=Path("reports"),
                          help="output folder: mutants.json, and the report's mutation pages")
     mutants.add_argument("--jobs", type=int, default=2, help="mutants run at once")
+    _scheduler_option(mutants)
     mutants.add_argument("--timeout", type=seconds, default=None,
                          help="seconds allowed per case (120; 60 with --sample)")
     mutants.add_argument("--list", action="store_true", help="list the catalogue and stop")
@@ -213,6 +214,9 @@ def _run(args) -> int:
             warn(f"{exc}; its cases are left out")
     if args.in_process and args.workers > 1:
         return _error("--in-process runs one oracle's queue at a time: leave out --workers")
+    if args.scheduler and (args.in_process or args.workers > 1):
+        return _error("--scheduler runs the cases on a Dask cluster: leave out --in-process "
+                      "and --workers")
     if args.subject is not None:
         refused = _subject_problem(args.subject, args.oracle or [])
         if refused:
@@ -262,7 +266,8 @@ def _run_locked(args) -> int:
                               history=not args.no_report, parallel_oracles=args.workers,
                               shard=args.shard,
                               oracle_cache=None if args.no_cache else oracle_cache_dir(),
-                              in_process=args.in_process, subject=args.subject)
+                              in_process=args.in_process, subject=args.subject,
+                              scheduler=args.scheduler)
     except CaseModuleError as exc:
         return _error(str(exc))
     counts = _tally(results)
@@ -574,7 +579,7 @@ def _mutants_locked(args, mutants) -> int:
     from conformance.report import write_report
     with Progress("mutants", quiet=args.quiet) as progress:
         result = run_mutants(mutants, args.out, args.timeout, args.jobs, progress=progress,
-                             keep_others=bool(args.only) or args.new)
+                             keep_others=bool(args.only) or args.new, scheduler=args.scheduler)
     total = result["summary"]["all"]
     for family, tally in result["summary"]["families"].items():
         print(f"{family:<6} {tally['killed']}/{tally['total']} killed"
@@ -635,7 +640,8 @@ def _operator_mutants_locked(args, drawn, population: int, current: set[str]) ->
         result = run_sample(drawn, args.out, sample=args.sample, seed=args.seed,
                             population=population, timeout=args.timeout, jobs=args.jobs,
                             progress=progress, module=args.module,
-                            update=bool(args.mutant), current=current)
+                            update=bool(args.mutant), current=current,
+                            scheduler=args.scheduler)
     # As the report shows it: survivors listed as equivalent since the run counted so.
     result = with_known_equivalents(result, load_data()["equivalent"])
     for algorithm, tally in result["summary"]["algorithms"].items():
@@ -924,6 +930,14 @@ def _scale_out_options(run):
     run.add_argument("--shard", type=parse_shard, default=None, metavar="I/N",
                      help="only the I-th of N parts of the cases (from 1), for a CI matrix; "
                           "`conformance merge` joins the parts")
+    _scheduler_option(run)
+
+
+def _scheduler_option(parser):
+    parser.add_argument("--scheduler", metavar="ADDRESS",
+                        help="run on the Dask scheduler at ADDRESS (tcp://HOST:8786), or on a "
+                             "local cluster of N worker processes (local:N); needs the dask "
+                             "extra (conformance.dask_executor)")
 
 
 def _merge_parser(commands):

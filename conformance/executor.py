@@ -87,9 +87,14 @@ class Executor(Protocol):
         ``stop(record)`` is true no further case starts."""
 
     def run_mutants(self, mutants: Sequence[Task], run_one: Callable[[Task], Outcome],
-                    on_outcome: Callable[[Task, Outcome], None]) -> None:
-        """``run_one(mutant)`` for every mutant (each contains its own run), the outcomes
-        handed to ``on_outcome`` in the order of ``mutants``."""
+                    on_outcome: Callable[[Task, Outcome], None], *,
+                    on_start: Callable[[Task], None] | None = None,
+                    lost: Callable[[Task, str], Outcome] | None = None) -> None:
+        """``run_one(mutant)`` for every mutant (each contains its own run; a back-end that
+        runs elsewhere needs ``run_one`` picklable), the outcomes handed to ``on_outcome`` in
+        the order of ``mutants``; ``on_start(mutant)`` as each is handed out. Where the
+        back-end lost a mutant's run (its machine died too often), ``lost(mutant, reason)``
+        is its outcome."""
 
     def render(self, oracle: str, scene, timeout: float) -> tuple[str, Any]:
         """``oracle``'s render of ``scene`` within ``timeout`` s, or why not
@@ -97,6 +102,10 @@ class Executor(Protocol):
 
     def close(self) -> None:
         """Stop every worker."""
+
+    def __enter__(self) -> Executor: ...
+
+    def __exit__(self, *exc_info) -> None: ...
 
 
 class LocalExecutor:
@@ -168,9 +177,13 @@ class LocalExecutor:
         record = handle.run(case, timeout, self.timeout or DEFAULT_TIMEOUT_S)
         return record, None if learned is None else dict(learned)
 
-    def run_mutants(self, mutants, run_one, on_outcome) -> None:
+    def run_mutants(self, mutants, run_one, on_outcome, *, on_start=None, lost=None) -> None:
+        def started(mutant):
+            if on_start is not None:
+                on_start(mutant)
+            return run_one(mutant)
         with ThreadPoolExecutor(max(1, self.jobs)) as pool:
-            futures = [pool.submit(run_one, mutant) for mutant in mutants]
+            futures = [pool.submit(started, mutant) for mutant in mutants]
             for mutant, future in zip(mutants, futures):
                 on_outcome(mutant, future.result())
 
@@ -187,6 +200,15 @@ class LocalExecutor:
 
     def __exit__(self, *exc_info) -> None:
         self.close()
+
+
+def mutant_executor(scheduler: str | None, jobs: int, progress=print) -> Executor:
+    """Where a mutation run's mutants run: ``jobs`` at a time here, or on the Dask scheduler
+    ``scheduler`` (``tcp://HOST:PORT`` or ``local:N``, :mod:`conformance.dask_executor`)."""
+    if scheduler is None:
+        return LocalExecutor(jobs=jobs)
+    from conformance.dask_executor import DaskExecutor
+    return DaskExecutor(scheduler, progress=progress)
 
 
 class CircuitBreaker:

@@ -16,6 +16,7 @@ each a list of ``[[mutant]]`` tables with the fields of :class:`Mutant`.
 """
 from __future__ import annotations
 
+import functools
 import json
 import os
 import shutil
@@ -28,7 +29,7 @@ from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 from typing import Any
 
-from conformance.executor import LocalExecutor
+from conformance.executor import mutant_executor
 from conformance.workers import run_command
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -203,8 +204,9 @@ def run_cases(copy: Path, selections: list[str], timeout: float,
 
 
 def run_mutants(mutants: list[Mutant], out_dir: Path, timeout: float = 120.0, jobs: int = 2,
-                progress=print, keep_others: bool = False) -> dict:
-    """Run every mutant (``jobs`` at a time) and write ``out_dir/mutants.json``.
+                progress=print, keep_others: bool = False, scheduler: str | None = None) -> dict:
+    """Run every mutant (``jobs`` at a time, or on the Dask ``scheduler``:
+    :func:`conformance.executor.mutant_executor`) and write ``out_dir/mutants.json``.
 
     With ``keep_others``, the records of catalogue mutants not run this time are kept from the
     previous ``mutants.json`` in ``out_dir`` (an incremental run, e.g. ``--only HSR-08``), so
@@ -218,16 +220,19 @@ def run_mutants(mutants: list[Mutant], out_dir: Path, timeout: float = 120.0, jo
     call_if_any(progress, "begin", len(mutants))
     finished = finished_callback(progress)
 
-    def run_one(mutant):
-        call_if_any(progress, "started", mutant)
-        return run_mutant(mutant, timeout)
+    def lost(mutant, reason):
+        return {**asdict(mutant), "status": "crash", "killed_by": None, "reason": reason,
+                "cases_run": 0, "seconds": 0.0}
 
     def on_outcome(mutant, record):
         records.append(record)
         finished(mutant, f"[{len(records):>{len(str(len(mutants)))}}/{len(mutants)}] "
                  f"{record['status']:<8} {record['algorithm']:<8} {record['id']:<32} "
                  f"{record['killed_by'] or record['equivalent'] or record['reason']}"[:160])
-    LocalExecutor(jobs=jobs).run_mutants(mutants, run_one, on_outcome)
+    with mutant_executor(scheduler, jobs, progress) as executor:
+        executor.run_mutants(mutants, functools.partial(run_mutant, timeout=timeout), on_outcome,
+                             on_start=lambda mutant: call_if_any(progress, "started", mutant),
+                             lost=lost)
     duration = round(time.perf_counter() - started, 1)
     if keep_others:
         records = _with_previous(records, out_dir / "mutants.json")
@@ -265,7 +270,8 @@ def _with_previous(records: list[dict], path: Path) -> list[dict]:
 def score(records: list[dict]) -> dict:
     """Killed / total, overall, per family and per algorithm ID (equivalent mutants apart)."""
     def tally(group):
-        judged = [r for r in group if not r.get("equivalent")]
+        # A mutant whose run was lost (its Dask workers died) judged nothing.
+        judged = [r for r in group if not r.get("equivalent") and r["status"] != "crash"]
         killed = sum(r["status"] == "killed" for r in judged)
         return {"killed": killed, "total": len(judged),
                 "equivalent": len(group) - len(judged),

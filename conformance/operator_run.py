@@ -14,6 +14,7 @@ that estimate can be from it.
 """
 from __future__ import annotations
 
+import functools
 import json
 import shutil
 import time
@@ -21,7 +22,7 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
-from conformance.executor import LocalExecutor
+from conformance.executor import mutant_executor
 from conformance.mutants import ROOT, copy_project, run_stages
 from conformance.operator_mutants import OperatorMutant, mutated_source
 
@@ -133,9 +134,10 @@ def score(records: list[dict]) -> dict:
 def run_sample(mutants: list[OperatorMutant], out_dir: Path, *, sample: int, seed: int,
                population: int, timeout: float = CASE_TIMEOUT_S, jobs: int = 1, progress=print,
                module: str | None = None, root: Path = ROOT, update: bool = False,
-               current: set[str] | None = None) -> dict:
-    """Run the drawn ``mutants`` (``jobs`` at a time) and write ``out_dir/operator_mutants.json``
-    (how they were drawn, each record, the score); return what it wrote.
+               current: set[str] | None = None, scheduler: str | None = None) -> dict:
+    """Run the drawn ``mutants`` (``jobs`` at a time, or on the Dask ``scheduler``) and write
+    ``out_dir/operator_mutants.json`` (how they were drawn, each record, the score); return
+    what it wrote.
 
     With ``update`` (a survivor run again, ``--mutant``), the previous file's draw is kept: its
     records of these mutants are replaced, the others kept (only those whose id is in
@@ -159,9 +161,15 @@ def run_sample(mutants: list[OperatorMutant], out_dir: Path, *, sample: int, see
     call_if_any(progress, "begin", len(mutants))
     finished = finished_callback(progress)
 
-    def run_one(mutant):
-        call_if_any(progress, "started", mutant)
-        return run_operator_mutant(mutant, cases_by_id, timeout, root)
+    # The project's own root is each worker's own (ROOT, checked to be this commit): a Dask
+    # worker has no path of this machine's.
+    run_one = functools.partial(run_operator_mutant, cases_by_id=cases_by_id, timeout=timeout)
+    if root != ROOT:
+        run_one = functools.partial(run_one, root=root)
+
+    def lost(mutant, reason):
+        return {**asdict(mutant), "where": mutant.where, "status": "crash", "killed_by": None,
+                "reason": reason, "cases_run": 0, "seconds": 0.0}
     records: list[dict] = []
     width = len(str(len(mutants)))
 
@@ -171,7 +179,9 @@ def run_sample(mutants: list[OperatorMutant], out_dir: Path, *, sample: int, see
                  f"{','.join(mutant.algorithms):<18} {mutant.where} "
                  f"{mutant.before!r}->{mutant.after!r} "
                  f"{record['killed_by'] or record['reason']}"[:200])
-    LocalExecutor(jobs=jobs).run_mutants(mutants, run_one, on_outcome)
+    with mutant_executor(scheduler, jobs, progress) as executor:
+        executor.run_mutants(mutants, run_one, on_outcome, lost=lost,
+                             on_start=lambda mutant: call_if_any(progress, "started", mutant))
     head: dict[str, Any] = {"sample": sample, "seed": seed, "module": module,
                             "population": population,
                             "duration_s": round(time.perf_counter() - started, 1)}

@@ -40,7 +40,7 @@ from datetime import datetime, timezone
 from pathlib import Path
 from types import ModuleType
 
-from conformance.executor import LocalExecutor
+from conformance.executor import Executor, LocalExecutor
 from conformance.records import RESULTS_NAME, seal, write_results
 from conformance.registry import all_cases, import_case_modules
 from conformance.statuses import FAILING
@@ -125,7 +125,8 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float | None = None,
             progress=print, case_keys=None, case_modules=(), algorithms=None,
             stop_on_failure: bool = False, resume: bool = False, history: bool = False,
             parallel_oracles: int = 1, shard=None, oracle_cache: Path | None = None,
-            in_process: bool = False, subject: str | None = None) -> dict:
+            in_process: bool = False, subject: str | None = None,
+            scheduler: str | None = None) -> dict:
     """Run every registered case (of the chosen oracles); write results.json as it goes.
 
     ``case_keys`` restricts the run to those cases, ``algorithms`` to the cases of those
@@ -148,7 +149,9 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float | None = None,
     (:func:`conformance.agreement.run_agreement`), from the renders the workers saved.
     ``subject`` (an oracle's name) runs the 3D scene cases with that renderer's render in the
     reference's place (:mod:`conformance.subject`), and only those; the run's ``subject`` says
-    so, and a resume keeps only the records of a run of the same subject.
+    so, and a resume keeps only the records of a run of the same subject. ``scheduler`` (a Dask
+    scheduler's address, or ``local:N``) runs the cases on that cluster
+    (:mod:`conformance.dask_executor`) instead of this machine's workers.
     """
     from conformance.subject import subject_cases, subject_environment, subject_name
     if subject_name() != subject:
@@ -159,17 +162,26 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float | None = None,
                            algorithms=algorithms, stop_on_failure=stop_on_failure,
                            resume=resume, history=history, parallel_oracles=parallel_oracles,
                            shard=shard, oracle_cache=oracle_cache, in_process=in_process,
-                           subject=subject)
+                           subject=subject, scheduler=scheduler)
     from conformance import agreement
     from conformance.progress import call_if_any, finished_callback
     from conformance.resume import kept_records
     from conformance.scheduling import insert_record, shard_cases
     out_dir = Path(out_dir)
     renders_dir = out_dir / agreement.FOLDER
-    executor = LocalExecutor(workers=parallel_oracles, in_process=in_process,
-                             images_dir=out_dir / "images", renders_dir=renders_dir,
-                             cache_folder=oracle_cache, case_modules=case_modules,
-                             timeout=timeout)
+    executor: Executor
+    if scheduler is None:
+        executor = LocalExecutor(workers=parallel_oracles, in_process=in_process,
+                                 images_dir=out_dir / "images", renders_dir=renders_dir,
+                                 cache_folder=oracle_cache, case_modules=case_modules,
+                                 timeout=timeout)
+    elif in_process:
+        raise ValueError("an in-process run runs in this process, not on a Dask scheduler")
+    else:
+        from conformance.dask_executor import DaskExecutor
+        executor = DaskExecutor(scheduler, out_dir=out_dir, cache_folder=oracle_cache,
+                                case_modules=case_modules, timeout=timeout, subject=subject,
+                                progress=progress)
     started = time.perf_counter()
     import_case_modules(case_modules)
     cases = sorted((c for c in all_cases() if (not oracle_names or c.oracle in oracle_names)
@@ -184,7 +196,7 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float | None = None,
         cases = shard_cases(cases, *shard)
     call_if_any(progress, "begin", len(cases))
     finished = finished_callback(progress)
-    with folder_lock(out_dir), executor:
+    with executor, folder_lock(out_dir):
         _remove_temporaries(out_dir)
         run = run_metadata(started, {})
         if shard:

@@ -21,6 +21,9 @@ os.environ.setdefault("MESA_SHADER_CACHE_DISABLE", "true")
 os.environ.setdefault("XDG_CACHE_HOME", str(ROOT / ".cache"))
 # Dr.Jit (Mitsuba) keeps its compiled kernels in $DRJIT_CACHE_DIR, else $HOME/.drjit.
 os.environ.setdefault("DRJIT_CACHE_DIR", str(ROOT / ".cache" / "drjit"))
+# Dask's workers keep their scratch space (and a run's images before they are sent) in its
+# temporary-directory, else the system's temporary folder.
+os.environ.setdefault("DASK_TEMPORARY_DIRECTORY", str(ROOT / ".cache" / "dask"))
 
 
 # The oracle fixtures (``<name>_oracle``, session-wide, skipping with the reason where the
