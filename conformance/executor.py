@@ -202,15 +202,6 @@ class LocalExecutor:
         self.close()
 
 
-def mutant_executor(scheduler: str | None, jobs: int, progress=print) -> Executor:
-    """Where a mutation run's mutants run: ``jobs`` at a time here, or on the Dask scheduler
-    ``scheduler`` (``tcp://HOST:PORT`` or ``local:N``, :mod:`conformance.dask_executor`)."""
-    if scheduler is None:
-        return LocalExecutor(jobs=jobs)
-    from conformance.dask_executor import DaskExecutor
-    return DaskExecutor(scheduler, progress=progress)
-
-
 class CircuitBreaker:
     """Counts each oracle's worker faults in a row; ``after`` of them open its circuit.
 

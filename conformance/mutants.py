@@ -29,7 +29,7 @@ from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 from typing import Any
 
-from conformance.executor import mutant_executor
+from conformance.executor import Executor, LocalExecutor
 from conformance.workers import run_command
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -119,8 +119,7 @@ def changed_files(since: str, root: Path = ROOT) -> set[str]:
     tree (committed or not), as paths from ``root``: the files whose mutants a change touched.
     ``ValueError`` with git's one line for a revision git does not know.
 
-    >>> "reference_impl/pipeline/__init__.py" in changed_files("HEAD") | \
-    ...     {"reference_impl/pipeline/__init__.py"}
+    >>> changed_files("HEAD") <= {str(p) for p in Path("reference_impl").rglob("*")}
     True
     """
     done = subprocess.run(["git", "diff", "--name-only", since, "--", "reference_impl"],
@@ -206,7 +205,7 @@ def run_cases(copy: Path, selections: list[str], timeout: float,
 def run_mutants(mutants: list[Mutant], out_dir: Path, timeout: float = 120.0, jobs: int = 2,
                 progress=print, keep_others: bool = False, scheduler: str | None = None) -> dict:
     """Run every mutant (``jobs`` at a time, or on the Dask ``scheduler``:
-    :func:`conformance.executor.mutant_executor`) and write ``out_dir/mutants.json``.
+    :func:`mutant_executor`) and write ``out_dir/mutants.json``.
 
     With ``keep_others``, the records of catalogue mutants not run this time are kept from the
     previous ``mutants.json`` in ``out_dir`` (an incremental run, e.g. ``--only HSR-08``), so
@@ -243,6 +242,15 @@ def run_mutants(mutants: list[Mutant], out_dir: Path, timeout: float = 120.0, jo
               "summary": summary, "mutants": records}
     (out_dir / "mutants.json").write_text(json.dumps(result, indent=1, allow_nan=False))
     return result
+
+
+def mutant_executor(scheduler: str | None, jobs: int, progress=print) -> Executor:
+    """Where a mutation run's mutants run: ``jobs`` at a time here, or on the Dask scheduler
+    ``scheduler`` (``tcp://HOST:PORT`` or ``local:N``, :mod:`conformance.dask_executor`)."""
+    if scheduler is None:
+        return LocalExecutor(jobs=jobs)
+    from conformance.dask_executor import DaskExecutor
+    return DaskExecutor(scheduler, progress=progress)
 
 
 def recorded(path: Path) -> dict[str, Mutant]:

@@ -22,8 +22,7 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
-from conformance.executor import mutant_executor
-from conformance.mutants import ROOT, copy_project, run_stages
+from conformance.mutants import ROOT, copy_project, mutant_executor, run_stages
 from conformance.operator_mutants import OperatorMutant, mutated_source
 
 RESULTS = "operator_mutants.json"

@@ -1,19 +1,37 @@
-"""The doctests of the harness's rules, inputs and pictures (and of the helpers shared with the
-3D cases: metrics, compare, the adapters' id colours), which pytest's ``--doctest-modules`` does
-not collect outside ``testpaths``."""
+"""The doctests of every module of the harness and the adapters, which pytest's
+``--doctest-modules`` does not collect outside ``testpaths`` (``tests``, ``reference_impl``).
+A module's examples run in its own namespace, with ELLIPSIS, from the project's root."""
 from __future__ import annotations
 
 import doctest
 import importlib
+import pkgutil
+from pathlib import Path
 
 import pytest
 
-MODULES = ("conformance.rules.clipping", "conformance.rules.fill", "conformance.rules.lines",
-           "conformance.rules.antialiasing", "conformance.inputs", "conformance.images",
-           "oracles.id_colours", "conformance.metrics", "conformance.compare")
+import conformance
+import oracles
+
+ROOT = Path(__file__).resolve().parents[3]
 
 
-@pytest.mark.parametrize("name", MODULES)
-def test_doctests_pass(name):
-    result = doctest.testmod(importlib.import_module(name), optionflags=doctest.ELLIPSIS)
-    assert result.attempted > 0 and result.failed == 0
+def _modules() -> list[str]:
+    """The modules of the two packages whose source holds an example (``>>> ``)."""
+    found = []
+    for package in (conformance, oracles):
+        for info in pkgutil.walk_packages(package.__path__, package.__name__ + "."):
+            path = ROOT / Path(*info.name.split("."))
+            source = path / "__init__.py" if info.ispkg else path.with_suffix(".py")
+            if ">>> " in source.read_text():
+                found.append(info.name)
+    return sorted(found)
+
+
+@pytest.mark.parametrize("name", _modules())
+def test_doctests_pass(name, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    result = doctest.testmod(importlib.import_module(name), optionflags=doctest.ELLIPSIS,
+                             report=False)
+    assert result.attempted > 0 and result.failed == 0, \
+        f"{result.failed} of {result.attempted} examples failed"
