@@ -151,6 +151,7 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     from conformance.workers import die_with_launcher
     die_with_launcher()
+    from conformance.dask_executor import SchedulerError
     from conformance.healing import FolderNotWritable
     from conformance.records import ResultsError
     from conformance.registry import CaseModuleError
@@ -167,7 +168,7 @@ def main(argv=None) -> int:
     except MemoryError:
         return _error("out of memory")
     except (FolderNotWritable, StoreError, CaseModuleError, ResultsError,
-            OracleEntryPointError) as exc:    # each names what is wrong in its one line
+            OracleEntryPointError, SchedulerError) as exc:  # each names what is wrong in a line
         return _error(str(exc))
     except OSError as exc:       # a file of the tool's own state: name it, and what failed
         where = f"{exc.filename}: " if exc.filename else ""

@@ -48,6 +48,7 @@ from conformance.registry import Case, find_case, import_case_modules
 from conformance.scheduling import case_order
 from conformance.statuses import CRASH, SKIPPED
 from conformance.verdict import Verdict
+from reference_impl.errors import one_line
 
 ROOT = Path(__file__).resolve().parent.parent
 # The packages whose versions decide an oracle's answers (and the reference's numbers): a
@@ -58,10 +59,14 @@ VERSIONED = ("numpy", "scipy", "scikit-image", "shapely", "trimesh", "pyrender",
 # lost worker, and a second, is bad luck; a task that kills three is the task's fault.
 ALLOWED_FAILURES = 3
 LOCAL = "local:"
+# How long the client tries to reach a scheduler: distributed's own default, said here because
+# a wrong address costs that long before its one line.
+CONNECT_TIMEOUT_S = 30
 
 
-class WorkerRefused(RuntimeError):
-    """No Dask worker may run this client's work (each refused for the reason it names)."""
+class SchedulerError(RuntimeError):
+    """The Dask cluster cannot be used: no dask here, no scheduler at the address, a malformed
+    address, or no worker that may run this client's work; the message is the one line."""
 
 
 def identity() -> dict:
@@ -198,17 +203,26 @@ class DaskExecutor:
                  cache_folder: Path | None = None, case_modules: Sequence[str] = (),
                  timeout: float | None = None, subject: str | None = None,
                  progress: Callable[[str], Any] = print):
-        from distributed import Client
+        try:
+            from distributed import Client
+        except ImportError:
+            raise SchedulerError(f"--scheduler {address}: Dask is not installed (the dask "
+                                 f"extra: pip install .[dask])") from None
         self.out_dir = out_dir
         self.options = {"cache_folder": cache_folder, "case_modules": tuple(case_modules),
                         "timeout": None if timeout is None else check_timeout(timeout),
                         "subject": subject}
         self.cluster = None
-        if address.startswith(LOCAL):
-            self.cluster = _local_cluster(address)
-            self.client = Client(self.cluster)
-        else:
-            self.client = Client(address, timeout="30s")
+        try:
+            if address.startswith(LOCAL):
+                self.cluster = _local_cluster(address)
+                self.client = Client(self.cluster)
+            else:
+                self.client = Client(address, timeout=f"{CONNECT_TIMEOUT_S}s")
+        except (OSError, TimeoutError, ValueError) as exc:
+            if self.cluster is not None:
+                self.cluster.close()
+            raise SchedulerError(f"--scheduler {address}: {one_line(str(exc), 200)}") from None
         self.breaker = CircuitBreaker()
         self.oracles: dict[str, dict] = {}
         try:
@@ -228,8 +242,8 @@ class DaskExecutor:
             else:
                 accepted.append(address)
         if not accepted:
-            raise WorkerRefused(f"no Dask worker of {self.client.scheduler.address} can run "
-                                f"this work ({len(theirs)} refused)")
+            raise SchedulerError(f"no Dask worker of {self.client.scheduler.address} can run "
+                                 f"this work ({len(theirs)} refused)")
         return accepted
 
     def _submit(self, function, *arguments, key: str):
@@ -349,13 +363,13 @@ def _local_cluster(address: str):
     """A LocalCluster of N worker processes for ``local:N``: one thread each (a worker runs
     one group at a time), not daemonic (they start oracle workers), its HTTP server on a free
     port (a second cluster here would find 8787 taken)."""
+    count = address[len(LOCAL):]
+    if not count.isdigit() or int(count) < 1:
+        raise ValueError(f"expected local:N with N >= 1 workers, got {address!r}")
     import logging
 
     import dask
     from distributed import LocalCluster
-    count = address[len(LOCAL):]
-    if not count.isdigit() or int(count) < 1:
-        raise ValueError(f"--scheduler {address}: expected local:N with N >= 1 workers")
     # Set for the process, not for a block: the nanny reads it again when it restarts a worker.
     dask.config.set({"distributed.worker.daemon": False,
                      "distributed.scheduler.allowed-failures": ALLOWED_FAILURES})

@@ -161,6 +161,19 @@ def test_refusal_names_what_differs():
         "it cannot run this project's code (ImportError: No module named conformance)")
 
 
+@pytest.mark.parametrize("arguments, line", [
+    (["--scheduler", "local:0"],
+     "--scheduler local:0: expected local:N with N >= 1 workers, got 'local:0'"),
+    (["--scheduler", "local:2", "--in-process"],
+     "--scheduler runs the cases on a Dask cluster: leave out --in-process and --workers"),
+])
+def test_cli_scheduler_misuse_is_one_line(arguments, line, tmp_path, capsys):
+    from conformance.cli import main
+    code = main(["run", "--oracle", "skimage", "--algorithm", "LINE-02", "--out", str(tmp_path),
+                 "--quiet", *arguments])
+    assert code == 2 and capsys.readouterr().err.strip() == f"conformance: error: {line}"
+
+
 def test_dask_killed_worker_leaves_every_case_measured(cluster, tmp_path):
     """The steady group is held at its third case; its worker is killed there: the scheduler
     runs the group again on the other worker, and the run ends with the local records."""
