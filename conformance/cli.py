@@ -25,7 +25,7 @@ import os
 import sys
 from pathlib import Path
 
-from conformance.statuses import FAILING, STATUSES
+from conformance.judging.statuses import FAILING, STATUSES
 
 
 class _Parser(argparse.ArgumentParser):
@@ -58,7 +58,7 @@ def main(argv=None) -> int:
     run.add_argument("--timeout", type=seconds, default=None,
                      help="seconds allowed for a case's oracle calls, and apart for its "
                           "measurement (default: each oracle's own, measured: "
-                          "conformance.executor.DEFAULT_TIMEOUTS, 300 for the measurement)")
+                          "conformance.running.executor.DEFAULT_TIMEOUTS, 300 for the measurement)")
     run.add_argument("--algorithm", action="append",
                      help="only the cases of this algorithm ID or family (repeatable)")
     run.add_argument("--stop-on-failure", action="store_true",
@@ -127,7 +127,7 @@ def main(argv=None) -> int:
     compare.add_argument("--json", action="store_true", help="print one JSON object")
     compare.add_argument("--timeout", type=seconds, default=None,
                          help="seconds allowed for the oracle's render (default: the oracle's "
-                              "own, conformance.executor.DEFAULT_TIMEOUTS)")
+                              "own, conformance.running.executor.DEFAULT_TIMEOUTS)")
     compare.add_argument("--print-scene", action="store_true",
                          help="a mesh file: print the TOML of the scene it is framed in first")
     check = commands.add_parser("check", help="load and render one scene with the reference only")
@@ -149,13 +149,13 @@ def main(argv=None) -> int:
     index.add_argument("algorithm", nargs="+", help="catalogue IDs, such as LIGHT-07")
     index.add_argument("--json", action="store_true", help="print one JSON object an ID")
     args = parser.parse_args(argv)
-    from conformance.workers import die_with_launcher
+    from conformance.running.workers import die_with_launcher
     die_with_launcher()
-    from conformance.dask_executor import SchedulerError
-    from conformance.healing import FolderNotWritable
-    from conformance.records import ResultsError
+    from conformance.recording.healing import FolderNotWritable
+    from conformance.recording.records import ResultsError
+    from conformance.recording.store import StoreError
     from conformance.registry import CaseModuleError
-    from conformance.store import StoreError
+    from conformance.running.dask_executor import SchedulerError
     from oracles import OracleEntryPointError
     command = {"run": _run, "compare": _compare, "check": _check, "doctor": _doctor,
                "report": _report, "mutants": _mutants, "render": _render,
@@ -200,8 +200,8 @@ def seconds(text: str) -> float:
 
 def _run(args) -> int:
     """Run the cases into ``args.out``, which stays locked until the report is written too: a
-    second run into the same folder is refused at once (conformance.runner.FolderBusy)."""
-    from conformance.healing import warn
+    second run into the same folder is refused at once (conformance.running.runner.FolderBusy)."""
+    from conformance.recording.healing import warn
     from oracles import ORACLES, OracleEntryPointError, entry_point_oracles, oracle_class
     for name in args.oracle or []:
         if name not in ORACLES:
@@ -227,7 +227,7 @@ def _run(args) -> int:
 
 def _subject_problem(name: str, oracles: list[str]) -> str | None:
     """Why ``--subject name`` cannot be judged (with ``--oracle oracles``), or None."""
-    from conformance.workers import oracle_status
+    from conformance.running.workers import oracle_status
     from oracles import ORACLES, oracle_class
     if name not in ORACLES:
         return f"--subject: unknown oracle {name!r}; known: {', '.join(ORACLES)}"
@@ -244,8 +244,9 @@ def _subject_problem(name: str, oracles: list[str]) -> str | None:
 
 def _locked(out: Path, work, *arguments) -> int:
     """``work(*arguments)`` with the output folder ``out`` locked: a second command writing into
-    the same folder is refused at once (conformance.runner.FolderBusy), with its one line."""
-    from conformance.runner import FolderBusy, folder_lock
+    the same folder is refused at once (conformance.running.runner.FolderBusy), with its one
+    line."""
+    from conformance.running.runner import FolderBusy, folder_lock
     try:
         with folder_lock(out):
             return work(*arguments)
@@ -254,11 +255,11 @@ def _locked(out: Path, work, *arguments) -> int:
 
 
 def _run_locked(args) -> int:
-    from conformance.history import append_history, read_history
-    from conformance.oracle_cache import cache_dir as oracle_cache_dir
-    from conformance.progress import Progress
+    from conformance.recording.history import append_history, read_history
     from conformance.registry import CaseModuleError
-    from conformance.runner import run_all
+    from conformance.running.oracle_cache import cache_dir as oracle_cache_dir
+    from conformance.running.progress import Progress
+    from conformance.running.runner import run_all
     try:
         with Progress("cases", quiet=args.quiet) as progress:
             results = run_all(args.out, args.oracle, args.timeout, progress=progress,
@@ -305,9 +306,9 @@ def _summary(counts) -> str:
 def _publish(args, results, previous) -> Path:
     """The run's changes since ``previous`` (the history line before it, or None), its report
     and its JUnit file; the path of the report's index page."""
-    from conformance.history import changes_since
-    from conformance.junit import write_junit
-    from conformance.report import write_report
+    from conformance.recording.history import changes_since
+    from conformance.recording.junit import write_junit
+    from conformance.reporting.report import write_report
     results["run"]["changes"] = changes_since(previous, results)
     index = write_report(results, args.out)
     write_junit(results, args.out / "conformance-junit.xml")
@@ -326,7 +327,7 @@ def _verdict(args, counts, index, summary: str) -> int:
 def _load_and_render(name: str, lit_and_unlit: bool):
     """(scene, reference, unlit reference or None, the TOML of a mesh file's scene or None), or
     a one-line error message."""
-    from conformance.compare import unlit
+    from conformance.judging.compare import unlit
     from conformance.mesh_scene import is_mesh_file, mesh_scene
     from conformance.scenes import scene_path
     from reference_impl.errors import InvalidInputError, one_line
@@ -355,7 +356,7 @@ def _load_and_render(name: str, lit_and_unlit: bool):
 def _compare(args) -> int:
     """One scene (or mesh file) against one oracle, or several, judged as the run judges its
     cases; with several, where the reference and an oracle disagree, which oracles side with
-    which (``conformance.agreement``)."""
+    which (``conformance.recording.agreement``)."""
     from oracles import ORACLES, get_oracle
     names = list(dict.fromkeys(args.oracle or []))
     for name in names:
@@ -364,7 +365,7 @@ def _compare(args) -> int:
         if not hasattr(get_oracle(name), "render"):
             return _error(f"oracle {name!r} is a 2D oracle and renders no scenes")
     if args.all_oracles:
-        from conformance.agreement import ordered
+        from conformance.recording.agreement import ordered
         names = [n for n in ordered(ORACLES) if hasattr(get_oracle(n), "render")]
     if not names:
         return _error("compare: expected --oracle NAME (repeatable) or --all-oracles")
@@ -390,9 +391,9 @@ def _compare_one(args, name: str, scene, reference, unlit_reference):
     """``name``'s render of the scene, measured and judged: (exit status, the result object,
     the judgement, the render), or (exit status, {"status", "reason"}, None, None) where the
     oracle gave no render to judge."""
-    from conformance.compare import judge, measure, visibility_level
-    from conformance.executor import LocalExecutor, default_timeout
-    from conformance.statuses import CRASH, NOT_SUPPORTED, SKIPPED
+    from conformance.judging.compare import judge, measure, visibility_level
+    from conformance.judging.statuses import CRASH, NOT_SUPPORTED, SKIPPED
+    from conformance.running.executor import LocalExecutor, default_timeout
     from oracles import get_oracle
     # The oracle renders in a worker process, stopped after --timeout seconds: a hanging or
     # crashing renderer costs one line, never the command.
@@ -426,7 +427,7 @@ def _compare_one(args, name: str, scene, reference, unlit_reference):
 
 def _print_comparison(args, result: dict, judged) -> None:
     """One oracle's comparison: its JSON object, or its lines."""
-    from conformance import jsonsafe
+    from conformance.recording import jsonsafe
     if args.json:
         print(jsonsafe.dumps(result, indent=1))
         return
@@ -447,9 +448,9 @@ def _compare_several(args, names, scene, reference, unlit_reference, scene_text)
     renderer x renderer matrix. An oracle without a render (missing here, a feature it lacks,
     a crash) is reported and left out of the agreement. Exit status 1 when an oracle fails, 5
     when none fails and one crashed, else 0."""
-    from conformance import jsonsafe
-    from conformance.agreement import REFERENCE, oracle_sides, scene_agreement
-    from conformance.statuses import CRASH, FAIL, worst_status
+    from conformance.judging.statuses import CRASH, FAIL, worst_status
+    from conformance.recording import jsonsafe
+    from conformance.recording.agreement import REFERENCE, oracle_sides, scene_agreement
     results, renders, judgements = {}, {REFERENCE: reference}, {}
     for name in names:
         _, result, judged, render = _compare_one(args, name, scene, reference, unlit_reference)
@@ -501,7 +502,7 @@ def _check(args) -> int:
     """The reference alone: the scene loads and renders, and what the render holds."""
     import numpy as np
 
-    from conformance import jsonsafe
+    from conformance.recording import jsonsafe
     from reference_impl.scene.graph import instances
     loaded = _load_and_render(args.scene, lit_and_unlit=False)
     if isinstance(loaded, str):
@@ -545,7 +546,7 @@ def count(text: str) -> int:
 def _mutants(args) -> int:
     if args.sample is not None or args.module or args.mutant:
         return _operator_mutants(args)
-    from conformance.mutants import catalogue, changed_files
+    from conformance.mutation.mutants import catalogue, changed_files
     args.timeout = args.timeout or 120.0
     mutants = [m for m in catalogue()
                if not args.only or m.algorithm in args.only or m.family in args.only]
@@ -559,7 +560,7 @@ def _mutants(args) -> int:
             print(f"no catalogue mutant lies in a file changed since {args.changed_since}")
             return 0
     if args.new:
-        from conformance.mutants import recorded
+        from conformance.mutation.mutants import recorded
         known = recorded(args.out / "mutants.json")
         mutants = [m for m in mutants if known.get(m.id) != m]
     if args.list:
@@ -575,9 +576,9 @@ def _mutants(args) -> int:
 
 def _mutants_locked(args, mutants) -> int:
 
-    from conformance.mutants import run_mutants
-    from conformance.progress import Progress
-    from conformance.report import write_report
+    from conformance.mutation.mutants import run_mutants
+    from conformance.reporting.report import write_report
+    from conformance.running.progress import Progress
     with Progress("mutants", quiet=args.quiet) as progress:
         result = run_mutants(mutants, args.out, args.timeout, args.jobs, progress=progress,
                              keep_others=bool(args.only) or args.new, scheduler=args.scheduler)
@@ -598,8 +599,8 @@ def _mutants_locked(args, mutants) -> int:
 
 def _operator_mutants(args) -> int:
     """``mutants --sample N``: a seeded draw of the generated operator mutants."""
-    from conformance.operator_mutants import draw, generate
-    from conformance.operator_run import CASE_TIMEOUT_S
+    from conformance.mutation.operator_mutants import draw, generate
+    from conformance.mutation.operator_run import CASE_TIMEOUT_S
     args.timeout = args.timeout or CASE_TIMEOUT_S
     if args.sample is None:
         return _error("--module and --mutant need --sample N (operator mutants are drawn)")
@@ -609,13 +610,13 @@ def _operator_mutants(args) -> int:
                       if (not args.only or set(args.only) & {*m.algorithms, *m.families})
                       and (not args.mutant or m.id in args.mutant)]
         if args.changed_since:
-            from conformance.mutants import changed_files
+            from conformance.mutation.mutants import changed_files
             changed = changed_files(args.changed_since)
             population = [m for m in population if m.file in changed]
     except ValueError as exc:
         return _error(str(exc))
     if not population:
-        from conformance.operator_mutants import load_data
+        from conformance.mutation.operator_mutants import load_data
         name = str(args.module or "")
         why = load_data()["unmapped"].get(name if name.endswith(".py") else
                                           name.replace(".", "/") + ".py")
@@ -633,10 +634,10 @@ def _operator_mutants(args) -> int:
 def _operator_mutants_locked(args, drawn, population: int, current: set[str]) -> int:
     import json
 
-    from conformance.operator_mutants import load_data
-    from conformance.operator_run import run_sample, with_known_equivalents
-    from conformance.progress import Progress
-    from conformance.report import write_report
+    from conformance.mutation.operator_mutants import load_data
+    from conformance.mutation.operator_run import run_sample, with_known_equivalents
+    from conformance.reporting.report import write_report
+    from conformance.running.progress import Progress
     with Progress("mutants", quiet=args.quiet) as progress:
         result = run_sample(drawn, args.out, sample=args.sample, seed=args.seed,
                             population=population, timeout=args.timeout, jobs=args.jobs,
@@ -672,7 +673,7 @@ def _operator_mutants_locked(args, drawn, population: int, current: set[str]) ->
 
 
 def _doctor(args) -> int:
-    from conformance.workers import oracle_status
+    from conformance.running.workers import oracle_status
     from oracles import ORACLES, oracle_origin
     for name, status in oracle_status(list(ORACLES)).items():
         origin = oracle_origin(name)
@@ -682,7 +683,7 @@ def _doctor(args) -> int:
 
 
 def _report_parser(commands):
-    from conformance.accuracy import FORMATS
+    from conformance.reporting.accuracy import FORMATS
     report = commands.add_parser("report", help="rebuild the HTML report from results.json, "
                                                 "or print its cases as text (--format)")
     report.add_argument("--out", type=Path, default=Path("reports"),
@@ -697,9 +698,9 @@ def _report_parser(commands):
 
 
 def _report(args) -> int:
-    from conformance.healing import check_writable
-    from conformance.records import ResultsError, read_results
-    from conformance.report import write_report
+    from conformance.recording.healing import check_writable
+    from conformance.recording.records import ResultsError, read_results
+    from conformance.reporting.report import write_report
     if args.format is None and (args.algorithm or args.oracle):
         return _error("report: --algorithm and --oracle select the cases of --format "
                       "markdown|csv|json; the HTML report holds every case")
@@ -717,7 +718,7 @@ def _report(args) -> int:
 def _accuracy(results: dict, args) -> int:
     """Print the selected cases of ``results`` in ``args.format``; none selected is an error,
     for a misspelt ID or oracle would otherwise print an empty table that looks like news."""
-    from conformance.accuracy import build, render
+    from conformance.reporting.accuracy import build, render
     table = build(results, args.algorithm, args.oracle)
     if not table.cases:
         chosen = ", ".join((args.algorithm or []) + (args.oracle or []))
@@ -729,9 +730,9 @@ def _accuracy(results: dict, args) -> int:
 
 
 def _results_or_error(path: Path) -> dict:
-    """``path``'s results, checked; a :class:`conformance.records.ResultsError` (one line,
+    """``path``'s results, checked; a :class:`conformance.recording.records.ResultsError` (one line,
     naming the file and the field) otherwise, which :func:`main` prints."""
-    from conformance.records import read_results
+    from conformance.recording.records import read_results
     return read_results(path)
 
 
@@ -748,7 +749,7 @@ def _render_parser(commands):
 def _render(args) -> int:
     import numpy as np
 
-    from conformance.images import encode_png, to_rgb8
+    from conformance.reporting.images import encode_png, to_rgb8
     from conformance.scenes import scene_path
     from oracles import ORACLES, NotSupported, get_oracle
     from reference_impl.errors import InvalidInputError
@@ -779,7 +780,7 @@ def _render(args) -> int:
         return _error(f"not supported by {args.oracle}: {exc}", code=4)
     import io
 
-    from conformance.healing import write_bytes_atomically
+    from conformance.recording.healing import write_bytes_atomically
     if args.out.suffix == ".png":
         data = encode_png(to_rgb8(result.color))
     else:
@@ -833,11 +834,11 @@ def _tracking_options(run):
 
 
 def _min_effect_option(parser):
-    from conformance.trends import MIN_EFFECT
+    from conformance.reporting.trends import MIN_EFFECT
     parser.add_argument("--min-effect", type=float, default=MIN_EFFECT,
                         help=f"smallest factor of the reference/oracle ratio counted as a speed "
                              f"step ({MIN_EFFECT:g}, measured on a loaded 2-core machine; "
-                             f"conformance/trends.py says how)")
+                             f"conformance/reporting/trends.py says how)")
 
 
 def _history_parser(commands):
@@ -856,7 +857,7 @@ def _history_parser(commands):
 def _record(args, results):
     """The store after a run: the run and its cases were recorded as they ended (run_all's
     ``history``); the saved benchmarks not imported yet are added now."""
-    from conformance.store import import_benchmarks, open_folder_store
+    from conformance.recording.store import import_benchmarks, open_folder_store
     connection = open_folder_store(args.out)
     try:
         import_benchmarks(connection, args.benchmarks or args.out / "benchmarks")
@@ -866,8 +867,8 @@ def _record(args, results):
 
 def _regressions(args) -> bool:
     """Print the regressions of the run just recorded; true when it must fail for them."""
-    from conformance.store import open_folder_store
-    from conformance.trends import accuracy_regressions, speed_regressions
+    from conformance.recording.store import open_folder_store
+    from conformance.reporting.trends import accuracy_regressions, speed_regressions
     connection = open_folder_store(args.out)
     try:
         accuracy = accuracy_regressions(connection)
@@ -884,8 +885,8 @@ def _regressions(args) -> bool:
 
 
 def _history(args) -> int:
-    from conformance.store import STORE_NAME, import_benchmarks, open_folder_store
-    from conformance.trends import format_history
+    from conformance.recording.store import STORE_NAME, import_benchmarks, open_folder_store
+    from conformance.reporting.trends import format_history
     path = args.out / STORE_NAME
     if not os.path.lexists(path):
         return _error(f"{path}: no history recorded yet (run `conformance run --out "
@@ -906,8 +907,8 @@ def _hsr_costs(args) -> int:
     import os
     import subprocess
 
-    from conformance.hsr_costs import FILE_NAME
-    from conformance.report import write_report
+    from conformance.reporting.hsr_costs import FILE_NAME
+    from conformance.reporting.report import write_report
     root = Path(__file__).resolve().parent.parent
     out = args.out.resolve()
     environment = {**os.environ, "HSR_COSTS_JSON": str(out / FILE_NAME),
@@ -925,7 +926,7 @@ def _hsr_costs(args) -> int:
 
 
 def _scale_out_options(run):
-    from conformance.scheduling import parse_shard, worker_count
+    from conformance.running.scheduling import parse_shard, worker_count
     run.add_argument("--workers", type=worker_count, default=1,
                      help="oracles whose cases run at once, each in its own worker (1)")
     run.add_argument("--shard", type=parse_shard, default=None, metavar="I/N",
@@ -938,7 +939,7 @@ def _scheduler_option(parser):
     parser.add_argument("--scheduler", metavar="ADDRESS",
                         help="run on the Dask scheduler at ADDRESS (tcp://HOST:8786), or on a "
                              "local cluster of N worker processes (local:N); needs the dask "
-                             "extra (conformance.dask_executor)")
+                             "extra (conformance.running.dask_executor)")
 
 
 def _merge_parser(commands):
@@ -955,9 +956,9 @@ def _merge(args) -> int:
 
 
 def _merge_locked(args) -> int:
-    from conformance.history import append_history, read_history
-    from conformance.scheduling import merge_results
-    from conformance.store import record_run
+    from conformance.recording.history import append_history, read_history
+    from conformance.recording.store import record_run
+    from conformance.running.scheduling import merge_results
     try:
         results = merge_results(args.shards, args.out)
     except ValueError as exc:
@@ -983,7 +984,7 @@ def _bisect_parser(commands):
                                          "whose render time the reference's is divided by")
     bisect.add_argument("--scene", help="bisect a speed step instead: the reference/oracle "
                                         "render-time ratio on this suite scene")
-    from conformance.bisect import ROUNDS
+    from conformance.mutation.bisect import ROUNDS
     bisect.add_argument("--rounds", type=int, default=ROUNDS,
                         help=f"timed renders of each side a commit, for --scene ({ROUNDS})")
     bisect.add_argument("--timeout", type=seconds, default=900.0,
@@ -992,7 +993,7 @@ def _bisect_parser(commands):
 
 
 def _bisect(args) -> int:
-    from conformance.bisect import bisect, case_probe, describe, speed_probe
+    from conformance.mutation.bisect import bisect, case_probe, describe, speed_probe
     root = Path(__file__).resolve().parent.parent
     if args.scene:
         if not args.oracle or args.key:

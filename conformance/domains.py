@@ -15,7 +15,7 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from conformance.criteria import KnownDivergence
+from conformance.judging.criteria import KnownDivergence
 
 DOCUMENT = Path(__file__).resolve().parent.parent / "docs" / "input-domains.md"
 FEATURES = "Scene features"
@@ -95,7 +95,7 @@ def divergence_only(cases) -> list[str]:
     """The IDs whose every case is a known divergence, sorted.
 
     >>> from types import SimpleNamespace as Case
-    >>> from conformance.criteria import Exact
+    >>> from conformance.judging.criteria import Exact
     >>> divergence_only([Case(algorithm="A-01", criterion=KnownDivergence(0, 1, "r")),
     ...                  Case(algorithm="B-01", criterion=KnownDivergence(0, 1, "r")),
     ...                  Case(algorithm="B-01", criterion=Exact(0))])

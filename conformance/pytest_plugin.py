@@ -7,14 +7,14 @@ Installed with the package (entry point ``pytest11`` named ``conformance``), it 
   an entry point, ``oracles.ENTRY_POINT_GROUP``): the oracle's adapter, built and checked once
   a session, or a skip that says why the renderer is not available here;
 - :func:`assert_conforms`, which renders a scene with the reference pipeline and with an oracle
-  and judges it as ``conformance compare`` and the run do (``conformance.verdict``, with the
-  suite's checks for the scene's content and the oracle, ``conformance.scene_checks``), or with
-  the criteria you give it. A known divergence (VTK's per-fragment lighting of a Gouraud scene)
+  and judges it as ``conformance compare`` and the run do (``conformance.judging.verdict``, with the
+  suite's checks for the scene's content and the oracle, ``conformance.judging.scene_checks``), or
+  with the criteria you give it. A known divergence (VTK's per-fragment lighting of a Gouraud scene)
   passes, as it does in the run; the returned metrics say by how much.
 
 Example (a test file of another project)::
 
-    from conformance.criteria import AtLeast
+    from conformance.judging.criteria import AtLeast
     from conformance.pytest_plugin import assert_conforms
 
     def test_my_scene_renders_like_vtk(vtk_oracle):
@@ -109,10 +109,11 @@ def assert_conforms(scene, oracle, metrics=None, lit: bool | None = None) -> dic
         fixture's adapter, or any object with ``render(scene) -> RenderResult`` (your renderer).
     metrics : list of str or dict, optional
         Which of the suite's checks to assert, by their metric keys (e.g. ``["depth.max_rel"]``),
-        or a dict of metric key -> criterion (``conformance.criteria``) over any key of
-        ``conformance.compare.measure``. Default: every check of
-        ``conformance.scene_checks.checks_for`` (the suite's criteria for the scene's content and
-        the oracle; a renderer of yours is held to a depth buffer's geometry and colour SSIM).
+        or a dict of metric key -> criterion (``conformance.judging.criteria``) over any key of
+        ``conformance.judging.compare.measure``. Default: every check of
+        ``conformance.judging.scene_checks.checks_for`` (the suite's criteria for the scene's
+        content and the oracle; a renderer of yours is held to a depth buffer's geometry and colour
+        SSIM).
     lit : bool, optional
         Compare the oracle's colour with the lit reference (default: when the oracle's
         ``capabilities`` hold ``"lit-color"``) or with the unlit base colours.
@@ -131,9 +132,9 @@ def assert_conforms(scene, oracle, metrics=None, lit: bool | None = None) -> dic
     >>> assert_conforms("triangle", Mine())["depth.max_rel"]
     0.0
     """
-    from conformance.compare import judge, measure, unlit
-    from conformance.criteria import Criterion
-    from conformance.scene_checks import Check, checks_for
+    from conformance.judging.compare import judge, measure, unlit
+    from conformance.judging.criteria import Criterion
+    from conformance.judging.scene_checks import Check, checks_for
     from oracles.base import NotSupported
     from reference_impl.pipeline import render
     name = oracle if isinstance(oracle, str) else getattr(oracle, "name", type(oracle).__name__)

@@ -6,7 +6,8 @@ A case is a declaration and a pure measurement. The declaration says what is jud
 - ``scene``: the input, a suite scene's name or a seeded generator described in words;
 - ``oracle``: the independent renderer or library that judges it;
 - ``metric``: the key of the measured metrics that the criterion judges;
-- ``criterion``: a :mod:`conformance.criteria` object (at most, at least, within, exact, or a
+- ``criterion``: a :mod:`conformance.judging.criteria` object (at most, at least, within, exact, or
+a
   known divergence with its reason and measured band);
 - ``expect``: further conditions on other metrics or on rule counts (``"rules.<name>"``), each a
   criterion: a divergence rule's count is part of the expectation, so a reference that stops
@@ -18,8 +19,8 @@ A case is a declaration and a pure measurement. The declaration says what is jud
 
 The measurement is a function ``measure(oracle, **params) -> Measurement`` that returns numbers,
 rule counts, details and images, and never a status: the harness alone judges
-(``conformance.verdict``). It must be deterministic: random inputs are seeded and the seed is in
-``details["seed"]``.
+(``conformance.judging.verdict``). It must be deterministic: random inputs are seeded and the seed
+is in ``details["seed"]``.
 
 There is one way to register, for a single case and for a table of scenes x checks alike::
 
@@ -47,8 +48,8 @@ from dataclasses import dataclass
 from typing import Any, Callable
 
 from conformance.catalogue import ALGORITHMS, BEYOND_COURSE
-from conformance.criteria import Criterion
-from conformance.measurement import Measurement
+from conformance.judging.criteria import Criterion
+from conformance.judging.measurement import Measurement
 
 
 @dataclass(frozen=True)
@@ -100,8 +101,8 @@ def case(algorithm: str, *, scene: str, oracle: str, metric: str, criterion: Cri
     ``name`` defaults to the function's name, ``description`` to its docstring; ``params`` are
     passed to the function as keyword arguments after the oracle; ``covers`` names the input
     domain's regions the case reaches (``docs/input-domains.md``); ``judges`` the functions of
-    the subject protocol (``conformance.subject.FUNCTIONS``) that its measurement takes through
-    ``judged_function``, so that a subject providing them is judged by the case.
+    the subject protocol (``conformance.running.subject.FUNCTIONS``) that its measurement takes
+    through ``judged_function``, so that a subject providing them is judged by the case.
     """
     if isinstance(covers, str):
         raise TypeError(f"covers of {algorithm} {name}: expected names of regions, got the "
@@ -109,7 +110,7 @@ def case(algorithm: str, *, scene: str, oracle: str, metric: str, criterion: Cri
     if algorithm not in ALGORITHMS and algorithm not in BEYOND_COURSE:
         raise ValueError(f"{algorithm!r} is not an algorithm ID of the catalogue")
     if not (hasattr(criterion, "judge") or hasattr(criterion, "bind")):
-        raise TypeError(f"criterion of {algorithm} {name}: expected a conformance.criteria "
+        raise TypeError(f"criterion of {algorithm} {name}: expected a conformance.judging.criteria "
                         f"object, got {criterion!r}")
 
     regions = set(covers) | set(_scene_features(scene))

@@ -3,7 +3,7 @@ oracle's, and their comparison, which the cases of one scene share.
 
 The cases of a scene judge different keys of the same numbers, so the renders and the metrics
 are kept here by (oracle, scene, colour, subject); the seconds of each render go to the run's
-speed records (:mod:`conformance.render_timing`).
+speed records (:mod:`conformance.recording.render_timing`).
 """
 from __future__ import annotations
 
@@ -14,35 +14,35 @@ from reference_impl.framebuffer import RenderResult
 from reference_impl.pipeline import render
 
 # Seconds of the renders made in this process: the reference's by scene, each oracle's by
-# (oracle, scene) (conformance.render_timing).
+# (oracle, scene) (conformance.recording.render_timing).
 _render_seconds: dict[tuple[str | None, str], float | None] = {}
 
 
 def reference_render(name: str) -> RenderResult:
     """The render the oracles' renders of a scene are compared with: the reference's, or in a
-    subject run (``conformance.subject``) the subject's, with the scene's geometry."""
-    from conformance.subject import subject_name
+    subject run (``conformance.running.subject``) the subject's, with the scene's geometry."""
+    from conformance.running.subject import subject_name
     return _judged_render(name, subject_name(), lit=True)
 
 
 def unlit_reference_render(name: str) -> RenderResult:
     """The reference render with every node unlit: what pyrender's FLAT colour shows (the
     subject's, in a subject run)."""
-    from conformance.subject import subject_name
+    from conformance.running.subject import subject_name
     return _judged_render(name, subject_name(), lit=False)
 
 
 @functools.lru_cache(maxsize=32)
 def _judged_render(name: str, subject: str | None, lit: bool) -> RenderResult:
-    from conformance.compare import unlit
-    from conformance.render_timing import timed
+    from conformance.judging.compare import unlit
+    from conformance.recording.render_timing import timed
     shown = scene(name) if lit else unlit(scene(name))
     reference, seconds = timed(lambda: render(shown))
     if subject is None:
         if lit:                     # the render the speed records hold (the reference's)
             _render_seconds[None, name] = seconds
         return reference
-    from conformance.subject import subject_render
+    from conformance.running.subject import subject_render
     return subject_render(subject, shown, reference)
 
 
@@ -51,7 +51,7 @@ _oracle_renders: dict[tuple[str, str], RenderResult] = {}
 
 def oracle_render(oracle, name: str) -> RenderResult:
     """The oracle's render of a scene, cached per process (cases share them)."""
-    from conformance.render_timing import timed
+    from conformance.recording.render_timing import timed
     key = (oracle.name, name)
     if key not in _oracle_renders:
         _oracle_renders[key], _render_seconds[key] = timed(lambda: oracle.render(scene(name)),
@@ -77,8 +77,8 @@ def comparison(oracle, name: str, unlit_colour: bool) -> tuple[dict, dict]:
     ``unlit_colour`` compares colour with the unlit reference (an oracle that draws base
     colours, such as pyrender's FLAT), else with the lit one.
     """
-    from conformance.compare import compare_renders, comparison_images
-    from conformance.subject import subject_name
+    from conformance.judging.compare import compare_renders, comparison_images
+    from conformance.running.subject import subject_name
     key = (oracle.name, name, unlit_colour, subject_name())
     if key not in _comparisons:
         reference, theirs = reference_render(name), oracle_render(oracle, name)
@@ -93,9 +93,9 @@ _histograms: dict[tuple[str, str, bool, str | None], dict] = {}
 
 def error_histograms(oracle, name: str, unlit_colour: bool) -> dict:
     """The per-pixel error's histograms of the oracle's render of a scene
-    (``conformance.error_histograms``), computed once per process as :func:`comparison`."""
-    from conformance.error_histograms import error_histograms as histograms
-    from conformance.subject import subject_name
+    (``conformance.judging.error_histograms``), computed once per process as :func:`comparison`."""
+    from conformance.judging.error_histograms import error_histograms as histograms
+    from conformance.running.subject import subject_name
     key = (oracle.name, name, unlit_colour, subject_name())
     if key not in _histograms:
         colour = unlit_reference_render(name) if unlit_colour else None
@@ -107,5 +107,5 @@ def error_histograms(oracle, name: str, unlit_colour: bool) -> dict:
 def visibility_level(oracle, name: str) -> str:
     """The level at which :func:`comparison` judged the oracle's render of a scene: "triangle",
     or "instance (why)" where a render has no triangle ids."""
-    from conformance.compare import visibility_level as level
+    from conformance.judging.compare import visibility_level as level
     return level(reference_render(name), oracle_render(oracle, name))

@@ -4,7 +4,7 @@
 it, so the index cannot drift from the project:
 
 - **functions**: the functions of ``reference_impl/`` whose operator mutants count for the ID
-  (:func:`conformance.operator_mutants.generate`: the catalogue mutants' functions, and the
+  (:func:`conformance.mutation.operator_mutants.generate`: the catalogue mutants' functions, and the
   ``[functions]`` and ``[modules]`` tables of ``operator_mutants.toml``), so a function is
   listed exactly where the mutation score judges it for that ID;
 - **cases**: the registry's cases of that ID, each with the module whose ``case()`` call
@@ -56,7 +56,7 @@ def places(algorithms=None, root: Path = ROOT) -> dict[str, Place]:
     >>> "reference_impl/raster/lines.py:bresenham_integer" in place.functions
     True
     """
-    from conformance.mutants import catalogue
+    from conformance.mutation.mutants import catalogue
     from conformance.registry import all_cases
     wanted = list(algorithms or known_ids())
     unknown = [a for a in wanted if a not in ALGORITHMS and a not in BEYOND_COURSE]
@@ -84,7 +84,7 @@ def places(algorithms=None, root: Path = ROOT) -> dict[str, Place]:
 def _operator_mutant_functions(root: Path) -> tuple[dict[str, frozenset[str]], dict[str, int]]:
     """Per ID, the functions ("file:function") its operator mutants lie in, and their number;
     once a process (generating the population parses every file of the reference)."""
-    from conformance.operator_mutants import generate
+    from conformance.mutation.operator_mutants import generate
     functions: dict[str, set[str]] = {}
     counts: dict[str, int] = {}
     for generated in generate(root):

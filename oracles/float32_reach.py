@@ -13,7 +13,7 @@ outside one clip plane is never drawn and is not counted.
 
 The bound has the form of the reference's own (README, "Exact coordinates", float64 there);
 the adapter refuses a scene past ``TOLERANCE_PX``, the size of the band in which the harness
-lets coverage differ at all (``conformance.metrics.EDGE_EPSILON_PX``): inside it, no pixel
+lets coverage differ at all (``conformance.judging.metrics.EDGE_EPSILON_PX``): inside it, no pixel
 centre outside the band can change sides through float32 rounding.
 
 >>> eye = np.eye(4)
@@ -26,7 +26,7 @@ from __future__ import annotations
 import numpy as np
 
 EPSILON = 2.0 ** -24                # float32's unit roundoff
-# The tolerance on a projected corner: the harness's edge band (conformance.metrics
+# The tolerance on a projected corner: the harness's edge band (conformance.judging.metrics
 # EDGE_EPSILON_PX, 1/256 px, llvmpipe's sub-pixel step). Measured over the suite (scenes/*.toml
 # through pyrender's own matrices): the largest bound is 0.00104 px (near_plane.toml), a quarter
 # of it; a triangle reaching 1e3 in a 64 x 48 orthographic view of half-height 1 is bounded by

@@ -390,7 +390,7 @@ def _check_float32_reach(GL, scene: Scene):
 # The adapter's framebuffer keeps depth in 24 bits (see _Framebuffer).
 DEPTH_BITS = 24
 # The largest relative depth step the adapter lets through: the harness's depth bound
-# (conformance.compare's depth.max_rel, at most 1e-4), which a depth read back through a
+# (conformance.judging.compare's depth.max_rel, at most 1e-4), which a depth read back through a
 # coarser step cannot meet wherever it falls. Measured with a square 3 units away (far 10):
 # near 1e-3 predicts 1.8e-4 and GL read back 1.9e-4 (refused); near 1e-2 predicts 1.8e-5
 # (drawn; read back 4e-7). The suite's largest step is 1.3e-6 (gl_gouraud_perspective).

@@ -131,7 +131,7 @@ MAX_CLIP_COORDINATE = 1e300
 # and w_min its smallest w. It refuses the scene when error_px exceeds PRECISION_PX: inside
 # that range every projected corner is within PRECISION_PX of its exact position, the tolerance
 # under which the comparison metrics already treat a pixel centre as on an edge
-# (conformance.metrics.EDGE_EPSILON_PX). For a 64 x 64 orthographic view of half-height 1, a
+# (conformance.judging.metrics.EDGE_EPSILON_PX). For a 64 x 64 orthographic view of half-height 1, a
 # triangle reaching 5e10 from the view is inside, 6e10 outside (tests/reference_impl/test_limits);
 # without the check the same triangle at 1e16 silently loses pixels.
 EPSILON = float(np.finfo(np.float64).eps) / 2

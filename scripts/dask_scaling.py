@@ -33,7 +33,7 @@ def nothing(mutant):
 
 
 def timed_run(mutants, scheduler, folder: Path) -> dict:
-    from conformance.mutants import run_mutants
+    from conformance.mutation.mutants import run_mutants
     started = time.perf_counter()
     result = run_mutants(mutants, folder, timeout=120, jobs=2, progress=lambda line: None,
                          scheduler=scheduler)
@@ -47,7 +47,7 @@ def timed_run(mutants, scheduler, folder: Path) -> dict:
 
 
 def client_costs(workers: int) -> dict:
-    from conformance.dask_executor import DaskExecutor
+    from conformance.running.dask_executor import DaskExecutor
     started = time.perf_counter()
     executor = DaskExecutor(f"local:{workers}", progress=lambda line: None)
     start = time.perf_counter() - started
@@ -73,7 +73,7 @@ def main(argv=None) -> int:
     parser.add_argument("--workers", type=int, nargs="+", default=[1, 2])
     parser.add_argument("--json", type=Path, help="write the measurements there too")
     args = parser.parse_args(argv)
-    from conformance.mutants import catalogue
+    from conformance.mutation.mutants import catalogue
     mutants = [m for m in catalogue() if not args.only or m.algorithm in args.only
                or m.family in args.only]
     runs = []

@@ -1,11 +1,12 @@
-"""Measure each oracle's own time, for the per-oracle default timeouts of conformance.executor.
+"""Measure each oracle's own time, for the per-oracle default timeouts of
+conformance.running.executor.
 
     python scripts/oracle_times.py [ORACLE...] [--json FILE]
 
 For a 3D oracle: every scene of the suite (scenes/*.toml) rendered once through the adapter's
 ``render`` (a scene it refuses is left out); for a 2D or mathematical oracle: every registered
 case of it run once, the time inside the oracle's calls taken by
-:class:`conformance.oracle_clock.TimedOracle`. Each oracle runs in a process of its own, one
+:class:`conformance.running.oracle_clock.TimedOracle`. Each oracle runs in a process of its own, one
 after the other. Prints, per oracle, the slowest time and where, and the median.
 """
 from __future__ import annotations
@@ -44,8 +45,8 @@ def measure(name: str) -> dict:
                 continue
             times[path.stem] = time.perf_counter() - started
         return {"what": "suite scenes rendered", "times": times}
-    from conformance.oracle_clock import OracleClock, TimedOracle
     from conformance.registry import all_cases
+    from conformance.running.oracle_clock import OracleClock, TimedOracle
     clock = OracleClock.local()
     timed = TimedOracle(oracle, clock)
     for case in all_cases():

@@ -35,13 +35,13 @@ from functools import partial
 
 import numpy as np
 
-from conformance.criteria import AtLeast, AtMost, Exact, KnownDivergence, Within
-from conformance.images import signed_to_rgb
 from conformance.inputs import float_segments, line_drawings, star_polygon
-from conformance.measurement import Measurement
-from conformance.metrics import ssim
-from conformance.refusals import refusals_missed
+from conformance.judging.criteria import AtLeast, AtMost, Exact, KnownDivergence, Within
+from conformance.judging.measurement import Measurement
+from conformance.judging.metrics import ssim
+from conformance.judging.refusals import refusals_missed
 from conformance.registry import case
+from conformance.reporting.images import signed_to_rgb
 from conformance.rules.antialiasing import (
     gupta_sproull_tie_violations,
     jitter_statistics,

@@ -6,7 +6,7 @@ difference: where the clipped part of a segment is a single point, shapely retur
 adapter: None) or, for a zero-length input segment, an empty geometry, while the reference keeps
 a point segment ``q0 == q1`` (closed window; a zero-length segment inside must come back as a
 point). :func:`conformance.rules.clipping.segment_divergence_rule` names those cases; the inputs
-are in :mod:`conformance.inputs`, the pictures in :mod:`conformance.images`.
+are in :mod:`conformance.inputs`, the pictures in :mod:`conformance.reporting.images`.
 
 CLIP-03 (Cohen-Sutherland in 3D) is judged by shapely too, through two projections: a point is
 in the box exactly when its (x, y) is in the (x, y) rectangle and its (x, z) in the (x, z) one,
@@ -17,16 +17,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from conformance.criteria import AtMost, Exact
-from conformance.images import (
-    clipped_segments_picture,
-    draw_window,
-    mosaic,
-    pixel_sets_to_rgb,
-    polygon_tile,
-    to_pixels,
-    view_around,
-)
 from conformance.inputs import (
     box_segments,
     convex_polygons,
@@ -37,8 +27,18 @@ from conformance.inputs import (
     window_polygon,
     window_segments,
 )
-from conformance.measurement import Measurement
+from conformance.judging.criteria import AtMost, Exact
+from conformance.judging.measurement import Measurement
 from conformance.registry import case
+from conformance.reporting.images import (
+    clipped_segments_picture,
+    draw_window,
+    mosaic,
+    pixel_sets_to_rgb,
+    polygon_tile,
+    to_pixels,
+    view_around,
+)
 from conformance.rules.clipping import (
     ENDPOINT_TOLERANCE,
     exact_clip,

@@ -17,10 +17,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from conformance.criteria import AtLeast, AtMost, Exact
 from conformance.inputs import line_drawings, line_segments, radii_pairs
-from conformance.measurement import Measurement
-from conformance.refusals import refusals_missed
+from conformance.judging.criteria import AtLeast, AtMost, Exact
+from conformance.judging.measurement import Measurement
+from conformance.judging.refusals import refusals_missed
 from conformance.registry import case
 from reference_impl.camera.viewing import look_at, world_from_camera
 from reference_impl.errors import InvalidInputError

@@ -37,13 +37,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from conformance.criteria import AtMost, Exact
-from conformance.images import centres_picture, pixel_sets_to_rgb
 from conformance.inputs import POLYGON_KINDS as KINDS
 from conformance.inputs import fill_polygons, flood_images, sample_points
-from conformance.measurement import Measurement
-from conformance.refusals import refusals_missed
+from conformance.judging.criteria import AtMost, Exact
+from conformance.judging.measurement import Measurement
+from conformance.judging.refusals import refusals_missed
 from conformance.registry import case
+from conformance.reporting.images import centres_picture, pixel_sets_to_rgb
 from conformance.rules.fill import (
     OFF_BOUNDARY,
     ON_BOUNDARY,

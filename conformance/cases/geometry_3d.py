@@ -1,7 +1,7 @@
 """Cases: the reference pipeline's geometry against every 3D renderer, scene by scene.
 
-Each 3D oracle renders every suite scene; the same comparison (``conformance.compare``) gives
-coverage, ids and depth, and each check below judges one of its keys. A scene an oracle cannot
+Each 3D oracle renders every suite scene; the same comparison (``conformance.judging.compare``)
+gives coverage, ids and depth, and each check below judges one of its keys. A scene an oracle cannot
 express (an oblique camera for a renderer without explicit projection matrices, a sheared node)
 is refused by its adapter at run time and is ``not-supported``.
 
@@ -9,8 +9,8 @@ Thresholds (measured on the suite, 2026-12-16, pyrender 0.1.45 / VTK 9.7.2 on Me
 OpenGL's fixed-function pipeline, the same Mesa, 2026-12-17, on the 32 scenes it can draw: the
 lit scenes with Phong's reflection-vector specular or Phong shading are refused):
 - coverage and ids: 0 unexplained pixels. A mismatch is explained only when its pixel centre
-  lies within EDGE_EPSILON_PX of a projected edge (``conformance.metrics``: Mesa's llvmpipe snaps
-  to 1/256 px), or, for ids, when the two visible surfaces are at the same depth within 1e-4
+  lies within EDGE_EPSILON_PX of a projected edge (``conformance.judging.metrics``: Mesa's llvmpipe
+  snaps to 1/256 px), or, for ids, when the two visible surfaces are at the same depth within 1e-4
   relative (interpenetrating surfaces). Every mismatch measured lies within 0.0015 px of an edge
   (at most 20 pixels a scene, on lit_spot's floor). The band excuses the oracle, not the
   reference: at every excused pixel that float64 geometry decides, the reference's coverage is
@@ -40,18 +40,18 @@ from __future__ import annotations
 import numpy as np
 
 from conformance import scene_renders, scenes
-from conformance.compare import depth_along_normal
-from conformance.criteria import AtMost, Exact, KnownDivergence
-from conformance.images import signed_to_rgb
-from conformance.lit_colour import lit_errors
-from conformance.measurement import Measurement
-from conformance.registry import case
-from conformance.scene_checks import (
+from conformance.judging.compare import depth_along_normal
+from conformance.judging.criteria import AtMost, Exact, KnownDivergence
+from conformance.judging.lit_colour import lit_errors
+from conformance.judging.measurement import Measurement
+from conformance.judging.scene_checks import (
     DEPTH_ALONG_NORMAL,
     DEPTH_EXTRA,
     geometry_checks,
 )
-from conformance.subject import subject_name
+from conformance.registry import case
+from conformance.reporting.images import signed_to_rgb
+from conformance.running.subject import subject_name
 from oracles import scene_oracles_from_entry_points
 from reference_impl.pipeline import render
 from reference_impl.visibility.zbuffer import zbuffer
@@ -70,7 +70,7 @@ GEOMETRY_ORACLES.update({name: "lit-color" not in cls.capabilities
 def measure_scene(oracle, scene: str, unlit_colour: bool) -> Measurement:
     """Coverage, ids, depth and colour of the oracle's render of ``scene`` against the
     reference's, with the counts of each divergence rule; the two renders go with it, for the
-    run's agreement across oracles (``conformance.agreement``)."""
+    run's agreement across oracles (``conformance.recording.agreement``)."""
     measured, images = scene_renders.comparison(oracle, scene, unlit_colour)
     measured = dict(measured)
     if oracle.name in DEPTH_EXTRA:
@@ -90,7 +90,7 @@ def measure_scene(oracle, scene: str, unlit_colour: bool) -> Measurement:
 
 def geometry_measurement(measured: dict, images: dict, level: str) -> Measurement:
     """The Measurement of a comparison's metrics, with the counts of each divergence rule;
-    ``level`` is the visibility level judged (``conformance.compare.visibility_level``)."""
+    ``level`` is the visibility level judged (``conformance.judging.compare.visibility_level``)."""
     rules = {"coverage: centre within 1/256 px of an edge": measured["silhouette.mismatch_on_edge"],
              "ids: centre within 1/256 px of an edge": measured["ids.mismatch_on_edge"],
              "ids: surfaces tie in depth within 1e-4": measured["ids.mismatch_depth_tie"],
@@ -307,7 +307,7 @@ for _oracle in GEOMETRY_ORACLES:
 
 # The measurements that compare a scene's render with an oracle's, and nothing of the
 # reference's internals: a subject's render takes the reference's place in them
-# (conformance.subject; culling alone, below, measures the reference's own stages).
+# (conformance.running.subject; culling alone, below, measures the reference's own stages).
 SUBJECT_MEASURES = (measure_scene, measure_oblique)
 
 # Culling alone, against VTK's lit colour (pyrender's unlit colour cannot tell two faces of one

@@ -47,9 +47,10 @@ import functools
 
 import numpy as np
 
-from conformance import metrics, scene_renders, scenes
-from conformance.criteria import AtMost, Exact, KnownDivergence
-from conformance.measurement import Measurement
+from conformance import scene_renders, scenes
+from conformance.judging import metrics
+from conformance.judging.criteria import AtMost, Exact, KnownDivergence
+from conformance.judging.measurement import Measurement
 from conformance.registry import case
 from reference_impl.visibility.algorithms import (
     ALGORITHM_ID,

@@ -41,8 +41,8 @@ from fractions import Fraction
 
 import numpy as np
 
-from conformance.criteria import AtLeast, Exact
-from conformance.measurement import Measurement
+from conformance.judging.criteria import AtLeast, Exact
+from conformance.judging.measurement import Measurement
 from conformance.registry import case
 from oracles.exact_arithmetic import shoelace
 from reference_impl.visibility.bsp import build

@@ -42,11 +42,16 @@ import math
 
 import numpy as np
 
-from conformance.criteria import Exact, KnownDivergence, Within
-from conformance.images import concatenated_pixels, fan_picture, pixel_sets_to_rgb, rings_picture
 from conformance.inputs import SEGMENT_KINDS, line_segments, radii_pairs
-from conformance.measurement import Measurement
+from conformance.judging.criteria import Exact, KnownDivergence, Within
+from conformance.judging.measurement import Measurement
 from conformance.registry import case
+from conformance.reporting.images import (
+    concatenated_pixels,
+    fan_picture,
+    pixel_sets_to_rgb,
+    rings_picture,
+)
 from conformance.rules.lines import (
     half_up_rule,
     is_midpoint_tie,
@@ -54,7 +59,7 @@ from conformance.rules.lines import (
     predicted_tie_pixels,
     tie_step_rule,
 )
-from conformance.subject import judged_function
+from conformance.running.subject import judged_function
 from reference_impl.raster.circles import (
     circle_octant_float,
     circle_perimeter,

@@ -21,9 +21,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from conformance.criteria import AtMost, Exact
-from conformance.measurement import Measurement
-from conformance.refusals import refusals_missed
+from conformance.judging.criteria import AtMost, Exact
+from conformance.judging.measurement import Measurement
+from conformance.judging.refusals import refusals_missed
 from conformance.registry import case
 from reference_impl.errors import InvalidInputError
 from reference_impl.geometry import transforms as tf

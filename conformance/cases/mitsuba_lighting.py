@@ -1,8 +1,8 @@
 """Cases: lighting, extended sources, the halo and 3D antialiasing against Mitsuba 3.
 
 Mitsuba computes light physically; where its result is the course's by construction, it judges
-the reference's lighting (``conformance.mitsuba_checks`` holds the measurements, the scenes are
-``scenes/lighting/*.toml``, each with a header comment saying what it isolates):
+the reference's lighting (``conformance.judging.mitsuba_checks`` holds the measurements, the scenes
+are ``scenes/lighting/*.toml``, each with a header comment saying what it isolates):
 
 - Deterministic (Mitsuba's ``direct`` integrator, one pixel-centre sample, box filter): Lambert
   under a directional and a point light (LIGHT-04), the course's Fd = 1 / (k2 d^2) (LIGHT-07),
@@ -17,7 +17,7 @@ the reference's lighting (``conformance.mitsuba_checks`` holds the measurements,
   off by 0.1 %, a forgotten 1/pi (a factor of 3) or Fd (a factor of up to 70 on the falloff
   scene) by orders of magnitude.
 - Statistical (a per-pixel Welch t-test, Sidak-corrected to a family-wise alpha of 0.01,
-  ``conformance.stats``): the extended light source (LIGHT-01, 1,024 samples a pixel on each
+  ``conformance.judging.stats``): the extended light source (LIGHT-01, 1,024 samples a pixel on each
   side), the reference's supersampling (AA-01, 64 jittered rays a pixel) and the exact area of a
   width-1 line (AA-04), against Mitsuba's box-filtered renders with many samples. The case
   passes when no pixel-channel fails; the smallest p-value and the per-test level are in the
@@ -46,9 +46,9 @@ from typing import TypedDict
 import numpy as np
 
 from conformance import scenes
-from conformance.criteria import AtLeast, AtMost, Criterion, Exact
-from conformance.measurement import Measurement
-from conformance.mitsuba_checks import (
+from conformance.judging.criteria import AtLeast, AtMost, Criterion, Exact
+from conformance.judging.measurement import Measurement
+from conformance.judging.mitsuba_checks import (
     LAMBERT_MAX_REL,
     antialiasing,
     area_light,

@@ -4,7 +4,7 @@ fixed-function pipeline (Mesa llvmpipe through ``oracles.opengl_fixed``).
 GL lights the scene itself (``glLight*`` / ``glMaterial*`` / ``glLightModel*``), per vertex for
 ``GL_SMOOTH`` and once per facet, at its centre, for ``GL_FLAT`` (the adapter's centroid fans), so
 every lit scene is compared with the reference's own render, pixel by pixel, where both see the
-same object (``conformance.lit_colour.lit_errors``: pixels whose centre lies within
+same object (``conformance.judging.lit_colour.lit_errors``: pixels whose centre lies within
 EDGE_EPSILON_PX of a projected edge, where the two rasterisers may pick neighbouring facets, are
 counted under the rule "facet edge" and left out).
 
@@ -49,13 +49,14 @@ import functools
 
 import numpy as np
 
-from conformance import metrics, scene_renders, scenes
-from conformance.criteria import AtMost, Exact, KnownDivergence
-from conformance.images import signed_to_rgb
-from conformance.lit_colour import blend_errors, lit_errors
-from conformance.measurement import Measurement
+from conformance import scene_renders, scenes
+from conformance.judging import metrics
+from conformance.judging.criteria import AtMost, Exact, KnownDivergence
+from conformance.judging.lit_colour import blend_errors, lit_errors
+from conformance.judging.measurement import Measurement
+from conformance.judging.scene_checks import BLEND_NOISE_STEPS
 from conformance.registry import case
-from conformance.scene_checks import BLEND_NOISE_STEPS
+from conformance.reporting.images import signed_to_rgb
 from reference_impl.pipeline import render
 
 ORACLE = "opengl"
@@ -90,7 +91,7 @@ def measure_colour(oracle, scene: str, interpolation: str = "perspective") -> Me
 def measure_transparency(oracle, scene: str) -> Measurement:
     """GL's blending against the reference's back-to-front composite, judged per pixel against
     the rounding bound of the layers blended there: the excess of the error over 0.5 (1 + L)
-    (``conformance.lit_colour.blend_errors``)."""
+    (``conformance.judging.lit_colour.blend_errors``)."""
     measured = measure_colour(oracle, scene)
     reference = scene_renders.reference_render(scene)
     theirs = scene_renders.oracle_render(oracle, scene)

@@ -25,8 +25,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from conformance.criteria import AtLeast, AtMost, Exact
-from conformance.measurement import Measurement
+from conformance.judging.criteria import AtLeast, AtMost, Exact
+from conformance.judging.measurement import Measurement
 from conformance.registry import case
 from reference_impl.pipeline import render
 from reference_impl.scene.model import Camera, Light, Material, Mesh, Node, Scene

@@ -35,13 +35,14 @@ Thresholds:
 """
 from __future__ import annotations
 
-from conformance import metrics, scene_renders, scenes
-from conformance.criteria import AtMost
-from conformance.images import signed_to_rgb
-from conformance.lit_colour import LIT_THRESHOLD_STEPS, lit_errors, per_fragment_errors
-from conformance.measurement import Measurement
+from conformance import scene_renders, scenes
+from conformance.judging import metrics
+from conformance.judging.criteria import AtMost
+from conformance.judging.lit_colour import LIT_THRESHOLD_STEPS, lit_errors, per_fragment_errors
+from conformance.judging.measurement import Measurement
+from conformance.judging.scene_checks import VTK_MEASURED, vtk_colour_checks
 from conformance.registry import case
-from conformance.scene_checks import VTK_MEASURED, vtk_colour_checks
+from conformance.reporting.images import signed_to_rgb
 
 
 def measure_lighting(oracle, scene: str, per_pixel: bool = False) -> Measurement:
@@ -79,7 +80,7 @@ def _lit_case(algorithm: str, scene: str, label: str, doc: str, per_pixel: bool 
 def _divergence_case(algorithm: str, scene: str, label: str, doc: str):
     """A known divergence: the model per pixel is judged (within one step), and the flat
     render's distance from VTK is held to the band it was measured in
-    (``conformance.scene_checks.VTK_MEASURED``), for the reasons the scene's content gives
+    (``conformance.judging.scene_checks.VTK_MEASURED``), for the reasons the scene's content gives
     (``vtk_divergences``): the check ``conformance compare`` gives a scene of that content.
 
     The size of a divergence is part of its expectation, so a reference that changes its flat,
@@ -131,7 +132,7 @@ for _per_pixel, _rows in ((False, FLAT_CASES), (True, PER_PIXEL_CASES)):
         _lit_case(_algorithm, _scene, _label, _description, per_pixel=_per_pixel)
 
 # Known divergences (_divergence_case): (algorithm, scene, label, description); the reasons
-# come from each scene's content and the measured bands from conformance.scene_checks.
+# come from each scene's content and the measured bands from conformance.judging.scene_checks.
 DIVERGENCES = (
     ("LIGHT-05", "lit_specular", "phong_specular_orthographic",
      "Phong specular ps Il cos(theta')^n under an orthographic camera and a directional light, "

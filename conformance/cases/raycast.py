@@ -44,12 +44,13 @@ import functools
 
 import numpy as np
 
-from conformance import metrics, scene_renders, scenes
-from conformance.compare import depth_along_normal
-from conformance.criteria import AtMost, Exact
-from conformance.measurement import Measurement
+from conformance import scene_renders, scenes
+from conformance.judging import metrics
+from conformance.judging.compare import depth_along_normal
+from conformance.judging.criteria import AtMost, Exact
+from conformance.judging.measurement import Measurement
+from conformance.judging.scene_checks import DEPTH_EXTRA, DEPTH_MAX_REL
 from conformance.registry import case
-from conformance.scene_checks import DEPTH_EXTRA, DEPTH_MAX_REL
 from reference_impl.framebuffer import RenderResult
 from reference_impl.geometry.polygon import distance_to_segments
 from reference_impl.pipeline import camera_matrices, render
@@ -85,8 +86,8 @@ def raycast_render(name: str) -> RenderResult:
 
 def coverage_inclusive(points: np.ndarray, triangles: np.ndarray):
     """Whether each point (x, y) lies in one of the screen triangles, edges included, decided
-    exactly (``conformance.metrics``' rational edge functions); ``(covered, decided)``: a point
-    within GEOMETRY_UNDECIDED_PX of an edge but not on it is undecided.
+    exactly (``conformance.judging.metrics``' rational edge functions); ``(covered, decided)``: a
+    point within GEOMETRY_UNDECIDED_PX of an edge but not on it is undecided.
 
     >>> tri = np.array([[[0.0, 0.0], [4.0, 0.0], [0.0, 4.0]]])
     >>> coverage_inclusive(np.array([[1.0, 1.0], [2.0, 2.0], [2.5, 2.5]]), tri)
@@ -163,7 +164,7 @@ def measure_world_rays(oracle, scene: str, search: str = "bvh",
     oracle's rays through the same film positions (every ``stride``-th pixel centre of every
     ``stride``-th row): coverage and ids (explained on an edge of the reference's projected
     edges, or by a depth tie) and eye depth."""
-    from conformance.mitsuba_checks import reference_hits
+    from conformance.judging.mitsuba_checks import reference_hits
     world = scenes.scene(scene)
     rows, cols = np.mgrid[0:world.height:stride, 0:world.width:stride]
     positions = np.stack([cols.ravel() + 0.5, rows.ravel() + 0.5], axis=1).astype(np.float64)

@@ -8,23 +8,23 @@ triangles), is framed as ``conformance compare MESH_FILE`` frames it
 the first is the issue's (0.6, 0.9, 1.4), the others drawn uniformly on the sphere from
 VIEWPOINT_SEED; viewpoint i is shaded with ``SHADINGS[i % 4]`` (flat, Gouraud, Phong, unlit), so
 each model is seen from two viewpoints of every shipped mesh. Every scene is judged against every
-3D oracle by the checks ``conformance compare`` gives it (``conformance.scene_checks.checks_for``),
-with the criteria, measured and justified there, of the suite's own scenes, in two cases
-(:func:`case_checks`): ``geometry`` (HSR-07: coverage, ids, depth) and ``colour`` (the shading
-model's ID, VIEW-01 for an oracle that draws base colours), each failing where any of its checks
-fails. A scene a renderer cannot express (Phong under fixed-function GL) is refused by its
-adapter: ``not-supported``.
+3D oracle by the checks ``conformance compare`` gives it
+(``conformance.judging.scene_checks.checks_for``), with the criteria, measured and justified there,
+of the suite's own scenes, in two cases (:func:`case_checks`): ``geometry`` (HSR-07: coverage, ids,
+depth) and ``colour`` (the shading model's ID, VIEW-01 for an oracle that draws base colours), each
+failing where any of its checks fails. A scene a renderer cannot express (Phong under fixed-function
+GL) is refused by its adapter: ``not-supported``.
 
 Where two triangles of one mesh meet, a pixel centre within the rasterisers' 1/256 px snapping
 band of the shared edge is covered by a different triangle in each renderer: the triangle-level
-classification (``conformance.pixel_classes``) puts it in the edge band, its depth is not compared
-with the other facet's, and ``depth.edge_band_max_rel`` holds the oracle's depth there to its own
-triangle's. Measured (pyrender 0.1.45, VTK 9.7.2, Mesa 22.3.6 llvmpipe), pixels that instance ids
-alone would fail on depth.max_rel, each a triangle of the same mesh in the band: the airplane from
-viewpoint 2 (row 53, column 93, 1.25e-2 relative, centre 0.0005 px from an edge; pyrender, VTK;
-its fine copy too, from a viewpoint past FINE_VIEWPOINTS), the ant from viewpoint 3 (row 101,
-column 113, 3.86e-2, 0.00006 px) and 5 (row 83, column 101, 1.09e-1, 0.0003 px; pyrender, VTK,
-OpenGL); all pass. Two cases wait (AWAITING_GRAZING_DEPTH): the nut's geometry from viewpoint 7
+classification (``conformance.judging.pixel_classes``) puts it in the edge band, its depth is not
+compared with the other facet's, and ``depth.edge_band_max_rel`` holds the oracle's depth there to
+its own triangle's. Measured (pyrender 0.1.45, VTK 9.7.2, Mesa 22.3.6 llvmpipe), pixels that
+instance ids alone would fail on depth.max_rel, each a triangle of the same mesh in the band: the
+airplane from viewpoint 2 (row 53, column 93, 1.25e-2 relative, centre 0.0005 px from an edge;
+pyrender, VTK; its fine copy too, from a viewpoint past FINE_VIEWPOINTS), the ant from viewpoint 3
+(row 101, column 113, 3.86e-2, 0.00006 px) and 5 (row 83, column 101, 1.09e-1, 0.0003 px; pyrender,
+VTK, OpenGL); all pass. Two cases wait (AWAITING_GRAZING_DEPTH): the nut's geometry from viewpoint 7
 against pyrender and Mitsuba fails at a face seen edge-on, by float32 depth at grazing
 incidence, not by a triangle choice.
 
@@ -43,12 +43,12 @@ from pathlib import Path
 import numpy as np
 
 from conformance.cases.geometry_3d import geometry_measurement
-from conformance.compare import comparison_images, measure, unlit, visibility_level
-from conformance.measurement import Measurement
+from conformance.judging.compare import comparison_images, measure, unlit, visibility_level
+from conformance.judging.measurement import Measurement
+from conformance.judging.scene_checks import Check, checks_for, joined
 from conformance.mesh_scene import DIRECTION, SHADINGS, mesh_scene, shipped_meshes
+from conformance.recording.render_timing import timed
 from conformance.registry import case
-from conformance.render_timing import timed
-from conformance.scene_checks import Check, checks_for, joined
 from reference_impl.pipeline import render
 from reference_impl.scene.model import Scene
 
@@ -199,7 +199,7 @@ def case_checks(scene: Scene, oracle: str) -> tuple[Check, ...]:
     the two cases of the scene: ``geometry`` (coverage, ids, depth) and ``colour`` (every other
     check; none where the oracle's colour is not judged).
 
-    >>> from conformance.scene_checks import Check, checks_for, joined
+    >>> from conformance.judging.scene_checks import Check, checks_for, joined
     >>> scene = real_scene("sphere", 0)
     >>> [check.name for check in case_checks(scene, "pyrender")]
     ['geometry', 'colour']

@@ -17,9 +17,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from conformance.criteria import AtMost, Exact
 from conformance.inputs import float_segments, star_polygon
-from conformance.measurement import Measurement
+from conformance.judging.criteria import AtMost, Exact
+from conformance.judging.measurement import Measurement
 from conformance.registry import case
 from reference_impl.raster.antialias import adaptive_pattern, estimate_coverage, polygon_scene
 from reference_impl.raster.antialiased_lines import line_aa_area

@@ -4,7 +4,7 @@ The Mitsuba adapter paints a textured instance with ``C`` times the texel Mitsub
 gives at the pixel centre, from the mesh's per-vertex uv interpolated by Mitsuba's ray hit
 (``oracles.mitsuba_oracle``: v flipped for Mitsuba's row order, float32 texels, no 8-bit
 rounding), against the reference's unlit textured colour, where both see the same object,
-facet edges left out (``conformance.lit_colour.lit_errors``), in 1/255 steps: the same
+facet edges left out (``conformance.judging.lit_colour.lit_errors``), in 1/255 steps: the same
 measurement as pyrender's (``conformance.cases.textures_pyrender``) on the same scenes.
 
 Thresholds (measured 2026-12-16, Mitsuba 3.9.1 llvm_ad_rgb): MITSUBA_STEPS below; far tighter

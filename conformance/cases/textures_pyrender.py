@@ -3,7 +3,8 @@
 pyrender's ``flat.frag`` draws ``baseColorFactor * texture(base_color_texture, uv_0)``, unlit and
 without gamma: the reference's unlit textured colour ``C * texel`` (the adapter's conventions:
 ``oracles.pyrender_oracle``). Compared where both see the same object, facet edges left out
-(``conformance.lit_colour.lit_errors``), in 1/255 steps, against the reference's unlit render.
+(``conformance.judging.lit_colour.lit_errors``), in 1/255 steps, against the reference's unlit
+render.
 
 Thresholds (measured 2026-12-17, pyrender 0.1.45, Mesa 22.3.6 llvmpipe on OSMesa):
 - nearest: pyrender keeps textures in 8 bits (the adapter rounds each texel to the nearest
@@ -20,19 +21,21 @@ Thresholds (measured 2026-12-17, pyrender 0.1.45, Mesa 22.3.6 llvmpipe on OSMesa
 """
 from __future__ import annotations
 
-from conformance import metrics, scene_renders, scenes
-from conformance.criteria import AtMost, Exact
-from conformance.images import signed_to_rgb
-from conformance.lit_colour import lit_errors
-from conformance.measurement import Measurement
+from conformance import scene_renders, scenes
+from conformance.judging import metrics
+from conformance.judging.criteria import AtMost, Exact
+from conformance.judging.lit_colour import lit_errors
+from conformance.judging.measurement import Measurement
+from conformance.judging.scene_checks import BILINEAR_STEPS, NEAREST_STEPS, unlit_colour_steps
 from conformance.registry import case
-from conformance.scene_checks import BILINEAR_STEPS, NEAREST_STEPS, unlit_colour_steps
+from conformance.reporting.images import signed_to_rgb
 
 
 def unlit_colour_bound(scene: str) -> float:
     """The largest 8-bit difference pyrender's FLAT colour may show on the suite's ``scene``, in
     1/255 steps: NEAREST_STEPS, or BILINEAR_STEPS where a material has a bilinear texture
-    (``conformance.scene_checks.unlit_colour_steps``, which ``conformance compare`` uses too)."""
+    (``conformance.judging.scene_checks.unlit_colour_steps``, which ``conformance compare`` uses
+    too)."""
     return unlit_colour_steps(scenes.scene(scene))
 
 

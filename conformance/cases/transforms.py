@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from conformance.criteria import AtMost, Exact
-from conformance.measurement import Measurement
+from conformance.judging.criteria import AtMost, Exact
+from conformance.judging.measurement import Measurement
 from conformance.registry import case
 from reference_impl.geometry import classes, frames, vectors
 from reference_impl.geometry import transforms as tf

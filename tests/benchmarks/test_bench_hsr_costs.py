@@ -28,7 +28,7 @@ from pathlib import Path
 
 import pytest
 
-from conformance import hsr_costs
+from conformance.reporting import hsr_costs
 from reference_impl.visibility.algorithms import compare_buffers
 from reference_impl.visibility.zbuffer import zbuffer
 

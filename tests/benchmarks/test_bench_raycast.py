@@ -68,14 +68,14 @@ WORLD_STRIDE = 4
 
 
 def _world_positions(icosphere):
-    from conformance.mitsuba_checks import pixel_centres
+    from conformance.judging.mitsuba_checks import pixel_centres
     centres = pixel_centres(icosphere.width, icosphere.height).reshape(icosphere.height,
                                                                         icosphere.width, 2)
     return centres[::WORLD_STRIDE, ::WORLD_STRIDE].reshape(-1, 2)
 
 
 def test_bench_reference_world_rays_icosphere(benchmark):
-    from conformance.mitsuba_checks import world_geometry
+    from conformance.judging.mitsuba_checks import world_geometry
     from reference_impl.pipeline import camera_matrices
     from reference_impl.visibility.raycast import build_bvh, camera_rays, nearest_hits
     icosphere = scene("icosphere")

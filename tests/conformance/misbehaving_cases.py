@@ -10,8 +10,8 @@ import os
 
 import numpy as np
 
-from conformance.criteria import AtMost
-from conformance.measurement import Measurement
+from conformance.judging.criteria import AtMost
+from conformance.judging.measurement import Measurement
 from conformance.registry import case
 
 SCENE = "runner test"

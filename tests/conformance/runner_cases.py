@@ -10,10 +10,10 @@ import time
 
 import numpy as np
 
-from conformance.criteria import AtLeast, AtMost
-from conformance.executor import CIRCUIT_BREAKER_AFTER
-from conformance.measurement import Measurement
+from conformance.judging.criteria import AtLeast, AtMost
+from conformance.judging.measurement import Measurement
 from conformance.registry import case
+from conformance.running.executor import CIRCUIT_BREAKER_AFTER
 from oracles.base import NotSupported
 
 STEADY = "steady run"              # MATH-02 on skimage: deterministic, 0.3 s a case
@@ -56,7 +56,7 @@ for _i in range(STEADY_CASES):
 def stall_in_oracle(oracle, seconds: float):
     """Sleep inside a call into ``oracle``, as a renderer whose driver is stuck: the adapter
     gets a ``stall`` method, called through the worker's timed view of the oracle
-    (conformance.oracle_clock.TimedOracle), so the time is the oracle's."""
+    (conformance.running.oracle_clock.TimedOracle), so the time is the oracle's."""
     adapter = getattr(oracle, "_oracle", oracle)
     adapter.stall = time.sleep
     oracle.stall(seconds)

@@ -12,8 +12,8 @@ import time
 
 import numpy as np
 
-from conformance.criteria import AtLeast, AtMost
-from conformance.measurement import Measurement
+from conformance.judging.criteria import AtLeast, AtMost
+from conformance.judging.measurement import Measurement
 from conformance.registry import case
 from oracles.base import NotSupported
 

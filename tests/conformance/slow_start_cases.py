@@ -6,8 +6,8 @@ from __future__ import annotations
 import multiprocessing
 import time
 
-from conformance.criteria import AtMost
-from conformance.measurement import Measurement
+from conformance.judging.criteria import AtMost
+from conformance.judging.measurement import Measurement
 from conformance.registry import case
 
 SCENE = "slow start"

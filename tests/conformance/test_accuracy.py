@@ -1,12 +1,13 @@
-"""Accuracy reports as text: ``conformance.accuracy`` and ``conformance report --format``."""
+"""Accuracy reports as text: ``conformance.reporting.accuracy`` and ``conformance report
+--format``."""
 from __future__ import annotations
 
 import json
 
 import pytest
 
-from conformance.accuracy import band, build, render
 from conformance.cli import main
+from conformance.reporting.accuracy import band, build, render
 from tests.conformance.test_report import make_case, make_results
 
 PREDICTED = {"kind": "predicted_divergence", "prediction": "per_pixel.predicted", "slack": 1.0,

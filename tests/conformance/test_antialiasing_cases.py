@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 
 from conformance.cases import antialiasing as cases
-from conformance.execution import execute
+from conformance.judging.statuses import FAILING
 from conformance.pytest_plugin import available_oracle
 from conformance.registry import all_cases
-from conformance.statuses import FAILING
+from conformance.running.execution import execute
 
 
 def test_last_worst_ties_and_nan():

@@ -7,7 +7,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from conformance.bisect import speed_step
+from conformance.mutation.bisect import speed_step
 
 ROOT = Path(__file__).resolve().parents[2]
 KEY = "line-01-exact-line-equation-x-against-definition"

@@ -12,12 +12,12 @@ from pathlib import Path
 
 import pytest
 
-from conformance import criteria
-from conformance.execution import execute
-from conformance.oracle_cache import CachedOracle, OracleCache, cache_dir
+from conformance.judging import criteria
+from conformance.judging.statuses import FAILING, NEEDS_REASON, STATUSES
 from conformance.pytest_plugin import available_oracle, oracle_version
 from conformance.registry import all_cases
-from conformance.statuses import FAILING, NEEDS_REASON, STATUSES
+from conformance.running.execution import execute
+from conformance.running.oracle_cache import CachedOracle, OracleCache, cache_dir
 from tests.conftest import FAILURES_DIR, shares_renders
 
 CASES = all_cases()
@@ -52,8 +52,8 @@ def test_case(case):
 @functools.cache
 def _cached_oracle(name: str):
     """The oracle's adapter behind the work tree's oracle cache, as ``conformance run`` sees it
-    (``conformance.oracle_cache``): the answers of an earlier run or test run are read there,
-    under keys of everything they depend on."""
+    (``conformance.running.oracle_cache``): the answers of an earlier run or test run are read
+    there, under keys of everything they depend on."""
     adapter, folder = available_oracle(name), cache_dir()
     # The version the fixture's check read: checking again would start the renderer again.
     return adapter if folder is None else CachedOracle(adapter, OracleCache(folder),
@@ -97,7 +97,7 @@ def test_case_modules_never_judge():
         tree = ast.parse(path.read_text(), filename=str(path))
         for node in ast.walk(tree):
             if isinstance(node, ast.ImportFrom) and node.module in (
-                    "conformance.statuses", "conformance.verdict"):
+                    "conformance.judging.statuses", "conformance.judging.verdict"):
                 pytest.fail(f"{path.name}:{node.lineno} imports {node.module}")
             if isinstance(node, ast.ImportFrom):
                 names = {alias.name for alias in node.names}

@@ -1,5 +1,5 @@
-"""The Dask back-end (conformance.dask_executor) on a real cluster: a ``dask scheduler`` and two
-``dask worker`` processes on localhost, started once for the module. A run and a mutation run
+"""The Dask back-end (conformance.running.dask_executor) on a real cluster: a ``dask scheduler`` and
+two ``dask worker`` processes on localhost, started once for the module. A run and a mutation run
 through them give the local executor's results (timings aside); a worker killed in the middle of
 a group leaves every case measured; a worker at another commit is refused; a hanging oracle opens
 its circuit as it does locally."""
@@ -20,9 +20,9 @@ pytest.importorskip("distributed", reason="the dask extra is not installed")
 
 from distributed import Client  # noqa: E402
 
-from conformance.dask_executor import DaskExecutor, refusal  # noqa: E402
-from conformance.mutants import catalogue, run_mutants  # noqa: E402
-from conformance.runner import run_all  # noqa: E402
+from conformance.mutation.mutants import catalogue, run_mutants  # noqa: E402
+from conformance.running.dask_executor import DaskExecutor, refusal  # noqa: E402
+from conformance.running.runner import run_all  # noqa: E402
 from tests.conformance import runner_cases  # noqa: E402
 
 pytestmark = pytest.mark.xdist_group("dask")

@@ -4,8 +4,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conformance.edge_bins import MAX_PAIRS, near_segments
-from conformance.metrics import EDGE_EPSILON_PX
+from conformance.judging.edge_bins import MAX_PAIRS, near_segments
+from conformance.judging.metrics import EDGE_EPSILON_PX
 from reference_impl.geometry.polygon import distance_to_segments
 
 

@@ -13,13 +13,13 @@ import types
 
 import pytest
 
-from conformance.criteria import KnownDivergence
 from conformance.domains import divergence_only
-from conformance.execution import execute
-from conformance.mutants import ROOT, catalogue
+from conformance.judging.criteria import KnownDivergence
+from conformance.judging.statuses import FAILING
+from conformance.mutation.mutants import ROOT, catalogue
 from conformance.pytest_plugin import available_oracle
 from conformance.registry import all_cases
-from conformance.statuses import FAILING
+from conformance.running.execution import execute
 
 MUTANTS = {m.id: m for m in catalogue()}
 # (mutant, the exact case that must kill it): bugs that every known divergence lets through.

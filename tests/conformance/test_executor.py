@@ -1,6 +1,6 @@
-"""The executor (conformance.executor, conformance.workers) apart from a run: the circuit
-breaker over kept records, the order of the mutants' outcomes, a render or a command past its
-time. Its faults inside a run (crash, hang, the two clocks, in-process) are tested through
+"""The executor (conformance.running.executor, conformance.running.workers) apart from a run: the
+circuit breaker over kept records, the order of the mutants' outcomes, a render or a command past
+its time. Its faults inside a run (crash, hang, the two clocks, in-process) are tested through
 ``run_all`` in test_runner.py."""
 from __future__ import annotations
 
@@ -11,12 +11,12 @@ from pathlib import Path
 
 import pytest
 
-from conformance.execution import case_record
-from conformance.executor import CIRCUIT_BREAKER_AFTER, LocalExecutor
+from conformance.judging.verdict import Verdict
 from conformance.registry import all_cases, import_case_modules
+from conformance.running.execution import case_record
+from conformance.running.executor import CIRCUIT_BREAKER_AFTER, LocalExecutor
+from conformance.running.workers import run_command
 from conformance.scenes import scene
-from conformance.verdict import Verdict
-from conformance.workers import run_command
 
 RUNNER_CASES = "tests.conformance.runner_cases"
 

@@ -6,12 +6,12 @@ import dataclasses
 import numpy as np
 import pytest
 
-from conformance import metrics
-from conformance.compare import compare_renders, comparison_images
-from conformance.execution import write_images
-from conformance.images import BAR_ROWS
-from conformance.report import write_report
-from conformance.scene_checks import checks_for
+from conformance.judging import metrics
+from conformance.judging.compare import compare_renders, comparison_images
+from conformance.judging.scene_checks import checks_for
+from conformance.reporting.images import BAR_ROWS
+from conformance.reporting.report import write_report
+from conformance.running.execution import write_images
 from conformance.scenes import scene_path
 from reference_impl.pipeline import render
 from reference_impl.scene.loader import load_scene

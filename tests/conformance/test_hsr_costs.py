@@ -6,8 +6,8 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from conformance import charts, hsr_costs
-from conformance.report import write_report
+from conformance.reporting import charts, hsr_costs
+from conformance.reporting.report import write_report
 from reference_impl.visibility.algorithms import compare_buffers
 from reference_impl.visibility.zbuffer import zbuffer
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 def test_write_junit_statuses(tmp_path):
     from xml.etree import ElementTree
 
-    from conformance.junit import write_junit
+    from conformance.recording.junit import write_junit
 
     def record(key, oracle, status):
         return {"key": key, "algorithm": "HSR-07", "scene": "s", "oracle": oracle,

@@ -7,8 +7,8 @@ import shutil
 import numpy as np
 import pytest
 
+from conformance.judging.scene_checks import scene_digest
 from conformance.mesh_scene import SHADINGS, mesh_scene, mesh_scene_toml, shipped_meshes
-from conformance.scene_checks import scene_digest
 from reference_impl.pipeline import render
 from reference_impl.scene.loader import load_scene
 from reference_impl.scene.mesh_files import read_mesh

@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from conformance import metrics
+from conformance.judging import metrics
 
 
 def test_silhouette_splits_edge_and_outside_mismatches():
@@ -83,7 +83,7 @@ def test_single_window_ssim_matches_skimage_on_one_window():
     # An 11 x 11 image with an 11-pixel uniform window has one valid window: the whole image.
     from skimage.metrics import structural_similarity
 
-    from conformance.metrics import single_window_ssim
+    from conformance.judging.metrics import single_window_ssim
     rng = np.random.default_rng(7)
     a, b = rng.random((11, 11)), rng.random((11, 11))
     expected = structural_similarity(a, b, win_size=11, gaussian_weights=False, data_range=1.0,
@@ -93,7 +93,7 @@ def test_single_window_ssim_matches_skimage_on_one_window():
 
 @pytest.mark.parametrize("side", [1, 2, 6, 10])
 def test_ssim_small_images_do_not_fail(side):
-    from conformance.metrics import ssim
+    from conformance.judging.metrics import ssim
     rng = np.random.default_rng(side)
     image = rng.random((side, side + 1, 3))
     assert ssim(image, image) == 1.0

@@ -15,7 +15,7 @@ import sys
 
 import pytest
 
-from conformance.mutants import ROOT, Mutant, apply, catalogue, score
+from conformance.mutation.mutants import ROOT, Mutant, apply, catalogue, score
 from conformance.pytest_plugin import available_oracle
 from conformance.registry import all_cases
 
@@ -121,7 +121,7 @@ def test_issue_mutant_killed_by_each_oracle(mutant_id, algorithm, oracle, issue_
 
 
 def test_changed_files_names_what_differs_from_the_commit(tmp_path):
-    from conformance.mutants import changed_files
+    from conformance.mutation.mutants import changed_files
 
     def git(*arguments):
         subprocess.run(["git", "-c", "user.name=t", "-c", "user.email=t@t", *arguments],

@@ -7,9 +7,8 @@ import sys
 
 import pytest
 
-from conformance import operator_report
-from conformance.mutants import catalogue
-from conformance.operator_mutants import (
+from conformance.mutation.mutants import catalogue
+from conformance.mutation.operator_mutants import (
     DATA,
     FAMILIES,
     ROOT,
@@ -21,7 +20,8 @@ from conformance.operator_mutants import (
     sites,
     unmapped,
 )
-from conformance.operator_run import RESULTS, score, stages, wilson
+from conformance.mutation.operator_run import RESULTS, score, stages, wilson
+from conformance.reporting import operator_report
 
 SNIPPET = '''"""A docstring with 1 + 2 in it."""
 LIMIT: int = 3
@@ -209,7 +209,7 @@ def test_mutants_sample_of_a_tiny_function_killed_and_survivor_listed(tmp_path):
 
 
 def test_write_report_operator_column_and_page(tmp_path):
-    from conformance.report import write_report
+    from conformance.reporting.report import write_report
     from tests.conformance.test_report import make_results
     records = [{"id": "aaa", "algorithms": ["HSR-07"], "where": "reference_impl/x.py:3:9",
                 "function": "f", "operator": "comparison", "before": "<", "after": "<=",
@@ -247,7 +247,7 @@ def test_mutants_sample_unmapped_module_says_why(capsys):
 
 
 def test_run_sample_update_keeps_the_draw_and_drops_the_gone(tmp_path):
-    from conformance.operator_run import run_sample
+    from conformance.mutation.operator_run import run_sample
     old = [{"id": i, "algorithms": ["MATH-06"], "status": "survived", "seconds": 1.0}
            for i in ("kept", "gone")]
     (tmp_path / RESULTS).write_text(json.dumps(

@@ -11,8 +11,8 @@ from fractions import Fraction
 import numpy as np
 import pytest
 
-from conformance import oracle_cache
-from conformance.oracle_cache import (
+from conformance.running import oracle_cache
+from conformance.running.oracle_cache import (
     CachedOracle,
     OracleCache,
     Uncacheable,
@@ -229,7 +229,7 @@ def test_cache_dir_environment(monkeypatch, tmp_path):
 def test_run_all_second_run_reads_the_cache_with_the_same_results(tmp_path):
     """Two runs of a few real cases: the second's oracle answers all come from the cache, and
     every status and value is the first's; without the cache, no record says it used one."""
-    from conformance.runner import run_all
+    from conformance.running.runner import run_all
     chosen = {"aa-01-skimage-box-supersampling-against-downscale-local-mean",
               "aa-02-shapely-adaptive-pattern-against-exact-coverage"}
     runs = [run_all(tmp_path / f"run{n}", case_keys=chosen, progress=lambda *a: None,

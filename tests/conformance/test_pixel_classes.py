@@ -1,5 +1,5 @@
-"""The classification of differing pixels by the geometry (conformance.pixel_classes) and the
-comparison read off it: literal renders of two triangles, then pyvista's airplane, whose one
+"""The classification of differing pixels by the geometry (conformance.judging.pixel_classes) and
+the comparison read off it: literal renders of two triangles, then pyvista's airplane, whose one
 failing depth pixel against pyrender is a triangle of the same mesh winning in the edge band."""
 from __future__ import annotations
 
@@ -9,10 +9,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from conformance import pixel_classes
-from conformance.compare import compare_renders, judge, unlit, visibility_level
-from conformance.measurement import Measurement
-from conformance.statuses import FAIL
+from conformance.judging import pixel_classes
+from conformance.judging.compare import compare_renders, judge, unlit, visibility_level
+from conformance.judging.measurement import Measurement
+from conformance.judging.statuses import FAIL
 from reference_impl.framebuffer import RenderResult
 from reference_impl.pipeline import render
 from reference_impl.scene.mesh_files import read_mesh
@@ -221,7 +221,7 @@ def test_compare_renders_airplane_one_triangle_deeper_by_one_percent_fails(airpl
 
 def test_disagreements_airplane_the_three_mesa_renderers_against_the_reference_and_mitsuba(
         airplane, vtk_oracle, opengl_oracle, mitsuba_oracle):
-    from conformance import triangulation
+    from conformance.judging import triangulation
     reference, _, theirs = airplane
     scene = airplane_scene()
     renders = {"reference": reference, "mitsuba": mitsuba_oracle.render(scene),

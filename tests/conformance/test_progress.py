@@ -4,7 +4,7 @@ from __future__ import annotations
 import io
 import re
 
-from conformance.progress import Progress, line_status, on_a_terminal
+from conformance.running.progress import Progress, line_status, on_a_terminal
 
 
 class _Terminal(io.StringIO):

@@ -91,7 +91,7 @@ def test_pyproject_declares_the_pytest11_entry_point():
 def test_assert_conforms_known_divergence_passes_and_own_criteria_judge(vtk_oracle):
     # The suite's checks: VTK's Gouraud is a known divergence, so the assertion holds, with the
     # divergence in the returned metrics; a criterion of the user's is judged instead.
-    from conformance.criteria import AtLeast
+    from conformance.judging.criteria import AtLeast
     measured = assert_conforms("lit_gouraud", vtk_oracle)
     assert 115.831 <= measured["flat.max_abs_255"] <= 117.831
     assert measured["per_pixel.max_abs_255"] <= 1.0

@@ -8,12 +8,12 @@ import numpy as np
 import pytest
 
 from conformance.cases import real_meshes
-from conformance.compare import judge, measure, unlit
-from conformance.measurement import Measurement
+from conformance.judging.compare import judge, measure, unlit
+from conformance.judging.measurement import Measurement
+from conformance.judging.scene_checks import checks_for
+from conformance.judging.verdict import judge_case
 from conformance.mesh_scene import SHADINGS, shipped_meshes
 from conformance.registry import all_cases
-from conformance.scene_checks import checks_for
-from conformance.verdict import judge_case
 from reference_impl.pipeline import render
 
 pytestmark = pytest.mark.skipif(not shipped_meshes(), reason="pyvista's meshes are not installed")
@@ -120,7 +120,7 @@ def test_real_meshes_fine_copies_are_the_same_surface_16_times_finer():
 
 def test_measure_real_images_made_when_written(tmp_path, pyrender_oracle):
     # The comparison's images are not made with the metrics, only when a record writes them.
-    from conformance.execution import execute
+    from conformance.running.execution import execute
     declared, = [c for c in REAL if c.oracle == "pyrender"
                  and c.name == "real_sphere_view0_flat_geometry"]
     measured = declared.run(pyrender_oracle)

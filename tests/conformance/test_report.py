@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 from conformance import catalogue
-from conformance.images import encode_png
-from conformance.report import format_number, write_report
-from conformance.statuses import STATUSES
+from conformance.judging.statuses import STATUSES
+from conformance.reporting.images import encode_png
+from conformance.reporting.report import format_number, write_report
 
 
 def make_case(key, algorithm, oracle, status, value, **extra):
@@ -202,7 +202,7 @@ def test_write_report_escapes_reason(tmp_path):
     results["cases"][0]["details"]["note"] = "</pre><script>x</script>"
     _, text = read_index(results, tmp_path)
     page = (tmp_path / "cases" / "hsr-07-pyrender-zbuffer.html").read_text("utf-8")
-    from conformance.report import FILTER_SCRIPT
+    from conformance.reporting.report import FILTER_SCRIPT
     assert "<script>" not in text.replace(FILTER_SCRIPT, "")     # the filters' script only
     assert "<script>" not in page
     assert "&lt;script&gt;alert(1)&lt;/script&gt;" in text
@@ -242,7 +242,7 @@ def test_write_report_does_not_modify_results(tmp_path):
 
 def test_write_report_no_network_references(tmp_path):
     _, text = read_index(make_results(tmp_path), tmp_path)
-    from conformance.report import FILTER_SCRIPT
+    from conformance.reporting.report import FILTER_SCRIPT
     assert "http://" not in text and "https://" not in text
     # the one script is the filters', inline: nothing is fetched
     assert "<script" not in text.replace(FILTER_SCRIPT, "") and " src=" not in FILTER_SCRIPT
@@ -264,8 +264,8 @@ def test_format_number_cases():
 
 
 def test_write_report_changes_since_previous_run(tmp_path):
-    from conformance.history import changes_since
-    from conformance.report import write_report
+    from conformance.recording.history import changes_since
+    from conformance.reporting.report import write_report
     previous = {"cases": {"a": ["pass", 0, 0.1], "b": ["fail", 3, 0.1], "c": ["pass", 0, 0.1]}}
     results = {"schema": 1, "run": {}, "cases": [
         {"key": "a", "algorithm": "HSR-07", "oracle": "pyrender", "status": "fail"},
@@ -282,7 +282,7 @@ def test_write_report_changes_since_previous_run(tmp_path):
 
 
 def test_history_round_trip(tmp_path):
-    from conformance.history import append_history, read_history
+    from conformance.recording.history import append_history, read_history
     results = {"run": {"commit": "abc", "date": "d", "duration_s": 1.0},
                "cases": [{"key": "a", "status": "pass", "value": 0.5, "seconds": 0.1}]}
     append_history(results, tmp_path / "h.jsonl")
@@ -329,7 +329,7 @@ def test_write_report_algorithm_page_pictures(tmp_path):
 
 
 def test_write_report_algorithm_page_mutation_score(tmp_path):
-    from conformance import mutants
+    from conformance.mutation import mutants
     records = [{"algorithm": "HSR-07", "id": f"m{i}", "description": "a bug", "file": "f.py",
                 "status": status, "seconds": 1.0} for i, status in enumerate(["killed",
                                                                              "survived"])]

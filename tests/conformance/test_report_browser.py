@@ -15,8 +15,8 @@ import subprocess
 import numpy as np
 import pytest
 
-from conformance.report import COLOURS, write_report
-from conformance.store import open_store, record_benchmark_rounds, record_results
+from conformance.recording.store import open_store, record_benchmark_rounds, record_results
+from conformance.reporting.report import COLOURS, write_report
 from oracles import ORACLES
 from tests.conformance.test_report import make_case, make_results
 from tests.conftest import ROOT
@@ -171,7 +171,7 @@ frame.src = "index.html";
 def _full_matrix(out):
     """A report with a case in every oracle's column, cells of three-digit counts, and the
     two mutation columns: the widest matrix a full run draws."""
-    from conformance import mutants, operator_run
+    from conformance.mutation import mutants, operator_run
     results = make_results(out)
     # HSR-07 x pyrender as a full run has it, 102 passing and 12 not supported: make_results
     # holds one of the passing cases.

@@ -16,11 +16,11 @@ from pathlib import Path
 
 import pytest
 
-from conformance.executor import CIRCUIT_BREAKER_AFTER
-from conformance.records import write_results
+from conformance.recording.records import write_results
 from conformance.registry import all_cases
-from conformance.report import write_report
-from conformance.runner import folder_lock, run_all
+from conformance.reporting.report import write_report
+from conformance.running.executor import CIRCUIT_BREAKER_AFTER
+from conformance.running.runner import folder_lock, run_all
 from tests.conftest import ROOT
 
 # Under pytest-xdist the tests of each module-scoped fixture share one worker, so that the

@@ -2,7 +2,7 @@
 import json
 import os
 
-from conformance.scaling import scaling_points, scaling_section
+from conformance.reporting.scaling import scaling_points, scaling_section
 
 
 def _bench(faces, size, side, median, series):

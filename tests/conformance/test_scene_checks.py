@@ -8,11 +8,10 @@ import pytest
 
 from conformance import scene_renders, scenes
 from conformance.cases.pipeline_vtk import FLAT_CASES
-from conformance.compare import judge, measure
-from conformance.criteria import AtMost, KnownDivergence, PredictedDivergence
-from conformance.measurement import Measurement
-from conformance.registry import all_cases
-from conformance.scene_checks import (
+from conformance.judging.compare import judge, measure
+from conformance.judging.criteria import AtMost, KnownDivergence, PredictedDivergence
+from conformance.judging.measurement import Measurement
+from conformance.judging.scene_checks import (
     EDGE_BAND_DEPTH,
     FINITE_VIEWER,
     GOURAUD,
@@ -23,7 +22,8 @@ from conformance.scene_checks import (
     scene_digest,
     vtk_divergences,
 )
-from conformance.verdict import judge_checks
+from conformance.judging.verdict import judge_checks
+from conformance.registry import all_cases
 from reference_impl.framebuffer import RenderResult
 from reference_impl.pipeline import render
 from reference_impl.scene.loader import load_scene

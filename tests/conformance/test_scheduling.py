@@ -11,8 +11,14 @@ from hypothesis import strategies as st
 
 from conformance.cli import main
 from conformance.registry import all_cases
-from conformance.runner import run_all
-from conformance.scheduling import case_order, merge_results, parse_shard, run_queues, shard_cases
+from conformance.running.runner import run_all
+from conformance.running.scheduling import (
+    case_order,
+    merge_results,
+    parse_shard,
+    run_queues,
+    shard_cases,
+)
 
 # Under pytest-xdist the tests of the module's fixture (the serial and the sharded runs) share
 # one worker, so that it is made once per test run; the other tests go to either worker.

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from conformance.stats import welch_test
+from conformance.judging.stats import welch_test
 
 
 def test_welch_test_literal_values():

@@ -7,7 +7,7 @@ import sqlite3
 import subprocess
 import sys
 
-from conformance.store import (
+from conformance.recording.store import (
     SCHEMA_VERSION,
     begin_run,
     finish_run,
@@ -107,7 +107,7 @@ def test_record_case_twice_replaces(tmp_path):
 
 KILLED = """
 import os, signal, sys
-from conformance.store import open_store, begin_run, record_case
+from conformance.recording.store import open_store, begin_run, record_case
 c = open_store(sys.argv[1])
 run = begin_run(c, {"commit": "dead", "date": "2024-05-02", "oracles": {}})
 record_case(c, run, {"key": "first", "status": "pass", "value": 1})

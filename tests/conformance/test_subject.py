@@ -9,12 +9,12 @@ import json
 
 import pytest
 
-from conformance import runner
 from conformance.cases.geometry_3d import SUBJECT_MEASURES
 from conformance.cli import main
 from conformance.registry import all_cases
-from conformance.resume import kept_records
-from conformance.subject import (
+from conformance.running import runner
+from conformance.running.resume import kept_records
+from conformance.running.subject import (
     FUNCTIONS,
     grades,
     subject_cases,

@@ -11,8 +11,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from conformance.cli import main
-from conformance.store import open_store, record_benchmark_rounds, record_results
-from conformance.trends import (
+from conformance.recording.store import open_store, record_benchmark_rounds, record_results
+from conformance.reporting.trends import (
     MIN_EFFECT,
     Point,
     accuracy_regressions,
@@ -217,7 +217,7 @@ def test_format_history_case_trend():
 
 def _run_with_render_times(out, commit, date, reference, oracle):
     """What a run's store gets at its end from records whose details carry render times."""
-    from conformance.runner import _Store
+    from conformance.running.runner import _Store
     run = {"commit": commit, "date": date, "duration_s": 1.0,
            "machine": {"hostname": "ci-1", "python": "3.11"},
            "oracles": {"vtk": {"available": True, "reason": "vtk 9.7"}}}
@@ -236,7 +236,7 @@ def test_run_render_times_become_benchmark_series(tmp_path):
     """The main job's render times, one series a scene and oracle, from its first run: a
     scene's records give one round each (every oracle worker renders the reference once),
     the same scene and oracle counted once."""
-    from conformance.store import open_folder_store
+    from conformance.recording.store import open_folder_store
     _run_with_render_times(tmp_path, "a" * 40, "2026-12-24T10:00:00", [0.02], 0.01)
     _run_with_render_times(tmp_path, "b" * 40, "2026-12-25T10:00:00", [0.04], 0.01)
     connection = open_folder_store(tmp_path)

@@ -7,10 +7,11 @@ import json
 import numpy as np
 import pytest
 
-from conformance import agreement, triangulation
-from conformance.records import ResultsError, case_slug, check_results
-from conformance.report import write_report
-from conformance.scheduling import merge_results
+from conformance.judging import triangulation
+from conformance.recording import agreement
+from conformance.recording.records import ResultsError, case_slug, check_results
+from conformance.reporting.report import write_report
+from conformance.running.scheduling import merge_results
 from reference_impl.framebuffer import RenderResult
 
 # The run-level tests run every 3D oracle's worker: one pytest-xdist worker holds them.
@@ -178,7 +179,7 @@ def triangle_runs(tmp_path_factory, pyrender_oracle, vtk_oracle, opengl_oracle,
     in the other, merged: no run holds both sides of the split, the merge does."""
     from conformance.cli import main
     from conformance.registry import all_cases
-    from conformance.runner import run_all
+    from conformance.running.runner import run_all
     out = tmp_path_factory.mktemp("agreement")
     keys = [c.key for c in all_cases() if c.scene == "triangle" and c.algorithm == "HSR-07"]
     mesa = run_all(out / "mesa", list(MESA), progress=lambda line: None, case_keys=keys,
@@ -213,7 +214,7 @@ def test_write_report_agreement_page_of_a_run(triangle_runs):
 
 
 def test_run_all_resume_keeps_the_saved_renders_and_the_agreement(triangle_runs):
-    from conformance.runner import run_all
+    from conformance.running.runner import run_all
     out, mesa, *_ = triangle_runs
     keys = [record["key"] for record in mesa["cases"]]
     again = run_all(out / "mesa", list(MESA), progress=lambda line: None, case_keys=keys,
@@ -228,7 +229,7 @@ def test_run_agreement_airplane_three_mesa_renderers_against_reference_and_mitsu
     camera at the bounds' centre + 1.3 x diagonal x normalise(0.6, 0.9, 1.4)), through what a
     run saves and reads back."""
     from conformance.cases.real_meshes import case_scene, real_scene
-    from conformance.compare import compare_renders
+    from conformance.judging.compare import compare_renders
     from reference_impl.pipeline import render
     scene, name = real_scene("airplane", 0), case_scene("airplane", 0)
     oracles = {"pyrender": pyrender_oracle, "vtk": vtk_oracle, "opengl": opengl_oracle,

@@ -1,6 +1,6 @@
 """A case module declaring two names that make the same key (tests/hostile/state_corpus.py)."""
-from conformance.criteria import AtMost
-from conformance.measurement import Measurement
+from conformance.judging.criteria import AtMost
+from conformance.judging.measurement import Measurement
 from conformance.registry import case
 
 

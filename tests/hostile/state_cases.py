@@ -6,8 +6,8 @@ corpus's subprocesses.
 """
 from __future__ import annotations
 
-from conformance.criteria import AtLeast, AtMost
-from conformance.measurement import Measurement
+from conformance.judging.criteria import AtLeast, AtMost
+from conformance.judging.measurement import Measurement
 from conformance.registry import case
 from oracles.base import NotSupported
 

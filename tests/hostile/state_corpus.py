@@ -169,7 +169,7 @@ def _results(folder: Path) -> dict:
 
 def _write_results(folder: Path, results: dict, reseal: bool) -> None:
     if reseal:                          # an edit that recomputed the checksums too
-        from conformance.records import seal
+        from conformance.recording.records import seal
         for record in results["cases"]:
             seal(record)
     (folder / "results.json").write_text(json.dumps(results))
@@ -197,7 +197,7 @@ def _duplicate(folder: Path) -> None:
 
 def _rerun(key: str, why: str):
     def check(folder: Path, stdout: str) -> None:
-        from conformance.records import seal_problem
+        from conformance.recording.records import seal_problem
         assert re.search(rf"^resume: {key}: {why}; running it again$", stdout, re.M), stdout
         assert re.search(r"^resume: keeping 2 of 3 cases", stdout, re.M), stdout
         results = _results(folder)

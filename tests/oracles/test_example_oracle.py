@@ -151,7 +151,7 @@ def test_run_subject_example_fails_exactly_its_flaw(site, tmp_path):
     assert results["run"]["subject"] == "example"
     cases = results["cases"]
     assert {c["oracle"] for c in cases} == {"opengl"}
-    from conformance.subject import grades
+    from conformance.running.subject import grades
     graded = grades(cases)
     failing = {algorithm for algorithm, entry in graded.items() if entry["grade"] == "fail"}
     assert failing == FLAWED_IDS
@@ -177,7 +177,7 @@ def test_run_subject_example_2d_functions_fail_exactly_the_circle(site, tmp_path
                      "--quiet")
     assert completed.returncode == 1, completed.stdout + completed.stderr
     cases = json.loads((out / "results.json").read_text())["cases"]
-    from conformance.subject import FUNCTIONS, grades
+    from conformance.running.subject import FUNCTIONS, grades
     judged = {algorithm for ids, _ in FUNCTIONS.values() for algorithm in ids}
     assert {c["algorithm"] for c in cases} == judged == {"LINE-02", "CIRC-01"}
     graded = grades(cases)

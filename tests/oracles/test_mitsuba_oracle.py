@@ -262,7 +262,7 @@ LIGHTS = {
 
 @pytest.mark.parametrize("name", sorted(LIGHTS))
 def test_mitsuba_direct_lighting_is_the_course_model_with_quadratic_falloff(mitsuba, name):
-    from conformance.mitsuba_checks import LAMBERT_MAX_REL, lambert
+    from conformance.judging.mitsuba_checks import LAMBERT_MAX_REL, lambert
     measured = lambert(mitsuba, _ball(LIGHTS[name]))
     assert measured["lambert.pixels"] > 150
     assert measured["lambert.max_rel"] <= LAMBERT_MAX_REL      # measured: 7e-6 at most
@@ -276,7 +276,7 @@ def test_mitsuba_point_light_needs_the_quadratic_falloff(mitsuba, attenuation):
 
 
 def test_mitsuba_point_light_k2_scales_the_intensity(mitsuba):
-    from conformance.mitsuba_checks import LAMBERT_MAX_REL, lambert
+    from conformance.judging.mitsuba_checks import LAMBERT_MAX_REL, lambert
     lamp = [{"type": "point", "position": [1.5, 2, 2.5], "intensity": 6,
              "attenuation": [0, 0, 2.5]}]
     assert lambert(mitsuba, _ball(lamp))["lambert.max_rel"] <= LAMBERT_MAX_REL
@@ -286,7 +286,7 @@ def test_mitsuba_point_light_k2_scales_the_intensity(mitsuba):
                                         (1.01, "intensity 1 % too strong")])
 def test_mitsuba_lighting_check_fails_a_wrong_mapping(mitsuba, monkeypatch, scale, why):
     import oracles.mitsuba_oracle as module
-    from conformance.mitsuba_checks import LAMBERT_MAX_REL, lambert
+    from conformance.judging.mitsuba_checks import LAMBERT_MAX_REL, lambert
     original = module.light_emitter
 
     def broken(light, scene):
@@ -318,7 +318,7 @@ def test_mitsuba_area_light_passes_the_welch_test_and_a_wrong_one_fails(mitsuba,
     # 8.5e-6 after Sidak over 1,188 tests); 5 % too strong: 21 failing pixel-channels.
     import dataclasses
 
-    from conformance.mitsuba_checks import area_light
+    from conformance.judging.mitsuba_checks import area_light
     from reference_impl.shading.extended import AreaLight
     if mitsuba.variant.startswith("scalar"):
         pytest.skip("per-sample estimates need the llvm variant")
@@ -329,7 +329,7 @@ def test_mitsuba_area_light_passes_the_welch_test_and_a_wrong_one_fails(mitsuba,
 
 
 def test_mitsuba_halo_thickness_matches_the_reference_ray_casting(mitsuba):
-    from conformance.mitsuba_checks import halo
+    from conformance.judging.mitsuba_checks import halo
     numbers = halo(mitsuba, _ball([]), 1.5, [1.0, 0.8, 0.2], [0.0, 0.0, 0.2])
     assert numbers["halo.pixels"] > 300 and numbers["halo.coverage_mismatch"] == 0
     assert numbers["halo.thickness_max_abs_over_size"] < 1e-5     # measured 1.3e-6 (float32)
@@ -339,7 +339,7 @@ def test_mitsuba_halo_thickness_matches_the_reference_ray_casting(mitsuba):
 def test_mitsuba_antialiasing_matches_the_reference_supersampling(mitsuba):
     import dataclasses
 
-    from conformance.mitsuba_checks import antialiasing
+    from conformance.judging.mitsuba_checks import antialiasing
     from conformance.scenes import scene
     small = dataclasses.replace(scene("scene_graph"), width=40, height=30)
     numbers, result = antialiasing(mitsuba, small, samples=64, spp=256, renders=8)

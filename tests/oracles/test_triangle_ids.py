@@ -1,12 +1,13 @@
 """Each 3D adapter's triangle ids (``RenderResult.triangle_ids``), read with its renderer's own
 means, against the reference's: the same triangle at every pixel but those the geometry
-explains (conformance.pixel_classes), and the same covered pixels as the instance ids."""
+explains (conformance.judging.pixel_classes), and the same covered pixels as the instance ids."""
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from conformance import pixel_classes, scene_renders, scenes
+from conformance import scene_renders, scenes
+from conformance.judging import pixel_classes
 from tests.conftest import shares_renders
 
 # Instances of one mesh (scene_dag), a near-plane cut (near_plane: several rows a triangle),

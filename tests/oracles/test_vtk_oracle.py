@@ -344,7 +344,7 @@ def test_vtk_window_is_offscreen_egl_and_caches_stay_put(vtk_oracle):
 def test_per_pixel_lighting_equals_flat_render_under_directional_light():
     # The cases' per-pixel model (conformance.cases.pipeline_vtk) agrees with the reference's
     # flat render where flat shading is exact: parallel light, no specular.
-    from conformance.lit_colour import lit_errors, per_pixel_lighting
+    from conformance.judging.lit_colour import lit_errors, per_pixel_lighting
     from reference_impl.pipeline import render
     scene = _quad_scene([{"type": "ambient", "intensity": 0.3},
                          {"type": "directional", "direction": [0.2, -0.4, -1.0]}],
@@ -357,7 +357,7 @@ def test_per_pixel_lighting_equals_flat_render_under_directional_light():
 
 
 def test_lit_errors_leaves_out_only_facet_edge_pixels():
-    from conformance.lit_colour import lit_errors
+    from conformance.judging.lit_colour import lit_errors
     from reference_impl.framebuffer import RenderResult
     ids = np.zeros((2, 2), np.int32)
     colour = np.zeros((2, 2, 3), np.float32)

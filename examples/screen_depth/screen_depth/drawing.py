@@ -1,6 +1,6 @@
 """The example's 2D functions, written to the subject protocol of cg-conformance
-(``conformance.subject.FUNCTIONS``): a line and a circle, skimage.draw's coordinates (r the row,
-c the column), with one planted flaw in the circle.
+(``conformance.running.subject.FUNCTIONS``): a line and a circle, skimage.draw's coordinates (r the
+row, c the column), with one planted flaw in the circle.
 
 - :func:`line`: Bresenham's line in the first octant from (0, 0) to (major, minor), the minor
   coordinate stepped where the decision ``e = 2 minor k - major (2 m - 1)`` is positive, so that

@@ -1,0 +1,6 @@
+"""Recording: what a run leaves behind, and keeps usable.
+
+``results.json`` (``records``, strict JSON by ``jsonsafe``), the SQLite history (``store``) and
+``history.jsonl`` (``history``), JUnit XML, the renders saved for the agreement across oracles
+(``agreement``), the render times, and the healing of damaged state (``healing``).
+"""
