@@ -11,8 +11,9 @@ one at a time in its own thread.
 :class:`LocalExecutor` is the back-end of this machine: each oracle's cases in a worker
 process of that oracle's (:class:`conformance.running.workers.OracleWorker`), up to ``workers``
 oracles' queues at once (:func:`conformance.running.scheduling.run_queues`), or in the calling
-process for a run that is contained already (``in_process``); mutants ``jobs`` at a time, each run
-by its own contained subprocess.
+process for a run that is contained already (``in_process``); mutants ``jobs`` at a time, each
+run by its own contained subprocess. :class:`conformance.running.dask_executor.DaskExecutor` is
+the same interface on a Dask cluster.
 
 Circuit breaker: an oracle whose worker times out or dies on :data:`CIRCUIT_BREAKER_AFTER`
 cases in a row is marked unavailable for the rest of the run: its remaining cases are
