@@ -43,7 +43,6 @@ def mutants_command(args) -> int:
 def _mutants_locked(args, mutants) -> int:
 
     from conformance.mutation.mutants import run_mutants
-    from conformance.reporting.report import write_report
     from conformance.running.progress import Progress
     with Progress("mutants", quiet=args.quiet) as progress:
         result = run_mutants(mutants, args.out, args.timeout, args.jobs, progress=progress,
@@ -54,13 +53,7 @@ def _mutants_locked(args, mutants) -> int:
               + (f" ({tally['equivalent']} equivalent)" if tally["equivalent"] else ""))
     print(f"mutation score: {total['killed']}/{total['total']} killed in "
           f"{result['duration_s']:g} s")
-    results_path = args.out / "results.json"
-    if results_path.exists():
-        print(f"report: {write_report(results_or_error(results_path), args.out)}")
-    stale = [r["id"] for r in result["mutants"] if r["status"] == "stale"]
-    if stale:
-        return error(f"stale mutants (their text no longer occurs once): {', '.join(stale)}")
-    return 0
+    return _report_and_stale(args, result, "mutants (their text no longer occurs once)")
 
 
 def _operator_mutants(args) -> int:
@@ -98,11 +91,9 @@ def _operator_mutants(args) -> int:
 
 
 def _operator_mutants_locked(args, drawn, population: int, current: set[str]) -> int:
-    import json
 
     from conformance.mutation.operator_mutants import load_data
     from conformance.mutation.operator_run import run_sample, with_known_equivalents
-    from conformance.reporting.report import write_report
     from conformance.running.progress import Progress
     with Progress("mutants", quiet=args.quiet) as progress:
         result = run_sample(drawn, args.out, sample=args.sample, seed=args.seed,
@@ -128,14 +119,7 @@ def _operator_mutants_locked(args, drawn, population: int, current: set[str]) ->
           f"(95% {interval[0]:.0%}-{interval[1]:.0%}; {total['equivalent']} equivalent) of "
           f"{len(result['mutants'])} drawn from {result['population']}, seed {result['seed']}, in "
           f"{result['duration_s']:g} s ({result['seconds_per_judged']} s a mutant)")
-    results_path = args.out / "results.json"
-    if results_path.exists():
-        print(f"report: {write_report(json.loads(results_path.read_text()), args.out)}")
-    stale = [r["id"] for r in result["mutants"] if r["status"] == "stale"]
-    if stale:
-        return error(f"stale operator mutants (their text no longer matches): "
-                      f"{', '.join(stale)}")
-    return 0
+    return _report_and_stale(args, result, "operator mutants (their text no longer matches)")
 
 
 def bisect_parser(commands):
@@ -188,4 +172,17 @@ def bisect_command(args) -> int:
     except ValueError as exc:
         return error(f"bisect: {exc}")
     print(describe(changed, before, bool(args.scene), args.min_effect))
+    return 0
+
+
+def _report_and_stale(args, result: dict, stale_what: str) -> int:
+    """The report rebuilt where DIR/results.json exists (checked first, as ``report`` reads
+    it), then the exit status: 2 with one line naming the stale mutants, if any."""
+    from conformance.reporting.report import write_report
+    results_path = args.out / "results.json"
+    if results_path.exists():
+        print(f"report: {write_report(results_or_error(results_path), args.out)}")
+    stale = [r["id"] for r in result["mutants"] if r["status"] == "stale"]
+    if stale:
+        return error(f"stale {stale_what}: {', '.join(stale)}")
     return 0

@@ -199,3 +199,14 @@ def test_compare_bad_mesh_file_one_line_error(tmp_path):
     assert completed.returncode == 2 and completed.stdout == ""
     lines = completed.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith(f"conformance: error: {path}: expected a mesh")
+
+
+def test_mutants_sample_damaged_results_json_is_one_line(tmp_path, capsys):
+    """The operator-mutant run rebuilds the report from DIR/results.json as the catalogue run
+    does: a damaged file is its one line (the equivalent mutant drawn is not run)."""
+    (tmp_path / "results.json").write_text('{"schema": 1, "run": "x"}')
+    code = main(["mutants", "--sample", "1", "--seed", "1", "--mutant", "bd601ba48c9a",
+                 "--out", str(tmp_path), "--quiet"])
+    assert code == 2
+    assert capsys.readouterr().err.strip() == (f"conformance: error: {tmp_path}/results.json: "
+                                               f"run: expected an object, got 'x'")
