@@ -162,16 +162,12 @@ def run_group(token: str, keys: list[tuple[str, str]], options: dict) -> GroupRe
         run = _RUN[0]
         import_case_modules(options.get("case_modules", ()))
         cases = [find_case(key, module) for key, module in keys]
-        before = _stamps(run.scratch)
         outcomes: list[CaseOutcome] = []
         from conformance.running.subject import subject_environment
         with subject_environment(run.subject):    # what the oracle workers started now inherit
             run.executor.run_cases(cases, lambda case, outcome: outcomes.append(outcome))
-        after = _stamps(run.scratch)
-        files = {path: (run.scratch / path).read_bytes() for path, stamp in after.items()
-                 if before.get(path) != stamp}
         return GroupResult([outcome.record for outcome in outcomes],
-                           dict(run.executor.oracles), files)
+                           dict(run.executor.oracles), _taken(run.scratch))
 
 
 def end_run(token: str) -> None:
@@ -181,9 +177,16 @@ def end_run(token: str) -> None:
             _RUN.pop().close()
 
 
-def _stamps(folder: Path) -> dict[str, tuple[int, int]]:
-    return {path.relative_to(folder).as_posix(): (path.stat().st_mtime_ns, path.stat().st_size)
-            for path in folder.rglob("*") if path.is_file() and not path.name.endswith(".tmp")}
+def _taken(folder: Path) -> dict[str, bytes]:
+    """Every file the group wrote under ``folder`` (images, renders), read and removed: the
+    next group finds only its own, and the client has these. A render removed here is not
+    written again (the oracle worker remembers what it saved, ``agreement.save_renders``)."""
+    files = {}
+    for path in sorted(folder.rglob("*")):
+        if path.is_file() and not path.name.endswith(".tmp"):
+            files[path.relative_to(folder).as_posix()] = path.read_bytes()
+            path.unlink()
+    return files
 
 
 def _dask_temporary_directory() -> str | None:
