@@ -164,7 +164,7 @@ def test_write_report_case_page_content(tmp_path):
     assert "HSR-07 Z-buffer" in text and "pyrender" in text and "icosphere" in text
     assert "3.1e-05</span> &lt;= 0.0001" in text
     assert "silhouette.iou" in text and ">4096<" in text
-    assert "<td>tie at midpoint</td>" in text and '"seed": 7' in text
+    assert "<td>tie at midpoint</td>" in text and "&#34;seed&#34;: 7" in text
     assert 'href="../index.html#case-hsr-07-pyrender-zbuffer"' in text
 
 
