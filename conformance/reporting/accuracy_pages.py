@@ -10,6 +10,8 @@ from __future__ import annotations
 import pathlib
 from urllib.parse import quote
 
+from markupsafe import Markup
+
 from conformance.catalogue import title
 from conformance.reporting import operator_report
 from conformance.reporting.templating import (
@@ -110,12 +112,12 @@ def summed_histograms(rows: list[dict], histograms: dict) -> dict:
     return {kind: summed(h.get(kind) for h in chosen) for kind in KINDS} if chosen else {}
 
 
-def _histogram_groups(rows: list[dict], histograms: dict, by: str) -> list[tuple[str, str]]:
+def _histogram_groups(rows: list[dict], histograms: dict, by: str) -> list[tuple[str, Markup]]:
     """One pair of histograms (SVG) for each value of ``rows``' field ``by`` (an oracle, an
     ID) that has any."""
     from conformance.judging.error_histograms import KINDS
     from conformance.reporting.charts import histogram_svg as svg
-    groups = []
+    groups: list[tuple[str, Markup]] = []
     for name in sorted({row[by] for row in rows}):
         total = summed_histograms([row for row in rows if row[by] == name], histograms)
         charts = "".join(svg(total[kind], f"{name}: {label}") for kind, label in KINDS.items()

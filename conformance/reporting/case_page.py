@@ -64,7 +64,8 @@ def case_page(entry: dict, out_dir: pathlib.Path, sparkline: str = "") -> str:
     declared, commands = _reproduce(entry, out_dir)
     return render(
         "case.html", heading=heading, entry=entry, back=quote(back, safe="/.#"),
-        seal_problem=seal_problem(entry), cache_words=CACHE_WORDS.get(entry.get("oracle_cache")),
+        seal_problem=seal_problem(entry),
+        cache_words=CACHE_WORDS.get(str(entry.get("oracle_cache"))),
         sparkline=generated(sparkline), declared=declared, commands=commands,
         histograms=_histograms(details.get("error_histograms")),
         detail_rules=rules if isinstance(rules, dict) else None,

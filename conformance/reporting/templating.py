@@ -163,10 +163,12 @@ ENVIRONMENT.globals.update(colours=COLOURS, unknown_colour=UNKNOWN_COLOUR, short
                            TIMEOUT=TIMEOUT)
 
 
-def render(template: str, **data) -> str:
+def render(template: str, **data: object) -> str:
     """The page or fragment ``template`` of ``templates/`` filled with ``data``.
 
-    >>> render("macros.html")
-    ''
+    >>> render("base.html", heading="<x>").splitlines()[0]
+    '<!DOCTYPE html>'
+    >>> "<title>&lt;x&gt;</title>" in render("base.html", heading="<x>")
+    True
     """
     return ENVIRONMENT.get_template(template).render(**data)
