@@ -101,7 +101,7 @@ def generated(fragment: str) -> Markup:
     >>> generated('<svg class="chart"></svg>')
     Markup('<svg class="chart"></svg>')
     """
-    return Markup(fragment)  # noqa: S704 - our own generated HTML, see the docstring
+    return Markup(fragment)
 
 
 def page_name(entry: dict) -> str:
