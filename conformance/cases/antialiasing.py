@@ -24,7 +24,7 @@ ties the Gupta-Sproull triple centred where the course's ``e > 0`` puts it
 
 The polygon scene is a 7-point star (inner radius 6.1, outer 14.3) on a 32 x 32 image with
 non-integer vertices, so that no edge lies on a pixel border
-(:func:`conformance.inputs.star_polygon`). "Edge pixels" are those whose
+(:func:`conformance.inputs.antialiasing.star_polygon`). "Edge pixels" are those whose
 exact coverage is strictly between 0 and 1: elsewhere every estimator is exact (checked, and
 reported as ``error.off_edge_max``).
 """
@@ -35,7 +35,7 @@ from functools import partial
 
 import numpy as np
 
-from conformance.inputs import float_segments, line_drawings, star_polygon
+from conformance.inputs.antialiasing import float_segments, line_drawings, star_polygon
 from conformance.judging.criteria import AtLeast, AtMost, Exact, KnownDivergence, Within
 from conformance.judging.measurement import Measurement
 from conformance.judging.metrics import ssim

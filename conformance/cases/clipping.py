@@ -6,7 +6,7 @@ difference: where the clipped part of a segment is a single point, shapely retur
 adapter: None) or, for a zero-length input segment, an empty geometry, while the reference keeps
 a point segment ``q0 == q1`` (closed window; a zero-length segment inside must come back as a
 point). :func:`conformance.rules.clipping.segment_divergence_rule` names those cases; the inputs
-are in :mod:`conformance.inputs`, the pictures in :mod:`conformance.reporting.images`.
+are in :mod:`conformance.inputs.clipping`, the pictures in :mod:`conformance.reporting.images`.
 
 CLIP-03 (Cohen-Sutherland in 3D) is judged by shapely too, through two projections: a point is
 in the box exactly when its (x, y) is in the (x, y) rectangle and its (x, z) in the (x, z) one,
@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from conformance.inputs import (
+from conformance.inputs.clipping import (
     box_segments,
     convex_polygons,
     far_segments,

@@ -17,7 +17,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from conformance.inputs import line_drawings, line_segments, radii_pairs
+from conformance.inputs.antialiasing import line_drawings
+from conformance.inputs.lines import line_segments, radii_pairs
 from conformance.judging.criteria import AtLeast, AtMost, Exact
 from conformance.judging.measurement import Measurement
 from conformance.judging.refusals import refusals_missed

@@ -28,7 +28,7 @@ on the boundary of integer polygons), the reference's answer must be its own con
 the other way, fails even where the oracle's convention would excuse it. FILL-04 disagreements
 are allowed only at near-collinear float vertices (:func:`near_collinear_rule`); FILL-06 must
 match exactly (no boundary question arises). The seeded polygons, points and flood images are
-:mod:`conformance.inputs`'.
+:mod:`conformance.inputs.fill`'.
 
 FILL-04 asks shapely's adapter for validity, orientation and convexity (``is_valid``,
 ``is_ccw``, ``is_convex``).
@@ -37,8 +37,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from conformance.inputs import POLYGON_KINDS as KINDS
-from conformance.inputs import fill_polygons, flood_images, sample_points
+from conformance.inputs.fill import POLYGON_KINDS as KINDS
+from conformance.inputs.fill import fill_polygons, flood_images, sample_points
 from conformance.judging.criteria import AtMost, Exact
 from conformance.judging.measurement import Measurement
 from conformance.judging.refusals import refusals_missed

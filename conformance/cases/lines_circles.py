@@ -28,7 +28,7 @@ What each side does, measured on this version (pinned by the unit tests of the r
   size (pixel count ratios, differing radii) is bounded by the values measured.
 
 The rules are :mod:`conformance.rules.lines`' and the seeded segments and radii
-:mod:`conformance.inputs`'.
+:mod:`conformance.inputs.lines`'.
 
 Circles and ellipses are drawn about a centre off the origin, and LINE-03's requirement tests
 must also reject broken lines (negative controls), so that a test accepting everything fails.
@@ -42,7 +42,7 @@ import math
 
 import numpy as np
 
-from conformance.inputs import SEGMENT_KINDS, line_segments, radii_pairs
+from conformance.inputs.lines import SEGMENT_KINDS, line_segments, radii_pairs
 from conformance.judging.criteria import Exact, KnownDivergence, Within
 from conformance.judging.measurement import Measurement
 from conformance.registry import case

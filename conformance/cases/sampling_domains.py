@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from conformance.inputs import float_segments, star_polygon
+from conformance.inputs.antialiasing import float_segments, star_polygon
 from conformance.judging.criteria import AtMost, Exact
 from conformance.judging.measurement import Measurement
 from conformance.registry import case

@@ -9,7 +9,7 @@ import zlib
 
 import numpy as np
 
-from conformance.inputs import window_polygon
+from conformance.inputs.clipping import window_polygon
 from reference_impl.geometry.polygon import even_odd_inside
 
 BACKGROUND_DEPTH = (0.10, 0.12, 0.25)   # where depth is inf or NaN: nothing was hit

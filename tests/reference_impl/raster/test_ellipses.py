@@ -5,7 +5,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from conformance.cases import lines_circles as cases
-from conformance.inputs import radii_pairs
+from conformance.inputs.lines import radii_pairs
 from conformance.rules.lines import pixels_far_from
 from reference_impl.errors import InvalidInputError
 from reference_impl.raster import ellipses

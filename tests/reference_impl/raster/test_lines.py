@@ -6,7 +6,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from conformance.cases import lines_circles as cases
-from conformance.inputs import line_segments
+from conformance.inputs.lines import line_segments
 from conformance.rules.lines import is_midpoint_tie, tie_step_rule
 from reference_impl.errors import InvalidInputError
 from reference_impl.raster import lines as lines_module
