@@ -27,7 +27,8 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from conformance.recording.store import open_store, record_benchmark_rounds  # noqa: E402
+from conformance.recording.store import open_store  # noqa: E402
+from conformance.recording.store_benchmarks import record_benchmark_rounds  # noqa: E402
 from conformance.reporting.trends import (  # noqa: E402
     benchmark_series,
     detect_steps,

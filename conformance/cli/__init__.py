@@ -160,7 +160,7 @@ def main(argv=None) -> int:
     die_with_launcher()
     from conformance.recording.healing import FolderNotWritable
     from conformance.recording.records import ResultsError
-    from conformance.recording.store import StoreError
+    from conformance.recording.store_schema import StoreError
     from conformance.registry import CaseModuleError
     from conformance.running.dask_executor import SchedulerError
     from oracles import OracleEntryPointError

@@ -160,7 +160,8 @@ def history_parser(commands):
 def _record(args, results):
     """The store after a run: the run and its cases were recorded as they ended (run_all's
     ``history``); the saved benchmarks not imported yet are added now."""
-    from conformance.recording.store import import_benchmarks, open_folder_store
+    from conformance.recording.store import open_folder_store
+    from conformance.recording.store_benchmarks import import_benchmarks
     connection = open_folder_store(args.out)
     try:
         import_benchmarks(connection, args.benchmarks or args.out / "benchmarks")
@@ -189,7 +190,8 @@ def _regressions(args) -> bool:
 
 def history_command(args) -> int:
     """``conformance history``: trends and regressions from DIR/history.sqlite."""
-    from conformance.recording.store import STORE_NAME, import_benchmarks, open_folder_store
+    from conformance.recording.store import STORE_NAME, open_folder_store
+    from conformance.recording.store_benchmarks import import_benchmarks
     from conformance.reporting.trends import format_history
     path = args.out / STORE_NAME
     if not os.path.lexists(path):

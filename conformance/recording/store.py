@@ -6,10 +6,11 @@ the renderer's version); every case result (status, judged value, every metric a
 seconds); and every benchmark of pytest-benchmark's saved JSON (``reports/benchmarks/``) with
 every round, not only its median, so that a later test can compare distributions.
 
-The schema is versioned with SQLite's ``PRAGMA user_version`` and migrated forward by the
-scripts of :data:`MIGRATIONS`, one a version, each applied in its own transaction. Every write
-is a transaction (``with connection:``): a run killed half-way leaves the store readable, with
-that run marked incomplete (``runs.complete = 0``) and holding the cases it recorded.
+The schema, its migrations and the rows' shared conventions are
+:mod:`conformance.recording.store_schema`'s; the benchmark files and rounds
+:mod:`conformance.recording.store_benchmarks`'. Every write is a transaction (``with
+connection:``): a run killed half-way leaves the store readable, with that run marked
+incomplete (``runs.complete = 0``) and holding the cases it recorded.
 
 The JSON-lines history (``history.jsonl``, one line a run: status, value, seconds of each case)
 is imported once: the ``imports`` table remembers each file imported and its digest, and a
@@ -20,9 +21,10 @@ integrity_check`` must answer ``ok``; a file that is not a database, is malforme
 check or cannot be read at all (a link to ``/dev/zero``) is moved aside with the time
 (:func:`conformance.recording.healing.move_aside`, one line on stderr), and a fresh store is
 started, rebuilt by :func:`open_folder_store` from the folder's ``results.json`` and
-``history.jsonl`` as far as they can be read. A folder that cannot be written is refused before the
-store is opened (:class:`conformance.recording.healing.FolderNotWritable`).
+``history.jsonl`` as far as they can be read. A folder that cannot be written is refused before
+the store is opened (:class:`conformance.recording.healing.FolderNotWritable`).
 
+>>> from conformance.recording.store_schema import schema_version
 >>> connection = open_store(":memory:")
 >>> schema_version(connection) == SCHEMA_VERSION
 True
@@ -35,77 +37,23 @@ True
 """
 from __future__ import annotations
 
-import hashlib
 import json
-import math
 import os
 import sqlite3
 from pathlib import Path
 
+from conformance.recording.store_benchmarks import import_benchmarks
+from conformance.recording.store_schema import (
+    SCHEMA_VERSION,
+    StoreError,
+    already_imported,
+    content_digest,
+    inserted_id,
+    json_number,
+    migrate,
+)
+
 STORE_NAME = "history.sqlite"
-
-# One script a schema version; version N is reached by applying scripts 1..N in order. A script
-# is never edited once released: a change of schema is a new script.
-MIGRATIONS = {
-    1: """
-    CREATE TABLE runs (
-        id INTEGER PRIMARY KEY,
-        kind TEXT NOT NULL,              -- 'conformance' | 'benchmark' | 'history.jsonl'
-        commit_id TEXT NOT NULL,
-        date TEXT NOT NULL,
-        hostname TEXT, platform TEXT, python TEXT, cpu_count INTEGER,
-        duration_s REAL,
-        complete INTEGER NOT NULL DEFAULT 0
-    );
-    CREATE TABLE run_oracles (
-        run_id INTEGER NOT NULL REFERENCES runs(id),
-        oracle TEXT NOT NULL, available INTEGER, version TEXT,
-        PRIMARY KEY (run_id, oracle)
-    );
-    CREATE TABLE case_results (
-        run_id INTEGER NOT NULL REFERENCES runs(id),
-        key TEXT NOT NULL, algorithm TEXT, oracle TEXT, scene TEXT, metric TEXT,
-        status TEXT NOT NULL,
-        value REAL,                      -- NULL when not a finite number (then value_text)
-        value_text TEXT,
-        criterion TEXT,                  -- the criterion's JSON
-        seconds REAL, reason TEXT,
-        PRIMARY KEY (run_id, key)
-    );
-    CREATE TABLE case_metrics (
-        run_id INTEGER NOT NULL, key TEXT NOT NULL,
-        kind TEXT NOT NULL,              -- 'metric' | 'rule'
-        name TEXT NOT NULL, value REAL, value_text TEXT,
-        PRIMARY KEY (run_id, key, kind, name)
-    );
-    CREATE INDEX case_results_key ON case_results(key);
-    """,
-    2: """
-    CREATE TABLE benchmarks (
-        id INTEGER PRIMARY KEY,
-        run_id INTEGER NOT NULL REFERENCES runs(id),
-        group_name TEXT, name TEXT NOT NULL, fullname TEXT NOT NULL,
-        side TEXT,                       -- 'reference' | 'oracle:NAME' (extra_info["side"])
-        version TEXT,                    -- the oracle package's version, when the run saved it
-        rounds INTEGER, median REAL,
-        UNIQUE (run_id, fullname)
-    );
-    CREATE TABLE benchmark_rounds (
-        benchmark_id INTEGER NOT NULL REFERENCES benchmarks(id),
-        round INTEGER NOT NULL, seconds REAL NOT NULL,
-        PRIMARY KEY (benchmark_id, round)
-    );
-    CREATE TABLE imports (
-        source TEXT PRIMARY KEY, digest TEXT NOT NULL, run_ids TEXT NOT NULL
-    );
-    """,
-}
-SCHEMA_VERSION = max(MIGRATIONS)
-
-
-class StoreError(RuntimeError):
-    """The store cannot be used for a reason other than damage (a read-only file, a schema
-    newer than this program's); the message names the file and what to do."""
 
 
 def open_store(path, upto: int = SCHEMA_VERSION, report=None, rebuild=None
@@ -130,6 +78,7 @@ def open_store(path, upto: int = SCHEMA_VERSION, report=None, rebuild=None
     -------
     sqlite3.Connection
 
+    >>> from conformance.recording.store_schema import schema_version
     >>> schema_version(open_store(":memory:", upto=1))
     1
     """
@@ -166,7 +115,7 @@ def _open_checked(path: Path, upto: int) -> sqlite3.Connection:
     :class:`_Damaged` for a damaged one, :class:`StoreError` for one that cannot be used."""
     if os.path.lexists(path) and not path.is_file():
         raise _Damaged("not a regular file")
-    # A second process (a shard, the other engineer's per-case writes) may hold the write lock
+    # A second process (a shard, the runner's per-case writes) may hold the write lock
     # for the length of one transaction: wait for it rather than fail.
     connection = sqlite3.connect(str(path), timeout=30)
     try:
@@ -241,48 +190,6 @@ def _readable_results(path: Path) -> dict | None:
     return {**results, "cases": cases}
 
 
-def schema_version(connection: sqlite3.Connection) -> int:
-    """The store's schema version (0 for an empty file).
-
-    >>> schema_version(sqlite3.connect(":memory:"))
-    0
-    """
-    return connection.execute("PRAGMA user_version").fetchone()[0]
-
-
-def migrate(connection: sqlite3.Connection, upto: int = SCHEMA_VERSION):
-    """Apply the migration scripts after the store's version, each in one transaction.
-
-    >>> connection = open_store(":memory:", upto=1)
-    >>> migrate(connection); schema_version(connection)
-    2
-    """
-    current = schema_version(connection)
-    if current > SCHEMA_VERSION:
-        raise StoreError(f"history store schema {current} is newer than this program's "
-                         f"{SCHEMA_VERSION}; upgrade the project to read it")
-    for version in range(current + 1, upto + 1):
-        # executescript commits first, so the script runs in an explicit transaction of its own
-        # with the version bump: a migration is applied whole or not at all.
-        connection.executescript(f"BEGIN;\n{MIGRATIONS[version]}\n"
-                                 f"PRAGMA user_version = {version};\nCOMMIT;")
-
-
-def _number(value) -> tuple[float | None, str | None]:
-    """A JSON value as (finite float or None, text when it is not a finite number)."""
-    if isinstance(value, bool):
-        return float(value), None
-    if isinstance(value, (int, float)) and math.isfinite(value):
-        return float(value), None
-    return None, None if value is None else str(value)
-
-
-def _row_id(cursor: sqlite3.Cursor) -> int:
-    """The id of the row an INSERT just made (sqlite3's lastrowid is None only before one)."""
-    assert cursor.lastrowid is not None, "called after an INSERT"
-    return cursor.lastrowid
-
-
 def begin_run(connection: sqlite3.Connection, run: dict, kind: str = "conformance") -> int:
     """Record a run's metadata (``results["run"]``) and return its id; the run is incomplete.
 
@@ -297,7 +204,7 @@ def begin_run(connection: sqlite3.Connection, run: dict, kind: str = "conformanc
             (kind, run.get("commit") or "unknown", run.get("date") or "", machine.get("hostname"),
              machine.get("platform"), machine.get("python"), machine.get("cpu_count"),
              run.get("duration_s")))
-        run_id = _row_id(cursor)
+        run_id = inserted_id(cursor)
         connection.executemany(
             "INSERT INTO run_oracles (run_id, oracle, available, version) VALUES (?, ?, ?, ?)",
             [(run_id, name, int(bool(status.get("available"))), status.get("reason"))
@@ -328,9 +235,9 @@ def record_case(connection: sqlite3.Connection, run_id: int, record: dict):
     Called once a case (the runner may call it as each case ends) or by :func:`record_results`;
     recording the same key twice replaces the first record.
     """
-    value, text = _number(record.get("value"))
+    value, text = json_number(record.get("value"))
     criterion = record.get("criterion")
-    rows = [(run_id, record["key"], kind, name, *_number(v))
+    rows = [(run_id, record["key"], kind, name, *json_number(v))
             for kind, field in (("metric", "metrics"), ("rule", "rules"))
             for name, v in (record.get(field) or {}).items()]
     with connection:
@@ -365,15 +272,6 @@ def record_results(connection: sqlite3.Connection, results: dict) -> int:
     return run_id
 
 
-def _digest(data: bytes) -> str:
-    return hashlib.sha256(data).hexdigest()
-
-
-def _imported(connection: sqlite3.Connection, source: str) -> bool:
-    return connection.execute("SELECT 1 FROM imports WHERE source = ?",
-                              (source,)).fetchone() is not None
-
-
 def import_history_jsonl(connection: sqlite3.Connection, path: Path, report=None) -> int:
     """Import ``history.jsonl`` once (its runs become complete runs of kind ``history.jsonl``).
 
@@ -388,12 +286,12 @@ def import_history_jsonl(connection: sqlite3.Connection, path: Path, report=None
     """
     path = Path(path)
     source = f"history.jsonl:{path.resolve()}"
-    if _imported(connection, source):
+    if already_imported(connection, source):
         return 0
     if not path.exists():
         with connection:
             connection.execute("INSERT INTO imports (source, digest, run_ids) VALUES (?, ?, ?)",
-                               (source, _digest(b""), "[]"))
+                               (source, content_digest(b""), "[]"))
         return 0
     from conformance.recording.history import read_history
     entries = read_history(path, report)
@@ -412,91 +310,14 @@ def import_history_jsonl(connection: sqlite3.Connection, path: Path, report=None
                  entry.get("duration_s")))
             run_ids.append(cursor.lastrowid)
             for key, (status, value, seconds) in entry.get("cases", {}).items():
-                number, text = _number(value)
+                number, text = json_number(value)
                 connection.execute(
                     "INSERT INTO case_results (run_id, key, status, value, value_text, seconds) "
                     "VALUES (?, ?, ?, ?, ?, ?)", (cursor.lastrowid, key, status, number, text,
                                                   seconds))
         connection.execute("INSERT INTO imports (source, digest, run_ids) VALUES (?, ?, ?)",
-                           (source, _digest(data), json.dumps(run_ids)))
+                           (source, content_digest(data), json.dumps(run_ids)))
     return len(run_ids)
-
-
-def import_benchmark_json(connection: sqlite3.Connection, path: Path) -> int | None:
-    """Import one pytest-benchmark saved JSON file once; return its run id (None if skipped).
-
-    Every round (``stats.data``, saved with ``--benchmark-save-data``) goes into
-    ``benchmark_rounds``; a file saved without them keeps only its median, as one round.
-    """
-    path = Path(path)
-    data = path.read_bytes()
-    source = f"benchmark:{_digest(data)}"     # by content: the same file copied is one import
-    if _imported(connection, source):
-        return None
-    saved = json.loads(data)
-    commit, machine = saved.get("commit_info") or {}, saved.get("machine_info") or {}
-    versions = saved.get("oracle_versions") or {}
-    with connection:
-        cursor = connection.execute(
-            "INSERT INTO runs (kind, commit_id, date, hostname, platform, python, complete) "
-            "VALUES ('benchmark', ?, ?, ?, ?, ?, 1)",
-            (commit.get("id") or "unknown", saved.get("datetime") or "", machine.get("node"),
-             f"{machine.get('system', '')} {machine.get('release', '')}".strip() or None,
-             machine.get("python_version")))
-        run_id = cursor.lastrowid
-        for bench in saved.get("benchmarks", []):
-            side = (bench.get("extra_info") or {}).get("side")
-            stats = bench.get("stats") or {}
-            rounds = stats.get("data") or ([stats["median"]] if "median" in stats else [])
-            oracle = side.split(":", 1)[1] if side and side.startswith("oracle:") else None
-            row = connection.execute(
-                "INSERT INTO benchmarks (run_id, group_name, name, fullname, side, version, "
-                "rounds, median) VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
-                (run_id, bench.get("group"), bench["name"], bench.get("fullname", bench["name"]),
-                 side, versions.get(oracle) if oracle else None, len(rounds),
-                 stats.get("median")))
-            connection.executemany(
-                "INSERT INTO benchmark_rounds (benchmark_id, round, seconds) VALUES (?, ?, ?)",
-                [(row.lastrowid, i, float(s)) for i, s in enumerate(rounds)])
-        connection.execute("INSERT INTO imports (source, digest, run_ids) VALUES (?, ?, ?)",
-                           (source, _digest(data), json.dumps([run_id])))
-    return run_id
-
-
-def import_benchmarks(connection: sqlite3.Connection, folder: Path) -> list[int]:
-    """Import every saved benchmark JSON under ``folder`` not imported yet, oldest first."""
-    folder = Path(folder)
-    if not folder.is_dir():
-        return []
-    files = sorted(folder.rglob("*.json"), key=lambda p: (p.name, str(p)))
-    return [run for run in (import_benchmark_json(connection, f) for f in files) if run]
-
-
-def record_benchmark_rounds(connection: sqlite3.Connection, run: dict, rounds: dict) -> int:
-    """Record benchmark rounds measured outside pytest; return the run's id.
-
-    ``rounds`` maps ``(group, side)`` to a list of seconds (the false-alarm measurement and the
-    tests inject rounds this way; pytest-benchmark's own files go through
-    :func:`import_benchmark_json`).
-    """
-    machine = run.get("machine") or {}
-    with connection:
-        run_id = _row_id(connection.execute(
-            "INSERT INTO runs (kind, commit_id, date, hostname, python, complete) "
-            "VALUES ('benchmark', ?, ?, ?, ?, 1)",
-            (run["commit"], run.get("date") or "", machine.get("hostname"),
-             machine.get("python"))))
-        for (group, side), seconds in rounds.items():
-            bench = connection.execute(
-                "INSERT INTO benchmarks (run_id, group_name, name, fullname, side, version, "
-                "rounds, median) VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
-                (run_id, group, f"{group}:{side}", f"{group}:{side}", side,
-                 (run.get("versions") or {}).get(side), len(seconds),
-                 float(sorted(seconds)[len(seconds) // 2]))).lastrowid
-            connection.executemany(
-                "INSERT INTO benchmark_rounds (benchmark_id, round, seconds) VALUES (?, ?, ?)",
-                [(bench, i, float(s)) for i, s in enumerate(seconds)])
-    return run_id
 
 
 def record_run(out_dir: Path, results: dict, benchmarks_dir: Path | None = None) -> int:

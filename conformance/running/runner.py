@@ -292,7 +292,8 @@ class _Store:
         run's are not recorded twice), which ``trends.html`` and ``--fail-on-regression``
         read with pytest-benchmark's."""
         from conformance.recording.render_timing import render_rounds
-        from conformance.recording.store import finish_run, record_benchmark_rounds
+        from conformance.recording.store import finish_run
+        from conformance.recording.store_benchmarks import record_benchmark_rounds
         finish_run(self.connection, self.run_id, run["duration_s"])
         rounds = render_rounds(cases)
         recorded = self.connection.execute(

@@ -15,7 +15,8 @@ import subprocess
 import numpy as np
 import pytest
 
-from conformance.recording.store import open_store, record_benchmark_rounds, record_results
+from conformance.recording.store import open_store, record_results
+from conformance.recording.store_benchmarks import record_benchmark_rounds
 from conformance.reporting.report import COLOURS, write_report
 from oracles import ORACLES
 from tests.conformance.test_report import make_case, make_results

@@ -8,17 +8,15 @@ import subprocess
 import sys
 
 from conformance.recording.store import (
-    SCHEMA_VERSION,
     begin_run,
     finish_run,
-    import_benchmark_json,
-    import_benchmarks,
     import_history_jsonl,
     open_store,
     record_case,
     record_results,
-    schema_version,
 )
+from conformance.recording.store_benchmarks import import_benchmark_json, import_benchmarks
+from conformance.recording.store_schema import SCHEMA_VERSION, schema_version
 from tests.conftest import ROOT
 
 RUN = {"commit": "abc1234", "date": "2024-05-01T10:00:00+00:00", "duration_s": 3.5,

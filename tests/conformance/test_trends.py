@@ -11,7 +11,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from conformance.cli import main
-from conformance.recording.store import open_store, record_benchmark_rounds, record_results
+from conformance.recording.store import open_store, record_results
+from conformance.recording.store_benchmarks import record_benchmark_rounds
 from conformance.reporting.trends import (
     MIN_EFFECT,
     Point,
