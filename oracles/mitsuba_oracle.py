@@ -1,108 +1,30 @@
 """Oracle: Mitsuba 3 (3.9.1), a physically based ray tracer, driven through its Python API.
 
-Conventions of Mitsuba and the conversions this adapter makes (docs/oracles.md; each
-one pinned in ``tests/oracles/test_mitsuba_oracle.py``):
+Mitsuba's conventions and the conversions this adapter makes, each stated in full where the
+adapter makes it and pinned in ``tests/oracles/test_mitsuba_oracle.py``; the measured facts they
+rest on are in docs/oracles.md (Mitsuba 3):
 
-- Variant: chosen at run time, the first of ``llvm_ad_rgb`` (vectorised, JIT-compiled through
-  libLLVM) and ``scalar_rgb`` (one ray at a time) that loads a scene and intersects a ray here;
-  :meth:`MitsubaOracle.available` says which and why the other was refused. A variant is global
-  to the process (``mi.set_variant``).
-- Caches: Dr.Jit writes compiled kernels into ``$DRJIT_CACHE_DIR`` (default ``$HOME/.drjit``);
-  the adapter sets it to ``<work tree>/.cache/drjit`` unless the environment chose, before
-  Mitsuba is first imported (the path is read when the LLVM backend starts). Nothing else is
-  written (tested with ``HOME`` pointed at an empty folder).
-- Scene: built with ``mi.load_dict`` from the scene data alone. The adapter walks the scene graph
-  itself (``oracles.traversal.walk``: ids in the contract's depth-first order of drawable
-  occurrences) and builds each occurrence's ``world_from_node`` with Mitsuba's own transform
-  API from the node's steps (``Node.steps``, never the reference's ``parent_from_node``):
-  ``world_from_parent.translate(...)``, ``.rotate(axis, degrees)``, ``.scale(...)`` and
-  ``@ mi.ScalarTransform4f(matrix)``, called in the order written (Mitsuba's chained calls
-  multiply on the right, so the last step acts first, as in the scene format). Every mesh
-  becomes one ``mi.Mesh`` (float32 positions, uint32 faces, no vertex normals) inside one
-  ``shapegroup``; every node that draws it is an ``instance`` of that group with
-  ``to_world = world_from_node``, so instancing is Mitsuba's own. A mesh without faces draws
-  nothing but still takes its id.
-- float32: Mitsuba's positions, transforms, rays and hit distances are float32; a scene whose
-  hits may land more than 1/256 px (the harness's edge band) from their exact place is refused
-  with the bound (:func:`float32_geometry_error_px`): moved 3.9e4 from the origin, Mitsuba
-  covered 16 pixel centres an edge passes 1/64 px from, which the reference leaves out.
-- Camera: the sensor's ``to_world`` is Mitsuba's ``look_at(origin=position, target, up)``, whose
-  local frame looks along +Z with +X to the image's left (the OpenGL pose times diag(-1, 1, -1));
-  the image is not mirrored: film u grows to the right, v downwards, as the framebuffer's rows.
-  Perspective: ``fov = yfov_deg`` with ``fov_axis = 'y'``, ``near_clip``, ``far_clip``.
-  Orthographic: Mitsuba's ``orthographic`` sensor spans x in [-1, 1] and y in [-1/aspect,
-  1/aspect] of its local frame, so ``to_world = look_at @ scale(ymag * aspect, ymag * aspect,
-  1)`` gives the half-height ``ymag``. Oblique cameras: Mitsuba has no sheared sensor, not
-  supported. A scene's 2D clip region (CLIP-06: a window or polygon on the image) has no
-  Mitsuba counterpart either: :meth:`MitsubaOracle.render` refuses it.
-- Rays at pixel centres: ``sensor.sample_ray(time=0, wavelength=0.5, film position ((c + 0.5)
-  / W, (r + 0.5) / H), aperture (0.5, 0.5))`` -- no sampler, so no jitter. Mitsuba's rays start
-  on the near plane, not at the eye: ``o = eye + d near / cos(theta)`` with ``cos(theta) = d .
-  forward``, and ``maxt`` ends on the far plane. ``scene.ray_intersect`` measures ``t`` from that
-  origin (measured: a sphere 2.559 from the eye gave t = 2.458 with near 0.1).
-- Depth: positive eye z along the view axis, ``z = (o - eye) . forward + t (d . forward)``, in
-  float64 from Mitsuba's float32 ``o``, ``d`` and ``t``; for the sensor's own rays the first
-  term is the near plane (pinned), so ``z = near + t cos(theta)``. ``eye`` and ``forward`` are
-  the sensor's ``world_transform()`` translation and +Z axis. Misses are ``inf``.
-- Back faces: Mitsuba intersects both sides of a triangle; the course culls back faces (counter-
-  clockwise is front). A hit whose facet normal (below) does not face the ray (``n . d >= 0``)
-  is rejected and the ray is traced again from just beyond it,
-  ``o' = o + (t + BACKFACE_STEP (1 + t)) d``, until a front face or nothing is hit. A back face
-  may lie in the plane of another object's front face (a box standing on a floor, seen from
-  inside the box where the near plane cuts it: measured on near_plane, 13 pixels lost): every ray
-  that crossed a back face is traced again in one scene per instance and the nearest front face
-  over the instances wins (lowest id on a tie, as the Z-buffer's first-drawn). Within one mesh,
-  surfaces closer than the step behind a culled back face are skipped.
-- Hits: Mitsuba's preliminary intersection (``scene.ray_intersect_preliminary``: ``t``, the
-  instance, the triangle's index in its mesh); the full surface interaction is a virtual call
-  over every shape whose kernel Dr.Jit rebuilds for every scene loaded (3.5 s on many_small,
-  against 0.08 s), and the geometry cases need nothing more.
-- Ids: the instance hit (``pi.instance``; in ``llvm`` an array of registry ids, in ``scalar`` the
-  Python object) mapped back to the node's index in the depth-first order; -1 for a miss.
-  Triangle ids: ``pi.prim_index``, the index of the triangle hit in its ``mi.Mesh``, whose faces
-  are the scene mesh's in order (one mesh a shape group), -1 for a miss.
-- Normals: the world-space normal ``cross(p1 - p0, p2 - p0)`` of the triangle Mitsuba hit, its
-  corners moved by the instance's Mitsuba transform (no vertex normals: the reference's flat
-  shading). It equals Mitsuba's geometric ``si.n`` (pinned) except under a mirroring transform,
-  where ``si.n`` (the inverse transpose of ``to_world``) keeps the local orientation and the
-  course's counter-clockwise rule, applied to the world triangle, gives the other side.
-- Colour of :meth:`MitsubaOracle.render`: Mitsuba computes visibility here, not colour: the
-  adapter paints each pixel with the base colour of the material of the instance Mitsuba hit
-  (the background elsewhere), so colour says nothing beyond ids; a textured material
-  (SHADE-04) is painted ``C`` times the texel Mitsuba's ``bitmap`` texture gives at the pixel
-  centre (:meth:`MitsubaOracle.texture_colour`: ``filter_type`` nearest or bilinear, the scene's
-  wrap, uv from the mesh's per-vertex texcoords with v flipped, :func:`mitsuba_uv`, because
-  Mitsuba's bitmap puts its data's row 0 at v = 0 and the scene's image has it at v = 1; texel
-  centres at ((j + 0.5) / W, (i + 0.5) / H) of Mitsuba's uv, as the scene's; pinned by tests).
-  Lit colour comes from :meth:`MitsubaOracle.render_direct` (below).
-- Lighting (``render_direct``), Mitsuba's ``direct`` integrator, ``diffuse`` BSDF with
-  ``reflectance = pd C``, one pixel-centre sample (``stratified``, ``sample_count = 1``,
-  ``jitter = false``), ``box`` reconstruction filter, 1 spp. Mitsuba's Lambertian BSDF is
-  ``rho / pi``, so the course's ``pd Il C cos(theta)`` needs the emitter scaled by pi:
-    * ``directional``: ``irradiance = pi Il colour``, ``direction`` as the course's (where the
-      light goes): radiance ``pd C / pi * pi Il cos = pd Il C cos(theta)``, the course's value.
-    * ``point``: ``intensity = pi Il colour / k2``: radiance ``pd Il C cos(theta) / (k2 d^2)``
-      -- Mitsuba's point light always falls off with the square of the distance, the course's
-      attenuation ``Fd = 1 / (k0 + k1 d + k2 d^2)`` with ``k0 = k1 = 0``
-      (``reference_impl.shading.lighting.attenuation``); other attenuations are not supported.
-      A light's own ambient colour (``Light.ambient``) has no emitter either.
-    * ``ambient``: a ``constant`` environment emitter of radiance ``pa Ia / pd`` (so that
-      ``rho L = pa Ia C``) rendered with ``emitter_samples = 0, bsdf_samples = 1``: a cosine-
-      weighted BSDF sample that escapes weighs exactly ``rho L`` whatever its direction, so the
-      value is deterministic where every direction of the hemisphere escapes -- on a convex
-      object alone (elsewhere Mitsuba computes ambient occlusion, not the course's constant).
-    * ``area`` (an extended source, :func:`area_light_samples`): a ``rectangle`` with an
-      ``area`` emitter of radiance ``L = pi Il / A`` (``Il`` the total intensity, ``A`` its area):
-      ``pd C / pi * integral L cos cos' / d^2 dA = pd C Il mean(cos cos' / d^2)``, the reference's
-      extended light.
-  Mitsuba picks one emitter at random per sample when a scene has several: to stay
-  deterministic, ``render_direct`` renders one light at a time and sums the images (direct
-  lighting is linear in the lights, LIGHT-08). Mitsuba also traces shadow rays (the course's
-  local model has no shadows): compare where nothing stands between a point and its lights.
-  Directional emitters are rendered in ``scalar_rgb`` (``LLVM_ABORTS``: llvm aborts the process
-  compiling them here). Emission (LIGHT-02) and specular are not converted (``NotSupported``).
-  Spot lights: not converted (Mitsuba's spot has a smooth falloff between two angles, not the
-  course's ``cos^n``): not supported.
+- Variant: ``llvm_ad_rgb``, else ``scalar_rgb``, the first that works here
+  (:func:`choose_variant`); Dr.Jit's kernel cache kept in the work tree (``_mitsuba``).
+- Scene: ``mi.load_dict`` from the scene data alone; the adapter walks the scene graph itself,
+  each occurrence's transform built with Mitsuba's own API (:func:`node_transform`), each mesh
+  one shape group and each occurrence an instance of it (:meth:`MitsubaOracle.scene_dict`).
+- float32: a scene whose hits Mitsuba's float32 geometry may misplace by more than 1/256 px is
+  refused with the bound (:func:`float32_geometry_error_px`).
+- Camera: ``look_at`` and perspective or orthographic sensors; oblique cameras and clip regions
+  (CLIP-06) are not supported (:meth:`MitsubaOracle.sensor_dict`).
+- Rays: one unjittered ray per pixel centre, starting on the near plane (:func:`_sensor_rays`);
+  depth is positive eye z along the view axis, misses ``inf`` (:func:`_front_hits`).
+- Back faces: Mitsuba intersects both sides; the adapter culls back faces by tracing on past
+  them (:func:`_front_hits`, :data:`BACKFACE_STEP`).
+- Hits: the preliminary intersection only (:func:`_intersect`); ids from the instance hit
+  (:func:`_instance_ids`), triangle ids from ``prim_index``; normals of the hit facet in world
+  space (:func:`world_face_normals`).
+- Colour: :meth:`MitsubaOracle.render` paints the base colour (times the texel Mitsuba looks up
+  for a textured material); lit colour comes from :meth:`MitsubaOracle.render_direct`, the
+  ``direct`` integrator one light at a time, each light mapped by :func:`light_emitter` (emitters
+  scaled by pi for Mitsuba's ``rho / pi``). Emission, specular, spot lights, attenuations other
+  than the inverse square and lights' own ambient are not supported.
 """
 from __future__ import annotations
 
@@ -138,13 +60,24 @@ _variant_choice: tuple[str | None, str] | None = None
 
 
 def _mitsuba():
+    """Caches: Dr.Jit writes compiled kernels into ``$DRJIT_CACHE_DIR`` (default ``$HOME/.drjit``);
+    the adapter sets it to ``<work tree>/.cache/drjit`` unless the environment chose, before
+    Mitsuba is first imported (the path is read when the LLVM backend starts). Nothing else is
+    written (tested with ``HOME`` pointed at an empty folder).
+    """
     os.environ.setdefault("DRJIT_CACHE_DIR", str(_ROOT / ".cache" / "drjit"))
     import mitsuba
     return mitsuba
 
 
 def choose_variant() -> tuple[str | None, str]:
-    """The first of VARIANTS that loads a scene and intersects a ray here, and why not others."""
+    """The first of VARIANTS that loads a scene and intersects a ray here, and why not others.
+
+    Variant: chosen at run time, the first of ``llvm_ad_rgb`` (vectorised, JIT-compiled through
+    libLLVM) and ``scalar_rgb`` (one ray at a time) that loads a scene and intersects a ray here;
+    :meth:`MitsubaOracle.available` says which and why the other was refused. A variant is global
+    to the process (``mi.set_variant``).
+    """
     global _variant_choice
     if _variant_choice is None:
         mi = _mitsuba()
@@ -212,6 +145,11 @@ def float32_geometry_error_px(scene: Scene, world_vertices) -> float:
     >>> scene = SimpleNamespace(camera=camera, width=32, height=32)
     >>> round(float32_geometry_error_px(scene, [np.array([[4e4, 0.0, 0.0]])]), 3)
     0.305
+
+    float32: Mitsuba's positions, transforms, rays and hit distances are float32; a scene whose
+    hits may land more than 1/256 px (the harness's edge band) from their exact place is refused
+    with the bound (:func:`float32_geometry_error_px`): moved 3.9e4 from the origin, Mitsuba
+    covered 16 pixel centres an edge passes 1/64 px from, which the reference leaves out.
     """
     camera = scene.camera
     eye = np.asarray(camera.position, np.float64)
@@ -353,7 +291,18 @@ class MitsubaOracle:
 
     def sensor_dict(self, mi, scene: Scene, spp: int = 1, jitter: bool = False,
                     sampler: str = "stratified") -> dict:
-        """Mitsuba's sensor for the scene's camera (see the module docstring)."""
+        """Mitsuba's sensor for the scene's camera.
+
+        Camera: the sensor's ``to_world`` is Mitsuba's ``look_at(origin=position, target, up)``,
+        whose local frame looks along +Z with +X to the image's left (the OpenGL pose times
+        diag(-1, 1, -1)); the image is not mirrored: film u grows to the right, v downwards, as the
+        framebuffer's rows. Perspective: ``fov = yfov_deg`` with ``fov_axis = 'y'``, ``near_clip``,
+        ``far_clip``. Orthographic: Mitsuba's ``orthographic`` sensor spans x in [-1, 1] and y in
+        [-1/aspect, 1/aspect] of its local frame, so ``to_world = look_at @ scale(ymag * aspect,
+        ymag * aspect, 1)`` gives the half-height ``ymag``. Oblique cameras: Mitsuba has no sheared
+        sensor, not supported. A scene's 2D clip region (CLIP-06: a window or polygon on the image)
+        has no Mitsuba counterpart either: :meth:`MitsubaOracle.render` refuses it.
+        """
         camera = scene.camera
         look = mi.ScalarTransform4f().look_at(origin=list(camera.position),
                                               target=list(camera.target), up=list(camera.up))
@@ -382,6 +331,18 @@ class MitsubaOracle:
         ``bsdf(instance) -> dict`` gives each instance's BSDF (a black ``diffuse`` by default:
         geometry only). Mitsuba puts BSDFs on shapes, so a mesh drawn with several BSDFs gets one
         shape group per (mesh, BSDF) pair. ``only``: the one instance with that id, alone.
+
+        Scene: built with ``mi.load_dict`` from the scene data alone. The adapter walks the scene
+        graph itself (``oracles.traversal.walk``: ids in the contract's depth-first order of
+        drawable occurrences) and builds each occurrence's ``world_from_node`` with Mitsuba's own
+        transform API from the node's steps (``Node.steps``, never the reference's
+        ``parent_from_node``): ``world_from_parent.translate(...)``, ``.rotate(axis, degrees)``,
+        ``.scale(...)`` and ``@ mi.ScalarTransform4f(matrix)``, called in the order written
+        (Mitsuba's chained calls multiply on the right, so the last step acts first, as in the
+        scene format). Every mesh becomes one ``mi.Mesh`` (float32 positions, uint32 faces, no
+        vertex normals) inside one ``shapegroup``; every node that draws it is an ``instance`` of
+        that group with ``to_world = world_from_node``, so instancing is Mitsuba's own. A mesh
+        without faces draws nothing but still takes its id.
         """
         document = {"type": "scene", "sensor": self.sensor_dict(mi, scene, spp, jitter, sampler)}
         groups: dict[tuple[str | None, str, str], str] = {}    # (mesh, BSDF, material): group
@@ -417,7 +378,18 @@ class MitsubaOracle:
 
     # -- geometry: rays at pixel centres -----------------------------------------------------
     def render(self, scene: Scene) -> RenderResult:
-        """Depth, ids, normals from one ray per pixel centre (colour: see the module docstring)."""
+        """Depth, ids, normals from one ray per pixel centre (colour: below).
+
+        Colour of :meth:`MitsubaOracle.render`: Mitsuba computes visibility here, not colour: the
+        adapter paints each pixel with the base colour of the material of the instance Mitsuba hit
+        (the background elsewhere), so colour says nothing beyond ids; a textured material
+        (SHADE-04) is painted ``C`` times the texel Mitsuba's ``bitmap`` texture gives at the pixel
+        centre (:meth:`MitsubaOracle.texture_colour`: ``filter_type`` nearest or bilinear, the
+        scene's wrap, uv from the mesh's per-vertex texcoords with v flipped, :func:`mitsuba_uv`,
+        because Mitsuba's bitmap puts its data's row 0 at v = 0 and the scene's image has it at v =
+        1; texel centres at ((j + 0.5) / W, (i + 0.5) / H) of Mitsuba's uv, as the scene's; pinned
+        by tests). Lit colour comes from :meth:`MitsubaOracle.render_direct` (below).
+        """
         if scene.clip_region is not None:
             raise NotSupported("Mitsuba's film has no clip window or polygon (CLIP-06): it would "
                                "draw the whole image")
@@ -463,7 +435,7 @@ class MitsubaOracle:
 
     def trace(self, scene: Scene, positions: np.ndarray, mi_scene=None, to_id=None) -> Hits:
         """Nearest front-face hit of the sensor's ray through each film position (N, 2) in
-        pixels (x right, y down), back faces crossed as the module docstring says."""
+        pixels (x right, y down), back faces crossed as :func:`_front_hits` says."""
         mi = self._import()
         if mi_scene is None:
             mi_scene, to_id = self.load(scene)
@@ -528,7 +500,7 @@ class MitsubaOracle:
     # -- lighting ------------------------------------------------------------------------------
     def render_direct(self, scene: Scene, extra_lights: tuple[dict, ...] = ()) -> np.ndarray:
         """(H, W, 3) linear RGB from Mitsuba's ``direct`` integrator, one light at a time, summed
-        (see the module docstring for each light's mapping). ``extra_lights`` are Mitsuba
+        (each light's mapping: :func:`light_emitter`). ``extra_lights`` are Mitsuba
         emitter dictionaries added as lights of their own (e.g. an area light)."""
         mi = self._import()
         renders = [self._direct_one(mi, scene, emitter, samples)
@@ -642,7 +614,38 @@ def _rebuilt(mi, emitter: dict) -> dict:
 
 def light_emitter(light: Light, scene: Scene) -> tuple[dict, tuple[int, int]]:
     """The Mitsuba emitter of one course light, and the (emitter, bsdf) sample counts of the
-    ``direct`` integrator that make it deterministic (module docstring)."""
+    ``direct`` integrator that make it deterministic.
+
+    Lighting (``render_direct``), Mitsuba's ``direct`` integrator, ``diffuse`` BSDF with
+    ``reflectance = pd C``, one pixel-centre sample (``stratified``, ``sample_count = 1``, ``jitter
+    = false``), ``box`` reconstruction filter, 1 spp. Mitsuba's Lambertian BSDF is ``rho / pi``, so
+    the course's ``pd Il C cos(theta)`` needs the emitter scaled by pi:
+      * ``directional``: ``irradiance = pi Il colour``, ``direction`` as the course's (where the
+        light goes): radiance ``pd C / pi * pi Il cos = pd Il C cos(theta)``, the course's value.
+      * ``point``: ``intensity = pi Il colour / k2``: radiance ``pd Il C cos(theta) / (k2 d^2)`` --
+        Mitsuba's point light always falls off with the square of the distance, the course's
+        attenuation ``Fd = 1 / (k0 + k1 d + k2 d^2)`` with ``k0 = k1 = 0``
+        (``reference_impl.shading.lighting.attenuation``); other attenuations are not supported. A
+        light's own ambient colour (``Light.ambient``) has no emitter either.
+      * ``ambient``: a ``constant`` environment emitter of radiance ``pa Ia / pd`` (so that ``rho L
+        = pa Ia C``) rendered with ``emitter_samples = 0, bsdf_samples = 1``: a cosine-weighted
+        BSDF sample that escapes weighs exactly ``rho L`` whatever its direction, so the value is
+        deterministic where every direction of the hemisphere escapes -- on a convex object alone
+        (elsewhere Mitsuba computes ambient occlusion, not the course's constant).
+      * ``area`` (an extended source, :func:`area_light_samples`): a ``rectangle`` with an ``area``
+        emitter of radiance ``L = pi Il / A`` (``Il`` the total intensity, ``A`` its area): ``pd C
+        / pi * integral L cos cos' / d^2 dA = pd C Il mean(cos cos' / d^2)``, the reference's
+        extended light.
+
+    Mitsuba picks one emitter at random per sample when a scene has several: to stay
+    deterministic, ``render_direct`` renders one light at a time and sums the images (direct
+    lighting is linear in the lights, LIGHT-08). Mitsuba also traces shadow rays (the course's
+    local model has no shadows): compare where nothing stands between a point and its lights.
+    Directional emitters are rendered in ``scalar_rgb`` (``LLVM_ABORTS``: llvm aborts the
+    process compiling them here). Emission (LIGHT-02) and specular are not converted
+    (``NotSupported``). Spot lights: not converted (Mitsuba's spot has a smooth falloff between
+    two angles, not the course's ``cos^n``): not supported.
+    """
     radiance = np.asarray(light.color, float) * light.intensity
     if light.type != "ambient" and any(light.ambient):
         raise NotSupported("a light's own ambient colour has no Mitsuba emitter")
@@ -675,7 +678,8 @@ def light_emitter(light: Light, scene: Scene) -> tuple[dict, tuple[int, int]]:
 
 def area_emitter(mi, corner, edge_u, edge_v, color, intensity) -> tuple[dict, tuple[int, int]]:
     """Mitsuba's ``area`` emitter on a ``rectangle`` with corner ``corner`` and edges ``edge_u``,
-    ``edge_v`` (emitting towards ``edge_u x edge_v``), radiance ``pi Il / A`` (module docstring).
+    ``edge_v`` (emitting towards ``edge_u x edge_v``), radiance ``pi Il / A``
+    (:func:`light_emitter`).
 
     Mitsuba's rectangle is [-1, 1]^2 in its local xy plane with normal +z: ``to_world`` maps its
     local x, y to half the edges and its origin to the centre.
@@ -710,7 +714,23 @@ class _Rays:
 
 def _front_hits(mi, mi_scene, to_id, rays: _Rays):
     """Nearest front-face hit of each ray: depth, id, normal, point, whether it crossed a
-    back face on the way (see BACKFACE_STEP), and the triangle's index in its mesh (-1: none)."""
+    back face on the way (see BACKFACE_STEP), and the triangle's index in its mesh (-1: none).
+
+    Depth: positive eye z along the view axis, ``z = (o - eye) . forward + t (d . forward)``, in
+    float64 from Mitsuba's float32 ``o``, ``d`` and ``t``; for the sensor's own rays the first term
+    is the near plane (pinned), so ``z = near + t cos(theta)``. ``eye`` and ``forward`` are the
+    sensor's ``world_transform()`` translation and +Z axis. Misses are ``inf``.
+
+    Back faces: Mitsuba intersects both sides of a triangle; the course culls back faces
+    (counter-clockwise is front). A hit whose facet normal (:func:`world_face_normals`) does not
+    face the ray (``n . d >= 0``) is rejected and the ray is traced again from just beyond it, ``o'
+    = o + (t + BACKFACE_STEP (1 + t)) d``, until a front face or nothing is hit. A back face may
+    lie in the plane of another object's front face (a box standing on a floor, seen from inside
+    the box where the near plane cuts it: measured on near_plane, 13 pixels lost): every ray that
+    crossed a back face is traced again in one scene per instance and the nearest front face over
+    the instances wins (lowest id on a tie, as the Z-buffer's first-drawn). Within one mesh,
+    surfaces closer than the step behind a culled back face are skipped.
+    """
     n = len(rays.origins)
     depth, ids, prims = np.full(n, np.inf), np.full(n, -1, np.int64), np.full(n, -1, np.int64)
     normals, points, crossed = np.zeros((n, 3)), np.zeros((n, 3)), np.zeros(n, bool)
@@ -758,7 +778,14 @@ def _sensor_frame(sensor):
 
 
 def _sensor_rays(mi, sensor, uv: np.ndarray):
-    """Origins, unit directions and maxt of the sensor's rays at film positions uv in [0, 1]^2."""
+    """Origins, unit directions and maxt of the sensor's rays at film positions uv in [0, 1]^2.
+
+    Rays at pixel centres: ``sensor.sample_ray(time=0, wavelength=0.5, film position ((c + 0.5) /
+    W, (r + 0.5) / H), aperture (0.5, 0.5))`` -- no sampler, so no jitter. Mitsuba's rays start on
+    the near plane, not at the eye: ``o = eye + d near / cos(theta)`` with ``cos(theta) = d .
+    forward``, and ``maxt`` ends on the far plane. ``scene.ray_intersect`` measures ``t`` from that
+    origin (measured: a sphere 2.559 from the eye gave t = 2.458 with near 0.1).
+    """
     if mi.variant().startswith("scalar"):
         rays = [sensor.sample_ray(0.0, 0.5, mi.Point2f(*p), mi.Point2f(0.5, 0.5))[0] for p in uv]
         return (np.array([list(r.o) for r in rays]), np.array([list(r.d) for r in rays]),
@@ -821,7 +848,14 @@ def world_face_normals(drawn: list[DrawnInstance], scene: Scene) -> dict[int, np
     facets in world space, the corners moved by the instance's Mitsuba transform (the matrix
     Mitsuba holds, in float64 here). The course's orientation: counter-clockwise seen from the
     front, also under a mirroring transform (where the inverse transpose that Mitsuba's
-    ``si.n`` uses would point the other way). Degenerate facets get 0."""
+    ``si.n`` uses would point the other way). Degenerate facets get 0.
+
+    Normals: the world-space normal ``cross(p1 - p0, p2 - p0)`` of the triangle Mitsuba hit, its
+    corners moved by the instance's Mitsuba transform (no vertex normals: the reference's flat
+    shading). It equals Mitsuba's geometric ``si.n`` (pinned) except under a mirroring transform,
+    where ``si.n`` (the inverse transpose of ``to_world``) keeps the local orientation and the
+    course's counter-clockwise rule, applied to the world triangle, gives the other side.
+    """
     normals = {}
     for instance in drawn:
         mesh = scene.meshes[mesh_key(instance.node)]
@@ -854,7 +888,13 @@ class _Lookup:
 
 
 def _instance_ids(mi, mi_scene, keys: dict):
-    """A function from ``si.instance`` values to the framebuffer's ids (-1: no instance)."""
+    """A function from ``si.instance`` values to the framebuffer's ids (-1: no instance).
+
+    Ids: the instance hit (``pi.instance``; in ``llvm`` an array of registry ids, in ``scalar`` the
+    Python object) mapped back to the node's index in the depth-first order; -1 for a miss.
+    Triangle ids: ``pi.prim_index``, the index of the triangle hit in its ``mi.Mesh``, whose faces
+    are the scene mesh's in order (one mesh a shape group), -1 for a miss.
+    """
     shapes = mi_scene.shapes()
     if mi.variant().startswith("scalar"):
         return lambda found: np.array([-1 if s is None else keys.get(s.id(), -1)

@@ -6,101 +6,28 @@ lights, local or infinite viewer, flat and Gouraud shading, texture mapping, ble
 and stencil. Mesa still implements it (the compatibility profile). The adapter receives the scene
 as data and builds everything with GL's own API; what GL cannot draw raises ``NotSupported``.
 
-Conventions and conversions (docs/oracles.md; each pinned in
-``tests/oracles/test_opengl_fixed.py``):
+GL's conventions and the conversions this adapter makes, each stated in full where the adapter
+makes it and pinned in ``tests/oracles/test_opengl_fixed.py``; the measured facts they rest on
+are in docs/oracles.md (OpenGL fixed function):
 
-- Context: ``PYOPENGL_PLATFORM`` is chosen before PyOpenGL is first imported (``osmesa`` unless
-  the environment chose, e.g. ``egl`` for Mesa >= 25.1, which removed OSMesa). On OSMesa the
-  context is ``OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, None)`` ("4.5 (Compatibility
-  Profile)"); on EGL a compatibility-profile context without a surface, on the default display
-  or else Mesa's surfaceless platform (``EGL_PLATFORM_SURFACELESS_MESA``). Either way the adapter
-  draws into its own framebuffer object (RGBA8 colour, 24-bit depth + 8-bit stencil), so both
-  platforms have the same buffers. ``available()`` names the platform and GL version.
-  ``MESA_SHADER_CACHE_DISABLE=true`` keeps Mesa out of ``~/.cache``.
-- Camera: projection with ``glFrustum(-t a, t a, -t, t, n, f)``, ``t = n tan(yfov / 2)``;
-  ``glOrtho(-ymag a, ymag a, -ymag, ymag, n, f)``; oblique: ``glOrtho`` times the scene's shear
-  (``glMultTransposeMatrixd``): a point ``s = -z - focus`` behind the focus plane (focus: the
-  distance from the camera to its target) shifts by ``s / tan(angle)`` along the screen
-  direction ``oblique_direction_deg``. Modelview: ``gluLookAt`` (or, where GLU is missing, the
-  same matrix built and loaded with ``glMultTransposeMatrixd``).
-- Precision: Mesa keeps its matrix stacks and lighting in float32 (a product read back with
-  ``glGetDoublev`` differs from double precision by about 1e-7). A scene whose projected
-  corners float32 may misplace by more than 1/256 px (the harness's edge band) is refused with
-  the bound (``oracles.float32_reach``, from GL's own matrices read back): past it Mesa drew a
-  triangle reaching 1e8 around a 64 x 48 view with 1,152 of the view's 3,072 pixels. Depth is
-  kept in 24 bits: a scene whose drawn depths the buffer steps by more than 1e-4 of the depth
-  (``DEPTH_STEP_TOLERANCE``, the harness's depth bound) is refused with the step.
-- Hierarchy: the adapter walks ``scene.root`` itself, depth first in file order, with GL's
-  matrix stack: ``glPushMatrix``, then the node's transform steps (``node.steps``, the scene
-  file's data) in the order written, each one GL call: ``glTranslated``, ``glScaled``,
-  ``glRotated(degrees, axis)`` (``rotate_x/y/z`` about the unit axes), ``glMultMatrixd`` of a
-  ``matrix`` step transposed (GL is column-major); ``glPopMatrix`` after the node's children.
-  Past GL's stack depth (32) the matrix is kept on a Python list and reloaded with
-  ``glLoadMatrixd``. The reference's ``parent_from_node`` is never read. Instance ids are
-  mesh-carrying nodes numbered in that order, the scene format's definition.
-- Lights (at most ``GL_MAX_LIGHTS`` = 8 direct ones), given while the modelview holds the view
-  matrix, so in world coordinates: directional ``GL_POSITION = (-d, 0)``; point and spot
-  ``(p, 1)``; ``GL_DIFFUSE = GL_SPECULAR = colour * intensity``; ``GL_AMBIENT = ambient *
-  intensity`` (a light's own ambient, which GL attenuates and spots with the light, as the
-  reference). Ambient lights are summed into ``GL_LIGHT_MODEL_AMBIENT`` (GL's default 0.2 grey
-  is replaced). Spot: ``GL_SPOT_DIRECTION = d`` (normalised), ``GL_SPOT_CUTOFF = cutoff_deg``
-  (GL's cut-off is the half-angle, as the scene's, in [0, 90]; the factor is 0 outside,
-  ``max(-L . d, 0)^exponent`` inside or on the cone), ``GL_SPOT_EXPONENT = exponent`` (GL caps
-  it at 128: beyond, not supported). Attenuation ``GL_CONSTANT/LINEAR/QUADRATIC_ATTENUATION =
-  k0, k1, k2``: GL's ``1 / (k0 + k1 d + k2 d^2)``, unclamped, only for positional lights, exactly
-  the scene's Fd. Two-sided lighting off: the back faces are culled anyway.
-- Materials (``GL_FRONT_AND_BACK``): ``GL_EMISSION = E``, ``GL_AMBIENT = pa C``, ``GL_DIFFUSE =
-  pd C`` with alpha ``1 - transparency``, ``GL_SPECULAR = ps`` (white), ``GL_SHININESS = n``
-  (GL's range is [0, 128]: beyond, not supported). GL's specular is always Blinn-Phong,
-  ``f (N . H)^n`` with ``H = normalize(L + V)`` and f = 1 only where ``N . L > 0`` (Mesa's LIT
-  instruction): a material with ``specular_model = "phong"`` and ``ps > 0`` under a direct
-  light is not supported. Unlit nodes draw ``glColor(C, alpha)`` with lighting off.
-- Viewer: ``GL_LIGHT_MODEL_LOCAL_VIEWER`` true for a perspective camera with ``viewer =
-  "local"`` (V from the vertex to the eye), false otherwise (V = eye +z). Under a parallel
-  projection the course's centre of projection is at infinity along the view axis, which is
-  GL's infinite viewer; an oblique camera's lies along its projectors, which no GL viewer can
-  express: specular under an oblique camera is not supported.
-- Per-vertex lighting: GL lights the vertices (in eye space, with ``GL_NORMALIZE`` on) and
-  interpolates the colours across a triangle, perspective-correctly on llvmpipe.
-  Flat shading (SHADE-01): ``GL_FLAT`` colours a triangle with its provoking vertex's colour,
-  the last vertex by default; the adapter sets ``glProvokingVertex(GL_FIRST_VERTEX_CONVENTION)``
-  and draws each triangle as the fan (m, a, b), (m, b, c), (m, c, a) around its centroid m, every
-  vertex with the face normal: each piece's provoking vertex is m, so GL evaluates its own
-  lighting once per facet at its centre, the course's flat shading ("au point milieu de la
-  facette"). The pieces cover exactly the triangle's pixels (GL's fill rule gives each interior
-  edge's pixels to one piece). Gouraud (SHADE-02): ``GL_SMOOTH``, vertex normals the normalised
-  mean of the unit normals of the faces that share a vertex index (computed by the adapter in
-  eye space, handed to GL as object normals ``M^T n`` so that GL's inverse-transpose gives them
-  back), a vertex whose normals cancel takes its face's. Phong shading (per fragment) is not
-  fixed-function: not supported.
-- Colour sum: one colour (``GL_SINGLE_COLOR``) for untextured materials: GL clamps each vertex's
-  colour to [0, 1] and interpolates it. Textured (SHADE-04) lit materials use
-  ``GL_SEPARATE_SPECULAR_COLOR`` and ``GL_MODULATE``: ``clamp(primary) * texel +
-  clamp(specular)``, primary being ambient + diffuse (+ emission, which GL would modulate too:
-  emission on a textured material is not supported). Textures are uploaded as ``GL_RGB32F``
-  (no 8-bit rounding of the image), rows bottom first (GL's t = 0 is the first row, the scene's
-  v = 0 the image's bottom), ``GL_NEAREST`` or ``GL_LINEAR`` for both magnification and
-  minification (no mipmaps), wraps ``GL_REPEAT``, ``GL_CLAMP_TO_EDGE``, ``GL_MIRRORED_REPEAT``.
-  llvmpipe interpolates texture coordinates perspective-correctly.
-- Transparency (LIGHT-08): opaque nodes first; then every triangle of the transparent nodes,
-  sorted back to front by the eye depth of its centroid, drawn with ``glBlendFunc(GL_SRC_ALPHA,
-  GL_ONE_MINUS_SRC_ALPHA)`` (``dst = t src + (1 - t) dst``, the course's formula) and
-  ``glDepthMask(GL_FALSE)``. Each blend is rounded to 8 bits in the framebuffer.
-- Clip regions (CLIP-06): ``glScissor`` for a rectangle, the stencil buffer for a polygon.
-- Faces: ``GL_CULL_FACE`` with ``GL_BACK`` and ``GL_CCW``, as the reference.
-- Readback: ``glReadPixels`` of RGB as ``GL_UNSIGNED_BYTE`` / 255 (8-bit: llvmpipe rounds to
-  the nearest step), rows flipped to put row 0 at the top. Depth from the id pass as
-  ``GL_FLOAT`` window z in [0, 1], linearised: perspective ``d = 2 n f / (f + n - z_ndc
-  (f - n))``, ``z_ndc = 2 z - 1``; parallel ``d = n + z (f - n)``; the cleared 1 becomes inf.
-- Ids: a second pass of every node unlit, ``GL_FLAT``, no blending, no texture, ``glColor3ub``
-  encoding id + 1 in 24 bits, on black: 0 decodes to -1. Depth and ids are those of the
-  nearest surface, transparent or not (the reference's contract).
-- Triangle ids (``RenderResult.triangle_ids``): a third pass, the id pass again with a colour
-  array (``glColorPointer``, ``GL_UNSIGNED_BYTE``) giving each face's three corners the code of
-  its index in the mesh (faces without area, which the adapter does not draw, keep their
-  indices out of it), ``GL_FLAT``, lighting, texturing, blending and dithering off, into the
-  RGBA8 target: each pixel holds one face's code exactly. ``OpenGLFixedOracle(
-  triangle_ids=False)`` leaves the pass out (for the speed benchmarks).
+- Context: OSMesa or EGL, chosen before PyOpenGL is imported, drawing into the adapter's own
+  framebuffer object (``OpenGLFixedOracle._gl``).
+- Camera: ``glFrustum``, ``glOrtho``, an oblique shear, ``gluLookAt``; back faces culled,
+  counter-clockwise front (``OpenGLFixedOracle._begin``).
+- Precision: float32 matrices and lighting, 24-bit depth; scenes past 1/256 px or a depth step
+  of 1e-4 are refused (``_check_float32_reach``, :data:`DEPTH_STEP_TOLERANCE`).
+- Hierarchy: the adapter walks the scene with GL's matrix stack (``_traverse``).
+- Lights and viewer: world-space GL lights, ambient lights summed into the light model, local
+  or infinite viewer (``_lights``).
+- Materials: GL materials, Blinn-Phong specular only (``OpenGLFixedOracle._material``).
+- Shading: per-vertex lighting; flat shading by centroid fans, Gouraud with the adapter's
+  vertex normals; Phong is not fixed-function (``_NodeArrays``).
+- Colour sum and textures: separate specular colour, ``GL_MODULATE``, float textures
+  (``OpenGLFixedOracle._texture``).
+- Transparency: sorted back to front and blended (``OpenGLFixedOracle._colour_pass``); clip
+  regions by scissor or stencil (``OpenGLFixedOracle._clip_region``).
+- Readback: 8-bit colour, depth linearised (``_linear_depth``); ids and triangle ids in passes
+  of their own (``OpenGLFixedOracle._id_pass``, ``OpenGLFixedOracle._triangle_pass``).
 """
 from __future__ import annotations
 
@@ -139,6 +66,15 @@ class OpenGLFixedOracle:
 
     # ------------------------------------------------------------------ context
     def _gl(self):
+        """Context: ``PYOPENGL_PLATFORM`` is chosen before PyOpenGL is first imported (``osmesa``
+        unless the environment chose, e.g. ``egl`` for Mesa >= 25.1, which removed OSMesa). On
+        OSMesa the context is ``OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, None)`` ("4.5
+        (Compatibility Profile)"); on EGL a compatibility-profile context without a surface, on the
+        default display or else Mesa's surfaceless platform (``EGL_PLATFORM_SURFACELESS_MESA``).
+        Either way the adapter draws into its own framebuffer object (RGBA8 colour, 24-bit depth +
+        8-bit stencil), so both platforms have the same buffers. ``available()`` names the platform
+        and GL version. ``MESA_SHADER_CACHE_DISABLE=true`` keeps Mesa out of ``~/.cache``.
+        """
         os.environ.setdefault("PYOPENGL_PLATFORM", self.platform)
         os.environ.setdefault("MESA_SHADER_CACHE_DISABLE", "true")
         from OpenGL import GL
@@ -227,7 +163,17 @@ class OpenGLFixedOracle:
                                    "the emission by the texture too")
 
     def _begin(self, GL, scene: Scene):
-        """Projection, view matrix and the fixed state every pass shares."""
+        """Projection, view matrix and the fixed state every pass shares.
+
+        Camera: projection with ``glFrustum(-t a, t a, -t, t, n, f)``, ``t = n tan(yfov / 2)``;
+        ``glOrtho(-ymag a, ymag a, -ymag, ymag, n, f)``; oblique: ``glOrtho`` times the scene's
+        shear (``glMultTransposeMatrixd``): a point ``s = -z - focus`` behind the focus plane
+        (focus: the distance from the camera to its target) shifts by ``s / tan(angle)`` along the
+        screen direction ``oblique_direction_deg``. Modelview: ``gluLookAt`` (or, where GLU is
+        missing, the same matrix built and loaded with ``glMultTransposeMatrixd``).
+
+        Faces: ``GL_CULL_FACE`` with ``GL_BACK`` and ``GL_CCW``, as the reference.
+        """
         camera, aspect = scene.camera, scene.width / scene.height
         GL.glViewport(0, 0, scene.width, scene.height)
         GL.glMatrixMode(GL.GL_PROJECTION)
@@ -259,7 +205,10 @@ class OpenGLFixedOracle:
         GL.glLightModeli(GL.GL_LIGHT_MODEL_LOCAL_VIEWER, GL.GL_TRUE if local else GL.GL_FALSE)
 
     def _clip_region(self, GL, scene: Scene):
-        """CLIP-06 during conversion: a scissor rectangle or a stencil mask (see ``clip``)."""
+        """CLIP-06 during conversion: a scissor rectangle or a stencil mask (see ``clip``).
+
+        Clip regions (CLIP-06): ``glScissor`` for a rectangle, the stencil buffer for a polygon.
+        """
         region = getattr(scene, "clip_region", None)
         GL.glDisable(GL.GL_SCISSOR_TEST)
         GL.glDisable(GL.GL_STENCIL_TEST)
@@ -274,7 +223,14 @@ class OpenGLFixedOracle:
 
     # ------------------------------------------------------------------ passes
     def _colour_pass(self, GL, scene: Scene):
-        """Opaque nodes in traversal order, then transparent triangles back to front."""
+        """Opaque nodes in traversal order, then transparent triangles back to front.
+
+        Transparency (LIGHT-08): opaque nodes first; then every triangle of the transparent nodes,
+        sorted back to front by the eye depth of its centroid, drawn with
+        ``glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA)`` (``dst = t src + (1 - t) dst``, the
+        course's formula) and ``glDepthMask(GL_FALSE)``. Each blend is rounded to 8 bits in the
+        framebuffer.
+        """
         drawn, see_through = [], []
         for node, modelview, index in _traverse(GL, scene.root):
             mesh, material = scene.meshes[node.mesh], scene.materials[node.material]
@@ -302,6 +258,10 @@ class OpenGLFixedOracle:
         return drawn
 
     def _id_pass(self, GL, drawn):
+        """Ids: a second pass of every node unlit, ``GL_FLAT``, no blending, no texture,
+        ``glColor3ub`` encoding id + 1 in 24 bits, on black: 0 decodes to -1. Depth and ids are
+        those of the nearest surface, transparent or not (the reference's contract).
+        """
         GL.glDisable(GL.GL_LIGHTING)
         GL.glDisable(GL.GL_TEXTURE_2D)
         GL.glDisable(GL.GL_BLEND)
@@ -312,7 +272,15 @@ class OpenGLFixedOracle:
 
     def _triangle_pass(self, GL, drawn):
         """Every node again as the id pass, each face in the colour coding its index in the
-        mesh (a colour array, the same code at its three corners)."""
+        mesh (a colour array, the same code at its three corners).
+
+        Triangle ids (``RenderResult.triangle_ids``): a third pass, the id pass again with a colour
+        array (``glColorPointer``, ``GL_UNSIGNED_BYTE``) giving each face's three corners the code
+        of its index in the mesh (faces without area, which the adapter does not draw, keep their
+        indices out of it), ``GL_FLAT``, lighting, texturing, blending and dithering off, into the
+        RGBA8 target: each pixel holds one face's code exactly. ``OpenGLFixedOracle(
+        triangle_ids=False)`` leaves the pass out (for the speed benchmarks).
+        """
         GL.glDisable(GL.GL_LIGHTING)
         GL.glDisable(GL.GL_TEXTURE_2D)
         GL.glDisable(GL.GL_BLEND)
@@ -321,6 +289,14 @@ class OpenGLFixedOracle:
             arrays.draw(GL, "unlit", arrays.all_faces, codes=ids_to_rgb(arrays.face_index))
 
     def _material(self, GL, scene: Scene, node: Node, material):
+        """Materials (``GL_FRONT_AND_BACK``): ``GL_EMISSION = E``, ``GL_AMBIENT = pa C``,
+        ``GL_DIFFUSE = pd C`` with alpha ``1 - transparency``, ``GL_SPECULAR = ps``
+        (white), ``GL_SHININESS = n`` (GL's range is [0, 128]: beyond, not supported).
+        GL's specular is always Blinn-Phong, ``f (N . H)^n`` with ``H = normalize(L +
+        V)`` and f = 1 only where ``N . L > 0`` (Mesa's LIT instruction): a material
+        with ``specular_model = "phong"`` and ``ps > 0`` under a direct light is not
+        supported. Unlit nodes draw ``glColor(C, alpha)`` with lighting off.
+        """
         colour = np.asarray(material.color, float)
         alpha = 1.0 - material.transparency
         self._texture(GL, material)
@@ -340,6 +316,16 @@ class OpenGLFixedOracle:
                          else GL.GL_SINGLE_COLOR)
 
     def _texture(self, GL, material):
+        """Colour sum: one colour (``GL_SINGLE_COLOR``) for untextured materials: GL clamps each
+        vertex's colour to [0, 1] and interpolates it. Textured (SHADE-04) lit materials use
+        ``GL_SEPARATE_SPECULAR_COLOR`` and ``GL_MODULATE``: ``clamp(primary) * texel +
+        clamp(specular)``, primary being ambient + diffuse (+ emission, which GL would modulate
+        too: emission on a textured material is not supported). Textures are uploaded as
+        ``GL_RGB32F`` (no 8-bit rounding of the image), rows bottom first (GL's t = 0 is the first
+        row, the scene's v = 0 the image's bottom), ``GL_NEAREST`` or ``GL_LINEAR`` for both
+        magnification and minification (no mipmaps), wraps ``GL_REPEAT``, ``GL_CLAMP_TO_EDGE``,
+        ``GL_MIRRORED_REPEAT``. llvmpipe interpolates texture coordinates perspective-correctly.
+        """
         if material.texture is None:
             GL.glDisable(GL.GL_TEXTURE_2D)
             return
@@ -370,7 +356,16 @@ def _check_float32_reach(GL, scene: Scene):
     """NotSupported, with the bound, where Mesa's float32 transforms may place a projected
     corner farther than ``oracles.float32_reach.TOLERANCE_PX`` from its exact position. The
     matrices are GL's own, read back (the projection, each node's modelview, from a walk of
-    the matrix stack that draws nothing); the modelview stack is as it was after."""
+    the matrix stack that draws nothing); the modelview stack is as it was after.
+
+    Precision: Mesa keeps its matrix stacks and lighting in float32 (a product read back with
+    ``glGetDoublev`` differs from double precision by about 1e-7). A scene whose projected corners
+    float32 may misplace by more than 1/256 px (the harness's edge band) is refused with the bound
+    (``oracles.float32_reach``, from GL's own matrices read back): past it Mesa drew a triangle
+    reaching 1e8 around a 64 x 48 view with 1,152 of the view's 3,072 pixels. Depth is kept in 24
+    bits: a scene whose drawn depths the buffer steps by more than 1e-4 of the depth
+    (``DEPTH_STEP_TOLERANCE``, the harness's depth bound) is refused with the step.
+    """
     from oracles.float32_reach import TOLERANCE_PX, worst_error_px
     projection = np.array(GL.glGetDoublev(GL.GL_PROJECTION_MATRIX), np.float64).reshape(4, 4).T
     found = [(node, modelview) for node, modelview, _ in _traverse(GL, scene.root)]
@@ -464,6 +459,15 @@ def _traverse(GL, root: Node):
     format's contract). The stack of the walk is explicit (a deep hierarchy cannot exhaust
     Python's recursion limit); past GL's modelview stack depth, the saved matrix lives on a
     Python list instead and is reloaded with ``glLoadMatrixd``.
+
+    Hierarchy: the adapter walks ``scene.root`` itself, depth first in file order, with GL's matrix
+    stack: ``glPushMatrix``, then the node's transform steps (``node.steps``, the scene file's
+    data) in the order written, each one GL call: ``glTranslated``, ``glScaled``,
+    ``glRotated(degrees, axis)`` (``rotate_x/y/z`` about the unit axes), ``glMultMatrixd`` of a
+    ``matrix`` step transposed (GL is column-major); ``glPopMatrix`` after the node's children.
+    Past GL's stack depth (32) the matrix is kept on a Python list and reloaded with
+    ``glLoadMatrixd``. The reference's ``parent_from_node`` is never read. Instance ids are
+    mesh-carrying nodes numbered in that order, the scene format's definition.
     """
     limit = int(GL.glGetIntegerv(GL.GL_MAX_MODELVIEW_STACK_DEPTH))
     saved: list = []
@@ -521,7 +525,22 @@ _AXES = {"rotate_x": (1.0, 0.0, 0.0), "rotate_y": (0.0, 1.0, 0.0), "rotate_z": (
 
 
 class _NodeArrays:
-    """A node's mesh as per-corner arrays for glDrawArrays, with the normals GL needs."""
+    """A node's mesh as per-corner arrays for glDrawArrays, with the normals GL needs.
+
+    Per-vertex lighting: GL lights the vertices (in eye space, with ``GL_NORMALIZE`` on) and
+    interpolates the colours across a triangle, perspective-correctly on llvmpipe. Flat shading
+    (SHADE-01): ``GL_FLAT`` colours a triangle with its provoking vertex's colour, the last vertex
+    by default; the adapter sets ``glProvokingVertex(GL_FIRST_VERTEX_CONVENTION)`` and draws each
+    triangle as the fan (m, a, b), (m, b, c), (m, c, a) around its centroid m, every vertex with
+    the face normal: each piece's provoking vertex is m, so GL evaluates its own lighting once per
+    facet at its centre, the course's flat shading ("au point milieu de la facette"). The pieces
+    cover exactly the triangle's pixels (GL's fill rule gives each interior edge's pixels to one
+    piece). Gouraud (SHADE-02): ``GL_SMOOTH``, vertex normals the normalised mean of the unit
+    normals of the faces that share a vertex index (computed by the adapter in eye space, handed to
+    GL as object normals ``M^T n`` so that GL's inverse-transpose gives them back), a vertex whose
+    normals cancel takes its face's. Phong shading (per fragment) is not fixed-function: not
+    supported.
+    """
 
     def __init__(self, mesh, camera_from_object: np.ndarray, shading: str):
         corners = mesh.vertices[mesh.faces]                           # (F, 3, 3) object space
@@ -633,7 +652,26 @@ def _oblique_shear(camera) -> np.ndarray:
 
 
 def _lights(GL, scene: Scene):
-    """Every light in world coordinates: the modelview holds the view matrix now."""
+    """Every light in world coordinates: the modelview holds the view matrix now.
+
+    Lights (at most ``GL_MAX_LIGHTS`` = 8 direct ones), given while the modelview holds the view
+    matrix, so in world coordinates: directional ``GL_POSITION = (-d, 0)``; point and spot ``(p,
+    1)``; ``GL_DIFFUSE = GL_SPECULAR = colour * intensity``; ``GL_AMBIENT = ambient * intensity``
+    (a light's own ambient, which GL attenuates and spots with the light, as the reference).
+    Ambient lights are summed into ``GL_LIGHT_MODEL_AMBIENT`` (GL's default 0.2 grey is replaced).
+    Spot: ``GL_SPOT_DIRECTION = d`` (normalised), ``GL_SPOT_CUTOFF = cutoff_deg`` (GL's cut-off is
+    the half-angle, as the scene's, in [0, 90]; the factor is 0 outside, ``max(-L . d,
+    0)^exponent`` inside or on the cone), ``GL_SPOT_EXPONENT = exponent`` (GL caps it at 128:
+    beyond, not supported). Attenuation ``GL_CONSTANT/LINEAR/QUADRATIC_ATTENUATION = k0, k1, k2``:
+    GL's ``1 / (k0 + k1 d + k2 d^2)``, unclamped, only for positional lights, exactly the scene's
+    Fd. Two-sided lighting off: the back faces are culled anyway.
+
+    Viewer: ``GL_LIGHT_MODEL_LOCAL_VIEWER`` true for a perspective camera with ``viewer = "local"``
+    (V from the vertex to the eye), false otherwise (V = eye +z). Under a parallel projection the
+    course's centre of projection is at infinity along the view axis, which is GL's infinite
+    viewer; an oblique camera's lies along its projectors, which no GL viewer can express: specular
+    under an oblique camera is not supported.
+    """
     ambient = np.zeros(3)
     direct = []
     for light in scene.lights:
@@ -822,7 +860,13 @@ class _EGLContext:
 
 
 def _linear_depth(window_z: np.ndarray, camera) -> np.ndarray:
-    """Positive eye z from window z; the cleared value 1 (nothing drawn) becomes inf."""
+    """Positive eye z from window z; the cleared value 1 (nothing drawn) becomes inf.
+
+    Readback: ``glReadPixels`` of RGB as ``GL_UNSIGNED_BYTE`` / 255 (8-bit: llvmpipe rounds to the
+    nearest step), rows flipped to put row 0 at the top. Depth from the id pass as ``GL_FLOAT``
+    window z in [0, 1], linearised: perspective ``d = 2 n f / (f + n - z_ndc (f - n))``, ``z_ndc =
+    2 z - 1``; parallel ``d = n + z (f - n)``; the cleared 1 becomes inf.
+    """
     near, far = camera.near, camera.far
     hit = window_z < 1.0
     if camera.type == "perspective":

@@ -1,86 +1,26 @@
 """Oracle: pyrender (OpenGL 3.3 core) on OSMesa, or on EGL where OSMesa is missing.
 
-Conventions of pyrender and the conversions this adapter makes (docs/oracles.md):
-- Platform: ``PYOPENGL_PLATFORM`` must be chosen before PyOpenGL is first imported, so the
-  adapter sets it unless the environment already did: ``osmesa`` where libOSMesa is installed,
-  else ``egl`` (Mesa 25.1 removed OSMesa; its EGL renders offscreen without a display too).
-  On EGL, pyrender draws into a 4-sample MSAA framebuffer (hard-coded in
-  ``Renderer._configure_main_framebuffer``) and resolves it by blitting: colour is averaged at
-  edges and depth comes from one sample, off the pixel centre. Measured here against OSMesa: the
-  same visible object at every pixel, depth different by up to 2 % on steep slopes. The depth
-  and colour thresholds of the cases assume OSMesa's pixel-centre sampling.
-  ``MESA_SHADER_CACHE_DISABLE=true`` keeps Mesa from writing ``~/.cache``.
-- numpy 2 removed ``np.infty``, which pyrender 0.1.45 still uses in ``Mesh.bounds``: the adapter
-  restores the alias before importing pyrender.
-- Scene graph: the adapter walks the scene model itself (``oracles.traversal``: ids in
-  depth-first order of drawable occurrences) and builds a pyrender node tree: one
-  ``pyrender.Node(matrix=parent_from_node)`` per occurrence, added below its parent's pyrender
-  node (``Scene.add_node(child, parent_node=...)``), so pyrender multiplies the path itself
-  (``Scene.get_pose``). The local matrix comes from the node's transform steps, built with
-  ``trimesh.transformations`` (``translation_matrix``, ``rotation_matrix`` in radians about the
-  given axis; a scale as a diagonal matrix), multiplied in the order written. A node reached by
-  two paths (``instance``) becomes two pyrender nodes sharing one ``pyrender.Mesh``.
-- TRS only: pyrender's ``Node.matrix`` setter decomposes the matrix into translation, rotation (a
-  quaternion of the column-normalised 3x3) and per-axis scale, and ``Node.matrix`` returns their
-  product T R S, so a local matrix that is not of that form (a shear: a non-uniform scale written
-  before a rotation in one node's steps, a ``matrix`` step with shear, a mirror) is drawn as
-  another transform. The adapter re-reads the node's matrix and raises NotSupported, naming the
-  node, where it differs (``TRS_TOLERANCE``). A shear built along a path (a rotated child of a
-  non-uniformly scaled parent) is fine: pyrender multiplies full 4x4 matrices along the path.
-  A ``rotate`` axis is divided by its largest component before trimesh normalises it (an axis
-  of 1e-200 would square to 0); a local matrix with a non-zero entry outside float32's normal
-  range (a uniform scale of 1e-300) is refused with the entry, and the decomposition runs with
-  numpy's floating-point errors raised, so that no RuntimeWarning reaches the console.
-- float32: pyrender's vertex shader transforms in float32; a scene whose projected corners
-  float32 may misplace by more than 1/256 px (the harness's edge band) is refused with the
-  bound (``oracles.float32_reach``: its form is the reference's own, with float32's epsilon).
-- Camera: pyrender takes the camera pose ``world_from_camera`` and has no look-at; the adapter
-  writes its own (``_camera_pose``): the camera's +Z axis points from the target to the position,
-  +X is ``up x Z`` normalised, +Y is ``Z x X``, the origin is the position (OpenGL: the camera
-  looks along -Z, +Y up). ``yfov`` in radians; ``aspectRatio`` W / H. Orthographic cameras take
-  ``xmag = ymag * aspect``. Oblique cameras (VIEW-04): a ``pyrender.Camera`` subclass whose
-  ``get_projection_matrix`` returns the matrix of ``oracles.projections.oblique_projection``
-  (a shear along depth, then the orthographic projection).
-- Depth: pyrender linearises its 24-bit depth buffer into positive eye z and writes 0 for the
-  background; the adapter turns 0 into inf. pyrender applies the perspective formula
-  ``d = 2 n f / (f + n - z_ndc (f - n))`` whatever the camera, so for an orthographic or
-  oblique camera the adapter inverts it back to z_ndc and applies the camera's own projection
-  matrix's depth row (affine in eye z: ``oracles.projections.affine_depth``).
-- Ids: ``RenderFlags.SEG`` with ``seg_node_map`` paints each node a flat colour; the adapter
-  encodes id + 1 in the 24 bits of RGB and decodes it, background (black) becomes -1.
-- Triangle ids (``RenderResult.triangle_ids``): a third pass over the same node tree, each mesh
-  drawn once more with its vertices unshared (three a face, the face's corners in float32 as
-  in the colour pass) and ``color_0`` the 8-bit colour encoding the face's index + 1
-  (``oracles.id_colours``) at its three corners, under ``RenderFlags.FLAT``: ``flat.frag``
-  writes ``baseColorFactor * color_0`` (factor white), unlit and without gamma, and a value
-  interpolated between three equal colours rounds back to the same 8-bit step. pyrender blends
-  with ``GL_ONE, GL_ZERO`` (a copy) for an opaque material, and OSMesa has no multisampling, so
-  every pixel holds one face's colour exactly. On EGL pyrender's FLAT pass is 4-sample MSAA
-  (SEG alone turns it off), whose resolve would average two faces' codes at every edge: there
-  the adapter gives no triangle ids (None), and the harness judges by instance. A mesh of more
-  than 2^24 - 1 faces has no code for each: no triangle ids either. ``PyrenderOracle(
-  triangle_ids=False)`` leaves the pass out (the speed benchmarks time the render without it,
-  as the reference's, which makes its triangle ids only when they are read).
-- Colour: ``RenderFlags.FLAT`` writes the material's base colour unlit and without gamma, in
-  8 bits (so colour is quantised to 1/255). pyrender's lit shading is PBR metallic-roughness with
-  a 1/2.2 gamma, not the course's Phong model: lit colour is not supported.
-- Textures (SHADE-04): the material's image becomes ``baseColorTexture`` and the mesh's uv
-  ``texcoord_0``; ``flat.frag`` draws ``baseColorFactor * texture(base_color_texture, uv_0)``
-  with no sRGB conversion (the lit ``mesh.frag`` would convert the texel from sRGB), which is the
-  reference's unlit ``C * texel``. pyrender flips the image rows on upload (``np.flip(source,
-  axis=0)``), so its t = 0 is the image's bottom row, the scene's v = 0: uv pass unchanged.
-  pyrender stores textures in 8 bits and would truncate a float image (``np.array(texture *
-  255.0, dtype=np.uint8)``): the adapter rounds the texels to the nearest step itself and hands
-  pyrender uint8 RGBA with an opaque alpha (4 bytes a texel: pyrender leaves GL's unpack
-  alignment at 4, which skews RGB rows of a width not a multiple of 4), so a texel is within
-  half a step of the scene's. The sampler's
-  ``magFilter = minFilter = GL_NEAREST`` or ``GL_LINEAR`` (pyrender's default minification,
-  ``GL_LINEAR_MIPMAP_LINEAR``, would read its mipmaps: replaced), wraps ``GL_REPEAT``,
-  ``GL_CLAMP_TO_EDGE``, ``GL_MIRRORED_REPEAT``. A textured mesh without uv is refused by the
-  scene loader already. Transparency is not mapped (pyrender sorts and blends whole meshes):
-  not supported; nor is a clip region (CLIP-06: pyrender has no scissor or stencil).
-- Faces: back faces are culled (OpenGL's CCW front, as in the reference); OSMesa gives no
-  antialiasing, so coverage is sampled at pixel centres like the reference.
+pyrender's conventions and the conversions this adapter makes, each stated in full where the
+adapter makes it and pinned in ``tests/oracles/test_pyrender_oracle.py``; the measured facts they
+rest on are in docs/oracles.md (pyrender):
+
+- Platform: OSMesa where libOSMesa is installed, else EGL (4-sample MSAA there), chosen before
+  PyOpenGL is imported; numpy 2's missing ``np.infty`` restored (``PyrenderOracle._import``).
+- Scene graph: the adapter walks the scene itself and builds a pyrender node tree, one node an
+  occurrence (``PyrenderOracle._build``, :func:`local_matrix`); a local matrix that is not
+  translation-rotation-scale is refused (``_trs_node``, :data:`TRS_TOLERANCE`).
+- float32: a scene whose projected corners float32 may misplace by more than 1/256 px is
+  refused with the bound (``_check_float32_reach``).
+- Camera: the adapter's own look-at pose; oblique cameras by an explicit projection
+  (``PyrenderOracle._camera``, ``_camera_pose``).
+- Depth: pyrender's linearisation, undone for orthographic and oblique cameras
+  (``_affine_from_perspective_depth``); background inf.
+- Ids: ``RenderFlags.SEG``, id + 1 in 24 bits (``PyrenderOracle.render``); triangle ids: a pass
+  of face-coded meshes, OSMesa only (``PyrenderOracle._triangle_pass``).
+- Colour: the unlit base colour in 8 bits; lit (PBR) colour is not supported (``_mesh``).
+- Textures: uploaded rounded to 8 bits, RGBA, with the scene's filters and wraps (``_texture``);
+  transparency and clip regions are not supported.
+- Faces: back faces culled, counter-clockwise front (``PyrenderOracle._renderer``).
 """
 from __future__ import annotations
 
@@ -120,6 +60,19 @@ class PyrenderOracle:
         self._renderers: dict[tuple[int, int], Any] = {}     # pyrender.OffscreenRenderer
 
     def _import(self):
+        """Platform: ``PYOPENGL_PLATFORM`` must be chosen before PyOpenGL is first imported, so the
+        adapter sets it unless the environment already did: ``osmesa`` where libOSMesa is
+        installed, else ``egl`` (Mesa 25.1 removed OSMesa; its EGL renders offscreen without a
+        display too). On EGL, pyrender draws into a 4-sample MSAA framebuffer (hard-coded in
+        ``Renderer._configure_main_framebuffer``) and resolves it by blitting: colour is averaged
+        at edges and depth comes from one sample, off the pixel centre. Measured here against
+        OSMesa: the same visible object at every pixel, depth different by up to 2 % on steep
+        slopes. The depth and colour thresholds of the cases assume OSMesa's pixel-centre sampling.
+        ``MESA_SHADER_CACHE_DISABLE=true`` keeps Mesa from writing ``~/.cache``.
+
+        numpy 2 removed ``np.infty``, which pyrender 0.1.45 still uses in ``Mesh.bounds``: the
+        adapter restores the alias before importing pyrender.
+        """
         os.environ.setdefault("PYOPENGL_PLATFORM", self.platform)
         os.environ.setdefault("MESA_SHADER_CACHE_DISABLE", "true")
         if not hasattr(np, "infty"):
@@ -139,6 +92,12 @@ class PyrenderOracle:
                       f"(PyOpenGL {OpenGL.__version__})")
 
     def render(self, scene: Scene) -> RenderResult:
+        """The scene's colour, depth, ids and (where the platform allows) triangle ids.
+
+        Ids: ``RenderFlags.SEG`` with ``seg_node_map`` paints each node a flat colour; the
+        adapter encodes id + 1 in the 24 bits of RGB and decodes it, background (black) becomes
+        -1.
+        """
         pyrender = self._import()
         if scene.camera.type not in self.capabilities:
             raise NotSupported(f"pyrender has no {scene.camera.type} camera")
@@ -168,7 +127,23 @@ class PyrenderOracle:
 
     def _triangle_pass(self, pyrender, scene: Scene, renderer) -> np.ndarray | None:
         """Each pixel's face index from the per-face colours (module docstring), or None where
-        they cannot be exact (EGL's multisampling, more faces than 24 bits hold)."""
+        they cannot be exact (EGL's multisampling, more faces than 24 bits hold).
+
+        Triangle ids (``RenderResult.triangle_ids``): a third pass over the same node tree, each
+        mesh drawn once more with its vertices unshared (three a face, the face's corners in
+        float32 as in the colour pass) and ``color_0`` the 8-bit colour encoding the face's index +
+        1 (``oracles.id_colours``) at its three corners, under ``RenderFlags.FLAT``: ``flat.frag``
+        writes ``baseColorFactor * color_0`` (factor white), unlit and without gamma, and a value
+        interpolated between three equal colours rounds back to the same 8-bit step. pyrender
+        blends with ``GL_ONE, GL_ZERO`` (a copy) for an opaque material, and OSMesa has no
+        multisampling, so every pixel holds one face's colour exactly. On EGL pyrender's FLAT pass
+        is 4-sample MSAA (SEG alone turns it off), whose resolve would average two faces' codes at
+        every edge: there the adapter gives no triangle ids (None), and the harness judges by
+        instance. A mesh of more than 2^24 - 1 faces has no code for each: no triangle ids either.
+        ``PyrenderOracle( triangle_ids=False)`` leaves the pass out (the speed benchmarks time the
+        render without it, as the reference's, which makes its triangle ids only when they are
+        read).
+        """
         if os.environ["PYOPENGL_PLATFORM"] != "osmesa":
             return None
         if any(len(mesh.faces) > MAX_CODED_FACES for mesh in scene.meshes.values()):
@@ -186,7 +161,18 @@ class PyrenderOracle:
 
     def _build(self, pyrender, scene: Scene, mesh_of=None, background=None):
         """The pyrender scene, its (id, node) pairs and camera; ``mesh_of(node)`` gives the
-        pyrender mesh of a node (default: its mesh in its material's base colour)."""
+        pyrender mesh of a node (default: its mesh in its material's base colour).
+
+        Scene graph: the adapter walks the scene model itself (``oracles.traversal``: ids in
+        depth-first order of drawable occurrences) and builds a pyrender node tree: one
+        ``pyrender.Node(matrix=parent_from_node)`` per occurrence, added below its parent's
+        pyrender node (``Scene.add_node(child, parent_node=...)``), so pyrender multiplies the path
+        itself (``Scene.get_pose``). The local matrix comes from the node's transform steps, built
+        with ``trimesh.transformations`` (``translation_matrix``, ``rotation_matrix`` in radians
+        about the given axis; a scale as a diagonal matrix), multiplied in the order written. A
+        node reached by two paths (``instance``) becomes two pyrender nodes sharing one
+        ``pyrender.Mesh``.
+        """
         background = scene.background if background is None else background
         gl_scene = pyrender.Scene(bg_color=[*background, 1.0], ambient_light=[0, 0, 0])
         meshes = {}
@@ -212,6 +198,15 @@ class PyrenderOracle:
         return gl_scene, nodes, camera
 
     def _camera(self, pyrender, scene: Scene):
+        """Camera: pyrender takes the camera pose ``world_from_camera`` and has no look-at; the
+        adapter writes its own (``_camera_pose``): the camera's +Z axis points from the target to
+        the position, +X is ``up x Z`` normalised, +Y is ``Z x X``, the origin is the position
+        (OpenGL: the camera looks along -Z, +Y up). ``yfov`` in radians; ``aspectRatio`` W / H.
+        Orthographic cameras take ``xmag = ymag * aspect``. Oblique cameras (VIEW-04): a
+        ``pyrender.Camera`` subclass whose ``get_projection_matrix`` returns the matrix of
+        ``oracles.projections.oblique_projection`` (a shear along depth, then the orthographic
+        projection).
+        """
         camera, aspect = scene.camera, scene.width / scene.height
         if camera.type == "perspective":
             return pyrender.PerspectiveCamera(yfov=np.radians(camera.yfov_deg), znear=camera.near,
@@ -223,6 +218,9 @@ class PyrenderOracle:
                                            znear=camera.near, zfar=camera.far)
 
     def _renderer(self, pyrender, width: int, height: int):
+        """Faces: back faces are culled (OpenGL's CCW front, as in the reference); OSMesa gives no
+        antialiasing, so coverage is sampled at pixel centres like the reference.
+        """
         if (width, height) not in self._renderers:
             renderer = pyrender.OffscreenRenderer(width, height)
             renderer._renderer._program_cache = _one_context_programs()
@@ -268,6 +266,10 @@ _WRAPS = {"repeat": "GL_REPEAT", "clamp": "GL_CLAMP_TO_EDGE", "mirror": "GL_MIRR
 
 
 def _mesh(pyrender, mesh, material):
+    """Colour: ``RenderFlags.FLAT`` writes the material's base colour unlit and without gamma, in 8
+    bits (so colour is quantised to 1/255). pyrender's lit shading is PBR metallic-roughness with a
+    1/2.2 gamma, not the course's Phong model: lit colour is not supported.
+    """
     texture, uv = None, None
     if material.texture is not None:
         texture, uv = _texture(pyrender, material.texture), mesh.uv.astype(np.float32)
@@ -296,7 +298,24 @@ def _face_coded_mesh(pyrender, mesh):
 def _texture(pyrender, texture):
     """A pyrender texture of the scene's image: 8-bit texels rounded to the nearest step, rows
     as given (pyrender flips them on upload), the scene's filter for both magnification and
-    minification, and its wrap on both axes."""
+    minification, and its wrap on both axes.
+
+    Textures (SHADE-04): the material's image becomes ``baseColorTexture`` and the mesh's uv
+    ``texcoord_0``; ``flat.frag`` draws ``baseColorFactor * texture(base_color_texture, uv_0)``
+    with no sRGB conversion (the lit ``mesh.frag`` would convert the texel from sRGB), which is the
+    reference's unlit ``C * texel``. pyrender flips the image rows on upload (``np.flip(source,
+    axis=0)``), so its t = 0 is the image's bottom row, the scene's v = 0: uv pass unchanged.
+    pyrender stores textures in 8 bits and would truncate a float image (``np.array(texture *
+    255.0, dtype=np.uint8)``): the adapter rounds the texels to the nearest step itself and hands
+    pyrender uint8 RGBA with an opaque alpha (4 bytes a texel: pyrender leaves GL's unpack
+    alignment at 4, which skews RGB rows of a width not a multiple of 4), so a texel is within half
+    a step of the scene's. The sampler's ``magFilter = minFilter = GL_NEAREST`` or ``GL_LINEAR``
+    (pyrender's default minification, ``GL_LINEAR_MIPMAP_LINEAR``, would read its mipmaps:
+    replaced), wraps ``GL_REPEAT``, ``GL_CLAMP_TO_EDGE``, ``GL_MIRRORED_REPEAT``. A textured mesh
+    without uv is refused by the scene loader already. Transparency is not mapped (pyrender sorts
+    and blends whole meshes): not supported; nor is a clip region (CLIP-06: pyrender has no scissor
+    or stencil).
+    """
     from OpenGL import GL
     gl_filter = getattr(GL, _FILTERS[texture.filter])
     gl_wrap = getattr(GL, _WRAPS[texture.wrap])
@@ -371,6 +390,18 @@ def _trs_node(pyrender, node: Node, mesh):
     float32's range is refused with the entry (:func:`float32_range_problem`). The TRS
     decomposition runs with numpy's floating-point errors raised, so that nothing leaks to
     the console as a RuntimeWarning: an error there is this node's NotSupported.
+
+    TRS only: pyrender's ``Node.matrix`` setter decomposes the matrix into translation, rotation (a
+    quaternion of the column-normalised 3x3) and per-axis scale, and ``Node.matrix`` returns their
+    product T R S, so a local matrix that is not of that form (a shear: a non-uniform scale written
+    before a rotation in one node's steps, a ``matrix`` step with shear, a mirror) is drawn as
+    another transform. The adapter re-reads the node's matrix and raises NotSupported, naming the
+    node, where it differs (``TRS_TOLERANCE``). A shear built along a path (a rotated child of a
+    non-uniformly scaled parent) is fine: pyrender multiplies full 4x4 matrices along the path. A
+    ``rotate`` axis is divided by its largest component before trimesh normalises it (an axis of
+    1e-200 would square to 0); a local matrix with a non-zero entry outside float32's normal range
+    (a uniform scale of 1e-300) is refused with the entry, and the decomposition runs with numpy's
+    floating-point errors raised, so that no RuntimeWarning reaches the console.
     """
     local = local_matrix(node.steps)
     why = f"pyrender nodes hold translation, rotation and scale only: node {node.name!r}"
@@ -395,7 +426,12 @@ def _trs_node(pyrender, node: Node, mesh):
 def _check_float32_reach(gl_scene, nodes, camera, scene: Scene):
     """NotSupported, with the bound, where pyrender's float32 transforms may place a projected
     corner farther than ``oracles.float32_reach.TOLERANCE_PX`` from its exact position (the
-    matrices and positions are pyrender's own: its poses, its camera, its primitives)."""
+    matrices and positions are pyrender's own: its poses, its camera, its primitives).
+
+    float32: pyrender's vertex shader transforms in float32; a scene whose projected corners
+    float32 may misplace by more than 1/256 px (the harness's edge band) is refused with the bound
+    (``oracles.float32_reach``: its form is the reference's own, with float32's epsilon).
+    """
     from oracles.float32_reach import TOLERANCE_PX, worst_error_px
     view = np.linalg.inv(gl_scene.get_pose(gl_scene.main_camera_node))
     drawn = [(gl_node, primitive) for _, gl_node in nodes for primitive in gl_node.mesh.primitives]
@@ -456,7 +492,14 @@ def default_platform() -> str:
 def _affine_from_perspective_depth(perspective_depth: np.ndarray, near: float, far: float,
                                    ndc_from_camera: np.ndarray) -> np.ndarray:
     """Undo pyrender's perspective linearisation and apply the camera's own depth row (affine
-    in eye z: orthographic, oblique); 0 (background) stays 0."""
+    in eye z: orthographic, oblique); 0 (background) stays 0.
+
+    Depth: pyrender linearises its 24-bit depth buffer into positive eye z and writes 0 for the
+    background; the adapter turns 0 into inf. pyrender applies the perspective formula ``d = 2 n f
+    / (f + n - z_ndc (f - n))`` whatever the camera, so for an orthographic or oblique camera the
+    adapter inverts it back to z_ndc and applies the camera's own projection matrix's depth row
+    (affine in eye z: ``oracles.projections.affine_depth``).
+    """
     d = perspective_depth.astype(np.float64)
     hit = d > 0
     z_ndc = (far + near - 2 * near * far / np.where(hit, d, 1.0)) / (far - near)

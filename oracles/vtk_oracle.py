@@ -1,110 +1,34 @@
 """Oracle: VTK 9 (OpenGL2 backend) through pyvista, offscreen on EGL (or OSMesa).
 
-Conventions of VTK and the conversions this adapter makes (docs/oracles.md; each one
-pinned in ``tests/oracles/test_vtk_oracle.py``):
-- Window: ``VTK_DEFAULT_OPENGL_WINDOW`` is set to ``vtkEGLRenderWindow`` before VTK is first
-  imported (unless the environment chose, e.g. ``vtkOSOpenGLRenderWindow`` for OSMesa), so no
-  X display is ever opened (without it pyvista first tries an X window and warns "bad X server
-  connection"). ``MESA_SHADER_CACHE_DISABLE=true`` keeps Mesa out of ``~/.cache``, and
-  ``MPLCONFIGDIR`` (default ``<work tree>/.cache/matplotlib``) keeps the font cache of the
-  matplotlib that pyvista imports inside the work tree. VTK itself writes no cache.
-- Window: one ``pyvista.Plotter(off_screen=True, lighting='none')`` per adapter, emptied before
-  each render (actors, lights, a new ``vtkCamera``, size and background set anew), because the
-  window holds VTK's shader cache: a new window compiles every shader program again on
-  llvmpipe (about 0.1 s a pass; 4 ms a pass in a warm window). A test pins that renders through
-  one window equal fresh windows' to the bit, and after another oracle's OSMesa context in the
-  same process; a render that raises closes the window.
-- Sampling: VTK's default 8x MSAA shifts depth and blends edges, so ``disable_anti_aliasing()``
-  (and FXAA off): coverage is sampled at pixel centres, as in the reference.
-- float32: VTK's OpenGL mappers draw from float32 vertex buffers on llvmpipe; a scene whose
-  projected corners float32 may misplace by more than 1/256 px (the harness's edge band) is
-  refused with the bound (``oracles.float32_reach``, from VTK's own actor and camera matrices
-  and its mappers' points): past it VTK drew a triangle reaching 1e8 around a 64 x 48 view
-  with 1,152 of the view's 3,072 pixels.
-- Camera: VTK's own look-at from the scene camera's position (``SetPosition``), target
-  (``SetFocalPoint``) and up (``SetViewUp``); ``view_angle`` is the vertical field of view in
-  degrees; ``clipping_range`` is (near, far). Orthographic cameras use ``parallel_projection``
-  with ``parallel_scale = ymag`` (half-height). Oblique cameras (VIEW-04): VTK's view transform as
-  above, and the projection given explicitly (``SetExplicitProjectionTransformMatrix`` with
-  ``SetUseExplicitProjectionTransformMatrix(True)``) as the matrix of
-  ``oracles.projections.oblique_projection``. VTK then uses that matrix as it is, for any aspect
-  and depth range (measured: ``GetProjectionTransformMatrix(aspect, nearz, farz)`` returns it
-  unchanged), so it must map to OpenGL's NDC, z in [-1, 1], as the adapter's matrix does. VTK's
-  own oblique camera (``SetObliqueAngles``, a shear about the focal plane) gives the same matrix:
-  a test pins it.
-- Scene graph: the adapter walks the scene model itself (``oracles.traversal``: ids in
-  depth-first order of drawable occurrences) and gives every occurrence a ``vtkTransform`` of
-  its own: the parent occurrence's matrix, then the node's steps in the order written
-  (``Concatenate``, ``Translate``, ``RotateX``/``Y``/``Z``, ``RotateWXYZ``, ``Scale``, in VTK's
-  default ``PreMultiply`` mode, where each call multiplies on the right, so the last step acts
-  first: ``world_from_node = world_from_parent @ step_1 @ ... @ step_k``). The actor takes the
-  transform as its ``UserTransform``. A node reached by two paths (``instance``) becomes two
-  actors sharing one ``PolyData``.
-- Depth: the adapter reads the window z-buffer itself (``GetZbufferData``, window z in [0, 1],
-  row 0 at the bottom), flips it, and linearises it with ``z_ndc = 2 w - 1``: perspective
-  ``d = 2 n f / (f + n - z_ndc (f - n))``, orthographic ``d = n + w (f - n)``, oblique from the
-  explicit matrix's depth row (affine in eye z, ``oracles.projections.affine_depth``); the
-  cleared value ``w = 1`` is the background, which becomes inf. (pyvista's ``get_image_depth``
-  does the same but returns negative z and NaN, resets the clipping range unless told not to,
-  and calls any depth within ``np.isclose`` of the far plane background.)
-- Ids: a second pass over the same actors with lighting off, ambient 0, diffuse 1 and the
-  diffuse colour encoding id + 1 in 24 bits; background black decodes to -1. VTK's unlit output
-  is ``ambient * ambient_colour + diffuse * diffuse_colour``, written exactly in 8 bits.
-- Triangle ids (``RenderResult.triangle_ids``): a third pass over the same actors, each cell
-  coloured by a ``triangle_codes`` cell array (uint8 RGB encoding the cell's index + 1) that
-  the mapper shows as direct scalars with cell-data scalar mode (no lookup table, no
-  interpolation), lighting off, ambient 0, diffuse 1; VTK's cells are the mesh's faces in
-  order (``vtkPolyDataNormals`` keeps them, checked by their count), so the code is the face's
-  index. Without MSAA or FXAA each pixel holds one cell's code exactly. ``VtkOracle(
-  triangle_ids=False)`` leaves the pass out (for the speed benchmarks).
-- Colour: read as 8-bit RGB and divided by 255 (a float read, ``GetRGBAPixelData``, gives
-  values on the same 1/255 grid, within 8e-6: the framebuffer is 8 bits a channel). VTK writes
-  linear values (no gamma, no tone mapping), rounded to the nearest step.
-- Lighting (measured against ``reference_impl.shading.lighting.illuminate``; see the tests):
-  VTK computes, per fragment, ``ambient * ambient_colour + diffuse_colour * sum_l diffuse * L_l
-  max(0, N.l) + specular_colour * sum_l specular * L_l sign(N.l) max(0, R.V)^power`` with
-  ``L_l = light diffuse colour * intensity`` and ``R = reflect(-l, N)`` (Phong's reflection
-  vector, not Blinn's half vector); a light behind the face gives neither diffuse nor specular.
-  ``V`` points from the fragment to the camera position, with parallel projection too (the
-  course's orthographic viewer is at infinity): a known divergence of specular under an
-  orthographic camera, left as VTK draws it.
-  The adapter maps the course's model onto it:
-    * ambient: VTK's OpenGL2 shader ignores lights' ambient colours, and ambient light is no
-      light at all here; the adapter folds the whole ambient and emission term into the
-      property: ``ambient = 1``, ``ambient_colour = E + pa * Ia * C``, where the adapter sums
-      ``Ia`` itself over the scene's ambient lights, colour times intensity each.
-    * diffuse: ``diffuse = pd``, ``diffuse_colour = C``.
-    * specular: ``specular = ps``, ``specular_colour = white``, ``specular_power = n``.
-    * directional light: a scene light (world coordinates), not positional, ``position = -d``
-      and ``focal_point = 0`` (VTK's direction is focal point minus position: where light goes).
-    * point light: positional, ``cone_angle = 180`` (VTK treats any cone angle >= 90 as no
-      spot; its default is 30), attenuation (1, 0, 0) = none, as in the course.
-    * spot light: positional, ``focal_point = position + d``, ``cone_angle = cutoff_deg`` (VTK's
-      cone angle is the half-angle), ``exponent``: VTK's factor is ``cos(alpha)^exponent``
-      inside the cone and 0 outside, the course's, with a hard edge. VTK treats a cone angle of
-      90 or more as no cone at all (measured: a 90-degree spot lit the floor behind it, 233/255
-      off), so a 90-degree cutoff is passed as ``MAX_SPOT_CONE_DEG`` (90 - 1e-4).
-    * colour and intensity: ``diffuse_colour = specular_colour = colour``, ``intensity``.
-    * no headlight: ``lighting='none'`` removes the default light kit and VTK's automatic light
-      creation is off; two-sided lighting is off (the reference lights front faces only).
-  Without any direct light VTK drops to its unlit shader, which adds ``diffuse * diffuse_colour``
-  unlit: the adapter then sets ``diffuse = specular = 0``, which is the course's empty sum.
-- Flat shading (SHADE-01): ``interpolation='flat'`` with explicit per-cell normals (the face
-  normals), so every fragment of a face has the face normal. VTK still evaluates the light and
-  view vectors per fragment, where the course's flat shading evaluates the whole model once at
-  the facet's centre: for point and spot lights, and for specular seen in perspective, VTK's
-  colour varies across a face. Unlit nodes get lighting off and ``diffuse_colour = C``.
-- Gouraud and Phong shading (SHADE-02, -03): the mesh is moved to world space by VTK
-  (``vtkTransformFilter`` with the occurrence's transform) and VTK computes
-  its point normals itself (``vtkPolyDataNormals`` without splitting or reorientation: the
-  normalised sum of the polygons' unit normals, the course's vertex normal), then
-  ``interpolation='phong'``. VTK's OpenGL2 shader lights every fragment for Gouraud too (its
-  'gouraud' and 'phong' give the same image, docs/oracles.md): Gouraud's vertex colours are a known
-  divergence, measured.
-- Faces: back faces are culled (``backface_culling``), counter-clockwise is front, as in the
-  reference. Instancing is real: one ``PolyData`` per mesh, placed by each actor's transform.
-  Transparency, textures, lights' own ambient and attenuation, Blinn-Phong and the infinite
-  viewer are not mapped: such scenes are not supported.
+VTK's conventions and the conversions this adapter makes, each stated in full where the
+adapter makes it and pinned in ``tests/oracles/test_vtk_oracle.py``; the measured facts they
+rest on are in docs/oracles.md (VTK):
+
+- Window: EGL chosen before VTK is imported (no X display), caches kept in the work tree
+  (``VtkOracle._import``); one window kept between renders and emptied, because it holds the
+  compiled shaders (``VtkOracle._emptied_plotter``); no MSAA, no FXAA, no headlight
+  (``VtkOracle._plotter``).
+- float32: a scene VTK's float32 vertex buffers may misplace by more than 1/256 px is refused
+  with the bound (``_check_float32_reach``, ``oracles.float32_reach``).
+- Camera: VTK's look-at, vertical view angle, parallel scale; an oblique projection passed as
+  an explicit matrix (``VtkOracle._camera``).
+- Scene graph: the adapter walks the scene itself (``oracles.traversal``); each occurrence gets
+  a ``vtkTransform`` of its own (``node_transform``), a node reached twice two actors sharing
+  one ``PolyData``.
+- Depth: the window z-buffer read and linearised by the adapter (``_linear_depth``).
+- Ids: a second pass, unlit, each actor's id + 1 in 24 bits of colour (``VtkOracle.render``);
+  triangle ids: a third pass of per-cell colour codes (``_face_codes``).
+- Colour: 8-bit RGB divided by 255 (``_read_rgb``).
+- Lighting: VTK's per-fragment Phong (reflection vector), onto which the course's model is
+  mapped: ambient and emission folded into the property (``_lit``, ``total_ambient``), each
+  light a scene light (``_vtk_light``). Specular under an orthographic camera is a known
+  divergence (VTK's viewer is at the camera position).
+- Shading: flat with face normals; Gouraud and Phong both lit per fragment from VTK's own
+  point normals (``_smooth_polydata``, ``VtkOracle._actors``): Gouraud's vertex colours are a
+  known divergence.
+- Faces: back faces culled, counter-clockwise front; transparency, textures, lights' own
+  ambient and attenuation, Blinn-Phong and the infinite viewer are refused
+  (``_refuse_unmapped``).
 """
 from __future__ import annotations
 
@@ -123,7 +47,8 @@ from reference_impl.scene.model import Node, Scene
 _ROOT = Path(__file__).resolve().parent.parent
 
 # VTK makes a light a spot only for a cone angle strictly under 90 degrees (at 90 it lights the
-# whole sphere, as a point light); the course's half-angle may be 90 (a hemisphere).
+# whole sphere, as a point light: a 90-degree spot lit the floor behind it, 233/255 off); the
+# course's half-angle may be 90 (a hemisphere).
 MAX_SPOT_CONE_DEG = 90.0 - 1e-4
 
 
@@ -138,6 +63,13 @@ class VtkOracle:
         self._open = None                     # the plotter kept between renders
 
     def _import(self):
+        """pyvista, imported with ``VTK_DEFAULT_OPENGL_WINDOW`` set first to
+        ``vtkEGLRenderWindow`` (unless the environment chose, e.g. ``vtkOSOpenGLRenderWindow``
+        for OSMesa), so no X display is ever opened (without it pyvista first tries an X window
+        and warns "bad X server connection"). ``MESA_SHADER_CACHE_DISABLE=true`` keeps Mesa out
+        of ``~/.cache``, and ``MPLCONFIGDIR`` (default ``<work tree>/.cache/matplotlib``) keeps
+        the font cache of the matplotlib that pyvista imports inside the work tree. VTK itself
+        writes no cache."""
         os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", self.window)
         os.environ.setdefault("MESA_SHADER_CACHE_DISABLE", "true")
         # pyvista imports matplotlib, which writes a font cache into ~/.cache and ~/.config.
@@ -182,7 +114,10 @@ class VtkOracle:
             color = _read_rgb(plotter.render_window, width, height).astype(np.float32) / 255.0
             depth = _linear_depth(_read_z(plotter.render_window, width, height), camera,
                                   width / height)
-            for index, actor in actors:        # second pass: flat unlit id colours
+            # second pass: lighting off, ambient 0, diffuse 1 and the diffuse colour encoding
+            # id + 1 in 24 bits (background black decodes to -1); VTK's unlit output is
+            # ambient * ambient_colour + diffuse * diffuse_colour, written exactly in 8 bits
+            for index, actor in actors:
                 _unlit(actor.GetProperty(), np.array(id_to_rgb(index), np.float64) / 255.0)
             plotter.renderer.SetBackground(0.0, 0.0, 0.0)
             plotter.render_window.Render()
@@ -208,7 +143,14 @@ class VtkOracle:
             self._open = None
 
     def _emptied_plotter(self, pv, width: int, height: int, background):
-        """The kept plotter with nothing of the last scene in it, or a new one."""
+        """The kept plotter with nothing of the last scene in it, or a new one.
+
+        One ``pyvista.Plotter`` per adapter, emptied before each render (actors, lights, a new
+        ``vtkCamera``, size and background set anew), because the window holds VTK's shader
+        cache: a new window compiles every shader program again on llvmpipe (about 0.1 s a
+        pass; 4 ms a pass in a warm window). A test pins that renders through one window equal
+        fresh windows' to the bit, and after another oracle's OSMesa context in the same
+        process; a render that raises closes the window."""
         if self._open is None:
             self._open = self._plotter(pv, width, height, background)
             return self._open
@@ -228,6 +170,10 @@ class VtkOracle:
         return plotter
 
     def _plotter(self, pv, width: int, height: int, background):
+        """A new offscreen plotter, ``lighting='none'`` (no light kit) and no automatic light
+        creation, two-sided lighting off (the reference lights front faces only). VTK's default
+        8x MSAA shifts depth and blends edges, so ``disable_anti_aliasing()`` and FXAA off:
+        coverage is sampled at pixel centres, as in the reference."""
         plotter = pv.Plotter(off_screen=True, lighting="none", window_size=(width, height))
         plotter.disable_anti_aliasing()
         plotter.render_window.SetMultiSamples(0)
@@ -272,6 +218,19 @@ class VtkOracle:
         return actors
 
     def _camera(self, plotter, camera, aspect: float):
+        """VTK's own look-at from the scene camera's position (``SetPosition``), target
+        (``SetFocalPoint``) and up (``SetViewUp``); ``view_angle`` is the vertical field of view
+        in degrees; ``clipping_range`` is (near, far). Orthographic cameras use
+        ``parallel_projection`` with ``parallel_scale = ymag`` (half-height).
+
+        Oblique cameras (VIEW-04): VTK's view transform as above, and the projection given
+        explicitly (``SetExplicitProjectionTransformMatrix`` with
+        ``SetUseExplicitProjectionTransformMatrix(True)``) as the matrix of
+        ``oracles.projections.oblique_projection``. VTK uses that matrix as it is, for any
+        aspect and depth range (``GetProjectionTransformMatrix(aspect, nearz, farz)`` returns it
+        unchanged), so it must map to OpenGL's NDC, z in [-1, 1], as the adapter's matrix does.
+        VTK's own oblique camera (``SetObliqueAngles``, a shear about the focal plane) gives the
+        same matrix: a test pins it."""
         vtk_camera = plotter.renderer.GetActiveCamera()
         vtk_camera.SetPosition(*camera.position)
         vtk_camera.SetFocalPoint(*camera.target)
@@ -324,7 +283,9 @@ def node_transform(steps, parent=None):
 
     VTK's default PreMultiply mode multiplies each new step on the right (``M = M @ step``), so
     calling the steps in the order written gives ``world_from_parent @ step_1 @ ... @ step_k``:
-    the last step acts first, as in the scene format.
+    the last step acts first, as in the scene format. The steps are ``Concatenate``,
+    ``Translate``, ``RotateX``/``Y``/``Z``, ``RotateWXYZ`` and ``Scale``; the actor takes the
+    transform as its ``UserTransform``.
 
     >>> t = node_transform([("translate", (1.0, 0.0, 0.0)), ("rotate_z", 90.0)])
     >>> [round(x, 12) for x in t.TransformPoint(1.0, 0.0, 0.0)]
@@ -451,7 +412,12 @@ def _face_codes(actor, faces: int) -> bool:
     unlit: a ``triangle_codes`` cell array shown as direct scalars (no lookup table), the cell's
     colour taken as the diffuse colour of an unlit property (ambient 0, diffuse 1), so each
     fragment is the code exactly. False where the actor's cells are not the mesh's faces one to
-    one (a filter that changed their number) or too many to code: no triangle ids then."""
+    one (a filter that changed their number) or too many to code: no triangle ids then.
+
+    VTK's cells are the mesh's faces in order (``vtkPolyDataNormals`` keeps them, checked by
+    their count), so the code is the face's index; without MSAA or FXAA each pixel holds one
+    cell's code exactly. ``VtkOracle(triangle_ids=False)`` leaves the pass out (for the speed
+    benchmarks)."""
     from vtkmodules.util.numpy_support import numpy_to_vtk
     mapper = actor.GetMapper()
     data = mapper.GetInput()
@@ -470,6 +436,29 @@ def _face_codes(actor, faces: int) -> bool:
 
 
 def _lit(prop, material, ambient, has_direct_light: bool):
+    """The course's material on VTK's lit property (the tests pin it against
+    ``reference_impl.shading.lighting.illuminate``).
+
+    VTK computes, per fragment, ``ambient * ambient_colour + diffuse_colour * sum_l diffuse *
+    L_l max(0, N.l) + specular_colour * sum_l specular * L_l sign(N.l) max(0, R.V)^power``
+    with ``L_l = light diffuse colour * intensity`` and ``R = reflect(-l, N)`` (Phong's
+    reflection vector, not Blinn's half vector); a light behind the face gives neither diffuse
+    nor specular. ``V`` points from the fragment to the camera position, with parallel
+    projection too (the course's orthographic viewer is at infinity): a known divergence of
+    specular under an orthographic camera, left as VTK draws it.
+
+    The mapping: VTK's OpenGL2 shader ignores lights' ambient colours, so the whole ambient and
+    emission term goes into the property, ``ambient = 1``, ``ambient_colour = E + pa * Ia *
+    C`` (``Ia``: :func:`total_ambient`); ``diffuse = pd``, ``diffuse_colour = C``;
+    ``specular = ps``, ``specular_colour = white``, ``specular_power = n``. Without any direct
+    light VTK drops to its unlit shader, which adds ``diffuse * diffuse_colour`` unlit: then
+    ``diffuse = specular = 0``, the course's empty sum.
+
+    Flat shading (SHADE-01) is ``interpolation='flat'`` with explicit per-cell normals (the
+    face normals), so every fragment of a face has the face normal; VTK still evaluates the
+    light and view vectors per fragment, where the course's flat shading evaluates the whole
+    model once at the facet's centre: for point and spot lights, and for specular seen in
+    perspective, VTK's colour varies across a face."""
     colour = np.asarray(material.color, float)
     prop.SetLighting(True)
     prop.SetInterpolationToFlat()
@@ -483,6 +472,8 @@ def _lit(prop, material, ambient, has_direct_light: bool):
 
 
 def _unlit(prop, colour):
+    """Lighting off, ambient 0, diffuse 1: VTK writes ``colour`` itself (unlit nodes, the id
+    passes)."""
     prop.SetLighting(False)
     prop.SetInterpolationToFlat()
     prop.SetAmbient(0.0)
@@ -492,6 +483,17 @@ def _unlit(prop, colour):
 
 
 def _vtk_light(pv, light):
+    """One scene light (world coordinates) as a ``vtkLight``: ``diffuse_colour =
+    specular_colour = colour``, ``intensity``, no ambient colour, attenuation (1, 0, 0) =
+    none, as in the course.
+
+    Directional: not positional, ``position = -d`` and ``focal_point = 0`` (VTK's direction is
+    focal point minus position: where light goes). Point: positional, ``cone_angle = 180``
+    (VTK treats any cone angle >= 90 as no spot; its default is 30). Spot: positional,
+    ``focal_point = position + d``, ``cone_angle = cutoff_deg`` (VTK's cone angle is the
+    half-angle), ``exponent``: VTK's factor is ``cos(alpha)^exponent`` inside the cone and 0
+    outside, the course's, with a hard edge; a cone of 90 degrees or more is no cone at all, so
+    a 90-degree cutoff is passed as :data:`MAX_SPOT_CONE_DEG`."""
     from vtkmodules.vtkRenderingCore import vtkLight
     vtk_light = vtkLight()
     vtk_light.SetLightTypeToSceneLight()
@@ -517,7 +519,11 @@ def _vtk_light(pv, light):
 
 
 def _read_rgb(window, width: int, height: int) -> np.ndarray:
-    """The back buffer's RGB as uint8 (H, W, 3), row 0 at the top."""
+    """The back buffer's RGB as uint8 (H, W, 3), row 0 at the top.
+
+    VTK writes linear values (no gamma, no tone mapping), rounded to the nearest 1/255 step; a
+    float read (``GetRGBAPixelData``) gives values on the same grid, within 8e-6: the
+    framebuffer is 8 bits a channel."""
     from vtkmodules.util.numpy_support import vtk_to_numpy
     from vtkmodules.vtkCommonCore import vtkUnsignedCharArray
     pixels = vtkUnsignedCharArray()
@@ -535,7 +541,15 @@ def _read_z(window, width: int, height: int) -> np.ndarray:
 
 
 def _linear_depth(window_z: np.ndarray, camera, aspect: float = 1.0) -> np.ndarray:
-    """Positive eye z from window z; the cleared value 1 (nothing drawn) becomes inf."""
+    """Positive eye z from window z; the cleared value 1 (nothing drawn) becomes inf.
+
+    The window z-buffer (``GetZbufferData``, w in [0, 1], row 0 at the bottom, flipped by
+    :func:`_read_z`) is linearised with ``z_ndc = 2 w - 1``: perspective ``d = 2 n f / (f + n -
+    z_ndc (f - n))``, orthographic ``d = n + w (f - n)``, oblique from the explicit matrix's
+    depth row (affine in eye z, ``oracles.projections.affine_depth``). pyvista's
+    ``get_image_depth`` does the same but returns negative z and NaN, resets the clipping range
+    unless told not to, and calls any depth within ``np.isclose`` of the far plane
+    background."""
     near, far = camera.near, camera.far
     hit = window_z < 1.0
     z_ndc = 2.0 * window_z - 1.0
