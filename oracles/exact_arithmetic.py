@@ -10,11 +10,7 @@ textbook's definition and with none of the reference's code: exact integers and 
 its integral by quadrature (``scipy.integrate.quad``).
 
 - :func:`midpoint_ellipse`: Foley, van Dam, Feiner and Hughes' "MidpointEllipse" (section 3.4)
-  as the textbook writes it, real-valued (``d1 = b^2 - a^2 b + a^2 / 4``): each decision is the
-  sign of ``f(x, y) = b^2 x^2 + a^2 y^2 - a^2 b^2`` at the midpoint, evaluated afresh and
-  exactly (not incremented), with the choices ``reference_impl.raster.ellipses`` documents
-  (region 1 while ``a^2 (y - 1/2) > b^2 (x + 1)``, the tip of a flat ellipse finished along
-  ``y = 0``).
+  as the textbook writes it, each decision evaluated afresh and exactly.
 - :func:`region1_nearest`: a property of region 1 that needs no walk: the row chosen at each
   column is the one nearest the curve.
 - :func:`gupta_sproull`: the course's Gupta-Sproull ("à chaque itération de l'algorithme de
@@ -31,11 +27,7 @@ its integral by quadrature (``scipy.integrate.quad``).
 - :func:`look_at_pose`: the look-at camera pose (right = up x backward, normalised; true up =
   backward x right) in 60-digit decimals, for up vectors nearly parallel to the view.
 - :func:`warnock_statistics`: Warnock's recursion (HSR-04) as the course states it, each
-  quadrant's polygon list and case decided in rationals at the corner centres of its block
-  (the rules of ``reference_impl/visibility/warnock.py``'s docstring: the screen box against
-  the rectangle R of the centres, an edge with every corner of R outside, the four corners
-  covered, the plane z_s = d/w - 1/w in front at the four corners), counting the quadrants of
-  each case and level.
+  quadrant's case decided in rationals, counting the quadrants of each case and level.
 - :func:`texture_lookup`: SHADE-04's nearest and bilinear lookups with OpenGL 4.5's wrap modes
   (section 8.14.2 and table 8.20: ``repeat``, ``clamp`` to edge, ``mirror``ed repeat), the
   texel coordinates and blending weights in rationals.
@@ -69,6 +61,11 @@ def midpoint_ellipse(a: int, b: int) -> list[tuple[int, int]]:
 
     Notes
     -----
+    As the textbook writes it, real-valued (``d1 = b^2 - a^2 b + a^2 / 4``): each decision is the
+    sign of ``f(x, y) = b^2 x^2 + a^2 y^2 - a^2 b^2`` at the midpoint, evaluated afresh and exactly
+    (not incremented), with the choices ``reference_impl.raster.ellipses`` documents (region 1
+    while ``a^2 (y - 1/2) > b^2 (x + 1)``, the tip of a flat ellipse finished along ``y = 0``).
+
     Every decision evaluates ``f`` afresh at its midpoint, whose coordinates are integers or
     halves: ``4 f`` there is an integer, so Python's integers give it exactly (the same signs
     as :class:`~fractions.Fraction`, a hundred times faster, which lets the walk reach radii of
@@ -428,6 +425,11 @@ def warnock_statistics(screen, depth, width: int, height: int) -> dict:
     projection (w = 1: z_s = depth - 1). A block of rows [r0, r1) x columns [c0, c1) is
     judged at the corner centres of its rectangle R; it splits at the rounded-up middles into
     up to four blocks, the first rows and columns first.
+
+    Each quadrant's polygon list and case are decided in rationals at the corner centres of its
+    block (the rules of ``reference_impl/visibility/warnock.py``'s docstring: the screen box
+    against the rectangle R of the centres, an edge with every corner of R outside, the four
+    corners covered, the plane z_s = d/w - 1/w in front at the four corners).
 
     >>> stats = warnock_statistics([[[0, 0], [8, 0], [0, 8]], [[0, 0], [8, 0], [8, 8]]],
     ...                            [[1, 1, 1], [2, 2, 2]], 8, 8)

@@ -50,8 +50,8 @@ BACKFACE_STEP = 1e-5
 # Back faces one ray may cross before giving up: more than any suite scene stacks (measured 4).
 MAX_BACKFACE_CROSSINGS = 64
 
-# Emitters whose direct-integrator kernel aborts the whole process in llvm_ad_rgb here (measured
-# 2026-12-16 with the system's libLLVM 15: "LLVM ERROR: Cannot select: f32 = fmaximum" while
+# Emitters whose direct-integrator kernel aborts the whole process in llvm_ad_rgb here (with the
+# system's libLLVM 15: "LLVM ERROR: Cannot select: f32 = fmaximum" while
 # compiling a render with a directional emitter; point, area and the aov integrator compile).
 # The adapter renders them with scalar_rgb (same BSDF and emitter code, one ray at a time).
 LLVM_ABORTS = frozenset({"directional"})

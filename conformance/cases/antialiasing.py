@@ -240,7 +240,7 @@ def cone_filter_against_geometry(oracle) -> Measurement:
     GEOS, no offset or radius of the reference's code.
 
     The grid filter is given the cells' exact coverages (shapely) as its supersampled image,
-    so that both sides weight the same numbers: measured 7.8e-16 at most (2026-12-16), and
+    so that both sides weight the same numbers: measured 7.8e-16 at most, and
     1e-12 allows rounding only. A cone radius R/sqrt(2) (the half side for the half diagonal)
     changes the x5 5x5 result by 0.17; unnormalised x5 weights sum to 11.7.
     """

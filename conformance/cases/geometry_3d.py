@@ -5,8 +5,8 @@ gives coverage, ids and depth, and each check below judges one of its keys. A sc
 express (an oblique camera for a renderer without explicit projection matrices, a sheared node)
 is refused by its adapter at run time and is ``not-supported``.
 
-Thresholds (measured on the suite, 2026-12-16, pyrender 0.1.45 / VTK 9.7.2 on Mesa 22.3.6;
-OpenGL's fixed-function pipeline, the same Mesa, 2026-12-17, on the 32 scenes it can draw: the
+Thresholds (measured on the suite, pyrender 0.1.45 / VTK 9.7.2 on Mesa 22.3.6; OpenGL's
+fixed-function pipeline, the same Mesa, on the 32 scenes it can draw: the
 lit scenes with Phong's reflection-vector specular or Phong shading are refused):
 - coverage and ids: 0 unexplained pixels. A mismatch is explained only when its pixel centre
   lies within EDGE_EPSILON_PX of a projected edge (``conformance.judging.metrics``: Mesa's llvmpipe
@@ -25,7 +25,7 @@ lit scenes with Phong's reflection-vector specular or Phong shading are refused)
   (lit_directional).
 - depth against Mitsuba (3.9.1, llvm_ad_rgb): no depth buffer, the depth is the ray's own hit
   (``oracles.mitsuba_oracle``), so the bound is 1e-5 (the issue's). Measured on the 32 scenes it
-  expresses (2026-12-16): worst 8.2e-6 on lit_directional, 4.7e-6 lit_specular, 4.5e-6
+  expresses: worst 8.2e-6 on lit_directional, 4.7e-6 lit_specular, 4.5e-6
   lit_smooth, 2.7e-6 icosphere, under 2e-6 elsewhere; the median pixel 9e-8. The worst is not
   the float32 rounding of the framebuffer's depth (6e-8 relative): it is Mitsuba's float32
   geometry (vertices moved by its float32 instance transform, the ray and t in float32) seen at

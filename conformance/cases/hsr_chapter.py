@@ -1,22 +1,20 @@
-"""Cases: the course's hidden-surface chapter (HSR-02 to HSR-06) against pyrender, VTK and the
-Z-buffer.
+"""Cases: the hidden-surface chapter (HSR-02 to HSR-06) against pyrender, VTK and the Z-buffer.
 
 Each algorithm is the pipeline's visibility stage (``render(scene, rasterize=...)``), the rest
 of the pipeline (culling, clipping, shading) unchanged, so the image it gives is compared with
-the oracle's as the Z-buffer's is (``geometry_3d``): coverage, ids and depth, with the same
-divergence rules and thresholds (pixel centres within 1/256 px of an edge; surfaces tying in
-depth within 1e-4; depth max relative error 1e-4). Next to the oracle, each case compares the
-algorithm's triangle buffer with the reference Z-buffer's (``algorithms.compare_buffers``):
-the visible *triangle* at every pixel, finer than the oracle's object ids. The two may differ
-only where two triangles are at the same depth (``DEPTH_TIE``, 1e-9 relative: which of two
-coplanar surfaces wins is a tie rule, the Z-buffer's first drawn and a painter's last drawn;
-``tests/reference_impl/visibility`` test the rule on coplanar triangle sets): any other
-difference is unexplained and must be 0, and wherever the two show the same triangle the depth
-must be the same number (every algorithm interpolates it with the Z-buffer's function).
+the oracle's as the Z-buffer's is: coverage, ids and depth, with ``geometry_3d``'s divergence
+rules and thresholds. Next to the oracle, each case compares the algorithm's triangle buffer
+with the reference Z-buffer's (``algorithms.compare_buffers``): the visible *triangle* at every
+pixel, finer than the oracle's object ids. The two may differ only where two triangles are at
+the same depth (``DEPTH_TIE``, 1e-9 relative: which of two coplanar surfaces wins is a tie rule,
+the Z-buffer's first drawn and a painter's last drawn; ``tests/reference_impl/visibility`` test
+the rule on coplanar triangle sets): any other difference is unexplained and must be 0, and
+wherever the two show the same triangle the depth must be the same number (every algorithm
+interpolates it with the Z-buffer's function).
 
 Scenes: those that separate the algorithms and stay cheap (each algorithm takes 2 to 15 s on
-the icosphere or on many_small on this 2-core machine; ``tests/reference_impl/visibility``
-compare every suite scene instead):
+the icosphere or many_small on 2 cores; ``tests/reference_impl/visibility`` compare every suite
+scene instead):
 
 - cyclic_overlap: three polygons in a cycle (the painter must split; the BSP tree cuts);
 - interpenetrating: two triangles through each other (Watkins' crossing points; the painter
@@ -31,15 +29,14 @@ compare every suite scene instead):
 The course's forms of the painter, the BSP tree (both traversals) and the Z-buffer
 (``algorithms.SIMPLE``: pixel after pixel, piece after piece, the specification of the
 vectorised stages) are judged the same way on the cycle, the crossing and the parallel
-projection, against pyrender.
+projection, against pyrender. VTK judges the two cheapest scenes only: the oracles agree with
+each other on the suite (``geometry_3d``), and each algorithm's render is computed once per
+oracle worker.
 
-VTK judges the two cheapest scenes only: the oracles agree with each other on the suite
-(``geometry_3d``), and each algorithm's render is computed once per oracle worker.
-
-Known divergences (the course's warnings, measured 2026-12-17): the painter without splitting
-on cyclic_overlap and Watkins without crossing points on interpenetrating. A painter whose
-splitting breaks, or Watkins whose crossings are lost, fails its complete case; one whose
-incomplete variant stops being wrong where the course says it must fails the divergence.
+Known divergences (the course's warnings, measured): the painter without splitting on
+cyclic_overlap and Watkins without crossing points on interpenetrating. A painter whose splitting
+breaks, or Watkins whose crossings are lost, fails its complete case; one whose incomplete
+variant stops being wrong where the course says it must fails the divergence.
 """
 from __future__ import annotations
 
@@ -224,7 +221,7 @@ def _step_left_out(algorithm_id: str, variant: str, scene: str, pixels: int, rea
          description=description)(measure_algorithm)
 
 
-# The painter without splitting on cyclic_overlap (measured 2026-12-17): its three polygons
+# The painter without splitting on cyclic_overlap (measured): its three polygons
 # form a cycle, so the order it settles on paints one of the three crossings the wrong way
 # round: 180 pixels show the lower polygon where the Z-buffer shows the upper one. The count is
 # the area of that crossing, in float64 on both sides, and no pixel of it is near a tie (the
@@ -239,7 +236,7 @@ _step_left_out("HSR-02", "painter_no_split", "cyclic_overlap", 180,
                "The painter's algorithm with splitting disabled on three polygons in a cycle: the "
                "course's case for cutting a polygon by another's plane.")
 
-# Watkins without the crossing points on interpenetrating (measured 2026-12-17): along each scan
+# Watkins without the crossing points on interpenetrating (measured): along each scan
 # line where the two triangles pass through each other, the interval between two span ends
 # takes the segment nearest at its middle for its whole length, so the part beyond the crossing
 # shows the wrong triangle: 4,276 pixels against the Z-buffer. The smallest depth gap there is

@@ -146,11 +146,11 @@ def exact_newell(p, q) -> int:
       expect={"painter.tests_differing": Exact(0),
               "painter_simple.tests_differing": Exact(0),
               # where a test decides, nothing is moved or split; where none does, Q is moved
-              # once if it can go first (3' or 4'), else the two are split (measured
-              # 2026-12-25: 263 pairs overlap in z with no test deciding, 23 of them movable)
+              # once if it can go first (3' or 4'), else the two are split (measured:
+              # 263 pairs overlap in z with no test deciding, 23 of them movable)
               "painter.steps_differing": Exact(0), "painter_simple.steps_differing": Exact(0),
               "pairs.overlapping_undecided": AtLeast(1), "pairs.movable": AtLeast(1),
-              # the pairs decided by each test, exact side (measured 2026-12-25): none 323,
+              # the pairs decided by each test, exact side (measured): none 323,
               # tests 1 to 5: 62, 60, 71, 41, 43; at least one each, so that every test,
               # the fifth included, stays judged if the draw changes
               **{f"decided_by.{t}": AtLeast(1) for t in range(6)}},
@@ -242,7 +242,7 @@ def exact_root_choice(triangles) -> tuple[int, bool]:
 @case("HSR-03", scene=f"{BSP_SETS} random sets of {BSP_TRIANGLES} triangles (seed {BSP_SEED}), "
       f"integer corners in [0, {BSP_SPAN}]^2 and depths 2 to 10, a parallel projection",
       oracle="exact", metric="root.differing", criterion=Exact(0),
-      # sets where the balance decides the root (measured 2026-12-25: 15 of the 150, the
+      # sets where the balance decides the root (measured: 15 of the 150, the
       # others decided by a plane cutting nothing or by the fewest cuts alone)
       expect={"root.balance_decided": AtLeast(1)},
       covers=("no-free-plane",),
@@ -298,7 +298,7 @@ def quadtree_violations(statistics: dict, width: int, height: int) -> dict:
 @case("HSR-04", scene=f"{WARNOCK_SETS} random sets of {WARNOCK_TRIANGLES} triangles (seed "
       f"{WARNOCK_SEED}), integer corners, depths 2 to 10, on 16x16 and 13x11 images",
       oracle="exact", metric="quadtree.violations", criterion=Exact(0),
-      # one-pixel quadrants reached (measured 2026-12-25: 1,136 over the 40 renders), so that
+      # one-pixel quadrants reached (measured: 1,136 over the 40 renders), so that
       # the recursion's deepest case is among those counted
       expect={"quadtree.pixel_quadrants": AtLeast(1)},
       covers=("image-sizes",),
@@ -417,7 +417,7 @@ def exact_hit(o, d, a, b, c, cull: str):
       f"{RAY_SEED}), coordinates multiples of 1/8 (|det| below and above 1), both windings; "
       "cull back, front and none", oracle="exact", metric="hits.differing",
       criterion=Exact(0),
-      # measured 2026-12-25: 430 hits among the 3,596 pairs judged (4 on a boundary left
+      # measured: 430 hits among the 3,596 pairs judged (4 on a boundary left
       # out), 23 front faces hit with 0 < det < 1 that cull='front' must refuse; at least one
       # each, so that hits, misses and small determinants stay judged
       expect={"nearest_hits.differing": Exact(0), "hits.exact": AtLeast(1),
@@ -493,7 +493,7 @@ def _tie_set(rng) -> np.ndarray:
 @case("HSR-08", scene=f"{TIE_SETS} sets of {TIE_TRIANGLES} random triangles, each with a "
       f"coplanar one and both drawn twice (seed {TIE_SEED}), {TIE_RAYS} rays a set",
       oracle="exact", metric="nearest.differing", criterion=Exact(0),
-      # the draw must reach hits and ties: measured 2026-12-25, 171 rays judged, each on a
+      # the draw must reach hits and ties: measured: 171 rays judged, each on a
       # tie between a triangle and its copy, 67 of them between coplanar triangles too
       expect={"nearest_simple.differing": Exact(0), "ties.judged": AtLeast(1),
               "ties.coplanar": AtLeast(1)},
@@ -568,7 +568,7 @@ def exact_front(triangle, eye) -> bool:
 @case("HSR-01", scene=f"{CULL_TRIANGLES} random triangles (seed {CULL_SEED}) at scales "
       f"2^-30, 1 and 2^20, eyes finite, at infinity and edge-on", oracle="exact",
       metric="front_facing.differing", criterion=Exact(0),
-      # measured 2026-12-25: of 4,800 (triangle, eye) pairs 1,816 see the front and 2,984
+      # measured: of 4,800 (triangle, eye) pairs 1,816 see the front and 2,984
       # the back, 1,200 of those edge-on
       expect={"front_facing_mesh.differing": Exact(0), "edge_on": AtLeast(1),
               "front": AtLeast(1), "back": AtLeast(1)},
@@ -650,7 +650,7 @@ def exact_coverage(corners2: np.ndarray, size: int) -> np.ndarray:
 @case("HSR-07", scene=f"{COVER_TRIANGLES} random triangles (seed {COVER_SEED}), corners at "
       f"multiples of 1/2 px in [0, {COVER_SIZE}]^2, each alone on {COVER_SIZE}x{COVER_SIZE}",
       oracle="exact", metric="zbuffer.pixels_differing", criterion=Exact(0),
-      # measured 2026-12-25: 6,351 covered pixels, 1,809 centres exactly on an edge's line
+      # measured: 6,351 covered pixels, 1,809 centres exactly on an edge's line
       expect={"zbuffer_simple.pixels_differing": Exact(0), "centres_on_edges": AtLeast(1)},
       covers=("edges-through-centres", "half-pixel-corners"),
       description="HSR-07 the Z-buffer's coverage (the vectorised and the course's form) of "

@@ -587,8 +587,8 @@ def geometric_control_misses(oracle, segments, rr, cc, index) -> dict[str, int]:
     pixel and a missing end: not minimal; the middle pixel moved away from the ideal segment
     and a pixel beyond the end: its centre line not met; the pixel beyond: its square not met
     either), each judged by the requirement it breaks. The moved pixel is not judged by
-    ``crossed``: its square still meets the segment in 83 of 500 copies (measured
-    2026-12-16), at a corner or along a side."""
+    ``crossed``: its square still meets the segment in 83 of 500 copies (measured),
+    at a corner or along a side."""
     bounds = np.searchsorted(index, np.arange(len(segments) + 1))
     copies: dict[str, list[tuple[np.ndarray, np.ndarray]]] = {
         "gap": [], "repeated": [], "short": [], "moved": [], "beyond": []}

@@ -11,7 +11,7 @@ are ``scenes/lighting/*.toml``, each with a header comment saying what it isolat
   the facet normal, relative error over the pixels away from edges. Bound 1e-3 relative
   (the issue's): Mitsuba computes in float32, so its hit point, its normal and its light vector
   each carry about 6e-8 relative error, which the cosine and 1/d^2 amplify where the light
-  grazes the surface; measured 2026-12-16 (Mitsuba 3.9.1): at most 2.6e-6 (falloff; mean
+  grazes the surface; measured (Mitsuba 3.9.1): at most 2.6e-6 (falloff; mean
   5e-7), 2.4e-6 point, 1.5e-6 directional, 6e-7 colours, 4e-8 ambient. A bound under 1e-4 would
   start to test float32 near the terminator rather than the model; 1e-3 still fails an intensity
   off by 0.1 %, a forgotten 1/pi (a factor of 3) or Fd (a factor of up to 70 on the falloff

@@ -8,15 +8,12 @@ same object (``conformance.judging.lit_colour.lit_errors``: pixels whose centre 
 EDGE_EPSILON_PX of a projected edge, where the two rasterisers may pick neighbouring facets, are
 counted under the rule "facet edge" and left out).
 
-Thresholds (measured 2026-12-17, Mesa 22.3.6 llvmpipe, PyOpenGL 3.1.9 on OSMesa):
+Thresholds (measured with Mesa 22.3.6 llvmpipe, PyOpenGL 3.1.9 on OSMesa):
 - lit colour: GL rounds each colour once to 8 bits (the nearest step, pinned in
   tests/oracles/test_opengl_fixed.py), so an exact model is within half a step; measured 0.50
   (0.4999 to 0.5001) on every opaque lit scene, 0.51 with bilinear textures (GL filters in
-  float32). LIT_STEPS = 1 step of 1/255 leaves half a step for GL's float32 lighting. Deliberately
-  wrong models measured on the scene that shows each: the reflection vector for the half vector
-  91.5 (gl_blinn_phong_local), attenuation terms swapped 104.2 (gl_attenuation), spot exponent
-  + 1 10.3 (gl_spot), emission dropped 102.5 (gl_emission), texture v flipped 216.5, bilinear
-  read as nearest 108.5.
+  float32). LIT_STEPS = 1 step of 1/255 leaves half a step for GL's float32 lighting (the wrong
+  models it fails: at LIT_STEPS).
 - transparency (LIGHT-08): every blend is rounded to 8 bits in GL's framebuffer, the opaque
   colour below it too, and each rounding error is carried on by the next blend with weight
   1 - t < 1, so a pixel under L transparent layers is within 0.5 (1 + L) steps of the exact
@@ -27,21 +24,17 @@ Thresholds (measured 2026-12-17, Mesa 22.3.6 llvmpipe, PyOpenGL 3.1.9 on OSMesa)
 - Gouraud (SHADE-02): GL interpolates the vertex colours perspective-correctly, as the
   reference's default (within LIT_STEPS). The course's interpolation along edges and spans is
   linear on the screen (``interpolation="affine"``), which differs inside every receding
-  triangle: a known divergence, bounded from its measured value, on a floor of two large
-  triangles (gl_gouraud_perspective: max 24.93, mean 15.50 steps). On finely tessellated
+  triangle: a known divergence, bounded from its measured value (AFFINE_CASES), on a floor of
+  two large triangles (gl_gouraud_perspective). On finely tessellated
   surfaces it shrinks to rounding (gl_attenuation's floor: max 2.37, mean 0.511;
   gl_blinn_phong_local 0.93), too close to GL's rounding to bound, so it is not a case there.
 - textures (SHADE-04): GL's perspective-correct texture coordinates and GL_NEAREST / GL_LINEAR
   against the reference's lookup (within LIT_STEPS); the affine mapping bends the checkerboard:
-  a known divergence (mean 97.14 steps nearest, 95.37 bilinear; max 216.5, the checkerboard's
-  contrast).
+  a known divergence (its measured values: AFFINE_CASES).
 - clipping (CLIP-06): the three moments give the same pixels as each other (ids identical, colour
   within float32 noise: measured 0) and as GL's scissor (rectangle) or stencil (polygons): ids
   and coverage 0 unexplained pixels, colour within LIT_STEPS (the star's transparent panes: the
   transparency bound).
-
-Divergence bands: the maximum of an 8-bit render moves by up to one step with GL's rounding
-(band +-1 on a maximum), a mean over thousands of pixels by far less (+-0.25).
 """
 from __future__ import annotations
 
@@ -60,8 +53,14 @@ from conformance.reporting.images import signed_to_rgb
 from reference_impl.pipeline import render
 
 ORACLE = "opengl"
+# Deliberately wrong models, measured on the scene that shows each, are far over LIT_STEPS: the
+# reflection vector for the half vector 91.5 (gl_blinn_phong_local), attenuation terms swapped
+# 104.2 (gl_attenuation), spot exponent + 1 10.3 (gl_spot), emission dropped 102.5
+# (gl_emission), texture v flipped 216.5, bilinear read as nearest 108.5.
 LIT_STEPS = 1.0               # one rounding to 8 bits (0.5, measured 0.50) + float32 lighting
 MOMENT_NOISE_STEPS = 1e-3     # float32 colour of clipped corners' attributes (measured 0)
+# Divergence bands: the maximum of an 8-bit render moves by up to one step with GL's rounding
+# (band +-1 on a maximum), a mean over thousands of pixels by far less (+-0.25).
 MAX_BAND, MEAN_BAND = 1.0, 0.25
 
 
@@ -241,11 +240,10 @@ for _row in LIT_CASES:
 # The affine variants, known divergences judged on their mean (_affine): (algorithm, scene,
 # label, description, reason, measured max, measured mean).
 AFFINE_CASES = (
-    # Measured 2026-12-17: max 24.93, mean 15.504 steps.
     ("SHADE-02", "gl_gouraud_perspective", "gouraud_affine",
      "The course's screen-linear Gouraud interpolation against GL's perspective-correct one on a "
      "receding floor (a known divergence, measured).", _AFFINE_GOURAUD, 24.93, 15.504),
-    # Measured 2026-12-17: mean 97.142 / 95.365 steps, max 216.5 (the checkerboard's contrast).
+    # max 216.5: the checkerboard's contrast
     ("SHADE-04", "gl_texture_nearest", "texture_affine",
      "The affine texture mapping against GL's perspective-correct one (a known divergence: the "
      "course's distortion, measured).", _AFFINE_TEXTURE, 216.5, 97.142),

@@ -126,7 +126,7 @@ def _face_index_measurement(vertices, faces, expected, parent_from_node, name) -
       f"(seed {GRID_SEED}) after a degenerate face, flat and Gouraud, orthographic from +z, "
       f"{GRID_SIZE}x{GRID_SIZE}", oracle="exact", metric="pixels.wrong_face",
       criterion=Exact(0),
-      # centres strictly inside a face (measured 2026-12-25: 960 of the 1,024 of each render;
+      # centres strictly inside a face (measured: 960 of the 1,024 of each render;
       # the others on an edge), so that the comparison is never empty
       expect={"keys.wrong": Exact(0), "pixels.judged": AtLeast(1)},
       covers=("face-index",),

@@ -14,7 +14,7 @@ Two uses of the reference's ray casting (``reference_impl.visibility.raycast``) 
   of every other row (a quarter of the pixels: the BVH descent takes 0.7 s on scene_dag so,
   3 s at full size).
 
-Thresholds (measured 2026-12-16, Mitsuba 3.9.1 llvm_ad_rgb, pyrender 0.1.45 on OSMesa):
+Thresholds (measured with Mitsuba 3.9.1 llvm_ad_rgb, pyrender 0.1.45 on OSMesa):
 
 - ids: 0 unexplained mismatches (an explanation is the geometry_3d one: the centre within
   1/256 px of an edge, or two surfaces at the same depth within 1e-4). Measured: 0 on every

@@ -7,14 +7,14 @@ rounding), against the reference's unlit textured colour, where both see the sam
 facet edges left out (``conformance.judging.lit_colour.lit_errors``), in 1/255 steps: the same
 measurement as pyrender's (``conformance.cases.textures_pyrender``) on the same scenes.
 
-Thresholds (measured 2026-12-16, Mitsuba 3.9.1 llvm_ad_rgb): MITSUBA_STEPS below; far tighter
+Thresholds (measured with Mitsuba 3.9.1 llvm_ad_rgb): MITSUBA_STEPS below; far tighter
 than pyrender's (1 and 2 steps), which keeps textures and colour in 8 bits.
 """
 from __future__ import annotations
 
 from conformance.cases.textures_pyrender import texture_cases
 
-# Max |reference - Mitsuba| in 1/255 steps, measured 2026-12-16 over 17,430 pixels each:
+# Max |reference - Mitsuba| in 1/255 steps, measured over 17,430 pixels each:
 # - nearest: 1.5e-5 (the float32 colour; every pixel picks the same texel as the reference).
 #   0.01 allows float32 rounding only: one texel picked differently costs up to the board's
 #   contrast, 217 steps.

@@ -6,7 +6,7 @@ without gamma: the reference's unlit textured colour ``C * texel`` (the adapter'
 (``conformance.judging.lit_colour.lit_errors``), in 1/255 steps, against the reference's unlit
 render.
 
-Thresholds (measured 2026-12-17, pyrender 0.1.45, Mesa 22.3.6 llvmpipe on OSMesa):
+Thresholds (measured with pyrender 0.1.45, Mesa 22.3.6 llvmpipe on OSMesa):
 - nearest: pyrender keeps textures in 8 bits (the adapter rounds each texel to the nearest
   step, half a step at most, times C <= 1) and writes 8-bit colour (half a step): within
   NEAREST_STEPS = 1 step; measured 0.50.

@@ -47,7 +47,7 @@ POINT_BUDGET_S = 90
 # painter at 60,000 is left without its memory point, and the report says so).
 TRACE_LIMIT_S = 20
 # Points not attempted, with the measurement that excludes them: the BSP tree at 60,000
-# polygons ran past 300 s in a probe (2026-12-17; its partition planes, tilted by TILT, cut
+# polygons ran past 300 s in a probe (its partition planes, tilted by TILT, cut
 # thousands of the small polygons: 1,342 cuts at 2,500 with a tilt of 0.02).
 EXCLUDED = {("bsp", 60_000): "not attempted: past 300 s in a probe (2026-12-17), its "
                              "partition planes cutting thousands of the small polygons"}

@@ -1,5 +1,4 @@
-"""The oracle cache: each answer of an oracle computed once, kept on disk under a key of
-everything it depends on.
+"""The oracle cache: each answer of an oracle computed once, kept under a key of all it needs.
 
 An oracle's answer (a renderer's image of a scene, a library's answer to a geometric question)
 depends on four things only, which are the four parts of its key:
