@@ -16,6 +16,8 @@ rest on are in docs/oracles.md (VTK):
   a ``vtkTransform`` of its own (``node_transform``), a node reached twice two actors sharing
   one ``PolyData``.
 - Depth: the window z-buffer read and linearised by the adapter (``_linear_depth``).
+- Depth test: VTK's is ``GL_LEQUAL`` (its renderer expects it), so an exact depth tie goes to
+  the last triangle drawn, not the first: a known divergence (docs/oracles.md).
 - Ids: a second pass, unlit, each actor's id + 1 in 24 bits of colour (``VtkOracle.render``);
   triangle ids: a third pass of per-cell colour codes (``_face_codes``).
 - Colour: 8-bit RGB divided by 255 (``_read_rgb``).

@@ -46,8 +46,8 @@ DEFAULT_TIMEOUTS = {"pyrender": 60.0, "vtk": 60.0, "opengl": 60.0, "mitsuba": 60
                     "skimage": 60.0, "shapely": 60.0, "trimesh": 60.0}
 # An oracle without a measured default, and the limit on a case's own measurement (the
 # reference's render, the comparison: the harness's work, not the oracle's), which has no
-# per-oracle measure: the former limit on the whole case, which no case of the suite's full
-# runs ever reached.
+# per-oracle measure: 300 s, which no case of the suite's full runs ever reached, whole case
+# included.
 DEFAULT_TIMEOUT_S = 300.0
 # Worker faults (timeouts, worker deaths) in a row that open an oracle's circuit. Full runs on
 # this machine (six of 164 to 363 cases) had no worker fault at all, so one fault is already

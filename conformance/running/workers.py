@@ -40,8 +40,8 @@ from reference_impl.scene.model import Node, Scene
 
 # How long a worker may take to import its oracle and the case modules and check availability.
 # Measured here (2 cores, load average 7.5): 0.7-3.7 s an oracle, pyrender and VTK the
-# slowest; 120 s is what the former availability pass allowed, kept so that a cold disk cache
-# or a first drjit JIT start is not mistaken for a missing oracle.
+# slowest; 120 s, over thirty times that, so that a cold disk cache or a first drjit JIT start
+# is not mistaken for a missing oracle.
 STARTUP_TIMEOUT_S = 120.0
 # The launcher's pid, for a command of :func:`run_command`.
 LAUNCHER_PID = "CONFORMANCE_LAUNCHER_PID"
