@@ -397,11 +397,9 @@ def _trs_node(pyrender, node: Node, mesh):
     before a rotation in one node's steps, a ``matrix`` step with shear, a mirror) is drawn as
     another transform. The adapter re-reads the node's matrix and raises NotSupported, naming the
     node, where it differs (``TRS_TOLERANCE``). A shear built along a path (a rotated child of a
-    non-uniformly scaled parent) is fine: pyrender multiplies full 4x4 matrices along the path. A
-    ``rotate`` axis is divided by its largest component before trimesh normalises it (an axis of
-    1e-200 would square to 0); a local matrix with a non-zero entry outside float32's normal range
-    (a uniform scale of 1e-300) is refused with the entry, and the decomposition runs with numpy's
-    floating-point errors raised, so that no RuntimeWarning reaches the console.
+    non-uniformly scaled parent) is fine: pyrender multiplies full 4x4 matrices along the path.
+    The float32 range (a uniform scale of 1e-300 is refused) and the ``rotate`` axis (divided by
+    its largest component, :func:`local_matrix`) are checked above.
     """
     local = local_matrix(node.steps)
     why = f"pyrender nodes hold translation, rotation and scale only: node {node.name!r}"

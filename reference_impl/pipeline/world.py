@@ -31,7 +31,7 @@ class WorldTriangles:
 
     What a flat or unlit face shows, one colour and one normal, is computed on demand for the
     faces that win a pixel (:class:`FaceShading`): lighting every face of a fine mesh, most of
-    them hidden or smaller than a pixel, then copying the result to its corners, was the
+    them hidden or smaller than a pixel, then copying the result to its corners, would be the
     pipeline's largest cost. Gouraud and Phong faces carry corner values, computed here. The
     corners themselves are gathered for the faces that need them only (:meth:`corners_of`).
     """

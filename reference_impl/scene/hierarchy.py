@@ -17,7 +17,7 @@ from reference_impl.limits import MAX_COORDINATE
 from reference_impl.scene.model import SHADING_MODES, Node
 from reference_impl.scene.reading import COORDINATE, Reader
 
-MAX_OCCURRENCES = limits.MAX_INSTANCES      # the name this limit had before limits.py
+MAX_OCCURRENCES = limits.MAX_INSTANCES      # the loader's name for it (reference_impl.limits)
 
 
 def _transform(read: Reader, steps, field: str) -> np.ndarray:

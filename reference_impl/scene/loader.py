@@ -53,7 +53,7 @@ from reference_impl.scene.view import (
     image_from_table,
 )
 
-# The names this module held before its sections had modules of their own, still read from here.
+# The loader's public names, those of its sections' modules included, which callers read here.
 __all__ = ["COORDINATE", "MAX_IMAGE_SIDE", "MAX_LIGHTS", "MAX_MESH_FACES", "MAX_OCCURRENCES",
            "MAX_TEXTURE_SIDE", "SceneError", "confined_path", "load_scene", "parse_scene",
            "read_regular_file"]
