@@ -27,8 +27,15 @@ def suite() -> list[str]:
         sorted(p.stem for p in SCENES_DIR.glob("*.json"))
 
 
-@functools.lru_cache(maxsize=16)
+# Room for every file of the suite (53): the run orders cases by oracle and algorithm, so a scene
+# comes back after every other one, and a smaller cache would parse each file again each time.
+@functools.lru_cache(maxsize=128)
 def scene(name: str) -> Scene:
+    """The scene ``name`` (:func:`scene_path`), parsed once per process.
+
+    >>> scene("cube") is scene("cube")
+    True
+    """
     return load_scene(scene_path(name))
 
 

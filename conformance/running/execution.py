@@ -10,12 +10,16 @@ modules imported, the adapter loaded, checked, cached and timed). The executor
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import json
 import math
 import time
 import traceback
+from collections import OrderedDict
 from collections.abc import Collection
 from pathlib import Path
+
+import numpy as np
 
 from conformance.judging.measurement import Measurement
 from conformance.judging.statuses import CRASH, NOT_SUPPORTED
@@ -96,12 +100,46 @@ def case_record(case: Case, verdict: Verdict, measurement: Measurement | None = 
 
 
 def write_images(images: dict, folder: Path, relative: str) -> dict[str, str]:
+    """Write each of ``images`` as ``folder/NAME.png``; return their paths under ``relative``.
+
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     write_images({"mask": np.eye(2, dtype=bool)}, Path(folder), "images/k")
+    {'mask': 'images/k/mask.png'}
+    """
     folder.mkdir(parents=True, exist_ok=True)
     paths = {}
     for name, image in images.items():
-        (folder / f"{name}.png").write_bytes(encode_png(magnify(to_rgb8(image))))
+        (folder / f"{name}.png").write_bytes(picture_png(image))
         paths[name] = f"{relative}/{name}.png"
     return paths
+
+
+# The cases of one scene and oracle show the same pictures again (the two renders, their masks):
+# a run's pyrender cases write 2,398 images of which 569 differ. Each picture is encoded once
+# while it is among the last PICTURES_KEPT seen, found by its content.
+PICTURES_KEPT = 64
+_pictures: OrderedDict[tuple, bytes] = OrderedDict()
+
+
+def picture_png(image) -> bytes:
+    """The PNG of ``image`` as the report shows it (``to_rgb8``, then ``magnify``), encoded once
+    for equal arrays among the last :data:`PICTURES_KEPT`.
+
+    >>> picture_png(np.zeros((3, 3))) is picture_png(np.zeros((3, 3)))
+    True
+    >>> picture_png(np.zeros((3, 3))) == picture_png(np.zeros((3, 3), np.float32))
+    True
+    """
+    array = np.ascontiguousarray(image)
+    key = (array.dtype.str, array.shape, hashlib.sha1(array, usedforsecurity=False).digest())
+    if key in _pictures:
+        _pictures.move_to_end(key)
+    else:
+        _pictures[key] = encode_png(magnify(to_rgb8(array)))
+        if len(_pictures) > PICTURES_KEPT:
+            _pictures.popitem(last=False)
+    return _pictures[key]
 
 
 def json_number(value):
