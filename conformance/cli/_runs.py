@@ -53,7 +53,6 @@ def _subject_problem(name: str, oracles: list[str]) -> str | None:
 
 
 def _run_locked(args) -> int:
-    from conformance.recording.history import append_history, read_history
     from conformance.registry import CaseModuleError
     from conformance.running.oracle_cache import cache_dir as oracle_cache_dir
     from conformance.running.progress import Progress
@@ -74,16 +73,8 @@ def _run_locked(args) -> int:
     if args.no_report:
         print(_summary(counts))
         return 1 if any(counts[s] for s in FAILING) else 0
-    # A resumed run whose line is in the history already (killed after writing it, or resumed
-    # once complete) is the same run: compared with the run before it, and not appended twice.
-    run = results["run"]
-    history = read_history(args.out / "history.jsonl")
-    before = [h for h in history if (h.get("commit"), h.get("date")) != (run["commit"],
-                                                                          run["date"])]
-    index = _publish(args, results, before[-1] if before else None)
+    index = _publish(args, results)
     _record(args, results)           # the run itself is in the store already, case by case
-    if len(before) == len(history):
-        append_history(results, args.out / "history.jsonl")
     from reference_impl.errors import one_line
     for change in results["run"]["changes"]:
         print(one_line(f"{'REGRESSION' if change['regression'] else 'changed'}: "
@@ -101,12 +92,18 @@ def _summary(counts) -> str:
     return ", ".join(f"{n} {s}" for s, n in counts.items() if n)
 
 
-def _publish(args, results, previous) -> Path:
-    """The run's changes since ``previous`` (the history line before it, or None), its report
-    and its JUnit file; the path of the report's index page."""
-    from conformance.recording.history import changes_since
+def _publish(args, results) -> Path:
+    """The run's changes since the previous run in the folder's store, its report and its JUnit
+    file; the path of the report's index page."""
+    from conformance.recording.changes import changes_since, previous_statuses
     from conformance.recording.junit import write_junit
+    from conformance.recording.store import open_folder_store
     from conformance.reporting.report import write_report
+    connection = open_folder_store(args.out)
+    try:
+        previous = previous_statuses(connection, results["run"])
+    finally:
+        connection.close()
     results["run"]["changes"] = changes_since(previous, results)
     index = write_report(results, args.out)
     write_junit(results, args.out / "conformance-junit.xml")
@@ -242,7 +239,6 @@ def merge_command(args) -> int:
 
 
 def _merge_locked(args) -> int:
-    from conformance.recording.history import append_history, read_history
     from conformance.recording.store import record_run
     from conformance.running.scheduling import merge_results
     try:
@@ -250,8 +246,6 @@ def _merge_locked(args) -> int:
     except ValueError as exc:
         return error(str(exc))
     counts = _tally(results)
-    history = read_history(args.out / "history.jsonl")
-    index = _publish(args, results, history[-1] if history else None)
     record_run(args.out, results, args.benchmarks)    # the shards ran without a store
-    append_history(results, args.out / "history.jsonl")
+    index = _publish(args, results)
     return _verdict(args, counts, index, f"merged {len(args.shards)} shards: " + _summary(counts))

@@ -1,6 +1,7 @@
 """Recording: what a run leaves behind, and keeps usable.
 
-``results.json`` (``records``, strict JSON by ``jsonsafe``), the SQLite history (``store``) and
-``history.jsonl`` (``history``), JUnit XML, the renders saved for the agreement across oracles
+``results.json`` (``records``, strict JSON by ``jsonsafe``), the SQLite history (``store``), the one
+history, with a run's changes read from it (``changes``) and the ``history.jsonl`` of older versions
+imported into it (``history``), JUnit XML, the renders saved for the agreement across oracles
 (``agreement``), the render times, and the healing of damaged state (``healing``).
 """

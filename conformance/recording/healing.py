@@ -2,12 +2,12 @@
 named.
 
 An output folder holds state that later runs read: ``history.sqlite``
-(:mod:`conformance.recording.store`), ``history.jsonl`` (:mod:`conformance.recording.history`) and
-``results.json``. A file of it that cannot be read (truncated, zeroed, random bytes, a link to a
-device) must not block every later run into that folder. :func:`move_aside` renames it with the time
-(``history.sqlite.damaged-20250101T120000Z``), says so in one line on stderr, and the caller
-starts a fresh one, rebuilt from what can still be read. Nothing is deleted: the damaged file
-stays beside the fresh one for whoever wants to look at it.
+(:mod:`conformance.recording.store`), ``results.json`` and, from older versions, ``history.jsonl``
+(:mod:`conformance.recording.history`). A file of it that cannot be read (truncated, zeroed, random
+bytes, a link to a device) must not block every later run into that folder. :func:`move_aside`
+renames it with the time (``history.sqlite.damaged-20250101T120000Z``), says so in one line on
+stderr, and the caller starts a fresh one, rebuilt from what can still be read. Nothing is deleted:
+the damaged file stays beside the fresh one for whoever wants to look at it.
 
 A folder the tool cannot write into (a read-only mount, a folder without write permission) is
 refused before anything is written, in one line naming the folder and what to do

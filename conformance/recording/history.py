@@ -1,4 +1,6 @@
-"""A run-to-run history: one JSON line per run, with each case's status, value and time.
+"""The JSON-lines history (``history.jsonl``, one line a run: each case's status, value and
+time) that runs wrote before the store: read once into the store
+(:func:`conformance.recording.store.import_history_jsonl`), which is the one history now.
 
 A line that cannot be read (a run killed while appending it, a hand edit) must not block the
 next run: :func:`read_history` moves the damaged file aside
@@ -10,17 +12,6 @@ from __future__ import annotations
 import json
 import os
 from pathlib import Path
-
-
-def append_history(results: dict, path: Path):
-    """Append this run's summary to ``path`` (JSON lines), creating it if needed."""
-    run = results["run"]
-    entry = {"commit": run["commit"], "date": run["date"], "duration_s": run["duration_s"],
-             "cases": {c["key"]: [c["status"], c["value"], c["seconds"]]
-                       for c in results["cases"]}}
-    from conformance.recording import jsonsafe
-    with path.open("a", encoding="utf-8") as stream:      # strict JSON: no NaN, no Infinity
-        stream.write(jsonsafe.dumps(entry) + "\n")
 
 
 def read_history(path: Path, report=None) -> list[dict]:
@@ -78,21 +69,3 @@ def _is_run(entry) -> bool:
     return (isinstance(entry, dict) and isinstance(entry.get("cases"), dict)
             and all(isinstance(v, list) and len(v) == 3 and isinstance(v[0], str)
                     for v in entry["cases"].values()))
-
-
-def changes_since(previous: dict | None, results: dict) -> list[dict]:
-    """Cases whose status changed since the previous run (new cases are not listed).
-
-    Each change is ``{"key", "before", "after", "regression"}``; a regression is a case that
-    was not failing and now fails, crashes or times out.
-    """
-    from conformance.judging.statuses import FAILING
-    if not previous:
-        return []
-    changes = []
-    for case in results["cases"]:
-        before = previous["cases"].get(case["key"])
-        if before and before[0] != case["status"]:
-            changes.append({"key": case["key"], "before": before[0], "after": case["status"],
-                            "regression": case["status"] in FAILING and before[0] not in FAILING})
-    return changes

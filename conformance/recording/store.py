@@ -501,7 +501,7 @@ def record_benchmark_rounds(connection: sqlite3.Connection, run: dict, rounds: d
 
 def record_run(out_dir: Path, results: dict, benchmarks_dir: Path | None = None) -> int:
     """What ``conformance run`` does once its cases are done: the store under ``out_dir`` gets
-    ``history.jsonl`` (once, before this run appends its line to it), this run, and every saved
+    the folder's ``history.jsonl`` of before the store (once), this run, and every saved
     benchmark file not imported yet. Returns this run's id."""
     out_dir = Path(out_dir)
     connection = open_folder_store(out_dir)

@@ -269,7 +269,7 @@ class _Store:
     def __init__(self, out_dir: Path, run: dict, resumed: bool):
         from conformance.recording.store import begin_run, import_history_jsonl, open_folder_store
         self.connection = open_folder_store(out_dir)
-        # history.jsonl first, once, before this run appends its own line to it.
+        # A history.jsonl of before the store, once.
         import_history_jsonl(self.connection, out_dir / "history.jsonl")
         # A resumed run goes on in the store's record of the run it resumes (the same commit
         # and start date), complete or not: resuming twice records one run, not three.

@@ -264,9 +264,9 @@ def test_format_number_cases():
 
 
 def test_write_report_changes_since_previous_run(tmp_path):
-    from conformance.recording.history import changes_since
+    from conformance.recording.changes import changes_since
     from conformance.reporting.report import write_report
-    previous = {"cases": {"a": ["pass", 0, 0.1], "b": ["fail", 3, 0.1], "c": ["pass", 0, 0.1]}}
+    previous = {"a": "pass", "b": "fail", "c": "pass"}
     results = {"schema": 1, "run": {}, "cases": [
         {"key": "a", "algorithm": "HSR-07", "oracle": "pyrender", "status": "fail"},
         {"key": "b", "algorithm": "HSR-07", "oracle": "pyrender", "status": "pass"},
@@ -281,15 +281,27 @@ def test_write_report_changes_since_previous_run(tmp_path):
     assert changes_since(None, results) == []
 
 
-def test_history_round_trip(tmp_path):
-    from conformance.recording.history import append_history, read_history
-    results = {"run": {"commit": "abc", "date": "d", "duration_s": 1.0},
-               "cases": [{"key": "a", "status": "pass", "value": 0.5, "seconds": 0.1}]}
-    append_history(results, tmp_path / "h.jsonl")
-    append_history(results, tmp_path / "h.jsonl")
+def test_previous_statuses_from_the_store_skip_the_run_itself(tmp_path):
+    """The run's changes are read from the store: the latest complete run that is not this
+    one (a resumed run keeps its commit and date), not an incomplete one."""
+    from conformance.recording.changes import previous_statuses
+    from conformance.recording.store import begin_run, open_store, record_case, record_results
+    store = open_store(tmp_path / "history.sqlite")
+    for date, status in [("2026-01-01", "pass"), ("2026-01-02", "fail")]:
+        record_results(store, {"run": {"commit": "c1", "date": date},
+                               "cases": [{"key": "a", "status": status, "value": 1.0}]})
+    killed = begin_run(store, {"commit": "c2", "date": "2026-01-03"})
+    record_case(store, killed, {"key": "a", "status": "crash", "value": None})
+    assert previous_statuses(store, {"commit": "c2", "date": "2026-01-04"}) == {"a": "fail"}
+    assert previous_statuses(store, {"commit": "c1", "date": "2026-01-02"}) == {"a": "pass"}
+
+
+def test_read_history_legacy_file(tmp_path):
+    from conformance.recording.history import read_history
+    line = '{"commit": "abc", "date": "d", "cases": {"a": ["pass", 0.5, 0.1]}}\n'
+    (tmp_path / "h.jsonl").write_text(line * 2)
     history = read_history(tmp_path / "h.jsonl")
     assert len(history) == 2 and history[-1]["cases"]["a"] == ["pass", 0.5, 0.1]
-
 
 
 def test_write_report_algorithm_page_linked_from_matrix(tmp_path):

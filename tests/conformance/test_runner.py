@@ -318,7 +318,7 @@ def test_run_killed_then_resumed_matches_an_uninterrupted_run(tmp_path, steady):
     assert store.execute("SELECT complete, (SELECT COUNT(*) FROM case_results) FROM runs "
                          "WHERE kind = 'conformance'").fetchall() == [(1, 8)]
     store.close()
-    assert len((broken / "history.jsonl").read_text().splitlines()) == 1
+    assert not (broken / "history.jsonl").exists()       # the store is the one history
 
     again = _launch("--algorithm", "MATH-02", "--resume", "--quiet", out=broken)
     again.communicate(timeout=180)                  # a complete run resumed: still one run
@@ -326,7 +326,7 @@ def test_run_killed_then_resumed_matches_an_uninterrupted_run(tmp_path, steady):
     assert store.execute("SELECT kind, COUNT(*) FROM runs GROUP BY kind").fetchall() == [
         ("conformance", 1)]
     store.close()
-    assert len((broken / "history.jsonl").read_text().splitlines()) == 1
+    assert not (broken / "history.jsonl").exists()       # the store is the one history
 
 
 def test_run_all_resume_keeps_only_the_same_commit_and_declaration(tmp_path):

@@ -121,10 +121,19 @@ def _rebuilt_once(folder: Path) -> None:
 
 # ----------------------------------------------------------------------------- the log
 
+def _legacy_line(folder: Path) -> str:
+    """The line a run of before the store appended to ``history.jsonl`` for the folder's run."""
+    results = json.loads((folder / "results.json").read_text())
+    run = results["run"]
+    return json.dumps({"commit": run["commit"], "date": run["date"],
+                       "duration_s": run["duration_s"],
+                       "cases": {c["key"]: [c["status"], c["value"], c["seconds"]]
+                                 for c in results["cases"]}}) + "\n"
+
+
 def _truncate_last_line(folder: Path) -> None:
-    path = folder / "history.jsonl"
-    text = path.read_text()
-    path.write_text(text + text[:len(text) // 2])      # a second run killed mid-line
+    text = _legacy_line(folder)
+    (folder / "history.jsonl").write_text(text + text[:len(text) // 2])   # killed mid-line
 
 
 def _not_utf8(folder: Path) -> None:

@@ -1,0 +1,61 @@
+"""What changed since the previous run, read from the folder's store (``history.sqlite``).
+
+The store (:mod:`conformance.recording.store`) is the one history of a folder: every run with
+each case's status, value and time. A run's changes are the cases whose status differs from
+the latest complete run before it; the run prints them and the report lists them.
+"""
+from __future__ import annotations
+
+import sqlite3
+
+
+def previous_statuses(connection: sqlite3.Connection, run: dict) -> dict[str, str] | None:
+    """Each case's status in the latest complete run of the store that is not ``run`` (its
+    commit and date: a resumed run is the same run), or None when there is none.
+
+    >>> from conformance.recording.store import open_store, record_results
+    >>> store = open_store(":memory:")
+    >>> for date, status in [("1", "pass"), ("2", "fail")]:
+    ...     _ = record_results(store, {"run": {"commit": "c", "date": date}, "cases": [
+    ...         {"key": "k", "status": status, "value": 0.5}]})
+    >>> previous_statuses(store, {"commit": "c", "date": "2"})
+    {'k': 'pass'}
+    >>> previous_statuses(store, {"commit": "c", "date": "1"})
+    {'k': 'fail'}
+    >>> previous_statuses(open_store(":memory:"), {"commit": "c", "date": "1"}) is None
+    True
+    """
+    row = connection.execute(
+        "SELECT id FROM runs WHERE complete = 1 AND kind IN ('conformance', 'history.jsonl') "
+        "AND NOT (commit_id = ? AND date = ?) "
+        "AND EXISTS (SELECT 1 FROM case_results c WHERE c.run_id = runs.id) "
+        "ORDER BY date DESC, id DESC LIMIT 1",
+        (run.get("commit") or "unknown", run.get("date") or "")).fetchone()
+    if row is None:
+        return None
+    return dict(connection.execute("SELECT key, status FROM case_results WHERE run_id = ?",
+                                   row).fetchall())
+
+
+def changes_since(previous: dict[str, str] | None, results: dict) -> list[dict]:
+    """Cases whose status changed since the previous run's (``previous``: each case's status,
+    :func:`previous_statuses`); new cases are not listed.
+
+    Each change is ``{"key", "before", "after", "regression"}``; a regression is a case that
+    was not failing and now fails, crashes or times out.
+
+    >>> changes_since({"a": "pass", "b": "pass"}, {"cases": [
+    ...     {"key": "a", "status": "fail"}, {"key": "b", "status": "pass"},
+    ...     {"key": "c", "status": "fail"}]})
+    [{'key': 'a', 'before': 'pass', 'after': 'fail', 'regression': True}]
+    """
+    from conformance.judging.statuses import FAILING
+    if not previous:
+        return []
+    changes = []
+    for case in results["cases"]:
+        before = previous.get(case["key"])
+        if before and before != case["status"]:
+            changes.append({"key": case["key"], "before": before, "after": case["status"],
+                            "regression": case["status"] in FAILING and before not in FAILING})
+    return changes
