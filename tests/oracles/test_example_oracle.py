@@ -10,7 +10,6 @@ affine, where the flaw vanishes); coverage and ids must pass, and a scene it can
 """
 from __future__ import annotations
 
-import html
 import json
 import os
 import shutil
@@ -19,6 +18,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from markupsafe import escape
 
 from oracles import BUILTIN_ORACLES
 from reference_impl.scene.loader import load_scene
@@ -106,7 +106,7 @@ def test_run_example_hsr07_fails_its_flaw(site, tmp_path):
     assert "example" in (out / "index.html").read_text()
     failed = by_status["fail"][0]
     page = (out / "cases" / f"{failed['key']}.html").read_text()
-    assert html.escape(failed["reason"]) in page
+    assert str(escape(failed["reason"])) in page      # as the report's templates escape it
     assert f"conformance compare {failed['scene']} --oracle example --json" in page
 
 
