@@ -29,6 +29,7 @@ from datetime import datetime, timezone
 from pathlib import Path
 
 import numpy as np
+from markupsafe import Markup
 
 SIZES = (100, 2_500, 60_000)                 # the course's polygon counts
 IMAGE = 128                                  # pixels square, the same for every size
@@ -199,14 +200,9 @@ def find_saved(out_dir: Path) -> Path | None:
     return path if path.is_file() else None
 
 
-def _exponent_cell(value) -> str:
-    return ('<td class="num">&mdash;</td>' if value is None
-            else f'<td class="num">{value:.2f}</td>')
-
-
-def report_section(data: dict) -> str:
+def report_section(data: dict) -> Markup:
     """The report's HSR-09 section: time and memory charts, and a table of the measured
-    points, the fitted exponents and the course's claims.
+    points, the fitted exponents and the course's claims (``templates/hsr_costs.html``).
 
     Examples
     --------
@@ -217,9 +213,8 @@ def report_section(data: dict) -> str:
     >>> html_text.count("<svg"), "HSR-09" in html_text, "benchmark" in html_text
     (2, True, True)
     """
-    from html import escape
-
     from conformance.reporting.charts import log_log_chart
+    from conformance.reporting.templating import generated, macro
     summary = data.get("summary") or summarise(data.get("points", []))
     time_series = {row["label"]: list(zip(row["polygons"], row["seconds"]))
                    for row in summary.values()}
@@ -228,37 +223,19 @@ def report_section(data: dict) -> str:
                                     if b is not None]
                      for row in summary.values()}
     sizes = sorted({n for row in summary.values() for n in row["polygons"]} | set(SIZES))
-    heads = "".join(f"<th>{n:,} s</th>" for n in sizes) + "".join(
-        f"<th>{n:,} MiB</th>" for n in sizes)
     rows = []
     for row in summary.values():
         seconds = dict(zip(row["polygons"], row["seconds"]))
-        memory = {n: b for n, b in zip(row["polygons"], row["peak_bytes"]) if b is not None}
-        cells = "".join(f'<td class="num">{seconds[n]:.3g}</td>' if n in seconds
-                        else '<td class="num">&mdash;</td>' for n in sizes)
-        cells += "".join(f'<td class="num">{memory[n] / 2 ** 20:.3g}</td>' if n in memory
-                         else '<td class="num">&mdash;</td>' for n in sizes)
-        rows.append(f"<tr><td>{escape(row['label'])}</td>{cells}"
-                    f"{_exponent_cell(row['time_exponent'])}"
-                    f"{_exponent_cell(row['memory_exponent'])}"
-                    f"<td>{escape(row['course'])}</td></tr>")
-    skipped = "".join(f"<li>{escape(s['algorithm'])} at {s['polygons']:,} polygons: "
-                      f"{escape(s['reason'])}</li>" for s in data.get("skipped", []))
-    scene = data.get("scene", {})
+        memory = {n: b / 2 ** 20 for n, b in zip(row["polygons"], row["peak_bytes"])
+                  if b is not None}
+        rows.append({"label": row["label"], "course": row["course"],
+                     "seconds": [seconds.get(n) for n in sizes],
+                     "mebibytes": [memory.get(n) for n in sizes],
+                     "time_exponent": row["time_exponent"],
+                     "memory_exponent": row["memory_exponent"]})
     machine = ", ".join(f"{k} {v}" for k, v in data.get("machine", {}).items())
-    return (
-        "<h2>HSR-09: the course's cost comparison (a benchmark, not a conformance case)</h2>\n"
-        f"<p>Measured {escape(str(data.get('date', '?')))} on {escape(machine or '?')} with "
-        "pytest-benchmark, every point in one run (time: the fastest round; memory: the peak "
-        "traced by tracemalloc in a separate call). Scene family: "
-        f"{escape(str(scene.get('family', '?')))}, {scene.get('image', '?')} pixels square, "
-        f"mean depth complexity {scene.get('depth_complexity', '?')}, seed "
-        f"{scene.get('seed', '?')}. No renderer judges these numbers and no threshold "
-        "applies; the exponent is the least-squares slope of log cost against log polygons "
-        "(1: linear, 2: quadratic).</p>\n"
-        f"{log_log_chart(time_series, 'Visibility time', 'polygons', 'seconds', 's')}\n"
-        f"{log_log_chart(memory_series, 'Peak memory', 'polygons', 'MiB (tracemalloc)')}\n"
-        f"<table><tr><th>Algorithm</th>{heads}<th>time exponent</th><th>memory exponent</th>"
-        f"<th>The course</th></tr>{''.join(rows)}</table>\n"
-        + (f"<p>Not measured:</p><ul>{skipped}</ul>\n"
-           if skipped else ""))
+    return macro("hsr_costs.html", "section")(
+        str(data.get("date", "?")), machine, data.get("scene", {}),
+        generated(log_log_chart(time_series, "Visibility time", "polygons", "seconds", "s")),
+        generated(log_log_chart(memory_series, "Peak memory", "polygons", "MiB (tracemalloc)")),
+        sizes, rows, data.get("skipped", []))

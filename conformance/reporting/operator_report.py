@@ -7,16 +7,19 @@ reasons, and every drawn mutant.
 """
 from __future__ import annotations
 
-import html
 import json
 import pathlib
 
+from markupsafe import Markup
+
 from conformance.mutation.operator_mutants import load_data
 from conformance.mutation.operator_run import RESULTS, with_known_equivalents
+from conformance.reporting.templating import macro
 
-HEAD = ('<th title="operator mutants (generated, drawn at random) killed by the conformance '
-        'cases / judged, with the 95% Wilson interval"><a href="operator_mutants.html">'
-        "operator mutants</a></th>")
+TEMPLATE = "operator_macros.html"
+
+# The matrix's column heading, linking to the page.
+HEAD = macro(TEMPLATE, "head")()
 
 
 def read(out_dir: pathlib.Path) -> dict | None:
@@ -33,10 +36,6 @@ def read(out_dir: pathlib.Path) -> dict | None:
     return with_known_equivalents(data, load_data()["equivalent"])
 
 
-def _esc(text) -> str:
-    return html.escape(str(text))
-
-
 def share(tally: dict | None) -> str:
     """``killed/total (low-high %)``, or ``""`` with nothing judged.
 
@@ -49,35 +48,19 @@ def share(tally: dict | None) -> str:
     return f"{tally['killed']}/{tally['total']} ({low:.0%}-{high:.0%})".replace("%-", "-")
 
 
-def matrix_cell(algorithm: str, tally: dict | None) -> str:
+def matrix_cell(algorithm: str, tally: dict | None) -> Markup:
     """The matrix cell of one ID: its share, green when every judged mutant was killed.
 
     >>> matrix_cell("LINE-02", None)
-    '<td class="cell" title="no operator mutant of this algorithm drawn">&mdash;</td>'
+    Markup('<td class="cell" title="no operator mutant of this algorithm drawn">&mdash;</td>')
+    >>> "#c8e6c9" in matrix_cell("LINE-02", {"killed": 2, "total": 2, "equivalent": 0,
+    ...                                       "interval": [0.34, 1.0]})
+    True
     """
-    if not tally or not tally.get("total"):
-        return '<td class="cell" title="no operator mutant of this algorithm drawn">&mdash;</td>'
-    colour = "#c8e6c9" if tally["killed"] == tally["total"] else "#ffcdd2"
-    return (f'<td class="cell" style="background:{colour}" title="killed / judged (95% '
-            f'interval); {tally["equivalent"]} equivalent"><a href="operator_mutants.html#'
-            f'{_esc(algorithm)}">{_esc(share(tally))}</a></td>')
+    return macro(TEMPLATE, "matrix_cell")(algorithm, tally, share(tally))
 
 
-def _row(m: dict) -> str:
-    return (f"<tr><td>{_esc(', '.join(m['algorithms']))}</td><td><code>{_esc(m['id'])}</code>"
-            f"</td><td><code>{_esc(m['where'])}</code> {_esc(m['function'])}</td>"
-            f"<td>{_esc(m['operator'])}</td><td><code>{_esc(m['before'])}</code> &rarr; "
-            f"<code>{_esc(m['after'])}</code></td><td><code>{_esc(m['source'])}</code></td>"
-            f"<td>{_esc(m['status'])}</td>"
-            f"<td>{_esc(m.get('killed_by') or m.get('reason') or 'no case sees it')}</td>"
-            f"<td class=\"num\">{_esc(m.get('seconds', ''))}</td></tr>")
-
-
-HEADS = ("<tr><th>IDs</th><th>Mutant</th><th>Where</th><th>Family</th><th>Change</th>"
-         "<th>Line it changes</th><th>Status</th><th>Killed by / reason</th><th>s</th></tr>")
-
-
-def body(data: dict) -> str:
+def body(data: dict) -> Markup:
     """The page's HTML body: how the sample was drawn, the score per ID, the survivors, the
     equivalent mutants and every drawn mutant.
 
@@ -87,31 +70,9 @@ def body(data: dict) -> str:
     True
     """
     summary, mutants = data["summary"], data["mutants"]
-    ids = "".join(f'<tr id="{_esc(a)}"><td>{_esc(a)}</td><td class="num">{_esc(share(t))}</td>'
-                  f'<td class="num">{t["equivalent"]}</td></tr>'
-                  for a, t in summary["algorithms"].items())
-    survivors = [m for m in mutants if m["status"] not in ("killed", "equivalent")]
-    equivalent = [m for m in mutants if m["status"] == "equivalent"]
-
-    def table(rows: list[dict]) -> str:
-        return f"<table>{HEADS}{''.join(_row(m) for m in rows)}</table>" if rows else \
-            "<p>None.</p>"
-    where = f" of {_esc(data['module'])}" if data.get("module") else ""
-    marked = (f" {len(data['marked'])} survivors of the run are listed as equivalent since "
-              "(conformance/mutation/operator_mutants.toml) and counted so." if data.get("marked")
-              else "")
-    if data.get("updated"):
-        marked += (f" Run again since the draw: {len(data['updated'])} (--mutant); dropped as no "
-                   f"longer in the population: {len(data.get('dropped', []))}.")
-    return (
-        '<p><a href="index.html">&larr; back to the report</a></p><h1>Operator mutants</h1>'
-        f"<p>{len(mutants)} mutants drawn at random (seed {_esc(data['seed'])}) from the "
-        f"{_esc(data['population'])} operator mutants{where} of <code>reference_impl/</code>: "
-        f"<strong>{_esc(share(summary['all']) or '0/0')}</strong> killed by the conformance "
-        f"cases (95% Wilson interval), in {_esc(data.get('duration_s', ''))} s. Each is one "
-        "operator, number, loop keyword or slice bound changed (the families of mutmut and "
-        "cosmic-ray), run against the cases of its function's IDs, then of their families."
-        f"{marked}</p>"
-        "<h2>By ID</h2><table><tr><th>ID</th><th>Killed (95%)</th><th>Equivalent</th></tr>"
-        f"{ids}</table><h2>Survivors</h2>{table(survivors)}"
-        f"<h2>Equivalent</h2>{table(equivalent)}<h2>Every drawn mutant</h2>{table(mutants)}")
+    by_id = [(algorithm, share(tally), tally["equivalent"])
+             for algorithm, tally in summary["algorithms"].items()]
+    return macro(TEMPLATE, "body")(
+        data, share(summary["all"]), by_id,
+        [m for m in mutants if m["status"] not in ("killed", "equivalent")],
+        [m for m in mutants if m["status"] == "equivalent"])

@@ -83,7 +83,7 @@ def write_report(results: dict, out_dir: pathlib.Path) -> pathlib.Path:
     if operators:
         (out_dir / "operator_mutants.html").write_text(
             render("operator_mutants.html", heading="Operator mutants",
-                   body=generated(operator_report.body(operators))), encoding="utf-8")
+                   body=operator_report.body(operators)), encoding="utf-8")
     write_accuracy_pages(results, out_dir, mutation, operators, trends)
     agreement = results.get("agreement") or {}
     if agreement:

@@ -8,11 +8,13 @@ log-log chart a series with a curve a side, and the table of ratios reference / 
 """
 from __future__ import annotations
 
-import html
 import json
 import pathlib
 
+from markupsafe import Markup
+
 from conformance.reporting.charts import log_log_chart
+from conformance.reporting.templating import generated, macro
 
 GROUP_PREFIX = "zbuffer-scaling-"
 SERIES = {"triangles": ("faces", "triangles (512 x 512 pixels)"),
@@ -60,15 +62,16 @@ def newest_scaling_run(benchmarks_dir: pathlib.Path) -> tuple[pathlib.Path, dict
     return path, run
 
 
-def scaling_section(benchmarks_dir: pathlib.Path) -> str:
-    """The HTML of the Z-buffer scaling section (empty when no run holds its points).
+def scaling_section(benchmarks_dir: pathlib.Path) -> Markup:
+    """The HTML of the Z-buffer scaling section (the macro ``scaling`` of
+    ``templates/benchmark_macros.html``), empty when no run holds its points.
 
     >>> scaling_section(pathlib.Path("/nonexistent"))
-    ''
+    Markup('')
     """
     newest = newest_scaling_run(benchmarks_dir)
     if newest is None:
-        return ""
+        return Markup()
     path, run = newest
     points = scaling_points(run)
     charts = [log_log_chart({side: [(x, y * 1e3) for x, y in curve]
@@ -76,15 +79,7 @@ def scaling_section(benchmarks_dir: pathlib.Path) -> str:
                             f"Z-buffer time against {SERIES[series][1]}", SERIES[series][0],
                             "median time (ms)", "ms")
               for series, sides in sorted(points.items())]
-    rows = "".join(
-        f"<tr><td>{html.escape(row['group'][len(GROUP_PREFIX):])}</td>"
-        f"<td>{html.escape(row['oracle'])}</td><td>{row['ratio']:.2f}</td>"
-        f"<td>{row['ratio_min']:.2f}</td></tr>"
-        for row in run.get("ratios", []) if row["group"].startswith(GROUP_PREFIX))
-    table = ("<table><tr><th>faces-size</th><th>renderer</th><th>ratio (medians)</th>"
-             f"<th>ratio (minima)</th></tr>{rows}</table>" if rows else "")
-    return ('<section id="zbuffer-scaling"><h2>HSR-07: Z-buffer speed against size</h2>'
-            "<p>The reference's Z-buffer (depth, ids and flat shading: the whole render) and "
-            "each renderer on the same scene in the same run; ratio reference / renderer "
-            f"(&lt; 1: the reference is faster). From <code>{html.escape(path.name)}</code>."
-            "</p>" + "".join(charts) + table + "</section>")
+    ratios = [(row["group"][len(GROUP_PREFIX):], row["oracle"], row["ratio"], row["ratio_min"])
+              for row in run.get("ratios", []) if row["group"].startswith(GROUP_PREFIX)]
+    return macro("benchmark_macros.html", "scaling")(path.name, generated("".join(charts)),
+                                                     ratios)

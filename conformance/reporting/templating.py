@@ -3,9 +3,12 @@ words, the number formats and the page names.
 
 The templates live in ``templates/`` beside this module (package data). The environment
 escapes every value a template prints (``autoescape``): case reasons hold exception messages
-and oracle versions, which may contain anything. Only HTML that this package generates (the
-SVG charts, the sections of ``operator_report`` and ``hsr_costs``) is marked safe, with
-:func:`generated`. An undefined name in a template raises (``StrictUndefined``).
+and oracle versions, which may contain anything. Only the SVG charts that
+:mod:`conformance.reporting.charts` writes are marked safe, with :func:`generated`. A fragment
+that one page's module computes for another page's template (the operator mutants' matrix
+cells, the HSR-09 section, the benchmark sections) is a macro of ``templates/`` called through
+:func:`macro`, which escapes every value as a page does. An undefined name in a template raises
+(``StrictUndefined``).
 """
 from __future__ import annotations
 
@@ -94,14 +97,25 @@ def format_number(value) -> str:
 
 
 def generated(fragment: str) -> Markup:
-    """HTML that this package's own code wrote (an SVG chart, a section of ``operator_report``
-    or ``hsr_costs``), marked so that the templates print it as it is. Those writers escape
-    every text of the results they hold; nothing else may go through here.
+    """HTML that this package's own code wrote (an SVG chart of
+    :mod:`conformance.reporting.charts`, the index's filter script), marked so that the
+    templates print it as it is. Those writers escape every text of the results they hold;
+    nothing else may go through here.
 
     >>> generated('<svg class="chart"></svg>')
     Markup('<svg class="chart"></svg>')
     """
     return Markup(fragment)
+
+
+def macro(template: str, name: str):
+    """The macro ``name`` of ``template`` (of ``templates/``): called, it returns its HTML as
+    ``Markup``, every value it prints escaped, for a page's template to print as it is.
+
+    >>> macro("macros.html", "heading_line")("<x>")
+    Markup('<h1>&lt;x&gt;</h1>')
+    """
+    return getattr(ENVIRONMENT.get_template(template).module, name)
 
 
 def page_name(entry: dict) -> str:

@@ -29,7 +29,6 @@ does not, the criterion changed.
 """
 from __future__ import annotations
 
-import html
 import json
 import math
 import os
@@ -40,6 +39,7 @@ from dataclasses import dataclass, field
 from typing import Callable
 
 import numpy as np
+from markupsafe import Markup
 
 from conformance.judging.statuses import (
     CRASH,
@@ -50,6 +50,7 @@ from conformance.judging.statuses import (
     TIMEOUT,
 )
 from conformance.reporting.charts import chart_svg, sparkline_svg
+from conformance.reporting.templating import generated, macro
 
 # Two-sided significance of the U test. One benchmark group gives a handful of candidate splits a
 # run; 0.01 keeps the test's own false alarms to about one in a hundred splits, and the effect
@@ -444,12 +445,17 @@ def case_trends(out_dir: pathlib.Path) -> dict[str, str]:
             for key, runs in by_key.items() if len(runs) > 1}
 
 
-def benchmark_charts(out_dir: pathlib.Path, benchmarks_dir: pathlib.Path | None = None) -> str:
+def benchmark_charts(out_dir: pathlib.Path, benchmarks_dir: pathlib.Path | None = None) -> Markup:
     """The HTML of the benchmark section: per group and oracle, a chart of the reference's and
-    the oracle's median time and one of the ratio, across commits, steps marked."""
+    the oracle's median time and one of the ratio, across commits, steps marked (the macro
+    ``benchmarks`` of ``templates/benchmark_macros.html``); empty without a store.
+
+    >>> benchmark_charts(pathlib.Path("/nonexistent"))
+    Markup('')
+    """
     path = pathlib.Path(out_dir) / "history.sqlite"
     if not os.path.lexists(path):
-        return ""
+        return Markup()
     from conformance.recording.store import open_folder_store
     connection = open_folder_store(out_dir)
     try:
@@ -462,19 +468,14 @@ def benchmark_charts(out_dir: pathlib.Path, benchmarks_dir: pathlib.Path | None 
         commits = [p.commit for p in ratio]
         found = detect_steps(ratio)
         steps = {s.index: s.regression for s in found}
-        labels = {p.label for p in series["oracle"] if p.label}
-        notes = "".join(f"<li>{'regression' if s.regression else 'improvement'} "
-                        f"&times;{s.factor:.2f} from <code>{html.escape(s.commit[:10])}</code> "
-                        f"(U test p = {s.p:.2g})</li>" for s in found)
-        blocks.append(
-            f'<section class="benchmark" id="bench-{html.escape(group)}-{html.escape(oracle)}">'
-            f"<h3>{html.escape(group)} vs {html.escape(oracle)}</h3>"
-            + chart_svg("median time per commit (ms)", commits,
-                        {"reference": [p.median * 1e3 for p in series["reference"]],
-                         oracle: [p.median * 1e3 for p in series["oracle"]]}, steps)
-            + chart_svg("ratio reference / oracle (median)", commits,
-                        {"ratio": [p.median for p in ratio]}, steps)
-            + (f"<p>Oracle versions: {html.escape(', '.join(sorted(labels)))}</p>"
-               if labels else "")
-            + (f"<ul>{notes}</ul>" if notes else "<p>No step detected.</p>") + "</section>")
-    return "\n".join(blocks)
+        blocks.append({
+            "group": group, "oracle": oracle,
+            "time_chart": generated(chart_svg(
+                "median time per commit (ms)", commits,
+                {"reference": [p.median * 1e3 for p in series["reference"]],
+                 oracle: [p.median * 1e3 for p in series["oracle"]]}, steps)),
+            "ratio_chart": generated(chart_svg("ratio reference / oracle (median)", commits,
+                                               {"ratio": [p.median for p in ratio]}, steps)),
+            "versions": sorted({p.label for p in series["oracle"] if p.label}),
+            "steps": found})
+    return macro("benchmark_macros.html", "benchmarks")(blocks)
