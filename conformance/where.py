@@ -23,6 +23,9 @@ from pathlib import Path
 from conformance.catalogue import ALGORITHMS, BEYOND_COURSE, NO_ORACLE, title
 
 ROOT = Path(__file__).resolve().parent.parent
+# Folders under tests/ that pytest does not collect (pyproject.toml's norecursedirs): its
+# temporary folders (--basetemp=tests/_tmp) hold copies of the project, tests included.
+NOT_TESTS = frozenset({"_tmp", "_failures", "__pycache__"})
 
 
 @dataclass(frozen=True)
@@ -103,13 +106,52 @@ def _tests_by_id(wanted, functions, root: Path) -> dict[str, set[str]]:
     """Test functions naming each ID in a string, or calling one of its functions by name."""
     names = {a: {f.rsplit(":", 1)[1] for f in functions[a]} for a in wanted}
     found: dict[str, set[str]] = {a: set() for a in wanted}
+    for test, strings, called in _test_index(root):
+        for algorithm in wanted:
+            if algorithm in strings or names[algorithm] & called:
+                found[algorithm].add(test)
+    return found
+
+
+@functools.cache
+def _test_index(root: Path) -> tuple[tuple[str, str, frozenset[str]], ...]:
+    """``(path::name, its string constants joined, the names it calls)`` of every test function
+    under ``tests/``; once a process (parsing the suite's files is the scan's cost). The
+    strings are joined with NUL, which no ID holds, so that an ID found in the joined text is
+    an ID found in one of the strings."""
+    index = []
     for path in sorted((root / "tests").rglob("test_*.py")):
+        if any(part in NOT_TESTS or part.startswith(".")
+               for part in path.relative_to(root / "tests").parts[:-1]):
+            continue
         relative = path.relative_to(root).as_posix()
         for test, strings, called in _test_functions(path.read_text()):
-            for algorithm in wanted:
-                if any(algorithm in s for s in strings) or names[algorithm] & called:
-                    found[algorithm].add(f"{relative}::{test}")
-    return found
+            index.append((f"{relative}::{test}", "\0".join(sorted(strings)), frozenset(called)))
+    return tuple(index)
+
+
+def function_line(function: str, root: Path = ROOT) -> int | None:
+    """The line of the top-level ``def`` (or ``class``) of ``function``, a ``Place`` function
+    (``"reference_impl/...py:name"``), or None where the file does not define it.
+
+    >>> function_line("reference_impl/raster/lines.py:bresenham_integer") > 1
+    True
+    >>> function_line("reference_impl/raster/lines.py:no_such_function") is None
+    True
+    """
+    file, name = function.rsplit(":", 1)
+    return _definition_lines(root / file).get(name)
+
+
+@functools.cache
+def _definition_lines(path: Path) -> dict[str, int]:
+    """The line of each top-level function and class of ``path``; once a process."""
+    try:
+        body = ast.parse(path.read_text(encoding="utf-8")).body
+    except (OSError, SyntaxError):
+        return {}
+    return {node.name: node.lineno for node in body
+            if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef))}
 
 
 def _test_functions(text: str):
