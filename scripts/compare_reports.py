@@ -9,8 +9,9 @@ both sides:
   page's "ran in", a ``*seconds`` field of its details), the oracle-cache line of a case page,
   the date of the accuracy pages, the mutants' seconds, and the benchmark charts of
   ``trends.html`` (times measured);
-* links from a case page to the checkout's files (its module, its scene file), whose relative
-  path depends on where each checkout is;
+* links from a case page to the checkout's files (its module, its scene file), and from an ID
+  page's "Where it is" (its functions, its cases' modules, its tests), whose relative path
+  depends on where each checkout is;
 * the spelling of an escaped quote: ``&quot;``, ``&#34;`` and, in text between tags, a bare
   ``"`` are one character to a browser, as are ``&#x27;``, ``&#39;`` and ``'`` (Python's
   ``html.escape`` writes the first, Jinja2's escape the second).
@@ -47,6 +48,8 @@ TIMINGS = (
     ("trends.html", r"(<svg)[\s\S]*?</svg>"),
     # A link out of the report folder to the checkout: its module or its scene file.
     ("cases/", r'(href=")(?:\.\./)+[^"]*?/(?=(?:conformance|scenes)/)'),
+    # From an ID's "Where it is" to the checkout: its functions, declaring modules and tests.
+    ("algorithms/", r'(href=")(?:\.\./)+[^"]*?/(?=(?:conformance|reference_impl|tests)/)'),
 )
 QUOTES = {"&#34;": "&quot;", "&#39;": "&#x27;"}
 TEXT_QUOTES = {"&quot;": '"', "&#x27;": "'"}

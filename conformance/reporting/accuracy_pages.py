@@ -28,7 +28,8 @@ COLUMNS = ("algorithm", "oracle", "key", "scene", "metric", "value", "criterion"
 
 
 def write_accuracy_pages(results: dict, out_dir: pathlib.Path, mutation: dict | None,
-                         operators: dict | None, trends: dict | None = None) -> None:
+                         operators: dict | None, trends: dict | None = None,
+                         where: dict | None = None) -> None:
     """Write ``algorithms/<ID>.html`` and ``oracles/<name>.html`` under ``out_dir``.
 
     Parameters
@@ -41,6 +42,9 @@ def write_accuracy_pages(results: dict, out_dir: pathlib.Path, mutation: dict | 
         ``mutants.json`` and ``operator_mutants.json`` of the folder: the IDs' scores.
     trends : dict, optional
         Each case's sparkline (``trends.case_trends``) by key, marked safe.
+    where : dict, optional
+        Each ID's :class:`conformance.where.Place` (``conformance.where.places``): the ID
+        page's "Where it is" section; the section is left out without it.
 
     Examples
     --------
@@ -72,7 +76,8 @@ def write_accuracy_pages(results: dict, out_dir: pathlib.Path, mutation: dict | 
             table=table, headings=_headings(), trends=trends or {}, mutants=scores.get(algorithm),
             operator_share=_operator_share(operator_scores.get(algorithm)),
             histogram_groups=_histogram_groups(table.cases, histograms, "oracle"),
-            pictures_rows=_pictures(table.cases, images))
+            pictures_rows=_pictures(table.cases, images),
+            where_it_is=_where_it_is(where, algorithm, out_dir, entries))
         (folder / named_page(algorithm)).write_text(page, encoding="utf-8")
     folder = pathlib.Path(out_dir) / "oracles"
     folder.mkdir(parents=True, exist_ok=True)
@@ -84,6 +89,16 @@ def write_accuracy_pages(results: dict, out_dir: pathlib.Path, mutation: dict | 
             headings=_headings(), trends=trends or {},
             histogram_groups=_histogram_groups(table.cases, histograms, "algorithm"))
         (folder / named_page(oracle)).write_text(page, encoding="utf-8")
+
+
+def _where_it_is(where: dict | None, algorithm: str, out_dir: pathlib.Path,
+                 entries: list[dict]) -> dict | None:
+    """The "Where it is" section of ``algorithm``'s page, or None without its place."""
+    from conformance.reporting.where_page import where_section
+    place = (where or {}).get(algorithm)
+    if place is None:
+        return None
+    return where_section(place, out_dir, {str(entry.get("key")) for entry in entries})
 
 
 def _headings() -> list[str]:

@@ -35,8 +35,8 @@ __all__ = ["COLOURS", "FILTER_SCRIPT", "format_number", "write_report"]
 
 
 def write_report(results: dict, out_dir: pathlib.Path) -> pathlib.Path:
-    """Write ``index.html``, ``cases/<key>.html``, ``algorithms/<ID>.html`` and
-    ``oracles/<name>.html`` under ``out_dir``; return the index's path.
+    """Write ``index.html``, ``cases/<key>.html``, ``algorithms/<ID>.html``,
+    ``oracles/<name>.html`` and ``where.html`` under ``out_dir``; return the index's path.
 
     Parameters
     ----------
@@ -63,6 +63,8 @@ def write_report(results: dict, out_dir: pathlib.Path) -> pathlib.Path:
     """
     from conformance.reporting.scaling import scaling_section
     from conformance.reporting.trends import benchmark_charts, case_trends
+    from conformance.reporting.where_page import where_page
+    from conformance.where import places
     out_dir = pathlib.Path(out_dir)
     (out_dir / "cases").mkdir(parents=True, exist_ok=True)
     cases = sorted(results.get("cases", []), key=_case_order)
@@ -84,7 +86,11 @@ def write_report(results: dict, out_dir: pathlib.Path) -> pathlib.Path:
         (out_dir / "operator_mutants.html").write_text(
             render("operator_mutants.html", heading="Operator mutants",
                    body=operator_report.body(operators)), encoding="utf-8")
-    write_accuracy_pages(results, out_dir, mutation, operators, trends)
+    # One scan of the registry, the operator mutants and tests/ for every ID's page.
+    where = places()
+    write_accuracy_pages(results, out_dir, mutation, operators, trends, where)
+    (out_dir / "where.html").write_text(
+        where_page(where, {str(e.get("algorithm") or "") for e in cases}), encoding="utf-8")
     agreement = results.get("agreement") or {}
     if agreement:
         (out_dir / "agreement").mkdir(exist_ok=True)

@@ -2,7 +2,9 @@
 mutants, read from the registry, the mutant catalogue and the operator mutants' mapping."""
 from __future__ import annotations
 
+import html
 import json
+import re
 
 import pytest
 
@@ -60,3 +62,53 @@ def test_where_cli_prints_and_refuses(capsys):
     error = capsys.readouterr().err.strip()
     assert error == ("conformance: error: 'LINE-99' is not an ID of the catalogue "
                      "(ALGORITHMS.md, conformance/catalogue.py), such as LINE-02 or LIGHT-07")
+
+
+def test_report_where_page_has_every_id_with_the_counts_of_where_json(tmp_path, capsys):
+    """``where.html`` lists every catalogue ID with the counts ``conformance where --json``
+    prints, an ID judged by no oracle with its reason, and the index links to it."""
+    from markupsafe import escape
+
+    from conformance.reporting.report import write_report
+    from tests.conformance.test_report import make_results
+    index = write_report(make_results(tmp_path), tmp_path).read_text(encoding="utf-8")
+    assert '<a href="where.html">' in index
+    page = (tmp_path / "where.html").read_text(encoding="utf-8")
+    assert main(["where", *known_ids(), "--json"]) == 0
+    printed = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
+    rows = dict(re.findall(r'<tr id="([^"]+)">(.*?)</tr>', page))
+    assert list(rows) == [place["algorithm"] for place in printed] == known_ids()
+    for place in printed:
+        row = rows[place["algorithm"]]
+        assert dict(re.findall(r'data-count="(\w+)">(\d+)<', row)) == {
+            "functions": str(len(place["functions"])), "cases": str(len(place["cases"])),
+            "tests": str(len(place["tests"])),
+            "catalogue_mutants": str(len(place["catalogue_mutants"])),
+            "operator_mutants": str(place["operator_mutants"])}, place["algorithm"]
+        if place["algorithm"] in NO_ORACLE:
+            assert f"no oracle: {escape(NO_ORACLE[place['algorithm']])}" in row
+    # Only the IDs with cases in the report have a page to link to.
+    assert 'href="algorithms/LINE-02.html#where"' in rows["LINE-02"]
+    assert "href=" not in rows["HSR-09"]
+
+
+def test_report_id_page_lists_its_functions_linked_to_file_and_line(tmp_path, every_place):
+    from conformance.reporting.report import write_report
+    from conformance.where import ROOT, function_line
+    from tests.conformance.test_report import make_results
+    write_report(make_results(tmp_path), tmp_path)
+    page = (tmp_path / "algorithms" / "LINE-02.html").read_text(encoding="utf-8")
+    listed = page.split('<ul class="where-functions">')[1].split("</ul>")[0]
+    links = re.findall(r'<li><a href="([^"]+)"><code>([^<]+?)(?::(\d+))?</code></a> '
+                       r"<code>([^<]+)</code></li>", listed)
+    place = every_place["LINE-02"]
+    assert {f"{path}:{html.unescape(name)}" for _, path, _, name in links} == set(
+        place.functions)
+    assert "reference_impl/raster/lines.py:bresenham_integer" in place.functions
+    for href, path, line, name in links:
+        function = f"{path}:{html.unescape(name)}"
+        assert (int(line) if line else None) == function_line(function), function
+        target = (tmp_path / "algorithms" / href.split("#")[0]).resolve()
+        assert target == ROOT / path, href
+    tests = page.split('<ul class="where-tests">')[1].split("</ul>")[0]
+    assert re.findall(r"<code>([^<]+)</code>", tests) == list(place.tests)
