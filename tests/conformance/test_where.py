@@ -112,3 +112,15 @@ def test_report_id_page_lists_its_functions_linked_to_file_and_line(tmp_path, ev
         assert target == ROOT / path, href
     tests = page.split('<ul class="where-tests">')[1].split("</ul>")[0]
     assert re.findall(r"<code>([^<]+)</code>", tests) == list(place.tests)
+
+
+def test_test_index_leaves_out_pytest_temporary_folders(tmp_path):
+    """tests/_tmp (pytest's --basetemp) holds copies of the project: their tests are not the
+    project's."""
+    from conformance.where import _test_index
+    body = 'def test_names_it():\n    assert "LINE-02"\n'
+    for folder in ("tests/reference_impl", "tests/_tmp/copy0/clone/tests", "tests/.hidden"):
+        (tmp_path / folder).mkdir(parents=True)
+        (tmp_path / folder / "test_lines.py").write_text(body)
+    assert [test for test, _, _ in _test_index(tmp_path)] == [
+        "tests/reference_impl/test_lines.py::test_names_it"]
