@@ -16,7 +16,11 @@ it, so the index cannot drift from the project:
 from __future__ import annotations
 
 import ast
+import contextlib
 import functools
+import hashlib
+import json
+import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -83,19 +87,48 @@ def places(algorithms=None, root: Path = ROOT) -> dict[str, Place]:
             for a in wanted}
 
 
+def _kept(name: str, sources, root: Path, compute):
+    """``compute()`` (JSON data) for the content of ``sources`` (paths under ``root``), kept in
+    ``root/.cache/where/NAME.json`` under the digest of their paths and bytes and of this
+    module's own source: the report asks on every run, and the answer changes only with them.
+    A missing, unreadable or stale file is computed again."""
+    digest = hashlib.sha256(Path(__file__).read_bytes())
+    for path in sorted(sources):
+        digest.update(path.relative_to(root).as_posix().encode() + b"\0" + path.read_bytes())
+    key, kept = digest.hexdigest(), root / ".cache" / "where" / f"{name}.json"
+    with contextlib.suppress(OSError, ValueError):
+        stored = json.loads(kept.read_text(encoding="utf-8"))
+        if stored["key"] == key:
+            return stored["data"]
+    data = compute()
+    with contextlib.suppress(OSError):
+        kept.parent.mkdir(parents=True, exist_ok=True)
+        partial = kept.with_name(f"{kept.name}.{os.getpid()}.partial")
+        partial.write_text(json.dumps({"key": key, "data": data}), encoding="utf-8")
+        os.replace(partial, kept)           # processes asking at once never read half a file
+    return data
+
+
 @functools.cache
 def _operator_mutant_functions(root: Path) -> tuple[dict[str, frozenset[str]], dict[str, int]]:
     """Per ID, the functions ("file:function") its operator mutants lie in, and their number;
-    once a process (generating the population parses every file of the reference)."""
+    generating the population parses every file of the reference, so the answer is kept for
+    the content of the reference and of the mutation package (:func:`_kept`)."""
     from conformance.mutation.operator_mutants import generate
-    functions: dict[str, set[str]] = {}
-    counts: dict[str, int] = {}
-    for generated in generate(root):
-        for algorithm in generated.algorithms:
-            functions.setdefault(algorithm, set()).add(
-                f"{generated.file}:{generated.function.split('.')[0]}")
-            counts[algorithm] = counts.get(algorithm, 0) + 1
-    return {a: frozenset(f) for a, f in functions.items()}, counts
+
+    def compute():
+        functions: dict[str, set[str]] = {}
+        counts: dict[str, int] = {}
+        for generated in generate(root):
+            for algorithm in generated.algorithms:
+                functions.setdefault(algorithm, set()).add(
+                    f"{generated.file}:{generated.function.split('.')[0]}")
+                counts[algorithm] = counts.get(algorithm, 0) + 1
+        return {"functions": {a: sorted(f) for a, f in functions.items()}, "counts": counts}
+    sources = [p for folder in ("reference_impl", "conformance/mutation")
+               for p in (root / folder).rglob("*") if p.is_file() and p.suffix != ".pyc"]
+    data = _kept("operator_mutant_functions", sources, root, compute)
+    return {a: frozenset(f) for a, f in data["functions"].items()}, data["counts"]
 
 
 def _module_file(module: str) -> str:
@@ -116,18 +149,23 @@ def _tests_by_id(wanted, functions, root: Path) -> dict[str, set[str]]:
 @functools.cache
 def _test_index(root: Path) -> tuple[tuple[str, str, frozenset[str]], ...]:
     """``(path::name, its string constants joined, the names it calls)`` of every test function
-    under ``tests/``; once a process (parsing the suite's files is the scan's cost). The
-    strings are joined with NUL, which no ID holds, so that an ID found in the joined text is
-    an ID found in one of the strings."""
-    index = []
-    for path in sorted((root / "tests").rglob("test_*.py")):
-        if any(part in NOT_TESTS or part.startswith(".")
-               for part in path.relative_to(root / "tests").parts[:-1]):
-            continue
-        relative = path.relative_to(root).as_posix()
-        for test, strings, called in _test_functions(path.read_text()):
-            index.append((f"{relative}::{test}", "\0".join(sorted(strings)), frozenset(called)))
-    return tuple(index)
+    under ``tests/``; parsing the suite's files is the scan's cost, so the index is kept for
+    their content (:func:`_kept`). The strings are joined with NUL, which no ID holds, so that
+    an ID found in the joined text is an ID found in one of the strings."""
+    paths = [path for path in sorted((root / "tests").rglob("test_*.py"))
+             if not any(part in NOT_TESTS or part.startswith(".")
+                        for part in path.relative_to(root / "tests").parts[:-1])]
+
+    def compute():
+        index = []
+        for path in paths:
+            relative = path.relative_to(root).as_posix()
+            for test, strings, called in _test_functions(path.read_text()):
+                index.append([f"{relative}::{test}", "\0".join(sorted(strings)),
+                              sorted(called)])
+        return index
+    return tuple((test, strings, frozenset(called))
+                 for test, strings, called in _kept("test_index", paths, root, compute))
 
 
 def function_line(function: str, root: Path = ROOT) -> int | None:

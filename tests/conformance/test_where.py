@@ -124,3 +124,20 @@ def test_test_index_leaves_out_pytest_temporary_folders(tmp_path):
         (tmp_path / folder / "test_lines.py").write_text(body)
     assert [test for test, _, _ in _test_index(tmp_path)] == [
         "tests/reference_impl/test_lines.py::test_names_it"]
+
+
+def test_test_index_kept_for_the_content_of_the_tests(tmp_path):
+    """The index is kept on disk under the digest of the test files: read back while they are
+    unchanged, made again when one changes (a stale index would list a test's old IDs)."""
+    from conformance.where import _test_index
+    tests = tmp_path / "tests"
+    tests.mkdir()
+    (tests / "test_a.py").write_text('def test_one():\n    assert "LINE-02"\n')
+    first = _test_index.__wrapped__(tmp_path)
+    assert (tmp_path / ".cache" / "where" / "test_index.json").is_file()
+    assert _test_index.__wrapped__(tmp_path) == first
+    (tests / "test_a.py").write_text('def test_one():\n    assert "CIRC-01"\n')
+    [(test, strings, _)] = _test_index.__wrapped__(tmp_path)
+    assert test == "tests/test_a.py::test_one" and strings == "CIRC-01"
+    (tmp_path / ".cache" / "where" / "test_index.json").write_text("{")    # damaged: made again
+    assert _test_index.__wrapped__(tmp_path)[0][1] == "CIRC-01"
