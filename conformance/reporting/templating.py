@@ -168,7 +168,10 @@ def _figure(value) -> str:
 ENVIRONMENT = jinja2.Environment(
     loader=jinja2.PackageLoader("conformance.reporting", "templates"),
     autoescape=True, undefined=jinja2.StrictUndefined, keep_trailing_newline=True,
-    extensions=["jinja2.ext.do"])
+    extensions=["jinja2.ext.do"],
+    # The templates are the package's files, which do not change while a report is written:
+    # no check of their modification time at every page (11,000 calls of os.stat a full report).
+    auto_reload=False)
 ENVIRONMENT.filters.update(format_number=format_number, figure=_figure, repr=repr, url=_url,
                            slug=slug, case_slug=case_slug, page_name=page_name,
                            named_page=named_page, family=family, algorithm_title=title)
