@@ -316,11 +316,13 @@ def _searched_spans(row_part, dy, x, top_left, first, end):
         # dy > 0: the bound is the last covered column (first - 1 if none), outwards is +1;
         # dy < 0: the first covered column (end if none), outwards is -1.
         outer = np.where(slope < 0, -1, 1)
+        # A flat edge's crossing (a division by 0: inf or NaN) is replaced just below; an
+        # overflow to inf is clipped to the span like any estimate beyond it.
         with np.errstate(over="ignore", divide="ignore", invalid="ignore"):
             crossing = at + part / slope - 0.5
-        rounded = np.nan_to_num(np.where(outer > 0, np.floor(crossing), np.ceil(crossing)))
-        prefix = outer > 0
-        bound = np.clip(rounded, first - prefix, end - prefix).astype(np.int64)
+            rounded = np.where(outer > 0, np.floor(crossing), np.ceil(crossing))
+            prefix = outer > 0
+            bound = np.clip(rounded, first - prefix, end - prefix).astype(np.int64)
         flat = slope == 0                          # all or nothing along the row
         bound[flat] = np.where(covered(first)[flat], end[flat] - 1, first[flat] - 1)
         bound = _settle(bound, covered, first, end - 1, outer, flat)

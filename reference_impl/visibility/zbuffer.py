@@ -103,6 +103,16 @@ def _depth(lam, i, d):
         lam[0] * i[0] + lam[1] * i[1] + lam[2] * i[2])
 
 
+def _perspective_depth(lam, i):
+    """:func:`_depth` where every d is 1."""
+    return (lam[0] + lam[1] + lam[2]) / (lam[0] * i[0] + lam[1] * i[1] + lam[2] * i[2])
+
+
+def _parallel_depth(lam, d):
+    """:func:`_depth` where every i is 1."""
+    return (lam[0] * d[0] + lam[1] * d[1] + lam[2] * d[2]) / (lam[0] + lam[1] + lam[2])
+
+
 def _weights(lam, i):
     """correct_weights on (3, ...) arrays."""
     scaled = lam * i
@@ -163,11 +173,12 @@ def zbuffer(screen, inv_w, depth_over_w, width: int, height: int, mask=None,
     """
     depth_buffer = np.full(width * height, np.inf)
     triangle_buffer = np.full(width * height, -1, np.int64)
-    carried = (np.asarray(inv_w, np.float64), np.asarray(depth_over_w, np.float64))
-    for pixel, triangle, lam, (w, d) in fragments_by_size(screen, width, height, mask, carried,
-                                                           bounds):
-        # lam, w, d: (3, N), one row per corner (contiguous rows: the fast layout for numpy)
-        depth = _depth(lam, w, d)
+    inv_w, depth_over_w = np.asarray(inv_w, np.float64), np.asarray(depth_over_w, np.float64)
+    carried, depth_of = _depth_form(inv_w, depth_over_w)
+    for pixel, triangle, lam, values in fragments_by_size(screen, width, height, mask, carried,
+                                                          bounds):
+        # lam, values: (3, N), one row per corner (contiguous rows: the fast layout for numpy)
+        depth = depth_of(lam, *values)
         before = depth_buffer[pixel]
         np.minimum.at(depth_buffer, pixel, depth)
         nearest = depth == depth_buffer[pixel]
@@ -182,7 +193,22 @@ def zbuffer(screen, inv_w, depth_over_w, width: int, height: int, mask=None,
         triangle_buffer[pixel] = UNDRAWN
         np.minimum.at(triangle_buffer, pixel, triangle)
     return LazyWeights(depth_buffer.reshape(height, width), triangle_buffer.reshape(height, width),
-                       screen, carried[0])
+                       screen, inv_w)
+
+
+def _depth_form(inv_w, depth_over_w):
+    """The per-corner values a fragment's depth needs, and the function of (lam, *values)
+    that computes it as :func:`_depth` does.
+
+    A perspective projection's d/w is w/w, exactly 1, and a parallel one's 1/w is 1: a product
+    by 1 is exact, so their sums of ``lam_k`` alone are ``_depth``'s sums bit for bit, with one
+    value a corner to hand along with each fragment instead of two.
+    """
+    if np.all(depth_over_w == 1):
+        return (inv_w,), _perspective_depth
+    if np.all(inv_w == 1):
+        return (depth_over_w,), _parallel_depth
+    return (inv_w, depth_over_w), _depth
 
 
 def pixel_weights(screen, inv_w, triangle, pixels, width: int) -> np.ndarray:
