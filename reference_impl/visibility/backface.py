@@ -10,7 +10,7 @@ import numpy as np
 
 from reference_impl.errors import check_faces, finite_array
 
-FACES_PER_BLOCK = 1 << 15      # faces tested at once: 32k x 8 bytes per temporary, in the cache
+FACES_PER_BLOCK = 1 << 12      # faces tested at once: their 384 kB of corners in the cache
 
 
 def front_facing(triangles, centre_of_projection) -> np.ndarray:
@@ -80,17 +80,21 @@ def front_facing_mesh(vertices, faces, centre_of_projection, check_input: bool =
         vertices = finite_array(vertices, "vertices", shape=(None, 3))
         faces = check_faces(faces, len(vertices))
     eye = finite_array(centre_of_projection, "centre_of_projection", shape=(4,))
-    x, y, z = (np.ascontiguousarray(vertices[:, k]) for k in range(3))
+    # A vertex's (x, y, z, 0) is one 32-byte item, which numpy's take copies whole: one cache
+    # line a corner, where a take through each coordinate's column fetches three. Measured on
+    # 1.3M faces: 64 ms by columns, 49 ms by items.
+    padded = np.zeros((len(vertices), 4))
+    padded[:, :3] = vertices
+    items = padded.view(np.dtype((np.void, 32))).reshape(-1)
     corners = np.ascontiguousarray(faces).reshape(-1)       # corner after corner, face by face
     seen = np.empty(len(faces), bool)
     # In blocks: their temporaries stay in the cache and are reused, where those of a whole
-    # fine mesh (tens of MB each) cost a page fault every 4 kB. Each coordinate is gathered for
-    # a block's corners in one take, then read as three (B,) rows (a strided view): a third
-    # faster than three takes through columns of ``faces`` copied first.
+    # fine mesh (tens of MB each) cost a page fault every 4 kB. A block's corners are gathered
+    # in one take, then each coordinate read as a (B,) row (a strided view).
     for start in range(0, len(faces), FACES_PER_BLOCK):
         block = corners[3 * start:3 * (start + FACES_PER_BLOCK)]
-        (x0, x1, x2), (y0, y1, y2), (z0, z1, z2) = (c.take(block).reshape(-1, 3).T
-                                                    for c in (x, y, z))
+        x0, y0, z0, _, x1, y1, z1, _, x2, y2, z2, _ = (
+            items.take(block).view(np.float64).reshape(-1, 12).T)
         ax, ay, az = x1 - x0, y1 - y0, z1 - z0
         bx, by, bz = x2 - x0, y2 - y0, z2 - z0
         # front_facing's products and sum, term by term, in its order
