@@ -329,3 +329,20 @@ def test_zbuffer_degenerate_small_triangle_among_live_ones_equals_simple():
     a, b = zbuffer(screen, ones, ones * 2, 5, 4), zbuffer_simple(screen, ones, ones * 2, 5, 4)
     np.testing.assert_array_equal(a.triangle, b.triangle)
     assert 0 in a.triangle and 2 in a.triangle and 1 not in a.triangle
+
+
+@pytest.mark.parametrize("projection", ["perspective", "parallel", "general"])
+def test_zbuffer_depth_forms_equal_simple(projection):
+    # A perspective projection's d/w is exactly 1 and a parallel one's 1/w is 1: the Z-buffer
+    # then hands one value a corner along with each fragment; the buffers stay the course's.
+    rng = np.random.default_rng(5)
+    screen = _tiny_and_large(rng, 40)
+    values = rng.uniform(0.5, 1.5, (len(screen), 3))
+    ones = np.ones_like(values)
+    inv_w, depth_over_w = {"perspective": (values, ones), "parallel": (ones, values),
+                           "general": (values, values[::-1] * 2)}[projection]
+    simple = zbuffer_simple(screen, inv_w, depth_over_w, 14, 12)
+    vectorised = zbuffer(screen, inv_w, depth_over_w, 14, 12)
+    np.testing.assert_array_equal(vectorised.triangle, simple.triangle)
+    np.testing.assert_array_equal(vectorised.depth, simple.depth)
+    np.testing.assert_array_equal(vectorised.weights, simple.weights)
