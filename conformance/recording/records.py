@@ -141,7 +141,29 @@ an object, got 'x'
     _expect(source, "the file", results, dict, optional=False)
     _expect(source, "run", results.get("run"), dict, optional=False)
     _expect(source, "cases", results.get("cases"), list, optional=False)
-    run = results["run"]
+    check_run(source, results["run"])
+    _check_agreement(source, results.get("agreement"))
+    seen: dict[str, int] = {}
+    for i, record in enumerate(results["cases"]):
+        check_case(source, f"cases[{i}]", record)
+        if record["key"] in seen and unique_keys:
+            raise ResultsError(f"{source}: cases[{i}].key: {_shown(record['key'])} appears "
+                               f"twice (first in cases[{seen[record['key']]}])")
+        seen.setdefault(record["key"], i)
+
+
+def check_run(source: str, run) -> None:
+    """Raise :class:`ResultsError` (one line, naming ``source`` and the field) unless ``run``
+    has the shape of a results file's ``run``: an object, each field of the type the runner
+    writes.
+
+    >>> check_run("results.json", {"oracles": {"vtk": "9.3"}})
+    Traceback (most recent call last):
+    ...
+    conformance.recording.records.ResultsError: results.json: run.oracles.vtk: expected an \
+object, got '9.3'
+    """
+    _expect(source, "run", run, dict, optional=False)
     for name, kind in _RUN_FIELDS.items():
         _expect(source, f"run.{name}", run.get(name), kind)
     for name, info in (run.get("oracles") or {}).items():
@@ -150,18 +172,19 @@ an object, got 'x'
         _expect(source, f"run.changes[{i}]", change, dict, optional=False)
         for field in ("key", "before", "after"):
             _expect(source, f"run.changes[{i}].{field}", change.get(field), str, optional=False)
-    _check_agreement(source, results.get("agreement"))
-    seen: dict[str, int] = {}
-    for i, record in enumerate(results["cases"]):
-        _check_case(source, i, record)
-        if record["key"] in seen and unique_keys:
-            raise ResultsError(f"{source}: cases[{i}].key: {_shown(record['key'])} appears "
-                               f"twice (first in cases[{seen[record['key']]}])")
-        seen.setdefault(record["key"], i)
 
 
-def _check_case(source: str, i: int, record) -> None:
-    where = f"cases[{i}]"
+def check_case(source: str, where: str, record) -> None:
+    """Raise :class:`ResultsError` (one line, naming ``source``, the case as ``where`` and the
+    field) unless ``record`` has the shape of one entry of ``cases``: an object with a string
+    ``key`` and ``status``, every other field of the type the runner writes.
+
+    >>> check_case("results.json", "cases['k']", {"key": "k", "status": "pass", "value": "1"})
+    Traceback (most recent call last):
+    ...
+    conformance.recording.records.ResultsError: results.json: cases['k'].value: expected a \
+finite number or null, got '1'
+    """
     _expect(source, where, record, dict, optional=False)
     for field in _CASE_TEXT:
         _expect(source, f"{where}.{field}", record.get(field), str,
