@@ -399,6 +399,18 @@ def as_run(run: Run | dict, source: str = "results.json") -> Run:
     return run if isinstance(run, Run) else Run.from_json(run, source)
 
 
+def cases_of(results: Results | dict) -> tuple[CaseResult, ...]:
+    """The case results of ``results``: :class:`Results`, or a dict whose ``cases`` are read
+    one by one (a list of cases without a run, as tests and tools build them).
+
+    >>> [case.status for case in cases_of({"cases": [{"key": "k", "status": "fail"}]})]
+    ['fail']
+    """
+    if isinstance(results, Results):
+        return results.cases
+    return tuple(as_case(case, "results.json") for case in results["cases"])
+
+
 def cases_json(cases: Iterable[CaseResult]) -> list[dict]:
     """The JSON objects of ``cases``, in their order.
 
