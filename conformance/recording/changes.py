@@ -8,8 +8,11 @@ from __future__ import annotations
 
 import sqlite3
 
+from conformance.recording.results import Results, Run, as_run, cases_of
 
-def previous_statuses(connection: sqlite3.Connection, run: dict) -> dict[str, str] | None:
+
+def previous_statuses(connection: sqlite3.Connection, run: Run | dict
+                      ) -> dict[str, str] | None:
     """Each case's status in the latest complete run of the store that is not ``run`` (its
     commit and date: a resumed run is the same run), or None when there is none.
 
@@ -25,19 +28,20 @@ def previous_statuses(connection: sqlite3.Connection, run: dict) -> dict[str, st
     >>> previous_statuses(open_store(":memory:"), {"commit": "c", "date": "1"}) is None
     True
     """
+    run = as_run(run)
     row = connection.execute(
         "SELECT id FROM runs WHERE complete = 1 AND kind IN ('conformance', 'history.jsonl') "
         "AND NOT (commit_id = ? AND date = ?) "
         "AND EXISTS (SELECT 1 FROM case_results c WHERE c.run_id = runs.id) "
         "ORDER BY date DESC, id DESC LIMIT 1",
-        (run.get("commit") or "unknown", run.get("date") or "")).fetchone()
+        (run.commit or "unknown", run.date or "")).fetchone()
     if row is None:
         return None
     return dict(connection.execute("SELECT key, status FROM case_results WHERE run_id = ?",
                                    row).fetchall())
 
 
-def changes_since(previous: dict[str, str] | None, results: dict) -> list[dict]:
+def changes_since(previous: dict[str, str] | None, results: Results | dict) -> list[dict]:
     """Cases whose status changed since the previous run's (``previous``: each case's status,
     :func:`previous_statuses`); new cases are not listed.
 
@@ -53,9 +57,9 @@ def changes_since(previous: dict[str, str] | None, results: dict) -> list[dict]:
     if not previous:
         return []
     changes = []
-    for case in results["cases"]:
-        before = previous.get(case["key"])
-        if before and before != case["status"]:
-            changes.append({"key": case["key"], "before": before, "after": case["status"],
-                            "regression": case["status"] in FAILING and before not in FAILING})
+    for case in cases_of(results):
+        before = previous.get(case.key)
+        if before and before != case.status:
+            changes.append({"key": case.key, "before": before, "after": case.status,
+                            "regression": case.status in FAILING and before not in FAILING})
     return changes
