@@ -42,6 +42,15 @@ import os
 import sqlite3
 from pathlib import Path
 
+from conformance.recording.records import ResultsError
+from conformance.recording.results import (
+    CaseResult,
+    Results,
+    Run,
+    as_case,
+    as_results,
+    as_run,
+)
 from conformance.recording.store_benchmarks import import_benchmarks
 from conformance.recording.store_schema import (
     SCHEMA_VERSION,
@@ -176,39 +185,48 @@ def _rebuild(connection: sqlite3.Connection, out_dir: Path, report=None):
     import_history_jsonl(connection, out_dir / "history.jsonl", report)
 
 
-def _readable_results(path: Path) -> dict | None:
-    """``path``'s content when it is a run's results whose cases can be recorded, else None."""
+def _readable_results(path: Path) -> Results | None:
+    """``path``'s content when it is a run's results, with those of its cases that can be
+    read (:class:`conformance.recording.results.CaseResult`), else None."""
     try:
         results = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, ValueError):
+        run = as_run(results["run"])
+        cases = results["cases"]
+    except (OSError, ValueError, KeyError, TypeError):
         return None
-    if not (isinstance(results, dict) and isinstance(results.get("run"), dict)
-            and isinstance(results.get("cases"), list)):
+    if not isinstance(cases, list):
         return None
-    cases = [c for c in results["cases"] if isinstance(c, dict) and isinstance(c.get("key"), str)
-             and isinstance(c.get("status"), str)]
-    return {**results, "cases": cases}
+    readable = []
+    for case in cases:
+        try:
+            readable.append(as_case(case))
+        except ResultsError:        # a damaged case is left out, the others rebuilt
+            continue
+    return Results(run=run, cases=tuple(readable))
 
 
-def begin_run(connection: sqlite3.Connection, run: dict, kind: str = "conformance") -> int:
-    """Record a run's metadata (``results["run"]``) and return its id; the run is incomplete.
+def begin_run(connection: sqlite3.Connection, run: Run | dict, kind: str = "conformance"
+              ) -> int:
+    """Record a run's metadata (:class:`conformance.recording.results.Run`, or its JSON) and
+    return its id; the run is incomplete.
 
-    ``run["oracles"]`` maps each oracle to ``{"available", "reason"}``; the reason of an
+    ``run.oracles`` maps each oracle to ``{"available", "reason"}``; the reason of an
     available oracle is its version string, kept as such.
     """
-    machine = run.get("machine") or {}
+    run = as_run(run)
+    machine = run.machine or {}
     with connection:
         cursor = connection.execute(
             "INSERT INTO runs (kind, commit_id, date, hostname, platform, python, cpu_count, "
             "duration_s) VALUES (?, ?, ?, ?, ?, ?, ?, ?)",
-            (kind, run.get("commit") or "unknown", run.get("date") or "", machine.get("hostname"),
+            (kind, run.commit or "unknown", run.date or "", machine.get("hostname"),
              machine.get("platform"), machine.get("python"), machine.get("cpu_count"),
-             run.get("duration_s")))
+             run.duration_s))
         run_id = inserted_id(cursor)
         connection.executemany(
             "INSERT INTO run_oracles (run_id, oracle, available, version) VALUES (?, ?, ?, ?)",
             [(run_id, name, int(bool(status.get("available"))), status.get("reason"))
-             for name, status in (run.get("oracles") or {}).items()])
+             for name, status in (run.oracles or {}).items()])
     return run_id
 
 
@@ -229,28 +247,30 @@ def record_oracle(connection: sqlite3.Connection, run_id: int, name: str, status
             (run_id, name, int(bool(status.get("available"))), status.get("reason")))
 
 
-def record_case(connection: sqlite3.Connection, run_id: int, record: dict):
-    """Record one case of a run (a ``results.json`` case entry), in one transaction.
+def record_case(connection: sqlite3.Connection, run_id: int, record: CaseResult | dict):
+    """Record one case of a run (:class:`conformance.recording.results.CaseResult`, or a
+    ``results.json`` case entry), in one transaction.
 
     Called once a case (the runner may call it as each case ends) or by :func:`record_results`;
     recording the same key twice replaces the first record.
     """
-    value, text = json_number(record.get("value"))
-    criterion = record.get("criterion")
-    rows = [(run_id, record["key"], kind, name, *json_number(v))
-            for kind, field in (("metric", "metrics"), ("rule", "rules"))
-            for name, v in (record.get(field) or {}).items()]
+    record = as_case(record)
+    value, text = json_number(record.value)
+    criterion = record.criterion
+    rows = [(run_id, record.key, kind, name, *json_number(v))
+            for kind, values in (("metric", record.metrics), ("rule", record.rules))
+            for name, v in (values or {}).items()]
     with connection:
         connection.execute("DELETE FROM case_metrics WHERE run_id = ? AND key = ?",
-                           (run_id, record["key"]))
+                           (run_id, record.key))
         connection.execute(
             "INSERT OR REPLACE INTO case_results (run_id, key, algorithm, oracle, scene, metric, "
             "status, value, value_text, criterion, seconds, reason) "
             "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
-            (run_id, record["key"], record.get("algorithm"), record.get("oracle"),
-             record.get("scene"), record.get("metric"), record["status"], value, text,
-             json.dumps(criterion) if criterion is not None else None, record.get("seconds"),
-             record.get("reason")))
+            (run_id, record.key, record.algorithm, record.oracle, record.scene, record.metric,
+             record.status, value, text,
+             json.dumps(criterion) if criterion is not None else None, record.seconds,
+             record.reason))
         connection.executemany(
             "INSERT INTO case_metrics (run_id, key, kind, name, value, value_text) "
             "VALUES (?, ?, ?, ?, ?, ?)", rows)
@@ -263,12 +283,14 @@ def finish_run(connection: sqlite3.Connection, run_id: int, duration_s: float | 
                            "WHERE id = ?", (duration_s, run_id))
 
 
-def record_results(connection: sqlite3.Connection, results: dict) -> int:
-    """Record a whole run (the content of ``results.json``); return the run's id."""
-    run_id = begin_run(connection, results["run"])
-    for record in results.get("cases", []):
+def record_results(connection: sqlite3.Connection, results: Results | dict) -> int:
+    """Record a whole run (:class:`conformance.recording.results.Results`, or the content of
+    ``results.json``); return the run's id."""
+    results = as_results(results)
+    run_id = begin_run(connection, results.run)
+    for record in results.cases:
         record_case(connection, run_id, record)
-    finish_run(connection, run_id, results["run"].get("duration_s"))
+    finish_run(connection, run_id, results.run.duration_s)
     return run_id
 
 
@@ -320,7 +342,7 @@ def import_history_jsonl(connection: sqlite3.Connection, path: Path, report=None
     return len(run_ids)
 
 
-def record_run(out_dir: Path, results: dict, benchmarks_dir: Path | None = None) -> int:
+def record_run(out_dir: Path, results: Results | dict, benchmarks_dir: Path | None = None) -> int:
     """What ``conformance run`` does once its cases are done: the store under ``out_dir`` gets
     the folder's ``history.jsonl`` of before the store (once), this run, and every saved
     benchmark file not imported yet. Returns this run's id."""
