@@ -73,18 +73,21 @@ def _run_locked(args) -> int:
     if args.no_report:
         print(_summary(counts))
         return 1 if any(counts[s] for s in FAILING) else 0
-    index = _publish(args, results)
+    index, published = _publish(args, results)
     _record(args, results)           # the run itself is in the store already, case by case
     from reference_impl.errors import one_line
-    for change in results["run"]["changes"]:
+    for change in published.run.changes or []:
         print(one_line(f"{'REGRESSION' if change['regression'] else 'changed'}: "
                        f"{change['key']} {change['before']} -> {change['after']}"))
     return _verdict(args, counts, index, _summary(counts))
 
 
 def _tally(results) -> dict[str, int]:
-    """How many cases of ``results`` have each status."""
-    return {s: sum(c["status"] == s for c in results["cases"]) for s in STATUSES}
+    """How many cases of ``results`` (:class:`conformance.recording.results.Results`, or its
+    JSON) have each status."""
+    from conformance.recording.results import cases_of
+    cases = cases_of(results)
+    return {s: sum(c.status == s for c in cases) for s in STATUSES}
 
 
 def _summary(counts) -> str:
@@ -92,22 +95,26 @@ def _summary(counts) -> str:
     return ", ".join(f"{n} {s}" for s, n in counts.items() if n)
 
 
-def _publish(args, results) -> Path:
+def _publish(args, results):
     """The run's changes since the previous run in the folder's store, its report and its JUnit
-    file; the path of the report's index page."""
+    file; the path of the report's index page and the results with their changes
+    (:class:`conformance.recording.results.Results`)."""
     from conformance.recording.changes import changes_since, previous_statuses
     from conformance.recording.junit import write_junit
+    from conformance.recording.results import as_results
     from conformance.recording.store import open_folder_store
     from conformance.reporting.report import write_report
+    results = as_results(results)
     connection = open_folder_store(args.out)
     try:
-        previous = previous_statuses(connection, results["run"])
+        previous = previous_statuses(connection, results.run)
     finally:
         connection.close()
-    results["run"]["changes"] = changes_since(previous, results)
-    index = write_report(results, args.out)
+    results = results.updated(run=results.run.updated(
+        changes=changes_since(previous, results)))
+    index = write_report(results.to_json(), args.out)
     write_junit(results, args.out / "conformance-junit.xml")
-    return index
+    return index, results
 
 
 def _verdict(args, counts, index, summary: str) -> int:
@@ -249,5 +256,5 @@ def _merge_locked(args) -> int:
         return error(str(exc))
     counts = _tally(results)
     record_run(args.out, results, args.benchmarks)    # the shards ran without a store
-    index = _publish(args, results)
+    index, _ = _publish(args, results)
     return _verdict(args, counts, index, f"merged {len(args.shards)} shards: " + _summary(counts))

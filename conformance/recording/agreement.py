@@ -20,6 +20,7 @@ from __future__ import annotations
 import contextlib
 import os
 import zipfile
+from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
@@ -28,6 +29,7 @@ import numpy as np
 from conformance.judging.statuses import JUDGED
 from conformance.judging.triangulation import describe, key_matrix, key_splits
 from conformance.recording.records import case_slug
+from conformance.recording.results import CaseResult, as_case
 from reference_impl.framebuffer import RenderResult
 
 FOLDER = "agreement"            # under the run's output folder
@@ -163,16 +165,17 @@ def oracle_sides(agreement: dict, oracle: str) -> list[dict]:
             if any(oracle in camp for camp in split["camps"][1:])]
 
 
-def run_agreement(folder: Path, cases: list[dict]) -> dict[str, dict]:
+def run_agreement(folder: Path, cases: Iterable[CaseResult | dict]) -> dict[str, dict]:
     """Per scene, :func:`scene_agreement` of the renders saved under ``folder`` whose oracle's
-    cases of that scene ``cases`` (a run's records) judged, with the reference's; a scene with
-    no such oracle, or without the reference's render, is left out. A render of another size
+    cases of that scene ``cases`` (a run's records, :class:`CaseResult` or their JSON) judged,
+    with the reference's; a scene with no such oracle, or without the reference's render, is
+    left out. A render of another size
     than the reference's is left out and named under ``left_out``.
 
     >>> run_agreement(Path("no/such/folder"), [])
     {}
     """
-    judged = {(c.get("scene"), c.get("oracle")) for c in cases if c.get("status") in JUDGED}
+    judged = {(c.scene, c.oracle) for c in map(as_case, cases) if c.status in JUDGED}
     found = {}
     for scene, by_renderer in sorted(load_renders(folder).items()):
         reference = by_renderer.get(REFERENCE)

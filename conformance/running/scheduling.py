@@ -23,6 +23,8 @@ from pathlib import Path
 from queue import SimpleQueue
 from typing import Any
 
+from conformance.recording.results import CaseResult, Results
+
 
 def case_order(item) -> tuple[str, str, str]:
     """The one order of cases and of their records: oracle, then algorithm ID, then key.
@@ -182,51 +184,49 @@ def run_queues(cases, run_case, workers: int, on_record, on_start=None,
         raise
 
 
-def merge_results(folders, out: Path) -> dict:
+def merge_results(folders, out: Path) -> Results:
     """One run from the ``results.json`` of its shards (each folder one shard), with images.
 
     The shards must come from one commit, hold each case once and, when they say which shard
     they are, make up all n of them. The merged run keeps the first shard's machine, the union
     of the oracles' availability, the latest date and, as its duration, the longest shard's
-    (the wall time of the CI matrix); ``run["shards"]`` lists each shard's own. Images are
+    (the wall time of the CI matrix); ``run.shards`` lists each shard's own. Images are
     copied under ``out/images`` where the records' relative paths expect them, the saved
     renders under ``out/agreement``, and the agreement across oracles is computed from their
     union (``conformance.recording.agreement``: a scene whose oracles ran in different shards).
     Raises ``ValueError`` with one line on any inconsistency.
     """
-    runs: list[tuple[Path, dict]] = []
-    cases: list[dict] = []
+    runs: list[tuple[Path, Results]] = []
+    cases: list[CaseResult] = []
     seen: dict[str, Path] = {}
     for folder in map(Path, folders):
-        from conformance.recording.records import read_results
-        results = read_results(folder / "results.json")    # a ValueError naming the field
-        shard_cases_ = results["cases"]
-        for record in shard_cases_:
-            if record["key"] in seen:
-                raise ValueError(f"case {record['key']} is in two shards: {seen[record['key']]} "
+        results = Results.load(folder / "results.json")    # a ValueError naming the field
+        for record in results.cases:
+            if record.key in seen:
+                raise ValueError(f"case {record.key} is in two shards: {seen[record.key]} "
                                  f"and {folder}")
-            seen[record["key"]] = folder
+            seen[record.key] = folder
         runs.append((folder, results))
-        cases += shard_cases_
+        cases += results.cases
     if not runs:
         raise ValueError("no shard to merge")
-    commits = sorted({results["run"].get("commit") for _, results in runs})
+    commits = sorted({results.run.commit for _, results in runs}, key=str)
     if len(commits) > 1:
         raise ValueError(f"the shards come from different commits: {', '.join(map(str, commits))}")
-    _check_complete([results["run"].get("shard") for _, results in runs])
+    _check_complete([results.run.shard for _, results in runs])
     first = runs[0][1]
     oracles: dict[str, dict] = {}
     for _, results in runs:
-        for name, status in results["run"].get("oracles", {}).items():
+        for name, status in (results.run.oracles or {}).items():
             oracles.setdefault(name, status)
-    run = {**first["run"], "oracles": dict(sorted(oracles.items())),
-           "date": max(results["run"]["date"] for _, results in runs),
-           "duration_s": max(results["run"]["duration_s"] for _, results in runs),
-           "shards": [{"folder": str(folder), "shard": results["run"].get("shard"),
-                       "duration_s": results["run"]["duration_s"],
-                       "machine": results["run"].get("machine")} for folder, results in runs]}
-    run.pop("shard", None)
-    merged = {**first, "run": run, "cases": sorted(cases, key=case_order)}
+    run = first.run.updated(
+        oracles=dict(sorted(oracles.items())),
+        date=max(results.run.date or "" for _, results in runs),
+        duration_s=max(results.run.duration_s or 0 for _, results in runs),
+        shards=[{"folder": str(folder), "shard": results.run.shard,
+                 "duration_s": results.run.duration_s,
+                 "machine": results.run.machine} for folder, results in runs]).without("shard")
+    ordered = tuple(sorted(cases, key=case_order))
     out.mkdir(parents=True, exist_ok=True)
     from conformance.recording.agreement import FOLDER, run_agreement
     for folder, _ in runs:
@@ -235,9 +235,9 @@ def merge_results(folders, out: Path) -> dict:
                 shutil.copytree(folder / part, out / part, dirs_exist_ok=True)
     # Each shard saw some oracles of a scene: the agreement is computed again from the union of
     # their saved renders (the reference's, the same in every shard, once).
-    merged["agreement"] = run_agreement(out / FOLDER, merged["cases"])
-    from conformance.recording.records import write_results
-    write_results(merged, out / "results.json")
+    merged = first.updated(run=run, cases=ordered,
+                           agreement=run_agreement(out / FOLDER, ordered))
+    merged.write(out / "results.json")
     return merged
 
 

@@ -138,10 +138,10 @@ def test_merge_results_agreement_from_the_union_of_the_shards_renders(tmp_path):
                                                      "opengl": mesa}},
                            [_record("m", "cube", "mitsuba"), _record("o", "cube", "opengl")])
     merged = merge_results([first, second], tmp_path / "out")
-    assert [s["line"] for s in merged["agreement"]["cube"]["splits"]] == [
+    assert [s["line"] for s in merged.agreement["cube"]["splits"]] == [
         "pyrender, vtk and opengl against reference and mitsuba, 1 px"]
     written = json.loads((tmp_path / "out" / "results.json").read_text())
-    assert written["agreement"] == merged["agreement"]
+    assert written["agreement"] == merged.agreement
 
 
 def test_check_results_malformed_agreement_names_the_field():
