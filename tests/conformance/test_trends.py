@@ -227,6 +227,7 @@ def _run_with_render_times(out, commit, date, reference, oracle):
               "details": {"render_seconds": {"reference": r, "oracle": oracle}}}
              for n, r in enumerate(reference)]
     cases.append({"key": "hsr-07-vtk-cube-again", "scene": "cube", "oracle": "vtk",
+                  "status": "pass",
                   "details": {"render_seconds": {"reference": 9.0, "oracle": 9.0}}})
     store.finish(run, cases)
     store.finish(run, cases)                    # a resumed run: recorded once
