@@ -12,8 +12,10 @@ that the cache's key holds fixed.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from typing import Any
+
+from conformance.recording.results import CaseResult, as_case
 
 
 def timed(call: Callable[[], Any], oracle=None) -> tuple[Any, float | None]:
@@ -31,27 +33,28 @@ def timed(call: Callable[[], Any], oracle=None) -> tuple[Any, float | None]:
     return result, measured
 
 
-def render_rounds(cases: list[dict]) -> dict[tuple[str, str], list[float]]:
-    """The benchmark rounds of a run's records: ``("render SCENE", side)`` -> seconds, side
+def render_rounds(cases: Iterable[CaseResult | dict]) -> dict[tuple[str, str], list[float]]:
+    """The benchmark rounds of a run's records (:class:`CaseResult`, or their JSON):
+    ``("render SCENE", side)`` -> seconds, side
     ``reference`` (every oracle worker's round of the scene) or ``oracle:NAME``, from the
     ``render_seconds`` of the records' details (the same in every case of a scene and oracle).
 
-    >>> rounds = render_rounds([{"scene": "cube", "oracle": "vtk", "details": {
-    ...     "render_seconds": {"reference": 0.02, "oracle": 0.1}}}])
+    >>> rounds = render_rounds([{"key": "k", "status": "pass", "scene": "cube", "oracle": "vtk",
+    ...     "details": {"render_seconds": {"reference": 0.02, "oracle": 0.1}}}])
     >>> rounds[("render cube", "reference")], rounds[("render cube", "oracle:vtk")]
     ([0.02], [0.1])
     """
     rounds: dict[tuple[str, str], list[float]] = {}
     seen = set()
-    for record in cases:
-        timing = (record.get("details") or {}).get("render_seconds")
-        key = (record.get("scene"), record.get("oracle"))
+    for record in map(as_case, cases):
+        timing = (record.details or {}).get("render_seconds")
+        key = (record.scene, record.oracle)
         if not isinstance(timing, dict) or key in seen:
             continue
         seen.add(key)
-        group = f"render {record['scene']}"
+        group = f"render {record.scene}"
         for side, seconds in (("reference", timing.get("reference")),
-                              (f"oracle:{record['oracle']}", timing.get("oracle"))):
+                              (f"oracle:{record.oracle}", timing.get("oracle"))):
             if isinstance(seconds, (int, float)) and seconds > 0:
                 rounds.setdefault((group, side), []).append(float(seconds))
     return rounds

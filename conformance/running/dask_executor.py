@@ -44,6 +44,7 @@ from typing import Any, NamedTuple
 
 from conformance.judging.statuses import CRASH, SKIPPED
 from conformance.judging.verdict import Verdict
+from conformance.recording.results import CaseResult
 from conformance.registry import Case, find_case, import_case_modules
 from conformance.running.execution import case_record
 from conformance.running.executor import CaseOutcome, CircuitBreaker, LocalExecutor, check_timeout
@@ -124,7 +125,7 @@ def refusal(mine: dict, theirs: dict | BaseException) -> str | None:
 class GroupResult(NamedTuple):
     """What a group of cases sends back from its Dask worker."""
 
-    records: list[dict]
+    records: list[CaseResult | dict]
     oracles: dict[str, dict]
     files: dict[str, bytes]         # path under the run's folder -> content (images, renders)
 

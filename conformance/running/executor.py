@@ -31,6 +31,7 @@ from typing import Any, NamedTuple, Protocol, TypeVar
 
 from conformance.judging.statuses import SKIPPED
 from conformance.judging.verdict import Verdict
+from conformance.recording.results import CaseResult, as_case
 from conformance.registry import Case
 from conformance.running.execution import case_record
 from conformance.running.workers import InProcessOracle, OracleWorker
@@ -64,8 +65,8 @@ Outcome = TypeVar("Outcome")
 class CaseOutcome(NamedTuple):
     """What the executor hands back for one case."""
 
-    record: dict
-    """The case's JSON record (:func:`conformance.running.execution.case_record`)."""
+    record: CaseResult | dict
+    """The case's record (:func:`conformance.running.execution.case_record`)."""
     oracle: dict | None = None
     """What the oracle's start-up learned, when this case's start learned it."""
     opened: str | None = None
@@ -79,7 +80,7 @@ class Executor(Protocol):
     """Each oracle's availability as its first start found it (available, reason, startup_s)."""
 
     def run_cases(self, cases: Sequence[Case], on_outcome: Callable[[Case, CaseOutcome], None],
-                  *, kept: Mapping[str, dict] | None = None,
+                  *, kept: Mapping[str, CaseResult] | None = None,
                   stop: Callable[[dict], bool] = lambda record: False,
                   on_start: Callable[[Case], None] | None = None) -> None:
         """Run ``cases`` (each oracle's in :func:`conformance.running.scheduling.case_order`) and
@@ -206,12 +207,15 @@ class LocalExecutor:
 class CircuitBreaker:
     """Counts each oracle's worker faults in a row; ``after`` of them open its circuit.
 
+    >>> from conformance.recording.results import CaseResult
+    >>> def timed_out(oracle, fault="timeout"):
+    ...     return CaseResult(key="k", status="timeout", oracle=oracle, fault=fault)
     >>> breaker = CircuitBreaker(2)
-    >>> breaker.observe({"oracle": "vtk", "fault": "timeout"}) is None
+    >>> breaker.observe(timed_out("vtk")) is None
     True
-    >>> breaker.observe({"oracle": "vtk", "fault": "timeout"})
+    >>> breaker.observe(timed_out("vtk"))
     'vtk: 2 consecutive timeouts; circuit open'
-    >>> breaker.observe({"oracle": "pyrender", "fault": "crash"}), breaker.is_open("pyrender")
+    >>> breaker.observe(timed_out("pyrender", "crash")), breaker.is_open("pyrender")
     (None, False)
     """
 
@@ -223,9 +227,11 @@ class CircuitBreaker:
     def is_open(self, oracle: str) -> bool:
         return oracle in self.open
 
-    def observe(self, record: dict) -> str | None:
-        """Count one case's record; return the reason when it opens its oracle's circuit."""
-        oracle, fault = record["oracle"], record.get("fault")
+    def observe(self, record: CaseResult | dict) -> str | None:
+        """Count one case's record (:class:`conformance.recording.results.CaseResult`, or its
+        JSON); return the reason when it opens its oracle's circuit."""
+        record = as_case(record)
+        oracle, fault = str(record.oracle), record.fault
         if oracle in self.open or fault == "measurement":    # the harness's fault, not its
             return None
         if not fault:

@@ -18,39 +18,42 @@ from conformance.judging.measurement import Measurement
 from conformance.judging.statuses import SKIPPED
 from conformance.judging.verdict import judge_case
 from conformance.recording import jsonsafe
+from conformance.recording.results import CaseResult
 from conformance.registry import Case
 from conformance.running.execution import json_number
 
 
-def kept_records(path: Path, run: dict, cases: list[Case], progress) -> dict[str, dict]:
+def kept_records(path: Path, run: dict, cases: list[Case], progress) -> dict[str, CaseResult]:
     """The records of ``path`` worth keeping, by key (the module's rule; the doubts are
-    :func:`_doubt`'s); ``run`` takes over the previous run's date, time and oracles."""
-    from conformance.recording.records import ResultsError, read_results
+    :func:`_doubt`'s); ``run`` (the JSON of the run going on) takes over the previous run's
+    date, time and oracles."""
+    from conformance.recording.records import ResultsError
+    from conformance.recording.results import Results
     if not os.path.lexists(path):
         progress(f"resume: no {path} yet; running every case")
         return {}
     try:
-        previous = read_results(path, unique_keys=False)
+        previous = Results.load(path, unique_keys=False)
     except ResultsError as exc:
         progress(f"resume: {exc}; running every case")
         return {}
-    before, records = previous["run"], previous["cases"]
-    if run["commit"] == "unknown" or before.get("commit") != run["commit"]:
-        progress(f"resume: {path} is from commit {before.get('commit')}, not {run['commit']}; "
+    before, records = previous.run, previous.cases
+    if run["commit"] == "unknown" or before.commit != run["commit"]:
+        progress(f"resume: {path} is from commit {before.commit}, not {run['commit']}; "
                  f"running every case")
         return {}
-    if before.get("subject") != run.get("subject"):
-        progress(f"resume: {path} judged {before.get('subject') or 'the reference'}, not "
+    if before.subject != run.get("subject"):
+        progress(f"resume: {path} judged {before.subject or 'the reference'}, not "
                  f"{run.get('subject') or 'the reference'}; running every case")
         return {}
     declared = {c.key: c for c in cases}
     counts: dict[str, int] = {}
     for record in records:
-        counts[record["key"]] = counts.get(record["key"], 0) + 1
+        counts[record.key] = counts.get(record.key, 0) + 1
     kept = {}
     for record in records:
-        key = record["key"]
-        if key not in declared or record.get("status") == SKIPPED \
+        key = record.key
+        if key not in declared or record.status == SKIPPED \
                 or not _same_declaration(declared[key], record):
             continue
         doubt = "its key appears twice" if counts[key] > 1 else _doubt(declared[key], record)
@@ -58,39 +61,38 @@ def kept_records(path: Path, run: dict, cases: list[Case], progress) -> dict[str
             progress(f"resume: {key}: {doubt}; running it again")
         else:
             kept[key] = record
-    run["date"] = before.get("date", run["date"])
-    run["earlier_s"] = float(before.get("duration_s") or 0)
+    run["date"] = before.date if "date" in before.fields else run["date"]
+    run["earlier_s"] = float(before.duration_s or 0)
     # The circuits are opened again by the kept records themselves, replayed in order.
     run["oracles"] = {name: {k: v for k, v in info.items() if k != "circuit"}
-                      for name, info in (before.get("oracles") or {}).items()}
-    run["resumed"] = [*(before.get("resumed") or []), {"date": _now(), "kept": len(kept)}]
+                      for name, info in (before.oracles or {}).items()}
+    run["resumed"] = [*(before.resumed or []), {"date": _now(), "kept": len(kept)}]
     progress(f"resume: keeping {len(kept)} of {len(cases)} cases measured at {run['commit']} "
              f"since {run['date']}")
     return kept
 
 
-def _doubt(case: Case, record: dict) -> str | None:
+def _doubt(case: Case, record: CaseResult) -> str | None:
     """Why ``record`` cannot be kept on a resume, or None: its seal is broken, or the case's
     criterion, judging the values it holds, gives another status or value."""
     from conformance.judging.statuses import JUDGED
-    from conformance.recording.records import seal_problem
-    problem = seal_problem(record)
+    problem = record.seal_problem()
     if problem:
         return problem
-    if record["status"] not in JUDGED:     # a crash, a refusal: no value to judge again
+    if record.status not in JUDGED:     # a crash, a refusal: no value to judge again
         return None
-    measurement = Measurement(_restored(record.get("metrics") or {}),
-                              rules=_restored(record.get("rules") or {}))
+    measurement = Measurement(_restored(record.metrics or {}),
+                              rules=_restored(record.rules or {}))
     try:
         verdict = judge_case(case, measurement)
     except (KeyError, TypeError, ValueError) as exc:
         return f"its values cannot be judged again ({type(exc).__name__}: {exc})"
-    if verdict.status != record["status"]:
+    if verdict.status != record.status:
         return (f"judged again from its values it is {verdict.status}, not "
-                f"{record['status']}")
-    written = _restored({"v": record.get("value"), "v_note": record.get("value_note")})["v"]
+                f"{record.status}")
+    written = _restored({"v": record.value, "v_note": record.note("value")})["v"]
     if not _same_number(verdict.value, written):
-        return (f"its value {record.get('value')!r} is not that of its metric "
+        return (f"its value {record.value!r} is not that of its metric "
                 f"{case.metric} ({verdict.value!r})")
     return None
 
@@ -126,12 +128,12 @@ def _restored(values: dict) -> dict:
     return out
 
 
-def _same_declaration(case: Case, record: dict) -> bool:
+def _same_declaration(case: Case, record: CaseResult) -> bool:
     def strict(value):
         return json.loads(jsonsafe.dumps(value))
-    expect = record.get("expect") or []
-    return (record.get("metric") == case.metric
-            and record.get("criterion") == strict(case.criterion.to_json())
+    expect = record.expect or []
+    return (record.metric == case.metric
+            and record.criterion == strict(case.criterion.to_json())
             and [(c.get("metric"), c.get("criterion")) for c in expect]
             == [(key, strict(criterion.to_json())) for key, criterion in case.expect])
 

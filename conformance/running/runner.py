@@ -42,8 +42,8 @@ from datetime import datetime, timezone
 from pathlib import Path
 from types import ModuleType
 
-from conformance.judging.statuses import FAILING
-from conformance.recording.records import RESULTS_NAME, seal, write_results
+from conformance.recording.records import RESULTS_NAME
+from conformance.recording.results import CaseResult, Results, as_case, as_run
 from conformance.registry import all_cases, import_case_modules
 from conformance.running.executor import Executor, LocalExecutor
 from reference_impl.errors import one_line
@@ -210,8 +210,12 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float | None = None,
             # The renders saved by an earlier run (another commit, another selection) must not
             # stand in for this run's; a resume keeps them with the records measured beside them.
             shutil.rmtree(renders_dir, ignore_errors=True)
-        records: list[dict] = []
-        results = {"schema": 1, "run": run, "cases": records}
+        # The run going on is its JSON (run_metadata's, updated as cases end), written as a
+        # Run with the records so far each time results.json is written.
+        records: list[CaseResult] = []
+
+        def results_now(agreement: dict | None = None) -> Results:
+            return Results(schema=1, run=as_run(run), cases=tuple(records), agreement=agreement)
         store = _Store(out_dir, run, resumed="resumed" in run) if history else None
         earlier = run.pop("earlier_s", 0.0)     # the interrupted runs' time, on a resume
         # When results.json was last rewritten (never yet: the first record is written at
@@ -219,15 +223,15 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float | None = None,
         written: list[float | None] = [None, 0.0]
 
         def record_case(case, outcome):  # one at a time, whichever queue finished it
-            record = outcome.record
+            record = as_case(outcome.record)
             if case.key not in kept:
-                seal(record)            # its checksum: an edit of results.json is seen
+                record = record.sealed()    # its checksum: an edit of results.json is seen
             learned = {case.oracle: outcome.oracle} if outcome.oracle else {}
             # By name, not by which queue answered first: the report's columns stay put.
             run["oracles"] = dict(sorted({**run["oracles"], **learned}.items()))
             if outcome.opened:
                 run["oracles"].setdefault(case.oracle, {})["circuit"] = outcome.opened
-            insert_record(results["cases"], record)
+            insert_record(records, record)
             run["duration_s"] = round(earlier + time.perf_counter() - started, 2)
             if store is not None:       # first: a resume replaces what results.json lacks
                 store.record(record, run["oracles"])
@@ -237,21 +241,21 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float | None = None,
                 # time once the file is large (and after any fault), loses at most that much
                 # of an interrupted run, which --resume then measures again.
                 last, took = written
-                if last is None or record.get("fault") or time.perf_counter() - last >= max(
+                if last is None or record.fault or time.perf_counter() - last >= max(
                         RESULTS_WRITE_INTERVAL_S, (took or 0.0) * WRITE_SHARE):
                     began = time.perf_counter()
-                    write_results(results, out_dir / RESULTS_NAME)
+                    results_now().write(out_dir / RESULTS_NAME)
                     written[:] = [time.perf_counter(), time.perf_counter() - began]
-                finished(case, progress_line(len(results["cases"]), len(cases), record))
+                finished(case, progress_line(len(records), len(cases), record))
             if outcome.opened:
                 progress(f"{outcome.opened}: the remaining {case.oracle} cases are skipped")
         try:
             executor.run_cases(cases, record_case, kept=kept,
                                on_start=getattr(progress, "started", None),
                                stop=lambda record: stop_on_failure and
-                               record["status"] in FAILING)
-            results["agreement"] = agreement.run_agreement(renders_dir, records)
-            write_results(results, out_dir / RESULTS_NAME)
+                               as_case(record).failing)
+            results = results_now(agreement.run_agreement(renders_dir, records))
+            results.write(out_dir / RESULTS_NAME)
             if store is not None:
                 store.finish(run, records)
             if oracle_cache is not None:
@@ -260,7 +264,9 @@ def run_all(out_dir: Path, oracle_names=None, timeout: float | None = None,
         finally:
             if store is not None:
                 store.close()
-    return results
+    # The JSON of the results: the command line, the mutation run and the tests read it as
+    # results.json reads.
+    return results.to_json()
 
 
 class _Store:
@@ -279,7 +285,7 @@ class _Store:
         self.run_id = row[0] if resumed and row else begin_run(self.connection, run)
         self.oracles: dict[str, dict] = {}
 
-    def record(self, record: dict, oracles: dict):
+    def record(self, record: CaseResult, oracles: dict):
         from conformance.recording.store import record_case, record_oracle
         for name, info in oracles.items():
             if self.oracles.get(name) != info:
@@ -287,7 +293,7 @@ class _Store:
                 self.oracles[name] = dict(info)
         record_case(self.connection, self.run_id, record)
 
-    def finish(self, run: dict, cases: list[dict]):
+    def finish(self, run: dict, cases: list[CaseResult]):
         """The run complete, and its render times as benchmark rounds (once a run: a resumed
         run's are not recorded twice), which ``trends.html`` and ``--fail-on-regression``
         read with pytest-benchmark's."""
@@ -308,20 +314,28 @@ class _Store:
         self.connection.close()
 
 
-def progress_line(done: int, total: int, record: dict) -> str:
-    value = record["value"]
+def progress_line(done: int, total: int, record: CaseResult) -> str:
+    """The console's line for one case's record, the ``done``-th of ``total``.
+
+    >>> progress_line(3, 12, CaseResult(key="k", status="pass", algorithm="MATH-01",
+    ...               oracle="numpy", scene="identity", metric="max_abs", value=0.0,
+    ...               criterion={"text": "<= 1e-12"}, reason="", seconds=0.01)).split()
+    ['[', '3/12]', 'pass', 'MATH-01', 'numpy', 'identity', 'max_abs', '=', '0', '(<=', '1e-12)', \
+'0.01s']
+    """
+    value = record.value
     if value is None:
         shown = ""
     elif isinstance(value, float):
-        shown = f"{record['metric']} = {value:.4g}"
+        shown = f"{record.metric} = {value:.4g}"
     else:
-        shown = f"{record['metric']} = {value}"
-    bound = f" ({record['criterion']['text']})" if shown else ""
+        shown = f"{record.metric} = {value}"
+    bound = f" ({record.criterion_text})" if shown else ""
     # Control characters escaped first, so that the cut never splits an escape's meaning.
-    reason = f"  [{one_line(record['reason'], 90)}]" if record["reason"] else ""
-    return (f"[{done:>{len(str(total))}}/{total}] {record['status']:<16} {record['algorithm']:<8} "
-            f"{record['oracle']:<9} {one_line(record['scene'], 28):<28} {shown}{bound} "
-            f"{record['seconds']:.2f}s{reason}")
+    reason = f"  [{one_line(record.reason, 90)}]" if record.reason else ""
+    return (f"[{done:>{len(str(total))}}/{total}] {record.status:<16} {record.algorithm:<8} "
+            f"{record.oracle:<9} {one_line(str(record.scene), 28):<28} {shown}{bound} "
+            f"{record.seconds or 0:.2f}s{reason}")
 
 
 # Seconds between two rewrites of results.json during a run (see run_all): measured, a
