@@ -44,7 +44,7 @@ from typing import Any, NamedTuple
 
 from conformance.judging.statuses import CRASH, SKIPPED
 from conformance.judging.verdict import Verdict
-from conformance.recording.results import CaseResult
+from conformance.recording.results import CaseResult, as_case
 from conformance.registry import Case, find_case, import_case_modules
 from conformance.running.execution import case_record
 from conformance.running.executor import CaseOutcome, CircuitBreaker, LocalExecutor, check_timeout
@@ -125,7 +125,7 @@ def refusal(mine: dict, theirs: dict | BaseException) -> str | None:
 class GroupResult(NamedTuple):
     """What a group of cases sends back from its Dask worker."""
 
-    records: list[CaseResult | dict]
+    records: list[CaseResult]
     oracles: dict[str, dict]
     files: dict[str, bytes]         # path under the run's folder -> content (images, renders)
 
@@ -167,7 +167,7 @@ def run_group(token: str, keys: list[tuple[str, str]], options: dict) -> GroupRe
         from conformance.running.subject import subject_environment
         with subject_environment(run.subject):    # what the oracle workers started now inherit
             run.executor.run_cases(cases, lambda case, outcome: outcomes.append(outcome))
-        return GroupResult([outcome.record for outcome in outcomes],
+        return GroupResult([as_case(outcome.record) for outcome in outcomes],
                            dict(run.executor.oracles), _taken(run.scratch))
 
 
@@ -295,8 +295,8 @@ class DaskExecutor:
             result = future.result()
         except Exception as exc:    # the group could not be run: every case a crash, why
             reason = f"the Dask task was lost ({type(exc).__name__}: {exc})"
-            result = GroupResult([dict(case_record(case, Verdict(CRASH, None, reason)),
-                                       fault=CRASH) for case in members], {}, {})
+            result = GroupResult([case_record(case, Verdict(CRASH, None, reason)).updated(
+                fault=CRASH) for case in members], {}, {})
         self._write(result.files)
         for case, record in zip(members, result.records):
             learned = None

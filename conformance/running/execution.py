@@ -1,9 +1,10 @@
 """Measuring one case, in whichever process runs it: the oracle served, the case judged.
 
 :func:`execute` runs a case's measurement against its oracle, judges it by the case's own
-criterion (:func:`conformance.judging.verdict.judge_case`) and returns the case's JSON record
-(:func:`case_record`); :class:`ServedOracle` is an oracle made ready to serve cases (the case
-modules imported, the adapter loaded, checked, cached and timed). The executor
+criterion (:func:`conformance.judging.verdict.judge_case`) and returns the case's record
+(:func:`case_record`, a :class:`conformance.recording.results.CaseResult`, which crosses the
+worker's pipe and the Dask task as it is); :class:`ServedOracle` is an oracle made ready to
+serve cases (the case modules imported, the adapter loaded, checked, cached and timed). The executor
 (:mod:`conformance.running.executor`) decides where this runs: in a worker process of the oracle's
 (:mod:`conformance.running.workers`), or in the calling process for a run that is contained already.
 """
@@ -25,14 +26,16 @@ from conformance.judging.measurement import Measurement
 from conformance.judging.statuses import CRASH, NOT_SUPPORTED
 from conformance.judging.verdict import Verdict, judge_case
 from conformance.recording import jsonsafe
+from conformance.recording.results import CaseResult
 from conformance.registry import Case, find_case, import_case_modules
 from conformance.reporting.images import encode_png, magnify, to_rgb8
 from conformance.running.oracle_clock import OracleClock
 
 
 def execute(case: Case, oracle, images_dir: Path | None,
-            images_of: Collection[str] | None = None, renders_dir: Path | None = None) -> dict:
-    """Measure one case in this process, judge it, and return its JSON record.
+            images_of: Collection[str] | None = None, renders_dir: Path | None = None
+            ) -> CaseResult:
+    """Measure one case in this process, judge it, and return its record.
 
     The measurement returns numbers; the verdict comes from the case's declared criterion
     (``conformance.judging.verdict``). An oracle that refuses the input makes it ``not-supported``;
@@ -63,8 +66,9 @@ def execute(case: Case, oracle, images_dir: Path | None,
     if images_dir is not None and measurement is not None and (
             measurement.images or measurement.later_images) and (
             images_of is None or verdict.status in images_of):
-        record["images"] = write_images(measurement.all_images(), images_dir / case.key,
-                                        images_dir.name + "/" + case.key)
+        record = record.updated(images=write_images(measurement.all_images(),
+                                                     images_dir / case.key,
+                                                     images_dir.name + "/" + case.key))
     if renders_dir is not None and measurement is not None and measurement.renders:
         from conformance.recording.agreement import save_renders
         save_renders(renders_dir, measurement.renders)
@@ -72,12 +76,12 @@ def execute(case: Case, oracle, images_dir: Path | None,
 
 
 def case_record(case: Case, verdict: Verdict, measurement: Measurement | None = None,
-                seconds: float = 0.0) -> dict:
-    """The JSON record of one judged case (``results.json``'s ``cases`` entries).
+                seconds: float = 0.0) -> CaseResult:
+    """The record of one judged case (``results.json``'s ``cases`` entries).
 
-    The record is strict JSON already (:func:`conformance.recording.jsonsafe.finite`): a non-finite
-    value is ``None`` with a ``<name>_note`` beside it, so what the runner holds in memory and
-    what it wrote are the same.
+    The record's JSON is strict already (:func:`conformance.recording.jsonsafe.finite`): a
+    non-finite value is ``None`` with a ``<name>_note`` beside it (in ``extra``), so what the
+    runner holds in memory and what it wrote are the same.
     """
     measured = measurement or Measurement({})
     record = {"key": case.key, "algorithm": case.algorithm, "scene": case.scene,
@@ -96,7 +100,7 @@ def case_record(case: Case, verdict: Verdict, measurement: Measurement | None = 
     strict = jsonsafe.finite(record)
     if strict.get("value_note"):        # say why in the judged metric's own words
         strict["value_note"] = jsonsafe.finite({case.metric: verdict.value})[f"{case.metric}_note"]
-    return strict
+    return CaseResult.from_json(strict)
 
 
 def write_images(images: dict, folder: Path, relative: str) -> dict[str, str]:
@@ -200,7 +204,7 @@ class ServedOracle:
         self.oracle = TimedOracle(oracle, clock)
 
     def run(self, key: str, module: str, images_dir: str | Path | None,
-            renders_dir: str | Path | None) -> dict:
+            renders_dir: str | Path | None) -> CaseResult:
         """The record of the case ``key``, declared in ``module`` (:func:`execute`)."""
         declared = find_case(key, module)
         if self.cache is not None:
@@ -209,6 +213,6 @@ class ServedOracle:
                          renders_dir=Path(renders_dir) if renders_dir else None)
         if self.cache is not None:
             self.cache.end()
-            record.update(cache_outcome(self.cache.counts()))
+            record = record.updated(**cache_outcome(self.cache.counts()))
         return record
 

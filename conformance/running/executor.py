@@ -65,7 +65,7 @@ Outcome = TypeVar("Outcome")
 class CaseOutcome(NamedTuple):
     """What the executor hands back for one case."""
 
-    record: CaseResult | dict
+    record: CaseResult
     """The case's record (:func:`conformance.running.execution.case_record`)."""
     oracle: dict | None = None
     """What the oracle's start-up learned, when this case's start learned it."""
@@ -153,7 +153,7 @@ class LocalExecutor:
         run_queues(cases, run_case, self.workers, handled, on_start=on_start,
                    stop=lambda outcome: stop(outcome[0]))
 
-    def _run_case(self, case: Case) -> tuple[dict, dict | None]:
+    def _run_case(self, case: Case) -> tuple[CaseResult, dict | None]:
         """One case's record, skipped (circuit open, oracle unavailable) or run in its worker,
         and the oracle's availability when this case's start of its worker learned it.
 

@@ -33,6 +33,7 @@ from typing import Any, cast
 
 from conformance.judging.statuses import CRASH, TIMEOUT
 from conformance.judging.verdict import Verdict
+from conformance.recording.results import CaseResult
 from conformance.registry import Case
 from conformance.running.execution import ServedOracle, case_record
 from conformance.running.oracle_clock import OracleClock
@@ -191,7 +192,8 @@ class OracleWorker(_OracleHandle):
             self.stop()
         return ok, why
 
-    def run(self, case: Case, timeout: float, measurement_timeout: float | None = None) -> dict:
+    def run(self, case: Case, timeout: float, measurement_timeout: float | None = None
+            ) -> CaseResult:
         """Run ``case`` in the started worker; a timeout or a death is a record with a ``fault``.
 
         ``timeout`` bounds the time inside the oracle's calls, ``measurement_timeout`` (by
@@ -230,9 +232,7 @@ class OracleWorker(_OracleHandle):
             fault = CRASH
         seconds = time.monotonic() - started
         self.stop(politely=False)       # a stuck worker would not read the request to end
-        record = case_record(case, Verdict(status, None, reason), None, seconds)
-        record["fault"] = fault
-        return record
+        return case_record(case, Verdict(status, None, reason), None, seconds).updated(fault=fault)
 
     def stop(self, politely: bool = True):
         """Ask the worker to end (or not, after a fault); kill it, and its process group, if
@@ -295,7 +295,8 @@ class InProcessOracle(_OracleHandle):
         self.served = served if served.ok else None
         return served.ok, served.why
 
-    def run(self, case: Case, timeout: float, measurement_timeout: float | None = None) -> dict:
+    def run(self, case: Case, timeout: float, measurement_timeout: float | None = None
+            ) -> CaseResult:
         assert self.served is not None, "a case runs in a started worker"
         limit = timeout if measurement_timeout is None else measurement_timeout
         clock = self.served.clock
@@ -317,8 +318,7 @@ class InProcessOracle(_OracleHandle):
                   f"took over {limit:g} s; not charged to the oracle")
         record = case_record(case, Verdict(TIMEOUT, None, f"{reason}; the case was stopped"),
                              None, time.monotonic() - started)
-        record["fault"] = fault
-        return record
+        return record.updated(fault=fault)
 
     def stop(self, politely: bool = True):
         self.served = None

@@ -30,4 +30,4 @@ def test_area_sampling_against_shapely_nan_coverage_fails(monkeypatch, tmp_path)
     declared = next(c for c in all_cases()
                     if c.algorithm == "AA-04" and c.oracle == "shapely")
     record = execute(declared, available_oracle("shapely"), tmp_path)
-    assert record["status"] in FAILING, record["reason"]
+    assert record.status in FAILING, record.reason

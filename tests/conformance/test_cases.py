@@ -38,15 +38,15 @@ def test_case(case):
     record = execute(case, oracle, folder, images_of=FAILING)
     if isinstance(oracle, CachedOracle):
         oracle.end()
-    summary = (f"{case.algorithm} {case.scene} vs {case.oracle}: {record['status']} "
-               f"{case.metric}={record['value']} ({case.criterion.text()}) {record['reason']}")
-    if record["status"] in FAILING:
+    summary = (f"{case.algorithm} {case.scene} vs {case.oracle}: {record.status} "
+               f"{case.metric}={record.value} ({case.criterion.text()}) {record.reason}")
+    if record.status in FAILING:
         pytest.fail(summary + f"; images in {folder / case.key}")
-    if record["status"] in NEEDS_REASON:
-        assert record["reason"], f"status {record['status']} needs a reason: {summary}"
-    assert record["criterion"] == case.criterion.to_json()
-    if record["status"] != "not-supported":
-        assert case.metric in record["metrics"] or case.metric.startswith("rules."), summary
+    if record.status in NEEDS_REASON:
+        assert record.reason, f"status {record.status} needs a reason: {summary}"
+    assert record.criterion == case.criterion.to_json()
+    if record.status != "not-supported":
+        assert case.metric in record.metrics or case.metric.startswith("rules."), summary
 
 
 @functools.cache

@@ -83,7 +83,7 @@ def test_exact_case_kills_planted_bug(mutant_id, key, monkeypatch, tmp_path):
     cases = {c.key: c for c in all_cases()}
     mutant = MUTANTS[mutant_id]
     record = run_with(mutant, cases[key], monkeypatch, tmp_path)
-    assert record["status"] in FAILING, (mutant_id, record["status"], record["reason"])
+    assert record.status in FAILING, (mutant_id, record.status, record.reason)
 
 
 @pytest.mark.parametrize("mutant_id, key", PLANTED, ids=[m for m, _ in PLANTED])
@@ -95,7 +95,7 @@ def test_known_divergence_cases_miss_planted_bug(mutant_id, key, monkeypatch, tm
     assert divergences
     for declared in divergences:
         record = run_with(mutant, declared, monkeypatch, tmp_path / declared.key)
-        assert record["status"] == "known-divergence", (declared.key, record["reason"])
+        assert record.status == "known-divergence", (declared.key, record.reason)
 
 
 @pytest.mark.parametrize("mutant_id, key, survived", DOMAIN_PLANTED,
@@ -104,10 +104,10 @@ def test_domain_case_kills_planted_bug(mutant_id, key, survived, monkeypatch, tm
     cases = {c.key: c for c in all_cases()}
     mutant = MUTANTS[mutant_id]
     record = run_with(mutant, cases[key], monkeypatch, tmp_path / "new")
-    assert record["status"] in FAILING, (mutant_id, record["status"], record["reason"])
+    assert record.status in FAILING, (mutant_id, record.status, record.reason)
     if survived:
         record = run_with(mutant, cases[survived], monkeypatch, tmp_path / "old")
-        assert record["status"] == "pass", (survived, record["reason"])
+        assert record.status == "pass", (survived, record.reason)
 
 
 def test_divergence_only_lists_no_id():

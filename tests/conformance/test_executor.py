@@ -34,7 +34,7 @@ def test_local_executor_kept_faults_open_the_circuit_without_a_worker(tmp_path):
     kept = {}
     for case in cases[:CIRCUIT_BREAKER_AFTER]:
         record = case_record(case, Verdict("timeout", None, "kept from an earlier run"))
-        kept[case.key] = dict(record, fault="timeout")
+        kept[case.key] = record.updated(fault="timeout")
     outcomes = []
     with LocalExecutor(images_dir=tmp_path, case_modules=[RUNNER_CASES]) as executor:
         executor.run_cases(cases[:CIRCUIT_BREAKER_AFTER + 1],
@@ -44,7 +44,7 @@ def test_local_executor_kept_faults_open_the_circuit_without_a_worker(tmp_path):
     assert outcomes[CIRCUIT_BREAKER_AFTER - 1].opened == \
         f"skimage: {CIRCUIT_BREAKER_AFTER} consecutive timeouts; circuit open"
     last = outcomes[-1].record
-    assert (last["status"], last["reason"]) == ("skipped", outcomes[-2].opened)
+    assert (last.status, last.reason) == ("skipped", outcomes[-2].opened)
 
 
 def test_local_executor_run_mutants_hands_outcomes_in_order():

@@ -126,7 +126,7 @@ def test_measure_real_images_made_when_written(tmp_path, pyrender_oracle):
     measured = declared.run(pyrender_oracle)
     assert measured.images == {} and measured.later_images is not None
     record = execute(declared, pyrender_oracle, tmp_path / "images")
-    assert record["status"] == "pass"
+    assert record.status == "pass"
     assert {"reference", "oracle", "coverage", "depth_error_vs_threshold"} <= set(
-        record["images"])
+        record.images)
     assert (tmp_path / "images" / declared.key / "coverage.png").is_file()
