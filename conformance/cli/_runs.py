@@ -112,7 +112,7 @@ def _publish(args, results):
         connection.close()
     results = results.updated(run=results.run.updated(
         changes=changes_since(previous, results)))
-    index = write_report(results.to_json(), args.out)
+    index = write_report(results, args.out)
     write_junit(results, args.out / "conformance-junit.xml")
     return index, results
 

@@ -13,6 +13,7 @@ from urllib.parse import quote
 from markupsafe import Markup
 
 from conformance.catalogue import title
+from conformance.recording.results import Results, as_results
 from conformance.reporting import operator_report
 from conformance.reporting.templating import (
     FIRST_IMAGES,
@@ -27,14 +28,14 @@ COLUMNS = ("algorithm", "oracle", "key", "scene", "metric", "value", "criterion"
            "status", "reason")
 
 
-def write_accuracy_pages(results: dict, out_dir: pathlib.Path, mutation: dict | None,
+def write_accuracy_pages(results: Results | dict, out_dir: pathlib.Path, mutation: dict | None,
                          operators: dict | None, trends: dict | None = None) -> None:
     """Write ``algorithms/<ID>.html`` and ``oracles/<name>.html`` under ``out_dir``.
 
     Parameters
     ----------
-    results : dict
-        The content of ``results.json``.
+    results : conformance.recording.results.Results or dict
+        A run's results (or the content of ``results.json``).
     out_dir : pathlib.Path
         The report folder.
     mutation, operators : dict, optional
@@ -52,16 +53,18 @@ def write_accuracy_pages(results: dict, out_dir: pathlib.Path, mutation: dict | 
     ['MATH-01.html', 'numpy.html']
     """
     from conformance.reporting.accuracy import build
-    entries = results.get("cases", [])
-    images = {entry.get("key"): entry.get("images") or {} for entry in entries}
-    histograms = {entry.get("key"): (entry.get("details") or {}).get("error_histograms")
-                  for entry in entries}
+    results = as_results(results)
+    entries = results.cases
+    # The table is the text report's, which reads results.json's JSON.
+    written = results.to_json()
+    images = {entry.key: entry.images or {} for entry in entries}
+    histograms = {entry.key: (entry.details or {}).get("error_histograms") for entry in entries}
     scores = (mutation or {}).get("summary", {}).get("algorithms") or {}
     operator_scores = (operators or {}).get("summary", {}).get("algorithms") or {}
     folder = pathlib.Path(out_dir) / "algorithms"
     folder.mkdir(parents=True, exist_ok=True)
-    for algorithm in sorted({str(e.get("algorithm") or "") for e in entries} - {""}):
-        table = build(results, [algorithm])
+    for algorithm in sorted({str(e.algorithm or "") for e in entries} - {""}):
+        table = build(written, [algorithm])
         # build takes a family too: an ID without a dash is its own family, and its page must
         # not take the cases of that family's other IDs.
         table.cases = [row for row in table.cases if row["algorithm"] == algorithm]
@@ -76,11 +79,11 @@ def write_accuracy_pages(results: dict, out_dir: pathlib.Path, mutation: dict | 
         (folder / named_page(algorithm)).write_text(page, encoding="utf-8")
     folder = pathlib.Path(out_dir) / "oracles"
     folder.mkdir(parents=True, exist_ok=True)
-    for oracle in sorted({str(e.get("oracle") or "") for e in entries} - {""}):
-        table = build(results, None, [oracle])
+    for oracle in sorted({str(e.oracle or "") for e in entries} - {""}):
+        table = build(written, None, [oracle])
         page = render(
             "oracle.html", heading=f"Oracle {oracle}: accuracy", oracle=oracle, table=table,
-            info=(results.get("run", {}).get("oracles") or {}).get(oracle) or {},
+            info=(results.run.oracles or {}).get(oracle) or {},
             headings=_headings(), trends=trends or {},
             histogram_groups=_histogram_groups(table.cases, histograms, "algorithm"))
         (folder / named_page(oracle)).write_text(page, encoding="utf-8")

@@ -2,6 +2,9 @@
 (``agreement/<scene>.html``, template ``agreement.html``)."""
 from __future__ import annotations
 
+from collections.abc import Iterable
+
+from conformance.recording.results import CaseResult, as_case
 from conformance.reporting.templating import render
 
 AGREEMENT_MEANING = (
@@ -40,9 +43,10 @@ def agreement_rows(agreement: dict) -> list[dict]:
     return rows
 
 
-def agreement_page(scene: str, entry: dict, cases: list[dict]) -> str:
-    """A scene's agreement: the renderer x renderer matrix, the splits, and each oracle's rule
-    counts and cases.
+def agreement_page(scene: str, entry: dict, cases: Iterable[CaseResult | dict]) -> str:
+    """A scene's agreement (``entry``, of ``results.json``'s ``agreement``): the renderer x
+    renderer matrix, the splits, and each oracle's rule counts and cases (of ``cases``, the
+    run's records).
 
     >>> page = agreement_page("cube", {"names": ["reference", "vtk"], "counts": [[0, 2], [2, 0]],
     ...                                "level": "instance", "pixels": 2}, [])
@@ -51,27 +55,29 @@ def agreement_page(scene: str, entry: dict, cases: list[dict]) -> str:
     """
     names = [str(name) for name in entry.get("names") or []]
     oracles = names[1:]
-    own = [c for c in cases if c.get("scene") == scene and c.get("oracle") in oracles]
+    own = [c for c in map(as_case, cases) if c.scene == scene and c.oracle in oracles]
     left_out = entry.get("left_out")
     return render(
         "agreement.html", heading=f"Agreement: {scene}", scene=scene, entry=entry,
-        names=names, oracles=oracles, own_cases=own, agreement_meaning=AGREEMENT_MEANING,
+        names=names, oracles=oracles, own_cases=[c.to_json() for c in own],
+        agreement_meaning=AGREEMENT_MEANING,
         counts=[(name, [(count, bool(_count(count))) for count in row])
                 for name, row in zip(names, entry.get("counts") or [])],
         rule_counts=_rule_counts(own), left_out_renders=left_out
         if isinstance(left_out, dict) else {})
 
 
-def _rule_counts(cases: list[dict]) -> dict[str, dict[str, float]]:
+def _rule_counts(cases: list[CaseResult]) -> dict[str, dict[str, float]]:
     """Per rule or pixel class, the largest count each oracle's cases give on the scene (they
     measure one comparison)."""
     table: dict[str, dict[str, float]] = {}
     for entry in cases:
-        metrics, rules = entry.get("metrics") or {}, entry.get("rules") or {}
+        metrics, rules = entry.metrics or {}, entry.rules or {}
         counts = {**{name: metrics[name] for name in PIXEL_CLASSES if name in metrics},
                   **rules}
         for name, count in counts.items():
             if isinstance(count, (int, float)) and not isinstance(count, bool):
                 cell = table.setdefault(str(name), {})
-                cell[entry["oracle"]] = max(cell.get(entry["oracle"], count), count)
+                oracle = str(entry.oracle)
+                cell[oracle] = max(cell.get(oracle, count), count)
     return table

@@ -8,7 +8,8 @@ import pathlib
 from urllib.parse import quote
 
 from conformance.catalogue import title
-from conformance.recording.records import case_slug, seal_problem
+from conformance.recording.records import case_slug
+from conformance.recording.results import CaseResult, as_case
 from conformance.reporting.templating import CACHE_WORDS, generated, image_order, render
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
@@ -27,13 +28,13 @@ CAPTIONS = {name: generated(text) for name, text in {
 }.items()}
 
 
-def case_page(entry: dict, out_dir: pathlib.Path, sparkline: str = "") -> str:
+def case_page(entry: CaseResult | dict, out_dir: pathlib.Path, sparkline: str = "") -> str:
     """The page of one case record.
 
     Parameters
     ----------
-    entry : dict
-        The case's record in ``results.json``.
+    entry : conformance.recording.results.CaseResult or dict
+        The case's record (or its JSON in ``results.json``); the template gets its JSON.
     out_dir : pathlib.Path
         The report folder (its images are looked for there).
     sparkline : str
@@ -51,11 +52,12 @@ def case_page(entry: dict, out_dir: pathlib.Path, sparkline: str = "") -> str:
     >>> "<strong>Reason:</strong> &lt;b&gt;" in page
     True
     """
-    algorithm = entry.get("algorithm", "")
+    entry = as_case(entry)
+    algorithm = entry.algorithm or ""
     heading = " — ".join([f"{algorithm} {title(algorithm)}".strip(),
-                          str(entry.get("oracle", "")), str(entry.get("scene", ""))])
-    back = f"../index.html#case-{case_slug(entry.get('key', ''))}"
-    details = entry.get("details") or {}
+                          str(entry.oracle or ""), str(entry.scene or "")])
+    back = f"../index.html#case-{case_slug(entry.key)}"
+    details = entry.details or {}
     rules = details.get("divergence_rules")
     other = {key: value for key, value in details.items()
              if key not in ("divergence_rules", "error_histograms")}
@@ -63,14 +65,14 @@ def case_page(entry: dict, out_dir: pathlib.Path, sparkline: str = "") -> str:
         other["divergence_rules"] = rules
     declared, commands = _reproduce(entry, out_dir)
     return render(
-        "case.html", heading=heading, entry=entry, back=quote(back, safe="/.#"),
-        seal_problem=seal_problem(entry),
-        cache_words=CACHE_WORDS.get(str(entry.get("oracle_cache"))),
+        "case.html", heading=heading, entry=entry.to_json(), back=quote(back, safe="/.#"),
+        seal_problem=entry.seal_problem(),
+        cache_words=CACHE_WORDS.get(str(entry.oracle_cache)),
         sparkline=generated(sparkline), declared=declared, commands=commands,
         histograms=_histograms(details.get("error_histograms")),
         detail_rules=rules if isinstance(rules, dict) else None,
         other_details=json.dumps(other, indent=2, sort_keys=True, default=str) if other else "",
-        figures=_figures(entry.get("images") or {}, out_dir))
+        figures=_figures(entry.images or {}, out_dir))
 
 
 def _scene_oracles() -> tuple[str, ...]:
@@ -83,7 +85,7 @@ def _scene_oracles() -> tuple[str, ...]:
         return SCENE_ORACLES
 
 
-def _reproduce(entry: dict, out_dir: pathlib.Path) -> tuple[list[dict], list[str]]:
+def _reproduce(entry: CaseResult, out_dir: pathlib.Path) -> tuple[list[dict], list[str]]:
     """The files that declare the case (its module, its scene file), each with its link from
     the case's page, and the commands that reproduce it."""
     cases_dir = pathlib.Path(out_dir).resolve() / "cases"
@@ -92,16 +94,16 @@ def _reproduce(entry: dict, out_dir: pathlib.Path) -> tuple[list[dict], list[str
         href = quote(pathlib.Path(os.path.relpath(path, cases_dir)).as_posix(), safe="/.")
         return {"path": path.relative_to(ROOT).as_posix(), "href": href, "module": module}
     declared = []
-    module = str(entry.get("module") or "")
+    module = str(entry.module or "")
     source = ROOT / (module.replace(".", "/") + ".py")
     if module and source.is_file():
         declared.append(link(source, module))
-    scene = str(entry.get("scene") or "")
+    scene = str(entry.scene or "")
     scene_file = next((ROOT / "scenes" / f"{scene}{suffix}" for suffix in (".toml", ".json")
                        if scene and (ROOT / "scenes" / f"{scene}{suffix}").is_file()), None)
     if scene_file is not None:
         declared.append(link(scene_file))
-    oracle, algorithm = str(entry.get("oracle", "")), str(entry.get("algorithm", ""))
+    oracle, algorithm = str(entry.oracle or ""), str(entry.algorithm or "")
     commands = [f"conformance run --algorithm {algorithm} --oracle {oracle} --out /tmp/case"]
     if scene_file is not None and oracle in _scene_oracles():
         commands.append(f"conformance compare {scene} --oracle {oracle} --json")

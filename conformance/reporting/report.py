@@ -9,6 +9,10 @@ opens straight from disk or from a CI download. With a history store beside it
 (``history.sqlite``) each case page gets a sparkline of its value across runs and
 ``trends.html`` a chart a benchmark.
 
+The results are read as :class:`conformance.recording.results.Results`: the page modules compute
+from the records' attributes, and hand the templates each record's JSON (``to_json``), which
+they read as ``results.json`` holds it.
+
 The pages are Jinja2 templates (``templates/``, :mod:`conformance.reporting.templating`), which
 escape every value they print; the modules a page kind compute what the templates lay out.
 """
@@ -18,6 +22,7 @@ import json
 import pathlib
 
 from conformance.recording.records import case_slug
+from conformance.recording.results import CaseResult, Results, as_results
 from conformance.reporting import operator_report
 from conformance.reporting.accuracy_pages import write_accuracy_pages
 from conformance.reporting.agreement_pages import agreement_page
@@ -34,15 +39,16 @@ from conformance.reporting.templating import (
 __all__ = ["COLOURS", "FILTER_SCRIPT", "format_number", "write_report"]
 
 
-def write_report(results: dict, out_dir: pathlib.Path) -> pathlib.Path:
+def write_report(results: Results | dict, out_dir: pathlib.Path) -> pathlib.Path:
     """Write ``index.html``, ``cases/<key>.html``, ``algorithms/<ID>.html`` and
     ``oracles/<name>.html`` under ``out_dir``; return the index's path.
 
     Parameters
     ----------
-    results : dict
-        The content of ``results.json`` (schema 1). Image paths in it are relative to
-        ``out_dir``, where the runner has already written the files.
+    results : conformance.recording.results.Results or dict
+        A run's results, or the content of ``results.json`` (schema 1; checked and read).
+        Image paths in it are relative to ``out_dir``, where the runner has already written
+        the files.
     out_dir : pathlib.Path
         The report folder; created if needed.
 
@@ -63,14 +69,15 @@ def write_report(results: dict, out_dir: pathlib.Path) -> pathlib.Path:
     """
     from conformance.reporting.scaling import scaling_section
     from conformance.reporting.trends import benchmark_charts, case_trends
+    results = as_results(results)
     out_dir = pathlib.Path(out_dir)
     (out_dir / "cases").mkdir(parents=True, exist_ok=True)
-    cases = sorted(results.get("cases", []), key=_case_order)
+    cases = sorted(results.cases, key=_case_order)
     # The sparklines are SVG that conformance.reporting.charts writes.
     trends = {key: generated(svg) for key, svg in case_trends(out_dir).items()}
     for entry in cases:
         page = out_dir / "cases" / page_name(entry)
-        page.write_text(case_page(entry, out_dir, trends.get(entry.get("key", ""), "")),
+        page.write_text(case_page(entry, out_dir, trends.get(entry.key, "")),
                         encoding="utf-8")
     charts = benchmark_charts(out_dir) + scaling_section(out_dir / "benchmarks")
     (out_dir / "trends.html").write_text(
@@ -85,14 +92,14 @@ def write_report(results: dict, out_dir: pathlib.Path) -> pathlib.Path:
             render("operator_mutants.html", heading="Operator mutants",
                    body=generated(operator_report.body(operators))), encoding="utf-8")
     write_accuracy_pages(results, out_dir, mutation, operators, trends)
-    agreement = results.get("agreement") or {}
+    agreement = results.agreement or {}
     if agreement:
         (out_dir / "agreement").mkdir(exist_ok=True)
     for scene, entry in agreement.items():
         (out_dir / "agreement" / f"{case_slug(scene)}.html").write_text(
             agreement_page(scene, entry, cases), encoding="utf-8")
     index = out_dir / "index.html"
-    index.write_text(index_page(results.get("run", {}), cases, mutation, operators, agreement,
+    index.write_text(index_page(results.run, cases, mutation, operators, agreement,
                                 _hsr_costs(out_dir)), encoding="utf-8")
     return index
 
@@ -113,8 +120,8 @@ def _read_mutants(out_dir: pathlib.Path) -> dict | None:
         return None
 
 
-def _case_order(entry: dict):
-    return (entry.get("algorithm", ""), entry.get("oracle", ""), entry.get("key", ""))
+def _case_order(entry: CaseResult):
+    return (entry.algorithm or "", entry.oracle or "", entry.key)
 
 
 def _mutants_page(mutation: dict) -> str:

@@ -104,13 +104,15 @@ def generated(fragment: str) -> Markup:
     return Markup(fragment)
 
 
-def page_name(entry: dict) -> str:
-    """A case's page under ``cases/``.
+def page_name(entry) -> str:
+    """A case's page under ``cases/``: of a :class:`conformance.recording.results.CaseResult`,
+    or of its JSON (as the templates hold it).
 
     >>> page_name({"key": "hsr-07-pyrender-zbuffer"})
     'hsr-07-pyrender-zbuffer.html'
     """
-    return f"{case_slug(entry.get('key', 'case'))}.html"
+    key = entry.get("key", "case") if isinstance(entry, dict) else entry.key
+    return f"{case_slug(key)}.html"
 
 
 def named_page(name: str) -> str:
