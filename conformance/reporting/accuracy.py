@@ -1,5 +1,6 @@
 """Accuracy reports: every case of a selection with its value, criterion, band and status, and
-the counts of each algorithm x oracle, from ``results.json``.
+the counts of each algorithm x oracle, from ``results.json`` (read as
+:class:`conformance.recording.results.Results`).
 
 One table builder (:func:`build`) feeds the text formats of ``conformance report --format``
 (Markdown for a CI job summary or a pull-request comment, CSV for a spreadsheet, JSON for a
@@ -15,6 +16,7 @@ import math
 from dataclasses import dataclass, field
 
 from conformance.judging.statuses import status_counts
+from conformance.recording.results import CaseResult, Results, as_case, as_results
 
 # The columns of a case row, in the order every format writes them.
 COLUMNS = ("algorithm", "oracle", "key", "scene", "metric", "value", "criterion", "band",
@@ -39,44 +41,50 @@ class Table:
     statuses: list[str] = field(default_factory=list)
 
 
-def selected(entry: dict, algorithms=None, oracles=None) -> bool:
-    """Whether a case is of one of ``algorithms`` (IDs or families, as ``conformance run
-    --algorithm`` takes them) and of one of ``oracles``; None or empty selects all.
+def selected(entry: CaseResult | dict, algorithms=None, oracles=None) -> bool:
+    """Whether a case (a :class:`CaseResult`, or its JSON) is of one of ``algorithms`` (IDs or
+    families, as ``conformance run --algorithm`` takes them) and of one of ``oracles``; None or
+    empty selects all.
 
-    >>> selected({"algorithm": "SHADE-02", "oracle": "vtk"}, ["SHADE"], ["vtk", "opengl"])
+    >>> entry = CaseResult(key="k", status="pass", algorithm="SHADE-02", oracle="vtk")
+    >>> selected(entry, ["SHADE"], ["vtk", "opengl"])
     True
-    >>> selected({"algorithm": "SHADE-02", "oracle": "vtk"}, ["SHADE-01"])
+    >>> selected(entry, ["SHADE-01"])
     False
     """
-    algorithm = str(entry.get("algorithm", ""))
+    entry = as_case(entry)
+    algorithm = str(entry.algorithm or "")
     return ((not algorithms or algorithm in algorithms or algorithm.split("-")[0] in algorithms)
-            and (not oracles or entry.get("oracle") in oracles))
+            and (not oracles or entry.oracle in oracles))
 
 
-def band(entry: dict) -> list[float] | None:
+def band(entry: CaseResult | dict) -> list[float] | None:
     """The band ``[low, high]`` a known divergence was judged against, else None: as declared,
     or, for a predicted divergence, bound from the record's own measured prediction by the
     criterion's own rule (:meth:`conformance.judging.criteria.PredictedDivergence.bind`). A bound
     that is not a finite number (no prediction measured) is None, so that JSON stays strict.
 
-    >>> band({"criterion": {"kind": "known_divergence", "low": 2, "high": 4}})
+    >>> def judged(criterion, metrics=None):
+    ...     return CaseResult(key="k", status="pass", criterion=criterion, metrics=metrics)
+    >>> band(judged({"kind": "known_divergence", "low": 2, "high": 4}))
     [2, 4]
-    >>> band({"criterion": {"kind": "predicted_divergence", "prediction": "p", "slack": 1.0,
-    ...                     "reason": "r"}, "metrics": {"p": 40.0}})
+    >>> band(judged({"kind": "predicted_divergence", "prediction": "p", "slack": 1.0,
+    ...              "reason": "r"}, {"p": 40.0}))
     [39.0, 41.0]
-    >>> band({"criterion": {"kind": "at_most", "bound": 1.0}}) is None
+    >>> band(judged({"kind": "at_most", "bound": 1.0})) is None
     True
     """
     from conformance.judging.criteria import PredictedDivergence
     from conformance.judging.measurement import Measurement
-    criterion = entry.get("criterion") or {}
+    entry = as_case(entry)
+    criterion = entry.criterion or {}
     try:
         if criterion.get("kind") == "known_divergence":
             bounds = [criterion["low"], criterion["high"]]
         elif criterion.get("kind") == "predicted_divergence":
             bound = PredictedDivergence(criterion["prediction"], criterion["slack"],
                                         criterion["reason"])
-            known = bound.bind(Measurement(dict(entry.get("metrics") or {})))
+            known = bound.bind(Measurement(dict(entry.metrics or {})))
             bounds = [known.low, known.high]
         else:
             return None
@@ -86,8 +94,9 @@ def band(entry: dict) -> list[float] | None:
     return bounds if finite else None
 
 
-def case_row(entry: dict) -> dict:
-    """One case of ``results.json`` as a row of :data:`COLUMNS`: the criterion as its text.
+def case_row(entry: CaseResult | dict) -> dict:
+    """One case (a :class:`CaseResult`, or its JSON in ``results.json``) as a row of
+    :data:`COLUMNS`: the criterion as its text.
 
     >>> row = case_row({"algorithm": "LINE-02", "oracle": "skimage", "key": "k", "value": 3,
     ...                 "criterion": {"kind": "at_most", "bound": 4, "text": "<= 4"},
@@ -95,18 +104,19 @@ def case_row(entry: dict) -> dict:
     >>> row["criterion"], row["band"], row["scene"]
     ('<= 4', None, '')
     """
-    criterion = entry.get("criterion") or {}
-    return {"algorithm": str(entry.get("algorithm", "")), "oracle": str(entry.get("oracle", "")),
-            "key": str(entry.get("key", "")), "scene": str(entry.get("scene") or ""),
-            "metric": str(entry.get("metric") or ""), "value": entry.get("value"),
-            "criterion": str(criterion.get("text") or f"threshold {entry.get('threshold')}"),
-            "band": band(entry), "status": str(entry.get("status", "")),
-            "reason": str(entry.get("reason") or "")}
+    entry = as_case(entry)
+    criterion = entry.criterion or {}
+    return {"algorithm": str(entry.algorithm or ""), "oracle": str(entry.oracle or ""),
+            "key": entry.key, "scene": str(entry.scene or ""),
+            "metric": str(entry.metric or ""), "value": entry.value,
+            "criterion": str(criterion.get("text") or f"threshold {entry.threshold}"),
+            "band": band(entry), "status": entry.status, "reason": str(entry.reason or "")}
 
 
-def build(results: dict, algorithms=None, oracles=None) -> Table:
-    """The table of the cases of ``results`` that :func:`selected` keeps, in the report's order
-    (algorithm, oracle, key), and the counts of each algorithm x oracle among them.
+def build(results: Results | dict, algorithms=None, oracles=None) -> Table:
+    """The table of the cases of ``results`` (:class:`Results`, or the content of
+    ``results.json``) that :func:`selected` keeps, in the report's order (algorithm, oracle,
+    key), and the counts of each algorithm x oracle among them.
 
     >>> table = build({"run": {}, "cases": [
     ...     {"algorithm": "HSR-07", "oracle": "vtk", "key": "b", "status": "not-supported"},
@@ -117,7 +127,8 @@ def build(results: dict, algorithms=None, oracles=None) -> Table:
     (['a', 'b'], [{'algorithm': 'HSR-07', 'oracle': 'vtk', 'counts': {'pass': 1, \
 'not-supported': 1}, 'total': 2}], ['pass', 'not-supported'])
     """
-    rows = sorted((case_row(entry) for entry in results.get("cases", [])
+    results = as_results(results)
+    rows = sorted((case_row(entry) for entry in results.cases
                    if selected(entry, algorithms, oracles)),
                   key=lambda row: (row["algorithm"], row["oracle"], row["key"]))
     cells: dict[tuple[str, str], list[str]] = {}
@@ -125,7 +136,7 @@ def build(results: dict, algorithms=None, oracles=None) -> Table:
         cells.setdefault((row["algorithm"], row["oracle"]), []).append(row["status"])
     summary = [{"algorithm": algorithm, "oracle": oracle, "counts": status_counts(statuses),
                 "total": len(statuses)} for (algorithm, oracle), statuses in cells.items()]
-    return Table(dict(results.get("run") or {}), rows, summary,
+    return Table(results.run.to_json(), rows, summary,
                  list(status_counts(row["status"] for row in rows)))
 
 

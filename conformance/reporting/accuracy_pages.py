@@ -55,8 +55,6 @@ def write_accuracy_pages(results: Results | dict, out_dir: pathlib.Path, mutatio
     from conformance.reporting.accuracy import build
     results = as_results(results)
     entries = results.cases
-    # The table is the text report's, which reads results.json's JSON.
-    written = results.to_json()
     images = {entry.key: entry.images or {} for entry in entries}
     histograms = {entry.key: (entry.details or {}).get("error_histograms") for entry in entries}
     scores = (mutation or {}).get("summary", {}).get("algorithms") or {}
@@ -64,7 +62,7 @@ def write_accuracy_pages(results: Results | dict, out_dir: pathlib.Path, mutatio
     folder = pathlib.Path(out_dir) / "algorithms"
     folder.mkdir(parents=True, exist_ok=True)
     for algorithm in sorted({str(e.algorithm or "") for e in entries} - {""}):
-        table = build(written, [algorithm])
+        table = build(results, [algorithm])
         # build takes a family too: an ID without a dash is its own family, and its page must
         # not take the cases of that family's other IDs.
         table.cases = [row for row in table.cases if row["algorithm"] == algorithm]
@@ -80,7 +78,7 @@ def write_accuracy_pages(results: Results | dict, out_dir: pathlib.Path, mutatio
     folder = pathlib.Path(out_dir) / "oracles"
     folder.mkdir(parents=True, exist_ok=True)
     for oracle in sorted({str(e.oracle or "") for e in entries} - {""}):
-        table = build(written, None, [oracle])
+        table = build(results, None, [oracle])
         page = render(
             "oracle.html", heading=f"Oracle {oracle}: accuracy", oracle=oracle, table=table,
             info=(results.run.oracles or {}).get(oracle) or {},
