@@ -72,11 +72,12 @@ def count(text: str) -> int:
     return value
 
 
-def results_or_error(path: Path) -> dict:
-    """``path``'s results, checked; a :class:`conformance.recording.records.ResultsError` (one line,
-    naming the file and the field) otherwise, which :func:`main` prints."""
-    from conformance.recording.records import read_results
-    return read_results(path)
+def results_or_error(path: Path):
+    """``path``'s results (:class:`conformance.recording.results.Results`), checked; a
+    :class:`conformance.recording.records.ResultsError` (one line, naming the file and the
+    field) otherwise, which :func:`main` prints."""
+    from conformance.recording.results import Results
+    return Results.load(path)
 
 
 def output_file_problem(out: Path) -> str | None:

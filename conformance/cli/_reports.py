@@ -39,13 +39,14 @@ def report_command(args) -> int:
     """``conformance report``: the HTML rebuilt from DIR/results.json, or with ``--format``
     the accuracy report on stdout."""
     from conformance.recording.healing import check_writable
-    from conformance.recording.records import ResultsError, read_results
+    from conformance.recording.records import ResultsError
+    from conformance.recording.results import Results
     from conformance.reporting.report import write_report
     if args.format is None and (args.algorithm or args.oracle):
         return error("report: --algorithm and --oracle select the cases of --format "
                       "markdown|csv|json; the HTML report holds every case")
     try:
-        results = read_results(args.out / "results.json")
+        results = Results.load(args.out / "results.json")
     except ResultsError as exc:
         return error(str(exc))
     if args.format is not None:
@@ -55,7 +56,7 @@ def report_command(args) -> int:
     return 0
 
 
-def _accuracy(results: dict, args) -> int:
+def _accuracy(results, args) -> int:
     """Print the selected cases of ``results`` in ``args.format``; none selected is an error,
     for a misspelt ID or oracle would otherwise print an empty table that looks like news."""
     from conformance.reporting.accuracy import build, render
