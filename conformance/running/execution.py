@@ -136,7 +136,8 @@ def picture_png(image) -> bytes:
     True
     """
     array = np.ascontiguousarray(image)
-    key = (array.dtype.str, array.shape, hashlib.sha1(array, usedforsecurity=False).digest())
+    key = (array.dtype.str, array.shape,
+           hashlib.sha1(array.data, usedforsecurity=False).digest())
     if key in _pictures:
         _pictures.move_to_end(key)
     else:
