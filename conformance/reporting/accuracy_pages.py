@@ -8,12 +8,13 @@ the text never disagree.
 from __future__ import annotations
 
 import pathlib
+from collections.abc import Iterable
 from urllib.parse import quote
 
 from markupsafe import Markup
 
 from conformance.catalogue import title
-from conformance.recording.results import Results, as_results
+from conformance.recording.results import CaseResult, Results, as_results
 from conformance.reporting import operator_report
 from conformance.reporting.templating import (
     FIRST_IMAGES,
@@ -29,7 +30,8 @@ COLUMNS = ("algorithm", "oracle", "key", "scene", "metric", "value", "criterion"
 
 
 def write_accuracy_pages(results: Results | dict, out_dir: pathlib.Path, mutation: dict | None,
-                         operators: dict | None, trends: dict | None = None) -> None:
+                         operators: dict | None, trends: dict | None = None,
+                         where: dict | None = None) -> None:
     """Write ``algorithms/<ID>.html`` and ``oracles/<name>.html`` under ``out_dir``.
 
     Parameters
@@ -42,6 +44,9 @@ def write_accuracy_pages(results: Results | dict, out_dir: pathlib.Path, mutatio
         ``mutants.json`` and ``operator_mutants.json`` of the folder: the IDs' scores.
     trends : dict, optional
         Each case's sparkline (``trends.case_trends``) by key, marked safe.
+    where : dict, optional
+        Each ID's :class:`conformance.where.Place` (``conformance.where.places``): the ID
+        page's "Where it is" section; the section is left out without it.
 
     Examples
     --------
@@ -73,7 +78,8 @@ def write_accuracy_pages(results: Results | dict, out_dir: pathlib.Path, mutatio
             table=table, headings=_headings(), trends=trends or {}, mutants=scores.get(algorithm),
             operator_share=_operator_share(operator_scores.get(algorithm)),
             histogram_groups=_histogram_groups(table.cases, histograms, "oracle"),
-            pictures_rows=_pictures(table.cases, images))
+            pictures_rows=_pictures(table.cases, images),
+            where_it_is=_where_it_is(where, algorithm, out_dir, entries))
         (folder / named_page(algorithm)).write_text(page, encoding="utf-8")
     folder = pathlib.Path(out_dir) / "oracles"
     folder.mkdir(parents=True, exist_ok=True)
@@ -85,6 +91,16 @@ def write_accuracy_pages(results: Results | dict, out_dir: pathlib.Path, mutatio
             headings=_headings(), trends=trends or {},
             histogram_groups=_histogram_groups(table.cases, histograms, "algorithm"))
         (folder / named_page(oracle)).write_text(page, encoding="utf-8")
+
+
+def _where_it_is(where: dict | None, algorithm: str, out_dir: pathlib.Path,
+                 entries: Iterable[CaseResult]) -> dict | None:
+    """The "Where it is" section of ``algorithm``'s page, or None without its place."""
+    from conformance.reporting.where_page import where_section
+    place = (where or {}).get(algorithm)
+    if place is None:
+        return None
+    return where_section(place, out_dir, {entry.key for entry in entries})
 
 
 def _headings() -> list[str]:
