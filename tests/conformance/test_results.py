@@ -9,8 +9,8 @@ from conformance.recording.records import ResultsError, seal
 from conformance.recording.results import CaseResult, Results, Run, as_results
 
 
-def _record(key="HSR-07/vtk/cube", **fields):
-    record = {"key": key, "algorithm": "HSR-07", "scene": "cube", "oracle": "vtk",
+def _record(key="XX-01/vtk/cube", **fields):
+    record = {"key": key, "algorithm": "XX-01", "scene": "cube", "oracle": "vtk",
               "metric": "color.psnr", "value": None,
               "value_note": "+inf: the colours are identical (no error to measure)",
               "threshold": 30, "criterion": {"kind": "at_least", "text": ">= 30"},
@@ -30,7 +30,7 @@ def _results():
                     "subject": "vtk", "resumed": [{"date": "d", "kept": 1}],
                     "changes": [{"key": "a", "before": "pass", "after": "fail",
                                  "regression": True}]},
-            "cases": [_record(), _record("HSR-07/vtk/ball", oracle_cache="hit", fault="crash")],
+            "cases": [_record(), _record("XX-01/vtk/ball", oracle_cache="hit", fault="crash")],
             "agreement": {"cube": {"names": ["reference"], "counts": [[0]], "splits": []}}}
 
 
@@ -45,7 +45,7 @@ def test_every_field_is_an_attribute():
     results = Results.from_json(_results())
     first, second = results.cases
     assert (first.key, first.status, first.threshold, first.criterion_text) == \
-        ("HSR-07/vtk/cube", "pass", 30, ">= 30")
+        ("XX-01/vtk/cube", "pass", 30, ">= 30")
     assert first.note("value") == "+inf: the colours are identical (no error to measure)"
     assert (second.oracle_cache, second.fault, first.fault) == ("hit", "crash", None)
     assert results.run.subject == "vtk" and results.run.oracle_version("vtk") == "VTK 9.3"
@@ -54,7 +54,7 @@ def test_every_field_is_an_attribute():
 
 
 def test_a_wrong_field_names_the_case_key():
-    with pytest.raises(ResultsError, match=r"cases\['HSR-07/vtk/cube'\]\.images: expected an "
+    with pytest.raises(ResultsError, match=r"cases\['XX-01/vtk/cube'\]\.images: expected an "
                                            r"object"):
         CaseResult.from_json(dict(_record(), images=["x.png"]))
     with pytest.raises(ResultsError, match=r"cases\[\?\]\.key: expected a string"):
