@@ -8,11 +8,13 @@ the text never disagree.
 from __future__ import annotations
 
 import pathlib
+from collections.abc import Iterable
 from urllib.parse import quote
 
 from markupsafe import Markup
 
 from conformance.catalogue import title
+from conformance.recording.results import CaseResult, Results, as_results
 from conformance.reporting import operator_report
 from conformance.reporting.templating import (
     FIRST_IMAGES,
@@ -27,15 +29,15 @@ COLUMNS = ("algorithm", "oracle", "key", "scene", "metric", "value", "criterion"
            "status", "reason")
 
 
-def write_accuracy_pages(results: dict, out_dir: pathlib.Path, mutation: dict | None,
+def write_accuracy_pages(results: Results | dict, out_dir: pathlib.Path, mutation: dict | None,
                          operators: dict | None, trends: dict | None = None,
                          where: dict | None = None) -> None:
     """Write ``algorithms/<ID>.html`` and ``oracles/<name>.html`` under ``out_dir``.
 
     Parameters
     ----------
-    results : dict
-        The content of ``results.json``.
+    results : conformance.recording.results.Results or dict
+        A run's results (or the content of ``results.json``).
     out_dir : pathlib.Path
         The report folder.
     mutation, operators : dict, optional
@@ -56,15 +58,15 @@ def write_accuracy_pages(results: dict, out_dir: pathlib.Path, mutation: dict | 
     ['MATH-01.html', 'numpy.html']
     """
     from conformance.reporting.accuracy import build
-    entries = results.get("cases", [])
-    images = {entry.get("key"): entry.get("images") or {} for entry in entries}
-    histograms = {entry.get("key"): (entry.get("details") or {}).get("error_histograms")
-                  for entry in entries}
+    results = as_results(results)
+    entries = results.cases
+    images = {entry.key: entry.images or {} for entry in entries}
+    histograms = {entry.key: (entry.details or {}).get("error_histograms") for entry in entries}
     scores = (mutation or {}).get("summary", {}).get("algorithms") or {}
     operator_scores = (operators or {}).get("summary", {}).get("algorithms") or {}
     folder = pathlib.Path(out_dir) / "algorithms"
     folder.mkdir(parents=True, exist_ok=True)
-    for algorithm in sorted({str(e.get("algorithm") or "") for e in entries} - {""}):
+    for algorithm in sorted({str(e.algorithm or "") for e in entries} - {""}):
         table = build(results, [algorithm])
         # build takes a family too: an ID without a dash is its own family, and its page must
         # not take the cases of that family's other IDs.
@@ -81,24 +83,24 @@ def write_accuracy_pages(results: dict, out_dir: pathlib.Path, mutation: dict | 
         (folder / named_page(algorithm)).write_text(page, encoding="utf-8")
     folder = pathlib.Path(out_dir) / "oracles"
     folder.mkdir(parents=True, exist_ok=True)
-    for oracle in sorted({str(e.get("oracle") or "") for e in entries} - {""}):
+    for oracle in sorted({str(e.oracle or "") for e in entries} - {""}):
         table = build(results, None, [oracle])
         page = render(
             "oracle.html", heading=f"Oracle {oracle}: accuracy", oracle=oracle, table=table,
-            info=(results.get("run", {}).get("oracles") or {}).get(oracle) or {},
+            info=(results.run.oracles or {}).get(oracle) or {},
             headings=_headings(), trends=trends or {},
             histogram_groups=_histogram_groups(table.cases, histograms, "algorithm"))
         (folder / named_page(oracle)).write_text(page, encoding="utf-8")
 
 
 def _where_it_is(where: dict | None, algorithm: str, out_dir: pathlib.Path,
-                 entries: list[dict]) -> dict | None:
+                 entries: Iterable[CaseResult]) -> dict | None:
     """The "Where it is" section of ``algorithm``'s page, or None without its place."""
     from conformance.reporting.where_page import where_section
     place = (where or {}).get(algorithm)
     if place is None:
         return None
-    return where_section(place, out_dir, {str(entry.get("key")) for entry in entries})
+    return where_section(place, out_dir, {entry.key for entry in entries})
 
 
 def _headings() -> list[str]:
