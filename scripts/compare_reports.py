@@ -9,6 +9,8 @@ both sides:
   page's "ran in", a ``*seconds`` field of its details), the oracle-cache line of a case page,
   the date of the accuracy pages, the mutants' seconds, and the benchmark charts of
   ``trends.html`` (times measured);
+* the run's own commit and date, read from each folder's ``results.json``, wherever a page
+  shows them (two runs compared are of two commits);
 * links from a case page to the checkout's files (its module, its scene file), and from an ID
   page's "Where it is" (its functions, its cases' modules, its tests), whose relative path
   depends on where each checkout is;
@@ -40,6 +42,7 @@ TIMINGS = (
     ("index.html", r'(<td class="num">)<span title="[^"]*">[^<]*</span>(?=</td></tr>)'),
     ("cases/", r"( \(ran in )<span title=\"[^\"]*\">[^<]*</span>"),
     ("cases/", r"(<p><strong>Oracle:</strong> )[^<]*"),
+    ("cases/", r'("render_seconds": )\{[^}]*\}'),       # the two sides' render times
     ("cases/", r'("[^"\n]*seconds": )[^,\n]*'),
     ("algorithms/", r"(<p>Commit [^,<]*, )[^:<]*"),
     ("oracles/", r"(<p>Commit [^,<]*, )[^:<]*"),
@@ -110,6 +113,18 @@ def _first_line(old: str, new: str) -> str:
     return f"line {number}: {line(old)!r} -> {line(new)!r}"
 
 
+def _run_marks(folder: pathlib.Path) -> list[str]:
+    """The run's commit and date as the folder's ``results.json`` states them (none without
+    one), the longest first so that a date is masked whole before a part of it."""
+    import json
+    try:
+        run = json.loads((folder / "results.json").read_text(encoding="utf-8"))["run"]
+    except (OSError, ValueError, KeyError, TypeError):
+        return []
+    return sorted((str(run[k]) for k in ("commit", "date") if run.get(k)), key=len,
+                  reverse=True)
+
+
 def _pages(folder: pathlib.Path) -> set[str]:
     return {path.relative_to(folder).as_posix() for path in folder.rglob("*.html")}
 
@@ -143,12 +158,17 @@ def first_difference(before: pathlib.Path, after: pathlib.Path) -> tuple[str | N
         side = "before" if only[0] in _pages(before) else "after"
         return f"{only[0]}: only in {side}", len(names), 0
     identical = 0
+    marks = _run_marks(before), _run_marks(after)
     for name in sorted(names):
         old = (before / name).read_text(encoding="utf-8")
         new = (after / name).read_text(encoding="utf-8")
         if old == new:
             identical += 1
             continue
+        for mark in marks[0]:
+            old = old.replace(mark, MASK)
+        for mark in marks[1]:
+            new = new.replace(mark, MASK)
         old, new = normalised(name, old), normalised(name, new)
         if old != new:
             return f"{name} {_first_line(old, new)}", len(names), identical
