@@ -8,6 +8,8 @@ The page is computed from the run's :class:`conformance.recording.results.Run` a
 """
 from __future__ import annotations
 
+from markupsafe import Markup
+
 from conformance.catalogue import FAMILIES, NO_ORACLE, by_family
 from conformance.judging.statuses import FAIL, PASS, STATUSES, status_counts
 from conformance.recording.records import slug
@@ -37,7 +39,7 @@ GRADE_COLOURS = {"pass": PASS, "fail": FAIL, "not provided": "not-supported",
 def index_page(run: Run | dict, cases: list[CaseResult] | list[dict],
                mutation: dict | None = None,
                operators: dict | None = None, agreement: dict | None = None,
-               hsr_costs: str = "") -> str:
+               hsr_costs: Markup | str = "") -> str:
     """The index page's HTML.
 
     Parameters
@@ -51,8 +53,9 @@ def index_page(run: Run | dict, cases: list[CaseResult] | list[dict],
         ``mutants.json`` and ``operator_mutants.json`` of the folder, for the matrix's columns.
     agreement : dict, optional
         ``results.json``'s ``agreement``: one entry a scene.
-    hsr_costs : str
-        The HSR-09 cost section (``hsr_costs.report_section``), put at the page's end.
+    hsr_costs : markupsafe.Markup or str
+        The HSR-09 cost section (``hsr_costs.report_section``, escaped by its template), put at
+        the page's end; "" for none.
 
     Returns
     -------
@@ -86,13 +89,13 @@ def index_page(run: Run | dict, cases: list[CaseResult] | list[dict],
         mutation=mutation,
         survivors=sum(m["status"] != "killed" for m in (mutation or {}).get("mutants", [])),
         scores=scores, matrix_rows=_matrix(records, oracles, scores, operator_scores),
-        operator_head=generated(operator_report.HEAD) if operator_scores is not None else "",
+        operator_head=operator_report.HEAD if operator_scores is not None else "",
         several=[{"algorithm": algorithm, "oracle": oracle,
                   "entries": [entry.to_json() for entry in entries]}
                  for (algorithm, oracle), entries in cells(records).items() if len(entries) > 1],
         agreement_meaning=AGREEMENT_MEANING, agreement_rows=agreement_rows(agreement),
         seal_problems=[entry.seal_problem() for entry in records],
-        filter_script=generated(FILTER_SCRIPT), hsr_costs=generated(hsr_costs))
+        filter_script=generated(FILTER_SCRIPT), hsr_costs=hsr_costs)
 
 
 def _facts(run: Run, cases: list[CaseResult]) -> list[tuple[str, object]]:
@@ -198,8 +201,8 @@ def _matrix(cases: list[CaseResult], oracles: list[str], scores: dict | None,
                               else "no case yet"),
             "cells": [_cell(algorithm, oracle, grouped.get((algorithm, oracle), []))
                       for oracle in oracles],
-            "operator_cell": generated(operator_report.matrix_cell(
-                algorithm, operator_scores.get(algorithm))) if operator_scores is not None
+            "operator_cell": operator_report.matrix_cell(
+                algorithm, operator_scores.get(algorithm)) if operator_scores is not None
             else ""} for algorithm in algorithms]
         groups.append({"prefix": prefix, "name": FAMILIES.get(prefix, "Other"), "rows": rows})
     return {"groups": groups, "covered": len(covered),
