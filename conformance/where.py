@@ -20,7 +20,6 @@ import contextlib
 import functools
 import hashlib
 import json
-import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -101,11 +100,10 @@ def _kept(name: str, sources, root: Path, compute):
         if stored["key"] == key:
             return stored["data"]
     data = compute()
-    with contextlib.suppress(OSError):
+    from conformance.recording.healing import write_atomically
+    with contextlib.suppress(OSError):      # a folder that cannot be written: computed each time
         kept.parent.mkdir(parents=True, exist_ok=True)
-        partial = kept.with_name(f"{kept.name}.{os.getpid()}.partial")
-        partial.write_text(json.dumps({"key": key, "data": data}), encoding="utf-8")
-        os.replace(partial, kept)           # processes asking at once never read half a file
+        write_atomically(json.dumps({"key": key, "data": data}), kept)
     return data
 
 
