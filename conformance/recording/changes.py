@@ -28,17 +28,34 @@ def previous_statuses(connection: sqlite3.Connection, run: Run | dict
     >>> previous_statuses(open_store(":memory:"), {"commit": "c", "date": "1"}) is None
     True
     """
-    run = as_run(run)
-    row = connection.execute(
-        "SELECT id FROM runs WHERE complete = 1 AND kind IN ('conformance', 'history.jsonl') "
-        "AND NOT (commit_id = ? AND date = ?) "
-        "AND EXISTS (SELECT 1 FROM case_results c WHERE c.run_id = runs.id) "
-        "ORDER BY date DESC, id DESC LIMIT 1",
-        (run.commit or "unknown", run.date or "")).fetchone()
-    if row is None:
+    latest = latest_runs(connection, 1, other_than=as_run(run))
+    if not latest:
         return None
     return dict(connection.execute("SELECT key, status FROM case_results WHERE run_id = ?",
-                                   row).fetchall())
+                                   latest).fetchall())
+
+
+def latest_runs(connection: sqlite3.Connection, count: int = 2,
+                other_than: Run | None = None) -> list[int]:
+    """Ids of the latest complete runs with case results, newest first; none of them of the
+    commit and date of ``other_than``.
+
+    >>> from conformance.recording.store import open_store, record_results
+    >>> store = open_store(":memory:")
+    >>> for date in ("1", "2"):
+    ...     _ = record_results(store, {"run": {"commit": "c", "date": date}, "cases": [
+    ...         {"key": "k", "status": "pass"}]})
+    >>> latest_runs(store), latest_runs(store, other_than=as_run({"commit": "c", "date": "2"}))
+    ([2, 1], [1])
+    """
+    # NULLs match nothing excluded: every run has a commit and a date in the store.
+    commit, date = ((other_than.commit or "unknown", other_than.date or "")
+                    if other_than is not None else (None, None))
+    return [r for (r,) in connection.execute(
+        "SELECT id FROM runs WHERE complete = 1 AND kind IN ('conformance', 'history.jsonl') "
+        "AND NOT (commit_id IS ? AND date IS ?) "
+        "AND EXISTS (SELECT 1 FROM case_results c WHERE c.run_id = runs.id) "
+        "ORDER BY date DESC, id DESC LIMIT ?", (commit, date, count))]
 
 
 def changes_since(previous: dict[str, str] | None, results: Results | dict) -> list[dict]:

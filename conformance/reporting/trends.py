@@ -326,14 +326,6 @@ def _rejudge(criterion_json: str | None, value) -> str | None:
     return build(data).judge(value)[0] if build else None
 
 
-def latest_runs(connection: sqlite3.Connection, count: int = 2) -> list[int]:
-    """Ids of the latest complete runs with case results, newest first."""
-    return [r for (r,) in connection.execute(
-        "SELECT id FROM runs WHERE complete = 1 AND kind IN ('conformance', 'history.jsonl') "
-        "AND EXISTS (SELECT 1 FROM case_results c WHERE c.run_id = runs.id) "
-        "ORDER BY date DESC, id DESC LIMIT ?", (count,))]
-
-
 def accuracy_regressions(connection: sqlite3.Connection, current: int | None = None,
                          previous: int | None = None) -> list[dict]:
     """Cases whose status got worse from run ``previous`` to run ``current`` (the latest two).
@@ -348,6 +340,7 @@ def accuracy_regressions(connection: sqlite3.Connection, current: int | None = N
     [('k', 'value worsened past its criterion')]
     """
     if current is None or previous is None:
+        from conformance.recording.changes import latest_runs
         latest = latest_runs(connection)
         if len(latest) < 2:
             return []
