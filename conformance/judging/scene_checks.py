@@ -21,6 +21,7 @@ the same content gets.
 """
 from __future__ import annotations
 
+import functools
 import hashlib
 from dataclasses import dataclass, fields, is_dataclass, replace
 
@@ -261,28 +262,74 @@ def blends(scene: Scene) -> bool:
 
 def measured_divergence(scene: Scene) -> tuple[float, float] | None:
     """The (max, mean) VTK divergence measured on the suite scene whose content ``scene`` has,
-    whatever its file is called; None when no measured scene has that content."""
-    from conformance import scenes
-    digest = scene_digest(scene)
-    for name, measured in VTK_MEASURED.items():
-        if scene_digest(scenes.scene(name)) == digest:
-            return measured
+    whatever its file is called; None when no measured scene has that content.
+
+    Only a measured scene that :func:`scene_digest` without the camera and meshes already finds
+    equal has the whole scene compared, so a scene unlike all of them has no array hashed.
+
+    >>> from reference_impl.scene.examples import one_triangle
+    >>> measured_divergence(one_triangle()) is None
+    True
+    """
+    layout, whole = scene_digest(scene, geometry=False), None
+    for name, measured_layout, measured_whole in _measured_digests():
+        if measured_layout != layout:
+            continue
+        whole = whole or scene_digest(scene)
+        if measured_whole == whole:
+            return VTK_MEASURED[name]
     return None
 
 
-def scene_digest(scene: Scene) -> str:
+def may_have_measured_divergence(scene: Scene) -> bool:
+    """Whether a suite scene of VTK_MEASURED has the content of ``scene`` but its camera and
+    meshes: where none has, :func:`measured_divergence` is None whatever the camera and meshes
+    are, so a scene that differs from ``scene`` only in them gets the same checks.
+
+    >>> from reference_impl.scene.examples import one_triangle
+    >>> may_have_measured_divergence(one_triangle())
+    False
+    """
+    layout = scene_digest(scene, geometry=False)
+    return any(layout == measured for _, measured, _ in _measured_digests())
+
+
+@functools.cache
+def _measured_digests() -> tuple[tuple[str, str, str], ...]:
+    """(name, digest without camera and meshes, whole digest) of each scene of VTK_MEASURED,
+    once a process: ``conformance.scenes.scene`` keeps each parsed suite scene for the process
+    already, and hashing its arrays again for every scene judged cost milliseconds each."""
+    from conformance import scenes
+    return tuple((name, scene_digest(scenes.scene(name), geometry=False),
+                  scene_digest(scenes.scene(name))) for name in VTK_MEASURED)
+
+
+def scene_digest(scene: Scene, geometry: bool = True) -> str:
     """A digest of what ``scene`` renders (its name and file left out): equal for two scenes
-    with the same image, camera, lights, materials, meshes and graph.
+    with the same image, camera, lights, materials, meshes and graph; with ``geometry`` False,
+    the camera and the meshes' contents are left out too (the graph still names each node's
+    mesh).
 
     >>> from reference_impl.scene.examples import one_triangle
     >>> scene_digest(one_triangle()) == scene_digest(one_triangle())
     True
     >>> scene_digest(one_triangle()) == scene_digest(one_triangle("gouraud"))
     False
+    >>> moved = one_triangle()
+    >>> moved.meshes["triangle"].vertices[0, 0] += 0.5
+    >>> scene_digest(moved) == scene_digest(one_triangle())
+    False
+    >>> scene_digest(moved, geometry=False) == scene_digest(one_triangle(), geometry=False)
+    True
     """
     digest = hashlib.sha256()
-    _feed(digest, [scene.width, scene.height, scene.camera, scene.meshes, scene.materials,
-                   scene.lights, scene.background, scene.clip_region])
+    if geometry:
+        _feed(digest, [scene.width, scene.height, scene.camera, scene.meshes, scene.materials,
+                       scene.lights, scene.background, scene.clip_region])
+    else:
+        # A leading tag of its own: a digest without geometry never equals a whole one.
+        _feed(digest, ["without geometry", scene.width, scene.height, scene.materials,
+                       scene.lights, scene.background, scene.clip_region])
     # The graph with an explicit stack (a 10,000-deep chain is fine), a shared node once.
     seen: dict[int, int] = {}
     stack = [scene.root]
