@@ -68,15 +68,33 @@ diagonals (outside the bounding sphere), got 0.4
     """
     from reference_impl.scene.mesh_files import MeshFileError, read_mesh
     path = Path(path)
-    where = str(path)
-    if shading not in SHADINGS:
-        raise SceneError(f"{where}: expected a shading among {', '.join(SHADINGS)}, got "
-                         f"{shading!r}")
+    _check_shading(path, shading)
     try:
         vertices, _ = read_mesh(path)
     except MeshFileError as exc:
-        raise SceneError(f"{where}: expected {exc}") from None
-    low, high = vertices.min(axis=0), vertices.max(axis=0)
+        raise SceneError(f"{path}: expected {exc}") from None
+    return framed_scene_toml(path, vertices.min(axis=0), vertices.max(axis=0), direction,
+                             distance, shading, size)
+
+
+def framed_scene_toml(path, low, high, direction=DIRECTION, distance: float = DISTANCE,
+                      shading: str = "flat", size: int = SIZE) -> str:
+    """The TOML of :func:`mesh_scene_toml` for the mesh file ``path`` whose bounds are ``low``
+    and ``high`` (its vertices' smallest and largest coordinates), the file not read.
+
+    Raises
+    ------
+    SceneError
+        As :func:`mesh_scene_toml` does, but for a file that cannot be read.
+
+    >>> text = framed_scene_toml("box.ply", (-1, -1, -1), (1, 1, 1), direction=(0, 0, 1))
+    >>> [line for line in text.splitlines() if line.startswith(("position", "path"))]
+    ['position = [0.0, 0.0, 4.50333209967908]', 'path = "box.ply"']
+    """
+    path = Path(path)
+    where = str(path)
+    _check_shading(path, shading)
+    low, high = np.asarray(low, dtype=np.float64), np.asarray(high, dtype=np.float64)
     centre = (low + high) / 2
     diagonal = float(np.linalg.norm(high - low))
     towards = np.asarray(direction, dtype=np.float64)
@@ -150,6 +168,12 @@ def shipped_meshes() -> dict[str, Path]:
             if path.suffix.lower() in MESH_SUFFIXES and path.is_file():
                 found[path.stem] = path
     return found
+
+
+def _check_shading(path: Path, shading: str) -> None:
+    if shading not in SHADINGS:
+        raise SceneError(f"{path}: expected a shading among {', '.join(SHADINGS)}, got "
+                         f"{shading!r}")
 
 
 def _vector(values) -> str:

@@ -34,10 +34,18 @@ shared 2-core machine, ``pytest tests/conformance/test_cases.py -k real -n 2 --d
 (286 cases): 54 CPU-seconds (user + sys), of which about 21 the same command spends selecting 8
 cases (collecting the suite, starting the oracles); a scene against one oracle costs about
 0.22 s of CPU on a shipped mesh and 0.34 s on a fine copy, most of it the oracle's render.
+Every process that declares the cases (each worker, each run's subprocess) imports this module,
+so declaring reads no mesh file and imports no trimesh (:func:`declared_scene`); the fine
+copies are checked against their keys, or made, when a real scene is first read. Measured on the
+shared 2-core machine under other work, median of 5 fresh processes: importing this module took
+1.82 s when it read every mesh, 0.15 s now; ``all_cases()`` 2.2 s, now 0.8 to 1.0 s.
 """
 from __future__ import annotations
 
 import functools
+import hashlib
+import json
+import tomllib
 from pathlib import Path
 
 import numpy as np
@@ -45,18 +53,31 @@ import numpy as np
 from conformance.cases.geometry_3d import geometry_measurement
 from conformance.judging.compare import comparison_images, measure, unlit, visibility_level
 from conformance.judging.measurement import Measurement
-from conformance.judging.scene_checks import Check, checks_for, joined
-from conformance.mesh_scene import DIRECTION, SHADINGS, mesh_scene, shipped_meshes
+from conformance.judging.scene_checks import (
+    Check,
+    checks_for,
+    joined,
+    may_have_measured_divergence,
+)
+from conformance.mesh_scene import (
+    DIRECTION,
+    SHADINGS,
+    framed_scene_toml,
+    mesh_scene,
+    shipped_meshes,
+)
 from conformance.recording.render_timing import timed
 from conformance.registry import case
 from reference_impl.pipeline import render
+from reference_impl.scene.loader import parse_scene
 from reference_impl.scene.model import Scene
 
 ORACLES = ("pyrender", "vtk", "opengl", "mitsuba")
 # Fine meshes, where slivers and shared edges are: these shipped meshes with every triangle cut
 # into four at its edges' midpoints, SUBDIVISIONS times (trimesh.remesh.subdivide: the same
 # surface, 16 times the triangles: the airplane 39,232, the nut 16,736), written once as PLY
-# files under .cache/real_meshes/ so that `conformance compare` reads them as any mesh file.
+# files under .cache/real_meshes/ so that `conformance compare` reads them as any mesh file, each
+# beside a key file that says what it was made from (fine_mesh).
 FINE = ("airplane", "nut")
 SUBDIVISIONS = 2
 FINE_DIR = Path(__file__).resolve().parents[2] / ".cache" / "real_meshes"
@@ -117,7 +138,7 @@ def case_scene(mesh: str, view: int) -> str:
     >>> case_scene("sphere", 1)
     'sphere.ply, viewpoint 1, gouraud'
     """
-    return f"{real_meshes()[mesh].name}, viewpoint {view}, {SHADINGS[view % len(SHADINGS)]}"
+    return f"{mesh_paths()[mesh].name}, viewpoint {view}, {SHADINGS[view % len(SHADINGS)]}"
 
 
 def scene_label(mesh: str, view: int) -> str:
@@ -126,28 +147,96 @@ def scene_label(mesh: str, view: int) -> str:
 
 
 @functools.lru_cache(maxsize=1)
+def mesh_paths() -> dict[str, Path]:
+    """The mesh files of the real-scene cases by name, as :func:`real_meshes` gives them but
+    with the fine copies not made: what the cases are declared from.
+
+    >>> sorted(mesh_paths())
+    ['airplane', 'airplane_fine', 'ant', 'nut', 'nut_fine', 'sphere']
+    """
+    found = dict(shipped_meshes())
+    for name in FINE:
+        if name in found:
+            found[f"{name}_fine"] = FINE_DIR / f"{name}_fine.ply"
+    return found
+
+
+@functools.lru_cache(maxsize=1)
 def real_meshes() -> dict[str, Path]:
     """The meshes of the real-scene cases by name: ``shipped_meshes``, and for each of FINE
-    its subdivided copy ``<name>_fine`` (written when missing or different)."""
+    its subdivided copy ``<name>_fine`` (:func:`fine_mesh`: written when missing or different).
+
+    >>> real_meshes()["nut_fine"].name
+    'nut_fine.ply'
+    """
+    found = dict(mesh_paths())
+    for name in FINE:
+        if name in found:
+            found[f"{name}_fine"] = fine_mesh(found[name], FINE_DIR)
+    return found
+
+
+def fine_mesh(source: Path, folder: Path) -> Path:
+    """The fine copy of the mesh file ``source`` in ``folder`` (``<stem>_fine.ply``), made with
+    trimesh only when its key file (``<stem>_fine.key``) is missing or names another source,
+    SUBDIVISIONS, trimesh or numpy, or another PLY than the one there.
+
+    The key holds the SHA-256 of the source's bytes and of the PLY written, SUBDIVISIONS, and
+    the versions of trimesh and numpy (read from their metadata, neither imported), whose
+    subdivision and export make the PLY: a process whose key matches reads the source's bytes
+    and the PLY's, nothing through trimesh. A damaged, truncated or edited PLY no longer matches
+    its key's digest and is made again; each file is written whole (``write_bytes_atomically``)
+    and the key after the PLY, so that a process killed between the two leaves a key that does
+    not match.
+
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as folder:
+    ...     made = fine_mesh(shipped_meshes()["sphere"], Path(folder))
+    ...     sorted(p.name for p in Path(folder).iterdir())
+    ['sphere_fine.key', 'sphere_fine.ply']
+    """
+    from conformance.recording.healing import write_bytes_atomically
+    path = folder / f"{source.stem}_fine.ply"
+    key_path = path.with_suffix(".key")
+    key = _fine_key(source, path)
+    try:
+        if key is not None and json.loads(key_path.read_text(encoding="utf-8")) == key:
+            return path
+    except (OSError, ValueError):
+        pass                                # a missing or damaged key: the copy is made again
+    data = _subdivided_ply(source)
+    folder.mkdir(parents=True, exist_ok=True)
+    write_bytes_atomically(data, path)
+    made = _fine_key(source, path)
+    write_bytes_atomically(json.dumps(made, sort_keys=True).encode("utf-8"), key_path)
+    return path
+
+
+def _fine_key(source: Path, path: Path) -> dict | None:
+    """What the fine copy ``path`` of ``source`` is made from, and its own digest; None when
+    either file cannot be read."""
+    from importlib.metadata import version
+    try:
+        return {"source_sha256": hashlib.sha256(source.read_bytes()).hexdigest(),
+                "ply_sha256": hashlib.sha256(path.read_bytes()).hexdigest(),
+                "subdivisions": SUBDIVISIONS, "trimesh": version("trimesh"),
+                "numpy": version("numpy")}
+    except OSError:
+        return None
+
+
+def _subdivided_ply(source: Path) -> bytes:
+    """The PLY bytes of ``source`` subdivided SUBDIVISIONS times by trimesh."""
     import io
 
     import trimesh
-    found = dict(shipped_meshes())
-    for name in FINE:
-        if name not in found:
-            continue
-        mesh = trimesh.load(found[name], force="mesh", process=False)
-        vertices, faces = mesh.vertices, mesh.faces
-        for _ in range(SUBDIVISIONS):
-            vertices, faces = trimesh.remesh.subdivide(vertices, faces)
-        stream = io.BytesIO()
-        trimesh.Trimesh(vertices, faces, process=False).export(stream, file_type="ply")
-        path = FINE_DIR / f"{name}_fine.ply"
-        if not path.is_file() or path.read_bytes() != stream.getvalue():
-            FINE_DIR.mkdir(parents=True, exist_ok=True)
-            path.write_bytes(stream.getvalue())
-        found[f"{name}_fine"] = path
-    return found
+    mesh = trimesh.load(source, force="mesh", process=False)
+    vertices, faces = mesh.vertices, mesh.faces
+    for _ in range(SUBDIVISIONS):
+        vertices, faces = trimesh.remesh.subdivide(vertices, faces)
+    stream = io.BytesIO()
+    trimesh.Trimesh(vertices, faces, process=False).export(stream, file_type="ply")
+    return stream.getvalue()
 
 
 @functools.lru_cache(maxsize=None)
@@ -156,6 +245,34 @@ def real_scene(mesh: str, view: int) -> Scene:
     scene, _ = mesh_scene(real_meshes()[mesh], direction=viewpoints()[view],
                           shading=SHADINGS[view % len(SHADINGS)])
     return scene
+
+
+# A triangle in the place of the mesh's file in declared_scene: any mesh would do.
+STAND_IN_MESH = {"primitive": "triangles", "vertices": [[0, 0, 0], [1, 0, 0], [0, 1, 0]]}
+
+
+def declared_scene(mesh: str, view: int) -> Scene:
+    """A scene that gets the checks :func:`real_scene` gets, made without reading the mesh.
+
+    ``checks_for`` reads the materials, lights, kind of camera and graph of a scene, which the
+    framing's TOML writes whatever the mesh (``conformance.mesh_scene.framed_scene_toml``), and
+    the VTK divergence measured on a suite scene of the same content, which compares the camera
+    and meshes too: this scene has the real one's TOML but for a unit box's framing and a
+    triangle in place of the mesh. Where no measured suite scene shares what the two scenes
+    share (``may_have_measured_divergence``), neither has a measured divergence, and their
+    checks are equal; else the real scene is read. So declaring the cases imports no trimesh
+    and reads no mesh file (the fine copies are made when first measured).
+
+    >>> [c.name for c in case_checks(declared_scene("airplane_fine", 1), "vtk")]
+    ['geometry', 'colour']
+    """
+    path = mesh_paths()[mesh]
+    text = framed_scene_toml(path, (-1.0, -1.0, -1.0), (1.0, 1.0, 1.0),
+                             direction=viewpoints()[view], shading=SHADINGS[view % len(SHADINGS)])
+    document = tomllib.loads(text)
+    document["meshes"]["mesh"] = dict(STAND_IN_MESH)
+    scene = parse_scene(document, source=str(path), base_dir=path.parent, name=path.stem)
+    return real_scene(mesh, view) if may_have_measured_divergence(scene) else scene
 
 
 _measured: dict[tuple[str, str, int], Measurement] = {}
@@ -216,11 +333,11 @@ def views(mesh: str) -> range:
 
 
 def _declare() -> None:
-    meshes = real_meshes()
+    meshes = mesh_paths()
     for mesh in sorted(meshes):
         for view in views(mesh):
             label = scene_label(mesh, view)
-            scene = real_scene(mesh, view)
+            scene = declared_scene(mesh, view)
             shading = SHADINGS[view % len(SHADINGS)]
             for oracle in ORACLES:
                 for check in case_checks(scene, oracle):

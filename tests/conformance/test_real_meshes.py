@@ -3,6 +3,11 @@ by the checks of `conformance compare`; the lists of cases that wait, and a plan
 from __future__ import annotations
 
 import dataclasses
+import hashlib
+import json
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -33,6 +38,9 @@ def test_real_meshes_every_mesh_viewpoint_and_oracle_has_its_checks():
             scene = real_meshes.real_scene(mesh, view)
             for oracle in real_meshes.ORACLES:
                 cases = real_meshes.case_checks(scene, oracle)
+                # Declared from a scene made without reading the mesh: the same checks.
+                assert real_meshes.case_checks(real_meshes.declared_scene(mesh, view),
+                                               oracle) == cases, (mesh, view, oracle)
                 # Every check of conformance compare is judged by one of the scene's cases.
                 judged = {key for c in cases for key in (c.metric, *dict(c.expect))}
                 assert {c.metric for c in checks_for(scene, oracle)} <= judged
@@ -130,3 +138,42 @@ def test_measure_real_images_made_when_written(tmp_path, pyrender_oracle):
     assert {"reference", "oracle", "coverage", "depth_error_vs_threshold"} <= set(
         record.images)
     assert (tmp_path / "images" / declared.key / "coverage.png").is_file()
+
+
+def test_declaring_the_cases_imports_no_trimesh_and_makes_no_fine_copy():
+    # Every process that declares the cases (each pytest-xdist worker, each run's subprocess)
+    # would otherwise pay trimesh's import and the fine copies' check.
+    code = ("import sys; from conformance.cases import real_meshes; "
+            "from conformance.registry import all_cases; all_cases(); "
+            "print('trimesh' in sys.modules, real_meshes.real_meshes.cache_info().currsize)")
+    shown = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                           check=True, cwd=Path(real_meshes.__file__).parents[2])
+    assert shown.stdout.split() == ["False", "0"]
+
+
+def test_fine_mesh_made_again_only_when_its_key_or_its_file_differs(tmp_path, monkeypatch):
+    source = shipped_meshes()["nut"]
+    made = real_meshes.fine_mesh(source, tmp_path)
+    key = made.with_suffix(".key")
+    good = made.read_bytes()
+    assert good == real_meshes._subdivided_ply(source)
+    assert json.loads(key.read_text())["subdivisions"] == real_meshes.SUBDIVISIONS
+
+    def refused(source):
+        raise AssertionError("made again")
+    with monkeypatch.context() as patched:           # a matching key: nothing made
+        patched.setattr(real_meshes, "_subdivided_ply", refused)
+        assert real_meshes.fine_mesh(source, tmp_path) == made
+    stale = {**json.loads(key.read_text()), "trimesh": "0.0.1"}
+    for damage in (lambda: made.write_bytes(good[:-100]),           # truncated PLY
+                   lambda: made.write_bytes(good.replace(b"vertex", b"vertax", 1)),
+                   made.unlink,
+                   lambda: key.write_bytes(b"\0" * 10),             # damaged key
+                   key.unlink,
+                   lambda: key.write_text(json.dumps(stale))):      # another trimesh
+        damage()
+        assert real_meshes.fine_mesh(source, tmp_path) == made
+        assert made.read_bytes() == good
+        assert json.loads(key.read_text())["ply_sha256"] == hashlib.sha256(
+            good).hexdigest()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["nut_fine.key", "nut_fine.ply"]
