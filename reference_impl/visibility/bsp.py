@@ -32,6 +32,8 @@ from reference_impl.visibility.painting import paint, paint_simple
 from reference_impl.visibility.polygons import (
     PieceTable,
     Planes,
+    all_vertices,
+    any_vertex,
     split,
     triangle_pieces,
 )
@@ -83,9 +85,9 @@ def build(pieces: list, planes: Planes):
         statistics["nodes"] += 1
         statistics["depth"] = max(statistics["depth"], level)
         holder[slot] = node
-        on = np.all(sides == 0, axis=1)
-        ahead = np.all(sides <= 0, axis=1) & ~on
-        behind = np.all(sides >= 0, axis=1) & ~on
+        on = all_vertices(sides == 0)
+        ahead = all_vertices(sides <= 0) & ~on
+        behind = all_vertices(sides >= 0) & ~on
         node.pieces = [table.pieces[number] for number in members[on]]
         front, back = [members[ahead]], [members[behind]]
         for number in members[~(on | ahead | behind)]:     # straddling: cut by the plane
@@ -118,11 +120,13 @@ def _choose(members, table: PieceTable, planes: Planes):
     """
     best: tuple[tuple[int, int], int, np.ndarray] | None = None
     sources = table.source[members]
+    x, y, z = np.moveaxis(table.points[members], -1, 0).copy()     # gathered once, contiguous
     for k in range(min(CANDIDATES, len(members))):
-        sides = planes.side(sources[k], table.points[members])
+        sides = planes.side_of(sources[k], x, y, z)
         sides[sources == sources[k]] = 0.0
-        cuts = int(np.count_nonzero((sides < 0).any(axis=1) & (sides > 0).any(axis=1)))
-        ahead = int(np.count_nonzero((sides <= 0).all(axis=1) & (sides < 0).any(axis=1)))
+        in_front = any_vertex(sides < 0)
+        cuts = int(np.count_nonzero(in_front & any_vertex(sides > 0)))
+        ahead = int(np.count_nonzero(all_vertices(sides <= 0) & in_front))
         score = (cuts, abs(2 * ahead - len(members)))
         if best is None or score < best[0]:
             best = (score, k, sides)

@@ -98,3 +98,20 @@ def show(buffers: DepthBuffers, rows, cols, triangle, screen_weights, inv_w, dep
     buffers.depth[rows, cols] = depth
     buffers.triangle[rows, cols] = triangle
     buffers.weights[rows, cols] = correct_weights(screen_weights, inv_w[triangle])
+
+
+def block_pixels(r0, r1, c0, c1):
+    """Every pixel of the blocks rows [r0, r1) x columns [c0, c1), row by row, and its block:
+    what a stage that decides whole blocks (a Warnock quadrant, a Watkins interval) writes.
+
+    Returns (rows, cols, block) index arrays, the blocks one after the other.
+
+    >>> [a.tolist() for a in block_pixels(np.array([0, 5]), np.array([1, 7]), np.array([0, 3]),
+    ...                                   np.array([2, 4]))]
+    [[0, 0, 5, 6], [0, 1, 3, 3], [0, 0, 1, 1]]
+    """
+    width = c1 - c0
+    count = (r1 - r0) * width
+    block = np.repeat(np.arange(len(count)), count)
+    within = np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count)
+    return r0[block] + within // width[block], c0[block] + within % width[block], block

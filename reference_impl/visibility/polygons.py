@@ -64,7 +64,11 @@ class Planes:
     def side(self, t, points) -> np.ndarray:
         """Signed distance along z_s of ``points`` (..., 3) from triangle t's plane: > 0 behind it
         (farther from the eye), < 0 in front, 0 on it (within SIDE_TOLERANCE)."""
-        x, y, z = points[..., 0], points[..., 1], points[..., 2]
+        return self.side_of(t, points[..., 0], points[..., 1], points[..., 2])
+
+    def side_of(self, t, x, y, z) -> np.ndarray:
+        """:meth:`side` of the points with coordinates ``x``, ``y``, ``z`` (arrays of one
+        shape): contiguous coordinates, gathered once, serve several planes faster."""
         ax, by, c = self.a[t] * x, self.b[t] * y, self.c[t]
         value = z - ax - by - c
         scale = np.abs(z) + np.abs(ax) + np.abs(by) + np.abs(c)
@@ -193,3 +197,30 @@ def split(piece: Piece, planes: Planes, t: int):
     return (Piece(piece.source, np.array(behind), piece.cuts + ((*cut, False),)),
             Piece(piece.source, np.array(front),
                   piece.cuts + ((-cut[0], -cut[1], -cut[2], True),)))
+
+
+def any_vertex(mask: np.ndarray) -> np.ndarray:
+    """``mask.any(axis=1)`` of an (n, k) mask over the vertices of n polygons, a few each.
+
+    The columns or-ed one after the other: numpy's reduction over an axis of 3 takes about 15
+    times as long on the thousands of pieces a BSP node sorts.
+
+    >>> any_vertex(np.array([[True, False, False], [False, False, False]])).tolist()
+    [True, False]
+    """
+    out = mask[:, 0].copy()
+    for column in range(1, mask.shape[1]):
+        out |= mask[:, column]
+    return out
+
+
+def all_vertices(mask: np.ndarray) -> np.ndarray:
+    """``mask.all(axis=1)`` of an (n, k) mask, as :func:`any_vertex`.
+
+    >>> all_vertices(np.array([[True, True, True], [True, False, True]])).tolist()
+    [True, False]
+    """
+    out = mask[:, 0].copy()
+    for column in range(1, mask.shape[1]):
+        out &= mask[:, column]
+    return out

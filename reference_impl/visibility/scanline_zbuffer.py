@@ -19,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 
 from reference_impl.raster.triangles import Edges
-from reference_impl.visibility.buffers import centre_weights, show, stage_inputs
+from reference_impl.visibility.buffers import block_pixels, centre_weights, show, stage_inputs
 from reference_impl.visibility.stage import DepthBuffers
 from reference_impl.visibility.zbuffer import empty_buffers, interpolate_depth
 
@@ -81,15 +81,29 @@ def scanline_zbuffer(screen, inv_w, depth_over_w, width: int, height: int) -> De
     screen, inv_w, depth_over_w = stage_inputs(screen, inv_w, depth_over_w)
     buffers = empty_buffers(width, height)
     edges = Edges.of(screen)
+    shown = []          # per scan line: the fragments its line buffer holds at the end
     for row in range(height):
         line_depth = np.full(width, np.inf)       # the depth buffer, one scan line long
-        for t, c0, c1 in zip(*row_spans(edges, screen, row, width)):
-            cols = np.arange(c0, c1)
-            lam, _ = centre_weights(edges, t, row, cols)
-            depth = interpolate_depth(lam, inv_w[t], depth_over_w[t])
+        line_fragment = np.full(width, -1)        # which fragment it holds
+        t, c0, c1 = row_spans(edges, screen, row, width)
+        # The fragments of every span of the line, span after span: their weights and depths
+        # in one pass (the same numbers, element by element, as span by span).
+        _, line_cols, span = block_pixels(np.full(len(t), row), np.full(len(t), row + 1), c0, c1)
+        line_lam, _ = centre_weights(edges, t[span], row, line_cols)
+        line_fragment_depth = interpolate_depth(line_lam, inv_w[t[span]], depth_over_w[t[span]])
+        ends = np.cumsum(c1 - c0)
+        for first, end in zip(ends - (c1 - c0), ends):          # the spans in drawing order
+            cols, depth = line_cols[first:end], line_fragment_depth[first:end]
             nearer = depth < line_depth[cols]       # strict: the first drawn wins a tie
             cols = cols[nearer]
             line_depth[cols] = depth[nearer]
-            # The image row takes the same fragments: its depth row ends equal to line_depth.
-            show(buffers, row, cols, t, lam[nearer], inv_w, depth_over_w, depth[nearer])
+            line_fragment[cols] = first + np.flatnonzero(nearer)
+        held = np.flatnonzero(line_fragment >= 0)
+        fragment = line_fragment[held]
+        shown.append((np.full(len(held), row), held, t[span[fragment]], line_lam[fragment],
+                      line_fragment_depth[fragment]))
+    # The image takes the fragments the line buffers hold: its depth rows end equal to them.
+    if shown:
+        rows, cols, triangle, lam, depth = (np.concatenate(a) for a in zip(*shown))
+        show(buffers, rows, cols, triangle, lam, inv_w, depth_over_w, depth)
     return buffers

@@ -36,7 +36,7 @@ from typing import Any
 import numpy as np
 
 from reference_impl.raster.triangles import Edges
-from reference_impl.visibility.buffers import centre_weights, show, stage_inputs
+from reference_impl.visibility.buffers import block_pixels, centre_weights, show, stage_inputs
 from reference_impl.visibility.polygons import triangle_planes
 from reference_impl.visibility.stage import DepthBuffers
 from reference_impl.visibility.zbuffer import empty_buffers, interpolate_depth
@@ -56,11 +56,13 @@ class _Scene:
     def __init__(self, screen, inv_w, depth_over_w):
         self.screen, self.inv_w, self.depth_over_w = screen, inv_w, depth_over_w
         self.edges = e = Edges.of(screen)
-        # Row-major copies of the edges' (T, 3) views: every quadrant gathers rows of them,
-        # which the corner-first layout of Edges makes slow.
-        self.x, self.y, self.dx, self.dy, self.top_left = (
-            np.ascontiguousarray(a) for a in (e.x, e.y, e.dx, e.dy, e.top_left))
-        self.lo, self.hi = screen.min(axis=1), screen.max(axis=1)
+        # Per triangle and edge (x, y, dx, dy) side by side, and its box (x_hi, x_lo, y_hi,
+        # y_lo): every quadrant gathers rows of them, in one fancy index each rather than four
+        # (the corner-first layout of Edges makes a gather slow, and there are 10^5 quadrants).
+        self.edge_table = np.ascontiguousarray(np.stack([e.x, e.y, e.dx, e.dy], axis=-1))
+        self.top_left = np.ascontiguousarray(e.top_left)
+        lo, hi = screen.min(axis=1), screen.max(axis=1)
+        self.box = np.ascontiguousarray(np.stack([hi[:, 0], lo[:, 0], hi[:, 1], lo[:, 1]], 1))
         planes = triangle_planes(screen, inv_w, depth_over_w)
         self.a, self.b, self.c = planes.a, planes.b, planes.c
 
@@ -78,15 +80,15 @@ class _Scene:
 
     def _edge_values(self, triangles, px, py):
         """The (len(triangles), len(px), 3) edge functions, the products of ``Edges.covers``."""
-        x, y, dx, dy = (a[triangles][:, None, :] for a in (self.x, self.y, self.dx, self.dy))
+        table = self.edge_table[triangles][:, None]             # (n, 1, 3, 4)
+        x, y, dx, dy = table[..., 0], table[..., 1], table[..., 2], table[..., 3]
         return dx * (py[None, :, None] - y) - dy * (px[None, :, None] - x)
 
     def potentially_visible(self, triangles, px, py):
         """The triangles that may cover a centre of the rectangle with corners (px, py)."""
-        t = triangles
-        inside_box = ((self.hi[t, 0] >= px[0]) & (self.lo[t, 0] <= px[1])
-                      & (self.hi[t, 1] >= py[0]) & (self.lo[t, 1] <= py[2]))
-        t = t[inside_box]
+        box = self.box[triangles]
+        t = triangles[(box[:, 0] >= px[0]) & (box[:, 1] <= px[1])
+                      & (box[:, 2] >= py[0]) & (box[:, 3] <= py[2])]
         edge = self._edge_values(t, px, py)
         outside = (edge < 0) | ((edge == 0) & ~self.top_left[t][:, None, :])
         return t[~np.any(np.all(outside, axis=1), axis=1)]
@@ -125,26 +127,12 @@ class _Quadrants:
         """Every drawn quadrant's pixels into the buffers; returns them."""
         if self.blocks:
             r0, r1, c0, c1, triangle, only_covered = (np.array(a) for a in zip(*self.blocks))
-            rows, cols, block = _block_pixels(r0, r1, c0, c1)
+            rows, cols, block = block_pixels(r0, r1, c0, c1)
             lam, inside = centre_weights(scene.edges, triangle[block], rows, cols)
             keep = inside | ~only_covered[block]
             show(self.buffers, rows[keep], cols[keep], triangle[block][keep], lam[keep],
                  scene.inv_w, scene.depth_over_w)
         return self.buffers
-
-
-def _block_pixels(r0, r1, c0, c1):
-    """Every pixel of the blocks rows [r0, r1) x columns [c0, c1), row by row, and its block.
-
-    >>> [a.tolist() for a in _block_pixels(np.array([0, 5]), np.array([1, 7]), np.array([0, 3]),
-    ...                                    np.array([2, 4]))]
-    [[0, 0, 5, 6], [0, 1, 3, 3], [0, 0, 1, 1]]
-    """
-    width = c1 - c0
-    count = (r1 - r0) * width
-    block = np.repeat(np.arange(len(count)), count)
-    within = np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count)
-    return r0[block] + within // width[block], c0[block] + within % width[block], block
 
 
 def _draw(scene: _Scene, buffers: _Quadrants, triangle: int, r0, r1, c0, c1, only_covered):

@@ -22,7 +22,7 @@ from __future__ import annotations
 import numpy as np
 
 from reference_impl.raster.triangles import Edges
-from reference_impl.visibility.buffers import centre_weights, show, stage_inputs
+from reference_impl.visibility.buffers import block_pixels, centre_weights, show, stage_inputs
 from reference_impl.visibility.polygons import triangle_planes
 from reference_impl.visibility.scanline_zbuffer import row_spans
 from reference_impl.visibility.stage import DepthBuffers
@@ -90,6 +90,7 @@ def watkins(screen, inv_w, depth_over_w, width: int, height: int,
     edges = Edges.of(screen)
     planes = triangle_planes(screen, inv_w, depth_over_w)
     a, b, c = planes.a, planes.b, planes.c
+    drawn = []          # per scan line: (row, first column, end column, visible triangle)
     for row in range(height):
         t, start, end = row_spans(edges, screen, row, width)
         if not len(t):
@@ -100,9 +101,13 @@ def watkins(screen, inv_w, depth_over_w, width: int, height: int,
                                        crossings)
         first = np.ceil(ends[:-1]).astype(np.int64)     # the columns c in [ends[k], ends[k+1])
         last = np.ceil(ends[1:]).astype(np.int64)
-        for k in np.flatnonzero((visible >= 0) & (last > first)):
-            cols = np.arange(first[k], last[k])
-            s = t[visible[k]]
-            lam, _ = centre_weights(edges, s, row, cols)
-            show(buffers, row, cols, s, lam, inv_w, depth_over_w)
+        k = np.flatnonzero((visible >= 0) & (last > first))
+        drawn.append((np.full(len(k), row), first[k], last[k], t[visible[k]]))
+    if drawn:
+        # The intervals drawn are disjoint (one scan line each, apart on it): the pixels of all
+        # of them written in one pass get the numbers a pass per interval would.
+        row, first, last, visible_triangle = (np.concatenate(a) for a in zip(*drawn))
+        rows, cols, interval = block_pixels(row, row + 1, first, last)
+        lam, _ = centre_weights(edges, visible_triangle[interval], rows, cols)
+        show(buffers, rows, cols, visible_triangle[interval], lam, inv_w, depth_over_w)
     return buffers
