@@ -4,6 +4,7 @@ tree."""
 from __future__ import annotations
 
 import os
+import tempfile
 from pathlib import Path
 
 import pytest
@@ -24,6 +25,13 @@ os.environ.setdefault("DRJIT_CACHE_DIR", str(ROOT / ".cache" / "drjit"))
 # Dask's workers keep their scratch space (and a run's images before they are sent) in its
 # temporary-directory, else the system's temporary folder.
 os.environ.setdefault("DASK_TEMPORARY_DIRECTORY", str(ROOT / ".cache" / "dask"))
+# Every other temporary file (a doctest's tempfile, pip's build folder, a library's scratch
+# file) in the work tree too, in this process and the processes it starts; tempfile reads
+# TMPDIR once, at its first use.
+TEMPORARY = ROOT / ".cache" / "tmp"
+TEMPORARY.mkdir(parents=True, exist_ok=True)
+os.environ["TMPDIR"] = str(TEMPORARY)
+tempfile.tempdir = None
 
 
 # The oracle fixtures (``<name>_oracle``, session-wide, skipping with the reason where the
