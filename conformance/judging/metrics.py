@@ -5,6 +5,8 @@ a flat dict of named numbers, so that results, reports and thresholds all use th
 """
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import os
 
 import numpy as np
@@ -187,11 +189,31 @@ def single_window_ssim(reference: np.ndarray, oracle: np.ndarray, data_range: fl
 
 
 _last_flip: list = []       # (key, result): compare_renders and comparison_images ask in turn
+# Whether FLIP, which judges nothing, is measured: off within judged_only().
+_REPORTED = contextvars.ContextVar("reported_metrics", default=True)
+
+
+@contextlib.contextmanager
+def judged_only():
+    """Within this block :func:`flip` measures nothing (returns None): for a run that judges
+    cases and makes no report, such as the cases under pytest, where FLIP (about 60 ms a
+    comparison, a fifth of a 3D case's measurement) would be computed for no reader.
+
+    >>> image = np.full((16, 16, 3), 0.5)
+    >>> with judged_only():
+    ...     flip(image, image) is None
+    True
+    """
+    token = _REPORTED.set(False)
+    try:
+        yield
+    finally:
+        _REPORTED.reset(token)
 
 
 def flip(reference: np.ndarray, oracle: np.ndarray) -> tuple[float, np.ndarray] | None:
     """Mean FLIP error of two RGB images in [0, 1] and its error map (HxW, 0 to 1), or None
-    when flip-evaluator is not installed (the ``report`` extra).
+    when flip-evaluator is not installed (the ``report`` extra) or within :func:`judged_only`.
 
     FLIP estimates how different the two images look to an observer flipping between them
     (0 identical, 1 as different as black and white), with :data:`FLIP_PARAMETERS`.
@@ -204,6 +226,8 @@ def flip(reference: np.ndarray, oracle: np.ndarray) -> tuple[float, np.ndarray] 
     # machine shared with renderers, one thread took 0.2 s a 160x120 call, two 0.5 s (measured
     # under a load of 7). One, unless the user chose otherwise.
     os.environ.setdefault("OMP_NUM_THREADS", "1")
+    if not _REPORTED.get():
+        return None
     try:
         import flip_evaluator
     except ImportError:

@@ -13,6 +13,7 @@ from pathlib import Path
 import pytest
 
 from conformance.judging import criteria
+from conformance.judging.metrics import judged_only
 from conformance.judging.statuses import FAILING, NEEDS_REASON, STATUSES
 from conformance.pytest_plugin import available_oracle, oracle_version
 from conformance.registry import all_cases
@@ -35,7 +36,9 @@ def test_case(case):
     shutil.rmtree(folder / case.key, ignore_errors=True)
     if isinstance(oracle, CachedOracle):
         oracle.begin(case.key)
-    record = execute(case, oracle, folder, images_of=FAILING)
+    # FLIP judges nothing and no report is made here: measured by the run alone.
+    with judged_only():
+        record = execute(case, oracle, folder, images_of=FAILING)
     if isinstance(oracle, CachedOracle):
         oracle.end()
     summary = (f"{case.algorithm} {case.scene} vs {case.oracle}: {record.status} "
