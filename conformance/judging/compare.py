@@ -190,7 +190,8 @@ def compare_renders(reference: RenderResult, oracle: RenderResult,
     flip = metrics.flip(mine, theirs)        # judged by no criterion: shown beside SSIM
     if flip is not None:
         result["color.flip_mean"] = flip[0]
-    result["color.ssim_raw"] = metrics.ssim(mine, oracle.color)
+    if metrics.reported():                   # judged by no criterion either
+        result["color.ssim_raw"] = metrics.ssim(mine, oracle.color)
     result["color.explained_pixels"] = int(explained.sum())
     return result
 

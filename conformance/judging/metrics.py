@@ -189,15 +189,17 @@ def single_window_ssim(reference: np.ndarray, oracle: np.ndarray, data_range: fl
 
 
 _last_flip: list = []       # (key, result): compare_renders and comparison_images ask in turn
-# Whether FLIP, which judges nothing, is measured: off within judged_only().
+# The metrics that judge nothing, measured for the report: off within judged_only().
+REPORTED_ONLY = ("color.flip_mean", "color.ssim_raw")
 _REPORTED = contextvars.ContextVar("reported_metrics", default=True)
 
 
 @contextlib.contextmanager
 def judged_only():
-    """Within this block :func:`flip` measures nothing (returns None): for a run that judges
-    cases and makes no report, such as the cases under pytest, where FLIP (about 60 ms a
-    comparison, a fifth of a 3D case's measurement) would be computed for no reader.
+    """Within this block the metrics that judge nothing are not measured (:func:`reported`;
+    :func:`flip` returns None): for a run that judges cases and makes no report, such as the
+    cases under pytest, where FLIP (about 60 ms a comparison, a fifth of a 3D case's
+    measurement) and the unmasked SSIM would be computed for no reader.
 
     >>> image = np.full((16, 16, 3), 0.5)
     >>> with judged_only():
@@ -209,6 +211,16 @@ def judged_only():
         yield
     finally:
         _REPORTED.reset(token)
+
+
+def reported() -> bool:
+    """Whether the metrics that judge nothing, shown in the report (FLIP, the unmasked SSIM),
+    are measured here: False within :func:`judged_only`.
+
+    >>> reported()
+    True
+    """
+    return _REPORTED.get()
 
 
 def flip(reference: np.ndarray, oracle: np.ndarray) -> tuple[float, np.ndarray] | None:
@@ -226,7 +238,7 @@ def flip(reference: np.ndarray, oracle: np.ndarray) -> tuple[float, np.ndarray] 
     # machine shared with renderers, one thread took 0.2 s a 160x120 call, two 0.5 s (measured
     # under a load of 7). One, unless the user chose otherwise.
     os.environ.setdefault("OMP_NUM_THREADS", "1")
-    if not _REPORTED.get():
+    if not reported():
         return None
     try:
         import flip_evaluator

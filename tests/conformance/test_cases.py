@@ -36,7 +36,7 @@ def test_case(case):
     shutil.rmtree(folder / case.key, ignore_errors=True)
     if isinstance(oracle, CachedOracle):
         oracle.begin(case.key)
-    # FLIP judges nothing and no report is made here: measured by the run alone.
+    # No report is made here: the metrics that judge nothing (FLIP) are left to the run.
     with judged_only():
         record = execute(case, oracle, folder, images_of=FAILING)
     if isinstance(oracle, CachedOracle):

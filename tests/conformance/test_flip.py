@@ -1,4 +1,5 @@
-"""FLIP beside SSIM: color.flip_mean and its error map, judged by no criterion."""
+"""FLIP beside SSIM: color.flip_mean and its error map, judged by no criterion, and the
+metrics that judge nothing left out where no report is made (metrics.judged_only)."""
 from __future__ import annotations
 
 import dataclasses
@@ -8,7 +9,9 @@ import pytest
 
 from conformance.judging import metrics
 from conformance.judging.compare import compare_renders, comparison_images
+from conformance.judging.metrics import REPORTED_ONLY, judged_only
 from conformance.judging.scene_checks import checks_for
+from conformance.registry import all_cases
 from conformance.reporting.images import BAR_ROWS
 from conformance.reporting.report import write_report
 from conformance.running.execution import write_images
@@ -76,3 +79,18 @@ def test_comparison_images_flip_map_has_its_bar(triangle, tmp_path):
     write_report(results, tmp_path)
     page = next((tmp_path / "cases").glob("*.html")).read_text()
     assert "67 pixels per degree" in page and "images/k/flip.png" in page
+
+
+def test_judged_only_leaves_out_exactly_the_reported_metrics(triangle):
+    reference, darker = triangle
+    measured = compare_renders(reference, darker)
+    with judged_only():
+        judged = compare_renders(reference, darker)
+    assert set(measured) - set(judged) == set(REPORTED_ONLY)
+    assert all(judged[key] == measured[key] for key in judged)
+
+
+def test_reported_only_metrics_judged_by_no_case():
+    for declared in all_cases():
+        named = {declared.metric} | {key for key, _ in declared.expect}
+        assert not named & set(REPORTED_ONLY), declared.key
