@@ -205,23 +205,27 @@ def newell_order(pieces: list, planes: Planes, split: bool = True):
     while len(work):
         p = everything[work[0]]
         rest = work[1:]
-        candidates = rest[table.hi[rest, 2] > table.lo[work[0], 2]]
-        test = _vector_tests(p, candidates, table, planes)
-        restart = False
-        for j, t in zip(np.flatnonzero(table.hi[rest, 2] > table.lo[work[0], 2]), test):
-            if t == 0:
-                t = 5 if projections_disjoint(p.points[:, :2],
-                                              everything[rest[j]].points[:, :2]) else 0
-            statistics["tests"][t] += 1
-            if t == 0:
-                listed = [everything[i] for i in work]
-                if _resolve(listed, int(j) + 1, planes, statistics, split):
-                    _within_budget(statistics, len(pieces))
-                    work = table.renumber(listed)
-                    restart = True
-                    break
-                statistics["unresolved"] += 1
-        if not restart:
+        overlapping = np.flatnonzero(table.hi[rest, 2] > table.lo[work[0], 2])
+        test = _vector_tests(p, rest[overlapping], table, planes)
+        restart, decided = False, len(test)
+        # Only the pairs that tests 1 to 4 leave open are looked at one by one, in list order;
+        # every pair before a move counts for the test that decided it.
+        for at in np.flatnonzero(test == 0):
+            j = overlapping[at]
+            if projections_disjoint(p.points[:, :2], everything[rest[j]].points[:, :2]):
+                test[at] = 5
+                continue
+            listed = [everything[i] for i in work]
+            if _resolve(listed, int(j) + 1, planes, statistics, split):
+                restart, decided = True, at + 1
+                break
+            statistics["unresolved"] += 1
+        for number, count in enumerate(np.bincount(test[:decided], minlength=6).tolist()):
+            statistics["tests"][number] += count
+        if restart:
+            _within_budget(statistics, len(pieces))
+            work = table.renumber(listed)
+        else:
             order.append(p)
             work = work[1:]
     return order, statistics
