@@ -2,7 +2,9 @@
 
 The package is installed into a folder of the test's own (``pip install --target``, never into
 the project's environment) and that folder is put on the path of each command: its entry point
-alone makes the oracle ``example`` known. Its planted flaw is the depth written at each pixel,
+alone makes the oracle ``example`` known. The command lines are forked from one server
+(tests/cli_server.py) started with that path, so that each costs its own work, not the start-up
+of a fresh interpreter. Its planted flaw is the depth written at each pixel,
 interpolated in screen space instead of perspective-correctly, so the run must fail exactly the
 depth cases, and only under a perspective camera (an orthographic or oblique projection is
 affine, where the flaw vanishes); coverage and ids must pass, and a scene it cannot draw
@@ -15,6 +17,7 @@ import os
 import shutil
 import subprocess
 import sys
+from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -22,8 +25,12 @@ from markupsafe import escape
 
 from oracles import BUILTIN_ORACLES
 from reference_impl.scene.loader import load_scene
+from tests.cli_server import Server
 from tests.conftest import ROOT
 
+# Under pytest-xdist the module's tests share one worker, so that its fixtures (the installed
+# package, the server) are made once per test run.
+pytestmark = pytest.mark.xdist_group(__name__)
 EXAMPLE = ROOT / "examples" / "screen_depth"
 
 
@@ -42,11 +49,25 @@ def site(tmp_path_factory) -> Path:
     return target
 
 
+def _environment(site: Path) -> dict[str, str]:
+    """Every command's: the package's folder on the path, no oracle cache (each command
+    renders with the oracle)."""
+    return {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT), str(site)]),
+            "CONFORMANCE_ORACLE_CACHE": "off"}
+
+
 def _run(site: Path, *command: str, cwd: Path = ROOT) -> subprocess.CompletedProcess:
-    environment = {**os.environ, "PYTHONPATH": os.pathsep.join([str(ROOT), str(site)]),
-                   "CONFORMANCE_ORACLE_CACHE": "off"}
     return subprocess.run([sys.executable, *command], capture_output=True, text=True, cwd=cwd,
-                          env=environment, timeout=600)
+                          env=_environment(site), timeout=600)
+
+
+@pytest.fixture(scope="module")
+def cli(tmp_path_factory, site) -> Iterator[Server]:
+    """``python -m conformance.cli`` in every command's environment, each command line forked
+    from one server that imported the command line once."""
+    server = Server(tmp_path_factory.mktemp("server"), ROOT, _environment(site), timeout=600)
+    yield server
+    server.close()
 
 
 def test_example_not_named_by_the_project():
@@ -61,8 +82,8 @@ def test_example_doctests(site):
     assert completed.returncode == 0, completed.stdout + completed.stderr
 
 
-def test_doctor_lists_example(site):
-    completed = _run(site, "-m", "conformance.cli", "doctor")
+def test_doctor_lists_example(cli):
+    completed = cli.run(["doctor"])
     assert completed.returncode == 0, completed.stderr
     line = next(line for line in completed.stdout.splitlines() if line.split()[0] == "example")
     assert line.split()[1] == "available"
@@ -74,10 +95,10 @@ def _perspective(scene: str) -> bool:
     return load_scene(scene_path(scene)).camera.type == "perspective"
 
 
-def test_run_example_hsr07_fails_its_flaw(site, tmp_path):
+def test_run_example_hsr07_fails_its_flaw(cli, tmp_path):
     out = tmp_path / "out"
-    completed = _run(site, "-m", "conformance.cli", "run", "--oracle", "example",
-                     "--algorithm", "HSR-07", "--out", str(out), "--quiet")
+    completed = cli.run(["run", "--oracle", "example", "--algorithm", "HSR-07", "--out",
+                         str(out), "--quiet"])
     assert completed.returncode == 1, completed.stdout + completed.stderr   # its cases fail
     results = json.loads((out / "results.json").read_text())
     cases = results["cases"]
@@ -110,18 +131,15 @@ def test_run_example_hsr07_fails_its_flaw(site, tmp_path):
     assert f"conformance compare {failed['scene']} --oracle example --json" in page
 
 
-def test_compare_and_render_example(site, tmp_path):
-    affine = _run(site, "-m", "conformance.cli", "compare", "ortho_cubes", "--oracle", "example",
-                  "--json")
+def test_compare_and_render_example(cli, tmp_path):
+    affine = cli.run(["compare", "ortho_cubes", "--oracle", "example", "--json"])
     assert affine.returncode == 0, affine.stderr
     assert json.loads(affine.stdout)["status"] == "pass"
-    perspective = _run(site, "-m", "conformance.cli", "compare", "triangle", "--oracle",
-                       "example")
+    perspective = cli.run(["compare", "triangle", "--oracle", "example"])
     assert perspective.returncode == 1
     assert "depth" in perspective.stdout and "fail" in perspective.stdout
     out = tmp_path / "triangle.npz"
-    rendered = _run(site, "-m", "conformance.cli", "render", "triangle", "--oracle", "example",
-                    "--out", str(out))
+    rendered = cli.run(["render", "triangle", "--oracle", "example", "--out", str(out)])
     assert rendered.returncode == 0, rendered.stderr
     assert rendered.stdout.strip().endswith("from example")
 
@@ -142,10 +160,10 @@ def test_pytest_plugin_example_oracle_fixture(site, tmp_path):
 FLAWED_IDS = {"HSR-07", "VIEW-05", "CLIP-07"}
 
 
-def test_run_subject_example_fails_exactly_its_flaw(site, tmp_path):
+def test_run_subject_example_fails_exactly_its_flaw(cli, tmp_path):
     out = tmp_path / "subject"
-    completed = _run(site, "-m", "conformance.cli", "run", "--subject", "example", "--oracle",
-                     "opengl", "--out", str(out), "--quiet")
+    completed = cli.run(["run", "--subject", "example", "--oracle", "opengl", "--out", str(out),
+                         "--quiet"])
     assert completed.returncode == 1, completed.stdout + completed.stderr
     results = json.loads((out / "results.json").read_text())
     assert results["run"]["subject"] == "example"
@@ -167,14 +185,13 @@ def test_run_subject_example_fails_exactly_its_flaw(site, tmp_path):
     assert "Subject example: grade per algorithm ID" in index
 
 
-def test_run_subject_example_2d_functions_fail_exactly_the_circle(site, tmp_path):
+def test_run_subject_example_2d_functions_fail_exactly_the_circle(cli, tmp_path):
     """The example's 2D functions in the reference's place (the subject protocol): its line is
     Bresenham's with the course's tie rule and passes; its circle stops one step before the
     diagonal and fails, at the radii whose circle passes through a diagonal pixel."""
     out = tmp_path / "subject_2d"
-    completed = _run(site, "-m", "conformance.cli", "run", "--subject", "example", "--oracle",
-                     "skimage", "--algorithm", "LINE", "--algorithm", "CIRC", "--out", str(out),
-                     "--quiet")
+    completed = cli.run(["run", "--subject", "example", "--oracle", "skimage", "--algorithm",
+                         "LINE", "--algorithm", "CIRC", "--out", str(out), "--quiet"])
     assert completed.returncode == 1, completed.stdout + completed.stderr
     cases = json.loads((out / "results.json").read_text())["cases"]
     from conformance.running.subject import FUNCTIONS, grades
