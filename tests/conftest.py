@@ -40,3 +40,21 @@ def shares_renders(oracle: str, scene: str):
 
 def pytest_report_header() -> str:
     return f"hypothesis profile: {PROFILE} (tests/properties.py)"
+
+
+# The tests that run command lines through the shared command server (``cli_server``) stay in
+# one pytest-xdist worker, so that the server starts once per test run.
+SHARES_CLI_SERVER = pytest.mark.xdist_group("cli_server")
+
+
+@pytest.fixture(scope="session")
+def cli_server(tmp_path_factory):
+    """``python -m conformance.cli`` run at the work tree's root with this process's
+    environment, each command line forked from one server that imported the command line and
+    the registry once (tests/cli_server.py): for the tests that check what a command prints,
+    exits with and writes, not how its process starts or ends. Mark them ``SHARES_CLI_SERVER``."""
+    from tests.cli_server import Server
+    server = Server(tmp_path_factory.mktemp("cli_server"), ROOT,
+                    {**os.environ, "PYTHONPATH": str(ROOT)})
+    yield server
+    server.close()

@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 from conformance.mutation.bisect import speed_step
+from tests.conftest import SHARES_CLI_SERVER
 
 ROOT = Path(__file__).resolve().parents[2]
 KEY = "line-01-exact-line-equation-x-against-definition"
@@ -55,9 +56,9 @@ def test_bisect_names_the_commit_that_planted_a_regression(tmp_path):
     assert len(worktrees) == 1
 
 
-def test_bisect_refuses_ends_that_agree(tmp_path):
-    done = subprocess.run([sys.executable, "-m", "conformance.cli", "bisect", KEY, "--good",
-                           "HEAD", "--bad", "HEAD"], cwd=ROOT, capture_output=True, text=True)
+@SHARES_CLI_SERVER
+def test_bisect_refuses_ends_that_agree(tmp_path, cli_server):
+    done = cli_server.run(["bisect", KEY, "--good", "HEAD", "--bad", "HEAD"])
     assert done.returncode == 2
     assert done.stderr == "conformance: error: bisect: HEAD and HEAD are the same commit\n"
 

@@ -3,20 +3,13 @@ from __future__ import annotations
 
 import json
 import shutil
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 
 from conformance.cli import main
 from conformance.pytest_plugin import available_oracle
-from tests.conftest import ROOT
-
-
-def _cli(*args, cwd=ROOT):
-    return subprocess.run([sys.executable, "-m", "conformance.cli", *args], capture_output=True,
-                          text=True, cwd=cwd, timeout=300)
+from tests.conftest import SHARES_CLI_SERVER
 
 
 def test_compare_json_has_the_promised_fields(pyrender_oracle, capsys):
@@ -47,12 +40,13 @@ BAD_SCENES = {
 }
 
 
+@SHARES_CLI_SERVER
 @pytest.mark.parametrize("name", sorted(BAD_SCENES))
-def test_compare_malformed_scene_one_line_error(tmp_path, name):
+def test_compare_malformed_scene_one_line_error(tmp_path, name, cli_server):
     text, message = BAD_SCENES[name]
     path = tmp_path / name
     path.write_text(text)
-    completed = _cli("compare", str(path), "--oracle", "pyrender", "--json")
+    completed = cli_server.run(["compare", str(path), "--oracle", "pyrender", "--json"])
     assert completed.returncode == 2
     assert completed.stdout == ""
     lines = completed.stderr.strip().splitlines()
@@ -113,8 +107,9 @@ def test_compare_not_supported_feature(pyrender_oracle, capsys, tmp_path):
     assert "node 'skewed'" in capsys.readouterr().err
 
 
-def test_doctor_lists_every_oracle():
-    completed = _cli("doctor")
+@SHARES_CLI_SERVER
+def test_doctor_lists_every_oracle(cli_server):
+    completed = cli_server.run(["doctor"])
     assert completed.returncode == 0
     from oracles import ORACLES
     names = [line.split()[0] for line in completed.stdout.splitlines()]
@@ -143,8 +138,10 @@ def test_run_rejects_a_timeout_that_is_not_finite_and_positive(tmp_path, capsys,
     assert not (tmp_path / "out").exists()
 
 
-def test_run_unknown_case_module_one_line_error(tmp_path):
-    completed = _cli("run", "--case-module", "tests.no_such_cases", "--out", str(tmp_path))
+@SHARES_CLI_SERVER
+def test_run_unknown_case_module_one_line_error(tmp_path, cli_server):
+    completed = cli_server.run(["run", "--case-module", "tests.no_such_cases", "--out",
+                                str(tmp_path)])
     assert completed.returncode == 2
     assert completed.stderr.splitlines() == [
         "conformance: error: --case-module tests.no_such_cases: no module named "
@@ -192,10 +189,11 @@ def test_compare_mesh_file_prints_the_scene_that_reproduces_it(tmp_path, capsys)
         assert again[group] == direct[group], group
 
 
-def test_compare_bad_mesh_file_one_line_error(tmp_path):
+@SHARES_CLI_SERVER
+def test_compare_bad_mesh_file_one_line_error(tmp_path, cli_server):
     path = tmp_path / "broken.stl"
     path.write_bytes(b"solid nothing\nendsolid\n")
-    completed = _cli("compare", str(path), "--oracle", "pyrender")
+    completed = cli_server.run(["compare", str(path), "--oracle", "pyrender"])
     assert completed.returncode == 2 and completed.stdout == ""
     lines = completed.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith(f"conformance: error: {path}: expected a mesh")
