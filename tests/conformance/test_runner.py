@@ -21,12 +21,13 @@ from conformance.registry import all_cases
 from conformance.reporting.report import write_report
 from conformance.running.executor import CIRCUIT_BREAKER_AFTER
 from conformance.running.runner import folder_lock, run_all
-from tests.conftest import ROOT
+from tests.conftest import ROOT, SHARES_CLI_SERVER
 
 # Under pytest-xdist the tests of each module-scoped fixture share one worker, so that the
-# fixture (a run) is made once per test run; the other tests go to either worker.
+# fixture (a run) is made once per test run; the other tests go to either worker. The steady
+# run's tests also run command lines through the shared command server: they are in its group.
 RUN_GROUP = pytest.mark.xdist_group(f"{__name__}:run")
-STEADY_GROUP = pytest.mark.xdist_group(f"{__name__}:steady")
+STEADY_GROUP = SHARES_CLI_SERVER
 
 MODULE = "tests.conformance.misbehaving_cases"
 CASES = "tests.conformance.runner_cases"
@@ -118,6 +119,13 @@ def _launch(*args, out: Path, **extra_environment: str) -> subprocess.Popen:
                             stderr=subprocess.PIPE, text=True)
 
 
+def _served(server, *args, out: Path) -> subprocess.CompletedProcess:
+    """``_launch``'s command line run to its end through the command server, for a run whose
+    process is neither watched nor killed."""
+    return server.run(["run", "--out", str(out), "--case-module", CASES, "--oracle", "skimage",
+                       *args])
+
+
 def _children() -> dict[int, int]:
     """Every live (not zombie) process's parent, from /proc."""
     parents = {}
@@ -207,10 +215,11 @@ def test_write_results_concurrent_writers_never_tear(tmp_path):
 
 
 @pytest.fixture(scope="module")
-def steady(tmp_path_factory):
+def steady(tmp_path_factory, cli_server):
     """One uninterrupted run of the steady cases, and a second run into the same folder
-    launched while it runs; a reader reads results.json all along. The first run's
-    results.json is also what a killed and resumed run must end with."""
+    launched while it runs (through the command server); a reader reads results.json all
+    along. The first run's results.json is also what a killed and resumed run must end
+    with."""
     out = tmp_path_factory.mktemp("steady") / "reports"
     hold = out.parent / "hold"          # steady_2 waits for it: the first run is still going
     first = _launch("--algorithm", "MATH-02", "--timeout", "60", out=out,
@@ -233,8 +242,8 @@ def steady(tmp_path_factory):
     try:
         _wait_for(results.exists, 120)
         started = time.monotonic()
-        second = _launch("--algorithm", "MATH-02", "--no-report", out=out)
-        _, error = second.communicate(timeout=60)
+        second = _served(cli_server, "--algorithm", "MATH-02", "--no-report", out=out)
+        error = second.stderr
         refused_in = time.monotonic() - started
         first_running = first.poll() is None
         hold.touch()
@@ -282,7 +291,7 @@ def _comparable(results: dict) -> dict:
 
 
 @STEADY_GROUP
-def test_run_killed_then_resumed_matches_an_uninterrupted_run(tmp_path, steady):
+def test_run_killed_then_resumed_matches_an_uninterrupted_run(tmp_path, steady, cli_server):
     broken = tmp_path / "broken"
     assert steady["first"].returncode == 1              # steady_5 crashes, on purpose
     expected = steady["results"]
@@ -303,8 +312,9 @@ def test_run_killed_then_resumed_matches_an_uninterrupted_run(tmp_path, steady):
     store.close()
     assert complete == 0 and recorded in (done, done + 1)
 
-    resumed = _launch("--algorithm", "MATH-02", "--timeout", "60", "--resume", out=broken)
-    output, _ = resumed.communicate(timeout=180)
+    resumed = _served(cli_server, "--algorithm", "MATH-02", "--timeout", "60", "--resume",
+                      out=broken)
+    output = resumed.stdout
     assert resumed.returncode == 1
     assert f"resume: keeping {done} of 8 cases" in output
     assert sum(line.startswith("[") for line in output.splitlines()) == 8 - done
@@ -320,8 +330,8 @@ def test_run_killed_then_resumed_matches_an_uninterrupted_run(tmp_path, steady):
     store.close()
     assert not (broken / "history.jsonl").exists()       # the store is the one history
 
-    again = _launch("--algorithm", "MATH-02", "--resume", "--quiet", out=broken)
-    again.communicate(timeout=180)                  # a complete run resumed: still one run
+    _served(cli_server, "--algorithm", "MATH-02", "--resume", "--quiet",
+            out=broken)                             # a complete run resumed: still one run
     store = sqlite3.connect(broken / "history.sqlite")
     assert store.execute("SELECT kind, COUNT(*) FROM runs GROUP BY kind").fetchall() == [
         ("conformance", 1)]
