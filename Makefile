@@ -1,6 +1,12 @@
 # The two commands of the README. Each sets everything up first (system packages, .venv).
 .PHONY: conformance test bench setup lock test-latest clean
 
+# Where PYTHONDONTWRITEBYTECODE is set (this machine kind sets it), every process of a run or a
+# test run compiles the project's modules again: about 0.5 s a process, and a test run starts
+# more than a hundred. The commands below write bytecode, into the work tree's __pycache__
+# folders (ignored by git); measured on the runner's and CLI's tests, 10% of their CPU.
+export PYTHONDONTWRITEBYTECODE :=
+
 setup:
 	./scripts/bootstrap.sh
 
