@@ -217,7 +217,7 @@ def newell_order(pieces: list, planes: Planes, split: bool = True):
                 continue
             listed = [everything[i] for i in work]
             if _resolve(listed, int(j) + 1, planes, statistics, split):
-                restart, decided = True, at + 1
+                restart, decided = True, int(at) + 1
                 break
             statistics["unresolved"] += 1
         for number, count in enumerate(np.bincount(test[:decided], minlength=6).tolist()):

@@ -106,8 +106,8 @@ def watkins(screen, inv_w, depth_over_w, width: int, height: int,
     if drawn:
         # The intervals drawn are disjoint (one scan line each, apart on it): the pixels of all
         # of them written in one pass get the numbers a pass per interval would.
-        row, first, last, visible_triangle = (np.concatenate(a) for a in zip(*drawn))
-        rows, cols, interval = block_pixels(row, row + 1, first, last)
-        lam, _ = centre_weights(edges, visible_triangle[interval], rows, cols)
-        show(buffers, rows, cols, visible_triangle[interval], lam, inv_w, depth_over_w)
+        on_row, starts, stops, shown = (np.concatenate(a) for a in zip(*drawn))
+        rows, cols, interval = block_pixels(on_row, on_row + 1, starts, stops)
+        lam, _ = centre_weights(edges, shown[interval], rows, cols)
+        show(buffers, rows, cols, shown[interval], lam, inv_w, depth_over_w)
     return buffers
