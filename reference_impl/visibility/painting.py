@@ -43,11 +43,11 @@ def paint_simple(order, planes: Planes, inv_w, depth_over_w, width: int, height:
         rows, cols = (g.ravel() for g in np.mgrid[r0[t]:r1[t], c0[t]:c1[t]])
         lam, inside = centre_weights(edges, t, rows, cols)
         inside &= _keeps(piece.cuts, cols + 0.5, rows + 0.5)
-        for r, c, weights in zip(rows[inside], cols[inside], lam[inside]):
-            if front_to_back and written[r, c]:
-                continue
-            written[r, c] = True
-            show(buffers, r, c, t, weights, inv_w, depth_over_w)
+        if front_to_back:
+            inside &= ~written[rows, cols]
+        # A piece's pixels are distinct: written together, each takes what it would alone.
+        written[rows[inside], cols[inside]] = True
+        show(buffers, rows[inside], cols[inside], t, lam[inside], inv_w, depth_over_w)
     return buffers
 
 
