@@ -16,9 +16,12 @@ conformance: setup
 
 # The tests: unit, property, doctests, conformance cases through pytest, and the benchmarks run
 # once each without timing (pytest-benchmark does not time under pytest-xdist: `make bench`
-# does). Two workers, one per core; the tests that share an expensive fixture, and the cases of
-# one oracle and one scene, stay in one worker (xdist_group marks, --dist loadgroup).
-TEST_WORKERS ?= 2
+# does). One worker more than the cores: about a seventh of the workers' time is spent waiting
+# (for a timeout being tested, a server, a subprocess's start), which the extra worker fills;
+# two more oversubscribe (docs/measurements.md). The tests that share an expensive fixture, and
+# the cases of one oracle and one scene, stay in one worker (xdist_group marks, --dist
+# loadgroup).
+TEST_WORKERS ?= $(shell echo $$(( $$(nproc) + 1 )))
 PARALLEL = -n $(TEST_WORKERS) --dist loadgroup --benchmark-disable
 test: setup
 	MESA_SHADER_CACHE_DISABLE=true .venv/bin/python -m pytest -m "not mutation" $(PARALLEL) --junitxml=reports/junit.xml
