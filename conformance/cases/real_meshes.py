@@ -36,9 +36,8 @@ cases (collecting the suite, starting the oracles); a scene against one oracle c
 0.22 s of CPU on a shipped mesh and 0.34 s on a fine copy, most of it the oracle's render.
 Every process that declares the cases (each worker, each run's subprocess) imports this module,
 so declaring reads no mesh file and imports no trimesh (:func:`declared_scene`); the fine
-copies are checked against their keys, or made, when a real scene is first read. Measured on the
-shared 2-core machine under other work, median of 5 fresh processes: importing this module took
-1.82 s when it read every mesh, 0.15 s now; ``all_cases()`` 2.2 s, now 0.8 to 1.0 s.
+copies are checked against their keys, or made, when a real scene is first read
+(docs/measurements.md, The test run's cost).
 """
 from __future__ import annotations
 
