@@ -35,6 +35,13 @@ def test_row_spans_left_edge_on_centres_included():
     assert covered.tolist() == [0, 1, 1, 0, 0, 0]
 
 
+def test_row_spans_at_the_image_sides_literal():
+    # Spans that start in the last column, or that reach past both sides, are cut to the image.
+    screen = np.array([[[4.8, 0], [9, 0], [9, 4]], [[-3, 0], [9, 0], [-3, 4]]])
+    t, c0, c1 = row_spans(Edges.of(screen), screen, 0, 6)
+    assert (t.tolist(), c0.tolist(), c1.tolist()) == ([0, 1], [5, 0], [6, 6])
+
+
 def test_scanline_zbuffer_literal():
     np.testing.assert_array_equal(
         scanline_zbuffer(TWO, *orthographic([[1.0] * 3, [2.0] * 3]), 6, 6).triangle, TWO_FRONT_0)
