@@ -407,6 +407,11 @@ def _trs_node(pyrender, node: Node, mesh):
     if outside:
         raise NotSupported(f"pyrender holds node matrices in float32: node {node.name!r}: "
                            f"its local matrix has {outside}")
+    if np.array_equal(local[:3, :3], np.eye(3)) and np.array_equal(local[3], (0, 0, 0, 1)):
+        # A translation (or nothing): the node from its translation, the decomposition's own
+        # result, without decomposing (an eigen-decomposition a node: a chain of 10,000 nodes
+        # took 3.5 s a pass).
+        return pyrender.Node(name=node.name, translation=local[:3, 3], mesh=mesh)
     try:
         with np.errstate(divide="raise", invalid="raise", over="raise", under="ignore"):
             gl_node = pyrender.Node(name=node.name, matrix=local, mesh=mesh)

@@ -347,3 +347,19 @@ def test_pyrender_compiles_each_program_once_per_renderer(pyrender_oracle):
     assert len(programs._program_cache) == len(programs._by_shaders)
     second = pyrender_oracle.render(many)
     assert np.array_equal(first.color, second.color) and np.array_equal(first.ids, second.ids)
+
+
+@pytest.mark.parametrize("translation", [(0.0, 0.0, 0.0), (1e-4, 0.0, 0.0), (3.0, -2.5, 1e20)])
+def test_trs_node_translation_built_as_pyrender_decomposes_it(translation):
+    """A translation's node is built from its translation (no decomposition): the node pyrender
+    makes from the matrix, rotation, scale and matrix equal."""
+    pyrender = pytest.importorskip("pyrender")
+    from oracles.pyrender_oracle import _trs_node
+    from reference_impl.scene.model import Node
+    matrix = np.eye(4)
+    matrix[:3, 3] = translation
+    built = _trs_node(pyrender, Node("n", matrix), None)
+    decomposed = pyrender.Node(name="n", matrix=matrix)
+    for part in ("translation", "rotation", "scale", "matrix"):
+        np.testing.assert_array_equal(getattr(built, part), getattr(decomposed, part), part)
+    np.testing.assert_array_equal(built.matrix, matrix)
