@@ -18,10 +18,11 @@ conformance: setup
 # once each without timing (pytest-benchmark does not time under pytest-xdist: `make bench`
 # does). One worker more than the cores: about a seventh of the workers' time is spent waiting
 # (for a timeout being tested, a server, a subprocess's start), which the extra worker fills;
-# two more oversubscribe (docs/measurements.md). The tests that share an expensive fixture, and
-# the cases of one oracle and one scene, stay in one worker (xdist_group marks, --dist
-# loadgroup).
-TEST_WORKERS ?= $(shell echo $$(( $$(nproc) + 1 )))
+# two more oversubscribe (docs/measurements.md). At most 8: a worker holds the renderers and
+# every case module (some hundreds of MB), and nproc may count cores a container's quota does
+# not give. The tests that share an expensive fixture, and the cases of one oracle and one scene,
+# stay in one worker (xdist_group marks, --dist loadgroup).
+TEST_WORKERS ?= $(shell n=$$(( $$(nproc) + 1 )); echo $$(( n < 8 ? n : 8 )))
 PARALLEL = -n $(TEST_WORKERS) --dist loadgroup --benchmark-disable
 test: setup
 	MESA_SHADER_CACHE_DISABLE=true .venv/bin/python -m pytest -m "not mutation" $(PARALLEL) --junitxml=reports/junit.xml
