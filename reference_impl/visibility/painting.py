@@ -46,8 +46,9 @@ def paint_simple(order, planes: Planes, inv_w, depth_over_w, width: int, height:
         if front_to_back:
             inside &= ~written[rows, cols]
         # A piece's pixels are distinct: written together, each takes what it would alone.
-        written[rows[inside], cols[inside]] = True
-        show(buffers, rows[inside], cols[inside], t, lam[inside], inv_w, depth_over_w)
+        rows, cols = rows[inside], cols[inside]
+        written[rows, cols] = True
+        show(buffers, rows, cols, t, lam[inside], inv_w, depth_over_w)
     return buffers
 
 

@@ -89,8 +89,10 @@ def scanline_zbuffer(screen, inv_w, depth_over_w, width: int, height: int) -> De
         # The fragments of every span of the line, span after span: their weights and depths
         # in one pass (the same numbers, element by element, as span by span).
         _, line_cols, span = block_pixels(np.full(len(t), row), np.full(len(t), row + 1), c0, c1)
-        line_lam, _ = centre_weights(edges, t[span], row, line_cols)
-        line_fragment_depth = interpolate_depth(line_lam, inv_w[t[span]], depth_over_w[t[span]])
+        line_triangle = t[span]
+        line_lam, _ = centre_weights(edges, line_triangle, row, line_cols)
+        line_fragment_depth = interpolate_depth(line_lam, inv_w[line_triangle],
+                                                depth_over_w[line_triangle])
         ends = np.cumsum(c1 - c0)
         for first, end in zip(ends - (c1 - c0), ends):          # the spans in drawing order
             cols, depth = line_cols[first:end], line_fragment_depth[first:end]
@@ -100,7 +102,7 @@ def scanline_zbuffer(screen, inv_w, depth_over_w, width: int, height: int) -> De
             line_fragment[cols] = first + np.flatnonzero(nearer)
         held = np.flatnonzero(line_fragment >= 0)
         fragment = line_fragment[held]
-        shown.append((np.full(len(held), row), held, t[span[fragment]], line_lam[fragment],
+        shown.append((np.full(len(held), row), held, line_triangle[fragment], line_lam[fragment],
                       line_fragment_depth[fragment]))
     # The image takes the fragments the line buffers hold: its depth rows end equal to them.
     if shown:
