@@ -8,6 +8,7 @@ speed records (:mod:`conformance.recording.render_timing`).
 from __future__ import annotations
 
 import functools
+from collections.abc import Callable
 
 from conformance.scenes import scene
 from reference_impl.framebuffer import RenderResult
@@ -67,24 +68,28 @@ def render_seconds(oracle, name: str) -> dict[str, float]:
     return {side: seconds for side, seconds in found.items() if seconds is not None}
 
 
-_comparisons: dict[tuple[str, str, bool, str | None], tuple[dict, dict]] = {}
+_comparisons: dict[tuple, tuple[dict, Callable[[], dict]]] = {}
 
 
-def comparison(oracle, name: str, unlit_colour: bool) -> tuple[dict, dict]:
-    """Every metric of the oracle's render of a scene against the reference, and the pictures,
-    computed once per process: the cases of one scene judge different keys of the same numbers.
+def comparison(oracle, name: str, unlit_colour: bool) -> tuple[dict, Callable[[], dict]]:
+    """Every metric of the oracle's render of a scene against the reference, computed once per
+    process (the cases of one scene judge different keys of the same numbers), and a function
+    that makes the pictures when first asked (only the cases whose images are written ask).
 
     ``unlit_colour`` compares colour with the unlit reference (an oracle that draws base
-    colours, such as pyrender's FLAT), else with the lit one.
+    colours, such as pyrender's FLAT), else with the lit one. Metrics measured within
+    ``metrics.judged_only`` are kept apart from those measured with the report's.
     """
+    from conformance.judging import metrics
     from conformance.judging.compare import compare_renders, comparison_images
     from conformance.running.subject import subject_name
-    key = (oracle.name, name, unlit_colour, subject_name())
+    key = (oracle.name, name, unlit_colour, subject_name(), metrics.reported())
     if key not in _comparisons:
         reference, theirs = reference_render(name), oracle_render(oracle, name)
         colour = unlit_reference_render(name) if unlit_colour else None
         _comparisons[key] = (compare_renders(reference, theirs, colour),
-                             comparison_images(reference, theirs, colour))
+                             functools.cache(functools.partial(comparison_images, reference,
+                                                               theirs, colour)))
     return _comparisons[key]
 
 

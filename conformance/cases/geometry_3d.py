@@ -71,7 +71,7 @@ def measure_scene(oracle, scene: str, unlit_colour: bool) -> Measurement:
     """Coverage, ids, depth and colour of the oracle's render of ``scene`` against the
     reference's, with the counts of each divergence rule; the two renders go with it, for the
     run's agreement across oracles (``conformance.recording.agreement``)."""
-    measured, images = scene_renders.comparison(oracle, scene, unlit_colour)
+    measured, later_images = scene_renders.comparison(oracle, scene, unlit_colour)
     measured = dict(measured)
     if oracle.name in DEPTH_EXTRA:
         key = (oracle.name, scene, subject_name())
@@ -80,7 +80,8 @@ def measure_scene(oracle, scene: str, unlit_colour: bool) -> Measurement:
                                                     scene_renders.reference_render(scene),
                                                     scene_renders.oracle_render(oracle, scene))
         measured[DEPTH_ALONG_NORMAL] = _along_normal[key]
-    result = geometry_measurement(measured, images, scene_renders.visibility_level(oracle, scene))
+    result = geometry_measurement(measured, {}, scene_renders.visibility_level(oracle, scene))
+    result.later_images = later_images
     result.details["render_seconds"] = scene_renders.render_seconds(oracle, scene)
     result.details["error_histograms"] = scene_renders.error_histograms(oracle, scene, unlit_colour)
     result.renders = {scene: {"reference": scene_renders.reference_render(scene),
